@@ -1,0 +1,30 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace weft::cli {
+
+//! A command line split into positional words and --options (with a value unless listed as a flag).
+class Arguments {
+ public:
+  //! Throws weft::Error when an option that takes a value has none.
+  Arguments(int argc, char** argv, const std::vector<std::string>& flags);
+
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool flag(const std::string& name) const { return options_.count(name) > 0; }
+  std::optional<std::string> value(const std::string& name) const;
+  std::string value(const std::string& name, const std::string& fallback) const;
+  //! Throws weft::Error naming the option when the value is not a number.
+  double number(const std::string& name, double fallback) const;
+  //! Throws weft::Error for any option not in `known`, so typos do not pass silently.
+  void requireKnown(const std::vector<std::string>& known) const;
+
+ private:
+  std::vector<std::string> positional_;
+  std::map<std::string, std::string> options_;
+};
+
+}  // namespace weft::cli

@@ -1,0 +1,73 @@
+#include "clip/PreviewJob.h"
+
+#include <algorithm>
+
+#include "clip/Clip.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "io/FrameWriter.h"
+
+namespace weft {
+
+namespace {
+
+// A magenta that stands out against skin, cloth and backgrounds alike.
+constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
+
+void blendLayer(const Clip& clip, int i, const PreviewSettings& settings, Image& linear) {
+  const float a = std::clamp(settings.opacity, 0.0f, 1.0f);
+  if (settings.layer == "mask") {
+    const Image mask = clip.mask(i);
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x)
+        if (mask.at(x, y) >= 0.5f)
+          for (int c = 0; c < 3; ++c)
+            linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kMaskTint[c];
+  } else if (settings.layer == "normals") {
+    const Image normals = clip.normals(i);
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x) {
+        const float len = std::abs(normals.at(x, y, 0)) + std::abs(normals.at(x, y, 1)) +
+                          std::abs(normals.at(x, y, 2));
+        if (len == 0.0f) continue;  // no normal here (outside the garment)
+        for (int c = 0; c < 3; ++c) {
+          const float colour = 0.5f * normals.at(x, y, c) + 0.5f;
+          // Squared: roughly undoes the display curve, so the result reads as 0.5 n + 0.5.
+          linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
+        }
+      }
+  } else if (settings.layer != "none") {
+    throw Error("preview layer '" + settings.layer + "' is unknown (use mask, normals or none)");
+  }
+}
+
+}  // namespace
+
+void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettings& settings,
+                const ProgressSink& progress) {
+  const int last = settings.lastFrame < 0 ? clip.frameCount() - 1 : settings.lastFrame;
+  if (settings.firstFrame < 0 || last >= clip.frameCount() || settings.firstFrame > last) {
+    throw Error(clip.folder().string() + ": frame range " + std::to_string(settings.firstFrame) +
+                "-" + std::to_string(last) + " is outside the clip's 0-" +
+                std::to_string(clip.frameCount() - 1));
+  }
+  const std::string space = clip.settings().colorSpace;
+  const std::string linearSpace = colors.linearSpace();
+  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
+                     settings.sequenceStart);
+  const int total = last - settings.firstFrame + 1;
+  for (int i = settings.firstFrame; i <= last; ++i) {
+    const int done = i - settings.firstFrame;
+    reportProgress(progress, static_cast<double>(done) / total,
+                   "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    Image frame = clip.frame(i);
+    colors.convert(frame, space, linearSpace);
+    blendLayer(clip, i, settings, frame);
+    colors.convert(frame, linearSpace, space);
+    writer.write(frame);
+  }
+  writer.close();
+  reportProgress(progress, 1.0, "wrote " + settings.output);
+}
+
+}  // namespace weft

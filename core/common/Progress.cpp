@@ -1,0 +1,42 @@
+#include "common/Progress.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace weft {
+
+namespace {
+double nowSeconds() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void reportProgress(const ProgressSink& sink, double fraction, const std::string& message) {
+  if (sink && !sink(fraction, message)) throw Cancelled{};
+}
+
+EtaClock::EtaClock() : start_(nowSeconds()) {}
+
+double EtaClock::elapsed() const { return nowSeconds() - start_; }
+
+double EtaClock::remaining(double fraction) const {
+  if (fraction <= 0.01) return -1.0;
+  return elapsed() * (1.0 - fraction) / fraction;
+}
+
+std::string EtaClock::format(double seconds) {
+  if (seconds < 0 || !std::isfinite(seconds)) return "--";
+  const long s = std::lround(seconds);
+  char text[32];
+  if (s >= 3600)
+    std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
+  else
+    std::snprintf(text, sizeof text, "%lds", s);
+  return text;
+}
+
+}  // namespace weft

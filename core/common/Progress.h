@@ -1,0 +1,33 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace weft {
+
+//! Where a long job reports: fraction done in [0, 1] and a short message. Returning false asks
+//! the job to stop (reporting and cancelling are one call, as in Natron's progress hooks).
+using ProgressSink = std::function<bool(double fraction, const std::string& message)>;
+
+//! Thrown by a job whose sink asked it to stop; what it finished so far has been kept.
+struct Cancelled {};
+
+//! Calls the sink (if any) and throws Cancelled when it says stop.
+void reportProgress(const ProgressSink& sink, double fraction, const std::string& message);
+
+//! Estimates the remaining time of a job from its start time and the fraction done.
+class EtaClock {
+ public:
+  EtaClock();
+  //! Seconds since construction.
+  double elapsed() const;
+  //! Estimated seconds left, or a negative value while too little is known.
+  double remaining(double fraction) const;
+  //! "1m 05s" style text for a duration in seconds ("--" when negative).
+  static std::string format(double seconds);
+
+ private:
+  double start_;
+};
+
+}  // namespace weft

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace weft {
+
+//! The storage types of image files Weft reads and writes.
+enum class PixelType { UInt8, UInt16, Half, Float };
+
+//! One image in memory, as core passes it between stages: float samples, interleaved channels,
+//! rows from the top. Integer files map to [0, 1]; `storedType` remembers the file's own type so
+//! that writing without asking for another type round-trips it exactly.
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> pixels;
+  PixelType storedType = PixelType::Float;
+
+  //! A width x height image of `channels` channels, every sample set to `fill`.
+  static Image make(int width, int height, int channels, float fill = 0.0f);
+
+  bool empty() const { return pixels.empty(); }
+  size_t index(int x, int y, int c = 0) const {
+    return (static_cast<size_t>(y) * width + x) * channels + c;
+  }
+  float& at(int x, int y, int c = 0) { return pixels[index(x, y, c)]; }
+  float at(int x, int y, int c = 0) const { return pixels[index(x, y, c)]; }
+  bool sameSize(const Image& other) const {
+    return width == other.width && height == other.height;
+  }
+};
+
+}  // namespace weft

@@ -1,0 +1,145 @@
+#include "io/ImageIO.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+
+namespace fs = std::filesystem;
+using namespace OIIO;
+
+namespace weft {
+
+namespace {
+
+PixelType fromOiio(TypeDesc type) {
+  switch (type.basetype) {
+    case TypeDesc::UINT8:
+    case TypeDesc::INT8: return PixelType::UInt8;
+    case TypeDesc::UINT16:
+    case TypeDesc::INT16: return PixelType::UInt16;
+    case TypeDesc::HALF: return PixelType::Half;
+    default: return PixelType::Float;
+  }
+}
+
+TypeDesc toOiio(PixelType type) {
+  switch (type) {
+    case PixelType::UInt8: return TypeDesc::UINT8;
+    case PixelType::UInt16: return TypeDesc::UINT16;
+    case PixelType::Half: return TypeDesc::HALF;
+    case PixelType::Float: return TypeDesc::FLOAT;
+  }
+  return TypeDesc::FLOAT;
+}
+
+std::string lowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// Formats without float samples get the deepest integer type they hold.
+PixelType supportedType(const fs::path& path, PixelType wanted) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".jpg" || ext == ".jpeg") return PixelType::UInt8;
+  if (ext == ".png" && (wanted == PixelType::Half || wanted == PixelType::Float))
+    return PixelType::UInt16;
+  return wanted;
+}
+
+std::unique_ptr<ImageInput> openInput(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
+  // Alpha stays as the file stores it (PNG: unassociated), so reading and writing round-trip.
+  ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto input = ImageInput::open(path.string(), &config);
+  if (!input) {
+    throw Error(path.string() + ": cannot read the image (" + OIIO::geterror() + ")");
+  }
+  return input;
+}
+
+}  // namespace
+
+ImageInfo readImageInfo(const fs::path& path) {
+  auto input = openInput(path);
+  const ImageSpec& spec = input->spec();
+  return {spec.width, spec.height, spec.nchannels, fromOiio(spec.format)};
+}
+
+Image readImage(const fs::path& path) {
+  auto input = openInput(path);
+  const ImageSpec& spec = input->spec();
+  if (spec.nchannels < 1 || spec.nchannels > 4) {
+    throw Error(path.string() + ": has " + std::to_string(spec.nchannels) +
+                " channels; Weft reads images of 1 to 4 channels");
+  }
+  Image image = Image::make(spec.width, spec.height, spec.nchannels);
+  image.storedType = fromOiio(spec.format);
+  const bool ok = input->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, image.pixels.data());
+  // Decoders report damaged data (a truncated PNG or JPEG) as errors or warnings in geterror().
+  const std::string message = input->geterror();
+  if (!ok || !message.empty()) {
+    throw Error(path.string() + ": the image is damaged or truncated (" +
+                (message.empty() ? std::string("read failed") : message) + ")");
+  }
+  return image;
+}
+
+void writeImage(const fs::path& path, const Image& image, std::optional<PixelType> type) {
+  if (image.empty() || image.channels < 1 || image.channels > 4)
+    throw Error(path.string() + ": nothing to write (empty image or unsupported channel count)");
+  auto output = ImageOutput::create(path.string());
+  if (!output) {
+    throw Error(path.string() + ": no image writer for this file type (" + OIIO::geterror() + ")");
+  }
+  const PixelType stored = supportedType(path, type.value_or(image.storedType));
+  ImageSpec spec(image.width, image.height, image.channels, toOiio(stored));
+  if (image.channels == 1) spec.channelnames = {"Y"};
+  if (image.channels == 4 || image.channels == 2) {
+    spec.alpha_channel = image.channels - 1;
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
+  if (stored == PixelType::Half || stored == PixelType::Float) spec.attribute("compression", "zip");
+  writeAtomically(path, [&](const fs::path& temporary) {
+    if (!output->open(temporary.string(), spec) ||
+        !output->write_image(TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
+      throw Error(path.string() + ": cannot write the image (" + output->geterror() + ")");
+    }
+  });
+}
+
+bool isImageFile(const fs::path& path) {
+  static const std::set<std::string> extensions = [] {
+    std::set<std::string> result;
+    std::string list;
+    OIIO::getattribute("extension_list", list);
+    // Format: "tiff:tif,tiff;png:png;..."
+    size_t start = 0;
+    while (start < list.size()) {
+      size_t end = list.find(';', start);
+      if (end == std::string::npos) end = list.size();
+      const std::string entry = list.substr(start, end - start);
+      const size_t colon = entry.find(':');
+      std::string exts = colon == std::string::npos ? entry : entry.substr(colon + 1);
+      size_t s = 0;
+      while (s <= exts.size()) {
+        size_t e = exts.find(',', s);
+        if (e == std::string::npos) e = exts.size();
+        if (e > s) result.insert("." + exts.substr(s, e - s));
+        s = e + 1;
+      }
+      start = end + 1;
+    }
+    return result;
+  }();
+  return extensions.count(lowerExtension(path)) > 0;
+}
+
+}  // namespace weft

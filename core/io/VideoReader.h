@@ -1,0 +1,48 @@
+#pragma once
+
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <utility>
+
+#include "io/Image.h"
+
+namespace weft {
+
+//! Random access to the frames of a video file (anything OpenCV's FFmpeg backend decodes).
+//! Seeking a long-GOP H.264 file costs up to half a second, so recently decoded frames are kept
+//! in a small cache and reads that move forward a little decode on instead of seeking.
+class VideoReader {
+ public:
+  //! Opens the video; throws weft::Error naming the file when it will not open.
+  explicit VideoReader(const std::filesystem::path& path, size_t cacheFrames = 24);
+  ~VideoReader();
+  VideoReader(const VideoReader&) = delete;
+  VideoReader& operator=(const VideoReader&) = delete;
+
+  int frameCount() const { return frameCount_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double fps() const { return fps_; }
+  const std::filesystem::path& path() const { return path_; }
+
+  //! Frame i as RGB in [0, 1] (display-encoded, as stored); throws naming file and frame
+  //! when it cannot be decoded.
+  Image frame(int i);
+
+ private:
+  struct Capture;
+  Image decodeNext();
+
+  std::filesystem::path path_;
+  std::unique_ptr<Capture> capture_;
+  int frameCount_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+  double fps_ = 0.0;
+  int nextIndex_ = 0;  // the frame the decoder will return next
+  size_t cacheFrames_;
+  std::list<std::pair<int, Image>> cache_;  // most recently used first
+};
+
+}  // namespace weft

@@ -1,0 +1,38 @@
+#include "common/AtomicFile.h"
+
+#include <gtest/gtest.h>
+
+#include "TempDir.h"
+#include "common/Error.h"
+
+using namespace weft;
+
+TEST(AtomicFile, ReplacesTheTargetAndLeavesNoTemporary) {
+  test::TempDir dir;
+  writeTextAtomically(dir / "a.txt", "old");
+  writeTextAtomically(dir / "a.txt", "new");
+  EXPECT_EQ(readTextFile(dir / "a.txt"), "new");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+TEST(AtomicFile, AFailedWriteKeepsThePreviousVersion) {
+  test::TempDir dir;
+  writeTextAtomically(dir / "a.txt", "old");
+  EXPECT_THROW(writeAtomically(dir / "a.txt",
+                               [](const std::filesystem::path& tmp) {
+                                 writeTextAtomically(tmp, "half");
+                                 throw Error("disk full");
+                               }),
+               Error);
+  EXPECT_EQ(readTextFile(dir / "a.txt"), "old");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+TEST(AtomicFile, ReadingAMissingFileNamesIt) {
+  try {
+    readTextFile("/nonexistent/weft.txt");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/weft.txt"), std::string::npos);
+  }
+}

@@ -1,0 +1,144 @@
+#include "io/ImageIO.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "TempDir.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+
+using namespace weft;
+
+namespace {
+
+// Samples that an 8-bit or 16-bit file holds exactly.
+Image pattern(int channels, PixelType type) {
+  Image image = Image::make(13, 7, channels);
+  image.storedType = type;
+  const float levels = type == PixelType::UInt8 ? 255.0f : 65535.0f;
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    const float v = static_cast<float>((i * 7919) % 1000) / 999.0f;
+    image.pixels[i] = type == PixelType::Float ? v * 3.0f - 1.0f
+                      : type == PixelType::Half ? std::round(v * 1024.0f) / 1024.0f
+                                                : std::round(v * levels) / levels;
+  }
+  return image;
+}
+
+struct FormatCase {
+  const char* extension;
+  int channels;
+  PixelType type;
+};
+
+std::string caseName(const testing::TestParamInfo<FormatCase>& info) {
+  static const char* const types[] = {"u8", "u16", "half", "float"};
+  return std::string(info.param.extension + 1) + "_" + std::to_string(info.param.channels) +
+         "ch_" + types[static_cast<int>(info.param.type)];
+}
+
+class ImageRoundTrip : public testing::TestWithParam<FormatCase> {};
+
+}  // namespace
+
+TEST_P(ImageRoundTrip, IsExact) {
+  const FormatCase c = GetParam();
+  test::TempDir dir;
+  const Image original = pattern(c.channels, c.type);
+  const auto path = dir / (std::string("image") + c.extension);
+  writeImage(path, original);
+  const Image read = readImage(path);
+  EXPECT_EQ(read.width, original.width);
+  EXPECT_EQ(read.height, original.height);
+  EXPECT_EQ(read.channels, original.channels);
+  EXPECT_EQ(read.storedType, original.storedType);
+  ASSERT_EQ(read.pixels.size(), original.pixels.size());
+  for (size_t i = 0; i < read.pixels.size(); ++i) ASSERT_FLOAT_EQ(read.pixels[i], original.pixels[i]) << i;
+  const ImageInfo info = readImageInfo(path);
+  EXPECT_EQ(info.width, 13);
+  EXPECT_EQ(info.channels, c.channels);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Formats, ImageRoundTrip,
+    testing::Values(FormatCase{".png", 1, PixelType::UInt8}, FormatCase{".png", 2, PixelType::UInt8},
+                    FormatCase{".png", 3, PixelType::UInt8}, FormatCase{".png", 4, PixelType::UInt8},
+                    FormatCase{".png", 1, PixelType::UInt16}, FormatCase{".png", 3, PixelType::UInt16},
+                    FormatCase{".png", 4, PixelType::UInt16}, FormatCase{".tif", 1, PixelType::UInt8},
+                    FormatCase{".tif", 3, PixelType::UInt16}, FormatCase{".tif", 4, PixelType::Float},
+                    FormatCase{".exr", 1, PixelType::Float}, FormatCase{".exr", 2, PixelType::Float},
+                    FormatCase{".exr", 3, PixelType::Half}, FormatCase{".exr", 4, PixelType::Float}),
+    caseName);
+
+TEST(ImageIO, JpegIsCloseAndEightBit) {
+  test::TempDir dir;
+  Image image = Image::make(32, 32, 3, 0.5f);
+  image.storedType = PixelType::Float;  // JPEG can only hold 8 bits: the writer narrows it
+  writeImage(dir / "a.jpg", image);
+  const Image read = readImage(dir / "a.jpg");
+  EXPECT_EQ(read.storedType, PixelType::UInt8);
+  for (float v : read.pixels) EXPECT_NEAR(v, 0.5f, 2.0f / 255.0f);
+}
+
+TEST(ImageIO, PngOfFloatImageBecomesSixteenBit) {
+  test::TempDir dir;
+  Image image = Image::make(4, 4, 3, 0.25f);
+  writeImage(dir / "a.png", image);
+  EXPECT_EQ(readImage(dir / "a.png").storedType, PixelType::UInt16);
+}
+
+TEST(ImageIO, MissingFileIsNamed) {
+  try {
+    readImage("/nonexistent/frame.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/frame.png: file not found"), std::string::npos);
+  }
+}
+
+TEST(ImageIO, UnreadableFileIsNamed) {
+  test::TempDir dir;
+  writeTextAtomically(dir / "junk.png", "this is not a png");
+  try {
+    readImage(dir / "junk.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.png: cannot read the image"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ImageIO, TruncatedFilesAreRejected) {
+  test::TempDir dir;
+  Image image = Image::make(64, 64, 3);
+  for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = ((i * 37) % 256) / 255.0f;
+  image.storedType = PixelType::UInt8;
+  for (const char* name : {"t.png", "t.jpg", "t.exr", "t.tif"}) {
+    const auto path = dir / name;
+    writeImage(path, image);
+    const auto size = std::filesystem::file_size(path);
+    std::filesystem::resize_file(path, size / 2);
+    try {
+      readImage(path);
+      ADD_FAILURE() << name << " read although truncated";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ImageIO, WritingAnUnknownFormatIsAnError) {
+  test::TempDir dir;
+  EXPECT_THROW(writeImage(dir / "a.nosuchformat", Image::make(2, 2, 3)), Error);
+  EXPECT_THROW(writeImage(dir / "a.png", Image{}), Error);
+}
+
+TEST(ImageIO, KnowsImageExtensions) {
+  EXPECT_TRUE(isImageFile("a.png"));
+  EXPECT_TRUE(isImageFile("a.EXR"));
+  EXPECT_TRUE(isImageFile("a.jpeg"));
+  EXPECT_TRUE(isImageFile("a.tif"));
+  EXPECT_FALSE(isImageFile("a.flo"));
+  EXPECT_FALSE(isImageFile("clip.json"));
+}
