@@ -42,6 +42,7 @@ if(WEFT_BUILD_GUI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+install(DIRECTORY resources/clips DESTINATION ${CMAKE_INSTALL_DATADIR}/weft)
 
 if(WEFT_BUILD_TESTS)
   enable_testing()

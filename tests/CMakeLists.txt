@@ -27,6 +27,9 @@ target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE
   WEFT_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
   WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default")
+if(WEFT_SANITIZE)
+  target_sources(weft_core_tests PRIVATE sanitizer/SanitizerDefaults.cpp)
+endif()
 gtest_discover_tests(weft_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # The command line, as a user runs it.

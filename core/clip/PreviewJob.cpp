@@ -14,16 +14,16 @@ namespace {
 // A magenta that stands out against skin, cloth and backgrounds alike.
 constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
 
-void blendLayer(const Clip& clip, int i, const PreviewSettings& settings, Image& linear) {
-  const float a = std::clamp(settings.opacity, 0.0f, 1.0f);
-  if (settings.layer == "mask") {
+void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity, Image& linear) {
+  const float a = std::clamp(opacity, 0.0f, 1.0f);
+  if (layer == "mask") {
     const Image mask = clip.mask(i);
     for (int y = 0; y < linear.height; ++y)
       for (int x = 0; x < linear.width; ++x)
         if (mask.at(x, y) >= 0.5f)
           for (int c = 0; c < 3; ++c)
             linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kMaskTint[c];
-  } else if (settings.layer == "normals") {
+  } else if (layer == "normals") {
     const Image normals = clip.normals(i);
     for (int y = 0; y < linear.height; ++y)
       for (int x = 0; x < linear.width; ++x) {
@@ -36,12 +36,23 @@ void blendLayer(const Clip& clip, int i, const PreviewSettings& settings, Image&
           linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
         }
       }
-  } else if (settings.layer != "none") {
-    throw Error("preview layer '" + settings.layer + "' is unknown (use mask, normals or none)");
+  } else if (layer != "none") {
+    throw Error("preview layer '" + layer + "' is unknown (use mask, normals or none)");
   }
 }
 
 }  // namespace
+
+Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+                   float opacity) {
+  Image frame = clip.frame(i);
+  if (layer == "none") return frame;
+  const std::string space = clip.settings().colorSpace;
+  colors.convert(frame, space, colors.linearSpace());
+  blendLayer(clip, i, layer, opacity, frame);
+  colors.convert(frame, colors.linearSpace(), space);
+  return frame;
+}
 
 void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettings& settings,
                 const ProgressSink& progress) {
@@ -51,8 +62,6 @@ void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettin
                 "-" + std::to_string(last) + " is outside the clip's 0-" +
                 std::to_string(clip.frameCount() - 1));
   }
-  const std::string space = clip.settings().colorSpace;
-  const std::string linearSpace = colors.linearSpace();
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart);
   const int total = last - settings.firstFrame + 1;
@@ -60,11 +69,7 @@ void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettin
     const int done = i - settings.firstFrame;
     reportProgress(progress, static_cast<double>(done) / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    Image frame = clip.frame(i);
-    colors.convert(frame, space, linearSpace);
-    blendLayer(clip, i, settings, frame);
-    colors.convert(frame, linearSpace, space);
-    writer.write(frame);
+    writer.write(previewFrame(clip, colors, i, settings.layer, settings.opacity));
   }
   writer.close();
   reportProgress(progress, 1.0, "wrote " + settings.output);

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/Progress.h"
+#include "io/Image.h"
 
 namespace weft {
 
@@ -25,6 +26,11 @@ struct PreviewSettings {
            sequenceStart == o.sequenceStart;
   }
 };
+
+//! Frame i with the layer blended over it (blended in linear light), in the clip's colour space.
+//! The GUI's viewer shows exactly this.
+Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+                   float opacity);
 
 //! Writes the preview; the blend happens in linear light and goes back to the clip's colour space.
 //! Throws weft::Error on bad input and Cancelled when the sink asks to stop.

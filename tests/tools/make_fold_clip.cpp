@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   weft::test::FoldClipOptions options;
   options.frames = argc > 2 ? std::atoi(argv[2]) : 24;
   options.width = options.height = argc > 3 ? std::atoi(argv[3]) : 128;
+  options.shiftPerFrame = 1;
   options.flow = false;  // keeps the bundled clip small; Weft computes flow itself
   try {
     weft::test::writeFoldClip(argv[1], options);

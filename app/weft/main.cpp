@@ -1,0 +1,16 @@
+// weft: the desktop application. Everything it does lives in weft_ui and weft_core.
+#include <QApplication>
+
+#include "MainWindow.h"
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Weft");
+  QApplication::setApplicationName("Weft");
+  QApplication::setApplicationVersion(WEFT_VERSION);
+  weft::ui::MainWindow window;
+  window.show();
+  const QStringList args = QApplication::arguments();
+  if (args.size() > 1) window.openClipOrExplain(args.at(1));
+  return QApplication::exec();
+}

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Weft needs to build, test and run; does nothing when all are there.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libtorch-dev libopenblas0-pthread          # LibTorch; OpenBLAS makes its matrix products ~20x faster
+  libopencv-dev ffmpeg                       # OpenCV with its FFmpeg video backend
+  libopenimageio-dev openimageio-tools       # OIIO's CMake config needs the tools package
+  libopencolorio-dev
+  nlohmann-json3-dev
+  qt6-base-dev libqt6opengl6-dev qt6-charts-dev libgl-dev libegl-dev
+  libgtest-dev libgmock-dev
+  xvfb xauth libgl1-mesa-dri imagemagick     # GUI checks and screenshots under a virtual display
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages are installed"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Command 1 of the quick start: install what is missing, configure, build, and run the main job on
+# the bundled default clip (results in out/default/). Pass --no-run to stop after the build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/install-deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build
+
+if [ "${1:-}" = "--no-run" ]; then exit 0; fi
+
+clip=resources/clips/default
+out=out/default
+mkdir -p "$out"
+build/bin/weft-cli info "$clip"
+build/bin/weft-cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
+build/bin/weft-cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
+echo "main job done: see $out/"

@@ -1,0 +1,102 @@
+#include <QComboBox>
+#include <QMimeData>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTest>
+#include <QUrl>
+
+#include "ClipViewer.h"
+#include "FoldClip.h"
+#include "MainWindow.h"
+#include "TempDir.h"
+#include "Timeline.h"
+
+using namespace weft;
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    QCoreApplication::setOrganizationName("WeftTest");
+    test::writeFoldClip(dir_.path() / "clip", {});
+  }
+
+  void opensAClipAndShowsItsFirstFrame() {
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    QVERIFY(window.clip());
+    QCOMPARE(window.timeline()->frameCount(), 3);
+    QCOMPARE(window.viewer()->image().size(), QSize(64, 48));
+    QVERIFY(window.windowTitle().contains("clip"));
+  }
+
+  void scrubbingChangesTheFrame() {
+    ui::MainWindow window;
+    window.openClip(clipPath());
+    const QImage first = window.viewer()->image();
+    QSignalSpy spy(window.timeline(), &ui::Timeline::frameChanged);
+    window.timeline()->setFrame(2);
+    QCOMPARE(spy.count(), 1);
+    QVERIFY(window.viewer()->image() != first);  // the cloth moved 4 px
+  }
+
+  void theMaskLayerTintsOnlyTheGarment() {
+    ui::MainWindow window;
+    window.openClip(clipPath());
+    const QImage plain = window.viewer()->image();
+    window.setLayer("mask");
+    const QImage tinted = window.viewer()->image();
+    QCOMPARE(tinted.pixel(0, 0), plain.pixel(0, 0));    // background corner
+    QVERIFY(tinted.pixel(32, 24) != plain.pixel(32, 24));  // centre of the garment
+  }
+
+  void playbackAdvancesAndStops() {
+    ui::MainWindow window;
+    window.openClip(clipPath());
+    QSignalSpy spy(window.timeline(), &ui::Timeline::frameChanged);
+    window.timeline()->togglePlay();
+    QVERIFY(window.timeline()->isPlaying());
+    QTRY_VERIFY_WITH_TIMEOUT(spy.count() >= 2, 2000);
+    window.timeline()->togglePlay();
+    QVERIFY(!window.timeline()->isPlaying());
+  }
+
+  void aBadFolderGivesAMessageNamingIt() {
+    ui::MainWindow window;
+    const QString missing = QString::fromStdString((dir_.path() / "nope").string());
+    const QString error = window.openClip(missing);
+    QVERIFY(error.contains(missing));
+    QVERIFY(!window.clip());
+  }
+
+  void droppingAClipFolderOpensIt() {
+    ui::MainWindow window;
+    QMimeData data;
+    data.setUrls({QUrl::fromLocalFile(clipPath())});
+    // Enter first: Qt only delivers a drop to the widget that accepted the drag.
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &drop);
+    QVERIFY(window.clip());
+    QCOMPARE(window.clip()->frameCount(), 3);
+  }
+
+  void fitAndZoom() {
+    ui::MainWindow window;
+    window.resize(800, 600);
+    window.openClip(clipPath());
+    window.viewer()->setZoom(4.0);
+    QCOMPARE(window.viewer()->zoom(), 4.0);
+    window.viewer()->fitToWindow();
+    QVERIFY(window.viewer()->zoom() != 4.0);
+  }
+
+ private:
+  QString clipPath() const { return QString::fromStdString((dir_.path() / "clip").string()); }
+  test::TempDir dir_;
+};
+
+QTEST_MAIN(MainWindowTest)
+#include "MainWindowTest.moc"

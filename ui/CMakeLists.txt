@@ -1,0 +1,9 @@
+# weft_ui: the Qt widgets and the thin adapters between them and weft_core.
+add_library(weft_ui STATIC
+  ImageConversion.cpp
+  ClipViewer.cpp
+  Timeline.cpp
+  MainWindow.cpp)
+target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)
+target_compile_options(weft_ui PRIVATE ${WEFT_WARNINGS})

@@ -1,0 +1,94 @@
+#include "ClipViewer.h"
+
+#include <QDragEnterEvent>
+#include <QMimeData>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace weft::ui {
+
+ClipViewer::ClipViewer(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(320, 240);
+  setFocusPolicy(Qt::StrongFocus);
+  setAcceptDrops(true);
+  setToolTip(tr("Wheel: zoom  ·  Drag: pan  ·  F: fit"));
+}
+
+void ClipViewer::setImage(const QImage& image) {
+  const bool resized = image.size() != image_.size();
+  image_ = image;
+  if (resized || fitted_) fitToWindow();
+  update();
+}
+
+void ClipViewer::fitToWindow() {
+  fitted_ = true;
+  if (image_.isNull()) return;
+  zoom_ = std::min(width() / double(image_.width()), height() / double(image_.height()));
+  offset_ = QPointF((width() - zoom_ * image_.width()) / 2, (height() - zoom_ * image_.height()) / 2);
+  update();
+}
+
+void ClipViewer::setZoom(double zoom) {
+  const QPointF centre(width() / 2.0, height() / 2.0);
+  const QPointF picture = (centre - offset_) / zoom_;
+  zoom_ = std::clamp(zoom, 0.05, 64.0);
+  offset_ = centre - picture * zoom_;
+  fitted_ = false;
+  update();
+}
+
+void ClipViewer::paintEvent(QPaintEvent*) {
+  QPainter painter(this);
+  painter.fillRect(rect(), QColor(38, 38, 42));
+  if (image_.isNull()) {
+    painter.setPen(QColor(170, 170, 175));
+    painter.drawText(rect(), Qt::AlignCenter,
+                     tr("Drop a clip folder, a video or an image sequence here,\n"
+                        "or choose File ▸ Open Clip…"));
+    return;
+  }
+  // Smooth when shrinking; nearest when magnifying, so pixels stay inspectable.
+  painter.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
+  painter.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+}
+
+void ClipViewer::wheelEvent(QWheelEvent* event) {
+  if (image_.isNull()) return;
+  const QPointF cursor = event->position();
+  const QPointF picture = (cursor - offset_) / zoom_;
+  zoom_ = std::clamp(zoom_ * std::pow(1.0015, event->angleDelta().y()), 0.05, 64.0);
+  offset_ = cursor - picture * zoom_;
+  fitted_ = false;
+  update();
+}
+
+void ClipViewer::mousePressEvent(QMouseEvent* event) { dragStart_ = event->position(); }
+
+void ClipViewer::mouseMoveEvent(QMouseEvent* event) {
+  if (!(event->buttons() & (Qt::LeftButton | Qt::MiddleButton))) return;
+  offset_ += event->position() - dragStart_;
+  dragStart_ = event->position();
+  fitted_ = false;
+  update();
+}
+
+void ClipViewer::resizeEvent(QResizeEvent*) {
+  if (fitted_) fitToWindow();
+}
+
+void ClipViewer::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void ClipViewer::dropEvent(QDropEvent* event) {
+  const auto urls = event->mimeData()->urls();
+  if (urls.isEmpty() || !urls.first().isLocalFile()) return;
+  event->acceptProposedAction();
+  emit pathDropped(urls.first().toLocalFile());
+}
+
+}  // namespace weft::ui

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <QImage>
+#include <QPointF>
+#include <QWidget>
+
+namespace weft::ui {
+
+//! Shows one frame with zoom (mouse wheel, about the cursor), pan (drag) and fit-to-window.
+class ClipViewer : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ClipViewer(QWidget* parent = nullptr);
+
+  //! Replaces the picture; the view (zoom, pan) is kept unless the size changed.
+  void setImage(const QImage& image);
+  const QImage& image() const { return image_; }
+  double zoom() const { return zoom_; }
+
+ public slots:
+  //! Scales the picture to fill the widget, centred.
+  void fitToWindow();
+  void setZoom(double zoom);
+
+ signals:
+  //! A file or folder was dropped on the viewer.
+  void pathDropped(const QString& path);
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void paintEvent(QPaintEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+
+ private:
+  QImage image_;
+  double zoom_ = 1.0;
+  QPointF offset_;  // widget position of the picture's top-left corner
+  QPointF dragStart_;
+  bool fitted_ = true;  // keep fitting on resize until the user zooms or pans
+};
+
+}  // namespace weft::ui

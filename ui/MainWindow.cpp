@@ -1,0 +1,202 @@
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QSlider>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include "ClipViewer.h"
+#include "ImageConversion.h"
+#include "Timeline.h"
+#include "clip/ClipReport.h"
+#include "clip/PreviewJob.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+
+namespace weft::ui {
+
+namespace {
+constexpr int kMaxRecent = 8;
+const char* kRecentKey = "recentClips";
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConfig::load()) {
+  setWindowTitle(tr("Weft"));
+  resize(1100, 720);
+
+  viewer_ = new ClipViewer(this);
+  timeline_ = new Timeline(this);
+  auto* central = new QWidget(this);
+  auto* layout = new QVBoxLayout(central);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(0);
+  layout->addWidget(viewer_, 1);
+  layout->addWidget(timeline_);
+  setCentralWidget(central);
+
+  auto* layers = addToolBar(tr("View"));
+  layers->setObjectName("viewToolBar");
+  layers->addWidget(new QLabel(tr(" Layer: "), this));
+  layer_ = new QComboBox(this);
+  layer_->addItem(tr("Frame only"), "none");
+  layer_->addItem(tr("Garment mask"), "mask");
+  layer_->addItem(tr("Normals"), "normals");
+  layer_->setToolTip(tr("What to blend over the frame"));
+  layers->addWidget(layer_);
+  layers->addWidget(new QLabel(tr("  Opacity: "), this));
+  opacity_ = new QSlider(Qt::Horizontal, this);
+  opacity_->setRange(0, 100);
+  opacity_->setValue(50);
+  opacity_->setMaximumWidth(140);
+  opacity_->setToolTip(tr("Opacity of the layer over the frame"));
+  layers->addWidget(opacity_);
+
+  report_ = new QPlainTextEdit(this);
+  report_->setReadOnly(true);
+  report_->setPlaceholderText(tr("Open a clip to see what it holds and what is missing."));
+  auto* dock = new QDockWidget(tr("Clip"), this);
+  dock->setObjectName("clipDock");
+  dock->setWidget(report_);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  buildMenus();
+  connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
+  connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
+  connect(layer_, &QComboBox::currentIndexChanged, this, [this] { showFrame(timeline_->frame()); });
+  connect(opacity_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
+  statusBar()->showMessage(tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source())));
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open Clip…"), this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a clip folder"));
+    if (!folder.isEmpty()) openClipOrExplain(folder);
+  });
+  open->setShortcut(QKeySequence::Open);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  updateRecentMenu();
+  file->addSeparator();
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  QAction* fit = view->addAction(tr("&Fit to Window"), viewer_, &ClipViewer::fitToWindow);
+  fit->setShortcut(Qt::Key_F);
+  QAction* actual = view->addAction(tr("&Actual Pixels"), this, [this] { viewer_->setZoom(1.0); });
+  actual->setShortcut(Qt::Key_1);
+  QAction* play = view->addAction(tr("&Play / Pause"), timeline_, &Timeline::togglePlay);
+  play->setShortcut(Qt::Key_Space);
+  QAction* next = view->addAction(tr("&Next Frame"), this,
+                                  [this] { timeline_->setFrame(timeline_->frame() + 1); });
+  next->setShortcut(Qt::Key_Right);
+  QAction* previous = view->addAction(tr("P&revious Frame"), this,
+                                      [this] { timeline_->setFrame(timeline_->frame() - 1); });
+  previous->setShortcut(Qt::Key_Left);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About Weft"), this, [this] {
+    QMessageBox::about(this, tr("About Weft"),
+                       tr("<b>Weft %1</b><p>Geometry-aware garment re-texturing.</p>")
+                           .arg(WEFT_VERSION));
+  });
+}
+
+QString MainWindow::openClip(const QString& folder) {
+  try {
+    Clip clip = Clip::open(folder.toStdString());
+    const ClipReport report = inspectClip(clip, *colors_);
+    clip_ = std::move(clip);
+    report_->setPlainText(QString::fromStdString(report.text()));
+    timeline_->setClip(clip_->frameCount(), clip_->frameNumber(0), clip_->settings().fps);
+    setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
+    rememberRecent(folder);
+    showFrame(0);
+    viewer_->fitToWindow();
+    statusBar()->showMessage(tr("Opened %1: %2 frames, %3×%4")
+                                 .arg(folder)
+                                 .arg(clip_->frameCount())
+                                 .arg(clip_->width())
+                                 .arg(clip_->height()));
+    return {};
+  } catch (const Error& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
+void MainWindow::openClipOrExplain(const QString& folder) {
+  const QString error = openClip(folder);
+  if (!error.isEmpty()) {
+    QMessageBox::warning(this, tr("Cannot open the clip"),
+                         tr("%1\n\nA clip is a folder with frames/ (or a video named in clip.json), "
+                            "masks/ and normals/; see docs/clip-format.md.")
+                             .arg(error));
+  }
+}
+
+void MainWindow::setLayer(const QString& layer) {
+  const int index = layer_->findData(layer);
+  if (index >= 0) layer_->setCurrentIndex(index);
+}
+
+void MainWindow::showFrame(int index) {
+  if (!clip_ || index < 0 || index >= clip_->frameCount()) return;
+  std::string layer = layer_->currentData().toString().toStdString();
+  // A layer this frame lacks falls back to the bare frame, and the status bar says so.
+  if ((layer == "mask" && !clip_->has(ClipLayer::Mask, index)) ||
+      (layer == "normals" && !clip_->has(ClipLayer::Normals, index))) {
+    statusBar()->showMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
+    layer = "none";
+  }
+  try {
+    Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f);
+    colors_->toDisplay(frame, clip_->settings().colorSpace);
+    viewer_->setImage(toQImage(frame));
+  } catch (const Error& e) {
+    timeline_->stop();
+    statusBar()->showMessage(QString::fromStdString(e.what()));
+  }
+}
+
+void MainWindow::rememberRecent(const QString& folder) {
+  QSettings settings;
+  QStringList recent = settings.value(kRecentKey).toStringList();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings.setValue(kRecentKey, recent);
+  updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings().value(kRecentKey).toStringList();
+  for (const QString& folder : recent)
+    recentMenu_->addAction(folder, this, [this, folder] { openClipOrExplain(folder); });
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::openDropped(const QString& path) {
+  QFileInfo info(path);
+  // A file dropped from inside a clip (clip.json, a frame) opens the clip it belongs to.
+  QString folder = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
+  if (!info.isDir() && info.dir().dirName() == "frames") folder = QFileInfo(folder).absolutePath();
+  openClipOrExplain(folder);
+}
+
+}  // namespace weft::ui
