@@ -167,19 +167,16 @@ Image firstChannel(const Image& image) {
 }
 }  // namespace
 
-Image Clip::mask(int i) const {
-  const fs::path path = requireLayer(ClipLayer::Mask, i);
+Image Clip::readMatte(ClipLayer layer, int i) const {
+  const fs::path path = requireLayer(layer, i);
   Image image = readImage(path);
   checkSize(path, image.width, image.height);
   return firstChannel(image);
 }
 
-Image Clip::holdout(int i) const {
-  const fs::path path = requireLayer(ClipLayer::Holdout, i);
-  Image image = readImage(path);
-  checkSize(path, image.width, image.height);
-  return firstChannel(image);
-}
+Image Clip::mask(int i) const { return readMatte(ClipLayer::Mask, i); }
+
+Image Clip::holdout(int i) const { return readMatte(ClipLayer::Holdout, i); }
 
 Image Clip::normals(int i) const {
   const fs::path path = requireLayer(ClipLayer::Normals, i);
@@ -212,18 +209,15 @@ DensePoseIuv Clip::densePose(int i) const {
   return iuv;
 }
 
-Image Clip::forwardFlow(int i) const {
-  const fs::path path = requireLayer(ClipLayer::FlowForward, i);
+Image Clip::readFlowLayer(ClipLayer layer, int i) const {
+  const fs::path path = requireLayer(layer, i);
   Image flow = readFlow(path);
   checkSize(path, flow.width, flow.height);
   return flow;
 }
 
-Image Clip::backwardFlow(int i) const {
-  const fs::path path = requireLayer(ClipLayer::FlowBackward, i);
-  Image flow = readFlow(path);
-  checkSize(path, flow.width, flow.height);
-  return flow;
-}
+Image Clip::forwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowForward, i); }
+
+Image Clip::backwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowBackward, i); }
 
 }  // namespace weft
