@@ -12,6 +12,7 @@ target_link_libraries(weft-make-fold-clip PRIVATE weft_test_support)
 
 add_executable(weft_core_tests
   core/common/AtomicFileTest.cpp
+  core/common/DeviceTest.cpp
   core/common/ProgressTest.cpp
   core/io/ImageIOTest.cpp
   core/io/FlowIOTest.cpp

@@ -1,0 +1,28 @@
+#include "common/Device.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "common/Error.h"
+
+using namespace weft;
+
+TEST(Device, TheCpuIsAlwaysThereAndAutoPicksAnAvailableDevice) {
+  const auto devices = availableDevices();
+  ASSERT_FALSE(devices.empty());
+  EXPECT_EQ(devices.front(), "cpu");
+  EXPECT_EQ(resolveDevice("cpu"), "cpu");
+  const std::string chosen = resolveDevice("auto");
+  EXPECT_NE(std::find(devices.begin(), devices.end(), chosen), devices.end());
+}
+
+TEST(Device, AnUnavailableDeviceIsNamed) {
+  try {
+    resolveDevice("cuda:99");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'cuda:99' is not available"), std::string::npos);
+  }
+  EXPECT_THROW(resolveDevice("tpu"), Error);
+}
