@@ -16,6 +16,19 @@ add_library(weft_core STATIC
   clip/Clip.cpp
   clip/ClipReport.cpp
   clip/PreviewJob.cpp
+  synth/Body.cpp
+  synth/Cloth.cpp
+  synth/Scene.cpp
+  synth/Rasterizer.cpp
+  synth/RenderMesh.cpp
+  synth/SynthSettings.cpp
+  synth/SynthJob.cpp
+  synth/ContactSheet.cpp
+  prepare/SurfaceMetric.cpp
+  prepare/DensePoseProxy.cpp
+  eval/UvMap.cpp
+  eval/Procrustes.cpp
+  eval/Evaluator.cpp
 )
 target_include_directories(weft_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(weft_core SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -22,7 +22,9 @@ add_executable(weft_core_tests
   core/color/ColorConfigTest.cpp
   core/clip/ClipSettingsTest.cpp
   core/clip/ClipTest.cpp
-  core/clip/PreviewJobTest.cpp)
+  core/clip/PreviewJobTest.cpp
+  core/synth/SynthJobTest.cpp
+  core/eval/EvaluatorTest.cpp)
 target_link_libraries(weft_core_tests PRIVATE weft_test_support GTest::gtest_main ${OpenCV_LIBS})
 target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE

@@ -1,5 +1,7 @@
 // weft-cli: the headless face of Weft, for batch work and render farms. Links weft_core only.
 #include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <iostream>
 #include <string>
 
@@ -10,7 +12,12 @@
 #include "clip/PreviewJob.h"
 #include "color/ColorConfig.h"
 #include "common/Device.h"
+#include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "eval/Evaluator.h"
+#include "prepare/DensePoseProxy.h"
+#include "synth/ContactSheet.h"
+#include "synth/SynthJob.h"
 
 using namespace weft;
 
@@ -29,6 +36,22 @@ commands:
       --opacity A                 of the layer, 0-1 (default 0.5)
       --frames A-B                frame indices to write (default all)
       --start N                   number of the first file of a sequence (default 1001)
+  synth --preset NAME --out CLIP
+                            simulate a garment and write a clip with its ground truth
+      --preset sheet|skirt|dress|tshirt   (default dress)
+      --frames N --size S --seed K        (defaults 16, 256, 1)
+      --texture stripes|checks|prints|plain|auto   the print on the cloth (default auto)
+      --fps F                             (default 24)
+      --substeps N --iterations N         simulation steps per frame, constraint passes per
+                                          step (defaults 16, 10)
+      --sheet PNG                         also write a contact sheet of the clip
+  baseline CLIP --method identity|proxy --out RESULT
+                            write the UV maps of a method that needs no training: the identity
+                            map, or the extrapolated-DensePose proxy, to RESULT/uv/
+  eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
+      --json F --markdown F       also write the scores as JSON / a markdown table row
+      --plot PNG                  the AP curve
+      --name NAME                 the method's name in reports (default: RESULT's folder name)
   colorspaces               the colour spaces, displays and views of the OCIO config
   version                   library versions and the compute devices this build can use
 
@@ -83,6 +106,82 @@ int runPreview(const cli::Arguments& args) {
   return 0;
 }
 
+int runSynthCommand(const cli::Arguments& args) {
+  args.requireKnown({"preset", "frames", "size", "seed", "out", "texture", "fps", "sheet",
+                     "substeps", "iterations"});
+  SynthSettings settings;
+  settings.preset = args.value("preset", settings.preset);
+  settings.frames = static_cast<int>(args.number("frames", settings.frames));
+  settings.size = static_cast<int>(args.number("size", settings.size));
+  settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
+  settings.texture = args.value("texture", settings.texture);
+  settings.fps = args.number("fps", settings.fps);
+  settings.substeps = static_cast<int>(args.number("substeps", settings.substeps));
+  settings.iterations = static_cast<int>(args.number("iterations", settings.iterations));
+  const std::string out = args.value("out", "");
+  if (out.empty()) throw Error("synth needs --out CLIP");
+  SynthReport report;
+  {
+    cli::ProgressLine line;
+    report = runSynth(settings, out, line.sink());
+  }
+  std::printf("%s: %d frames of %s at %dx%d, %.4f cm per pixel\n", out.c_str(), settings.frames,
+              settings.preset.c_str(), settings.size, settings.size, report.cmPerPixel);
+  std::printf("  mean strain |sigma - 1|   %.4f\n  tilted > 25 degrees       %.1f%%\n"
+              "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
+              report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
+              100 * report.occludedFraction);
+  if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
+  return 0;
+}
+
+int runBaseline(const cli::Arguments& args) {
+  args.requireKnown({"method", "out"});
+  const Clip clip = Clip::open(requireClip(args, "baseline"));
+  const std::string method = args.value("method", "proxy"), out = args.value("out", "");
+  if (out.empty()) throw Error("baseline needs --out RESULT");
+  std::vector<UvMap> maps;
+  if (method == "identity") {
+    maps = identityUvMaps(clip);
+  } else if (method == "proxy") {
+    ProxyReport report;
+    maps = densePoseProxy(clip, &report);
+    std::printf("proxy: %zu DensePose parts, %.1f%% of the garment covered (rest inpainted), "
+                "scale %.3f, %.2f%% of pixels with flipped det J\n",
+                report.parts.size(), 100 * report.coveredFraction, report.scale,
+                100 * report.flippedFraction);
+  } else {
+    throw Error("baseline method '" + method + "' is unknown (use identity or proxy)");
+  }
+  writeUvMaps(std::filesystem::path(out) / "uv", clip, maps);
+  return 0;
+}
+
+int runEval(const cli::Arguments& args) {
+  args.requireKnown({"gt", "json", "markdown", "plot", "name"});
+  if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
+  const std::filesystem::path result = args.positional()[2];
+  const auto gt = args.value("gt");
+  if (!gt) throw Error("eval needs --gt CLIP (a synthetic clip with gt/)");
+  const Clip clip = Clip::open(*gt);
+  const std::vector<UvMap> maps = readUvMaps(result / "uv", clip);
+  const std::string name = args.value("name", std::filesystem::absolute(result).filename().string());
+  EvalReport report;
+  {
+    cli::ProgressLine line;
+    report = evaluate(maps, clip, name, line.sink());
+  }
+  const std::string clipName = std::filesystem::absolute(clip.folder()).filename().string();
+  std::cout << markdownHeader() << markdownRow(report, clipName);
+  std::cout << "AP (share of pixels under 1..15 cm):";
+  for (double a : report.ap) std::printf(" %.3f", a);
+  std::cout << "\n";
+  if (const auto json = args.value("json")) writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
+  if (const auto md = args.value("markdown")) writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
+  if (const auto plot = args.value("plot")) writeApPlot(*plot, {report}, "AP: " + clipName);
+  return 0;
+}
+
 int runColorSpaces(const cli::Arguments& args) {
   args.requireKnown({"ocio"});
   const auto colors = ColorConfig::load(args.value("ocio", ""));
@@ -121,6 +220,9 @@ int main(int argc, char** argv) {
     if (command.empty()) return usage("no command given");
     if (command == "info") return runInfo(args);
     if (command == "preview") return runPreview(args);
+    if (command == "synth") return runSynthCommand(args);
+    if (command == "baseline") return runBaseline(args);
+    if (command == "eval") return runEval(args);
     if (command == "colorspaces") return runColorSpaces(args);
     return usage("unknown command '" + command + "'");
   } catch (const Cancelled&) {

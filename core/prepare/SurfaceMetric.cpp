@@ -1,0 +1,46 @@
+#include "prepare/SurfaceMetric.h"
+
+#include <cmath>
+
+namespace weft {
+
+Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask) {
+  const auto sign = convention.toImageFrame();
+  const int w = normals.width, h = normals.height;
+  // Unit normals in the image frame; zero where there is none.
+  Image unit = Image::make(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      float n[3];
+      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
+      const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (len < 1e-6f) continue;
+      for (int c = 0; c < 3; ++c) unit.at(x, y, c) = n[c] / len;
+    }
+  auto crease = [&](int x, int y) {
+    const int neighbours[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& d : neighbours) {
+      const int nx = x + d[0], ny = y + d[1];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h || mask.at(nx, ny) < 0.5f) continue;
+      float dot = 0;
+      for (int c = 0; c < 3; ++c) dot += unit.at(x, y, c) * unit.at(nx, ny, c);
+      if (dot < kCreaseCos) return true;
+    }
+    return false;
+  };
+  Image metric = Image::make(w, h, 4);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float n[3] = {unit.at(x, y, 0), unit.at(x, y, 1), unit.at(x, y, 2)};
+      if (std::abs(n[2]) < kMinNormalZ || crease(x, y)) continue;
+      const float nz2 = n[2] * n[2];
+      metric.at(x, y, 0) = 1 + n[0] * n[0] / nz2;
+      metric.at(x, y, 1) = n[0] * n[1] / nz2;
+      metric.at(x, y, 2) = 1 + n[1] * n[1] / nz2;
+      metric.at(x, y, 3) = 1;
+    }
+  return metric;
+}
+
+}  // namespace weft

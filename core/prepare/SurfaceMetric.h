@@ -1,0 +1,24 @@
+#pragma once
+
+#include "clip/ClipSettings.h"
+#include "io/Image.h"
+
+namespace weft {
+
+//! Below this |n_z| a pixel is seen too edge-on for the isometry equations to be measured: E and
+//! G grow as 1 / n_z^2, so small errors in the normal or in a finite difference swamp the mean.
+//! Such pixels are left out of L_geo. 0.5 is 60 degrees from facing the camera.
+constexpr float kMinNormalZ = 0.5f;
+
+//! Where the normal turns by more than this between neighbouring pixels (cos of 20 degrees), the
+//! pixel sits on a crease finer than a pixel: the metric is not defined there at the pixel scale
+//! and finite differences straddle two facets, so such pixels are left out too.
+constexpr float kCreaseCos = 0.94f;
+
+//! The first fundamental form of the garment surface in pixel coordinates, from its unit normals
+//! (METHOD.md): E = 1 + nx^2/nz^2, F = nx ny / nz^2, G = 1 + ny^2/nz^2, with n in the image frame
+//! (x right, y down). Channels: E, F, G, weight (1 where usable, 0 where masked out, edge-on or
+//! on a crease).
+Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask);
+
+}  // namespace weft

@@ -1,0 +1,311 @@
+#include "synth/SynthJob.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "clip/ClipSettings.h"
+#include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "io/DensePose.h"
+#include "io/FlowIO.h"
+#include "io/ImageIO.h"
+#include "synth/Rasterizer.h"
+#include "synth/RenderMesh.h"
+#include "synth/Scene.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+using synth::Vec3;
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kAmbient = 0.3f;
+constexpr int kRenderSubdivisions = 1;
+const Vec3 kLight = Vec3{-0.4f, 0.6f, 0.7f}.normalized();  // from the upper left, in front
+
+// The garment's print, as a function of the pattern coordinates in cm.
+struct Print {
+  std::string kind;
+  std::array<float, 3> a, b, c;  // linear albedo
+  float angle = 0;
+  float period = 5;
+
+  std::array<float, 3> at(float u, float v) const {
+    if (kind == "plain") return a;
+    const float ca = std::cos(angle), sa = std::sin(angle);
+    const float s = (ca * u + sa * v) / period, t = (-sa * u + ca * v) / period;
+    if (kind == "stripes") {
+      const float f = s - std::floor(s);
+      return f < 0.5f ? a : (f < 0.62f ? c : b);
+    }
+    if (kind == "checks") return (static_cast<int>(std::floor(s)) + static_cast<int>(std::floor(t))) % 2 ? a : b;
+    // prints: staggered dots with a smaller dot between them
+    const float row = std::floor(t);
+    const float sx = s + 0.5f * (static_cast<int>(row) % 2);
+    const float dx = sx - std::floor(sx) - 0.5f, dy = t - row - 0.5f;
+    if (dx * dx + dy * dy < 0.28f * 0.28f) return c;
+    const float ex = sx - std::floor(sx), ey = t - row;
+    if (ex * ex + ey * ey < 0.1f * 0.1f) return b;
+    return a;
+  }
+};
+
+Print makePrint(const std::string& kind, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  auto colour = [&](float lo, float hi) {
+    return std::array<float, 3>{lo + (hi - lo) * unit(random), lo + (hi - lo) * unit(random),
+                                lo + (hi - lo) * unit(random)};
+  };
+  Print print;
+  print.kind = kind;
+  print.a = colour(0.35f, 0.8f);
+  print.b = colour(0.03f, 0.25f);
+  print.c = colour(0.1f, 0.7f);
+  print.angle = (unit(random) - 0.5f) * kPi / 3;
+  print.period = kind == "checks" ? 6.0f : 5.0f;
+  return print;
+}
+
+// One frame's simulated state.
+struct FrameState {
+  std::vector<Vec3> cloth;
+  synth::Body body;
+  double strain = 0;
+};
+
+// Everything known at one pixel of one frame.
+struct FrameRaster {
+  synth::MeshRaster cloth;
+  synth::BodyRaster body;
+  std::vector<char> garment;  // the cloth is the nearest surface here
+};
+
+FrameRaster rasterize(const FrameState& state, const synth::RenderMesh& cloth,
+                      const synth::OrthoCamera& camera) {
+  FrameRaster r{synth::rasterizeMesh(state.cloth, cloth.triangles(), camera),
+                synth::rasterizeBody(state.body, camera), {}};
+  r.garment.resize(r.cloth.triangle.size());
+  for (size_t i = 0; i < r.garment.size(); ++i)
+    r.garment[i] = r.cloth.triangle[i] >= 0 && r.cloth.depth[i] > r.body.depth[i];
+  return r;
+}
+
+Vec3 interpolate(const std::vector<Vec3>& values, const std::array<int, 3>& tri,
+                 const std::array<float, 3>& w) {
+  return values[tri[0]] * w[0] + values[tri[1]] * w[1] + values[tri[2]] * w[2];
+}
+
+// Flow from `from` to the frame whose cloth is `to`, with occlusion: the surface point must be the
+// nearest surface at its new pixel (within a depth tolerance that grows with the pixel size).
+void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth, const std::vector<Vec3>& to,
+                 const FrameRaster& toRaster, const synth::OrthoCamera& camera, Image& flow,
+                 Image& occluded) {
+  flow = Image::make(camera.width, camera.height, 2);
+  occluded = Image::make(camera.width, camera.height, 1);
+  occluded.storedType = PixelType::UInt8;
+  const float tolerance = 1.0f + 3.0f * camera.cmPerPixel;
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * camera.width + x;
+      if (!from.garment[i]) continue;
+      const auto& tri = cloth.triangles()[from.cloth.triangle[i]];
+      const Vec3 p = interpolate(to, tri, from.cloth.weights[i]);
+      const float cx = camera.column(p), cy = camera.row(p);
+      flow.at(x, y, 0) = cx - (x + 0.5f);
+      flow.at(x, y, 1) = cy - (y + 0.5f);
+      const int tx = static_cast<int>(std::floor(cx)), ty = static_cast<int>(std::floor(cy));
+      bool visible = tx >= 0 && ty >= 0 && tx < camera.width && ty < camera.height;
+      if (visible) {
+        const size_t j = static_cast<size_t>(ty) * camera.width + tx;
+        visible = toRaster.garment[j] && std::abs(toRaster.cloth.depth[j] - p.z) < tolerance;
+      }
+      occluded.at(x, y) = visible ? 0.0f : 1.0f;
+    }
+}
+
+std::string frameName(int i) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%06d", i);
+  return name;
+}
+
+void validate(const SynthSettings& s) {
+  synth::makeScene(s.preset, s.seed);  // throws for an unknown preset
+  if (s.frames < 1 || s.frames > 10000) throw Error("synth: --frames must be 1 to 10000");
+  if (s.size < 16 || s.size > 8192) throw Error("synth: --size must be 16 to 8192 pixels");
+  if (s.fps <= 0) throw Error("synth: --fps must be positive");
+  if (s.substeps < 1 || s.iterations < 1) throw Error("synth: substeps and iterations must be >= 1");
+  const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
+  if (std::find(prints.begin(), prints.end(), s.texture) == prints.end())
+    throw Error("synth: texture '" + s.texture + "' is unknown (use stripes, checks, prints, plain)");
+}
+
+}  // namespace
+
+SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
+                     const ProgressSink& progress) {
+  validate(settings);
+  synth::Scene scene = synth::makeScene(settings.preset, settings.seed);
+  synth::Cloth& cloth = scene.cloth;
+
+  // Simulate first (the camera frames the garment over the whole clip), recording each frame.
+  const float dt = static_cast<float>(1.0 / (settings.fps * settings.substeps));
+  const int settleSteps = static_cast<int>(std::ceil(scene.recordStart / dt));
+  const int totalSteps = settleSteps + (settings.frames - 1) * settings.substeps;
+  synth::Cloth::Settings physics;
+  physics.iterations = settings.iterations;
+  std::vector<FrameState> frames;
+  for (int step = 0; step <= totalSteps; ++step) {
+    const float t = step * dt;
+    scene.animate(cloth, physics, t);
+    const synth::Body body = scene.body(t);
+    if (step > 0) cloth.step(dt, body, physics);
+    if (step >= settleSteps && (step - settleSteps) % settings.substeps == 0)
+      frames.push_back({cloth.positions(), body, cloth.meanStrain()});
+    if (step % 64 == 0)
+      reportProgress(progress, 0.5 * step / totalSteps, "simulating " + settings.preset);
+  }
+
+  // Render a smoother mesh than the one simulated (see RenderMesh).
+  const synth::RenderMesh mesh(cloth, kRenderSubdivisions);
+  for (auto& f : frames) f.cloth = mesh.positions(f.cloth);
+
+  // One camera for the clip: the garment's bounds over all frames, with a margin.
+  float x0 = std::numeric_limits<float>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& f : frames)
+    for (const Vec3& p : f.cloth) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+  synth::OrthoCamera camera;
+  camera.width = camera.height = settings.size;
+  camera.cmPerPixel = 1.15f * std::max(x1 - x0, y1 - y0) / settings.size;
+  camera.left = 0.5f * (x0 + x1) - 0.5f * settings.size * camera.cmPerPixel;
+  camera.top = 0.5f * (y0 + y1) + 0.5f * settings.size * camera.cmPerPixel;
+
+  ClipSettings clipSettings;
+  clipSettings.fps = settings.fps;
+  clipSettings.cmPerPixel = camera.cmPerPixel;
+  fs::create_directories(out);
+  writeClipSettings(out / "clip.json", clipSettings);
+
+  const Print print = makePrint(settings.texture == "auto" ? scene.texture : settings.texture,
+                                settings.seed);
+  const auto colors = ColorConfig::builtIn();
+  const int w = camera.width, h = camera.height;
+  SynthReport report;
+  report.cmPerPixel = camera.cmPerPixel;
+  double garmentPixels = 0, tilted = 0, flowSum = 0, flowPixels = 0, occludedPixels = 0;
+
+  std::vector<FrameRaster> rasters(frames.size());
+  auto rasterAt = [&](int i) -> const FrameRaster& {
+    if (rasters[i].garment.empty()) rasters[i] = rasterize(frames[i], mesh, camera);
+    return rasters[i];
+  };
+  for (int f = 0; f < settings.frames; ++f) {
+    reportProgress(progress, 0.5 + 0.5 * f / settings.frames,
+                   "rendering frame " + std::to_string(f + 1) + " of " + std::to_string(settings.frames));
+    const FrameRaster& r = rasterAt(f);
+    const std::vector<Vec3> normals = synth::vertexNormals(frames[f].cloth, mesh.triangles());
+
+    Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3), shading = Image::make(w, h, 1);
+    Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3), uv = Image::make(w, h, 4);
+    mask.storedType = PixelType::UInt8;
+    DensePoseIuv iuv;
+    iuv.width = w;
+    iuv.height = h;
+    iuv.part.assign(static_cast<size_t>(w) * h, 0);
+    iuv.u.assign(iuv.part.size(), 0.0f);
+    iuv.v.assign(iuv.part.size(), 0.0f);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        // Background: a soft vertical gradient.
+        std::array<float, 3> colour{0.08f + 0.06f * y / h, 0.09f + 0.05f * y / h, 0.11f + 0.03f * y / h};
+        if (r.body.depth[i] > -1e30f) {
+          iuv.part[i] = r.body.part[i];
+          iuv.u[i] = std::round(r.body.u[i] * 255) / 255;
+          iuv.v[i] = std::round(r.body.v[i] * 255) / 255;
+          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, r.body.normal[i].dot(kLight));
+          colour = {0.62f * s, 0.42f * s, 0.33f * s};
+        }
+        if (r.garment[i]) {
+          const auto& tri = mesh.triangles()[r.cloth.triangle[i]];
+          const auto& wt = r.cloth.weights[i];
+          const Vec3 n = interpolate(normals, tri, wt).normalized();
+          const Vec3 facing = n.z >= 0 ? n : n * -1.0f;  // the side the camera sees
+          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, facing.dot(kLight));
+          float u = 0, v = 0;
+          for (int k = 0; k < 3; ++k) {
+            u += wt[k] * mesh.pattern()[tri[k]][0];
+            v += wt[k] * mesh.pattern()[tri[k]][1];
+          }
+          const auto a = print.at(u, v);
+          for (int c = 0; c < 3; ++c) {
+            colour[c] = a[c] * s;
+            albedo.at(x, y, c) = a[c];
+          }
+          shading.at(x, y) = s;
+          mask.at(x, y) = 1;
+          normalMap.at(x, y, 0) = n.x;  // camera space: x right, y up, z towards the camera
+          normalMap.at(x, y, 1) = n.y;
+          normalMap.at(x, y, 2) = n.z;
+          uv.at(x, y, 0) = u / camera.cmPerPixel;  // pixels of arc length
+          uv.at(x, y, 1) = v / camera.cmPerPixel;
+          uv.at(x, y, 2) = static_cast<float>(mesh.panels()[tri[0]]);
+          uv.at(x, y, 3) = 1;
+          ++garmentPixels;
+          if (std::abs(n.z) < std::cos(25 * kPi / 180)) ++tilted;
+        }
+        for (int c = 0; c < 3; ++c) frame.at(x, y, c) = colour[c];
+      }
+    colors->convert(frame, colors->linearSpace(), "sRGB");
+    const std::string name = frameName(f);
+    writeImage(out / "frames" / (name + ".png"), frame, PixelType::UInt8);
+    writeImage(out / "masks" / (name + ".png"), mask);
+    writeImage(out / "normals" / (name + ".exr"), normalMap, PixelType::Float);
+    writeDensePose(out / "densepose" / (name + ".png"), iuv);
+    writeImage(out / "gt/uv" / (name + ".exr"), uv, PixelType::Float);
+    writeImage(out / "gt/albedo" / (name + ".exr"), albedo, PixelType::Half);
+    writeImage(out / "gt/shading" / (name + ".exr"), shading, PixelType::Half);
+
+    Image flow, occluded;
+    if (f + 1 < settings.frames) {
+      flowBetween(r, mesh, frames[f + 1].cloth, rasterAt(f + 1), camera, flow, occluded);
+      writeFlow(out / "gt/flow/fwd" / (name + ".flo"), flow);
+      writeImage(out / "gt/occlusion/fwd" / (name + ".png"), occluded);
+      for (size_t i = 0; i < r.garment.size(); ++i) {
+        if (!r.garment[i]) continue;
+        flowSum += std::hypot(flow.pixels[2 * i], flow.pixels[2 * i + 1]);
+        ++flowPixels;
+        occludedPixels += occluded.pixels[i];
+      }
+    }
+    if (f > 0) {
+      flowBetween(r, mesh, frames[f - 1].cloth, rasterAt(f - 1), camera, flow, occluded);
+      writeFlow(out / "gt/flow/bwd" / (name + ".flo"), flow);
+      writeImage(out / "gt/occlusion/bwd" / (name + ".png"), occluded);
+    }
+    if (f > 0) rasters[f - 1] = {};  // keep only the frames still needed
+    report.meanStrain += frames[f].strain / settings.frames;
+  }
+  report.tiltedFraction = garmentPixels > 0 ? tilted / garmentPixels : 0;
+  report.meanFlow = flowPixels > 0 ? flowSum / flowPixels : 0;
+  report.occludedFraction = flowPixels > 0 ? occludedPixels / flowPixels : 0;
+  report.garmentFraction = garmentPixels / (static_cast<double>(w) * h * settings.frames);
+  writeTextAtomically(out / "gt/synth.json",
+                      nlohmann::json{{"settings", settings}, {"report", report}}.dump(2) + "\n");
+  reportProgress(progress, 1.0, "wrote " + out.string());
+  return report;
+}
+
+}  // namespace weft

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace weft {
+
+//! What `weft-cli synth` makes: a simulated garment clip with its ground truth.
+struct SynthSettings {
+  std::string preset = "dress";  //!< sheet, skirt, dress or tshirt
+  int frames = 16;
+  int size = 256;           //!< width and height of the frames in pixels
+  unsigned seed = 1;        //!< varies the print's colours and angle, and the motion's phase and size
+  double fps = 24.0;
+  std::string texture = "auto";  //!< stripes, checks, prints, plain, or auto (the preset's own)
+  int substeps = 16;        //!< simulation steps per frame
+  int iterations = 10;      //!< constraint iterations per step
+
+  bool operator==(const SynthSettings& o) const {
+    return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&
+           fps == o.fps && texture == o.texture && substeps == o.substeps &&
+           iterations == o.iterations;
+  }
+};
+
+void to_json(nlohmann::json& j, const SynthSettings& s);
+void from_json(const nlohmann::json& j, SynthSettings& s);
+
+//! What the generator measured on the clip it made (gt/synth.json), held to by the tests.
+struct SynthReport {
+  double meanStrain = 0;        //!< mean |sigma - 1| of the cloth's triangles over the frames
+  double tiltedFraction = 0;    //!< garment pixels whose normal is > 25 degrees from the view
+  double meanFlow = 0;          //!< mean forward-flow length over garment pixels, px per frame
+  double occludedFraction = 0;  //!< garment pixels whose point is hidden in the next frame
+  double garmentFraction = 0;   //!< share of the frame covered by the garment
+  double cmPerPixel = 0;
+};
+
+void to_json(nlohmann::json& j, const SynthReport& r);
+void from_json(const nlohmann::json& j, SynthReport& r);
+
+}  // namespace weft

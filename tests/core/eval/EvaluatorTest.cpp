@@ -1,0 +1,178 @@
+#include "eval/Evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "common/Error.h"
+#include "eval/Procrustes.h"
+#include "prepare/DensePoseProxy.h"
+#include "prepare/SurfaceMetric.h"
+#include "synth/SynthJob.h"
+
+using namespace weft;
+
+namespace {
+
+// One small skirt clip for all tests of this file.
+class EvaluatorTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    SynthSettings s;
+    s.preset = "skirt";
+    s.frames = 3;
+    s.size = 128;
+    s.seed = 5;
+    runSynth(s, dir_->path(), nullptr);
+    clip_ = new Clip(Clip::open(dir_->path()));
+    truth_ = new std::vector<UvMap>(readUvMaps(dir_->path() / "gt/uv", *clip_));
+  }
+  static void TearDownTestSuite() {
+    delete truth_;
+    delete clip_;
+    delete dir_;
+  }
+
+  // Applies q = s R p + t (R a rotation by `angle`, reflected when asked) to every map.
+  static std::vector<UvMap> transformed(std::vector<UvMap> maps, double s, double angle, bool reflect,
+                                        double tx, double ty) {
+    for (auto& m : maps)
+      for (size_t p = 0; p < static_cast<size_t>(m.width) * m.height; ++p) {
+        const double u = m.pixels[4 * p], v = reflect ? -m.pixels[4 * p + 1] : m.pixels[4 * p + 1];
+        m.pixels[4 * p] = static_cast<float>(s * (std::cos(angle) * u - std::sin(angle) * v) + tx);
+        m.pixels[4 * p + 1] = static_cast<float>(s * (std::sin(angle) * u + std::cos(angle) * v) + ty);
+      }
+    return maps;
+  }
+
+  static EvalReport score(const std::vector<UvMap>& maps) { return evaluate(maps, *clip_, "test", nullptr); }
+
+  static test::TempDir* dir_;
+  static Clip* clip_;
+  static std::vector<UvMap>* truth_;
+};
+
+test::TempDir* EvaluatorTest::dir_ = nullptr;
+Clip* EvaluatorTest::clip_ = nullptr;
+std::vector<UvMap>* EvaluatorTest::truth_ = nullptr;
+
+}  // namespace
+
+TEST(Procrustes, RecoversASimilarityWithReflection) {
+  for (bool reflect : {false, true}) {
+    ProcrustesFit fit;
+    std::mt19937 random(1);
+    std::uniform_real_distribution<double> d(-50, 50);
+    const double s = 1.7, a = 0.6;
+    for (int k = 0; k < 100; ++k) {
+      const double px = d(random), py = d(random), ry = reflect ? -py : py;
+      fit.add(px, py, s * (std::cos(a) * px - std::sin(a) * ry) + 3, s * (std::sin(a) * px + std::cos(a) * ry) - 8);
+    }
+    const Similarity t = fit.solve();
+    EXPECT_NEAR(t.scale, s, 1e-9);
+    EXPECT_NEAR(t.tx, 3, 1e-9);
+    EXPECT_NEAR(t.ty, -8, 1e-9);
+    EXPECT_NEAR(t.r00 * t.r11 - t.r01 * t.r10, reflect ? -1 : 1, 1e-9);
+  }
+}
+
+TEST_F(EvaluatorTest, GroundTruthScoresPerfectlyAndSimilaritiesDoNotMatter) {
+  const EvalReport gt = score(*truth_);
+  EXPECT_LT(gt.uvErrorCm, 1e-4);
+  EXPECT_LT(gt.uvErrorFrameCm, 1e-4);
+  for (double a : gt.ap) EXPECT_DOUBLE_EQ(a, 1.0);
+  const EvalReport moved = score(transformed(*truth_, 2.5, 0.7, true, 40, -15));
+  EXPECT_LT(moved.uvErrorCm, 1e-3);
+  for (double a : moved.ap) EXPECT_DOUBLE_EQ(a, 1.0);
+
+  const auto identity = identityUvMaps(*clip_);
+  const EvalReport plain = score(identity);
+  const EvalReport similar = score(transformed(identity, 0.4, -1.1, true, 7, 9));
+  EXPECT_GT(plain.uvErrorCm, 1.0);
+  EXPECT_NEAR(similar.uvErrorCm, plain.uvErrorCm, 1e-3 * plain.uvErrorCm);
+  EXPECT_NEAR(similar.uvErrorFrameCm, plain.uvErrorFrameCm, 1e-3 * plain.uvErrorFrameCm);
+}
+
+TEST_F(EvaluatorTest, GeometricAndTemporalErrorsIgnoreRigidMotionsButNotScale) {
+  const EvalReport gt = score(*truth_);
+  const EvalReport rigid = score(transformed(*truth_, 1.0, 2.0, true, -30, 12));
+  EXPECT_NEAR(rigid.geometric, gt.geometric, 1e-3 + 1e-3 * gt.geometric);
+  EXPECT_NEAR(rigid.temporalPx, gt.temporalPx, 1e-3);
+  const EvalReport scaled = score(transformed(*truth_, 2.0, 0.0, false, 0, 0));
+  EXPECT_GT(scaled.geometric, 10 * gt.geometric + 0.1);
+  EXPECT_NEAR(scaled.temporalPx, 2 * gt.temporalPx, 0.05);
+}
+
+TEST_F(EvaluatorTest, KnownPerturbationsGiveKnownScores) {
+  // Every pixel moved 2 cm in a random direction: Procrustes cannot undo noise, so the UV error is
+  // 2 cm (to the alignment's small gain), none under 1 cm and all under 3 cm.
+  const double cm = *clip_->settings().cmPerPixel;
+  std::vector<UvMap> noisy = *truth_;
+  std::mt19937 random(2);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  for (auto& m : noisy)
+    for (size_t p = 0; p < static_cast<size_t>(m.width) * m.height; ++p) {
+      const double a = angle(random);
+      m.pixels[4 * p] += static_cast<float>(2.0 / cm * std::cos(a));
+      m.pixels[4 * p + 1] += static_cast<float>(2.0 / cm * std::sin(a));
+    }
+  const EvalReport n = score(noisy);
+  EXPECT_NEAR(n.uvErrorCm, 2.0, 0.05);
+  EXPECT_DOUBLE_EQ(n.ap[0], 0.0);
+  EXPECT_DOUBLE_EQ(n.ap[2], 1.0);
+
+  // The next frame's map shifted by (3, 4) px: the temporal error becomes about 5 px.
+  std::vector<UvMap> shifted = *truth_;
+  for (size_t f = 1; f < shifted.size(); ++f)
+    for (size_t p = 0; p < static_cast<size_t>(shifted[f].width) * shifted[f].height; ++p) {
+      shifted[f].pixels[4 * p] += 3.0f * f;
+      shifted[f].pixels[4 * p + 1] += 4.0f * f;
+    }
+  EXPECT_NEAR(score(shifted).temporalPx, 5.0, 0.3);
+
+  // Scaling the true map by s multiplies each residual of the isometry equations by s^2 - 1,
+  // so L_geo becomes (s^2 - 1)^2 times the mean of E^2 + G^2 + 2 F^2 -- with E,F,G matched
+  // by the (exact) ground truth. Compare against that prediction from the metric itself.
+  const double s = 1.5;
+  double expected = 0;
+  int count = 0;
+  for (int f = 0; f < clip_->frameCount(); ++f) {
+    const Image mask = clip_->mask(f);
+    const Image metric = surfaceMetric(clip_->normals(f), clip_->settings().normals, mask);
+    double sum = 0;
+    int k = 0;
+    for (int y = 0; y < metric.height; ++y)
+      for (int x = 0; x < metric.width; ++x) {
+        float J[4];
+        if (metric.at(x, y, 3) == 0 || !uvJacobian((*truth_)[f], x, y, seamStep((*truth_)[f]), J)) continue;
+        const double e = J[0] * J[0] + J[2] * J[2], g = J[1] * J[1] + J[3] * J[3], fx = J[0] * J[1] + J[2] * J[3];
+        const double r1 = s * s * e - metric.at(x, y, 0), r2 = s * s * g - metric.at(x, y, 2),
+                     r3 = s * s * fx - metric.at(x, y, 1);
+        sum += r1 * r1 + r2 * r2 + r3 * r3;
+        ++k;
+      }
+    expected += sum / k;
+    ++count;
+  }
+  EXPECT_NEAR(score(transformed(*truth_, s, 0, false, 0, 0)).geometric, expected / count, 1e-3 * expected / count);
+}
+
+TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
+  ProxyReport report;
+  const auto proxy = densePoseProxy(*clip_, &report);
+  EXPECT_FALSE(report.parts.empty());
+  EXPECT_GT(report.coveredFraction, 0.3);
+  EXPECT_LT(report.flippedFraction, 0.15);
+  const EvalReport scored = score(proxy);
+  EXPECT_TRUE(std::isfinite(scored.uvErrorCm));
+  EXPECT_LT(scored.uvErrorCm, 20.0);
+}
+
+TEST_F(EvaluatorTest, AMismatchedResultIsRefused) {
+  std::vector<UvMap> fewer(truth_->begin(), truth_->begin() + 2);
+  EXPECT_THROW(score(fewer), Error);
+}

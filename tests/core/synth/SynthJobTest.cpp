@@ -1,0 +1,124 @@
+#include "synth/SynthJob.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "clip/ClipReport.h"
+#include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "eval/Evaluator.h"
+#include "io/FlowIO.h"
+#include "io/ImageIO.h"
+
+using namespace weft;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Flow and wrinkles are specified at 256 px; the simulation, not the size, is what costs time.
+SynthSettings small(const std::string& preset) {
+  SynthSettings s;
+  s.preset = preset;
+  s.frames = 8;
+  s.size = 256;
+  s.seed = 3;
+  return s;
+}
+
+class SynthPreset : public testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+// The generator's own measurements, held to the numbers the benchmark needs.
+TEST_P(SynthPreset, IsNearInextensibleTiltedMovingAndOccluded) {
+  test::TempDir dir;
+  const SynthReport report = runSynth(small(GetParam()), dir / "clip", nullptr);
+  EXPECT_LT(report.meanStrain, 0.02);
+  EXPECT_GE(report.tiltedFraction, 0.15);
+  EXPECT_GE(report.meanFlow, 1.5);
+  EXPECT_GT(report.occludedFraction, 0.0);
+  EXPECT_GT(report.garmentFraction, 0.05);
+
+  const Clip clip = Clip::open(dir / "clip");
+  EXPECT_EQ(clip.frameCount(), 8);
+  EXPECT_EQ(clip.width(), 256);
+  EXPECT_NEAR(*clip.settings().cmPerPixel, report.cmPerPixel, 1e-6);
+  const ClipReport info = inspectClip(clip, *ColorConfig::builtIn());
+  EXPECT_TRUE(info.ok()) << info.text();
+  EXPECT_EQ(clip.groundTruthLayers(), (std::vector<std::string>{"uv", "albedo", "shading", "flow", "occlusion"}));
+
+  // Ground truth against itself: no UV error, the isometry equations nearly solved (far better
+  // than by the identity map), flow consistent with the UV.
+  const auto truth = readUvMaps(dir / "clip/gt/uv", clip);
+  const EvalReport gt = evaluate(truth, clip, "truth", nullptr);
+  const EvalReport identity = evaluate(identityUvMaps(clip), clip, "identity", nullptr);
+  EXPECT_LT(gt.uvErrorCm, 1e-3);
+  EXPECT_DOUBLE_EQ(gt.ap.front(), 1.0);
+  EXPECT_LT(gt.geometric, 0.5 * identity.geometric) << gt.geometric << " vs " << identity.geometric;
+  EXPECT_LT(gt.temporalPx, 0.5);
+  EXPECT_LT(gt.photometric, identity.photometric);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, SynthPreset, testing::Values("sheet", "skirt", "dress", "tshirt"));
+
+TEST(Synth, IsDeterministicForASeed) {
+  test::TempDir dir;
+  SynthSettings s = small("sheet");
+  s.frames = 2;
+  runSynth(s, dir / "a", nullptr);
+  runSynth(s, dir / "b", nullptr);
+  // Pixels, not bytes: EXR headers carry the time they were written.
+  for (const char* file : {"frames/000001.png", "normals/000001.exr", "gt/uv/000001.exr", "densepose/000000.png"})
+    EXPECT_TRUE(readImage(dir / "a" / file).pixels == readImage(dir / "b" / file).pixels) << file;
+  s.seed = 4;
+  runSynth(s, dir / "c", nullptr);
+  EXPECT_FALSE(readImage(dir / "a/frames/000001.png").pixels == readImage(dir / "c/frames/000001.png").pixels);
+}
+
+TEST(Synth, WritesTheDocumentedLayers) {
+  test::TempDir dir;
+  SynthSettings s = small("skirt");
+  s.frames = 2;
+  runSynth(s, dir.path(), nullptr);
+  const Image uv = readImage(dir / "gt/uv/000000.exr");
+  EXPECT_EQ(uv.channels, 4);
+  EXPECT_EQ(readImage(dir / "gt/albedo/000000.exr").channels, 3);
+  EXPECT_EQ(readImage(dir / "gt/shading/000000.exr").channels, 1);
+  EXPECT_EQ(readFlow(dir / "gt/flow/fwd/000000.flo").width, 256);
+  EXPECT_EQ(readFlow(dir / "gt/flow/bwd/000001.flo").width, 256);
+  EXPECT_EQ(readImage(dir / "gt/occlusion/fwd/000000.png").channels, 1);
+  const auto json = nlohmann::json::parse(readTextFile(dir / "gt/synth.json"));
+  EXPECT_EQ(json.at("settings").get<SynthSettings>(), s);
+  // Frame = albedo x shading (linear light), encoded as sRGB.
+  const Clip clip = Clip::open(dir.path());
+  Image frame = clip.frame(0);
+  ColorConfig::builtIn()->convert(frame, "sRGB", "Linear Rec.709");
+  const Image albedo = readImage(dir / "gt/albedo/000000.exr"), shading = readImage(dir / "gt/shading/000000.exr");
+  const Image mask = clip.mask(0);
+  double error = 0;
+  int n = 0;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x)
+      if (mask.at(x, y) >= 0.5f) {
+        for (int c = 0; c < 3; ++c) error += std::abs(frame.at(x, y, c) - albedo.at(x, y, c) * shading.at(x, y));
+        n += 3;
+      }
+  EXPECT_LT(error / n, 0.01);  // 8-bit frames, half-float layers
+}
+
+TEST(Synth, BadSettingsAreRefused) {
+  test::TempDir dir;
+  SynthSettings s = small("cape");
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+  s = small("sheet");
+  s.frames = 0;
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+  s = small("sheet");
+  s.texture = "tartan";
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+}
