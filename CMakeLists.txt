@@ -12,6 +12,7 @@ endif()
 
 option(WEFT_BUILD_TESTS "Build the GoogleTest and QtTest suites" ON)
 option(WEFT_BUILD_GUI "Build the Qt user interface (weft_ui and weft)" ON)
+option(WEFT_BUILD_BENCH "Build the benchmark programs in bench/" ON)
 option(WEFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # A CUDA-enabled LibTorch is picked up through CMAKE_PREFIX_PATH; nothing here assumes the CPU:
 # the device is chosen at run time from the settings.
@@ -42,6 +43,9 @@ if(WEFT_BUILD_GUI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+if(WEFT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 install(DIRECTORY resources/clips DESTINATION ${CMAKE_INSTALL_DATADIR}/weft)
 
 if(WEFT_BUILD_TESTS)

@@ -10,10 +10,15 @@ cmake --build build
 
 if [ "${1:-}" = "--no-run" ]; then exit 0; fi
 
+# The main job, as far as the pipeline reaches today: inspect the bundled clip (a simulated dress
+# with ground truth), build the DensePose proxy UV and score it, and write preview videos.
 clip=resources/clips/default
 out=out/default
 mkdir -p "$out"
-build/bin/weft-cli info "$clip"
-build/bin/weft-cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
-build/bin/weft-cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
+cli=build/bin/weft-cli
+$cli info "$clip"
+$cli baseline "$clip" --method proxy --out "$out/proxy"
+$cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out/proxy/ap.png"
+$cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
+$cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
 echo "main job done: see $out/"

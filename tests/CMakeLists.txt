@@ -6,10 +6,6 @@ add_library(weft_test_support STATIC support/FoldClip.cpp support/TempDir.cpp)
 target_include_directories(weft_test_support PUBLIC support)
 target_link_libraries(weft_test_support PUBLIC weft_core)
 
-# Writes the bundled default clip (resources/clips/default) and any fold clip a developer wants.
-add_executable(weft-make-fold-clip tools/make_fold_clip.cpp)
-target_link_libraries(weft-make-fold-clip PRIVATE weft_test_support)
-
 add_executable(weft_core_tests
   core/common/AtomicFileTest.cpp
   core/common/DeviceTest.cpp
@@ -44,7 +40,18 @@ add_test(NAME cli.unknown_command COMMAND ${CLI} frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.info_default_clip COMMAND ${CLI} info ${CMAKE_SOURCE_DIR}/resources/clips/default)
 set_tests_properties(cli.info_default_clip PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "frames: 24 at 128x128.*masks/: 24 of 24.*no problems found")
+  PASS_REGULAR_EXPRESSION "frames: 16 at 128x128.*masks/: 16 of 16.*no problems found")
+# Generate, score, compare: the synthetic benchmark from the command line, on a tiny clip.
+add_test(NAME cli.synth COMMAND ${CLI} synth --preset sheet --frames 2 --size 64 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet)
+set_tests_properties(cli.synth PROPERTIES LABELS cli FIXTURES_SETUP cli_sheet
+  PASS_REGULAR_EXPRESSION "mean strain.*tilted.*mean flow.*occluded")
+add_test(NAME cli.baseline COMMAND ${CLI} baseline ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --method identity --out ${CMAKE_CURRENT_BINARY_DIR}/cli-identity)
+set_tests_properties(cli.baseline PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet FIXTURES_SETUP cli_identity)
+add_test(NAME cli.eval COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --json ${CMAKE_CURRENT_BINARY_DIR}/cli-identity/scores.json)
+set_tests_properties(cli.eval PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_sheet;cli_identity"
+  PASS_REGULAR_EXPRESSION "cli-sheet . cli-identity . [0-9.]+ [+]- [0-9.]+.*AP")
+add_test(NAME cli.eval_without_truth COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_SOURCE_DIR}/tests)
+set_tests_properties(cli.eval_without_truth PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.info_missing_clip COMMAND ${CLI} info ${CMAKE_BINARY_DIR}/no-such-clip)
 set_tests_properties(cli.info_missing_clip PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "no-such-clip: not a clip folder")

@@ -224,7 +224,7 @@ Scene tshirtScene(const Variation& var) {
   };
   scene.body = [start, full, var](float t) {
     const float e = var.amplitude * envelope(t, start, full), w = 2 * kPi * 0.55f * (t - start) + var.phase;
-    const Sway sway{{7 * std::sin(w) * e, 0, 0}, degrees(12) * std::sin(0.5f * w) * e};
+    const Sway sway{{10 * std::sin(w) * e, 0, 0}, degrees(15) * std::sin(0.5f * w) * e};
     const float raise = degrees(90) - e * degrees(50 + 22 * std::sin(w));
     return person(sway, 0.0f, raise, degrees(15) * std::sin(w) * e, false);
   };

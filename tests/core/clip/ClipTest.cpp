@@ -165,10 +165,11 @@ TEST(Clip, AnUnknownColourSpaceIsAProblem) {
 
 TEST(Clip, TheBundledDefaultClipIsComplete) {
   const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
-  EXPECT_EQ(clip.frameCount(), 24);
+  EXPECT_EQ(clip.frameCount(), 16);
   const ClipReport report = inspectClip(clip, *ColorConfig::builtIn());
   EXPECT_TRUE(report.ok()) << report.text();
-  EXPECT_TRUE(report.missing.empty() ||
-              (report.missing.size() == 1 && report.missing[0].find("flow") != std::string::npos))
-      << report.text();
+  // Everything but the optional flow, which Weft computes (the true flow is under gt/).
+  ASSERT_EQ(report.missing.size(), 1u) << report.text();
+  EXPECT_NE(report.missing[0].find("flow"), std::string::npos);
+  EXPECT_EQ(clip.groundTruthLayers().size(), 5u);
 }
