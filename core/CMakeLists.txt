@@ -3,6 +3,7 @@ add_library(weft_core STATIC
   common/Device.cpp
   common/Progress.cpp
   common/AtomicFile.cpp
+  common/Threads.cpp
   io/Image.cpp
   io/ImageIO.cpp
   io/FlowIO.cpp
@@ -29,6 +30,12 @@ add_library(weft_core STATIC
   eval/UvMap.cpp
   eval/Procrustes.cpp
   eval/Evaluator.cpp
+  uvfit/FitSettings.cpp
+  uvfit/PreparedClip.cpp
+  uvfit/Losses.cpp
+  uvfit/UvNetwork.cpp
+  uvfit/Trainer.cpp
+  uvfit/FitJob.cpp
 )
 target_include_directories(weft_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(weft_core SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -11,7 +11,8 @@ cmake --build build
 if [ "${1:-}" = "--no-run" ]; then exit 0; fi
 
 # The main job, as far as the pipeline reaches today: inspect the bundled clip (a simulated dress
-# with ground truth), build the DensePose proxy UV and score it, and write preview videos.
+# with ground truth), build the DensePose proxy UV and fit the UV map, score both against the
+# ground truth, and write preview videos.
 clip=resources/clips/default
 out=out/default
 mkdir -p "$out"
@@ -19,6 +20,9 @@ cli=build/bin/weft-cli
 $cli info "$clip"
 $cli baseline "$clip" --method proxy --out "$out/proxy"
 $cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out/proxy/ap.png"
+# Fit the garment's UV map (a short run: about two minutes on two cores) and score it the same way.
+$cli fit "$clip" --out "$out/fit" --iters 800
+$cli eval "$out/fit" --gt "$clip" --json "$out/fit/scores.json" --plot "$out/fit/ap.png"
 $cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
 $cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
 echo "main job done: see $out/"

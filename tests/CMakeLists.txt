@@ -20,12 +20,19 @@ add_executable(weft_core_tests
   core/clip/ClipTest.cpp
   core/clip/PreviewJobTest.cpp
   core/synth/SynthJobTest.cpp
-  core/eval/EvaluatorTest.cpp)
+  core/eval/EvaluatorTest.cpp
+  core/uvfit/LossesTest.cpp
+  core/uvfit/UvNetworkTest.cpp
+  core/uvfit/TrainerTest.cpp)
 target_link_libraries(weft_core_tests PRIVATE weft_test_support GTest::gtest_main ${OpenCV_LIBS})
 target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE
   WEFT_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
-  WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default")
+  WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default"
+  WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>")
+target_include_directories(weft_core_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(weft_core_tests PRIVATE ${TORCH_LIBRARIES})
+add_dependencies(weft_core_tests weft-cli)
 if(WEFT_SANITIZE)
   target_sources(weft_core_tests PRIVATE sanitizer/SanitizerDefaults.cpp)
 endif()
@@ -52,6 +59,11 @@ set_tests_properties(cli.eval PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_sheet
   PASS_REGULAR_EXPRESSION "cli-sheet . cli-identity . [0-9.]+ [+]- [0-9.]+.*AP")
 add_test(NAME cli.eval_without_truth COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_SOURCE_DIR}/tests)
 set_tests_properties(cli.eval_without_truth PROPERTIES LABELS cli WILL_FAIL TRUE)
+add_test(NAME cli.fit COMMAND ${CLI} fit ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --preset preview --iters 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-fit)
+set_tests_properties(cli.fit PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet PASS_REGULAR_EXPRESSION "step 20/20.*wrote")
+add_test(NAME cli.fit_unknown_device COMMAND ${CLI} fit ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --device cuda:9 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-fit-bad)
+set_tests_properties(cli.fit_unknown_device PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet
+  PASS_REGULAR_EXPRESSION "'cuda:9' is not available")
 add_test(NAME cli.info_missing_clip COMMAND ${CLI} info ${CMAKE_BINARY_DIR}/no-such-clip)
 set_tests_properties(cli.info_missing_clip PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "no-such-clip: not a clip folder")

@@ -1,5 +1,6 @@
 // weft-cli: the headless face of Weft, for batch work and render farms. Links weft_core only.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <iostream>
@@ -14,9 +15,11 @@
 #include "common/Device.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Threads.h"
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/ContactSheet.h"
+#include "uvfit/FitJob.h"
 #include "synth/SynthJob.h"
 
 using namespace weft;
@@ -48,6 +51,13 @@ commands:
   baseline CLIP --method identity|proxy --out RESULT
                             write the UV maps of a method that needs no training: the identity
                             map, or the extrapolated-DensePose proxy, to RESULT/uv/
+  fit CLIP --out RESULT     fit the garment's UV map (the paper's method) and write RESULT/uv/
+      --preset default|paper|preview   starting settings (default: default)
+      --iters N                   training steps
+      --device cpu|cuda|auto      where to train (default cpu)
+      --settings FILE             settings as JSON (a result's settings.json), instead of a preset
+      --resume                    continue from RESULT/checkpoint.pt
+      (Ctrl-C writes a checkpoint and stops; --resume continues from it)
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
       --json F --markdown F       also write the scores as JSON / a markdown table row
       --plot PNG                  the AP curve
@@ -157,6 +167,32 @@ int runBaseline(const cli::Arguments& args) {
   return 0;
 }
 
+int runFitCommand(const cli::Arguments& args) {
+  args.requireKnown({"out", "preset", "iters", "device", "settings", "resume", "seed"});
+  const Clip clip = Clip::open(requireClip(args, "fit"));
+  const std::string out = args.value("out", "");
+  if (out.empty()) throw Error("fit needs --out RESULT");
+  FitSettings settings = FitSettings::named(args.value("preset", "default"));
+  if (const auto file = args.value("settings")) {
+    try {
+      settings = nlohmann::json::parse(readTextFile(*file)).get<FitSettings>();
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(*file + ": malformed fit settings (" + e.what() + ")");
+    }
+  }
+  settings.iterations = static_cast<int>(args.number("iters", settings.iterations));
+  settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
+  settings.device = args.value("device", settings.device);
+  cli::ProgressLine line;
+  try {
+    runFit(clip, settings, out, args.flag("resume"), line.sink());
+  } catch (const Cancelled&) {
+    std::fprintf(stderr, "\nweft-cli: stopped; the checkpoint is in %s/checkpoint.pt (continue with --resume)\n", out.c_str());
+    return 130;
+  }
+  return 0;
+}
+
 int runEval(const cli::Arguments& args) {
   args.requireKnown({"gt", "json", "markdown", "plot", "name"});
   if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
@@ -208,8 +244,9 @@ int runVersion() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  preferSingleThreadedMath(argv);
   try {
-    const cli::Arguments args(argc, argv, {"help", "version"});
+    const cli::Arguments args(argc, argv, {"help", "version", "resume"});
     const auto& words = args.positional();
     const std::string command = words.size() > 1 ? words[1] : "";
     if (args.flag("help") || command == "-h" || command == "help") {
@@ -223,6 +260,7 @@ int main(int argc, char** argv) {
     if (command == "synth") return runSynthCommand(args);
     if (command == "baseline") return runBaseline(args);
     if (command == "eval") return runEval(args);
+    if (command == "fit") return runFitCommand(args);
     if (command == "colorspaces") return runColorSpaces(args);
     return usage("unknown command '" + command + "'");
   } catch (const Cancelled&) {

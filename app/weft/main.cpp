@@ -2,8 +2,10 @@
 #include <QApplication>
 
 #include "MainWindow.h"
+#include "common/Threads.h"
 
 int main(int argc, char** argv) {
+  weft::preferSingleThreadedMath(argv);
   QApplication app(argc, argv);
   QApplication::setOrganizationName("Weft");
   QApplication::setApplicationName("Weft");

@@ -1,0 +1,104 @@
+#include "uvfit/FitJob.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "eval/UvMap.h"
+#include "io/ImageIO.h"
+#include "uvfit/Trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+// Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
+// the clip's normals (|n_z| clamped as in training), and |g_t(x) - g_t+1(x + flow)| in pixels.
+Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const PreparedClip& p,
+                 double minNormalZ) {
+  const UvMap& uv = maps[t];
+  Image quality = Image::make(uv.width, uv.height, 2);
+  const Image normals = clip.normals(t);
+  const auto sign = clip.settings().normals.toImageFrame();
+  const float maxStep = seamStep(uv);
+  const CropTransform& crop = p.crop;
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      float J[4];
+      if (uv.at(x, y, 3) < 0.5f || !uvJacobian(uv, x, y, maxStep, J)) continue;
+      double n[3];
+      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (len < 1e-6) continue;
+      const double nz = std::max(std::abs(n[2] / len), minNormalZ), nz2 = nz * nz;
+      const double E = 1 + n[0] * n[0] / (len * len * nz2), F = n[0] * n[1] / (len * len * nz2),
+                   G = 1 + n[1] * n[1] / (len * len * nz2);
+      const double r1 = J[0] * J[0] + J[2] * J[2] - E, r2 = J[1] * J[1] + J[3] * J[3] - G,
+                   r3 = J[0] * J[1] + J[2] * J[3] - F;
+      quality.at(x, y, 0) = static_cast<float>(std::sqrt(r1 * r1 + r2 * r2 + r3 * r3));
+      // The working grid's flow, read at this pixel and brought to full resolution.
+      if (t + 1 < static_cast<int>(maps.size())) {
+        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale), wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
+        const PreparedFrame& f = p.frames[t];
+        if (wx < 0 || wy < 0 || wx >= crop.size || wy >= crop.size || f.flowValid.at(wx, wy) < 0.5f) continue;
+        float next[2];
+        if (sampleUv(maps[t + 1], static_cast<float>(x + 0.5 + f.flow.at(wx, wy, 0) / crop.scale),
+                     static_cast<float>(y + 0.5 + f.flow.at(wx, wy, 1) / crop.scale), 0, next))
+          quality.at(x, y, 1) = std::hypot(next[0] - uv.at(x, y, 0), next[1] - uv.at(x, y, 1));
+      }
+    }
+  return quality;
+}
+
+}  // namespace
+
+void runFit(const Clip& clip, const FitSettings& settings, const fs::path& result, bool resume,
+            const ProgressSink& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto phase = [&](double from, double to) -> ProgressSink {
+    return [&, from, to](double f, const std::string& m) { return !progress || progress(from + (to - from) * f, m); };
+  };
+  fs::create_directories(result);
+  const fs::path checkpoint = result / "checkpoint.pt";
+  writeTextAtomically(result / "settings.json", nlohmann::json(settings).dump(2) + "\n");
+  PreparedClip prepared = PreparedClip::prepare(clip, settings, result / "cache", phase(0.0, 0.05));
+  const PrepareReport prep = prepared.report;
+  Trainer trainer(std::move(prepared), settings);
+  if (resume) trainer.loadCheckpoint(checkpoint);
+  trainer.run(checkpoint, phase(0.05, 0.95));
+
+  reportProgress(progress, 0.95, "writing the UV maps");
+  const std::vector<UvMap> maps = trainer.uvMaps(clip);
+  writeUvMaps(result / "uv", clip, maps);
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    char name[24];
+    std::snprintf(name, sizeof name, "%06d.exr", clip.frameNumber(t));
+    writeImage(result / "quality" / name, qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ),
+               PixelType::Half);
+  }
+  std::ostringstream csv;
+  csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
+  for (const auto& r : trainer.trace())
+    csv << r.iteration << "," << r.total << "," << r.geo << "," << r.prox << "," << r.z << "," << r.tmp << ","
+        << r.pixelsPerSecond << "\n";
+  writeTextAtomically(result / "losses.csv", csv.str());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::json report{{"garment_pixels", prep.garmentPixels},     {"clamped_normals", prep.clampedNormals},
+                              {"facing_away", prep.facingAway},           {"flow", prep.flowSource},
+                              {"proxy", prep.proxySource},                {"proxy_scale", prep.proxyScale},
+                              {"proxy_flipped_fraction", prep.proxyFlipped}, {"occluded_fraction", prep.occludedFraction},
+                              {"iterations", trainer.iteration()},       {"seconds", seconds},
+                              {"crop", {{"x0", trainer.prepared().crop.x0}, {"y0", trainer.prepared().crop.y0},
+                                        {"scale", trainer.prepared().crop.scale}, {"size", trainer.prepared().crop.size}}}};
+  writeTextAtomically(result / "report.json", report.dump(2) + "\n");
+  reportProgress(progress, 1.0, "wrote " + result.string());
+}
+
+}  // namespace weft

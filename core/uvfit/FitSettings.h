@@ -1,0 +1,53 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace weft {
+
+//! Everything that decides a fit: network, encoding, losses, schedule, sampling, device. One
+//! plain value that travels from the GUI or the command line into the trainer and is saved with
+//! the result (settings.json) and the checkpoint.
+struct FitSettings {
+  std::string preset = "default";  //!< the preset these values started from (for reports)
+  // Preparation
+  int workingSize = 256;            //!< side of the square working grid (the paper's 256)
+  double cropMargin = 0.08;         //!< of the garment's union box, added on each side
+  double minNormalZ = 0.25;         //!< |n_z| is clamped to this when forming E, F, G
+  // Network g(x, f)
+  int fourierFeatures = 64;         //!< frequencies; the encoding has 2x as many values
+  double fourierSigma = 1.0;        //!< std of the frequencies, cycles per half crop
+  int layers = 6;
+  int width = 128;
+  std::string activation = "silu";  //!< silu or relu
+  int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
+  std::string backbone;             //!< a TorchScript feature extractor instead of the encoder
+  // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
+  double weightGeo = 1.0;
+  double weightProx = 0.2;
+  double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
+  double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2
+  int proxWarmup = 150;             //!< first steps on L_prox alone, so the fit starts from the proxy
+  std::string jacobian = "autograd";  //!< autograd or finite-difference
+  // Optimisation
+  int iterations = 1500;
+  int batch = 2048;                 //!< pixels per step
+  double learningRate = 1e-3;
+  std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
+  int checkpointEvery = 250;        //!< steps between checkpoints
+  unsigned seed = 1;
+  std::string device = "cpu";       //!< cpu, cuda, cuda:N or auto
+  int threads = 1;                  //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
+
+  bool operator==(const FitSettings& o) const;
+
+  //! The named presets: "paper" (the paper's network and weights), "default" (Weft's, chosen on
+  //! measurements), "preview" (fast, for the GUI's live view). Throws weft::Error for other names.
+  static FitSettings named(const std::string& preset);
+};
+
+void to_json(nlohmann::json& j, const FitSettings& s);
+void from_json(const nlohmann::json& j, FitSettings& s);
+
+}  // namespace weft

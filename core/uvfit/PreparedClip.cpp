@@ -1,0 +1,324 @@
+#include "uvfit/PreparedClip.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "eval/UvMap.h"
+#include "io/FlowIO.h"
+#include "prepare/DensePoseProxy.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+cv::Mat toMat(const Image& image) {
+  cv::Mat m(image.height, image.width, CV_32FC(image.channels));
+  std::memcpy(m.data, image.pixels.data(), image.pixels.size() * sizeof(float));
+  return m;
+}
+
+Image toImage(const cv::Mat& m) {
+  Image image = Image::make(m.cols, m.rows, m.channels());
+  cv::Mat c = m.isContinuous() ? m : m.clone();
+  std::memcpy(image.pixels.data(), c.data, image.pixels.size() * sizeof(float));
+  return image;
+}
+
+// Resamples a full-resolution image onto the working grid (zero outside the frame).
+Image toWorking(const Image& full, const CropTransform& crop, int interpolation) {
+  const cv::Mat affine = (cv::Mat_<double>(2, 3) << crop.scale, 0, -crop.x0 * crop.scale, 0,
+                          crop.scale, -crop.y0 * crop.scale);
+  cv::Mat out;
+  // Area-like prefiltering when shrinking a lot keeps stripes from aliasing into the encoder.
+  cv::Mat source = toMat(full);
+  if (crop.scale < 0.5 && interpolation != cv::INTER_NEAREST) {
+    const double sigma = 0.5 / crop.scale;
+    cv::GaussianBlur(source, source, cv::Size(), sigma);
+  }
+  cv::warpAffine(source, out, affine, cv::Size(crop.size, crop.size), interpolation,
+                 cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  return toImage(out);
+}
+
+CropTransform cropFor(const Clip& clip, const FitSettings& s, std::vector<Image>& masks) {
+  int x0 = clip.width(), y0 = clip.height(), x1 = -1, y1 = -1;
+  for (int i = 0; i < clip.frameCount(); ++i) {
+    masks.push_back(clip.mask(i));
+    const Image& m = masks.back();
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x)
+        if (m.at(x, y) >= 0.5f) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (x1 < 0) throw Error(clip.folder().string() + ": the masks have no garment pixels");
+  const double side = std::max(x1 - x0 + 1, y1 - y0 + 1) * (1 + 2 * s.cropMargin);
+  CropTransform crop;
+  crop.size = s.workingSize;
+  crop.scale = s.workingSize / side;
+  crop.x0 = 0.5 * (x0 + x1 + 1) - 0.5 * side;
+  crop.y0 = 0.5 * (y0 + y1 + 1) - 0.5 * side;
+  return crop;
+}
+
+// E, F, G from normals in the image frame, |n_z| clamped; the weight fades towards silhouettes.
+Image trainingMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
+                     double minNormalZ, PrepareReport& report) {
+  const auto sign = convention.toImageFrame();
+  Image metric = Image::make(mask.width, mask.height, 4);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      double n[3];
+      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (len < 1e-6) continue;
+      for (double& c : n) c /= len;
+      ++report.garmentPixels;
+      if (n[2] < 0) ++report.facingAway;
+      double nz = std::abs(n[2]);
+      if (nz < minNormalZ) {
+        ++report.clampedNormals;
+        nz = minNormalZ;
+      }
+      const double nz2 = nz * nz;
+      metric.at(x, y, 0) = static_cast<float>(1 + n[0] * n[0] / nz2);
+      metric.at(x, y, 1) = static_cast<float>(n[0] * n[1] / nz2);
+      metric.at(x, y, 2) = static_cast<float>(1 + n[1] * n[1] / nz2);
+      // Fades from 1 at |n_z| = 2 x the clamp to 0 at the clamp: edge-on pixels, whose E and G
+      // are mostly error, do not get to dominate a loss that is quartic in J.
+      const double fade = std::clamp((std::abs(n[2]) - minNormalZ) / minNormalZ, 0.0, 1.0);
+      metric.at(x, y, 3) = static_cast<float>(fade * fade);
+    }
+  return metric;
+}
+
+cv::Mat grey8(const Image& colour) {
+  cv::Mat m(colour.height, colour.width, CV_8U);
+  for (int y = 0; y < colour.height; ++y)
+    for (int x = 0; x < colour.width; ++x) {
+      const float v = 0.299f * colour.at(x, y, 0) + 0.587f * colour.at(x, y, 1) + 0.114f * colour.at(x, y, 2);
+      m.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255 + 0.5f);
+    }
+  return m;
+}
+
+// Forward-backward consistency (Sundaram et al.): a pixel is visible in the next frame when
+// following the forward flow and then the backward flow comes back near where it started.
+Image consistency(const Image& forward, const Image& backward, const Image& mask) {
+  Image valid = Image::make(forward.width, forward.height, 1);
+  for (int y = 0; y < forward.height; ++y)
+    for (int x = 0; x < forward.width; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      const float fx = forward.at(x, y, 0), fy = forward.at(x, y, 1);
+      const int tx = static_cast<int>(std::lround(x + fx)), ty = static_cast<int>(std::lround(y + fy));
+      if (tx < 0 || ty < 0 || tx >= forward.width || ty >= forward.height) continue;
+      const float bx = backward.at(tx, ty, 0), by = backward.at(tx, ty, 1);
+      const float gap = (fx + bx) * (fx + bx) + (fy + by) * (fy + by);
+      const float limit = 0.01f * (fx * fx + fy * fy + bx * bx + by * by) + 0.5f;
+      valid.at(x, y) = gap <= limit ? 1.0f : 0.0f;
+    }
+  return valid;
+}
+
+Image scaledFlow(const Image& fullFlow, const CropTransform& crop) {
+  Image w = toWorking(fullFlow, crop, cv::INTER_LINEAR);
+  for (float& v : w.pixels) v *= static_cast<float>(crop.scale);
+  return w;
+}
+
+// DIS flow at the working size, forward and backward for each pair of frames, cached.
+void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const ProgressSink& progress) {
+  const int n = clip.frameCount();
+  const bool fromClip = n > 1 && clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
+                        clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
+  const nlohmann::json key{{"x0", p.crop.x0}, {"y0", p.crop.y0}, {"scale", p.crop.scale},
+                           {"size", p.crop.size}, {"frames", n}, {"clip", fs::absolute(clip.folder()).string()}};
+  const fs::path keyFile = cache / "flow.json";
+  std::error_code ec;
+  const bool cached = !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
+  p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+  size_t garment = 0, occluded = 0;
+  for (int t = 0; t + 1 < n; ++t) {
+    reportProgress(progress, 0.5 + 0.5 * t / n, "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
+    Image forward, backward;
+    const fs::path fwdFile = cache / ("fwd-" + std::to_string(t) + ".flo");
+    const fs::path bwdFile = cache / ("bwd-" + std::to_string(t + 1) + ".flo");
+    if (fromClip) {
+      forward = scaledFlow(clip.forwardFlow(t), p.crop);
+      backward = scaledFlow(clip.backwardFlow(t + 1), p.crop);
+    } else if (cached) {
+      forward = readFlow(fwdFile);
+      backward = readFlow(bwdFile);
+    } else {
+      cv::Mat a = grey8(p.frames[t].colour), b = grey8(p.frames[t + 1].colour), f, g;
+      dis->calc(a, b, f);
+      dis->calc(b, a, g);
+      forward = toImage(f);
+      backward = toImage(g);
+      writeFlow(fwdFile, forward);
+      writeFlow(bwdFile, backward);
+    }
+    if (forward.width != p.crop.size || backward.width != p.crop.size)
+      throw Error(clip.folder().string() + ": the flow of frame " + std::to_string(clip.frameNumber(t)) +
+                  " does not fit the frames");
+    p.frames[t].flow = forward;
+    p.frames[t].flowValid = consistency(forward, backward, p.frames[t].mask);
+    for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
+      if (p.frames[t].mask.pixels[i] < 0.5f) continue;
+      ++garment;
+      occluded += p.frames[t].flowValid.pixels[i] < 0.5f;
+    }
+  }
+  if (!fromClip && !cached && n > 1) writeTextAtomically(keyFile, key.dump(2));
+  p.report.occludedFraction = garment ? static_cast<double>(occluded) / garment : 0;
+}
+
+bool sampleProxy(const Image& proxy, const Image& mask, float px, float py, float out[2]) {
+  const int x0 = static_cast<int>(std::floor(px)), y0 = static_cast<int>(std::floor(py));
+  const float ax = px - x0, ay = py - y0;
+  out[0] = out[1] = 0;
+  float total = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int x = x0 + (k & 1), y = y0 + (k >> 1);
+    if (x < 0 || y < 0 || x >= proxy.width || y >= proxy.height || mask.at(x, y) < 0.5f) continue;
+    const float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
+    out[0] += w * proxy.at(x, y, 0), out[1] += w * proxy.at(x, y, 1);
+    total += w;
+  }
+  if (total < 1e-4f) return false;
+  out[0] /= total, out[1] /= total;
+  return true;
+}
+
+// Without DensePose: frame 0's pixel positions, carried to later frames along the backward flow.
+void identityProxy(PreparedClip& p) {
+  const int w = p.crop.size;
+  for (size_t t = 0; t < p.frames.size(); ++t) {
+    Image proxy = Image::make(w, w, 2);
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (p.frames[t].mask.at(x, y) < 0.5f) continue;
+        float uv[2] = {x + 0.5f, y + 0.5f};
+        if (t > 0) {
+          // The cloth at x came from about x - flow(x) in the previous frame (first order).
+          const Image& f = p.frames[t - 1].flow;
+          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x - f.at(x, y, 0), y - f.at(x, y, 1), uv)) {
+            uv[0] = x + 0.5f;
+            uv[1] = y + 0.5f;
+          }
+        }
+        proxy.at(x, y, 0) = uv[0], proxy.at(x, y, 1) = uv[1];
+      }
+    p.frames[t].proxy = proxy;
+  }
+}
+
+}  // namespace
+
+PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const fs::path& cache,
+                                   const ProgressSink& progress) {
+  const int n = clip.frameCount();
+  if (clip.layerCount(ClipLayer::Normals) < n)
+    throw Error(clip.folder().string() + ": fitting needs normals/ for every frame (" +
+                std::to_string(clip.layerCount(ClipLayer::Normals)) + " of " + std::to_string(n) + " have them)");
+  if (clip.layerCount(ClipLayer::Mask) < n)
+    throw Error(clip.folder().string() + ": fitting needs masks/ for every frame");
+  PreparedClip p;
+  std::vector<Image> masks;
+  p.crop = cropFor(clip, s, masks);
+  std::error_code ec;
+  fs::create_directories(cache, ec);
+  for (int t = 0; t < n; ++t) {
+    reportProgress(progress, 0.5 * t / n, "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
+    PreparedFrame f;
+    f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
+    for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
+    f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
+    f.metric = trainingMetric(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR), clip.settings().normals,
+                              f.mask, s.minNormalZ, p.report);
+    p.frames.push_back(std::move(f));
+  }
+  if (p.report.garmentPixels == 0)
+    throw Error(clip.folder().string() + ": no garment pixel has a usable normal");
+  if (p.report.clampedNormals > 0.9 * p.report.garmentPixels)
+    throw Error(clip.folder().string() + ": almost every normal is edge-on (n_z ~ 0); check the normal convention");
+  computeFlow(clip, p, cache, progress);
+
+  if (clip.layerCount(ClipLayer::DensePose) == n) {
+    p.report.proxySource = "densepose";
+    const std::vector<UvMap> proxy = densePoseProxy(clip);
+    for (int t = 0; t < n; ++t) {
+      // Resampled with the valid channel as weight, so that the map does not blend into the
+      // zeros outside the garment at its edge.
+      Image weighted = proxy[t];
+      for (size_t i = 0; i < weighted.pixels.size(); i += 4)
+        weighted.pixels[i] *= weighted.pixels[i + 3], weighted.pixels[i + 1] *= weighted.pixels[i + 3];
+      const Image w = toWorking(weighted, p.crop, cv::INTER_LINEAR);
+      Image uv = Image::make(p.crop.size, p.crop.size, 2);
+      for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
+        const float valid = std::max(w.pixels[4 * i + 3], 1e-6f);
+        uv.pixels[2 * i] = w.pixels[4 * i] / valid * static_cast<float>(p.crop.scale);
+        uv.pixels[2 * i + 1] = w.pixels[4 * i + 1] / valid * static_cast<float>(p.crop.scale);
+      }
+      p.frames[t].proxy = uv;
+    }
+  } else {
+    p.report.proxySource = "identity + flow";
+    identityProxy(p);
+  }
+
+  // The isometry's scale: s^2 = sum w (E + G) / sum w |J|^2; and the proxy's orientation.
+  double metricSum = 0, jacobianSum = 0;
+  size_t positive = 0, negative = 0;
+  auto jacobian = [&](const PreparedFrame& f, int x, int y, double J[4]) {
+    const int w = p.crop.size;
+    for (int axis = 0; axis < 2; ++axis) {
+      const int dx = axis == 0, dy = axis == 1;
+      // Interior pixels only: the scale must not come from the garment's ragged edge.
+      const bool next = x + dx < w && y + dy < w && f.mask.at(x + dx, y + dy) >= 0.5f;
+      const bool prev = x - dx >= 0 && y - dy >= 0 && f.mask.at(x - dx, y - dy) >= 0.5f;
+      if (!next || !prev) return false;
+      J[axis] = (f.proxy.at(x + dx, y + dy, 0) - f.proxy.at(x - dx, y - dy, 0)) / 2;
+      J[2 + axis] = (f.proxy.at(x + dx, y + dy, 1) - f.proxy.at(x - dx, y - dy, 1)) / 2;
+    }
+    return true;
+  };
+  for (const auto& f : p.frames)
+    for (int y = 0; y < p.crop.size; ++y)
+      for (int x = 0; x < p.crop.size; ++x) {
+        double J[4];
+        const float w = f.metric.at(x, y, 3);
+        if (w == 0 || !jacobian(f, x, y, J)) continue;
+        metricSum += w * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+        jacobianSum += w * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]);
+        (J[0] * J[3] - J[1] * J[2] >= 0 ? positive : negative)++;
+      }
+  p.report.proxyScale = jacobianSum > 0 ? std::sqrt(metricSum / jacobianSum) : 1.0;
+  p.orientation = positive >= negative ? 1.0f : -1.0f;
+  p.report.proxyFlipped = positive + negative ? std::min(positive, negative) / double(positive + negative) : 0;
+  double cx = 0, cy = 0, count = 0;
+  for (auto& f : p.frames)
+    for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
+      f.proxy.pixels[2 * i] *= static_cast<float>(p.report.proxyScale);
+      f.proxy.pixels[2 * i + 1] *= static_cast<float>(p.report.proxyScale);
+    }
+  const PreparedFrame& first = p.frames.front();
+  for (int i = 0; i < p.crop.size * p.crop.size; ++i)
+    if (first.mask.pixels[i] >= 0.5f) cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
+  p.proxyCentreX = count ? cx / count : 0;
+  p.proxyCentreY = count ? cy / count : 0;
+  reportProgress(progress, 1.0, "prepared");
+  return p;
+}
+
+}  // namespace weft

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/Progress.h"
+#include "io/Image.h"
+#include "uvfit/FitSettings.h"
+
+namespace weft {
+
+class Clip;
+
+//! Where the working grid sits in the full frame: work = (full - origin) * scale, one scale for
+//! every frame of the clip so that the UV unit is the same in all of them.
+struct CropTransform {
+  double x0 = 0, y0 = 0;  //!< full-resolution position of the working grid's corner
+  double scale = 1;       //!< working pixels per full-resolution pixel
+  int size = 256;         //!< working grid side
+};
+
+//! One frame on the working grid.
+struct PreparedFrame {
+  Image mask;      //!< 1 channel, 1 = garment
+  Image metric;    //!< E, F, G (|n_z| clamped) and the pixel's weight in L_geo
+  Image proxy;     //!< 2 channels: the proxy UV in working pixels, at the isometry's scale
+  Image colour;    //!< 3 channels, display-encoded frame, for the feature encoder
+  Image flow;      //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
+  Image flowValid; //!< 1 channel: 1 where the forward flow passed the consistency check
+};
+
+//! What preparation found: reported before fitting and saved with the result.
+struct PrepareReport {
+  size_t garmentPixels = 0;    //!< on the working grid, all frames
+  size_t clampedNormals = 0;   //!< garment pixels with |n_z| below the clamp
+  size_t facingAway = 0;       //!< garment pixels with n_z < 0: folds the method cannot represent
+  std::string flowSource;      //!< "clip" (flow/), "DIS" or "cache"
+  std::string proxySource;     //!< "densepose" or "identity + flow"
+  double proxyScale = 1;       //!< the factor that brought the proxy to the isometry's scale
+  double proxyFlipped = 0;     //!< share of proxy pixels whose det J has the minority sign
+  double occludedFraction = 0; //!< share of garment pixels failing the flow consistency check
+};
+
+//! A clip made ready for the trainer (METHOD.md): cropped to the garment with one scale for all
+//! frames, normals in the image frame turned into the first fundamental form, the proxy UV
+//! (DensePose when the clip has it, else the identity carried by the flow) at the isometry's
+//! scale, and forward flow with occlusions marked by forward-backward consistency (the clip's
+//! flow/ when present, else OpenCV's DIS, cached under `cacheFolder`).
+struct PreparedClip {
+  CropTransform crop;
+  std::vector<PreparedFrame> frames;
+  PrepareReport report;
+  float orientation = 1;  //!< median sign of det J of the proxy: L_z keeps the fit on that side
+  double proxyCentreX = 0, proxyCentreY = 0;  //!< mean proxy UV of frame 0 (working px)
+
+  //! Throws weft::Error naming the clip and the problem (no garment pixels, no normals, normals
+  //! all edge-on, flow of the wrong size) before any training starts.
+  static PreparedClip prepare(const Clip& clip, const FitSettings& settings,
+                              const std::filesystem::path& cacheFolder, const ProgressSink& progress);
+};
+
+}  // namespace weft

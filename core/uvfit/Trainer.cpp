@@ -1,0 +1,338 @@
+#include "uvfit/Trainer.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Device.h"
+#include "common/Error.h"
+#include "uvfit/Losses.h"
+#include "uvfit/UvNetwork.h"
+
+namespace fs = std::filesystem;
+
+// OpenBLAS's own switch, when LibTorch's BLAS is OpenBLAS (Debian's alternatives decide).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
+namespace weft {
+
+namespace {
+
+torch::Tensor tensorOf(const Image& image, const torch::Device& device) {
+  return torch::from_blob(const_cast<float*>(image.pixels.data()),
+                          {image.height, image.width, image.channels}, torch::kFloat32)
+      .clone()
+      .to(device);
+}
+
+// The settings a checkpoint must share with the run that resumes it: all but how long to train,
+// how often to checkpoint, and where and on how many threads to run.
+std::string fingerprint(const FitSettings& settings) {
+  nlohmann::json j = settings;
+  for (const char* free : {"iterations", "checkpoint_every", "device", "threads", "preset"}) j.erase(free);
+  return j.dump();
+}
+
+torch::Tensor textTensor(const std::string& text) {
+  return torch::tensor(std::vector<int64_t>(text.begin(), text.end()), torch::kLong);
+}
+
+std::string tensorText(const torch::Tensor& t) {
+  std::string text;
+  const auto c = t.contiguous();
+  for (int64_t i = 0; i < c.numel(); ++i) text.push_back(static_cast<char>(c.data_ptr<int64_t>()[i]));
+  return text;
+}
+
+double secondsNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+// Per frame, on the device: the garment pixels and everything the losses read at them.
+struct FrameData {
+  torch::Tensor positions;  // (P, 2) normalised pixel centres
+  torch::Tensor metric;     // (P, 4) E, F, G, weight
+  torch::Tensor proxy;      // (P, 2) normalised, centred
+  torch::Tensor target;     // (P, 2) normalised position after the forward flow
+  torch::Tensor valid;      // (P) 1 where the flow is usable
+  torch::Tensor colour;     // (1, 3, H, W)
+};
+
+struct Trainer::State {
+  FitSettings settings;
+  PreparedClip prepared;
+  torch::Device device{torch::kCPU};
+  torch::Generator generator;
+  std::vector<FrameData> frames;
+  uvfit::UvNetwork net{nullptr};
+  std::unique_ptr<torch::optim::Adam> optimizer;
+  std::vector<FitStep> trace;
+  int iteration = 0;
+  double halfSize = 128;
+  // The best state by the training loss (an average over steps, never the ground truth).
+  double bestLoss = 1e30, smoothedLoss = -1;
+  std::vector<torch::Tensor> best;
+};
+
+Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.settings = std::move(settings);
+  s.prepared = std::move(prepared);
+  s.device = torch::Device(resolveDevice(s.settings.device));
+  // Measured on 2 cores (200 steps of the default clip): everything on one thread (OMP_NUM_THREADS=1
+  // from the start, as preferSingleThreadedMath arranges), 14.9 s; one LibTorch thread over two OpenBLAS threads,
+  // 18.4 s; two of each, 27.8 s. The batches are too small for threads to pay for themselves.
+  torch::set_num_threads(std::max(1, s.settings.threads));
+  if (openblas_set_num_threads) openblas_set_num_threads(std::max(1, s.settings.threads));
+  torch::manual_seed(s.settings.seed);
+  s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
+  const int w = s.prepared.crop.size;
+  s.halfSize = 0.5 * w;
+  for (const PreparedFrame& f : s.prepared.frames) {
+    std::vector<float> pos, metric, proxy, target, valid;
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (f.mask.at(x, y) < 0.5f) continue;
+        pos.push_back((x + 0.5f) / s.halfSize - 1), pos.push_back((y + 0.5f) / s.halfSize - 1);
+        for (int c = 0; c < 4; ++c) metric.push_back(f.metric.at(x, y, c));
+        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - s.prepared.proxyCentreX) / s.halfSize));
+        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - s.prepared.proxyCentreY) / s.halfSize));
+        const bool hasFlow = !f.flow.empty();
+        target.push_back(hasFlow ? (x + 0.5f + f.flow.at(x, y, 0)) / s.halfSize - 1 : 0);
+        target.push_back(hasFlow ? (y + 0.5f + f.flow.at(x, y, 1)) / s.halfSize - 1 : 0);
+        valid.push_back(hasFlow ? f.flowValid.at(x, y) : 0.0f);
+      }
+    const int64_t n = static_cast<int64_t>(valid.size());
+    FrameData d;
+    auto make = [&](std::vector<float>& v, std::vector<int64_t> shape) {
+      return torch::from_blob(v.data(), shape, torch::kFloat32).clone().to(s.device);
+    };
+    d.positions = make(pos, {n, 2});
+    d.metric = make(metric, {n, 4});
+    d.proxy = make(proxy, {n, 2});
+    d.target = make(target, {n, 2});
+    d.valid = make(valid, {n});
+    // The encoder's input: RGB normalised, the proxy in the network's units, and the mask.
+    Image input = Image::make(w, w, uvfit::kEncoderInputs);
+    for (int i = 0; i < w * w; ++i) {
+      const float inside = f.mask.pixels[i] >= 0.5f ? 1.0f : 0.0f;
+      for (int ch = 0; ch < 3; ++ch) input.pixels[6 * i + ch] = (f.colour.pixels[3 * i + ch] - 0.5f) / 0.25f;
+      input.pixels[6 * i + 3] = inside * static_cast<float>((f.proxy.pixels[2 * i] - s.prepared.proxyCentreX) / s.halfSize);
+      input.pixels[6 * i + 4] = inside * static_cast<float>((f.proxy.pixels[2 * i + 1] - s.prepared.proxyCentreY) / s.halfSize);
+      input.pixels[6 * i + 5] = inside;
+    }
+    d.colour = tensorOf(input, s.device).permute({2, 0, 1}).unsqueeze(0).contiguous();
+    s.frames.push_back(std::move(d));
+  }
+  s.net = uvfit::UvNetwork(s.settings, s.generator);
+  s.net->to(s.device);
+  s.optimizer = std::make_unique<torch::optim::Adam>(s.net->parameters(),
+                                                     torch::optim::AdamOptions(s.settings.learningRate));
+}
+
+Trainer::~Trainer() = default;
+
+int Trainer::iteration() const { return state_->iteration; }
+bool Trainer::done() const { return state_->iteration >= state_->settings.iterations; }
+const FitSettings& Trainer::settings() const { return state_->settings; }
+const PreparedClip& Trainer::prepared() const { return state_->prepared; }
+const std::vector<FitStep>& Trainer::trace() const { return state_->trace; }
+
+FitStep Trainer::step() {
+  State& s = *state_;
+  const FitSettings& c = s.settings;
+  const double start = secondsNow();
+  const int frameCount = static_cast<int>(s.frames.size());
+  const int t = static_cast<int>(torch::randint(0, frameCount, {1}, s.generator).item<int64_t>());
+  const FrameData& f = s.frames[t];
+  const auto pick = torch::randint(0, f.positions.size(0), {c.batch}, s.generator, torch::kLong).to(s.device);
+
+  // Learning rate: constant, or a cosine down to 5% after the proxy warm-up.
+  double lr = c.learningRate;
+  if (c.schedule == "cosine" && s.iteration >= c.proxWarmup) {
+    const double progress = double(s.iteration - c.proxWarmup) / std::max(1, c.iterations - c.proxWarmup);
+    lr = c.learningRate * (0.05 + 0.95 * 0.5 * (1 + std::cos(M_PI * std::min(1.0, progress))));
+  }
+  for (auto& group : s.optimizer->param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+
+  const bool warmup = s.iteration < c.proxWarmup;
+  const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
+  const auto metric = f.metric.index_select(0, pick);
+  const auto featureNow = s.net->featureMaps(f.colour);
+  const auto uv = s.net->forward(positions, featureNow);
+  const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
+  auto total = (warmup ? 1.0 : c.weightProx) * prox;
+  FitStep result;
+  result.iteration = s.iteration;
+  result.prox = prox.item<double>();
+  if (!warmup) {
+    const auto J = uvfit::uvJacobian(s.net, positions, uv, featureNow, c.jacobian == "autograd", 1.0 / s.halfSize);
+    const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2), metric.select(1, 3));
+    const auto z = uvfit::orientationLoss(J, s.prepared.orientation);
+    total = total + c.weightGeo * geo + c.weightZ * z;
+    result.geo = geo.item<double>();
+    result.z = z.item<double>();
+    if (c.weightTmp > 0 && t + 1 < frameCount) {
+      const auto valid = f.valid.index_select(0, pick);
+      const auto next = s.net->forward(f.target.index_select(0, pick), s.net->featureMaps(s.frames[t + 1].colour));
+      const auto tmp = uvfit::temporalLoss(uv, next, valid);
+      total = total + c.weightTmp * tmp;
+      result.tmp = tmp.item<double>();
+    }
+  }
+  s.optimizer->zero_grad();
+  total.backward();
+  s.optimizer->step();
+  result.total = total.item<double>();
+  result.pixelsPerSecond = c.batch / std::max(1e-9, secondsNow() - start);
+  ++s.iteration;
+  s.trace.push_back(result);
+
+  if (!warmup) {
+    s.smoothedLoss = s.smoothedLoss < 0 ? result.total : 0.95 * s.smoothedLoss + 0.05 * result.total;
+    if (s.iteration % 25 == 0 && s.smoothedLoss < s.bestLoss) {
+      s.bestLoss = s.smoothedLoss;
+      s.best.clear();
+      for (const auto& p : s.net->parameters()) s.best.push_back(p.detach().clone());
+    }
+  }
+  return result;
+}
+
+void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress) {
+  State& s = *state_;
+  const int first = s.iteration;
+  const double start = secondsNow();
+  while (!done()) {
+    const FitStep r = step();
+    if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty()) saveCheckpoint(checkpoint);
+    if (s.iteration % 10 == 0 || done()) {
+      const double fraction = double(s.iteration) / s.settings.iterations;
+      const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
+      char line[200];
+      std::snprintf(line, sizeof line, "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.0f px/s",
+                    s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate * s.settings.batch);
+      try {
+        reportProgress(progress, fraction, line);
+      } catch (const Cancelled&) {
+        if (!checkpoint.empty()) saveCheckpoint(checkpoint);
+        throw;
+      }
+    }
+  }
+  if (!s.best.empty()) {
+    torch::NoGradGuard guard;
+    auto params = s.net->parameters();
+    for (size_t i = 0; i < params.size(); ++i) params[i].copy_(s.best[i]);
+  }
+  if (!checkpoint.empty()) saveCheckpoint(checkpoint);
+}
+
+void Trainer::saveCheckpoint(const fs::path& path) const {
+  const State& s = *state_;
+  torch::serialize::OutputArchive archive;
+  s.net->save(archive);
+  torch::serialize::OutputArchive optimizer;
+  s.optimizer->save(optimizer);
+  archive.write("optimizer", optimizer);
+  archive.write("iteration", torch::tensor(static_cast<int64_t>(s.iteration)));
+  archive.write("rng", s.generator.get_state());
+  archive.write("best_loss", torch::tensor(s.bestLoss, torch::kFloat64));
+  archive.write("smoothed_loss", torch::tensor(s.smoothedLoss, torch::kFloat64));
+  std::vector<double> trace;
+  for (const auto& r : s.trace) trace.insert(trace.end(), {double(r.iteration), r.total, r.geo, r.prox, r.z, r.tmp, r.pixelsPerSecond});
+  archive.write("trace", torch::tensor(trace, torch::kFloat64));
+  for (size_t i = 0; i < s.best.size(); ++i) archive.write("best_" + std::to_string(i), s.best[i]);
+  archive.write("settings", textTensor(fingerprint(s.settings)));
+  writeAtomically(path, [&](const fs::path& temporary) { archive.save_to(temporary.string()); });
+}
+
+void Trainer::loadCheckpoint(const fs::path& path) {
+  State& s = *state_;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": no checkpoint to resume from");
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path.string(), s.device);
+    torch::Tensor stamp;
+    archive.read("settings", stamp);
+    if (tensorText(stamp) != fingerprint(s.settings))
+      throw Error(path.string() + ": the checkpoint was made with other fit settings (only the number "
+                  "of steps, the device and the threads may change on resuming)");
+    s.net->load(archive);
+    torch::serialize::InputArchive optimizer;
+    archive.read("optimizer", optimizer);
+    s.optimizer->load(optimizer);
+    torch::Tensor iteration, rng, best, smoothed, trace;
+    archive.read("iteration", iteration);
+    archive.read("rng", rng);
+    archive.read("best_loss", best);
+    archive.read("smoothed_loss", smoothed);
+    archive.read("trace", trace);
+    s.iteration = static_cast<int>(iteration.item<int64_t>());
+    s.generator.set_state(rng);
+    s.bestLoss = best.item<double>();
+    s.smoothedLoss = smoothed.item<double>();
+    s.trace.clear();
+    const auto values = trace.contiguous();
+    const double* v = values.data_ptr<double>();
+    for (int64_t k = 0; k + 6 < values.numel(); k += 7)
+      s.trace.push_back({static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
+    s.best.clear();
+    for (size_t i = 0; i < s.net->parameters().size(); ++i) {
+      torch::Tensor p;
+      if (!archive.try_read("best_" + std::to_string(i), p)) break;
+      s.best.push_back(p);
+    }
+  } catch (const c10::Error& e) {
+    throw Error(path.string() + ": not a readable Weft checkpoint (" + e.what_without_backtrace() + ")");
+  }
+}
+
+std::vector<UvMap> Trainer::uvMaps(const Clip& clip) const {
+  const State& s = *state_;
+  torch::NoGradGuard guard;
+  const CropTransform& crop = s.prepared.crop;
+  std::vector<UvMap> maps;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const Image mask = clip.mask(t);
+    std::vector<float> pos;
+    std::vector<int> where;
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x) {
+        if (mask.at(x, y) < 0.5f) continue;
+        pos.push_back(static_cast<float>(((x + 0.5) - crop.x0) * crop.scale / s.halfSize - 1));
+        pos.push_back(static_cast<float>(((y + 0.5) - crop.y0) * crop.scale / s.halfSize - 1));
+        where.push_back(y * mask.width + x);
+      }
+    UvMap map = Image::make(mask.width, mask.height, 4);
+    const int64_t n = static_cast<int64_t>(where.size());
+    if (n > 0) {
+      auto& net = const_cast<uvfit::UvNetwork&>(s.net);
+      const auto features = net->featureMaps(s.frames[t].colour);
+      const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
+      std::vector<torch::Tensor> parts;
+      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), features));
+      const auto uv = torch::cat(parts).to(torch::kCPU).contiguous();
+      const float* g = uv.data_ptr<float>();
+      for (int64_t i = 0; i < n; ++i) {
+        // Normalised -> working pixels -> full-resolution pixels of arc length.
+        map.pixels[4 * where[i]] = static_cast<float>((g[2 * i] * s.halfSize + s.prepared.proxyCentreX) / crop.scale);
+        map.pixels[4 * where[i] + 1] = static_cast<float>((g[2 * i + 1] * s.halfSize + s.prepared.proxyCentreY) / crop.scale);
+        map.pixels[4 * where[i] + 3] = 1;
+      }
+    }
+    maps.push_back(std::move(map));
+  }
+  return maps;
+}
+
+}  // namespace weft

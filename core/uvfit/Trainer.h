@@ -1,0 +1,63 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "common/Progress.h"
+#include "eval/UvMap.h"
+#include "uvfit/FitSettings.h"
+#include "uvfit/PreparedClip.h"
+
+namespace weft {
+
+class Clip;
+
+//! The losses and speed of one training step.
+struct FitStep {
+  int iteration = 0;
+  double total = 0, geo = 0, prox = 0, z = 0, tmp = 0;
+  double pixelsPerSecond = 0;
+};
+
+//! The core training job: owns the network, the optimiser and the prepared clip, runs steps,
+//! reports, checkpoints and resumes. The GUI drives this same object from a worker thread; the
+//! CLI from its main thread. No LibTorch type appears here, so the UI need not include it.
+class Trainer {
+ public:
+  //! Builds the network on the device the settings name; throws weft::Error if it is not there.
+  Trainer(PreparedClip prepared, FitSettings settings);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  //! One optimisation step.
+  FitStep step();
+  int iteration() const;
+  bool done() const;
+  const FitSettings& settings() const;
+  const PreparedClip& prepared() const;
+  //! Every step so far (kept in checkpoints, so a resumed run continues the same trace).
+  const std::vector<FitStep>& trace() const;
+
+  //! Runs to the end, reporting to the sink (fraction, losses, pixels/s, ETA) and writing a
+  //! checkpoint every settings().checkpointEvery steps and when asked to stop (then rethrows
+  //! Cancelled). The best state by the training loss is restored at the end.
+  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress);
+
+  //! Writes model, optimiser, step count, random-number state and trace, atomically.
+  void saveCheckpoint(const std::filesystem::path& path) const;
+  //! Restores all of it; throws weft::Error naming the file if it was made with other settings
+  //! (the number of steps, the device and the thread count may differ).
+  void loadCheckpoint(const std::filesystem::path& path);
+
+  //! The UV maps of every frame at the clip's full resolution, queried from the network at
+  //! full-resolution pixel centres (not upsampled), in full-resolution pixels of arc length.
+  std::vector<UvMap> uvMaps(const Clip& clip) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace weft

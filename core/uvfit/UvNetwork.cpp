@@ -1,0 +1,77 @@
+#include "uvfit/UvNetwork.h"
+
+#include <cmath>
+
+namespace weft::uvfit {
+
+UvNetworkImpl::UvNetworkImpl(const FitSettings& s, torch::Generator& generator) {
+  frequencies = register_buffer(
+      "frequencies", torch::randn({2, s.fourierFeatures}, generator, torch::kFloat32) * s.fourierSigma);
+  channels = s.featureChannels;
+  if (channels > 0) {
+    encoder = register_module(
+        "encoder", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(kEncoderInputs, 16, 3).padding(1)),
+                                         torch::nn::SiLU(),
+                                         torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 16, 3).padding(1)),
+                                         torch::nn::SiLU(),
+                                         torch::nn::Conv2d(torch::nn::Conv2dOptions(16, channels, 3).padding(1))));
+  }
+  torch::nn::Sequential layers;
+  int in = 2 * s.fourierFeatures + channels;
+  for (int l = 0; l < s.layers - 1; ++l) {
+    layers->push_back(torch::nn::Linear(in, s.width));
+    if (s.activation == "relu") layers->push_back(torch::nn::ReLU());
+    else layers->push_back(torch::nn::SiLU());
+    in = s.width;
+  }
+  layers->push_back(torch::nn::Linear(in, 2));
+  mlp = register_module("mlp", layers);
+}
+
+torch::Tensor UvNetworkImpl::featureMaps(const torch::Tensor& colour) {
+  if (channels == 0) return {};
+  // Features vary slowly over the garment: a half-resolution map keeps the encoder cheap.
+  const auto small = torch::nn::functional::avg_pool2d(colour, torch::nn::functional::AvgPool2dFuncOptions(2));
+  return encoder->forward(small);
+}
+
+namespace {
+// Bilinear sampling of (1, C, H, W) at normalised positions (B, 2) (align_corners = false,
+// clamped at the border), written with plain tensor ops so that autograd can differentiate it
+// twice: LibTorch 1.13's grid_sample has no second derivative, and the Jacobian needs one.
+torch::Tensor bilinear(const torch::Tensor& map, const torch::Tensor& positions) {
+  const int64_t C = map.size(1), H = map.size(2), W = map.size(3);
+  const auto px = ((positions.select(1, 0) + 1) * (0.5 * W) - 0.5).clamp(0, W - 1);
+  const auto py = ((positions.select(1, 1) + 1) * (0.5 * H) - 0.5).clamp(0, H - 1);
+  const auto x0 = px.detach().floor().clamp(0, W - 2), y0 = py.detach().floor().clamp(0, H - 2);
+  const auto ax = (px - x0).unsqueeze(1), ay = (py - y0).unsqueeze(1);
+  const auto flat = map.view({C, H * W}).t();  // (H*W, C)
+  auto at = [&](const torch::Tensor& x, const torch::Tensor& y) {
+    return flat.index_select(0, (y * W + x).to(torch::kLong));
+  };
+  return at(x0, y0) * (1 - ax) * (1 - ay) + at(x0 + 1, y0) * ax * (1 - ay) + at(x0, y0 + 1) * (1 - ax) * ay +
+         at(x0 + 1, y0 + 1) * ax * ay;
+}
+}  // namespace
+
+torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const torch::Tensor& featureMap) {
+  const auto phase = torch::matmul(positions, frequencies) * (2 * M_PI);
+  std::vector<torch::Tensor> inputs{torch::sin(phase), torch::cos(phase)};
+  if (featureMap.defined()) inputs.push_back(bilinear(featureMap, positions));  // J includes df/dx
+  return mlp->forward(torch::cat(inputs, 1));
+}
+
+torch::Tensor uvJacobian(UvNetwork& net, const torch::Tensor& positions, const torch::Tensor& uv,
+                         const torch::Tensor& featureMap, bool autograd, double step) {
+  if (autograd) {
+    const auto du = torch::autograd::grad({uv.select(1, 0).sum()}, {positions}, {}, true, true)[0];
+    const auto dv = torch::autograd::grad({uv.select(1, 1).sum()}, {positions}, {}, true, true)[0];
+    return torch::stack({du, dv}, 1);  // (B, 2 outputs, 2 inputs)
+  }
+  const auto ex = torch::tensor({step, 0.0}, positions.options()), ey = torch::tensor({0.0, step}, positions.options());
+  const auto dx = (net->forward(positions + ex, featureMap) - uv) / step;
+  const auto dy = (net->forward(positions + ey, featureMap) - uv) / step;
+  return torch::stack({dx, dy}, 2);
+}
+
+}  // namespace weft::uvfit

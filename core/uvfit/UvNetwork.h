@@ -1,0 +1,42 @@
+#pragma once
+
+// The texture map g(x, f_x) of METHOD.md as a LibTorch module. Internal to core/uvfit.
+
+#include <torch/torch.h>
+
+#include "uvfit/FitSettings.h"
+
+namespace weft::uvfit {
+
+//! Channels of an encoder input: normalised RGB, proxy u and v (normalised), garment mask.
+constexpr int kEncoderInputs = 6;
+
+//! Fourier features of the pixel coordinate (R^2 -> R^2F), an MLP, output (u, v); for video a
+//! small convolutional encoder gives each pixel of each frame a feature f_x that the MLP also
+//! reads, so one network serves all frames. The encoder reads the frame (normalised RGB) and the
+//! frame's proxy UV: the proxy is attached to the body and moves with it, which is what lets the
+//! features follow the cloth from frame to frame. Coordinates are normalised to [-1, 1] over the
+//! working grid (pixel centres as grid_sample places them with align_corners = false), and so is
+//! the output: J = dg/dx is then the same in working pixels.
+struct UvNetworkImpl : torch::nn::Module {
+  UvNetworkImpl(const FitSettings& settings, torch::Generator& generator);
+
+  //! Per-pixel features of frames (N, kEncoderInputs, H, W) -> (N, C, H/2, W/2); undefined
+  //! without features.
+  torch::Tensor featureMaps(const torch::Tensor& colour);
+  //! g at normalised positions (B, 2) of one frame whose feature map is (1, C, H, W) (or undefined).
+  torch::Tensor forward(const torch::Tensor& positions, const torch::Tensor& featureMap);
+
+  torch::Tensor frequencies;  // (2, F), fixed
+  torch::nn::Sequential mlp{nullptr};
+  torch::nn::Sequential encoder{nullptr};
+  int channels = 0;
+};
+TORCH_MODULE(UvNetwork);
+
+//! J = dg/dx, (B, 2, 2), of the total map x -> g(x, f(x)), by a second backward pass (autograd)
+//! or by forward differences of one working pixel. `positions` must require grad for autograd.
+torch::Tensor uvJacobian(UvNetwork& net, const torch::Tensor& positions, const torch::Tensor& uv,
+                         const torch::Tensor& featureMap, bool autograd, double step);
+
+}  // namespace weft::uvfit

@@ -1,0 +1,211 @@
+#include "uvfit/Trainer.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "eval/Evaluator.h"
+#include "io/ImageIO.h"
+#include "synth/SynthJob.h"
+#include "uvfit/FitJob.h"
+
+using namespace weft;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A short clip and small, quick settings shared by the tests of this file.
+class TrainerTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    SynthSettings s;
+    s.preset = "skirt";
+    s.frames = 2;
+    s.size = 96;
+    s.seed = 11;
+    runSynth(s, dir_->path() / "clip", nullptr);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static FitSettings quick() {
+    FitSettings s = FitSettings::named("preview");
+    s.workingSize = 64;
+    s.batch = 256;
+    s.iterations = 60;
+    s.proxWarmup = 10;
+    s.checkpointEvery = 10;
+    return s;
+  }
+  static Clip clip() { return Clip::open(dir_->path() / "clip"); }
+  static PreparedClip prepared(const FitSettings& s) {
+    return PreparedClip::prepare(clip(), s, dir_->path() / "cache", nullptr);
+  }
+  static test::TempDir* dir_;
+};
+
+test::TempDir* TrainerTest::dir_ = nullptr;
+
+void expectSameTrace(const std::vector<FitStep>& a, const std::vector<FitStep>& b, int from) {
+  ASSERT_GE(a.size(), b.size());
+  for (size_t i = static_cast<size_t>(from); i < b.size(); ++i) {
+    EXPECT_EQ(a[i].iteration, b[i].iteration);
+    EXPECT_DOUBLE_EQ(a[i].total, b[i].total) << "step " << i;
+  }
+}
+
+}  // namespace
+
+TEST_F(TrainerTest, PreparationReportsWhatItFound) {
+  const PreparedClip p = prepared(quick());
+  EXPECT_EQ(p.frames.size(), 2u);
+  EXPECT_EQ(p.crop.size, 64);
+  EXPECT_GT(p.report.garmentPixels, 1000u);
+  EXPECT_EQ(p.report.proxySource, "densepose");
+  EXPECT_TRUE(p.report.flowSource == "DIS" || p.report.flowSource == "cache");
+  EXPECT_FALSE(p.frames[0].flow.empty());
+  EXPECT_TRUE(p.frames[1].flow.empty());
+  EXPECT_GT(p.report.proxyScale, 0.2);
+}
+
+TEST_F(TrainerTest, LossesFallAndTheSeedMakesItRepeatable) {
+  FitSettings s = quick();
+  Trainer a(prepared(s), s), b(prepared(s), s);
+  for (int k = 0; k < 40; ++k) {
+    a.step();
+    b.step();
+  }
+  expectSameTrace(a.trace(), b.trace(), 0);
+  EXPECT_LT(a.trace().back().prox, a.trace().front().prox);
+}
+
+TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
+  FitSettings s = quick();
+  s.device = "cuda:7";
+  EXPECT_THROW(Trainer(prepared(s), s), Error);
+  s.device = "cpu";
+  EXPECT_NO_THROW(Trainer(prepared(s), s));
+}
+
+TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
+  test::TempDir out;
+  FitSettings s = quick();
+  Trainer full(prepared(s), s);
+  for (int k = 0; k < 30; ++k) full.step();
+  full.saveCheckpoint(out / "c.pt");
+  for (int k = 0; k < 30; ++k) full.step();
+  Trainer resumed(prepared(s), s);
+  resumed.loadCheckpoint(out / "c.pt");
+  EXPECT_EQ(resumed.iteration(), 30);
+  while (resumed.iteration() < 60) resumed.step();
+  expectSameTrace(full.trace(), resumed.trace(), 30);
+
+  FitSettings longer = s;  // training for longer is what --resume --iters is for
+  longer.iterations = 200;
+  Trainer extended(prepared(longer), longer);
+  EXPECT_NO_THROW(extended.loadCheckpoint(out / "c.pt"));
+  FitSettings other = s;
+  other.width = 32;
+  Trainer mismatched(prepared(other), other);
+  EXPECT_THROW(mismatched.loadCheckpoint(out / "c.pt"), Error);
+  writeTextAtomically(out / "junk.pt", "not a checkpoint");
+  EXPECT_THROW(resumed.loadCheckpoint(out / "junk.pt"), Error);
+}
+
+// A fit in a child process (weft-cli fit), killed with SIGKILL after it wrote a checkpoint, then
+// resumed here: the resumed losses are those of an uninterrupted run from that checkpoint on.
+TEST_F(TrainerTest, AKilledFitResumesFromItsLastCheckpoint) {
+  test::TempDir out;
+  FitSettings s = quick();
+  s.iterations = 400;  // long enough to be killed in the middle
+  writeTextAtomically(out / "settings.json", nlohmann::json(s).dump());
+  const fs::path result = out / "result";
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string clipPath = (dir_->path() / "clip").string(), resultPath = result.string(),
+                      settingsPath = (out / "settings.json").string();
+    execl(WEFT_CLI_PATH, WEFT_CLI_PATH, "fit", clipPath.c_str(), "--out", resultPath.c_str(), "--settings",
+          settingsPath.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(result / "checkpoint.pt") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the fit ended before it could be killed";
+  ASSERT_TRUE(fs::exists(result / "checkpoint.pt"));
+
+  const PreparedClip p = PreparedClip::prepare(clip(), s, result / "cache", nullptr);
+  Trainer resumed(p, s);
+  resumed.loadCheckpoint(result / "checkpoint.pt");
+  const int from = resumed.iteration();
+  ASSERT_GT(from, 0);
+  ASSERT_LT(from, s.iterations);
+  Trainer uninterrupted(p, s);
+  while (uninterrupted.iteration() < from + 20) uninterrupted.step();
+  while (resumed.iteration() < from + 20) resumed.step();
+  expectSameTrace(uninterrupted.trace(), resumed.trace(), from);
+}
+
+TEST_F(TrainerTest, TheFitWritesFullResolutionMapsAndReports) {
+  test::TempDir out;
+  FitSettings s = quick();
+  runFit(clip(), s, out.path(), false, nullptr);
+  const Clip c = clip();
+  const auto maps = readUvMaps(out / "uv", c);
+  EXPECT_EQ(maps[0].width, 96);
+  EXPECT_EQ(readImage(out / "quality/000000.exr").channels, 2);
+  EXPECT_TRUE(fs::exists(out / "checkpoint.pt"));
+  EXPECT_EQ(nlohmann::json::parse(readTextFile(out / "settings.json")).get<FitSettings>(), s);
+  EXPECT_NE(readTextFile(out / "losses.csv").find("iteration,total,geo"), std::string::npos);
+  const auto report = nlohmann::json::parse(readTextFile(out / "report.json"));
+  EXPECT_EQ(report.at("iterations").get<int>(), 60);
+  EXPECT_TRUE(std::isfinite(evaluate(maps, c, "fit", nullptr).uvErrorCm));
+}
+
+TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
+  test::TempDir bad;
+  fs::copy(dir_->path() / "clip", bad.path(), fs::copy_options::recursive);
+  fs::remove_all(bad / "normals");
+  EXPECT_THROW(PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr), Error);
+  fs::copy(dir_->path() / "clip/normals", bad / "normals", fs::copy_options::recursive);
+  for (const auto& entry : fs::directory_iterator(bad / "masks")) {
+    Image empty = readImage(entry.path());
+    std::fill(empty.pixels.begin(), empty.pixels.end(), 0.0f);
+    writeImage(entry.path(), empty);
+  }
+  try {
+    PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no garment pixels"), std::string::npos);
+  }
+}
+
+TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
+  test::TempDir bad;
+  fs::copy(dir_->path() / "clip", bad.path(), fs::copy_options::recursive);
+  for (const auto& entry : fs::directory_iterator(bad / "normals")) {
+    Image n = readImage(entry.path());
+    for (size_t p = 0; p < n.pixels.size(); p += 3) n.pixels[p] = 1, n.pixels[p + 1] = 0, n.pixels[p + 2] = 0;
+    writeImage(entry.path(), n);
+  }
+  try {
+    PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("edge-on"), std::string::npos);
+  }
+}
