@@ -60,7 +60,7 @@ set_tests_properties(cli.eval PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_sheet
 add_test(NAME cli.eval_without_truth COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_SOURCE_DIR}/tests)
 set_tests_properties(cli.eval_without_truth PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.fit COMMAND ${CLI} fit ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --preset preview --iters 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-fit)
-set_tests_properties(cli.fit PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet PASS_REGULAR_EXPRESSION "step 20/20.*wrote")
+set_tests_properties(cli.fit PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet PASS_REGULAR_EXPRESSION "100.0%  wrote .*cli-fit")
 add_test(NAME cli.fit_unknown_device COMMAND ${CLI} fit ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --device cuda:9 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-fit-bad)
 set_tests_properties(cli.fit_unknown_device PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet
   PASS_REGULAR_EXPRESSION "'cuda:9' is not available")
