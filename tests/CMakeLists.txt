@@ -71,6 +71,7 @@ set_tests_properties(cli.info_missing_clip PROPERTIES LABELS cli
 if(WEFT_BUILD_GUI)
   add_executable(weft_ui_tests ui/MainWindowTest.cpp)
   target_link_libraries(weft_ui_tests PRIVATE weft_ui weft_test_support Qt6::Test)
+  set_target_properties(weft_ui_tests PROPERTIES AUTOMOC ON)
   target_compile_options(weft_ui_tests PRIVATE ${WEFT_WARNINGS})
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
   set_tests_properties(ui.main_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -7,3 +7,4 @@ add_library(weft_ui STATIC
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)
 target_compile_options(weft_ui PRIVATE ${WEFT_WARNINGS})
+set_target_properties(weft_ui PROPERTIES AUTOMOC ON)
