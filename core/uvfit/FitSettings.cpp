@@ -20,7 +20,6 @@ void fields(S& s, F&& f) {
   f("width", s.width);
   f("activation", s.activation);
   f("feature_channels", s.featureChannels);
-  f("backbone", s.backbone);
   f("weight_geo", s.weightGeo);
   f("weight_prox", s.weightProx);
   f("weight_z", s.weightZ);

@@ -22,7 +22,6 @@ struct FitSettings {
   int width = 128;
   std::string activation = "silu";  //!< silu or relu
   int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
-  std::string backbone;             //!< a TorchScript feature extractor instead of the encoder
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
   double weightProx = 0.2;
