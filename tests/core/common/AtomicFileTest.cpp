@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ExpectError.h"
 #include "TempDir.h"
 #include "common/Error.h"
 
@@ -29,10 +30,5 @@ TEST(AtomicFile, AFailedWriteKeepsThePreviousVersion) {
 }
 
 TEST(AtomicFile, ReadingAMissingFileNamesIt) {
-  try {
-    readTextFile("/nonexistent/weft.txt");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/weft.txt"), std::string::npos);
-  }
+  test::expectError([] { readTextFile("/nonexistent/weft.txt"); }, "/nonexistent/weft.txt");
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "ExpectError.h"
 #include "common/Error.h"
 
 using namespace weft;
@@ -18,11 +19,6 @@ TEST(Device, TheCpuIsAlwaysThereAndAutoPicksAnAvailableDevice) {
 }
 
 TEST(Device, AnUnavailableDeviceIsNamed) {
-  try {
-    resolveDevice("cuda:99");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'cuda:99' is not available"), std::string::npos);
-  }
+  test::expectError([] { resolveDevice("cuda:99"); }, "'cuda:99' is not available");
   EXPECT_THROW(resolveDevice("tpu"), Error);
 }

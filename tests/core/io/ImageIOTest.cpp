@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "ExpectError.h"
 #include "TempDir.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -90,12 +91,7 @@ TEST(ImageIO, PngOfFloatImageBecomesSixteenBit) {
 }
 
 TEST(ImageIO, MissingFileIsNamed) {
-  try {
-    readImage("/nonexistent/frame.png");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/frame.png: file not found"), std::string::npos);
-  }
+  test::expectError([] { readImage("/nonexistent/frame.png"); }, "/nonexistent/frame.png: file not found");
 }
 
 TEST(ImageIO, UnreadableFileIsNamed) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "ExpectError.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
@@ -186,12 +187,8 @@ TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
     std::fill(empty.pixels.begin(), empty.pixels.end(), 0.0f);
     writeImage(entry.path(), empty);
   }
-  try {
-    PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no garment pixels"), std::string::npos);
-  }
+  test::expectError([&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+                    "no garment pixels");
 }
 
 TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
@@ -202,10 +199,6 @@ TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
     for (size_t p = 0; p < n.pixels.size(); p += 3) n.pixels[p] = 1, n.pixels[p + 1] = 0, n.pixels[p + 2] = 0;
     writeImage(entry.path(), n);
   }
-  try {
-    PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("edge-on"), std::string::npos);
-  }
+  test::expectError([&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+                    "edge-on");
 }
