@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "common/Error.h"
 #include "io/FlowIO.h"
@@ -30,6 +31,12 @@ const std::vector<ClipLayer>& allClipLayers() {
                                              ClipLayer::DensePose,   ClipLayer::FlowForward,
                                              ClipLayer::FlowBackward, ClipLayer::Holdout};
   return layers;
+}
+
+std::string frameFileName(int number, const std::string& extension) {
+  char digits[16];
+  std::snprintf(digits, sizeof digits, "%06d", number);
+  return digits + extension;
 }
 
 std::map<int, fs::path> numberedImageFiles(const fs::path& folder, const std::string& extension) {

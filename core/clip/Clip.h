@@ -87,6 +87,9 @@ class Clip {
   int height_ = 0;
 };
 
+//! The file name the clip format gives frame number `number`: "000012" + extension.
+std::string frameFileName(int number, const std::string& extension);
+
 //! The numbered image files in a folder, by the number their name ends with ("000012.png" -> 12).
 std::map<int, std::filesystem::path> numberedImageFiles(const std::filesystem::path& folder,
                                                         const std::string& extension = "");

@@ -29,12 +29,6 @@ namespace {
 constexpr int kApThresholds = 15;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string numbered(const fs::path& folder, int number, const char* extension) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%06d%s", number, extension);
-  return (folder / name).string();
-}
-
 bool scored(const UvMap& truth, const UvMap& prediction, int x, int y) {
   return truth.at(x, y, 3) > 0.5f && prediction.at(x, y, 3) > 0.5f;
 }
@@ -280,8 +274,8 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, cons
     if (std::isfinite(f.geometric)) geoSum += f.geometric, ++geoCount;
     f.temporalPx = kNaN;
     if (i + 1 < n) {
-      const Image flow = readFlow(numbered(gt / "flow/fwd", clip.frameNumber(i), ".flo"));
-      const Image occluded = readImage(numbered(gt / "occlusion/fwd", clip.frameNumber(i), ".png"));
+      const Image flow = readFlow(gt / "flow/fwd" / frameFileName(clip.frameNumber(i), ".flo"));
+      const Image occluded = readImage(gt / "occlusion/fwd" / frameFileName(clip.frameNumber(i), ".png"));
       f.temporalPx = temporalError(prediction[i], prediction[i + 1], flow, occluded, mask);
       if (std::isfinite(f.temporalPx)) tmpSum += f.temporalPx, ++tmpCount;
     }

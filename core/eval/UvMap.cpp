@@ -13,12 +13,6 @@ namespace fs = std::filesystem;
 namespace weft {
 
 namespace {
-fs::path mapPath(const fs::path& folder, int number) {
-  char name[24];
-  std::snprintf(name, sizeof name, "%06d.exr", number);
-  return folder / name;
-}
-
 bool usable(const UvMap& uv, int x, int y, float chart) {
   return x >= 0 && y >= 0 && x < uv.width && y < uv.height && uv.at(x, y, 3) > 0.5f &&
          uv.at(x, y, 2) == chart;
@@ -28,7 +22,7 @@ bool usable(const UvMap& uv, int x, int y, float chart) {
 std::vector<UvMap> readUvMaps(const fs::path& folder, const Clip& clip) {
   std::vector<UvMap> maps;
   for (int i = 0; i < clip.frameCount(); ++i) {
-    const fs::path path = mapPath(folder, clip.frameNumber(i));
+    const fs::path path = folder / frameFileName(clip.frameNumber(i), ".exr");
     UvMap map = readImage(path);
     if (map.width != clip.width() || map.height != clip.height())
       throw Error(path.string() + ": is " + std::to_string(map.width) + "x" +
@@ -52,7 +46,7 @@ std::vector<UvMap> readUvMaps(const fs::path& folder, const Clip& clip) {
 
 void writeUvMaps(const fs::path& folder, const Clip& clip, const std::vector<UvMap>& maps) {
   for (int i = 0; i < clip.frameCount(); ++i)
-    writeImage(mapPath(folder, clip.frameNumber(i)), maps.at(i), PixelType::Float);
+    writeImage(folder / frameFileName(clip.frameNumber(i), ".exr"), maps.at(i), PixelType::Float);
 }
 
 std::vector<UvMap> identityUvMaps(const Clip& clip) {

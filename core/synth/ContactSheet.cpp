@@ -21,9 +21,7 @@ void writeContactSheet(const fs::path& clipFolder, const fs::path& png, float gr
   for (int r = 0; r < rows; ++r) {
     const int i = rows == 1 ? 0 : r * (n - 1) / (rows - 1);
     const Image frame = clip.frame(i), normals = clip.normals(i);
-    char name[16];
-    std::snprintf(name, sizeof name, "%06d.exr", clip.frameNumber(i));
-    const Image uv = readImage(clipFolder / "gt/uv" / name);
+    const Image uv = readImage(clipFolder / "gt/uv" / frameFileName(clip.frameNumber(i), ".exr"));
     float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
     for (int p = 0; p < w * h; ++p)
       if (uv.pixels[4 * p + 3] > 0)

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "clip/Clip.h"
 #include "clip/ClipSettings.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
@@ -131,12 +132,6 @@ void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth, const 
       }
       occluded.at(x, y) = visible ? 0.0f : 1.0f;
     }
-}
-
-std::string frameName(int i) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%06d", i);
-  return name;
 }
 
 void validate(const SynthSettings& s) {
@@ -269,7 +264,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
         for (int c = 0; c < 3; ++c) frame.at(x, y, c) = colour[c];
       }
     colors->convert(frame, colors->linearSpace(), "sRGB");
-    const std::string name = frameName(f);
+    const std::string name = frameFileName(f, "");
     writeImage(out / "frames" / (name + ".png"), frame, PixelType::UInt8);
     writeImage(out / "masks" / (name + ".png"), mask);
     writeImage(out / "normals" / (name + ".exr"), normalMap, PixelType::Float);

@@ -78,9 +78,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   const std::vector<UvMap> maps = trainer.uvMaps(clip);
   writeUvMaps(result / "uv", clip, maps);
   for (int t = 0; t < clip.frameCount(); ++t) {
-    char name[24];
-    std::snprintf(name, sizeof name, "%06d.exr", clip.frameNumber(t));
-    writeImage(result / "quality" / name, qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ),
+    writeImage(result / "quality" / frameFileName(clip.frameNumber(t), ".exr"), qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ),
                PixelType::Half);
   }
   std::ostringstream csv;
