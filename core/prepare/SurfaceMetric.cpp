@@ -1,5 +1,6 @@
 #include "prepare/SurfaceMetric.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace weft {
@@ -40,6 +41,39 @@ Image surfaceMetric(const Image& normals, const NormalConvention& convention, co
       metric.at(x, y, 2) = 1 + n[1] * n[1] / nz2;
       metric.at(x, y, 3) = 1;
     }
+  return metric;
+}
+
+Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
+                           double minNormalZ, NormalCounts* counts) {
+  NormalCounts found;
+  const auto sign = convention.toImageFrame();
+  Image metric = Image::make(mask.width, mask.height, 4);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      double n[3];
+      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (len < 1e-6) continue;
+      for (double& c : n) c /= len;
+      ++found.pixels;
+      if (n[2] < 0) ++found.facingAway;
+      double nz = std::abs(n[2]);
+      if (nz < minNormalZ) {
+        ++found.clamped;
+        nz = minNormalZ;
+      }
+      const double nz2 = nz * nz;
+      metric.at(x, y, 0) = static_cast<float>(1 + n[0] * n[0] / nz2);
+      metric.at(x, y, 1) = static_cast<float>(n[0] * n[1] / nz2);
+      metric.at(x, y, 2) = static_cast<float>(1 + n[1] * n[1] / nz2);
+      // Fades from 1 at |n_z| = 2 x the clamp to 0 at the clamp: edge-on pixels, whose E and G
+      // are mostly error, do not get to dominate a loss that is quartic in J.
+      const double fade = std::clamp((std::abs(n[2]) - minNormalZ) / minNormalZ, 0.0, 1.0);
+      metric.at(x, y, 3) = static_cast<float>(fade * fade);
+    }
+  if (counts) *counts = found;
   return metric;
 }
 

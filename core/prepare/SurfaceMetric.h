@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+
 #include "clip/ClipSettings.h"
 #include "io/Image.h"
 
@@ -20,5 +22,18 @@ constexpr float kCreaseCos = 0.94f;
 //! (x right, y down). Channels: E, F, G, weight (1 where usable, 0 where masked out, edge-on or
 //! on a crease).
 Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask);
+
+//! What clampedSurfaceMetric saw among the garment's normals.
+struct NormalCounts {
+  size_t pixels = 0;      //!< garment pixels with a usable normal
+  size_t clamped = 0;     //!< of those, |n_z| below the clamp
+  size_t facingAway = 0;  //!< of those, n_z < 0: folds the method cannot represent
+};
+
+//! The metric the trainer fits: E, F, G with |n_z| clamped at `minNormalZ` instead of left out,
+//! and a weight that fades from 1 at twice the clamp to 0 at the clamp, so that edge-on pixels,
+//! whose E and G are mostly error, cannot dominate a loss that is quartic in the Jacobian.
+Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
+                           double minNormalZ, NormalCounts* counts = nullptr);
 
 }  // namespace weft

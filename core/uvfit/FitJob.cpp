@@ -11,6 +11,7 @@
 #include "common/Error.h"
 #include "eval/UvMap.h"
 #include "io/ImageIO.h"
+#include "prepare/SurfaceMetric.h"
 #include "uvfit/Trainer.h"
 
 namespace fs = std::filesystem;
@@ -25,21 +26,15 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
                  double minNormalZ) {
   const UvMap& uv = maps[t];
   Image quality = Image::make(uv.width, uv.height, 2);
-  const Image normals = clip.normals(t);
-  const auto sign = clip.settings().normals.toImageFrame();
+  const Image metric = clampedSurfaceMetric(clip.normals(t), clip.settings().normals, clip.mask(t), minNormalZ);
   const float maxStep = seamStep(uv);
   const CropTransform& crop = p.crop;
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       float J[4];
-      if (uv.at(x, y, 3) < 0.5f || !uvJacobian(uv, x, y, maxStep, J)) continue;
-      double n[3];
-      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
-      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (len < 1e-6) continue;
-      const double nz = std::max(std::abs(n[2] / len), minNormalZ), nz2 = nz * nz;
-      const double E = 1 + n[0] * n[0] / (len * len * nz2), F = n[0] * n[1] / (len * len * nz2),
-                   G = 1 + n[1] * n[1] / (len * len * nz2);
+      // E >= 1 wherever the metric is defined; 0 means no usable normal here.
+      if (uv.at(x, y, 3) < 0.5f || metric.at(x, y, 0) == 0 || !uvJacobian(uv, x, y, maxStep, J)) continue;
+      const double E = metric.at(x, y, 0), F = metric.at(x, y, 1), G = metric.at(x, y, 2);
       const double r1 = J[0] * J[0] + J[2] * J[2] - E, r2 = J[1] * J[1] + J[3] * J[3] - G,
                    r3 = J[0] * J[1] + J[2] * J[3] - F;
       quality.at(x, y, 0) = static_cast<float>(std::sqrt(r1 * r1 + r2 * r2 + r3 * r3));

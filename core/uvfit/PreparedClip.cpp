@@ -14,6 +14,7 @@
 #include "eval/UvMap.h"
 #include "io/FlowIO.h"
 #include "prepare/DensePoseProxy.h"
+#include "prepare/SurfaceMetric.h"
 
 namespace fs = std::filesystem;
 
@@ -67,38 +68,6 @@ CropTransform cropFor(const Clip& clip, const FitSettings& s, std::vector<Image>
   crop.x0 = 0.5 * (x0 + x1 + 1) - 0.5 * side;
   crop.y0 = 0.5 * (y0 + y1 + 1) - 0.5 * side;
   return crop;
-}
-
-// E, F, G from normals in the image frame, |n_z| clamped; the weight fades towards silhouettes.
-Image trainingMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
-                     double minNormalZ, PrepareReport& report) {
-  const auto sign = convention.toImageFrame();
-  Image metric = Image::make(mask.width, mask.height, 4);
-  for (int y = 0; y < mask.height; ++y)
-    for (int x = 0; x < mask.width; ++x) {
-      if (mask.at(x, y) < 0.5f) continue;
-      double n[3];
-      for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
-      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (len < 1e-6) continue;
-      for (double& c : n) c /= len;
-      ++report.garmentPixels;
-      if (n[2] < 0) ++report.facingAway;
-      double nz = std::abs(n[2]);
-      if (nz < minNormalZ) {
-        ++report.clampedNormals;
-        nz = minNormalZ;
-      }
-      const double nz2 = nz * nz;
-      metric.at(x, y, 0) = static_cast<float>(1 + n[0] * n[0] / nz2);
-      metric.at(x, y, 1) = static_cast<float>(n[0] * n[1] / nz2);
-      metric.at(x, y, 2) = static_cast<float>(1 + n[1] * n[1] / nz2);
-      // Fades from 1 at |n_z| = 2 x the clamp to 0 at the clamp: edge-on pixels, whose E and G
-      // are mostly error, do not get to dominate a loss that is quartic in J.
-      const double fade = std::clamp((std::abs(n[2]) - minNormalZ) / minNormalZ, 0.0, 1.0);
-      metric.at(x, y, 3) = static_cast<float>(fade * fade);
-    }
-  return metric;
 }
 
 cv::Mat grey8(const Image& colour) {
@@ -244,8 +213,12 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
     f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
     f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
-    f.metric = trainingMetric(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR), clip.settings().normals,
-                              f.mask, s.minNormalZ, p.report);
+    NormalCounts counts;
+    f.metric = clampedSurfaceMetric(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR),
+                                    clip.settings().normals, f.mask, s.minNormalZ, &counts);
+    p.report.garmentPixels += counts.pixels;
+    p.report.clampedNormals += counts.clamped;
+    p.report.facingAway += counts.facingAway;
     p.frames.push_back(std::move(f));
   }
   if (p.report.garmentPixels == 0)
