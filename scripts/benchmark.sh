@@ -1,7 +1,21 @@
 #!/usr/bin/env bash
 # Runs the benchmark programs and refreshes docs/benchmarks.md (and the pictures in docs/images).
+# The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
+# single-threaded halves side by side. Pass "baselines" or "fit" to run only one of the two.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --no-run
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-build/bin/weft-bench-baselines --docs docs --commit "$commit" "$@"
+which=${1:-all}
+if [ "$which" = all ] || [ "$which" = baselines ]; then
+  build/bin/weft-bench-baselines --docs docs --commit "$commit"
+fi
+if [ "$which" = all ] || [ "$which" = fit ]; then
+  work=${WEFT_BENCH_WORK:-/tmp/weft-bench-fit}
+  rm -rf "$work/rows"
+  build/bin/weft-bench-fit --work "$work" --make-clips
+  build/bin/weft-bench-fit --work "$work" --part 1/2 &
+  build/bin/weft-bench-fit --work "$work" --part 2/2
+  wait
+  build/bin/weft-bench-fit --work "$work" --collect --docs docs --commit "$commit"
+fi

@@ -35,7 +35,8 @@ commands:
                             inconsistent (exit status 1 when there are problems)
   preview CLIP --out OUT    the frames with a layer blended over them, to a video (.mp4, .mov,
                             .mkv, .avi) or an image sequence pattern (out/frame.####.png)
-      --layer mask|normals|none   layer to blend (default mask)
+      --layer mask|normals|uv-grid|none   layer to blend (default mask)
+      --uv RESULT                 for uv-grid: a fit or baseline result (its uv/ folder)
       --opacity A                 of the layer, 0-1 (default 0.5)
       --frames A-B                frame indices to write (default all)
       --start N                   number of the first file of a sequence (default 1001)
@@ -92,13 +93,14 @@ int runInfo(const cli::Arguments& args) {
 }
 
 int runPreview(const cli::Arguments& args) {
-  args.requireKnown({"ocio", "out", "layer", "opacity", "frames", "start"});
+  args.requireKnown({"ocio", "out", "layer", "uv", "opacity", "frames", "start"});
   const Clip clip = Clip::open(requireClip(args, "preview"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   PreviewSettings settings;
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("preview needs --out (a video or a #### pattern)");
   settings.layer = args.value("layer", settings.layer);
+  if (const auto result = args.value("uv")) settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
   settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
   if (const auto range = args.value("frames")) {

@@ -19,8 +19,12 @@ namespace {
 constexpr int kParts = 25;
 constexpr double kMinPartShare = 0.01;  // parts covering less of the garment are noise
 constexpr double kInpaintRadius = 5.0;
-constexpr double kSmoothingSigma = 3.0;       // pixels, over the DensePose chart
-constexpr double kExtrapolationSigma = 4.0;  // pixels, over what Telea extrapolated
+constexpr int kFoldRepairPasses = 30;
+// Smoothing widths as shares of the frame's larger side: DensePose's 8-bit U, V quantise each part
+// into steps whose size in pixels grows with the resolution (measured: 4% removed the T-shirt's
+// sleeve wiggles at 256 px, where 3 px left an L_geo of 24).
+constexpr double kSmoothingShare = 0.04;     // over the DensePose chart
+constexpr double kExtrapolationShare = 0.03;  // over what Telea extrapolated
 
 // Least-squares affine map (U, V) -> (x, y): x = a0 U + a1 V + a2, y = a3 U + a4 V + a5.
 struct Affine {
@@ -43,6 +47,89 @@ Affine fitAffine(const std::vector<std::array<double, 4>>& samples) {
   // A degenerate part (all samples on a line) would stretch the chart without bound.
   fit.ok = std::abs(fit.a[0] * fit.a[4] - fit.a[1] * fit.a[3]) > 1e-3;
   return fit;
+}
+
+
+// Least-squares affine map of the frame's chart, pixel (x, y) -> (u, v).
+Affine fitChartAffine(const cv::Mat& u, const cv::Mat& v, const cv::Mat& unknown) {
+  std::vector<std::array<double, 4>> samples;
+  for (int y = 0; y < u.rows; ++y)
+    for (int x = 0; x < u.cols; ++x)
+      if (!unknown.at<uint8_t>(y, x)) samples.push_back({x + 0.5, y + 0.5, u.at<float>(y, x), v.at<float>(y, x)});
+  return fitAffine(samples);
+}
+
+// Pixels inside the mask where the map (affine + departure) turns against the affine's orientation,
+// by central differences between garment pixels.
+cv::Mat foldedPixels(const cv::Mat& du, const cv::Mat& dv, const Affine& A, const cv::Mat& inside) {
+  const double sign = A.a[0] * A.a[4] - A.a[1] * A.a[3] >= 0 ? 1 : -1;
+  cv::Mat folded(du.size(), CV_8U, cv::Scalar(0));
+  for (int y = 1; y + 1 < du.rows; ++y)
+    for (int x = 1; x + 1 < du.cols; ++x) {
+      if (inside.at<float>(y, x - 1) * inside.at<float>(y, x + 1) * inside.at<float>(y - 1, x) * inside.at<float>(y + 1, x) == 0)
+        continue;
+      const double ux = A.a[0] + 0.5 * (du.at<float>(y, x + 1) - du.at<float>(y, x - 1));
+      const double uy = A.a[1] + 0.5 * (du.at<float>(y + 1, x) - du.at<float>(y - 1, x));
+      const double vx = A.a[3] + 0.5 * (dv.at<float>(y, x + 1) - dv.at<float>(y, x - 1));
+      const double vy = A.a[4] + 0.5 * (dv.at<float>(y + 1, x) - dv.at<float>(y - 1, x));
+      if (sign * (ux * vy - uy * vx) <= 0) folded.at<uint8_t>(y, x) = 255;
+    }
+  return folded;
+}
+
+// Extends the chart (u, v known where `unknown` is 0) over the whole mask. Telea's inpainting
+// propagates values nearly unchanged along its fronts, so extrapolating u and v themselves gives a
+// degenerate map (det J ~ 0, half of it flipped) wherever the garment leaves DensePose's body. What
+// is extrapolated here is the chart's departure from its own affine fit: a constant departure is
+// a translation, so the extended chart keeps the fit's orientation and scale. The departure is also
+// smoothed, which removes DensePose's 8-bit staircase and the small jumps between parts. Where
+// parts still disagree enough to fold the chart (a shoulder between torso and sleeve, a collar
+// filled from both sides), the departure is smoothed further, locally, until the fold is gone.
+void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& mask) {
+  const int w = u.cols, h = u.rows;
+  const double smoothing = kSmoothingShare * std::max(w, h), extrapolation = kExtrapolationShare * std::max(w, h);
+  const Affine A = fitChartAffine(u, v, unknown);
+  cv::Mat known, weight, inside(h, w, CV_32F, cv::Scalar(0));
+  cv::bitwise_not(unknown, known);
+  known.convertTo(weight, CV_32F, 1.0 / 255);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) inside.at<float>(y, x) = mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
+  cv::Mat chartWeight, garmentWeight;
+  cv::GaussianBlur(weight, chartWeight, cv::Size(), smoothing);
+  cv::GaussianBlur(inside, garmentWeight, cv::Size(), extrapolation);
+  cv::Mat affine[2], departure[2];
+  for (int c = 0; c < 2; ++c) {
+    affine[c].create(h, w, CV_32F);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        affine[c].at<float>(y, x) = static_cast<float>(A.a[3 * c] * (x + 0.5) + A.a[3 * c + 1] * (y + 0.5) + A.a[3 * c + 2]);
+    cv::Mat blurred;
+    cv::GaussianBlur(((c == 0 ? u : v) - affine[c]).mul(weight), blurred, cv::Size(), smoothing);
+    cv::divide(blurred, chartWeight + 1e-6, departure[c]);
+    cv::inpaint(departure[c].clone(), unknown, departure[c], kInpaintRadius, cv::INPAINT_TELEA);
+    // Telea's fronts leave streaks far from the chart: smooth what it made, within the mask.
+    cv::GaussianBlur(departure[c].mul(inside), blurred, cv::Size(), extrapolation);
+    cv::divide(blurred, garmentWeight + 1e-6, blurred);
+    blurred.copyTo(departure[c], unknown);
+  }
+  if (A.ok) {
+    cv::Mat insideWeight;
+    cv::GaussianBlur(inside, insideWeight, cv::Size(), smoothing);
+    const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(1, 1) * (2 * int(smoothing) + 1));
+    for (int pass = 0; pass < kFoldRepairPasses; ++pass) {
+      cv::Mat folded = foldedPixels(departure[0], departure[1], A, inside);
+      if (cv::countNonZero(folded) == 0) break;
+      cv::dilate(folded, folded, grow);
+      for (cv::Mat& d : departure) {
+        cv::Mat blurred;
+        cv::GaussianBlur(d.mul(inside), blurred, cv::Size(), smoothing);
+        cv::divide(blurred, insideWeight + 1e-6, blurred);
+        blurred.copyTo(d, folded);
+      }
+    }
+  }
+  u = affine[0] + departure[0];
+  v = affine[1] + departure[1];
 }
 
 }  // namespace
@@ -96,32 +183,7 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
     if (cv::countNonZero(unknown) == w * h)
       throw Error(clip.folder().string() + ": no DensePose part covers the garment in frame " +
                   std::to_string(clip.frameNumber(f)));
-    // DensePose stores U and V in 8 bits: a staircase of 1-2 px steps whose finite differences
-    // fold the map. A normalised Gaussian over the chart pixels smooths it away.
-    cv::Mat known, weight;
-    cv::bitwise_not(unknown, known);
-    known.convertTo(weight, CV_32F, 1.0 / 255);
-    cv::Mat blurredWeight;
-    cv::GaussianBlur(weight, blurredWeight, cv::Size(), kSmoothingSigma);
-    for (cv::Mat* c : {&u, &v}) {
-      cv::Mat blurred;
-      cv::GaussianBlur(c->mul(weight), blurred, cv::Size(), kSmoothingSigma);
-      cv::divide(blurred, blurredWeight + 1e-6, blurred);
-      blurred.copyTo(*c, known);
-    }
-    // Telea's extrapolation is streaky far from the chart; smooth what it made, within the mask.
-    cv::Mat inside(h, w, CV_32F, cv::Scalar(0));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) inside.at<float>(y, x) = mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
-    cv::Mat garmentWeight;
-    cv::GaussianBlur(inside, garmentWeight, cv::Size(), kExtrapolationSigma);
-    for (cv::Mat* c : {&u, &v}) {
-      cv::inpaint(c->clone(), unknown, *c, kInpaintRadius, cv::INPAINT_TELEA);
-      cv::Mat blurred;
-      cv::GaussianBlur(c->mul(inside), blurred, cv::Size(), kExtrapolationSigma);
-      cv::divide(blurred, garmentWeight + 1e-6, blurred);
-      blurred.copyTo(*c, unknown);
-    }
+    extendChart(u, v, unknown, mask);
     UvMap map = Image::make(w, h, 4);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {

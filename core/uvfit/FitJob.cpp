@@ -56,6 +56,7 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
 
 void runFit(const Clip& clip, const FitSettings& settings, const fs::path& result, bool resume,
             const ProgressSink& progress) {
+  settings.validate();  // before the minutes of preparation
   const auto start = std::chrono::steady_clock::now();
   auto phase = [&](double from, double to) -> ProgressSink {
     return [&, from, to](double f, const std::string& m) { return !progress || progress(from + (to - from) * f, m); };

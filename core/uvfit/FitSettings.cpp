@@ -19,8 +19,11 @@ void fields(S& s, F&& f) {
   f("layers", s.layers);
   f("width", s.width);
   f("activation", s.activation);
+  f("proxy_residual", s.proxyResidual);
   f("feature_channels", s.featureChannels);
   f("weight_geo", s.weightGeo);
+  f("geo_terms", s.geoTerms);
+  f("geo_relative", s.geoRelative);
   f("weight_prox", s.weightProx);
   f("weight_z", s.weightZ);
   f("weight_tmp", s.weightTmp);
@@ -52,6 +55,36 @@ void from_json(const nlohmann::json& j, FitSettings& s) {
   });
 }
 
+void FitSettings::validate() const {
+  auto oneOf = [](const char* key, const std::string& value, std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+      if (value == a) return;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    throw Error(std::string("fit setting ") + key + " is '" + value + "' (use " + list + ")");
+  };
+  auto positive = [](const char* key, double value) {
+    if (!(value > 0)) throw Error(std::string("fit setting ") + key + " must be positive");
+  };
+  oneOf("activation", activation, {"silu", "relu"});
+  oneOf("schedule", schedule, {"cosine", "constant"});
+  oneOf("jacobian", jacobian, {"autograd", "finite-difference"});
+  oneOf("geo_terms", geoTerms, {"all", "distance", "angle"});
+  positive("working_size", workingSize);
+  positive("fourier_features", fourierFeatures);
+  positive("layers", layers);
+  positive("width", width);
+  positive("batch", batch);
+  positive("learning_rate", learningRate);
+  positive("checkpoint_every", checkpointEvery);
+  positive("min_normal_z", minNormalZ);
+  if (iterations < 0 || featureChannels < 0 || proxWarmup < 0)
+    throw Error("fit settings iterations, feature_channels and prox_warmup must not be negative");
+  for (double w : {weightGeo, weightProx, weightZ, weightTmp})
+    if (w < 0) throw Error("fit settings: loss weights must not be negative");
+}
+
 FitSettings FitSettings::named(const std::string& preset) {
   FitSettings s;
   if (preset == "default") return s;
@@ -65,6 +98,8 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.learningRate = 1e-4;
     s.schedule = "constant";
     s.weightZ = 0.01;
+    s.geoRelative = false;
+    s.proxyResidual = false;
     s.weightTmp = 0.3;
     s.proxWarmup = 0;
     s.iterations = 3000;
@@ -75,7 +110,6 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.width = 64;
     s.batch = 1024;
     s.iterations = 300;
-    s.proxWarmup = 60;
     return s;
   }
   throw Error("fit preset '" + preset + "' is unknown (use default, paper or preview)");

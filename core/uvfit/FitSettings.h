@@ -21,13 +21,19 @@ struct FitSettings {
   int layers = 6;
   int width = 128;
   std::string activation = "silu";  //!< silu or relu
+  bool proxyResidual = true;        //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
+                                    //!< paper's MLP(Fourier(x), f): see UvNetwork.h
   int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
+  std::string geoTerms = "all";     //!< all, distance (E and G only) or angle (F only): ablations
+  bool geoRelative = true;          //!< weigh each pixel's L_geo residual by 1/((E+G)/2)^2, so
+                                    //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
   double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
   double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2
-  int proxWarmup = 150;             //!< first steps on L_prox alone, so the fit starts from the proxy
+  int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
+                                    //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "autograd";  //!< autograd or finite-difference
   // Optimisation
   int iterations = 1500;
@@ -40,6 +46,9 @@ struct FitSettings {
   int threads = 1;                  //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
 
   bool operator==(const FitSettings& o) const;
+
+  //! Throws weft::Error naming the first field with a value the trainer cannot use.
+  void validate() const;
 
   //! The named presets: "paper" (the paper's network and weights), "default" (Weft's, chosen on
   //! measurements), "preview" (fast, for the GUI's live view). Throws weft::Error for other names.

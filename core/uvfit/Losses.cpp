@@ -3,13 +3,15 @@
 namespace weft::uvfit {
 
 torch::Tensor geometricLoss(const torch::Tensor& J, const torch::Tensor& E, const torch::Tensor& F,
-                            const torch::Tensor& G, const torch::Tensor& weight) {
+                            const torch::Tensor& G, const torch::Tensor& weight, GeoTerms terms) {
   const auto ux = J.select(1, 0).select(1, 0), uy = J.select(1, 0).select(1, 1);
   const auto vx = J.select(1, 1).select(1, 0), vy = J.select(1, 1).select(1, 1);
   const auto r1 = ux * ux + vx * vx - E;
   const auto r2 = uy * uy + vy * vy - G;
   const auto r3 = ux * uy + vx * vy - F;
-  return (weight * (r1 * r1 + r2 * r2 + r3 * r3)).mean();
+  const auto distance = r1 * r1 + r2 * r2, angle = r3 * r3;
+  const auto sum = terms == GeoTerms::Distance ? distance : terms == GeoTerms::Angle ? angle : distance + angle;
+  return (weight * sum).mean();
 }
 
 torch::Tensor proximityLoss(const torch::Tensor& uv, const torch::Tensor& proxy) {

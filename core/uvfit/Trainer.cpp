@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -49,6 +51,30 @@ std::string tensorText(const torch::Tensor& t) {
   return text;
 }
 
+// The frame's proxy in the network's units, each pixel outside the mask taking the value of the
+// nearest garment pixel: bilinear samples at the mask's edge (and at full-resolution pixels just
+// outside the working grid's mask) then read the proxy rather than zeros.
+Image extendedProxy(const PreparedFrame& f, double centreX, double centreY, double halfSize) {
+  const int w = f.mask.width, h = f.mask.height;
+  cv::Mat outside(h, w, CV_8U), distance, nearest;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = f.mask.at(x, y) >= 0.5f ? 0 : 255;
+  cv::distanceTransform(outside, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<int> labelPixel(static_cast<size_t>(w) * h + 1, -1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (!outside.at<uint8_t>(y, x)) labelPixel[nearest.at<int>(y, x)] = y * w + x;
+  Image out = Image::make(w, h, 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int from = labelPixel[nearest.at<int>(y, x)];
+      if (from < 0) continue;
+      out.at(x, y, 0) = static_cast<float>((f.proxy.pixels[2 * from] - centreX) / halfSize);
+      out.at(x, y, 1) = static_cast<float>((f.proxy.pixels[2 * from + 1] - centreY) / halfSize);
+    }
+  return out;
+}
+
 double secondsNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -62,7 +88,8 @@ struct FrameData {
   torch::Tensor proxy;      // (P, 2) normalised, centred
   torch::Tensor target;     // (P, 2) normalised position after the forward flow
   torch::Tensor valid;      // (P) 1 where the flow is usable
-  torch::Tensor colour;     // (1, 3, H, W)
+  torch::Tensor colour;     // (1, kEncoderInputs, H, W): the encoder's input
+  torch::Tensor proxyMap;   // (1, 2, H, W) normalised proxy, extended past the mask
 };
 
 struct Trainer::State {
@@ -79,11 +106,13 @@ struct Trainer::State {
   // The best state by the training loss (an average over steps, never the ground truth).
   double bestLoss = 1e30, smoothedLoss = -1;
   std::vector<torch::Tensor> best;
+  uvfit::GeoTerms geoTerms = uvfit::GeoTerms::All;
 };
 
 Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.settings = std::move(settings);
+  s.settings.validate();
   s.prepared = std::move(prepared);
   s.device = torch::Device(resolveDevice(s.settings.device));
   // Measured on 2 cores (200 steps of the default clip): everything on one thread (OMP_NUM_THREADS=1
@@ -101,7 +130,9 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
       for (int x = 0; x < w; ++x) {
         if (f.mask.at(x, y) < 0.5f) continue;
         pos.push_back((x + 0.5f) / s.halfSize - 1), pos.push_back((y + 0.5f) / s.halfSize - 1);
-        for (int c = 0; c < 4; ++c) metric.push_back(f.metric.at(x, y, c));
+        for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
+        const float trace = 0.5f * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+        metric.push_back(f.metric.at(x, y, 3) / (s.settings.geoRelative ? trace * trace : 1.0f));
         proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - s.prepared.proxyCentreX) / s.halfSize));
         proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - s.prepared.proxyCentreY) / s.halfSize));
         const bool hasFlow = !f.flow.empty();
@@ -129,8 +160,15 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
       input.pixels[6 * i + 5] = inside;
     }
     d.colour = tensorOf(input, s.device).permute({2, 0, 1}).unsqueeze(0).contiguous();
+    d.proxyMap = tensorOf(extendedProxy(f, s.prepared.proxyCentreX, s.prepared.proxyCentreY, s.halfSize), s.device)
+                     .permute({2, 0, 1})
+                     .unsqueeze(0)
+                     .contiguous();
     s.frames.push_back(std::move(d));
   }
+  s.geoTerms = s.settings.geoTerms == "distance" ? uvfit::GeoTerms::Distance
+               : s.settings.geoTerms == "angle"  ? uvfit::GeoTerms::Angle
+                                                 : uvfit::GeoTerms::All;
   s.net = uvfit::UvNetwork(s.settings, s.generator);
   s.net->to(s.device);
   s.optimizer = std::make_unique<torch::optim::Adam>(s.net->parameters(),
@@ -166,23 +204,25 @@ FitStep Trainer::step() {
   const bool warmup = s.iteration < c.proxWarmup;
   const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
   const auto metric = f.metric.index_select(0, pick);
-  const auto featureNow = s.net->featureMaps(f.colour);
-  const auto uv = s.net->forward(positions, featureNow);
+  const uvfit::FrameMaps now = s.net->frameMaps(f.colour, f.proxyMap);
+  const auto uv = s.net->forward(positions, now);
   const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
   auto total = (warmup ? 1.0 : c.weightProx) * prox;
   FitStep result;
   result.iteration = s.iteration;
   result.prox = prox.item<double>();
   if (!warmup) {
-    const auto J = uvfit::uvJacobian(s.net, positions, uv, featureNow, c.jacobian == "autograd", 1.0 / s.halfSize);
-    const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2), metric.select(1, 3));
+    const auto J = uvfit::uvJacobian(s.net, positions, uv, now, c.jacobian == "autograd", 1.0 / s.halfSize);
+    const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2), metric.select(1, 3),
+                                          s.geoTerms);
     const auto z = uvfit::orientationLoss(J, s.prepared.orientation);
     total = total + c.weightGeo * geo + c.weightZ * z;
     result.geo = geo.item<double>();
     result.z = z.item<double>();
     if (c.weightTmp > 0 && t + 1 < frameCount) {
       const auto valid = f.valid.index_select(0, pick);
-      const auto next = s.net->forward(f.target.index_select(0, pick), s.net->featureMaps(s.frames[t + 1].colour));
+      const auto next = s.net->forward(f.target.index_select(0, pick),
+                                       s.net->frameMaps(s.frames[t + 1].colour, s.frames[t + 1].proxyMap));
       const auto tmp = uvfit::temporalLoss(uv, next, valid);
       total = total + c.weightTmp * tmp;
       result.tmp = tmp.item<double>();
@@ -317,10 +357,10 @@ std::vector<UvMap> Trainer::uvMaps(const Clip& clip) const {
     const int64_t n = static_cast<int64_t>(where.size());
     if (n > 0) {
       auto& net = const_cast<uvfit::UvNetwork&>(s.net);
-      const auto features = net->featureMaps(s.frames[t].colour);
+      const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap);
       const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
       std::vector<torch::Tensor> parts;
-      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), features));
+      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
       const auto uv = torch::cat(parts).to(torch::kCPU).contiguous();
       const float* g = uv.data_ptr<float>();
       for (int64_t i = 0; i < n; ++i) {

@@ -24,7 +24,14 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, torch::Generator& generator) 
     else layers->push_back(torch::nn::SiLU());
     in = s.width;
   }
-  layers->push_back(torch::nn::Linear(in, 2));
+  torch::nn::Linear last(in, 2);
+  proxyResidual = s.proxyResidual;
+  if (proxyResidual) {
+    torch::NoGradGuard guard;
+    last->weight.zero_();  // starts as the proxy itself
+    last->bias.zero_();
+  }
+  layers->push_back(last);
   mlp = register_module("mlp", layers);
 }
 
@@ -54,23 +61,29 @@ torch::Tensor bilinear(const torch::Tensor& map, const torch::Tensor& positions)
 }
 }  // namespace
 
-torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const torch::Tensor& featureMap) {
-  const auto phase = torch::matmul(positions, frequencies) * (2 * M_PI);
+FrameMaps UvNetworkImpl::frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy) {
+  return {featureMaps(encoderInput), proxy};
+}
+
+torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const FrameMaps& frame) {
+  const auto proxyUv = proxyResidual ? bilinear(frame.proxy, positions) : torch::Tensor();
+  const auto phase = torch::matmul(proxyResidual ? proxyUv : positions, frequencies) * (2 * M_PI);
   std::vector<torch::Tensor> inputs{torch::sin(phase), torch::cos(phase)};
-  if (featureMap.defined()) inputs.push_back(bilinear(featureMap, positions));  // J includes df/dx
-  return mlp->forward(torch::cat(inputs, 1));
+  if (frame.features.defined()) inputs.push_back(bilinear(frame.features, positions));  // J includes df/dx
+  const auto out = mlp->forward(torch::cat(inputs, 1));
+  return proxyResidual ? proxyUv + out : out;
 }
 
 torch::Tensor uvJacobian(UvNetwork& net, const torch::Tensor& positions, const torch::Tensor& uv,
-                         const torch::Tensor& featureMap, bool autograd, double step) {
+                         const FrameMaps& frame, bool autograd, double step) {
   if (autograd) {
     const auto du = torch::autograd::grad({uv.select(1, 0).sum()}, {positions}, {}, true, true)[0];
     const auto dv = torch::autograd::grad({uv.select(1, 1).sum()}, {positions}, {}, true, true)[0];
     return torch::stack({du, dv}, 1);  // (B, 2 outputs, 2 inputs)
   }
   const auto ex = torch::tensor({step, 0.0}, positions.options()), ey = torch::tensor({0.0, step}, positions.options());
-  const auto dx = (net->forward(positions + ex, featureMap) - uv) / step;
-  const auto dy = (net->forward(positions + ey, featureMap) - uv) / step;
+  const auto dx = (net->forward(positions + ex, frame) - uv) / step;
+  const auto dy = (net->forward(positions + ey, frame) - uv) / step;
   return torch::stack({dx, dy}, 2);
 }
 

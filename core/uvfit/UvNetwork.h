@@ -11,6 +11,14 @@ namespace weft::uvfit {
 //! Channels of an encoder input: normalised RGB, proxy u and v (normalised), garment mask.
 constexpr int kEncoderInputs = 6;
 
+//! What the network reads of one frame: the encoder's feature map (1, C, H/2, W/2), undefined
+//! without features, and the frame's proxy UV (1, 2, H, W), normalised, extended past the mask
+//! (needed by the proxy-residual form only).
+struct FrameMaps {
+  torch::Tensor features;
+  torch::Tensor proxy;
+};
+
 //! Fourier features of the pixel coordinate (R^2 -> R^2F), an MLP, output (u, v); for video a
 //! small convolutional encoder gives each pixel of each frame a feature f_x that the MLP also
 //! reads, so one network serves all frames. The encoder reads the frame (normalised RGB) and the
@@ -18,25 +26,32 @@ constexpr int kEncoderInputs = 6;
 //! features follow the cloth from frame to frame. Coordinates are normalised to [-1, 1] over the
 //! working grid (pixel centres as grid_sample places them with align_corners = false), and so is
 //! the output: J = dg/dx is then the same in working pixels.
+//! With `proxy_residual` (Weft's default) the map is g = p(x) + MLP(gamma(p(x)), f_x), p the proxy
+//! sampled bilinearly: the Fourier features read the body-attached proxy coordinate instead of the
+//! pixel's, so the map moves with the body from the first step and the MLP (its last layer starts
+//! at zero) only learns the correction that makes it isometric.
 struct UvNetworkImpl : torch::nn::Module {
   UvNetworkImpl(const FitSettings& settings, torch::Generator& generator);
 
   //! Per-pixel features of frames (N, kEncoderInputs, H, W) -> (N, C, H/2, W/2); undefined
   //! without features.
   torch::Tensor featureMaps(const torch::Tensor& colour);
-  //! g at normalised positions (B, 2) of one frame whose feature map is (1, C, H, W) (or undefined).
-  torch::Tensor forward(const torch::Tensor& positions, const torch::Tensor& featureMap);
+  //! The maps of one frame from its encoder input (1, kEncoderInputs, H, W) and extended proxy.
+  FrameMaps frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy);
+  //! g at normalised positions (B, 2) of one frame.
+  torch::Tensor forward(const torch::Tensor& positions, const FrameMaps& frame);
 
   torch::Tensor frequencies;  // (2, F), fixed
   torch::nn::Sequential mlp{nullptr};
   torch::nn::Sequential encoder{nullptr};
   int channels = 0;
+  bool proxyResidual = false;
 };
 TORCH_MODULE(UvNetwork);
 
 //! J = dg/dx, (B, 2, 2), of the total map x -> g(x, f(x)), by a second backward pass (autograd)
 //! or by forward differences of one working pixel. `positions` must require grad for autograd.
 torch::Tensor uvJacobian(UvNetwork& net, const torch::Tensor& positions, const torch::Tensor& uv,
-                         const torch::Tensor& featureMap, bool autograd, double step);
+                         const FrameMaps& frame, bool autograd, double step);
 
 }  // namespace weft::uvfit

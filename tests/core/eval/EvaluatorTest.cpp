@@ -166,7 +166,21 @@ TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
   const auto proxy = densePoseProxy(*clip_, &report);
   EXPECT_FALSE(report.parts.empty());
   EXPECT_GT(report.coveredFraction, 0.3);
-  EXPECT_LT(report.flippedFraction, 0.15);
+  // The trainer's issue asks for fewer than 2% folded pixels and no jumps where parts meet.
+  EXPECT_LT(report.flippedFraction, 0.02);
+  for (const UvMap& map : proxy) {
+    const float jump = seamStep(map);
+    int jumps = 0;
+    for (int y = 0; y + 1 < map.height; ++y)
+      for (int x = 0; x + 1 < map.width; ++x) {
+        if (map.at(x, y, 3) < 0.5f) continue;
+        for (const auto& [nx, ny] : {std::pair{x + 1, y}, std::pair{x, y + 1}})
+          if (map.at(nx, ny, 3) > 0.5f &&
+              std::hypot(map.at(nx, ny, 0) - map.at(x, y, 0), map.at(nx, ny, 1) - map.at(x, y, 1)) > jump)
+            ++jumps;
+      }
+    EXPECT_EQ(jumps, 0);
+  }
   const EvalReport scored = score(proxy);
   EXPECT_TRUE(std::isfinite(scored.uvErrorCm));
   EXPECT_LT(scored.uvErrorCm, 20.0);

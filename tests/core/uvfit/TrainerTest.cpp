@@ -86,7 +86,14 @@ TEST_F(TrainerTest, LossesFallAndTheSeedMakesItRepeatable) {
     b.step();
   }
   expectSameTrace(a.trace(), b.trace(), 0);
-  EXPECT_LT(a.trace().back().prox, a.trace().front().prox);
+  // The default form starts at the proxy (L_prox = 0); training trades a little of it for L_geo.
+  auto meanGeo = [&](size_t from, size_t to) {
+    double sum = 0;
+    for (size_t i = from; i < to; ++i) sum += a.trace()[i].geo;
+    return sum / (to - from);
+  };
+  const size_t first = static_cast<size_t>(s.proxWarmup);
+  EXPECT_LT(meanGeo(a.trace().size() - 5, a.trace().size()), 0.8 * meanGeo(first, first + 5));
 }
 
 TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
@@ -201,4 +208,18 @@ TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
   }
   test::expectError([&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
                     "edge-on");
+}
+
+TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
+  FitSettings s = quick();
+  s.activation = "tanh";
+  test::expectError([&] { s.validate(); }, "activation");
+  s = quick();
+  s.geoTerms = "both";
+  test::expectError([&] { Trainer(prepared(quick()), s); }, "geo_terms");
+  s = quick();
+  s.batch = 0;
+  test::expectError([&] { s.validate(); }, "batch");
+  EXPECT_NO_THROW(FitSettings::named("paper").validate());
+  EXPECT_NO_THROW(FitSettings::named("default").validate());
 }

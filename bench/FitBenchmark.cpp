@@ -1,0 +1,222 @@
+// weft-bench-fit: fits the UV map of generated clips with the trainer exactly as `weft-cli fit`
+// does (flow by DIS: the generator's flow lies in gt/, which fitting never reads), scores every
+// result with the evaluator, and writes the table into docs/benchmarks.md: the default and the
+// paper preset on the four synthetic presets, the paper's ablations on the dress, and the dress with
+// noisy normals, each with its step count and wall time.
+//
+// usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
+//                       [--commit HASH] [--make-clips | --part K/N | --collect]
+// --make-clips only generates the clips; --part K/N then runs every N-th fit (from the K-th) and
+// leaves its row in WORK/rows, so that N processes can share the cores; --collect only writes the
+// table from WORK/rows.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "BenchReport.h"
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/Threads.h"
+#include "eval/Evaluator.h"
+#include "io/ImageIO.h"
+#include "prepare/DensePoseProxy.h"
+#include "synth/SynthJob.h"
+#include "uvfit/FitJob.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+
+constexpr double kNormalNoise = 0.1;  // std of the noise added to each normal component
+
+struct Run {
+  std::string id, clip, method;  // method: proxy, or the preset of a fit with its change
+  FitSettings settings;
+};
+
+struct Preset {
+  const char* name;
+  unsigned seed;  // never used while tuning the trainer (tuning used seed 7)
+};
+const Preset kPresets[] = {{"sheet", 101}, {"skirt", 102}, {"dress", 103}, {"tshirt", 104}};
+
+std::vector<Run> plannedRuns(int iters, int paperIters) {
+  std::vector<Run> runs;
+  auto fit = [&](const std::string& clip, const std::string& method, FitSettings s, int steps) {
+    s.iterations = steps;
+    runs.push_back({clip + "-" + method, clip, method, s});
+  };
+  for (const Preset& p : kPresets) {
+    runs.push_back({std::string(p.name) + "-proxy", p.name, "proxy", {}});
+    fit(p.name, "default", FitSettings::named("default"), iters);
+    fit(p.name, "paper", FitSettings::named("paper"), paperIters);
+  }
+  FitSettings s = FitSettings::named("default");
+  s.geoTerms = "distance";
+  fit("dress", "default, distance terms only", s, iters);
+  s = FitSettings::named("default");
+  s.geoTerms = "angle";
+  fit("dress", "default, angle term only", s, iters);
+  s = FitSettings::named("default");
+  s.weightTmp = 0;
+  fit("dress", "default, without L_tmp", s, iters);
+  s = FitSettings::named("default");
+  s.weightProx = 0;
+  fit("dress", "default, without L_prox", s, iters);
+  runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
+  fit("dress-noisy", "default", FitSettings::named("default"), iters);
+  return runs;
+}
+
+// The clip with its normals perturbed by Gaussian noise per component (then renormalised).
+void writeNoisyCopy(const fs::path& from, const fs::path& to, unsigned seed) {
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  std::mt19937 random(seed);
+  std::normal_distribution<float> noise(0.0f, static_cast<float>(kNormalNoise));
+  for (const auto& entry : fs::directory_iterator(to / "normals")) {
+    Image n = readImage(entry.path());
+    for (size_t p = 0; p + 2 < n.pixels.size(); p += n.channels) {
+      float* v = &n.pixels[p];
+      const float len0 = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      if (len0 < 1e-6f) continue;
+      for (int c = 0; c < 3; ++c) v[c] = v[c] / len0 + noise(random);
+      const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      for (int c = 0; c < 3; ++c) v[c] /= len;
+    }
+    writeImage(entry.path(), n, n.storedType);
+  }
+}
+
+void makeClips(const fs::path& work, int frames) {
+  for (const Preset& p : kPresets) {
+    const fs::path path = work / "clips" / p.name;
+    if (fs::exists(path / "clip.json")) continue;
+    SynthSettings s;
+    s.preset = p.name;
+    s.seed = p.seed;
+    s.frames = frames;
+    s.size = 256;
+    runSynth(s, path, nullptr);
+  }
+  if (!fs::exists(work / "clips/dress-noisy/clip.json"))
+    writeNoisyCopy(work / "clips/dress", work / "clips/dress-noisy", 17);
+}
+
+void runOne(const Run& run, const fs::path& work) {
+  const fs::path clipPath = work / "clips" / run.clip;
+  const Clip clip = Clip::open(clipPath);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<UvMap> maps;
+  if (run.method == "proxy") {
+    maps = densePoseProxy(clip);
+  } else {
+    const fs::path result = work / "results" / run.id;
+    fs::remove_all(result);
+    runFit(clip, run.settings, result, false, nullptr);
+    maps = readUvMaps(result / "uv", clip);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int steps = run.method == "proxy" ? 0 : run.settings.iterations;
+  std::string label = run.method;
+  if (steps) label += " (" + std::to_string(steps) + " steps, " + std::to_string(int(std::lround(seconds))) + " s)";
+  const EvalReport report = evaluate(maps, clip, label, nullptr);
+  const nlohmann::json row = {{"clip", run.clip}, {"method", run.method}, {"row", markdownRow(report, run.clip)},
+                              {"uv_cm", report.uvErrorCm}, {"geo", report.geometric}, {"seconds", seconds},
+                              {"steps", steps}};
+  fs::create_directories(work / "rows");
+  writeAtomically(work / "rows" / (run.id + ".json"), [&](const fs::path& temporary) {
+    std::ofstream(temporary) << row.dump(1);
+  });
+  std::fputs(row["row"].get<std::string>().c_str(), stdout);
+  std::fflush(stdout);
+}
+
+void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs, const std::string& commit,
+             int frames) {
+  std::ostringstream table, ratios;
+  table << markdownHeader();
+  ratios << "| clip | method | UV error / proxy's | L_geo / proxy's |\n|---|---|---|---|\n";
+  std::map<std::string, nlohmann::json> proxy;
+  std::vector<nlohmann::json> rows;
+  for (const Run& run : runs) {
+    std::ifstream in(work / "rows" / (run.id + ".json"));
+    if (!in) throw Error((work / "rows" / (run.id + ".json")).string() + ": missing; run the fits first");
+    rows.push_back(nlohmann::json::parse(in));
+    if (run.method == "proxy") proxy[run.clip] = rows.back();
+  }
+  for (const auto& row : rows) {
+    table << row["row"].get<std::string>();
+    if (row["method"] == "proxy") continue;
+    const auto& base = proxy.at(row["clip"].get<std::string>());
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f |\n", row["clip"].get<std::string>().c_str(),
+                  row["method"].get<std::string>().c_str(), row["uv_cm"].get<double>() / base["uv_cm"].get<double>(),
+                  row["geo"].get<double>() / base["geo"].get<double>());
+    ratios << line;
+  }
+  std::ostringstream section;
+  section << "## The trainer on the synthetic benchmark\n\n"
+          << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << commit << "` on "
+          << bench::machineDescription() << ". Clips: " << frames
+          << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used seed 7). "
+             "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is not read). "
+             "Wall time: preparation, training and writing the result, one thread. `dress-noisy`: the dress "
+             "with Gaussian noise of std "
+          << kNormalNoise << " added to each normal component.\n\n"
+          << table.str() << "\n" << ratios.str();
+  bench::writeSection(docs / "benchmarks.md", "fit", section.str());
+  std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  preferSingleThreadedMath(argv);
+  fs::path docs = "docs", work = fs::temp_directory_path() / "weft-bench-fit";
+  int frames = 8, iters = 1000, paperIters = 600, part = 1, parts = 1;  // step budgets that fit a session
+  bool collectOnly = false, clipsOnly = false;
+  std::string commit = "unknown";
+  for (int i = 1; i < argc; ++i) {
+    const bool hasValue = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--collect")) collectOnly = true;
+    else if (!std::strcmp(argv[i], "--make-clips")) clipsOnly = true;
+    else if (hasValue && !std::strcmp(argv[i], "--docs")) docs = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--work")) work = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--paper-iters")) paperIters = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--commit")) commit = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--part") && std::sscanf(argv[i + 1], "%d/%d", &part, &parts) == 2) ++i;
+    else {
+      std::fprintf(stderr, "weft-bench-fit: unknown or incomplete option '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  try {
+    const std::vector<Run> runs = plannedRuns(iters, paperIters);
+    if (!collectOnly) {
+      makeClips(work, frames);
+      if (clipsOnly) return 0;
+      for (size_t i = 0; i < runs.size(); ++i)
+        if (static_cast<int>(i % parts) == part - 1) runOne(runs[i], work);
+    }
+    if (collectOnly || parts == 1) collect(runs, work, docs, commit, frames);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "weft-bench-fit: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
