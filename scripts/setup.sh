@@ -12,7 +12,7 @@ if [ "${1:-}" = "--no-run" ]; then exit 0; fi
 
 # The main job, as far as the pipeline reaches today: inspect the bundled clip (a simulated dress
 # with ground truth), build the DensePose proxy UV and fit the UV map, score both against the
-# ground truth, and write preview videos.
+# ground truth, and write preview videos (the fitted UV grid over the frames among them).
 clip=resources/clips/default
 out=out/default
 mkdir -p "$out"
@@ -20,9 +20,11 @@ cli=build/bin/weft-cli
 $cli info "$clip"
 $cli baseline "$clip" --method proxy --out "$out/proxy"
 $cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out/proxy/ap.png"
-# Fit the garment's UV map (a short run: about two minutes on two cores) and score it the same way.
+# Fit the garment's UV map (a short run: about three minutes on two cores), score it the same way,
+# and draw its UV grid over the frames: the grid should stick to the cloth as it moves.
 $cli fit "$clip" --out "$out/fit" --iters 800
 $cli eval "$out/fit" --gt "$clip" --json "$out/fit/scores.json" --plot "$out/fit/ap.png"
+$cli preview "$clip" --layer uv-grid --uv "$out/fit" --opacity 0.9 --out "$out/fit-uv-grid.mp4"
 $cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
 $cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
 echo "main job done: see $out/"

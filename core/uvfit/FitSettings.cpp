@@ -21,6 +21,7 @@ void fields(S& s, F&& f) {
   f("activation", s.activation);
   f("proxy_residual", s.proxyResidual);
   f("feature_channels", s.featureChannels);
+  f("frame_code", s.frameCode);
   f("weight_geo", s.weightGeo);
   f("geo_terms", s.geoTerms);
   f("geo_relative", s.geoRelative);
@@ -79,8 +80,8 @@ void FitSettings::validate() const {
   positive("learning_rate", learningRate);
   positive("checkpoint_every", checkpointEvery);
   positive("min_normal_z", minNormalZ);
-  if (iterations < 0 || featureChannels < 0 || proxWarmup < 0)
-    throw Error("fit settings iterations, feature_channels and prox_warmup must not be negative");
+  if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0)
+    throw Error("fit settings iterations, feature_channels, frame_code and prox_warmup must not be negative");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
 }
@@ -100,6 +101,8 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.weightZ = 0.01;
     s.geoRelative = false;
     s.proxyResidual = false;
+    s.frameCode = 0;
+    s.jacobian = "autograd";  // the paper does not say; METHOD.md's reading
     s.weightTmp = 0.3;
     s.proxWarmup = 0;
     s.iterations = 3000;

@@ -24,6 +24,7 @@ struct FitSettings {
   bool proxyResidual = true;        //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
                                     //!< paper's MLP(Fourier(x), f): see UvNetwork.h
   int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
+  int frameCode = 0;                //!< size of a learned per-frame code (0: none; docs/method.md)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
   std::string geoTerms = "all";     //!< all, distance (E and G only) or angle (F only): ablations
@@ -34,7 +35,7 @@ struct FitSettings {
   double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2
   int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
                                     //!< not start at the proxy (the paper's form) starts near it
-  std::string jacobian = "autograd";  //!< autograd or finite-difference
+  std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
   // Optimisation
   int iterations = 1500;
   int batch = 2048;                 //!< pixels per step

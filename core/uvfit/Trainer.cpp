@@ -169,7 +169,7 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.geoTerms = s.settings.geoTerms == "distance" ? uvfit::GeoTerms::Distance
                : s.settings.geoTerms == "angle"  ? uvfit::GeoTerms::Angle
                                                  : uvfit::GeoTerms::All;
-  s.net = uvfit::UvNetwork(s.settings, s.generator);
+  s.net = uvfit::UvNetwork(s.settings, static_cast<int>(s.frames.size()), s.generator);
   s.net->to(s.device);
   s.optimizer = std::make_unique<torch::optim::Adam>(s.net->parameters(),
                                                      torch::optim::AdamOptions(s.settings.learningRate));
@@ -204,7 +204,7 @@ FitStep Trainer::step() {
   const bool warmup = s.iteration < c.proxWarmup;
   const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
   const auto metric = f.metric.index_select(0, pick);
-  const uvfit::FrameMaps now = s.net->frameMaps(f.colour, f.proxyMap);
+  const uvfit::FrameMaps now = s.net->frameMaps(f.colour, f.proxyMap, t);
   const auto uv = s.net->forward(positions, now);
   const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
   auto total = (warmup ? 1.0 : c.weightProx) * prox;
@@ -222,7 +222,7 @@ FitStep Trainer::step() {
     if (c.weightTmp > 0 && t + 1 < frameCount) {
       const auto valid = f.valid.index_select(0, pick);
       const auto next = s.net->forward(f.target.index_select(0, pick),
-                                       s.net->frameMaps(s.frames[t + 1].colour, s.frames[t + 1].proxyMap));
+                                       s.net->frameMaps(s.frames[t + 1].colour, s.frames[t + 1].proxyMap, t + 1));
       const auto tmp = uvfit::temporalLoss(uv, next, valid);
       total = total + c.weightTmp * tmp;
       result.tmp = tmp.item<double>();
@@ -357,7 +357,7 @@ std::vector<UvMap> Trainer::uvMaps(const Clip& clip) const {
     const int64_t n = static_cast<int64_t>(where.size());
     if (n > 0) {
       auto& net = const_cast<uvfit::UvNetwork&>(s.net);
-      const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap);
+      const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
       const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
       std::vector<torch::Tensor> parts;
       for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));

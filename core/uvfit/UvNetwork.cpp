@@ -4,7 +4,7 @@
 
 namespace weft::uvfit {
 
-UvNetworkImpl::UvNetworkImpl(const FitSettings& s, torch::Generator& generator) {
+UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Generator& generator) {
   frequencies = register_buffer(
       "frequencies", torch::randn({2, s.fourierFeatures}, generator, torch::kFloat32) * s.fourierSigma);
   channels = s.featureChannels;
@@ -16,8 +16,13 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, torch::Generator& generator) 
                                          torch::nn::SiLU(),
                                          torch::nn::Conv2d(torch::nn::Conv2dOptions(16, channels, 3).padding(1))));
   }
+  if (s.frameCode > 0) {
+    codes = register_module("codes", torch::nn::Embedding(std::max(1, frameCount), s.frameCode));
+    torch::NoGradGuard guard;
+    codes->weight.zero_();  // every frame starts alike; L_tmp and L_geo pull them apart
+  }
   torch::nn::Sequential layers;
-  int in = 2 * s.fourierFeatures + channels;
+  int in = 2 * s.fourierFeatures + channels + std::max(0, s.frameCode);
   for (int l = 0; l < s.layers - 1; ++l) {
     layers->push_back(torch::nn::Linear(in, s.width));
     if (s.activation == "relu") layers->push_back(torch::nn::ReLU());
@@ -61,8 +66,10 @@ torch::Tensor bilinear(const torch::Tensor& map, const torch::Tensor& positions)
 }
 }  // namespace
 
-FrameMaps UvNetworkImpl::frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy) {
-  return {featureMaps(encoderInput), proxy};
+FrameMaps UvNetworkImpl::frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy, int frame) {
+  FrameMaps maps{featureMaps(encoderInput), proxy, {}};
+  if (codes) maps.code = codes->forward(torch::tensor({static_cast<int64_t>(frame)}, torch::TensorOptions(torch::kLong).device(encoderInput.device())));
+  return maps;
 }
 
 torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const FrameMaps& frame) {
@@ -70,6 +77,7 @@ torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const Frame
   const auto phase = torch::matmul(proxyResidual ? proxyUv : positions, frequencies) * (2 * M_PI);
   std::vector<torch::Tensor> inputs{torch::sin(phase), torch::cos(phase)};
   if (frame.features.defined()) inputs.push_back(bilinear(frame.features, positions));  // J includes df/dx
+  if (frame.code.defined()) inputs.push_back(frame.code.expand({positions.size(0), frame.code.size(1)}));
   const auto out = mlp->forward(torch::cat(inputs, 1));
   return proxyResidual ? proxyUv + out : out;
 }

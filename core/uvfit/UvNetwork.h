@@ -17,6 +17,7 @@ constexpr int kEncoderInputs = 6;
 struct FrameMaps {
   torch::Tensor features;
   torch::Tensor proxy;
+  torch::Tensor code;  //!< (1, K): the frame's learned code, undefined without frame codes
 };
 
 //! Fourier features of the pixel coordinate (R^2 -> R^2F), an MLP, output (u, v); for video a
@@ -30,20 +31,24 @@ struct FrameMaps {
 //! sampled bilinearly: the Fourier features read the body-attached proxy coordinate instead of the
 //! pixel's, so the map moves with the body from the first step and the MLP (its last layer starts
 //! at zero) only learns the correction that makes it isometric.
+//! With `frame_code` > 0 the MLP also reads a learned code per frame: the encoder's features see a
+//! few pixels around each pixel, the code lets the whole frame's correction move (cloth sliding over
+//! the body) so that L_tmp can hold the map to the cloth.
 struct UvNetworkImpl : torch::nn::Module {
-  UvNetworkImpl(const FitSettings& settings, torch::Generator& generator);
+  UvNetworkImpl(const FitSettings& settings, int frameCount, torch::Generator& generator);
 
   //! Per-pixel features of frames (N, kEncoderInputs, H, W) -> (N, C, H/2, W/2); undefined
   //! without features.
   torch::Tensor featureMaps(const torch::Tensor& colour);
-  //! The maps of one frame from its encoder input (1, kEncoderInputs, H, W) and extended proxy.
-  FrameMaps frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy);
+  //! The maps of frame `frame` from its encoder input (1, kEncoderInputs, H, W) and extended proxy.
+  FrameMaps frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy, int frame);
   //! g at normalised positions (B, 2) of one frame.
   torch::Tensor forward(const torch::Tensor& positions, const FrameMaps& frame);
 
   torch::Tensor frequencies;  // (2, F), fixed
   torch::nn::Sequential mlp{nullptr};
   torch::nn::Sequential encoder{nullptr};
+  torch::nn::Embedding codes{nullptr};
   int channels = 0;
   bool proxyResidual = false;
 };

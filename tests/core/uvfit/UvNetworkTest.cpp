@@ -26,8 +26,9 @@ void expectTotalDerivative(bool proxyResidual) {
   FitSettings settings = FitSettings::named("preview");
   settings.featureChannels = 4;
   settings.proxyResidual = proxyResidual;
+  settings.frameCode = proxyResidual ? 4 : 0;  // a frame's code is constant over x: J must not change
   auto generator = at::make_generator<at::CPUGeneratorImpl>(3);
-  uvfit::UvNetwork net(settings, generator);
+  uvfit::UvNetwork net(settings, 1, generator);
   const auto colour = torch::rand({1, uvfit::kEncoderInputs, 64, 64});
   // A smooth, non-trivial proxy: a rotation with a bend.
   const auto grid = (torch::arange(64, torch::kFloat32) + 0.5) / 32 - 1;
@@ -36,12 +37,12 @@ void expectTotalDerivative(bool proxyResidual) {
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-2));
   for (int k = 0; k < 20; ++k) {
     const auto x = torch::rand({256, 2}) * 2 - 1;
-    const auto loss = (net->forward(x, net->frameMaps(colour, proxy)) - x.flip(1)).pow(2).mean();
+    const auto loss = (net->forward(x, net->frameMaps(colour, proxy, 0)) - x.flip(1)).pow(2).mean();
     adam.zero_grad();
     loss.backward();
     adam.step();
   }
-  uvfit::FrameMaps frame = net->frameMaps(colour, proxy);
+  uvfit::FrameMaps frame = net->frameMaps(colour, proxy, 0);
   frame.features = frame.features.detach();
   // Positions away from feature-cell edges, where the bilinear features are smooth.
   const auto x = ((torch::randint(4, 12, {64, 2}) + 0.37) / 16.0 * 2 - 1).to(torch::kFloat32).requires_grad_(true);
@@ -50,7 +51,7 @@ void expectTotalDerivative(bool proxyResidual) {
   const auto reference = numericJacobian(net, x.detach(), frame);
   EXPECT_LT((J - reference).abs().max().item<double>(), 2e-3 * (1 + reference.abs().max().item<double>()));
   // The features are part of that derivative: a different feature map changes J.
-  const uvfit::FrameMaps scaled{frame.features * 3, frame.proxy};
+  const uvfit::FrameMaps scaled{frame.features * 3, frame.proxy, frame.code};
   const auto other = uvfit::uvJacobian(net, x, net->forward(x, scaled), scaled, true, 0);
   EXPECT_GT((other - J).abs().max().item<double>(), 1e-4);
 
@@ -68,10 +69,10 @@ TEST(UvNetwork, TheProxyResidualFormKeepsTheTotalDerivative) { expectTotalDeriva
 TEST(UvNetwork, TheProxyResidualFormStartsAtTheProxy) {
   FitSettings settings = FitSettings::named("default");
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
-  uvfit::UvNetwork net(settings, generator);
+  uvfit::UvNetwork net(settings, 1, generator);
   const auto proxy = torch::rand({1, 2, 32, 32});
   const auto x = (torch::randint(0, 32, {50, 2}) + 0.5) / 16.0 - 1;
-  const auto uv = net->forward(x.to(torch::kFloat32), net->frameMaps(torch::rand({1, uvfit::kEncoderInputs, 32, 32}), proxy));
+  const auto uv = net->forward(x.to(torch::kFloat32), net->frameMaps(torch::rand({1, uvfit::kEncoderInputs, 32, 32}), proxy, 0));
   // Pixel centres: the bilinear sample is the proxy's own value there.
   const auto ix = x.select(1, 0).add(1).mul(16).sub(0.5).round().to(torch::kLong);
   const auto iy = x.select(1, 1).add(1).mul(16).sub(0.5).round().to(torch::kLong);
