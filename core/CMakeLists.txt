@@ -36,6 +36,10 @@ add_library(weft_core STATIC
   uvfit/UvNetwork.cpp
   uvfit/Trainer.cpp
   uvfit/FitJob.cpp
+  retexture/FabricTexture.cpp
+  retexture/Retexture.cpp
+  retexture/Shading.cpp
+  retexture/RenderJob.cpp
 )
 target_include_directories(weft_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(weft_core SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -20,11 +20,13 @@ cli=build/bin/weft-cli
 $cli info "$clip"
 $cli baseline "$clip" --method proxy --out "$out/proxy"
 $cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out/proxy/ap.png"
-# Fit the garment's UV map (a short run: about three minutes on two cores), score it the same way,
+# Fit the garment's UV map (a short run: about a minute and a half on two cores), score it the same way,
 # and draw its UV grid over the frames: the grid should stick to the cloth as it moves.
 $cli fit "$clip" --out "$out/fit" --iters 800
 $cli eval "$out/fit" --gt "$clip" --json "$out/fit/scores.json" --plot "$out/fit/ap.png"
 $cli preview "$clip" --layer uv-grid --uv "$out/fit" --opacity 0.9 --out "$out/fit-uv-grid.mp4"
+# Re-texture the dress with a bundled check fabric through the fitted map.
+$cli render "$clip" --uv "$out/fit" --texture resources/textures/checks.png --scale 40 --out "$out/retextured.mp4"
 $cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
 $cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"
 echo "main job done: see $out/"

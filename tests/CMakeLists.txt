@@ -23,7 +23,8 @@ add_executable(weft_core_tests
   core/eval/EvaluatorTest.cpp
   core/uvfit/LossesTest.cpp
   core/uvfit/UvNetworkTest.cpp
-  core/uvfit/TrainerTest.cpp)
+  core/uvfit/TrainerTest.cpp
+  core/retexture/RetextureTest.cpp)
 target_link_libraries(weft_core_tests PRIVATE weft_test_support GTest::gtest_main ${OpenCV_LIBS})
 target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE
@@ -76,3 +77,9 @@ if(WEFT_BUILD_GUI)
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
   set_tests_properties(ui.main_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
+add_test(NAME cli.render_needs_a_texture COMMAND ${CLI} render ${CMAKE_SOURCE_DIR}/resources/clips/default
+         --uv nowhere --out out.mp4)
+set_tests_properties(cli.render_needs_a_texture PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "render needs --texture")
+add_test(NAME cli.preview_uv_grid_needs_a_result COMMAND ${CLI} preview ${CMAKE_SOURCE_DIR}/resources/clips/default
+         --layer uv-grid --out grid.mp4)
+set_tests_properties(cli.preview_uv_grid_needs_a_result PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "needs a fit result")

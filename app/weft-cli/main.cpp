@@ -19,6 +19,7 @@
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/ContactSheet.h"
+#include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
 #include "synth/SynthJob.h"
 
@@ -59,6 +60,16 @@ commands:
       --settings FILE             settings as JSON (a result's settings.json), instead of a preset
       --resume                    continue from RESULT/checkpoint.pt
       (Ctrl-C writes a checkpoint and stops; --resume continues from it)
+  render CLIP --uv RESULT --texture IMAGE --out OUT
+                            re-texture the garment: the new texture through the fitted UV map,
+                            times the frames' shading, over the frames (video or sequence)
+      --scale CM                  cm of cloth per repeat of the texture (default 20)
+      --rotate DEG --offset U,V   turn and shift the pattern (offset in repeats)
+      --wrap periodic|clamp|decal tiling fabric, stretched edge, or one copy with its alpha
+      --texture-space NAME        the texture's colour space (default sRGB)
+      --shading blurred-luminance|texture-median|bilateral|constant   (default blurred-luminance)
+      --feather PX                soft edge inside the garment (default 1.5)
+      --frames A-B --start N      as for preview
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
       --json F --markdown F       also write the scores as JSON / a markdown table row
       --plot PNG                  the AP curve
@@ -92,6 +103,50 @@ int runInfo(const cli::Arguments& args) {
   return report.ok() ? 0 : 1;
 }
 
+// --frames A-B (or A) into first and last frame indices; left alone when not given.
+void frameRange(const cli::Arguments& args, int& first, int& last) {
+  const auto range = args.value("frames");
+  if (!range) return;
+  const size_t dash = range->find('-');
+  try {
+    first = std::stoi(range->substr(0, dash));
+    last = dash == std::string::npos ? first : std::stoi(range->substr(dash + 1));
+  } catch (const std::exception&) {
+    throw Error("--frames needs A-B, not '" + *range + "'");
+  }
+}
+
+int runRender(const cli::Arguments& args) {
+  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
+                     "feather", "frames", "start"});
+  const Clip clip = Clip::open(requireClip(args, "render"));
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  RenderSettings settings;
+  settings.output = args.value("out", "");
+  if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
+  const auto result = args.value("uv");
+  if (!result) throw Error("render needs --uv RESULT (a fit result)");
+  const auto texture = args.value("texture");
+  if (!texture) throw Error("render needs --texture IMAGE");
+  settings.texture.file = *texture;
+  settings.texture.colorSpace = args.value("texture-space", settings.texture.colorSpace);
+  settings.texture.cmPerRepeat = args.number("scale", settings.texture.cmPerRepeat);
+  settings.texture.rotationDegrees = args.number("rotate", settings.texture.rotationDegrees);
+  if (const auto offset = args.value("offset")) {
+    if (std::sscanf(offset->c_str(), "%lf,%lf", &settings.texture.offsetU, &settings.texture.offsetV) != 2)
+      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
+  }
+  settings.texture.wrap = args.value("wrap", settings.texture.wrap);
+  settings.shading = args.value("shading", settings.shading);
+  settings.featherPixels = args.number("feather", settings.featherPixels);
+  settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
+  frameRange(args, settings.firstFrame, settings.lastFrame);
+  cli::ProgressLine line;
+  runRender(clip, *colors, std::filesystem::path(*result) / "uv", settings, std::filesystem::path(*result) / "cache",
+            line.sink());
+  return 0;
+}
+
 int runPreview(const cli::Arguments& args) {
   args.requireKnown({"ocio", "out", "layer", "uv", "opacity", "frames", "start"});
   const Clip clip = Clip::open(requireClip(args, "preview"));
@@ -103,16 +158,7 @@ int runPreview(const cli::Arguments& args) {
   if (const auto result = args.value("uv")) settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
   settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
-  if (const auto range = args.value("frames")) {
-    const size_t dash = range->find('-');
-    try {
-      settings.firstFrame = std::stoi(range->substr(0, dash));
-      settings.lastFrame = dash == std::string::npos ? settings.firstFrame
-                                                     : std::stoi(range->substr(dash + 1));
-    } catch (const std::exception&) {
-      throw Error("--frames needs A-B, not '" + *range + "'");
-    }
-  }
+  frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;
   runPreview(clip, *colors, settings, line.sink());
   return 0;
@@ -259,6 +305,7 @@ int main(int argc, char** argv) {
     if (command.empty()) return usage("no command given");
     if (command == "info") return runInfo(args);
     if (command == "preview") return runPreview(args);
+    if (command == "render") return runRender(args);
     if (command == "synth") return runSynthCommand(args);
     if (command == "baseline") return runBaseline(args);
     if (command == "eval") return runEval(args);

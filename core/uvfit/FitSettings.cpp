@@ -3,58 +3,54 @@
 #include <nlohmann/json.hpp>
 
 #include "common/Error.h"
+#include "common/JsonFields.h"
 
 namespace weft {
 
 namespace {
 // One list of the fields, so that JSON, comparison and the presets cannot drift apart.
-template <typename S, typename F>
-void fields(S& s, F&& f) {
-  f("preset", s.preset);
-  f("working_size", s.workingSize);
-  f("crop_margin", s.cropMargin);
-  f("min_normal_z", s.minNormalZ);
-  f("fourier_features", s.fourierFeatures);
-  f("fourier_sigma", s.fourierSigma);
-  f("layers", s.layers);
-  f("width", s.width);
-  f("activation", s.activation);
-  f("proxy_residual", s.proxyResidual);
-  f("feature_channels", s.featureChannels);
-  f("frame_code", s.frameCode);
-  f("weight_geo", s.weightGeo);
-  f("geo_terms", s.geoTerms);
-  f("geo_relative", s.geoRelative);
-  f("weight_prox", s.weightProx);
-  f("weight_z", s.weightZ);
-  f("weight_tmp", s.weightTmp);
-  f("prox_warmup", s.proxWarmup);
-  f("jacobian", s.jacobian);
-  f("iterations", s.iterations);
-  f("batch", s.batch);
-  f("learning_rate", s.learningRate);
-  f("schedule", s.schedule);
-  f("checkpoint_every", s.checkpointEvery);
-  f("seed", s.seed);
-  f("device", s.device);
-  f("threads", s.threads);
-}
+struct Fields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("preset", s.preset);
+    f("working_size", s.workingSize);
+    f("crop_margin", s.cropMargin);
+    f("min_normal_z", s.minNormalZ);
+    f("fourier_features", s.fourierFeatures);
+    f("fourier_sigma", s.fourierSigma);
+    f("layers", s.layers);
+    f("width", s.width);
+    f("activation", s.activation);
+    f("proxy_residual", s.proxyResidual);
+    f("feature_channels", s.featureChannels);
+    f("frame_code", s.frameCode);
+    f("weight_geo", s.weightGeo);
+    f("geo_terms", s.geoTerms);
+    f("geo_relative", s.geoRelative);
+    f("weight_prox", s.weightProx);
+    f("weight_z", s.weightZ);
+    f("weight_tmp", s.weightTmp);
+    f("prox_warmup", s.proxWarmup);
+    f("jacobian", s.jacobian);
+    f("iterations", s.iterations);
+    f("batch", s.batch);
+    f("learning_rate", s.learningRate);
+    f("schedule", s.schedule);
+    f("checkpoint_every", s.checkpointEvery);
+    f("seed", s.seed);
+    f("device", s.device);
+    f("threads", s.threads);
+  }
+};
 }  // namespace
 
 bool FitSettings::operator==(const FitSettings& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
 }
 
-void to_json(nlohmann::json& j, const FitSettings& s) {
-  j = nlohmann::json::object();
-  fields(s, [&](const char* key, const auto& value) { j[key] = value; });
-}
+void to_json(nlohmann::json& j, const FitSettings& s) { fieldsToJson(j, s, Fields{}); }
 
-void from_json(const nlohmann::json& j, FitSettings& s) {
-  fields(s, [&](const char* key, auto& value) {
-    if (j.contains(key)) j.at(key).get_to(value);
-  });
-}
+void from_json(const nlohmann::json& j, FitSettings& s) { fieldsFromJson(j, s, Fields{}); }
 
 void FitSettings::validate() const {
   auto oneOf = [](const char* key, const std::string& value, std::initializer_list<const char*> allowed) {

@@ -1,0 +1,137 @@
+#include "retexture/FabricTexture.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+
+#include <cmath>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/JsonFields.h"
+#include "io/ImageIO.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+struct Fields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("file", s.file);
+    f("color_space", s.colorSpace);
+    f("cm_per_repeat", s.cmPerRepeat);
+    f("rotation_degrees", s.rotationDegrees);
+    f("offset_u", s.offsetU);
+    f("offset_v", s.offsetV);
+    f("wrap", s.wrap);
+  }
+};
+}  // namespace
+
+bool TexturePlacement::operator==(const TexturePlacement& o) const {
+  return nlohmann::json(*this) == nlohmann::json(o);
+}
+
+void to_json(nlohmann::json& j, const TexturePlacement& p) { fieldsToJson(j, p, Fields{}); }
+
+void from_json(const nlohmann::json& j, TexturePlacement& p) { fieldsFromJson(j, p, Fields{}); }
+
+struct FabricTexture::Impl {
+  TexturePlacement placement;
+  OIIO::ustring name;
+  std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> system{nullptr, [](OIIO::TextureSystem* ts) {
+    OIIO::TextureSystem::destroy(ts, true);
+  }};
+  OIIO::TextureOpt options;
+  double c = 1, s = 0;  // rotation
+};
+
+FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
+                             const fs::path& cacheFolder)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.placement = placement;
+  if (!(placement.cmPerRepeat > 0))
+    throw Error("texture " + placement.file + ": cm per repeat must be positive");
+  if (placement.wrap != "periodic" && placement.wrap != "clamp" && placement.wrap != "decal")
+    throw Error("texture wrap '" + placement.wrap + "' is unknown (use periodic, clamp or decal)");
+  Image image = readImage(placement.file);  // names the file on failure
+  // Always RGBA, alpha premultiplied: filtering then weighs colour by coverage, and a decal's edge
+  // blends over the cloth correctly. Grey images repeat their channel; no alpha means opaque.
+  Image rgba = Image::make(image.width, image.height, 4, 1.0f);
+  for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
+    const float* in = &image.pixels[p * image.channels];
+    for (int c = 0; c < 3; ++c) rgba.pixels[4 * p + c] = in[image.channels >= 3 ? c : 0];
+    if (image.channels == 2 || image.channels >= 4) rgba.pixels[4 * p + 3] = in[image.channels == 2 ? 1 : 3];
+  }
+  colors.convert(rgba, placement.colorSpace, colors.linearSpace());
+  for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p)
+    for (int c = 0; c < 3; ++c) rgba.pixels[4 * p + c] *= rgba.pixels[4 * p + 3];
+  image = std::move(rgba);
+
+  // The cache key: the file, its date and size, and the colour space it was read in.
+  std::error_code ec;
+  const auto stamp = fs::last_write_time(placement.file, ec).time_since_epoch().count();
+  const auto size = fs::file_size(placement.file, ec);
+  const size_t key = std::hash<std::string>{}(fs::absolute(placement.file).string() + "|" + std::to_string(stamp) +
+                                              "|" + std::to_string(size) + "|" + placement.colorSpace);
+  fs::create_directories(cacheFolder);
+  const fs::path tx = cacheFolder / ("texture-" + std::to_string(key) + ".exr");
+  if (!fs::exists(tx)) {
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf buffer(spec, image.pixels.data());
+    OIIO::ImageSpec config;
+    config.attribute("maketx:filtername", "lanczos3");
+    config.attribute("tile_width", 64);
+    config.attribute("tile_height", 64);
+    writeAtomically(tx, [&](const fs::path& temporary) {
+      if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, buffer, temporary.string(), config))
+        throw Error("texture " + placement.file + ": could not make its MIP-mapped copy (" + OIIO::geterror() + ")");
+    });
+  }
+  m.name = OIIO::ustring(tx.string());
+  m.system.reset(OIIO::TextureSystem::create(false));
+  m.options.swrap = m.options.twrap = placement.wrap == "periodic" ? OIIO::TextureOpt::WrapPeriodic
+                                      : placement.wrap == "clamp"  ? OIIO::TextureOpt::WrapClamp
+                                                                   : OIIO::TextureOpt::WrapBlack;
+  m.options.fill = 0;
+  const double a = placement.rotationDegrees * M_PI / 180;
+  m.c = std::cos(a);
+  m.s = std::sin(a);
+}
+
+FabricTexture::~FabricTexture() = default;
+
+const TexturePlacement& FabricTexture::placement() const { return impl_->placement; }
+
+void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const {
+  const Impl& m = *impl_;
+  const double k = 1.0 / m.placement.cmPerRepeat;
+  // Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right,
+  // v down, as on screen) is counter-clockwise by a.
+  auto st = [&](double du, double dv, double& s, double& t) {
+    s = k * (m.c * du - m.s * dv);
+    t = k * (m.s * du + m.c * dv);
+  };
+  double s, t, sx, tx, sy, ty;
+  st(u, v, s, t);
+  st(dudx, dvdx, sx, tx);
+  st(dudy, dvdy, sy, ty);
+  s += m.placement.offsetU;
+  t += m.placement.offsetV;
+  OIIO::TextureOpt options = m.options;
+  float result[4] = {0, 0, 0, 1};
+  const int channels = 4;
+  options.firstchannel = 0;
+  if (!m.system->texture(m.name, options, float(s), float(t), float(sx), float(tx), float(sy), float(ty), channels,
+                         result))
+    throw Error("texture " + m.placement.file + ": lookup failed (" + m.system->geterror() + ")");
+  for (int c = 0; c < 4; ++c) rgba[c] = result[c];
+}
+
+}  // namespace weft

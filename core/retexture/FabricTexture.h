@@ -1,0 +1,53 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace weft {
+
+class ColorConfig;
+
+//! Where a new texture lies on the cloth: one plain value, from the GUI or the command line into
+//! the renderer and the project file. Cloth positions are the UV map's, in cm of arc length.
+struct TexturePlacement {
+  std::string file;                //!< any image OpenImageIO reads
+  std::string colorSpace = "sRGB"; //!< the texture's own colour space (OCIO name)
+  double cmPerRepeat = 20;         //!< size on the cloth of one repeat of the texture
+  double rotationDegrees = 0;      //!< turns the pattern on the cloth, counter-clockwise
+  double offsetU = 0, offsetV = 0; //!< shifts the pattern, in repeats
+  std::string wrap = "periodic";   //!< periodic (a tiling fabric), clamp, or decal (one copy,
+                                   //!< with the image's alpha; nothing outside it)
+
+  bool operator==(const TexturePlacement& o) const;
+};
+
+void to_json(nlohmann::json& j, const TexturePlacement& p);
+void from_json(const nlohmann::json& j, TexturePlacement& p);
+
+//! A texture ready for filtered lookups on the cloth: linearised with OpenColorIO from its own
+//! colour space (OIIO 2.4 has no colour transform at lookup), turned into a float MIP-mapped
+//! texture with OIIO's make_texture (cached by file, date and colour space), and sampled through
+//! OIIO's TextureSystem with the footprint of the pixel, so fine stripes do not alias.
+class FabricTexture {
+ public:
+  //! Throws weft::Error naming the file when it cannot be read or converted, or when the
+  //! placement is unusable (cm per repeat not positive, unknown wrap or colour space).
+  FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
+                const std::filesystem::path& cacheFolder);
+  ~FabricTexture();
+
+  //! Linear RGBA, alpha premultiplied, at cloth position (u, v) (cm) whose pixel spans
+  //! (dudx, dvdx) and (dudy, dvdy) (cm per pixel). Decal: alpha 0 outside the image.
+  void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const;
+
+  const TexturePlacement& placement() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace weft

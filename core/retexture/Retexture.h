@@ -1,0 +1,23 @@
+#pragma once
+
+#include "eval/UvMap.h"
+#include "io/Image.h"
+
+namespace weft {
+
+class FabricTexture;
+
+//! The garment's weight in the composite: the mask feathered inside the garment over
+//! `featherPixels` (distance to the nearest non-garment pixel), times 1 - holdout where an
+//! occluder mask is given, and 0 wherever the UV map is not valid. 1 channel.
+Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, double featherPixels);
+
+//! METHOD.md's re-texturing of one frame, in linear light: the new albedo T(g(x)) (looked up with
+//! the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame through
+//! `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv` its map in
+//! pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over the frame.
+//! Pixels of weight 0 are returned unchanged.
+Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
+                     const FabricTexture& texture, double cmPerPixel);
+
+}  // namespace weft

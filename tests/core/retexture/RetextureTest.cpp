@@ -1,0 +1,238 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ExpectError.h"
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "color/ColorConfig.h"
+#include "io/ImageIO.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
+#include "retexture/Retexture.h"
+#include "retexture/Shading.h"
+#include "synth/SynthJob.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+
+// A linear texture file of vertical stripes (one bright, one dark column per `period` texels).
+fs::path stripes(const fs::path& folder, int size, int period) {
+  Image image = Image::make(size, size, 3);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      for (int c = 0; c < 3; ++c) image.at(x, y, c) = (x % period) < period / 2 ? 0.8f : 0.2f;
+  const fs::path file = folder / "stripes.exr";
+  writeImage(file, image, PixelType::Float);
+  return file;
+}
+
+TexturePlacement linearPlacement(const fs::path& file, double cmPerRepeat) {
+  TexturePlacement p;
+  p.file = file.string();
+  p.colorSpace = ColorConfig::builtIn()->linearSpace();
+  p.cmPerRepeat = cmPerRepeat;
+  return p;
+}
+
+class RetextureTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    SynthSettings s;
+    s.preset = "skirt";
+    s.frames = 4;
+    s.size = 96;
+    s.seed = 3;
+    runSynth(s, dir_->path() / "clip", nullptr);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static Clip clip() { return Clip::open(dir_->path() / "clip"); }
+  static inline test::TempDir* dir_ = nullptr;
+};
+
+}  // namespace
+
+TEST(FabricTexture, PlacementMovesThePatternAsDocumented) {
+  test::TempDir dir;
+  const auto colors = ColorConfig::builtIn();
+  const fs::path file = stripes(dir.path(), 64, 16);  // 4 stripe pairs per repeat
+  TexturePlacement p = linearPlacement(file, 10.0);
+  const FabricTexture plain(p, *colors, dir / "cache");
+  p.offsetU = 0.125;  // an eighth of a repeat: half a stripe pair
+  const FabricTexture shifted(p, *colors, dir / "cache");
+  p.offsetU = 0;
+  p.rotationDegrees = 90;
+  const FabricTexture turned(p, *colors, dir / "cache");
+  p.rotationDegrees = 0;
+  p.cmPerRepeat = 20;
+  const FabricTexture larger(p, *colors, dir / "cache");
+  float a[4], b[4];
+  int agreeShift = 0, agreeTurn = 0, agreeScale = 0, samples = 0;
+  for (float u = 0.3f; u < 10; u += 0.7f)
+    for (float v = 0.2f; v < 10; v += 0.9f) {
+      ++samples;
+      // The shifted pattern at u is the plain one an eighth of a repeat (1.25 cm) further on.
+      plain.lookup(u + 1.25f, v, 0, 0, 0, 0, a);
+      shifted.lookup(u, v, 0, 0, 0, 0, b);
+      agreeShift += std::abs(a[0] - b[0]) < 0.05f;
+      // Turned by 90 degrees, stripes across u run across v.
+      plain.lookup(u, v, 0, 0, 0, 0, a);
+      turned.lookup(v, -u, 0, 0, 0, 0, b);
+      agreeTurn += std::abs(a[0] - b[0]) < 0.05f;
+      // Twice the cm per repeat: the pattern at 2u is the plain one at u.
+      larger.lookup(2 * u, 2 * v, 0, 0, 0, 0, b);
+      agreeScale += std::abs(a[0] - b[0]) < 0.05f;
+    }
+  // Stripe edges fall between texels differently after a move: allow a few samples on edges.
+  EXPECT_GT(agreeShift, 0.9 * samples);
+  EXPECT_GT(agreeTurn, 0.9 * samples);
+  EXPECT_GT(agreeScale, 0.9 * samples);
+  plain.lookup(0.3f, 0.2f, 0, 0, 0, 0, a);
+  EXPECT_NEAR(a[3], 1.0f, 1e-5);  // an image without alpha is opaque
+}
+
+TEST(FabricTexture, FineStripesDoNotAlias) {
+  // 2 stripe pairs per pixel: each pixel must come out near the stripes' box-filtered mean (0.5),
+  // where point sampling gives 0.2 or 0.8.
+  test::TempDir dir;
+  const auto colors = ColorConfig::builtIn();
+  const FabricTexture texture(linearPlacement(stripes(dir.path(), 256, 4), 10.0), *colors, dir / "cache");
+  const float pixel = 10.0f / 256 * 4 * 2;  // cm per pixel: two stripe pairs (of 4 texels each)
+  double worst = 0;
+  for (int k = 0; k < 50; ++k) {
+    float rgba[4];
+    texture.lookup(0.37f + k * pixel * 1.31f, 0.5f + k * 0.11f, pixel, 0, 0, pixel, rgba);
+    worst = std::max(worst, std::abs(rgba[0] - 0.5));
+  }
+  EXPECT_LT(worst, 0.1);  // the stated bound: within 0.1 of the box filter's 0.5 (point samples are 0.3 off)
+}
+
+TEST(FabricTexture, BadTexturesAreRefusedByName) {
+  test::TempDir dir;
+  const auto colors = ColorConfig::builtIn();
+  TexturePlacement p;
+  p.file = (dir / "missing.png").string();
+  test::expectError([&] { FabricTexture(p, *colors, dir / "cache"); }, "missing.png");
+  p = linearPlacement(stripes(dir.path(), 16, 4), 0);
+  test::expectError([&] { FabricTexture(p, *colors, dir / "cache"); }, "cm per repeat");
+  p.cmPerRepeat = 5;
+  p.wrap = "mirror";
+  test::expectError([&] { FabricTexture(p, *colors, dir / "cache"); }, "wrap");
+}
+
+TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
+  // The texture: frame 0's true albedo laid out in its true UV space, at 4 texels per UV unit.
+  const Clip c = clip();
+  const auto colors = ColorConfig::builtIn();
+  const UvMap uv = readImage(dir_->path() / "clip/gt/uv/000000.exr");
+  const Image albedo = readImage(dir_->path() / "clip/gt/albedo/000000.exr");
+  const Image shading = readImage(dir_->path() / "clip/gt/shading/000000.exr");
+  float u0 = 1e30f, v0 = 1e30f, u1 = -1e30f, v1 = -1e30f;
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x)
+      if (uv.at(x, y, 3) > 0.5f && uv.at(x, y, 2) == 0)
+        u0 = std::min(u0, uv.at(x, y, 0)), v0 = std::min(v0, uv.at(x, y, 1)), u1 = std::max(u1, uv.at(x, y, 0)),
+        v1 = std::max(v1, uv.at(x, y, 1));
+  const float extent = std::max(u1 - u0, v1 - v0) + 2;
+  const int texels = static_cast<int>(extent * 4);
+  Image texture = Image::make(texels, texels, 3), weight = Image::make(texels, texels, 1);
+  // Splat every pixel of panel 0 into the texels around its UV position.
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      if (uv.at(x, y, 3) < 0.5f || uv.at(x, y, 2) != 0) continue;
+      const int i = static_cast<int>((uv.at(x, y, 0) - u0 + 1) * 4), j = static_cast<int>((uv.at(x, y, 1) - v0 + 1) * 4);
+      for (int dj = -3; dj <= 3; ++dj)
+        for (int di = -3; di <= 3; ++di) {
+          if (i + di < 0 || j + dj < 0 || i + di >= texels || j + dj >= texels) continue;
+          const float w = 1.0f / (1 + di * di + dj * dj);
+          for (int ch = 0; ch < 3; ++ch) texture.at(i + di, j + dj, ch) += w * albedo.at(x, y, ch);
+          weight.at(i + di, j + dj) += w;
+        }
+    }
+  for (size_t p = 0; p < weight.pixels.size(); ++p)
+    for (int ch = 0; ch < 3; ++ch) texture.pixels[3 * p + ch] /= std::max(weight.pixels[p], 1e-6f);
+  test::TempDir dir;
+  writeImage(dir / "albedo.exr", texture, PixelType::Float);
+  const double cmPerPixel = clothCmPerPixel(c);
+  TexturePlacement p = linearPlacement(dir / "albedo.exr", extent * cmPerPixel);
+  p.offsetU = -(u0 - 1) / extent;
+  p.offsetV = -(v0 - 1) / extent;
+  p.wrap = "clamp";
+  const FabricTexture fabric(p, *colors, dir / "cache");
+
+  Image linear = c.frame(0);
+  colors->convert(linear, c.settings().colorSpace, colors->linearSpace());
+  const Image mask = c.mask(0);
+  const Image w = compositeWeight(mask, nullptr, uv, 0);
+  const Image out = retextureFrame(linear, shading, uv, w, fabric, cmPerPixel);
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      if (w.at(x, y) <= 0 || uv.at(x, y, 2) != 0) continue;
+      for (int ch = 0; ch < 3; ++ch) sum += std::abs(out.at(x, y, ch) - linear.at(x, y, ch));
+      n += 3;
+    }
+  ASSERT_GT(n, 300);
+  // The stated bound: a mean linear error under 0.05. The frames point-sample their print and the
+  // renderer filters over each pixel's footprint, from a texture splatted from one 96 px frame.
+  EXPECT_LT(sum / n, 0.05);
+}
+
+TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
+  const Clip c = clip();
+  const auto colors = ColorConfig::builtIn();
+  std::vector<Image> linear, masks, truth;
+  std::vector<UvMap> uv;
+  for (int t = 0; t < c.frameCount(); ++t) {
+    Image f = c.frame(t);
+    colors->convert(f, c.settings().colorSpace, colors->linearSpace());
+    linear.push_back(f);
+    masks.push_back(c.mask(t));
+    truth.push_back(readImage(dir_->path() / "clip/gt/shading" / (frameFileName(t, "") + ".exr")));
+    uv.push_back(readImage(dir_->path() / "clip/gt/uv" / (frameFileName(t, "") + ".exr")));
+  }
+  auto error = [&](const std::string& method) {
+    return shadingError(estimateShading(linear, masks, uv, method, nullptr), truth, masks);
+  };
+  // The default (blurred luminance) beats no shading at all; the other estimators do not yet beat
+  // it (docs/retexture.md), so here they only have to give a usable answer.
+  const double blurred = error("blurred-luminance"), constant = error("constant");
+  EXPECT_LT(blurred, 0.8 * constant);
+  for (const char* method : {"texture-median", "bilateral"}) {
+    const double e = error(method);
+    EXPECT_TRUE(std::isfinite(e) && e < 1.0) << method;
+  }
+  test::expectError([&] { estimateShading(linear, masks, uv, "magic", nullptr); }, "magic");
+}
+
+TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
+  test::TempDir dir;
+  const Clip c = clip();
+  fs::create_directories(dir / "result");
+  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  RenderSettings s;
+  s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
+  s.output = (dir / "out/frame.####.png").string();
+  s.firstFrame = 1;
+  s.lastFrame = 2;
+  runRender(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "cache", nullptr);
+  for (int t = 1; t <= 2; ++t) {
+    const Image in = readImage(dir_->path() / "clip/frames" / (frameFileName(t, "") + ".png"));
+    const Image out = readImage(dir / "out" / ("frame." + std::to_string(1000 + t) + ".png"));
+    const Image mask = c.mask(t);
+    int changedOutside = 0, changedInside = 0;
+    for (int y = 0; y < in.height; ++y)
+      for (int x = 0; x < in.width; ++x) {
+        bool changed = false;
+        for (int ch = 0; ch < 3; ++ch) changed |= in.at(x, y, ch) != out.at(x, y, ch);
+        (mask.at(x, y) >= 0.5f ? changedInside : changedOutside) += changed;
+      }
+    EXPECT_EQ(changedOutside, 0);
+    EXPECT_GT(changedInside, 100);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/frame.1000.png"));  // --frames 1-2 starts at the sequence's start
+}
