@@ -24,6 +24,8 @@ struct FitSettings {
   bool proxyResidual = true;        //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
                                     //!< paper's MLP(Fourier(x), f): see UvNetwork.h
   int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
+  std::string backbone;             //!< a TorchScript file: (1, 6, H, W) -> (1, C, h, w) features
+                                    //!< used instead of the built-in encoder (empty: built-in)
   int frameCode = 0;                //!< size of a learned per-frame code (0: none; docs/method.md)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;

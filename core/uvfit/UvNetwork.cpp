@@ -1,6 +1,10 @@
 #include "uvfit/UvNetwork.h"
 
+#include <torch/script.h>
+
 #include <cmath>
+
+#include "common/Error.h"
 
 namespace weft::uvfit {
 
@@ -8,7 +12,17 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
   frequencies = register_buffer(
       "frequencies", torch::randn({2, s.fourierFeatures}, generator, torch::kFloat32) * s.fourierSigma);
   channels = s.featureChannels;
-  if (channels > 0) {
+  if (!s.backbone.empty()) {
+    // A user's TorchScript feature extractor instead of the built-in encoder: (1, kEncoderInputs,
+    // H, W) -> (1, C, h, w). Its weights stay as given (they are the user's, not the fit's).
+    try {
+      backbone = std::make_shared<torch::jit::Module>(torch::jit::load(s.backbone));
+      backbone->eval();
+      channels = static_cast<int>(runBackbone(torch::zeros({1, kEncoderInputs, 64, 64})).size(1));
+    } catch (const c10::Error& e) {
+      throw Error(s.backbone + ": not a usable TorchScript backbone (" + e.what_without_backtrace() + ")");
+    }
+  } else if (channels > 0) {
     encoder = register_module(
         "encoder", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(kEncoderInputs, 16, 3).padding(1)),
                                          torch::nn::SiLU(),
@@ -40,7 +54,21 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
   mlp = register_module("mlp", layers);
 }
 
+torch::Tensor UvNetworkImpl::runBackbone(const torch::Tensor& input) {
+  torch::NoGradGuard guard;
+  if (backboneDevice != input.device()) {
+    backbone->to(input.device());
+    backboneDevice = input.device();
+  }
+  const auto out = backbone->forward({input}).toTensor();
+  if (out.dim() != 4 || out.size(0) != 1)
+    throw Error("the TorchScript backbone must return (1, C, h, w) features, not a tensor of " +
+                std::to_string(out.dim()) + " dimensions");
+  return out.to(torch::kFloat32).contiguous();
+}
+
 torch::Tensor UvNetworkImpl::featureMaps(const torch::Tensor& colour) {
+  if (backbone) return runBackbone(colour);
   if (channels == 0) return {};
   // Features vary slowly over the garment: a half-resolution map keeps the encoder cheap.
   const auto small = torch::nn::functional::avg_pool2d(colour, torch::nn::functional::AvgPool2dFuncOptions(2));

@@ -4,6 +4,10 @@
 
 #include <torch/torch.h>
 
+namespace torch::jit {
+struct Module;
+}
+
 #include "uvfit/FitSettings.h"
 
 namespace weft::uvfit {
@@ -49,6 +53,9 @@ struct UvNetworkImpl : torch::nn::Module {
   torch::nn::Sequential mlp{nullptr};
   torch::nn::Sequential encoder{nullptr};
   torch::nn::Embedding codes{nullptr};
+  std::shared_ptr<torch::jit::Module> backbone;  // a user's feature extractor, or none
+  torch::Device backboneDevice{torch::kCPU};
+  torch::Tensor runBackbone(const torch::Tensor& input);
   int channels = 0;
   bool proxyResidual = false;
 };

@@ -5,7 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <torch/script.h>
+
 #include <chrono>
+#include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -18,6 +22,7 @@
 #include "io/ImageIO.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/UvNetwork.h"
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -222,4 +227,26 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   test::expectError([&] { s.validate(); }, "batch");
   EXPECT_NO_THROW(FitSettings::named("paper").validate());
   EXPECT_NO_THROW(FitSettings::named("default").validate());
+}
+
+TEST_F(TrainerTest, AUsersTorchScriptBackboneGivesTheFeatures) {
+  // A tiny backbone made here: a fixed 1x1 convolution to 4 channels at half resolution.
+  test::TempDir dir;
+  torch::jit::Module backbone("Backbone");
+  backbone.register_parameter("w", torch::randn({4, uvfit::kEncoderInputs, 1, 1}), false);
+  backbone.define(R"(
+    def forward(self, x):
+        return torch.avg_pool2d(torch.conv2d(x, self.w), 2)
+  )");
+  backbone.save((dir / "backbone.pt").string());
+  FitSettings s = quick();
+  s.backbone = (dir / "backbone.pt").string();
+  Trainer trainer(prepared(s), s);
+  for (int k = 0; k < 15; ++k) trainer.step();
+  EXPECT_TRUE(std::isfinite(trainer.trace().back().total));
+  EXPECT_EQ(trainer.uvMaps(clip()).size(), 2u);
+
+  std::ofstream(dir / "broken.pt") << "not a model";
+  s.backbone = (dir / "broken.pt").string();
+  test::expectError([&] { Trainer(prepared(s), s); }, "broken.pt");
 }
