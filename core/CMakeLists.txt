@@ -40,6 +40,7 @@ add_library(weft_core STATIC
   retexture/Retexture.cpp
   retexture/Shading.cpp
   retexture/RenderJob.cpp
+  retexture/ExportJob.cpp
 )
 target_include_directories(weft_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(weft_core SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the benchmark programs and refreshes docs/benchmarks.md (and the pictures in docs/images).
 # The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
-# single-threaded halves side by side. Pass "baselines" or "fit" to run only one of the two.
+# single-threaded halves side by side. Pass "baselines", "fit" or "render" to run only that one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --no-run
@@ -9,6 +9,9 @@ commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 which=${1:-all}
 if [ "$which" = all ] || [ "$which" = baselines ]; then
   build/bin/weft-bench-baselines --docs docs --commit "$commit"
+fi
+if [ "$which" = all ] || [ "$which" = render ]; then
+  build/bin/weft-bench-render --docs docs --commit "$commit"
 fi
 if [ "$which" = all ] || [ "$which" = fit ]; then
   work=${WEFT_BENCH_WORK:-/tmp/weft-bench-fit}

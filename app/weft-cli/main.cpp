@@ -3,7 +3,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "Arguments.h"
@@ -19,6 +21,7 @@
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/ContactSheet.h"
+#include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
 #include "synth/SynthJob.h"
@@ -70,6 +73,13 @@ commands:
       --shading blurred-luminance|texture-median|bilateral|constant   (default blurred-luminance)
       --feather PX                soft edge inside the garment (default 1.5)
       --frames A-B --start N      as for preview
+  export CLIP --uv RESULT --out DIR
+                            passes for compositing, one sequence each under DIR/PASS/
+      --passes stmap,uv,albedo,shading,grid   (default all): Nuke STMap of the placed texture
+                                  (float EXR, origin bottom-left), raw UV EXR, new albedo,
+                                  shading, UV-grid overlay (PNG)
+      --texture IMAGE ...         placement options as for render (for stmap and albedo)
+      --shading METHOD --frames A-B --start N   as for render
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
       --json F --markdown F       also write the scores as JSON / a markdown table row
       --plot PNG                  the AP curve
@@ -103,6 +113,8 @@ int runInfo(const cli::Arguments& args) {
   return report.ok() ? 0 : 1;
 }
 
+void texturePlacement(const cli::Arguments& args, TexturePlacement& p);
+
 // --frames A-B (or A) into first and last frame indices; left alone when not given.
 void frameRange(const cli::Arguments& args, int& first, int& last) {
   const auto range = args.value("frames");
@@ -126,17 +138,8 @@ int runRender(const cli::Arguments& args) {
   if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
   const auto result = args.value("uv");
   if (!result) throw Error("render needs --uv RESULT (a fit result)");
-  const auto texture = args.value("texture");
-  if (!texture) throw Error("render needs --texture IMAGE");
-  settings.texture.file = *texture;
-  settings.texture.colorSpace = args.value("texture-space", settings.texture.colorSpace);
-  settings.texture.cmPerRepeat = args.number("scale", settings.texture.cmPerRepeat);
-  settings.texture.rotationDegrees = args.number("rotate", settings.texture.rotationDegrees);
-  if (const auto offset = args.value("offset")) {
-    if (std::sscanf(offset->c_str(), "%lf,%lf", &settings.texture.offsetU, &settings.texture.offsetV) != 2)
-      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
-  }
-  settings.texture.wrap = args.value("wrap", settings.texture.wrap);
+  texturePlacement(args, settings.texture);
+  if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
   settings.shading = args.value("shading", settings.shading);
   settings.featherPixels = args.number("feather", settings.featherPixels);
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
@@ -144,6 +147,49 @@ int runRender(const cli::Arguments& args) {
   cli::ProgressLine line;
   runRender(clip, *colors, std::filesystem::path(*result) / "uv", settings, std::filesystem::path(*result) / "cache",
             line.sink());
+  return 0;
+}
+
+// The texture placement options shared by render and export.
+void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
+  if (const auto texture = args.value("texture")) p.file = *texture;
+  p.colorSpace = args.value("texture-space", p.colorSpace);
+  p.cmPerRepeat = args.number("scale", p.cmPerRepeat);
+  p.rotationDegrees = args.number("rotate", p.rotationDegrees);
+  if (const auto offset = args.value("offset")) {
+    if (std::sscanf(offset->c_str(), "%lf,%lf", &p.offsetU, &p.offsetV) != 2)
+      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
+  }
+  p.wrap = args.value("wrap", p.wrap);
+}
+
+int runExport(const cli::Arguments& args) {
+  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
+                     "passes", "frames", "start"});
+  const Clip clip = Clip::open(requireClip(args, "export"));
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  const auto out = args.value("out");
+  if (!out) throw Error("export needs --out DIR");
+  const auto result = args.value("uv");
+  if (!result) throw Error("export needs --uv RESULT (a fit result)");
+  ExportSettings settings;
+  texturePlacement(args, settings.texture);
+  settings.shading = args.value("shading", settings.shading);
+  if (const auto passes = args.value("passes")) {
+    settings.passes.clear();
+    std::stringstream list(*passes);
+    for (std::string pass; std::getline(list, pass, ',');)
+      if (!pass.empty()) settings.passes.push_back(pass);
+  }
+  const bool needsTexture = std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
+                                std::count(settings.passes.begin(), settings.passes.end(), "albedo") >
+                            0;
+  if (needsTexture && settings.texture.file.empty()) throw Error("the stmap and albedo passes need --texture IMAGE");
+  settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
+  frameRange(args, settings.firstFrame, settings.lastFrame);
+  cli::ProgressLine line;
+  runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
+            std::filesystem::path(*result) / "cache", line.sink());
   return 0;
 }
 
@@ -306,6 +352,7 @@ int main(int argc, char** argv) {
     if (command == "info") return runInfo(args);
     if (command == "preview") return runPreview(args);
     if (command == "render") return runRender(args);
+    if (command == "export") return runExport(args);
     if (command == "synth") return runSynthCommand(args);
     if (command == "baseline") return runBaseline(args);
     if (command == "eval") return runEval(args);

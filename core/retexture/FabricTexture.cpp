@@ -109,21 +109,24 @@ FabricTexture::~FabricTexture() = default;
 
 const TexturePlacement& FabricTexture::placement() const { return impl_->placement; }
 
-void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const {
+// Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right, v down,
+// as on screen) is counter-clockwise by a.
+void FabricTexture::textureCoordinates(double u, double v, double& s, double& t) const {
   const Impl& m = *impl_;
   const double k = 1.0 / m.placement.cmPerRepeat;
-  // Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right,
-  // v down, as on screen) is counter-clockwise by a.
-  auto st = [&](double du, double dv, double& s, double& t) {
-    s = k * (m.c * du - m.s * dv);
-    t = k * (m.s * du + m.c * dv);
-  };
-  double s, t, sx, tx, sy, ty;
-  st(u, v, s, t);
-  st(dudx, dvdx, sx, tx);
-  st(dudy, dvdy, sy, ty);
-  s += m.placement.offsetU;
-  t += m.placement.offsetV;
+  s = k * (m.c * u - m.s * v) + m.placement.offsetU;
+  t = k * (m.s * u + m.c * v) + m.placement.offsetV;
+}
+
+void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const {
+  const Impl& m = *impl_;
+  double s, t, sx, tx, sy, ty, s0, t0;
+  textureCoordinates(u, v, s, t);
+  // The footprint: the same linear map without the offset.
+  textureCoordinates(0, 0, s0, t0);
+  textureCoordinates(dudx, dvdx, sx, tx);
+  textureCoordinates(dudy, dvdy, sy, ty);
+  sx -= s0, tx -= t0, sy -= s0, ty -= t0;
   OIIO::TextureOpt options = m.options;
   float result[4] = {0, 0, 0, 1};
   const int channels = 4;

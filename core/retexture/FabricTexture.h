@@ -43,6 +43,10 @@ class FabricTexture {
   //! (dudx, dvdx) and (dudy, dvdy) (cm per pixel). Decal: alpha 0 outside the image.
   void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const;
 
+  //! The texture coordinates (s, t) (0-1 across the image, t down, before wrapping) of cloth
+  //! position (u, v) in cm: what the STMap pass stores.
+  void textureCoordinates(double u, double v, double& s, double& t) const;
+
   const TexturePlacement& placement() const;
 
  private:

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ExpectError.h"
@@ -7,6 +8,7 @@
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
 #include "io/ImageIO.h"
+#include "retexture/ExportJob.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
@@ -235,4 +237,47 @@ TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
     EXPECT_GT(changedInside, 100);
   }
   EXPECT_FALSE(fs::exists(dir / "out/frame.1000.png"));  // --frames 1-2 starts at the sequence's start
+}
+
+TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
+  test::TempDir dir;
+  const Clip c = clip();
+  fs::create_directories(dir / "result");
+  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  // A smooth, non-tiled texture: red across, green down.
+  const int size = 64;
+  Image ramp = Image::make(size, size, 3);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) ramp.at(x, y, 0) = (x + 0.5f) / size, ramp.at(x, y, 1) = (y + 0.5f) / size, ramp.at(x, y, 2) = 0.5f;
+  writeImage(dir / "ramp.exr", ramp, PixelType::Float);
+  ExportSettings s;
+  s.texture = linearPlacement(dir / "ramp.exr", 200.0);  // larger than the garment: no repeat
+  s.texture.wrap = "clamp";
+  s.passes = {"stmap", "albedo"};
+  s.firstFrame = s.lastFrame = 1;
+  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache", nullptr);
+  const Image st = readImage(dir / "passes/stmap/stmap.1001.exr");
+  const Image albedo = readImage(dir / "passes/albedo/albedo.1001.exr");
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < st.height; ++y)
+    for (int x = 0; x < st.width; ++x) {
+      if (st.at(x, y, 3) < 0.5f || albedo.at(x, y, 3) <= 0) continue;
+      // Nuke's warp: (R, G) with the origin at the bottom-left, bilinear between texel centres.
+      const float px = st.at(x, y, 0) * size - 0.5f, py = (1 - st.at(x, y, 1)) * size - 0.5f;
+      const int x0 = std::clamp(static_cast<int>(std::floor(px)), 0, size - 2), y0 = std::clamp(static_cast<int>(std::floor(py)), 0, size - 2);
+      const float ax = std::clamp(px - x0, 0.0f, 1.0f), ay = std::clamp(py - y0, 0.0f, 1.0f);
+      for (int ch = 0; ch < 3; ++ch) {
+        const float warped = (1 - ax) * (1 - ay) * ramp.at(x0, y0, ch) + ax * (1 - ay) * ramp.at(x0 + 1, y0, ch) +
+                             (1 - ax) * ay * ramp.at(x0, y0 + 1, ch) + ax * ay * ramp.at(x0 + 1, y0 + 1, ch);
+        sum += std::abs(warped - albedo.at(x, y, ch));
+        n += 1;
+      }
+    }
+  ASSERT_GT(n, 300);
+  EXPECT_LT(sum / n, 0.01);  // the stated tolerance: the pass filters, the warp does not
+  EXPECT_FALSE(fs::exists(dir / "passes/grid"));
+  s.passes = {"mattes"};
+  test::expectError([&] { runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "p2", dir / "cache", nullptr); },
+                    "mattes");
 }

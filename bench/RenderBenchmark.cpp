@@ -1,0 +1,107 @@
+// weft-bench-render: times the CPU re-texturing of one 1080p frame (texture lookup with the pixel
+// footprint, re-shading, composite) on a generated frame whose garment covers about a third of
+// it, and writes the table into docs/benchmarks.md.
+//
+// usage: weft-bench-render [--docs DIR] [--commit HASH] [--frames N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "BenchReport.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "io/ImageIO.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/Retexture.h"
+#include "retexture/Shading.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path docs = "docs";
+  std::string commit = "unknown";
+  int frames = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
+  }
+  try {
+    const int w = 1920, h = 1080;
+    const fs::path work = fs::temp_directory_path() / "weft-bench-render";
+    fs::create_directories(work);
+    // A 1024 px stripe-and-check texture, and a frame with an elliptical garment whose UV map is
+    // a gently bent copy of the pixel grid (so the footprints vary).
+    Image texture = Image::make(1024, 1024, 3);
+    for (int y = 0; y < 1024; ++y)
+      for (int x = 0; x < 1024; ++x)
+        for (int c = 0; c < 3; ++c) texture.at(x, y, c) = ((x / 32 + y / 32) % 2 ? 0.8f : 0.2f) * (0.6f + 0.4f * c / 2);
+    writeImage(work / "texture.png", texture, PixelType::UInt8);
+    Image frame = Image::make(w, h, 3, 0.3f), mask = Image::make(w, h, 1);
+    UvMap uv = Image::make(w, h, 4);
+    size_t garment = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double ex = (x - 0.5 * w) / (0.3 * w), ey = (y - 0.5 * h) / (0.45 * h);
+        if (ex * ex + ey * ey > 1) continue;
+        ++garment;
+        mask.at(x, y) = 1;
+        uv.at(x, y, 0) = static_cast<float>(x + 20 * std::sin(y / 90.0));
+        uv.at(x, y, 1) = static_cast<float>(y + 15 * std::sin(x / 70.0));
+        uv.at(x, y, 3) = 1;
+        for (int c = 0; c < 3; ++c) frame.at(x, y, c) = 0.5f + 0.3f * static_cast<float>(std::sin(x / 40.0));
+      }
+    const auto colors = ColorConfig::builtIn();
+    TexturePlacement placement;
+    placement.file = (work / "texture.png").string();
+    placement.cmPerRepeat = 30;
+    auto start = std::chrono::steady_clock::now();
+    const FabricTexture fabric(placement, *colors, work / "cache");
+    const double prepare = secondsSince(start);
+    double shadingSeconds = 0, weightSeconds = 0, renderSeconds = 0;
+    for (int k = 0; k < frames; ++k) {
+      start = std::chrono::steady_clock::now();
+      const std::vector<Image> shading = estimateShading({frame}, {mask}, {uv}, "blurred-luminance", nullptr);
+      shadingSeconds += secondsSince(start);
+      start = std::chrono::steady_clock::now();
+      const Image weight = compositeWeight(mask, nullptr, uv, 1.5);
+      weightSeconds += secondsSince(start);
+      start = std::chrono::steady_clock::now();
+      const Image out = retextureFrame(frame, shading[0], uv, weight, fabric, 0.15);
+      renderSeconds += secondsSince(start);
+    }
+    std::ostringstream section;
+    char row[400];
+    std::snprintf(row, sizeof row,
+                  "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f |\n", w, h, 100.0 * garment / (w * h), prepare,
+                  shadingSeconds / frames, weightSeconds / frames, renderSeconds / frames,
+                  (shadingSeconds + weightSeconds + renderSeconds) / frames);
+    section << "## Re-texturing one frame on the CPU\n\n"
+            << "Written by `weft-bench-render` (`scripts/benchmark.sh render`) at commit `" << commit << "` on "
+            << bench::machineDescription() << ", one thread, mean of " << frames
+            << " frames. A generated 1080p frame with an elliptical garment and a bent UV map, a 1024 px "
+               "texture (MIP-mapping it, once per texture, is the first column), blurred-luminance shading.\n\n"
+            << "| frame | garment | make texture s | shading s | weight s | lookup + composite s | total per frame s |\n"
+            << "|---|---|---|---|---|---|---|\n"
+            << row;
+    std::fputs(row, stdout);
+    bench::writeSection(docs / "benchmarks.md", "render", section.str());
+    std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "weft-bench-render: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

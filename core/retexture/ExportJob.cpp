@@ -1,0 +1,110 @@
+#include "retexture/ExportJob.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "clip/Clip.h"
+#include "clip/PreviewJob.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "eval/UvMap.h"
+#include "io/FrameWriter.h"
+#include "retexture/RenderJob.h"
+#include "retexture/Retexture.h"
+#include "retexture/Shading.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+constexpr float kGridOpacity = 0.9f;
+const char* const kPasses[] = {"stmap", "uv", "albedo", "shading", "grid"};
+
+bool wants(const ExportSettings& s, const std::string& pass) {
+  return std::find(s.passes.begin(), s.passes.end(), pass) != s.passes.end();
+}
+}  // namespace
+
+void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const ExportSettings& settings,
+               const fs::path& out, const fs::path& cacheFolder, const ProgressSink& progress) {
+  for (const std::string& pass : settings.passes)
+    if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
+      throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, grid)");
+  const int n = clip.frameCount();
+  const int last = settings.lastFrame < 0 ? n - 1 : settings.lastFrame;
+  if (settings.firstFrame < 0 || last >= n || settings.firstFrame > last)
+    throw Error(clip.folder().string() + ": frame range " + std::to_string(settings.firstFrame) + "-" +
+                std::to_string(last) + " is outside the clip's 0-" + std::to_string(n - 1));
+  const std::vector<UvMap> uv = readUvMaps(uvFolder, clip);
+  std::unique_ptr<FabricTexture> texture;
+  if (wants(settings, "stmap") || wants(settings, "albedo"))
+    texture = std::make_unique<FabricTexture>(settings.texture, colors, cacheFolder);
+  std::vector<Image> shading;
+  if (wants(settings, "shading")) {
+    std::vector<Image> linear, masks;
+    for (int t = 0; t < n; ++t) {
+      Image frame = clip.frame(t);
+      colors.convert(frame, clip.settings().colorSpace, colors.linearSpace());
+      linear.push_back(std::move(frame));
+      masks.push_back(clip.mask(t));
+    }
+    shading = estimateShading(linear, masks, uv, settings.shading, nullptr);
+  }
+  auto writer = [&](const std::string& pass, const char* extension) {
+    fs::create_directories(out / pass);
+    return std::make_unique<FrameWriter>((out / pass / (pass + ".####." + extension)).string(), clip.width(),
+                                         clip.height(), clip.settings().fps, settings.sequenceStart,
+                                         std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
+  };
+  std::map<std::string, std::unique_ptr<FrameWriter>> writers;
+  for (const std::string& pass : settings.passes) writers[pass] = writer(pass, pass == "grid" ? "png" : "exr");
+
+  const double cmPerPixel = clothCmPerPixel(clip);
+  const bool periodic = settings.texture.wrap == "periodic";
+  const int total = last - settings.firstFrame + 1;
+  for (int t = settings.firstFrame; t <= last; ++t) {
+    const int done = t - settings.firstFrame;
+    reportProgress(progress, double(done) / total, "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    const UvMap& map = uv[t];
+    const Image mask = clip.mask(t);
+    if (wants(settings, "stmap")) {
+      Image st = Image::make(map.width, map.height, 4);
+      for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+          if (mask.at(x, y) < 0.5f || map.at(x, y, 3) < 0.5f) continue;
+          double s, tt;
+          texture->textureCoordinates(cmPerPixel * map.at(x, y, 0), cmPerPixel * map.at(x, y, 1), s, tt);
+          if (periodic) s -= std::floor(s), tt -= std::floor(tt);
+          st.at(x, y, 0) = static_cast<float>(s);
+          st.at(x, y, 1) = static_cast<float>(1 - tt);  // Nuke: origin at the bottom-left
+          st.at(x, y, 3) = 1;
+        }
+      writers["stmap"]->write(st);
+    }
+    if (wants(settings, "uv")) writers["uv"]->write(map);
+    if (wants(settings, "albedo")) {
+      const Image weight = compositeWeight(mask, nullptr, map, 0);
+      Image albedo = Image::make(map.width, map.height, 4);
+      const float maxStep = seamStep(map);
+      const float k = static_cast<float>(cmPerPixel);
+      for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+          if (weight.at(x, y) <= 0) continue;
+          float J[4] = {0, 0, 0, 0}, rgba[4];
+          uvJacobian(map, x, y, maxStep, J);
+          texture->lookup(k * map.at(x, y, 0), k * map.at(x, y, 1), k * J[0], k * J[2], k * J[1], k * J[3], rgba);
+          for (int c = 0; c < 4; ++c) albedo.at(x, y, c) = rgba[c];
+        }
+      writers["albedo"]->write(albedo);
+    }
+    if (wants(settings, "shading")) writers["shading"]->write(shading[t]);
+    if (wants(settings, "grid")) writers["grid"]->write(previewFrame(clip, colors, t, "uv-grid", kGridOpacity, &map));
+  }
+  for (auto& [pass, w] : writers) w->close();
+  reportProgress(progress, 1.0, "wrote " + out.string());
+}
+
+}  // namespace weft

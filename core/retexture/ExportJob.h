@@ -1,0 +1,37 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/Progress.h"
+#include "retexture/FabricTexture.h"
+
+namespace weft {
+
+class Clip;
+class ColorConfig;
+
+//! What `weft-cli export` writes for a compositor, one image sequence per pass under OUT/PASS/:
+//! - stmap: float EXR in Nuke's STMap convention: R = s, G = t of the placed texture, normalised
+//!   0-1 across the texture image with the origin at its bottom-left, linear, unfiltered (wrapped
+//!   into 0-1 for a periodic texture); A = 1 on the garment;
+//! - uv: the raw UV map (R = u, G = v in pixels of arc length, B = chart, A = valid);
+//! - albedo: the placed texture on the garment, linear RGBA (premultiplied by the garment's weight);
+//! - shading: the garment's estimated shading, linear, one channel;
+//! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG).
+struct ExportSettings {
+  TexturePlacement texture;                 //!< for stmap and albedo
+  std::string shading = "blurred-luminance";
+  std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "grid"};
+  int firstFrame = 0;
+  int lastFrame = -1;
+  int sequenceStart = 1001;
+};
+
+//! Throws weft::Error naming an unknown pass or bad input, Cancelled when the sink asks to stop.
+void runExport(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
+               const ExportSettings& settings, const std::filesystem::path& out,
+               const std::filesystem::path& cacheFolder, const ProgressSink& progress);
+
+}  // namespace weft
