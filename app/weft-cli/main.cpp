@@ -75,9 +75,10 @@ commands:
       --frames A-B --start N      as for preview
   export CLIP --uv RESULT --out DIR
                             passes for compositing, one sequence each under DIR/PASS/
-      --passes stmap,uv,albedo,shading,grid   (default all): Nuke STMap of the placed texture
-                                  (float EXR, origin bottom-left), raw UV EXR, new albedo,
-                                  shading, UV-grid overlay (PNG)
+      --passes stmap,uv,albedo,shading,matte,grid   (default all): Nuke STMap of the placed
+                                  texture (float EXR, origin bottom-left), raw UV EXR, new
+                                  albedo, shading, the re-textured garment as a premultiplied
+                                  RGBA matte, UV-grid overlay (PNG)
       --texture IMAGE ...         placement options as for render (for stmap and albedo)
       --shading METHOD --frames A-B --start N   as for render
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
@@ -182,9 +183,11 @@ int runExport(const cli::Arguments& args) {
       if (!pass.empty()) settings.passes.push_back(pass);
   }
   const bool needsTexture = std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
-                                std::count(settings.passes.begin(), settings.passes.end(), "albedo") >
+                                std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
+                                std::count(settings.passes.begin(), settings.passes.end(), "matte") >
                             0;
-  if (needsTexture && settings.texture.file.empty()) throw Error("the stmap and albedo passes need --texture IMAGE");
+  if (needsTexture && settings.texture.file.empty())
+    throw Error("the stmap, albedo and matte passes need --texture IMAGE");
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
   frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;

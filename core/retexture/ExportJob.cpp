@@ -21,7 +21,8 @@ namespace weft {
 
 namespace {
 constexpr float kGridOpacity = 0.9f;
-const char* const kPasses[] = {"stmap", "uv", "albedo", "shading", "grid"};
+constexpr double kMatteFeather = 1.5;  // as render's default edge
+const char* const kPasses[] = {"stmap", "uv", "albedo", "shading", "matte", "grid"};
 
 bool wants(const ExportSettings& s, const std::string& pass) {
   return std::find(s.passes.begin(), s.passes.end(), pass) != s.passes.end();
@@ -32,7 +33,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
                const fs::path& out, const fs::path& cacheFolder, const ProgressSink& progress) {
   for (const std::string& pass : settings.passes)
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
-      throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, grid)");
+      throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
   const int n = clip.frameCount();
   const int last = settings.lastFrame < 0 ? n - 1 : settings.lastFrame;
   if (settings.firstFrame < 0 || last >= n || settings.firstFrame > last)
@@ -40,11 +41,11 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
                 std::to_string(last) + " is outside the clip's 0-" + std::to_string(n - 1));
   const std::vector<UvMap> uv = readUvMaps(uvFolder, clip);
   std::unique_ptr<FabricTexture> texture;
-  if (wants(settings, "stmap") || wants(settings, "albedo"))
+  if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
     texture = std::make_unique<FabricTexture>(settings.texture, colors, cacheFolder);
-  std::vector<Image> shading;
-  if (wants(settings, "shading")) {
-    std::vector<Image> linear, masks;
+  std::vector<Image> shading, linear;
+  if (wants(settings, "shading") || wants(settings, "matte")) {
+    std::vector<Image> masks;
     for (int t = 0; t < n; ++t) {
       Image frame = clip.frame(t);
       colors.convert(frame, clip.settings().colorSpace, colors.linearSpace());
@@ -101,6 +102,20 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
       writers["albedo"]->write(albedo);
     }
     if (wants(settings, "shading")) writers["shading"]->write(shading[t]);
+    if (wants(settings, "matte")) {
+      const bool holdout = clip.layerCount(ClipLayer::Holdout) >= n;
+      const Image occluder = holdout ? clip.holdout(t) : Image();
+      const Image weight = compositeWeight(mask, holdout ? &occluder : nullptr, map, kMatteFeather);
+      const Image garment = retextureFrame(linear[t], shading[t], map, weight, *texture, cmPerPixel);
+      Image matte = Image::make(map.width, map.height, 4);
+      for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+          const float a = weight.at(x, y);
+          for (int c = 0; c < 3; ++c) matte.at(x, y, c) = a * garment.at(x, y, c);
+          matte.at(x, y, 3) = a;
+        }
+      writers["matte"]->write(matte);
+    }
     if (wants(settings, "grid")) writers["grid"]->write(previewFrame(clip, colors, t, "uv-grid", kGridOpacity, &map));
   }
   for (auto& [pass, w] : writers) w->close();

@@ -19,11 +19,13 @@ class ColorConfig;
 //! - uv: the raw UV map (R = u, G = v in pixels of arc length, B = chart, A = valid);
 //! - albedo: the placed texture on the garment, linear RGBA (premultiplied by the garment's weight);
 //! - shading: the garment's estimated shading, linear, one channel;
+//! - matte: the re-textured garment alone, linear RGBA premultiplied by its feathered weight
+//!   (holdouts cut out), to composite over the plate in another package;
 //! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG).
 struct ExportSettings {
   TexturePlacement texture;                 //!< for stmap and albedo
   std::string shading = "blurred-luminance";
-  std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "grid"};
+  std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grid"};
   int firstFrame = 0;
   int lastFrame = -1;
   int sequenceStart = 1001;

@@ -281,3 +281,42 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
   test::expectError([&] { runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "p2", dir / "cache", nullptr); },
                     "mattes");
 }
+
+TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
+  Image mask = Image::make(20, 10, 1), holdout = Image::make(20, 10, 1);
+  UvMap uv = Image::make(20, 10, 4);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 2; x < 18; ++x) {
+      mask.at(x, y) = 1;
+      uv.at(x, y, 3) = 1;
+      if (x >= 14) holdout.at(x, y) = 1;  // a hand over the right side
+    }
+  const Image weight = compositeWeight(mask, &holdout, uv, 2.0);
+  EXPECT_EQ(weight.at(1, 5), 0.0f);                 // outside
+  EXPECT_NEAR(weight.at(2, 5), 1.0f / 3, 1e-5);     // the edge pixel: 1 px from outside, feather 2
+  EXPECT_EQ(weight.at(8, 5), 1.0f);                 // deep inside
+  EXPECT_EQ(weight.at(15, 5), 0.0f);                // under the holdout
+}
+
+TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
+  test::TempDir dir;
+  const Clip c = clip();
+  fs::create_directories(dir / "result");
+  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  ExportSettings s;
+  s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
+  s.passes = {"matte"};
+  s.firstFrame = s.lastFrame = 0;
+  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache", nullptr);
+  const Image matte = readImage(dir / "passes/matte/matte.1001.exr");
+  const Image mask = c.mask(0);
+  int opaque = 0;
+  for (int y = 0; y < matte.height; ++y)
+    for (int x = 0; x < matte.width; ++x) {
+      const float a = matte.at(x, y, 3);
+      if (mask.at(x, y) < 0.5f) EXPECT_EQ(a, 0.0f);
+      for (int ch = 0; ch < 3; ++ch) EXPECT_LE(matte.at(x, y, ch), a * 1.0001f + 1e-6f);  // premultiplied
+      opaque += a == 1.0f;
+    }
+  EXPECT_GT(opaque, 200);
+}
