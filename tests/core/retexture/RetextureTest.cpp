@@ -52,6 +52,11 @@ class RetextureTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
   static Clip clip() { return Clip::open(dir_->path() / "clip"); }
+  // A result folder under `dir` whose uv/ holds the clip's true maps.
+  static void resultWithTrueUv(const test::TempDir& dir) {
+    fs::create_directories(dir / "result");
+    fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  }
   static inline test::TempDir* dir_ = nullptr;
 };
 
@@ -214,8 +219,7 @@ TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
 TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
   test::TempDir dir;
   const Clip c = clip();
-  fs::create_directories(dir / "result");
-  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  resultWithTrueUv(dir);
   RenderSettings s;
   s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
   s.output = (dir / "out/frame.####.png").string();
@@ -242,8 +246,7 @@ TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
 TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
   test::TempDir dir;
   const Clip c = clip();
-  fs::create_directories(dir / "result");
-  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  resultWithTrueUv(dir);
   // A smooth, non-tiled texture: red across, green down.
   const int size = 64;
   Image ramp = Image::make(size, size, 3);
@@ -301,8 +304,7 @@ TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
 TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
   test::TempDir dir;
   const Clip c = clip();
-  fs::create_directories(dir / "result");
-  fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  resultWithTrueUv(dir);
   ExportSettings s;
   s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
   s.passes = {"matte"};
