@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Small data the tests make themselves (no test depends on files outside tests/ and ../shared/).
-add_library(weft_test_support STATIC support/FoldClip.cpp support/TempDir.cpp)
+add_library(weft_test_support STATIC support/FoldClip.cpp support/SynthClip.cpp support/TempDir.cpp)
 target_include_directories(weft_test_support PUBLIC support)
 target_link_libraries(weft_test_support PUBLIC weft_core)
 

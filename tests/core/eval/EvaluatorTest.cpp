@@ -5,13 +5,13 @@
 #include <cmath>
 #include <random>
 
+#include "SynthClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/Error.h"
 #include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
 #include "prepare/SurfaceMetric.h"
-#include "synth/SynthJob.h"
 
 using namespace weft;
 
@@ -22,12 +22,7 @@ class EvaluatorTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    SynthSettings s;
-    s.preset = "skirt";
-    s.frames = 3;
-    s.size = 128;
-    s.seed = 5;
-    runSynth(s, dir_->path(), nullptr);
+    test::makeSynthClip(dir_->path(), "skirt", 3, 128, 5);
     clip_ = new Clip(Clip::open(dir_->path()));
     truth_ = new std::vector<UvMap>(readUvMaps(dir_->path() / "gt/uv", *clip_));
   }

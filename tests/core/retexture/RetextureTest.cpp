@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ExpectError.h"
+#include "SynthClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
@@ -13,7 +14,6 @@
 #include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
 #include "retexture/Shading.h"
-#include "synth/SynthJob.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -43,12 +43,7 @@ class RetextureTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    SynthSettings s;
-    s.preset = "skirt";
-    s.frames = 4;
-    s.size = 96;
-    s.seed = 3;
-    runSynth(s, dir_->path() / "clip", nullptr);
+    test::makeSynthClip(dir_->path() / "clip", "skirt", 4, 96, 3);
   }
   static void TearDownTestSuite() { delete dir_; }
   static Clip clip() { return Clip::open(dir_->path() / "clip"); }

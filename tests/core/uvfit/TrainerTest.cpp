@@ -14,13 +14,13 @@
 #include <thread>
 
 #include "ExpectError.h"
+#include "SynthClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
 #include "io/ImageIO.h"
-#include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
 #include "uvfit/UvNetwork.h"
 
@@ -34,12 +34,7 @@ class TrainerTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    SynthSettings s;
-    s.preset = "skirt";
-    s.frames = 2;
-    s.size = 96;
-    s.seed = 11;
-    runSynth(s, dir_->path() / "clip", nullptr);
+    test::makeSynthClip(dir_->path() / "clip", "skirt", 2, 96, 11);
   }
   static void TearDownTestSuite() { delete dir_; }
 
