@@ -10,7 +10,7 @@ cmake --build build
 
 if [ "${1:-}" = "--no-run" ]; then exit 0; fi
 
-# The main job, as far as the pipeline reaches today: inspect the bundled clip (a simulated dress
+# The main job, as far as the pipeline reaches today: inspect the bundled clip (a simulated T-shirt
 # with ground truth), build the DensePose proxy UV and fit the UV map, score both against the
 # ground truth, and write preview videos (the fitted UV grid over the frames among them).
 clip=resources/clips/default
@@ -25,7 +25,7 @@ $cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out
 $cli fit "$clip" --out "$out/fit" --iters 800
 $cli eval "$out/fit" --gt "$clip" --json "$out/fit/scores.json" --plot "$out/fit/ap.png"
 $cli preview "$clip" --layer uv-grid --uv "$out/fit" --opacity 0.9 --out "$out/fit-uv-grid.mp4"
-# Re-texture the dress with a bundled check fabric through the fitted map.
+# Re-texture the T-shirt with a bundled check fabric through the fitted map.
 $cli render "$clip" --uv "$out/fit" --texture resources/textures/checks.png --scale 40 --out "$out/retextured.mp4"
 $cli preview "$clip" --layer mask --out "$out/mask-preview.mp4"
 $cli preview "$clip" --layer normals --out "$out/normals/normals.####.png"

@@ -48,7 +48,7 @@ add_test(NAME cli.unknown_command COMMAND ${CLI} frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.info_default_clip COMMAND ${CLI} info ${CMAKE_SOURCE_DIR}/resources/clips/default)
 set_tests_properties(cli.info_default_clip PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "frames: 16 at 128x128.*masks/: 16 of 16.*no problems found")
+  PASS_REGULAR_EXPRESSION "frames: 8 at 256x256.*masks/: 8 of 8.*no problems found")
 # Generate, score, compare: the synthetic benchmark from the command line, on a tiny clip.
 add_test(NAME cli.synth COMMAND ${CLI} synth --preset sheet --frames 2 --size 64 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet)
 set_tests_properties(cli.synth PROPERTIES LABELS cli FIXTURES_SETUP cli_sheet

@@ -165,7 +165,7 @@ TEST(Clip, AnUnknownColourSpaceIsAProblem) {
 
 TEST(Clip, TheBundledDefaultClipIsComplete) {
   const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
-  EXPECT_EQ(clip.frameCount(), 16);
+  EXPECT_EQ(clip.frameCount(), 8);
   const ClipReport report = inspectClip(clip, *ColorConfig::builtIn());
   EXPECT_TRUE(report.ok()) << report.text();
   // Everything but the optional flow, which Weft computes (the true flow is under gt/).
