@@ -109,8 +109,21 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
   const int n = clip.frameCount();
   const bool fromClip = n > 1 && clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
                         clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
-  const nlohmann::json key{{"x0", p.crop.x0}, {"y0", p.crop.y0}, {"scale", p.crop.scale},
-                           {"size", p.crop.size}, {"frames", n}, {"clip", fs::absolute(clip.folder()).string()}};
+  // The key names the pictures themselves (each file's date and size), so that frames replaced in
+  // place are not matched with the flow of the old ones.
+  nlohmann::json pictures = nlohmann::json::array();
+  auto stamp = [&](const fs::path& file) {
+    std::error_code e;
+    const auto date = fs::last_write_time(file, e).time_since_epoch().count();
+    const auto size = fs::file_size(file, e);
+    pictures.push_back({file.filename().string(), static_cast<int64_t>(date), static_cast<int64_t>(size)});
+  };
+  if (clip.isVideo()) stamp(clip.folder() / clip.settings().sourceVideo);
+  else
+    for (int t = 0; t < n; ++t) stamp(clip.framePath(t));
+  const nlohmann::json key{{"x0", p.crop.x0},   {"y0", p.crop.y0}, {"scale", p.crop.scale},
+                           {"size", p.crop.size}, {"frames", n},     {"clip", fs::absolute(clip.folder()).string()},
+                           {"pictures", pictures}};
   const fs::path keyFile = cache / "flow.json";
   std::error_code ec;
   const bool cached = !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;

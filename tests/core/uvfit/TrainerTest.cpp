@@ -245,3 +245,18 @@ TEST_F(TrainerTest, AUsersTorchScriptBackboneGivesTheFeatures) {
   s.backbone = (dir / "broken.pt").string();
   test::expectError([&] { Trainer(prepared(s), s); }, "broken.pt");
 }
+
+TEST_F(TrainerTest, TheFlowCacheIsNotReusedForReplacedFrames) {
+  test::TempDir copy;
+  fs::copy(dir_->path() / "clip", copy.path(), fs::copy_options::recursive);
+  const FitSettings s = quick();
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "DIS");
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "cache");
+  // The same framing, other pictures: frame 1 replaced by a darker copy of itself.
+  const fs::path frame = Clip::open(copy.path()).framePath(1);
+  Image darker = readImage(frame);
+  for (float& v : darker.pixels) v *= 0.5f;
+  fs::remove(frame);
+  writeImage(frame, darker);
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "DIS");
+}
