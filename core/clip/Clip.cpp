@@ -227,4 +227,13 @@ Image Clip::forwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowForwa
 
 Image Clip::backwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowBackward, i); }
 
+int lastFrameOf(const Clip& clip, int first, int last) {
+  const int n = clip.frameCount();
+  const int end = last < 0 ? n - 1 : last;
+  if (first < 0 || end >= n || first > end)
+    throw Error(clip.folder().string() + ": frame range " + std::to_string(first) + "-" + std::to_string(end) +
+                " is outside the clip's 0-" + std::to_string(n - 1));
+  return end;
+}
+
 }  // namespace weft

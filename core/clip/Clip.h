@@ -90,6 +90,10 @@ class Clip {
 //! The file name the clip format gives frame number `number`: "000012" + extension.
 std::string frameFileName(int number, const std::string& extension);
 
+//! The last index of the frame range first-last of a job (-1: the clip's last frame); throws
+//! weft::Error naming the clip when the range is empty or leaves the clip.
+int lastFrameOf(const Clip& clip, int first, int last);
+
 //! The numbered image files in a folder, by the number their name ends with ("000012.png" -> 12).
 std::map<int, std::filesystem::path> numberedImageFiles(const std::filesystem::path& folder,
                                                         const std::string& extension = "");

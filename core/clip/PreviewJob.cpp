@@ -85,12 +85,7 @@ Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std
 
 void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettings& settings,
                 const ProgressSink& progress) {
-  const int last = settings.lastFrame < 0 ? clip.frameCount() - 1 : settings.lastFrame;
-  if (settings.firstFrame < 0 || last >= clip.frameCount() || settings.firstFrame > last) {
-    throw Error(clip.folder().string() + ": frame range " + std::to_string(settings.firstFrame) +
-                "-" + std::to_string(last) + " is outside the clip's 0-" +
-                std::to_string(clip.frameCount() - 1));
-  }
+  const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   std::vector<UvMap> maps;
   if (settings.layer == "uv-grid") {
     if (settings.uvFolder.empty()) throw Error("the uv-grid layer needs a fit result (--uv RESULT)");

@@ -35,10 +35,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
       throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
   const int n = clip.frameCount();
-  const int last = settings.lastFrame < 0 ? n - 1 : settings.lastFrame;
-  if (settings.firstFrame < 0 || last >= n || settings.firstFrame > last)
-    throw Error(clip.folder().string() + ": frame range " + std::to_string(settings.firstFrame) + "-" +
-                std::to_string(last) + " is outside the clip's 0-" + std::to_string(n - 1));
+  const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   const std::vector<UvMap> uv = readUvMaps(uvFolder, clip);
   std::unique_ptr<FabricTexture> texture;
   if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
@@ -90,15 +87,9 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
       const Image weight = compositeWeight(mask, nullptr, map, 0);
       Image albedo = Image::make(map.width, map.height, 4);
       const float maxStep = seamStep(map);
-      const float k = static_cast<float>(cmPerPixel);
       for (int y = 0; y < map.height; ++y)
-        for (int x = 0; x < map.width; ++x) {
-          if (weight.at(x, y) <= 0) continue;
-          float J[4] = {0, 0, 0, 0}, rgba[4];
-          uvJacobian(map, x, y, maxStep, J);
-          texture->lookup(k * map.at(x, y, 0), k * map.at(x, y, 1), k * J[0], k * J[2], k * J[1], k * J[3], rgba);
-          for (int c = 0; c < 4; ++c) albedo.at(x, y, c) = rgba[c];
-        }
+        for (int x = 0; x < map.width; ++x)
+          if (weight.at(x, y) > 0) placedTexture(map, x, y, maxStep, *texture, cmPerPixel, &albedo.at(x, y, 0));
       writers["albedo"]->write(albedo);
     }
     if (wants(settings, "shading")) writers["shading"]->write(shading[t]);

@@ -48,10 +48,7 @@ double clothCmPerPixel(const Clip& clip) {
 void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const RenderSettings& settings,
                const fs::path& cacheFolder, const ProgressSink& progress) {
   const int n = clip.frameCount();
-  const int last = settings.lastFrame < 0 ? n - 1 : settings.lastFrame;
-  if (settings.firstFrame < 0 || last >= n || settings.firstFrame > last)
-    throw Error(clip.folder().string() + ": frame range " + std::to_string(settings.firstFrame) + "-" +
-                std::to_string(last) + " is outside the clip's 0-" + std::to_string(n - 1));
+  const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   if (settings.output.empty()) throw Error("render needs an output (a video or a #### pattern)");
   if (clip.layerCount(ClipLayer::Mask) < n)
     throw Error(clip.folder().string() + ": re-texturing needs masks/ for every frame");

@@ -29,21 +29,26 @@ Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, 
   return weight;
 }
 
+void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture, double cmPerPixel,
+                   float rgba[4]) {
+  const float k = static_cast<float>(cmPerPixel);
+  float J[4] = {0, 0, 0, 0};
+  uvJacobian(uv, x, y, maxStep, J);  // no footprint where it has no neighbours: point sample
+  texture.lookup(k * uv.at(x, y, 0), k * uv.at(x, y, 1), k * J[0], k * J[2], k * J[1], k * J[3], rgba);
+}
+
 Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
                      const FabricTexture& texture, double cmPerPixel) {
   if (!linear.sameSize(uv) || !shading.sameSize(uv) || !weight.sameSize(uv))
     throw Error("the frame, shading, UV map and weight to re-texture differ in size");
   Image out = linear;
   const float maxStep = seamStep(uv);
-  const float k = static_cast<float>(cmPerPixel);
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       const float a = weight.at(x, y);
       if (a <= 0) continue;
-      float J[4] = {0, 0, 0, 0};
-      uvJacobian(uv, x, y, maxStep, J);  // no footprint where it has no neighbours: point sample
       float rgba[4];
-      texture.lookup(k * uv.at(x, y, 0), k * uv.at(x, y, 1), k * J[0], k * J[2], k * J[1], k * J[3], rgba);
+      placedTexture(uv, x, y, maxStep, texture, cmPerPixel, rgba);
       const float s = shading.at(x, y);
       for (int c = 0; c < 3; ++c) {
         const float original = linear.at(x, y, c);

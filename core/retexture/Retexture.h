@@ -12,6 +12,12 @@ class FabricTexture;
 //! occluder mask is given, and 0 wherever the UV map is not valid. 1 channel.
 Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, double featherPixels);
 
+//! The placed texture (linear RGBA, premultiplied) at pixel (x, y) of `uv`, filtered over the
+//! pixel's footprint on the cloth (the map's Jacobian by central differences, `maxStep` as
+//! eval/UvMap's seamStep; a point sample where the map has no neighbours).
+void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture, double cmPerPixel,
+                   float rgba[4]);
+
 //! METHOD.md's re-texturing of one frame, in linear light: the new albedo T(g(x)) (looked up with
 //! the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame through
 //! `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv` its map in

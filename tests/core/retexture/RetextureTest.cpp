@@ -311,7 +311,9 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
   for (int y = 0; y < matte.height; ++y)
     for (int x = 0; x < matte.width; ++x) {
       const float a = matte.at(x, y, 3);
-      if (mask.at(x, y) < 0.5f) EXPECT_EQ(a, 0.0f);
+      if (mask.at(x, y) < 0.5f) {
+        EXPECT_EQ(a, 0.0f);
+      }
       for (int ch = 0; ch < 3; ++ch) EXPECT_LE(matte.at(x, y, ch), a * 1.0001f + 1e-6f);  // premultiplied
       opaque += a == 1.0f;
     }
