@@ -18,20 +18,19 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "BenchClips.h"
 #include "BenchReport.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
+#include "common/Allocator.h"
 #include "common/Error.h"
 #include "common/Threads.h"
 #include "eval/Evaluator.h"
-#include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
-#include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
 
 namespace fs = std::filesystem;
@@ -39,18 +38,10 @@ using namespace weft;
 
 namespace {
 
-constexpr double kNormalNoise = 0.1;  // std of the noise added to each normal component
-
 struct Run {
   std::string id, clip, method;  // method: proxy, or the preset of a fit with its change
   FitSettings settings;
 };
-
-struct Preset {
-  const char* name;
-  unsigned seed;  // never used while tuning the trainer (tuning used seed 7)
-};
-const Preset kPresets[] = {{"sheet", 101}, {"skirt", 102}, {"dress", 103}, {"tshirt", 104}};
 
 std::vector<Run> plannedRuns(int iters, int paperIters) {
   std::vector<Run> runs;
@@ -58,7 +49,7 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
     s.iterations = steps;
     runs.push_back({clip + "-" + method, clip, method, s});
   };
-  for (const Preset& p : kPresets) {
+  for (const bench::Preset& p : bench::presets()) {
     runs.push_back({std::string(p.name) + "-proxy", p.name, "proxy", {}});
     fit(p.name, "default", FitSettings::named("default"), iters);
     fit(p.name, "paper", FitSettings::named("paper"), paperIters);
@@ -78,41 +69,6 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
   fit("dress-noisy", "default", FitSettings::named("default"), iters);
   return runs;
-}
-
-// The clip with its normals perturbed by Gaussian noise per component (then renormalised).
-void writeNoisyCopy(const fs::path& from, const fs::path& to, unsigned seed) {
-  fs::remove_all(to);
-  fs::copy(from, to, fs::copy_options::recursive);
-  std::mt19937 random(seed);
-  std::normal_distribution<float> noise(0.0f, static_cast<float>(kNormalNoise));
-  for (const auto& entry : fs::directory_iterator(to / "normals")) {
-    Image n = readImage(entry.path());
-    for (size_t p = 0; p + 2 < n.pixels.size(); p += n.channels) {
-      float* v = &n.pixels[p];
-      const float len0 = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      if (len0 < 1e-6f) continue;
-      for (int c = 0; c < 3; ++c) v[c] = v[c] / len0 + noise(random);
-      const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      for (int c = 0; c < 3; ++c) v[c] /= len;
-    }
-    writeImage(entry.path(), n, n.storedType);
-  }
-}
-
-void makeClips(const fs::path& work, int frames) {
-  for (const Preset& p : kPresets) {
-    const fs::path path = work / "clips" / p.name;
-    if (fs::exists(path / "clip.json")) continue;
-    SynthSettings s;
-    s.preset = p.name;
-    s.seed = p.seed;
-    s.frames = frames;
-    s.size = 256;
-    runSynth(s, path, nullptr);
-  }
-  if (!fs::exists(work / "clips/dress-noisy/clip.json"))
-    writeNoisyCopy(work / "clips/dress", work / "clips/dress-noisy", 17);
 }
 
 void runOne(const Run& run, const fs::path& work) {
@@ -175,7 +131,7 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
              "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is not read). "
              "Wall time: preparation, training and writing the result, one thread. `dress-noisy`: the dress "
              "with Gaussian noise of std "
-          << kNormalNoise << " added to each normal component.\n\n"
+          << bench::kNormalNoise << " added to each normal component.\n\n"
           << table.str() << "\n" << ratios.str();
   bench::writeSection(docs / "benchmarks.md", "fit", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
@@ -184,6 +140,7 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
 }  // namespace
 
 int main(int argc, char** argv) {
+  reuseLargeBuffers();  // as weft-cli does
   preferSingleThreadedMath(argv);
   fs::path docs = "docs", work = fs::temp_directory_path() / "weft-bench-fit";
   int frames = 8, iters = 1000, paperIters = 600, part = 1, parts = 1;  // step budgets that fit a session
@@ -208,7 +165,7 @@ int main(int argc, char** argv) {
   try {
     const std::vector<Run> runs = plannedRuns(iters, paperIters);
     if (!collectOnly) {
-      makeClips(work, frames);
+      bench::makeClips(work / "clips", frames);
       if (clipsOnly) return 0;
       for (size_t i = 0; i < runs.size(); ++i)
         if (static_cast<int>(i % parts) == part - 1) runOne(runs[i], work);

@@ -12,6 +12,7 @@
 
 #include "BenchReport.h"
 #include "clip/Clip.h"
+#include "common/Allocator.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
@@ -35,6 +36,7 @@ struct Preset {
 }  // namespace
 
 int main(int argc, char** argv) {
+  reuseLargeBuffers();  // as weft-cli does
   fs::path docs = "docs", work = fs::temp_directory_path() / "weft-bench-baselines";
   int frames = 16, size = 256;
   std::string commit = "unknown";

@@ -4,6 +4,7 @@ add_library(weft_core STATIC
   common/Progress.cpp
   common/AtomicFile.cpp
   common/Threads.cpp
+  common/Allocator.cpp
   io/Image.cpp
   io/ImageIO.cpp
   io/FlowIO.cpp

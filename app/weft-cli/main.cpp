@@ -17,6 +17,7 @@
 #include "common/Device.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Allocator.h"
 #include "common/Threads.h"
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
@@ -37,8 +38,8 @@ usage: weft-cli COMMAND [ARGS] [OPTIONS]
 commands:
   info CLIP                 frames, size, fps, which inputs are present, what is missing or
                             inconsistent (exit status 1 when there are problems)
-  preview CLIP --out OUT    the frames with a layer blended over them, to a video (.mp4, .mov,
-                            .mkv, .avi) or an image sequence pattern (out/frame.####.png)
+  preview CLIP --out OUT    the frames with a layer blended over them, to a video (.mp4, .mkv
+                            H.264, .mov ProRes, .avi) or an image sequence (out/frame.####.png)
       --layer mask|normals|uv-grid|none   layer to blend (default mask)
       --uv RESULT                 for uv-grid: a fit or baseline result (its uv/ folder)
       --opacity A                 of the layer, 0-1 (default 0.5)
@@ -70,15 +71,20 @@ commands:
       --rotate DEG --offset U,V   turn and shift the pattern (offset in repeats)
       --wrap periodic|clamp|decal tiling fabric, stretched edge, or one copy with its alpha
       --texture-space NAME        the texture's colour space (default sRGB)
-      --shading blurred-luminance|texture-median|bilateral|constant   (default blurred-luminance)
+      --shading auto|normals|texture-median|blurred-luminance|bilateral|constant
+                                  (default auto: normals where the clip has them)
       --feather PX                soft edge inside the garment (default 1.5)
       --frames A-B --start N      as for preview
+      --codec auto|h264|prores|mjpeg   a video's codec (auto: .mov ProRes 422 HQ, .avi
+                                  Motion-JPEG, otherwise H.264)
+      --no-audio                  do not copy the source video's audio track
   export CLIP --uv RESULT --out DIR
                             passes for compositing, one sequence each under DIR/PASS/
       --passes stmap,uv,albedo,shading,matte,grid   (default all): Nuke STMap of the placed
                                   texture (float EXR, origin bottom-left), raw UV EXR, new
                                   albedo, shading, the re-textured garment as a premultiplied
                                   RGBA matte, UV-grid overlay (PNG)
+      --grid-video                the grid pass as DIR/grid/grid.mp4 instead of frames
       --texture IMAGE ...         placement options as for render (for stmap and albedo)
       --shading METHOD --frames A-B --start N   as for render
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
@@ -131,7 +137,7 @@ void frameRange(const cli::Arguments& args, int& first, int& last) {
 
 int runRender(const cli::Arguments& args) {
   args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
-                     "feather", "frames", "start"});
+                     "feather", "frames", "start", "codec", "no-audio"});
   const Clip clip = Clip::open(requireClip(args, "render"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   RenderSettings settings;
@@ -143,6 +149,8 @@ int runRender(const cli::Arguments& args) {
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
   settings.shading = args.value("shading", settings.shading);
   settings.featherPixels = args.number("feather", settings.featherPixels);
+  settings.codec = args.value("codec", settings.codec);
+  settings.keepAudio = !args.flag("no-audio");
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
   frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;
@@ -166,7 +174,7 @@ void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
 
 int runExport(const cli::Arguments& args) {
   args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
-                     "passes", "frames", "start"});
+                     "passes", "frames", "start", "grid-video"});
   const Clip clip = Clip::open(requireClip(args, "export"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   const auto out = args.value("out");
@@ -189,6 +197,7 @@ int runExport(const cli::Arguments& args) {
   if (needsTexture && settings.texture.file.empty())
     throw Error("the stmap, albedo and matte passes need --texture IMAGE");
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
+  settings.gridVideo = args.flag("grid-video");
   frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;
   runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
@@ -342,6 +351,7 @@ int runVersion() {
 
 int main(int argc, char** argv) {
   preferSingleThreadedMath(argv);
+  reuseLargeBuffers();
   try {
     const cli::Arguments args(argc, argv, {"help", "version", "resume"});
     const auto& words = args.positional();

@@ -2,10 +2,12 @@
 #include <QApplication>
 
 #include "MainWindow.h"
+#include "common/Allocator.h"
 #include "common/Threads.h"
 
 int main(int argc, char** argv) {
   weft::preferSingleThreadedMath(argv);
+  weft::reuseLargeBuffers();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("Weft");
   QApplication::setApplicationName("Weft");

@@ -19,28 +19,28 @@ bool usable(const UvMap& uv, int x, int y, float chart) {
 }
 }  // namespace
 
+UvMap readUvMap(const fs::path& folder, const Clip& clip, int i) {
+  const fs::path path = folder / frameFileName(clip.frameNumber(i), ".exr");
+  UvMap map = readImage(path);
+  if (map.width != clip.width() || map.height != clip.height())
+    throw Error(path.string() + ": is " + std::to_string(map.width) + "x" + std::to_string(map.height) +
+                ", but the clip's frames are " + std::to_string(clip.width()) + "x" + std::to_string(clip.height()));
+  if (map.channels == 3 || map.channels == 2) {  // no chart / valid channels: one chart, all valid
+    UvMap full = Image::make(map.width, map.height, 4);
+    for (size_t p = 0; p < static_cast<size_t>(map.width) * map.height; ++p) {
+      full.pixels[4 * p] = map.pixels[p * map.channels];
+      full.pixels[4 * p + 1] = map.pixels[p * map.channels + 1];
+      full.pixels[4 * p + 3] = 1;
+    }
+    return full;
+  }
+  if (map.channels != 4) throw Error(path.string() + ": a UV map needs R = u, G = v and A = valid");
+  return map;
+}
+
 std::vector<UvMap> readUvMaps(const fs::path& folder, const Clip& clip) {
   std::vector<UvMap> maps;
-  for (int i = 0; i < clip.frameCount(); ++i) {
-    const fs::path path = folder / frameFileName(clip.frameNumber(i), ".exr");
-    UvMap map = readImage(path);
-    if (map.width != clip.width() || map.height != clip.height())
-      throw Error(path.string() + ": is " + std::to_string(map.width) + "x" +
-                  std::to_string(map.height) + ", but the clip's frames are " +
-                  std::to_string(clip.width()) + "x" + std::to_string(clip.height()));
-    if (map.channels == 3 || map.channels == 2) {  // no chart / valid channels: one chart, all valid
-      UvMap full = Image::make(map.width, map.height, 4);
-      for (size_t p = 0; p < static_cast<size_t>(map.width) * map.height; ++p) {
-        full.pixels[4 * p] = map.pixels[p * map.channels];
-        full.pixels[4 * p + 1] = map.pixels[p * map.channels + 1];
-        full.pixels[4 * p + 3] = 1;
-      }
-      map = full;
-    } else if (map.channels != 4) {
-      throw Error(path.string() + ": a UV map needs R = u, G = v and A = valid");
-    }
-    maps.push_back(std::move(map));
-  }
+  for (int i = 0; i < clip.frameCount(); ++i) maps.push_back(readUvMap(folder, clip, i));
   return maps;
 }
 

@@ -14,8 +14,10 @@ class Clip;
 //! A = 1 where the map is valid. Stored as float EXR in a result's uv/ folder.
 using UvMap = Image;
 
-//! Reads RESULT/uv/NNNNNN.exr for every frame of the clip; throws weft::Error naming the missing
-//! or mis-sized file.
+//! Reads FOLDER/NNNNNN.exr (a result's uv/) for frame i of the clip; throws weft::Error naming the
+//! missing or mis-sized file.
+UvMap readUvMap(const std::filesystem::path& folder, const Clip& clip, int i);
+//! readUvMap for every frame of the clip.
 std::vector<UvMap> readUvMaps(const std::filesystem::path& folder, const Clip& clip);
 //! Writes the maps as FOLDER/NNNNNN.exr, one per frame of the clip.
 void writeUvMaps(const std::filesystem::path& folder, const Clip& clip, const std::vector<UvMap>& maps);

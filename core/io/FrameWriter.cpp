@@ -2,15 +2,14 @@
 
 #include "common/Error.h"
 #include "io/ImageIO.h"
-#include "io/VideoWriter.h"
 
 namespace weft {
 
 FrameWriter::FrameWriter(const std::string& output, int width, int height, double fps,
-                         int startFrame, std::optional<PixelType> type)
+                         int startFrame, std::optional<PixelType> type, const VideoOptions& video)
     : output_(output), startFrame_(startFrame), type_(type) {
   if (VideoWriter::isVideoFile(output)) {
-    video_ = std::make_unique<VideoWriter>(output, width, height, fps);
+    video_ = std::make_unique<VideoWriter>(output, width, height, fps, video);
     return;
   }
   pattern_ = SequencePattern::parse(output);

@@ -7,18 +7,18 @@
 
 #include "io/Image.h"
 #include "io/SequencePattern.h"
+#include "io/VideoWriter.h"
 
 namespace weft {
 
-class VideoWriter;
-
 //! Where a job's frames go, chosen by the output name: a video file (.mp4, .mov, .mkv, .avi) or a
 //! numbered image sequence ("out/shot.####.exr", any OIIO format) starting at `startFrame`.
+//! `type` is the sequence's pixel type (default: the format's own), `video` the video's encoding.
 class FrameWriter {
  public:
   //! Throws weft::Error naming the output when it is neither a video name nor a pattern.
   FrameWriter(const std::string& output, int width, int height, double fps, int startFrame = 1001,
-              std::optional<PixelType> type = std::nullopt);
+              std::optional<PixelType> type = std::nullopt, const VideoOptions& video = {});
   ~FrameWriter();
 
   //! Appends the next frame.

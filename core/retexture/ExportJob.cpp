@@ -36,25 +36,21 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
       throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
   const int n = clip.frameCount();
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
-  const std::vector<UvMap> uv = readUvMaps(uvFolder, clip);
   std::unique_ptr<FabricTexture> texture;
   if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
     texture = std::make_unique<FabricTexture>(settings.texture, colors, cacheFolder);
-  std::vector<Image> shading, linear;
-  if (wants(settings, "shading") || wants(settings, "matte")) {
-    std::vector<Image> masks;
-    for (int t = 0; t < n; ++t) {
-      Image frame = clip.frame(t);
-      colors.convert(frame, clip.settings().colorSpace, colors.linearSpace());
-      linear.push_back(std::move(frame));
-      masks.push_back(clip.mask(t));
-    }
-    shading = estimateShading(linear, masks, uv, settings.shading, nullptr);
-  }
+  std::unique_ptr<ShadingEstimator> shading;
+  if (wants(settings, "shading") || wants(settings, "matte"))
+    shading = clipShading(clip, colors, uvFolder, settings.shading, [&](double f, const std::string& m) {
+      return !progress || progress(0.3 * f, m);
+    });
+  const bool withNormals = shading && shading->needsNormals();
   auto writer = [&](const std::string& pass, const char* extension) {
     fs::create_directories(out / pass);
-    return std::make_unique<FrameWriter>((out / pass / (pass + ".####." + extension)).string(), clip.width(),
-                                         clip.height(), clip.settings().fps, settings.sequenceStart,
+    const bool video = pass == "grid" && settings.gridVideo;
+    const fs::path name = out / pass / (video ? pass + ".mp4" : pass + ".####." + extension);
+    return std::make_unique<FrameWriter>(name.string(), clip.width(), clip.height(), clip.settings().fps,
+                                         settings.sequenceStart,
                                          std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
   };
   std::map<std::string, std::unique_ptr<FrameWriter>> writers;
@@ -65,9 +61,10 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   const int total = last - settings.firstFrame + 1;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
-    reportProgress(progress, double(done) / total, "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const UvMap& map = uv[t];
-    const Image mask = clip.mask(t);
+    reportProgress(progress, 0.3 + 0.7 * done / total, "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    const ClipFrame in(clip, colors, uvFolder, t, true, withNormals);
+    const UvMap& map = in.uv;
+    const Image& mask = in.mask;
     if (wants(settings, "stmap")) {
       Image st = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)
@@ -92,12 +89,13 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
           if (weight.at(x, y) > 0) placedTexture(map, x, y, maxStep, *texture, cmPerPixel, &albedo.at(x, y, 0));
       writers["albedo"]->write(albedo);
     }
-    if (wants(settings, "shading")) writers["shading"]->write(shading[t]);
+    const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();
+    if (wants(settings, "shading")) writers["shading"]->write(frameShading);
     if (wants(settings, "matte")) {
       const bool holdout = clip.layerCount(ClipLayer::Holdout) >= n;
       const Image occluder = holdout ? clip.holdout(t) : Image();
       const Image weight = compositeWeight(mask, holdout ? &occluder : nullptr, map, kMatteFeather);
-      const Image garment = retextureFrame(linear[t], shading[t], map, weight, *texture, cmPerPixel);
+      const Image garment = retextureFrame(in.linear, frameShading, map, weight, *texture, cmPerPixel);
       Image matte = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)
         for (int x = 0; x < map.width; ++x) {

@@ -21,14 +21,16 @@ class ColorConfig;
 //! - shading: the garment's estimated shading, linear, one channel;
 //! - matte: the re-textured garment alone, linear RGBA premultiplied by its feathered weight
 //!   (holdouts cut out), to composite over the plate in another package;
-//! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG).
+//! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG frames, or
+//!   OUT/grid/grid.mp4 with gridVideo).
 struct ExportSettings {
   TexturePlacement texture;                 //!< for stmap and albedo
-  std::string shading = "blurred-luminance";
+  std::string shading = "auto";             //!< as RenderSettings::shading
   std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grid"};
   int firstFrame = 0;
   int lastFrame = -1;
   int sequenceStart = 1001;
+  bool gridVideo = false;  //!< the grid pass as an H.264 video instead of frames
 };
 
 //! Throws weft::Error naming an unknown pass or bad input, Cancelled when the sink asks to stop.

@@ -25,6 +25,8 @@ struct Fields {
     f("shading", s.shading);
     f("feather_pixels", s.featherPixels);
     f("output", s.output);
+    f("codec", s.codec);
+    f("keep_audio", s.keepAudio);
     f("first_frame", s.firstFrame);
     f("last_frame", s.lastFrame);
     f("sequence_start", s.sequenceStart);
@@ -45,6 +47,53 @@ double clothCmPerPixel(const Clip& clip) {
   return kPersonHeightCm / clip.height();
 }
 
+VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings) {
+  VideoOptions video;
+  video.codec = settings.codec;
+  if (settings.keepAudio && !clip.settings().sourceVideo.empty()) {
+    video.audioFrom = clip.folder() / clip.settings().sourceVideo;
+    video.audioStartSeconds = settings.firstFrame / clip.settings().fps;
+  }
+  return video;
+}
+
+std::string shadingMethodFor(const Clip& clip, const std::string& method) {
+  if (method != "auto") return method;
+  return clip.layerCount(ClipLayer::Normals) >= clip.frameCount() ? "normals" : "blurred-luminance";
+}
+
+ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t, bool withUv,
+                     bool withNormals)
+    : stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
+  colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+  if (withUv) uv = readUvMap(uvFolder, clip, t);
+  if (withNormals) normals = clip.normals(t);
+}
+
+ShadingFrame ClipFrame::shadingFrame() const {
+  return ShadingFrame{linear, mask, uv.empty() ? nullptr : &uv, normals.empty() ? nullptr : &normals};
+}
+
+std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder,
+                                              const std::string& method, const ProgressSink& progress) {
+  const std::string resolved = shadingMethodFor(clip, method);
+  auto estimator = std::make_unique<ShadingEstimator>(resolved);
+  const int n = clip.frameCount();
+  if (estimator->needsNormals() && clip.layerCount(ClipLayer::Normals) < n)
+    throw Error(clip.folder().string() + ": shading '" + resolved + "' needs normals/ for every frame");
+  const std::vector<int> frames = estimator->framesToObserve(n);
+  const int steps = estimator->passes() * static_cast<int>(frames.size());
+  int done = 0;
+  for (int pass = 0; pass < estimator->passes(); ++pass)
+    for (int t : frames) {
+      reportProgress(progress, double(done++) / steps, "shading: frame " + std::to_string(t + 1) + " of " + std::to_string(n));
+      const ClipFrame in(clip, colors, uvFolder, t, estimator->needsUv(), estimator->needsNormals());
+      estimator->observe(pass, in.shadingFrame());
+    }
+  estimator->finish(nullptr);
+  return estimator;
+}
+
 void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const RenderSettings& settings,
                const fs::path& cacheFolder, const ProgressSink& progress) {
   const int n = clip.frameCount();
@@ -53,39 +102,30 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   if (clip.layerCount(ClipLayer::Mask) < n)
     throw Error(clip.folder().string() + ": re-texturing needs masks/ for every frame");
   const FabricTexture texture(settings.texture, colors, cacheFolder);  // fails early on a bad texture
-  const std::vector<UvMap> uv = readUvMaps(uvFolder, clip);
-  const std::string space = clip.settings().colorSpace;
-
-  std::vector<Image> linear, masks;
-  for (int t = 0; t < n; ++t) {
-    reportProgress(progress, 0.2 * t / n, "reading frame " + std::to_string(t + 1) + " of " + std::to_string(n));
-    Image frame = clip.frame(t);
-    colors.convert(frame, space, colors.linearSpace());
-    linear.push_back(std::move(frame));
-    masks.push_back(clip.mask(t));
-  }
-  const std::vector<Image> shading = estimateShading(linear, masks, uv, settings.shading, [&](double f, const std::string& m) {
-    return !progress || progress(0.2 + 0.2 * f, m);
+  // Over the whole clip, so that a farm's frame ranges agree.
+  const auto shading = clipShading(clip, colors, uvFolder, settings.shading, [&](double f, const std::string& m) {
+    return !progress || progress(0.3 * f, m);
   });
 
-  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart);
+  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart,
+                     std::nullopt, videoOptionsFor(clip, settings));
   const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= n;
   const double cmPerPixel = clothCmPerPixel(clip);
   const int total = last - settings.firstFrame + 1;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
-    reportProgress(progress, 0.4 + 0.6 * done / total,
+    reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals());
     const Image holdout = holdouts ? clip.holdout(t) : Image();
-    const Image weight = compositeWeight(masks[t], holdouts ? &holdout : nullptr, uv[t], settings.featherPixels);
-    Image out = retextureFrame(linear[t], shading[t], uv[t], weight, texture, cmPerPixel);
-    colors.convert(out, colors.linearSpace(), space);
+    const Image weight = compositeWeight(in.mask, holdouts ? &holdout : nullptr, in.uv, settings.featherPixels);
+    Image out = retextureFrame(in.linear, shading->shading(in.shadingFrame()), in.uv, weight, texture, cmPerPixel);
+    colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
     // Outside the garment the input's own values, not a colour round trip of them.
-    const Image original = clip.frame(t);
     for (int y = 0; y < out.height; ++y)
       for (int x = 0; x < out.width; ++x)
         if (weight.at(x, y) <= 0)
-          for (int c = 0; c < out.channels; ++c) out.at(x, y, c) = original.at(x, y, c);
+          for (int c = 0; c < out.channels; ++c) out.at(x, y, c) = in.stored.at(x, y, c);
     writer.write(out);
   }
   writer.close();

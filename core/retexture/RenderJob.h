@@ -1,25 +1,34 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
 #include "common/Progress.h"
+#include "eval/UvMap.h"
+#include "io/Image.h"
+#include "io/VideoWriter.h"
 #include "retexture/FabricTexture.h"
 
 namespace weft {
 
 class Clip;
 class ColorConfig;
+class ShadingEstimator;
+struct ShadingFrame;
 
 //! What `weft-cli render` does: one plain value from the GUI or the command line to the renderer
 //! and the project file.
 struct RenderSettings {
   TexturePlacement texture;
-  std::string shading = "blurred-luminance";  //!< or texture-median, bilateral, constant (Shading.h)
+  //! A ShadingEstimator method, or "auto": normals where the clip has them, else blurred-luminance.
+  std::string shading = "auto";
   double featherPixels = 1.5;    //!< the garment's edge fades in over this many pixels inside it
   std::string output;            //!< a video name (.mp4 ...) or a sequence pattern (####)
+  std::string codec = "auto";    //!< a video's codec (VideoOptions)
+  bool keepAudio = true;         //!< a video keeps the audio of the clip's source video
   int firstFrame = 0;            //!< index of the first frame to write
   int lastFrame = -1;            //!< index of the last frame to write (-1: the clip's last)
   int sequenceStart = 1001;      //!< number of the first file of a sequence output
@@ -34,9 +43,36 @@ void from_json(const nlohmann::json& j, RenderSettings& s);
 //! of a 165 cm person, taken to fill the frame's height.
 double clothCmPerPixel(const Clip& clip);
 
+//! What a video output of frames firstFrame.. of the clip gets: the settings' codec, and the audio
+//! of the clip's source video from the first frame's time on (unless keepAudio is off).
+VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
+
+//! The method "auto" stands for on this clip.
+std::string shadingMethodFor(const Clip& clip, const std::string& method);
+
+//! One frame of a clip as the re-texturing jobs read it: the frame as stored and in linear RGB,
+//! its mask, and its UV map and normals when asked for.
+struct ClipFrame {
+  ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder, int t, bool withUv,
+            bool withNormals);
+  ShadingFrame shadingFrame() const;
+
+  Image stored;
+  Image linear;
+  Image mask;
+  UvMap uv;       //!< empty unless asked for
+  Image normals;  //!< empty unless asked for
+};
+
+//! The shading estimate over the whole clip (every frame observed, one frame in memory at a time),
+//! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method needs.
+std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
+                                              const std::filesystem::path& uvFolder, const std::string& method,
+                                              const ProgressSink& progress);
+
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges
-//! agree), replaces the albedo by the placed texture, composites over the frame through the
+//! agree; frames stream, so memory does not grow with the clip's length), replaces the albedo by the placed texture, composites over the frame through the
 //! feathered mask (and the holdout mask where the clip has one), converts back to the clip's
 //! colour space and writes the frames. Pixels outside the garment are the input's, unchanged.
 //! Throws weft::Error on bad input and Cancelled when the sink asks to stop.

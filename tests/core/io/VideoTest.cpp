@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
+#include "ExpectError.h"
 #include "TempDir.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -25,6 +29,19 @@ float meanOf(const Image& image) {
   double sum = 0;
   for (float v : image.pixels) sum += v;
   return static_cast<float>(sum / image.pixels.size());
+}
+
+// ffprobe's "codec_type,codec_name,pix_fmt" line per stream of a file.
+std::string streamsOf(const std::filesystem::path& path) {
+  const std::string command =
+      "ffprobe -v error -show_entries stream=codec_type,codec_name,pix_fmt -of csv=p=0 '" + path.string() + "'";
+  std::string out;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    pclose(pipe);
+  }
+  return out;
 }
 
 }  // namespace
@@ -53,6 +70,65 @@ TEST(Video, WritesH264AndReadsAnyFrameInAnyOrder) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos);
   }
+}
+
+TEST(Video, MovIsProResFor16BitInputAndKeepsTheLevels) {
+  test::TempDir dir;
+  const auto path = dir / "edit.mov";
+  FrameWriter writer(path.string(), 64, 48, 25.0);
+  for (int i = 0; i < 6; ++i) writer.write(flatFrame(i));
+  writer.close();
+  const std::string streams = streamsOf(path);
+  EXPECT_NE(streams.find("prores,video,yuv422p10le"), std::string::npos) << streams;
+  VideoReader reader(path);
+  ASSERT_EQ(reader.frameCount(), 6);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(meanOf(reader.frame(i)), levelOf(i), 2.0f / 255.0f) << "frame " << i;
+}
+
+TEST(Video, KeepsTheSourcesAudioTrackWhenItHasOne) {
+  test::TempDir dir;
+  // A 2 s source with a tone, made by ffmpeg itself.
+  const std::string make = "ffmpeg -v error -y -f lavfi -i sine=frequency=440:duration=2 -f lavfi -i "
+                           "color=c=gray:s=64x48:r=25:d=2 -c:v libx264 -c:a aac -shortest '" +
+                           (dir / "source.mp4").string() + "'";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  ASSERT_NE(streamsOf(dir / "source.mp4").find("audio"), std::string::npos);
+  VideoOptions options;
+  options.audioFrom = dir / "source.mp4";
+  options.audioStartSeconds = 0.4;  // a farm's second half starts its sound there too
+  FrameWriter withAudio((dir / "out.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, options);
+  for (int i = 0; i < kFrames; ++i) withAudio.write(flatFrame(i));
+  withAudio.close();
+  const std::string streams = streamsOf(dir / "out.mp4");
+  EXPECT_NE(streams.find("h264,video"), std::string::npos) << streams;
+  EXPECT_NE(streams.find("aac,audio"), std::string::npos) << streams;
+  EXPECT_EQ(VideoReader(dir / "out.mp4").frameCount(), kFrames);
+
+  // A source without sound gives a video without sound, not an error.
+  options.audioFrom = dir / "out-silent-source.mp4";
+  {
+    FrameWriter silent(options.audioFrom.string(), 64, 48, 25.0);
+    silent.write(flatFrame(0));
+    silent.close();
+  }
+  FrameWriter noAudio((dir / "quiet.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, options);
+  noAudio.write(flatFrame(1));
+  noAudio.close();
+  EXPECT_EQ(streamsOf(dir / "quiet.mp4").find("audio"), std::string::npos);
+}
+
+TEST(Video, OddSizesAndUnknownCodecs) {
+  test::TempDir dir;
+  FrameWriter odd((dir / "odd.mp4").string(), 63, 47, 25.0);  // 4:2:0 needs even sizes: padded
+  odd.write(Image::make(63, 47, 3, 0.5f));
+  odd.close();
+  EXPECT_TRUE(std::filesystem::exists(dir / "odd.mp4"));
+  VideoOptions magic;
+  magic.codec = "magic";
+  test::expectError([&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, magic); }, "magic");
+  VideoOptions prores;
+  prores.codec = "prores";
+  test::expectError([&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, prores); }, ".mov");
 }
 
 TEST(Video, AVideoThatWillNotOpenIsNamed) {

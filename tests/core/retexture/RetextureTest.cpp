@@ -187,28 +187,31 @@ TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
 TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
   const Clip c = clip();
   const auto colors = ColorConfig::builtIn();
-  std::vector<Image> linear, masks, truth;
+  std::vector<Image> linear, masks, truth, normals;
   std::vector<UvMap> uv;
   for (int t = 0; t < c.frameCount(); ++t) {
     Image f = c.frame(t);
     colors->convert(f, c.settings().colorSpace, colors->linearSpace());
     linear.push_back(f);
     masks.push_back(c.mask(t));
+    normals.push_back(c.normals(t));
     truth.push_back(readImage(dir_->path() / "clip/gt/shading" / (frameFileName(t, "") + ".exr")));
     uv.push_back(readImage(dir_->path() / "clip/gt/uv" / (frameFileName(t, "") + ".exr")));
   }
   auto error = [&](const std::string& method) {
-    return shadingError(estimateShading(linear, masks, uv, method, nullptr), truth, masks);
+    return shadingError(estimateShading(linear, masks, uv, normals, method, nullptr), truth, masks);
   };
-  // The default (blurred luminance) beats no shading at all; the other estimators do not yet beat
-  // it (docs/retexture.md), so here they only have to give a usable answer.
-  const double blurred = error("blurred-luminance"), constant = error("constant");
+  // The default (lighting fitted to the normals) beats both baselines, as the issue asks; the
+  // other estimators only have to give a usable answer (docs/benchmarks.md, "shading").
+  const double fitted = error("normals"), blurred = error("blurred-luminance"), constant = error("constant");
   EXPECT_LT(blurred, 0.8 * constant);
+  EXPECT_LT(fitted, 0.5 * blurred);
   for (const char* method : {"texture-median", "bilateral"}) {
     const double e = error(method);
     EXPECT_TRUE(std::isfinite(e) && e < 1.0) << method;
   }
-  test::expectError([&] { estimateShading(linear, masks, uv, "magic", nullptr); }, "magic");
+  test::expectError([&] { estimateShading(linear, masks, uv, normals, "magic", nullptr); }, "magic");
+  test::expectError([&] { estimateShading(linear, masks, uv, {}, "normals", nullptr); }, "normals");
 }
 
 TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {

@@ -1,0 +1,11 @@
+#pragma once
+
+namespace weft {
+
+//! Makes the C allocator keep and reuse the large buffers that frames need (a 1080p float UV map is
+//! 33 MB). By default glibc maps every buffer above 32 MB freshly and unmaps it when freed, so each
+//! frame paid for page faults and zero-filling again: the 1080p render ran 1.45 s per frame
+//! instead of 0.82 (docs/benchmarks.md). Call once at the start of a program.
+void reuseLargeBuffers();
+
+}  // namespace weft
