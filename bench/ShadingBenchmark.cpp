@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
             << bench::kNormalNoise << " on each normal component; `normals, blurred`: the normal maps blurred by a "
             << kBlurPixels
             << " px Gaussian. The clips are rendered with Lambertian shading of exactly the normals they come with "
-               "(no cast shadows), which is the normals method's best case: on real footage its error is larger.\n\n"
+               "(no cast shadows), which is the normals method's best case; real footage has no true shading to score against.\n\n"
             << "| clip |";
     for (const std::string& column : columns) section << " " << column << " |";
     section << "\n|---|";
