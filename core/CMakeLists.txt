@@ -5,6 +5,7 @@ add_library(weft_core STATIC
   common/AtomicFile.cpp
   common/Threads.cpp
   common/Allocator.cpp
+  common/Inpaint.cpp
   io/Image.cpp
   io/ImageIO.cpp
   io/FlowIO.cpp
@@ -27,6 +28,7 @@ add_library(weft_core STATIC
   synth/SynthJob.cpp
   synth/ContactSheet.cpp
   prepare/SurfaceMetric.cpp
+  prepare/OpticalFlow.cpp
   prepare/DensePoseProxy.cpp
   eval/UvMap.cpp
   eval/Procrustes.cpp
@@ -40,6 +42,10 @@ add_library(weft_core STATIC
   retexture/FabricTexture.cpp
   retexture/Retexture.cpp
   retexture/Shading.cpp
+  ingest/Import.cpp
+  ingest/Masks.cpp
+  ingest/MaskJob.cpp
+  ingest/Normals.cpp
   retexture/RenderJob.cpp
   retexture/ExportJob.cpp
 )

@@ -10,6 +10,7 @@ add_executable(weft_core_tests
   core/common/AtomicFileTest.cpp
   core/common/DeviceTest.cpp
   core/common/ProgressTest.cpp
+  core/common/InpaintTest.cpp
   core/io/ImageIOTest.cpp
   core/io/FlowIOTest.cpp
   core/io/SequencePatternTest.cpp
@@ -24,7 +25,8 @@ add_executable(weft_core_tests
   core/uvfit/LossesTest.cpp
   core/uvfit/UvNetworkTest.cpp
   core/uvfit/TrainerTest.cpp
-  core/retexture/RetextureTest.cpp)
+  core/retexture/RetextureTest.cpp
+  core/ingest/IngestTest.cpp)
 target_link_libraries(weft_core_tests PRIVATE weft_test_support GTest::gtest_main ${OpenCV_LIBS})
 target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE

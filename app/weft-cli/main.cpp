@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <algorithm>
+#include <array>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -23,6 +24,8 @@
 #include "prepare/DensePoseProxy.h"
 #include "synth/ContactSheet.h"
 #include "retexture/ExportJob.h"
+#include "ingest/Import.h"
+#include "ingest/MaskJob.h"
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
 #include "synth/SynthJob.h"
@@ -64,6 +67,29 @@ commands:
       --settings FILE             settings as JSON (a result's settings.json), instead of a preset
       --resume                    continue from RESULT/checkpoint.pt
       (Ctrl-C writes a checkpoint and stops; --resume continues from it)
+  import SOURCE --out CLIP  a video (anything FFmpeg reads), an image, a folder of images or a
+                            #### sequence into a clip folder (frames/, clip.json), or with --as
+                            one layer of an existing clip, cropped and resized to its frames
+      --as frames|masks|normals|densepose|holdout   what SOURCE holds (default frames)
+      --start N --end N --step N  which source frames (defaults 0, last, 1)
+      --crop X,Y,W,H              take this panel of each source picture (e.g. one quarter of a
+                                  2x2 grid video)
+      --max-size PX               frames: the longer side at most this
+      --fps F --color-space NAME  frames: the clip's (defaults: the video's / step; sRGB)
+      --labels a,b --label-set lip|atr   masks from a human-parsing label map (e.g. dress,
+                                  upper-clothes, skirt, coat)
+      --screen green|blue         masks from a screen key (a person matte)
+      --threshold T               masks from alpha or grey: above T (default 0.5)
+      --range auto|unit|signed --flip-x --flip-y --flip-z   normals: how they are stored
+                                  (unit: [0,1] as n = 2c - 1); Weft warns, naming the frame,
+                                  when a convention looks wrong
+  mask CLIP                 make or clean the clip's masks/
+      --parts torso,upper-arms,lower-arms,hands,upper-legs,lower-legs,feet,head   from DensePose
+      --screen green|blue         from a screen key of the frames
+      --grabcut X,Y,W,H           OpenCV GrabCut in this rectangle (from the existing mask)
+      --intersect                 keep only what the existing masks also cover
+      --fill-holes --largest --grow N --shrink N --feather PX   clean-up (also on import)
+      --frames A-B                which frames (default all)
   render CLIP --uv RESULT --texture IMAGE --out OUT
                             re-texture the garment: the new texture through the fitted UV map,
                             times the frames' shading, over the frames (video or sequence)
@@ -88,6 +114,8 @@ commands:
       --texture IMAGE ...         placement options as for render (for stmap and albedo)
       --shading METHOD --frames A-B --start N   as for render
   eval RESULT --gt CLIP     score RESULT/uv/ against a synthetic clip's ground truth
+  eval RESULT --clip CLIP   score it against any clip's own inputs: geometric (the normals) and
+                            temporal (optical flow) errors
       --json F --markdown F       also write the scores as JSON / a markdown table row
       --plot PNG                  the AP curve
       --name NAME                 the method's name in reports (default: RESULT's folder name)
@@ -133,6 +161,84 @@ void frameRange(const cli::Arguments& args, int& first, int& last) {
   } catch (const std::exception&) {
     throw Error("--frames needs A-B, not '" + *range + "'");
   }
+}
+
+std::vector<std::string> commaList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
+  std::array<int, 4> r{0, 0, 0, 0};
+  if (const auto text = args.value(name)) {
+    if (std::sscanf(text->c_str(), "%d,%d,%d,%d", &r[0], &r[1], &r[2], &r[3]) != 4 || r[2] <= 0 || r[3] <= 0)
+      throw Error("--" + name + " needs X,Y,W,H (pixels, W and H positive), not '" + *text + "'");
+  }
+  return r;
+}
+
+MaskCleanup maskCleanup(const cli::Arguments& args) {
+  MaskCleanup c;
+  c.fillHoles = args.flag("fill-holes");
+  c.largestOnly = args.flag("largest");
+  c.grow = static_cast<int>(args.number("grow", 0));
+  c.shrink = static_cast<int>(args.number("shrink", 0));
+  c.feather = args.number("feather", 0);
+  return c;
+}
+
+int runImportCommand(const cli::Arguments& args) {
+  args.requireKnown({"out", "as", "start", "end", "step", "max-size", "crop", "fps", "color-space", "labels",
+                     "label-set", "screen", "threshold", "fill-holes", "largest", "grow", "shrink", "feather",
+                     "range", "flip-x", "flip-y", "flip-z"});
+  if (args.positional().size() < 3) throw Error("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
+  const auto out = args.value("out");
+  if (!out) throw Error("import needs --out CLIP");
+  ImportSettings s;
+  s.layer = args.value("as", s.layer);
+  s.start = static_cast<int>(args.number("start", s.start));
+  s.end = static_cast<int>(args.number("end", s.end));
+  s.step = static_cast<int>(args.number("step", s.step));
+  s.maxSize = static_cast<int>(args.number("max-size", s.maxSize));
+  s.crop = rectangle(args, "crop");
+  s.fps = args.number("fps", s.fps);
+  s.colorSpace = args.value("color-space", s.colorSpace);
+  if (const auto labels = args.value("labels")) s.labels = commaList(*labels);
+  s.labelSet = args.value("label-set", s.labelSet);
+  s.screen = args.value("screen", s.screen);
+  s.threshold = static_cast<float>(args.number("threshold", s.threshold));
+  s.cleanup = maskCleanup(args);
+  s.normals.range = args.value("range", s.normals.range);
+  s.normals.flipX = args.flag("flip-x");
+  s.normals.flipY = args.flag("flip-y");
+  s.normals.flipZ = args.flag("flip-z");
+  ImportReport report;
+  {
+    cli::ProgressLine line;
+    report = runImport(args.positional()[2], *out, s, line.sink());
+  }
+  std::printf("%d frames of %dx%d into %s/%s\n", report.frames, report.width, report.height, out->c_str(), s.layer.c_str());
+  for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return 0;
+}
+
+int runMaskCommand(const cli::Arguments& args) {
+  args.requireKnown({"parts", "screen", "grabcut", "intersect", "fill-holes", "largest", "grow", "shrink", "feather",
+                     "frames"});
+  const Clip clip = Clip::open(requireClip(args, "mask"));
+  MaskSettings s;
+  if (const auto parts = args.value("parts")) s.parts = commaList(*parts);
+  s.screen = args.value("screen", s.screen);
+  s.grabCut = rectangle(args, "grabcut");
+  s.intersect = args.flag("intersect");
+  s.cleanup = maskCleanup(args);
+  frameRange(args, s.firstFrame, s.lastFrame);
+  cli::ProgressLine line;
+  runMaskEdit(clip, s, line.sink());
+  return 0;
 }
 
 int runRender(const cli::Arguments& args) {
@@ -300,27 +406,33 @@ int runFitCommand(const cli::Arguments& args) {
 }
 
 int runEval(const cli::Arguments& args) {
-  args.requireKnown({"gt", "json", "markdown", "plot", "name"});
+  args.requireKnown({"gt", "clip", "json", "markdown", "plot", "name"});
   if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
   const std::filesystem::path result = args.positional()[2];
   const auto gt = args.value("gt");
-  if (!gt) throw Error("eval needs --gt CLIP (a synthetic clip with gt/)");
-  const Clip clip = Clip::open(*gt);
+  const auto inputs = args.value("clip");
+  if (!gt && !inputs) throw Error("eval needs --gt CLIP (a synthetic clip with gt/) or --clip CLIP (any clip: geometric and temporal scores only)");
+  const Clip clip = Clip::open(gt ? *gt : *inputs);
   const std::vector<UvMap> maps = readUvMaps(result / "uv", clip);
   const std::string name = args.value("name", std::filesystem::absolute(result).filename().string());
   EvalReport report;
   {
     cli::ProgressLine line;
-    report = evaluate(maps, clip, name, line.sink());
+    report = gt ? evaluate(maps, clip, name, line.sink()) : evaluateAgainstInputs(maps, clip, name, line.sink());
   }
   const std::string clipName = std::filesystem::absolute(clip.folder()).filename().string();
   std::cout << markdownHeader() << markdownRow(report, clipName);
-  std::cout << "AP (share of pixels under 1..15 cm):";
-  for (double a : report.ap) std::printf(" %.3f", a);
-  std::cout << "\n";
+  if (gt) {
+    std::cout << "AP (share of pixels under 1..15 cm):";
+    for (double a : report.ap) std::printf(" %.3f", a);
+    std::cout << "\n";
+  }
   if (const auto json = args.value("json")) writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
   if (const auto md = args.value("markdown")) writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
-  if (const auto plot = args.value("plot")) writeApPlot(*plot, {report}, "AP: " + clipName);
+  if (const auto plot = args.value("plot")) {
+    if (!gt) throw Error("--plot needs --gt (the AP curve needs ground truth)");
+    writeApPlot(*plot, {report}, "AP: " + clipName);
+  }
   return 0;
 }
 
@@ -353,7 +465,8 @@ int main(int argc, char** argv) {
   preferSingleThreadedMath(argv);
   reuseLargeBuffers();
   try {
-    const cli::Arguments args(argc, argv, {"help", "version", "resume"});
+    const cli::Arguments args(argc, argv, {"help", "version", "resume", "no-audio", "grid-video", "fill-holes",
+                                           "largest", "intersect", "flip-x", "flip-y", "flip-z"});
     const auto& words = args.positional();
     const std::string command = words.size() > 1 ? words[1] : "";
     if (args.flag("help") || command == "-h" || command == "help") {
@@ -365,6 +478,8 @@ int main(int argc, char** argv) {
     if (command == "info") return runInfo(args);
     if (command == "preview") return runPreview(args);
     if (command == "render") return runRender(args);
+    if (command == "import") return runImportCommand(args);
+    if (command == "mask") return runMaskCommand(args);
     if (command == "export") return runExport(args);
     if (command == "synth") return runSynthCommand(args);
     if (command == "baseline") return runBaseline(args);

@@ -44,6 +44,7 @@ void to_json(json& j, const ClipSettings& s) {
              {"z", s.normals.zTowardsCamera ? "towards-camera" : "away-from-camera"}}}};
   if (!s.sourceVideo.empty()) j["source_video"] = s.sourceVideo;
   if (s.cmPerPixel) j["cm_per_pixel"] = *s.cmPerPixel;
+  if (!s.audioFrom.empty()) j["audio"] = {{"file", s.audioFrom}, {"start_seconds", s.audioStartSeconds}};
 }
 
 void from_json(const json& j, ClipSettings& s) {
@@ -63,6 +64,12 @@ void from_json(const json& j, ClipSettings& s) {
     s.normals.zTowardsCamera = axisValue(n, "z", "towards-camera", "away-from-camera", true);
   }
   s.sourceVideo = field(j, "source_video", std::string());
+  s.audioFrom.clear();
+  s.audioStartSeconds = 0;
+  if (j.contains("audio")) {
+    s.audioFrom = field(j.at("audio"), "file", std::string());
+    s.audioStartSeconds = field(j.at("audio"), "start_seconds", 0.0);
+  }
   s.cmPerPixel.reset();
   if (j.contains("cm_per_pixel")) {
     s.cmPerPixel = field(j, "cm_per_pixel", 0.0);

@@ -32,10 +32,14 @@ struct ClipSettings {
   NormalConvention normals;
   std::string sourceVideo;           //!< frames come from this video (relative to the clip) if set
   std::optional<double> cmPerPixel;  //!< physical scale at the clip's full resolution
+  //! Sound for rendered videos: this file's first audio track (relative to the clip or absolute),
+  //! from audioStartSeconds at frame 0. Set by an import from a video; a source_video's own sound is used otherwise.
+  std::string audioFrom;
+  double audioStartSeconds = 0;
 
   bool operator==(const ClipSettings& o) const {
-    return fps == o.fps && colorSpace == o.colorSpace && normals == o.normals &&
-           sourceVideo == o.sourceVideo && cmPerPixel == o.cmPerPixel;
+    return fps == o.fps && colorSpace == o.colorSpace && normals == o.normals && sourceVideo == o.sourceVideo &&
+           cmPerPixel == o.cmPerPixel && audioFrom == o.audioFrom && audioStartSeconds == o.audioStartSeconds;
   }
 };
 

@@ -15,6 +15,8 @@
 
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "common/Inpaint.h"
+#include "prepare/OpticalFlow.h"
 #include "eval/Procrustes.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
@@ -149,7 +151,7 @@ std::map<int, UvTexture> textureOf(const Image& frame, const UvMap& uv) {
     std::vector<cv::Mat> channels;
     cv::split(sum, channels);
     for (auto& c : channels) {
-      cv::inpaint(c.clone(), holes, c, 3, cv::INPAINT_TELEA);
+      inpaintTelea(c.clone(), holes, c, 3);
       cv::min(cv::max(c, 0.0), 1.0, c);  // Telea extrapolates gradients and can overshoot
     }
     cv::merge(channels, t.colour);
@@ -292,6 +294,45 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, cons
     report.ap.push_back(all.empty() ? 0.0 : static_cast<double>(below) / all.size());
   }
   report.photometric = photoCount ? photoSum / photoCount : kNaN;
+  report.geometric = geoCount ? geoSum / geoCount : kNaN;
+  report.temporalPx = tmpCount ? tmpSum / tmpCount : kNaN;
+  reportProgress(progress, 1.0, "scored " + method);
+  return report;
+}
+
+EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip, const std::string& method,
+                                 const ProgressSink& progress) {
+  const int n = clip.frameCount();
+  if (static_cast<int>(prediction.size()) != n)
+    throw Error("evaluation: the result has " + std::to_string(prediction.size()) + " UV maps, the clip " +
+                std::to_string(n) + " frames");
+  EvalReport report;
+  report.method = method;
+  report.frames = n;
+  report.uvErrorCm = report.uvErrorStdCm = report.uvErrorFrameCm = report.photometric = kNaN;
+  report.perFrame.resize(n);
+  const bool clipFlow = clip.layerCount(ClipLayer::FlowForward) >= n - 1 && clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
+  double geoSum = 0, tmpSum = 0;
+  int geoCount = 0, tmpCount = 0;
+  Image frame = clip.frame(0);
+  for (int i = 0; i < n; ++i) {
+    reportProgress(progress, static_cast<double>(i) / n, "scoring frame " + std::to_string(i + 1));
+    FrameScores& f = report.perFrame[i];
+    f.uvErrorCm = f.uvErrorFrameCm = f.photometric = f.temporalPx = kNaN;
+    const Image mask = clip.mask(i);
+    f.geometric = geometricError(prediction[i], surfaceMetric(clip.normals(i), clip.settings().normals, mask), mask);
+    if (std::isfinite(f.geometric)) geoSum += f.geometric, ++geoCount;
+    report.pixels += static_cast<size_t>(std::count_if(mask.pixels.begin(), mask.pixels.end(), [](float v) { return v >= 0.5f; }));
+    if (i + 1 >= n) continue;
+    const Image next = clip.frame(i + 1);
+    const Image forward = clipFlow ? clip.forwardFlow(i) : disFlow(frame, next);
+    const Image backward = clipFlow ? clip.backwardFlow(i + 1) : disFlow(next, frame);
+    Image occluded = flowConsistency(forward, backward, mask);
+    for (float& v : occluded.pixels) v = 1 - v;
+    f.temporalPx = temporalError(prediction[i], prediction[i + 1], forward, occluded, mask);
+    if (std::isfinite(f.temporalPx)) tmpSum += f.temporalPx, ++tmpCount;
+    frame = next;
+  }
   report.geometric = geoCount ? geoSum / geoCount : kNaN;
   report.temporalPx = tmpCount ? tmpSum / tmpCount : kNaN;
   reportProgress(progress, 1.0, "scored " + method);

@@ -48,6 +48,13 @@ void to_json(nlohmann::json& j, const EvalReport& r);
 EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& truth, const std::string& method,
                     const ProgressSink& progress);
 
+//! What can be scored without ground truth (real clips): the geometric error against the clip's
+//! normals and the temporal error along optical flow (the clip's flow/ where it has it, else DIS
+//! with a forward-backward check for occlusion), per frame and as means; UV, AP and photometric
+//! scores are NaN.
+EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip, const std::string& method,
+                                 const ProgressSink& progress);
+
 //! The header and separator lines of the markdown table that markdownRow fills.
 std::string markdownHeader();
 //! One row of the benchmark table.

@@ -62,9 +62,13 @@ DensePoseIuv readDensePose(const std::filesystem::path& path) {
   if (ext == ".jpg" || ext == ".jpeg")
     throw Error(path.string() + ": a JPEG cannot hold a DensePose IUV (compression damages the "
                 "part indices); export it as PNG");
-  const Image rgb = readImage(path);
+  return densePoseFromImage(readImage(path), path.string());
+}
+
+DensePoseIuv densePoseFromImage(const Image& rgb, const std::string& name) {
+  if (rgb.channels < 3) throw Error(name + ": a DensePose IUV needs 3 channels, this has " + std::to_string(rgb.channels));
   DensePoseIuv iuv;
-  iuv.layout = detectIuvLayout(rgb, path.string());
+  iuv.layout = detectIuvLayout(rgb, name);
   iuv.width = rgb.width;
   iuv.height = rgb.height;
   const size_t n = static_cast<size_t>(rgb.width) * rgb.height;

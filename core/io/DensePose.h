@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "io/Image.h"
@@ -29,6 +30,9 @@ struct DensePoseIuv {
 //! Reads an IUV image, detecting its layout; throws weft::Error naming the file when it is neither
 //! layout (part indices above 24, or indices damaged by JPEG compression).
 DensePoseIuv readDensePose(const std::filesystem::path& path);
+
+//! The IUV held by an 8-bit RGB image (file order, as readImage returns it); throws like readDensePose.
+DensePoseIuv densePoseFromImage(const Image& rgb, const std::string& name);
 
 //! Decides the layout of 8-bit IUV samples (RGB file order, as readImage returns them); throws
 //! weft::Error with `name` in the message when neither layout fits.

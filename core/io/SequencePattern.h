@@ -16,6 +16,9 @@ class SequencePattern {
   //! The file name of one frame number.
   std::filesystem::path path(int frameNumber) const;
   int padding() const { return padding_; }
+  //! The frame number of a file the pattern names (as path() writes it, with the same folder
+  //! prefix), or nothing.
+  std::optional<int> numberOf(const std::filesystem::path& file) const;
 
  private:
   std::string prefix_;

@@ -10,6 +10,7 @@
 
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "common/Inpaint.h"
 #include "prepare/SurfaceMetric.h"
 
 namespace weft {
@@ -106,7 +107,7 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
     cv::Mat blurred;
     cv::GaussianBlur(((c == 0 ? u : v) - affine[c]).mul(weight), blurred, cv::Size(), smoothing);
     cv::divide(blurred, chartWeight + 1e-6, departure[c]);
-    cv::inpaint(departure[c].clone(), unknown, departure[c], kInpaintRadius, cv::INPAINT_TELEA);
+    inpaintTelea(departure[c].clone(), unknown, departure[c], kInpaintRadius);
     // Telea's fronts leave streaks far from the chart: smooth what it made, within the mask.
     cv::GaussianBlur(departure[c].mul(inside), blurred, cv::Size(), extrapolation);
     cv::divide(blurred, garmentWeight + 1e-6, blurred);

@@ -55,7 +55,13 @@ Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convent
       double n[3];
       for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
       const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (len < 1e-6) continue;
+      if (!(len > 1e-6)) {
+        // No normal (zero or NaN): the flat metric at no weight, so that the losses, which divide
+        // by the metric's determinant, stay finite there.
+        metric.at(x, y, 0) = metric.at(x, y, 2) = 1;
+        ++found.missing;
+        continue;
+      }
       for (double& c : n) c /= len;
       ++found.pixels;
       if (n[2] < 0) ++found.facingAway;

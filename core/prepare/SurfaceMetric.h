@@ -28,6 +28,7 @@ struct NormalCounts {
   size_t pixels = 0;      //!< garment pixels with a usable normal
   size_t clamped = 0;     //!< of those, |n_z| below the clamp
   size_t facingAway = 0;  //!< of those, n_z < 0: folds the method cannot represent
+  size_t missing = 0;     //!< garment pixels whose normal is zero or NaN (left out of the losses)
 };
 
 //! The metric the trainer fits: E, F, G with |n_z| clamped at `minNormalZ` instead of left out,

@@ -50,10 +50,12 @@ double clothCmPerPixel(const Clip& clip) {
 VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings) {
   VideoOptions video;
   video.codec = settings.codec;
-  if (settings.keepAudio && !clip.settings().sourceVideo.empty()) {
-    video.audioFrom = clip.folder() / clip.settings().sourceVideo;
-    video.audioStartSeconds = settings.firstFrame / clip.settings().fps;
-  }
+  if (!settings.keepAudio) return video;
+  const ClipSettings& s = clip.settings();
+  const fs::path from = !s.audioFrom.empty() ? fs::path(s.audioFrom) : fs::path(s.sourceVideo);
+  if (from.empty()) return video;
+  video.audioFrom = from.is_absolute() ? from : clip.folder() / from;
+  video.audioStartSeconds = (s.audioFrom.empty() ? 0.0 : s.audioStartSeconds) + settings.firstFrame / s.fps;
   return video;
 }
 

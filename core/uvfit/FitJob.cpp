@@ -85,7 +85,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   writeTextAtomically(result / "losses.csv", csv.str());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json report{{"garment_pixels", prep.garmentPixels},     {"clamped_normals", prep.clampedNormals},
-                              {"facing_away", prep.facingAway},           {"flow", prep.flowSource},
+                              {"facing_away", prep.facingAway}, {"missing_normals", prep.missingNormals},           {"flow", prep.flowSource},
                               {"proxy", prep.proxySource},                {"proxy_scale", prep.proxyScale},
                               {"proxy_flipped_fraction", prep.proxyFlipped}, {"occluded_fraction", prep.occludedFraction},
                               {"iterations", trainer.iteration()},       {"seconds", seconds},

@@ -1,7 +1,6 @@
 #include "uvfit/PreparedClip.h"
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -14,6 +13,7 @@
 #include "eval/UvMap.h"
 #include "io/FlowIO.h"
 #include "prepare/DensePoseProxy.h"
+#include "prepare/OpticalFlow.h"
 #include "prepare/SurfaceMetric.h"
 
 namespace fs = std::filesystem;
@@ -70,34 +70,6 @@ CropTransform cropFor(const Clip& clip, const FitSettings& s, std::vector<Image>
   return crop;
 }
 
-cv::Mat grey8(const Image& colour) {
-  cv::Mat m(colour.height, colour.width, CV_8U);
-  for (int y = 0; y < colour.height; ++y)
-    for (int x = 0; x < colour.width; ++x) {
-      const float v = 0.299f * colour.at(x, y, 0) + 0.587f * colour.at(x, y, 1) + 0.114f * colour.at(x, y, 2);
-      m.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255 + 0.5f);
-    }
-  return m;
-}
-
-// Forward-backward consistency (Sundaram et al.): a pixel is visible in the next frame when
-// following the forward flow and then the backward flow comes back near where it started.
-Image consistency(const Image& forward, const Image& backward, const Image& mask) {
-  Image valid = Image::make(forward.width, forward.height, 1);
-  for (int y = 0; y < forward.height; ++y)
-    for (int x = 0; x < forward.width; ++x) {
-      if (mask.at(x, y) < 0.5f) continue;
-      const float fx = forward.at(x, y, 0), fy = forward.at(x, y, 1);
-      const int tx = static_cast<int>(std::lround(x + fx)), ty = static_cast<int>(std::lround(y + fy));
-      if (tx < 0 || ty < 0 || tx >= forward.width || ty >= forward.height) continue;
-      const float bx = backward.at(tx, ty, 0), by = backward.at(tx, ty, 1);
-      const float gap = (fx + bx) * (fx + bx) + (fy + by) * (fy + by);
-      const float limit = 0.01f * (fx * fx + fy * fy + bx * bx + by * by) + 0.5f;
-      valid.at(x, y) = gap <= limit ? 1.0f : 0.0f;
-    }
-  return valid;
-}
-
 Image scaledFlow(const Image& fullFlow, const CropTransform& crop) {
   Image w = toWorking(fullFlow, crop, cv::INTER_LINEAR);
   for (float& v : w.pixels) v *= static_cast<float>(crop.scale);
@@ -128,7 +100,6 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
   std::error_code ec;
   const bool cached = !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
   p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
-  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
   size_t garment = 0, occluded = 0;
   for (int t = 0; t + 1 < n; ++t) {
     reportProgress(progress, 0.5 + 0.5 * t / n, "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
@@ -142,11 +113,8 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
       forward = readFlow(fwdFile);
       backward = readFlow(bwdFile);
     } else {
-      cv::Mat a = grey8(p.frames[t].colour), b = grey8(p.frames[t + 1].colour), f, g;
-      dis->calc(a, b, f);
-      dis->calc(b, a, g);
-      forward = toImage(f);
-      backward = toImage(g);
+      forward = disFlow(p.frames[t].colour, p.frames[t + 1].colour);
+      backward = disFlow(p.frames[t + 1].colour, p.frames[t].colour);
       writeFlow(fwdFile, forward);
       writeFlow(bwdFile, backward);
     }
@@ -154,7 +122,7 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
       throw Error(clip.folder().string() + ": the flow of frame " + std::to_string(clip.frameNumber(t)) +
                   " does not fit the frames");
     p.frames[t].flow = forward;
-    p.frames[t].flowValid = consistency(forward, backward, p.frames[t].mask);
+    p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
     for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
       if (p.frames[t].mask.pixels[i] < 0.5f) continue;
       ++garment;
@@ -232,8 +200,13 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
     p.report.garmentPixels += counts.pixels;
     p.report.clampedNormals += counts.clamped;
     p.report.facingAway += counts.facingAway;
+    p.report.missingNormals += counts.missing;
     p.frames.push_back(std::move(f));
   }
+  if (p.report.missingNormals > 0.2 * (p.report.garmentPixels + p.report.missingNormals))
+    throw Error(clip.folder().string() + ": " + std::to_string(p.report.missingNormals) +
+                " garment pixels have no normal (zero or NaN): normals/ does not cover masks/ (import the normals "
+                "again after changing the masks)");
   if (p.report.garmentPixels == 0)
     throw Error(clip.folder().string() + ": no garment pixel has a usable normal");
   if (p.report.clampedNormals > 0.9 * p.report.garmentPixels)

@@ -35,6 +35,7 @@ struct PrepareReport {
   size_t garmentPixels = 0;    //!< on the working grid, all frames
   size_t clampedNormals = 0;   //!< garment pixels with |n_z| below the clamp
   size_t facingAway = 0;       //!< garment pixels with n_z < 0: folds the method cannot represent
+  size_t missingNormals = 0;   //!< garment pixels whose normal is zero or NaN
   std::string flowSource;      //!< "clip" (flow/), "DIS" or "cache"
   std::string proxySource;     //!< "densepose" or "identity + flow"
   double proxyScale = 1;       //!< the factor that brought the proxy to the isometry's scale

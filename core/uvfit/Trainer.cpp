@@ -228,6 +228,9 @@ FitStep Trainer::step() {
       result.tmp = tmp.item<double>();
     }
   }
+  if (!std::isfinite(total.item<double>()))
+    throw Error("the fit diverged at step " + std::to_string(s.iteration) +
+                " (its loss is not a number); the settings or the clip's normals are unusable");
   s.optimizer->zero_grad();
   total.backward();
   s.optimizer->step();

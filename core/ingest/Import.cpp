@@ -1,0 +1,246 @@
+#include "ingest/Import.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "clip/Clip.h"
+#include "clip/ClipSettings.h"
+#include "common/Error.h"
+#include "io/DensePose.h"
+#include "io/ImageIO.h"
+#include "io/SequencePattern.h"
+#include "io/VideoReader.h"
+#include "io/VideoWriter.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+constexpr double kAspectTolerance = 0.02;  // a layer this close to the frames' aspect is resized to them
+constexpr double kImageFps = 25;           // frames from images, unless told
+
+// The frames of a source, by index.
+class FrameSource {
+ public:
+  explicit FrameSource(const fs::path& source) {
+    if (VideoWriter::isVideoFile(source)) {
+      video_ = std::make_unique<VideoReader>(source);
+      count_ = video_->frameCount();
+      return;
+    }
+    if (fs::is_directory(source)) {
+      for (const auto& entry : fs::directory_iterator(source))
+        if (entry.is_regular_file() && isImageFile(entry.path())) files_.push_back(entry.path());
+      std::sort(files_.begin(), files_.end());
+      if (files_.empty()) throw Error(source.string() + ": the folder holds no images");
+    } else if (const auto pattern = SequencePattern::parse(source.string())) {
+      const fs::path folder = pattern->path(0).parent_path();
+      std::vector<std::pair<int, fs::path>> numbered;
+      if (fs::is_directory(folder.empty() ? fs::path(".") : folder))
+        for (const auto& entry : fs::directory_iterator(folder.empty() ? fs::path(".") : folder)) {
+          const fs::path file = folder.empty() ? entry.path().filename() : entry.path();
+          if (const auto number = pattern->numberOf(file)) numbered.emplace_back(*number, file);
+        }
+      std::sort(numbered.begin(), numbered.end());
+      for (const auto& [number, file] : numbered) files_.push_back(file);
+      if (files_.empty()) throw Error(source.string() + ": no files match the sequence pattern");
+    } else {
+      if (!fs::exists(source)) throw Error(source.string() + ": no such file");
+      if (!isImageFile(source)) throw Error(source.string() + ": neither a video, an image, a folder nor a #### pattern");
+      files_.push_back(source);
+    }
+    count_ = static_cast<int>(files_.size());
+  }
+
+  int count() const { return count_; }
+  double fps() const { return video_ ? video_->fps() : 0; }
+  bool isVideo() const { return video_ != nullptr; }
+  std::string nameOf(int i) const {
+    return video_ ? video_->path().string() + " frame " + std::to_string(i) : files_[i].string();
+  }
+  Image frame(int i) { return video_ ? video_->frame(i) : readImage(files_[i]); }
+  fs::path videoPath() const { return video_ ? video_->path() : fs::path(); }
+
+ private:
+  std::unique_ptr<VideoReader> video_;
+  std::vector<fs::path> files_;
+  int count_ = 0;
+};
+
+Image fromMat(const cv::Mat& m, PixelType type) {
+  Image image = Image::make(m.cols, m.rows, m.channels());
+  image.storedType = type;
+  std::copy(m.ptr<float>(), m.ptr<float>() + image.pixels.size(), image.pixels.begin());
+  return image;
+}
+
+cv::Mat toMat(Image& image) { return cv::Mat(image.height, image.width, CV_32FC(image.channels), image.pixels.data()); }
+
+Image cropped(Image image, const std::array<int, 4>& crop, const std::string& name) {
+  if (crop[2] <= 0) return image;
+  const cv::Rect box(crop[0], crop[1], crop[2], crop[3]);
+  if (box.x < 0 || box.y < 0 || box.height <= 0 || box.x + box.width > image.width || box.y + box.height > image.height)
+    throw Error(name + ": the crop " + std::to_string(crop[0]) + "," + std::to_string(crop[1]) + "," +
+                std::to_string(crop[2]) + "," + std::to_string(crop[3]) + " does not fit in its " +
+                std::to_string(image.width) + "x" + std::to_string(image.height));
+  return fromMat(toMat(image)(box).clone(), image.storedType);
+}
+
+// Area averaging for pictures and normals; nearest for labels, masks and DensePose, whose values
+// must not blend.
+Image resized(Image image, int width, int height, bool nearest) {
+  if (image.width == width && image.height == height) return image;
+  cv::Mat out;
+  cv::resize(toMat(image), out, cv::Size(width, height), 0, 0, nearest ? cv::INTER_NEAREST : cv::INTER_AREA);
+  return fromMat(out.reshape(image.channels), image.storedType);
+}
+
+std::string layerFolder(const std::string& layer) {
+  if (layer == "frames" || layer == "masks" || layer == "normals" || layer == "densepose" || layer == "holdout")
+    return layer;
+  throw Error("import layer '" + layer + "' is unknown (use frames, masks, normals, densepose or holdout)");
+}
+
+// Writes into a temporary folder that replaces the layer's folder only when every file is there.
+class LayerWriter {
+ public:
+  LayerWriter(const fs::path& clip, const std::string& folder)
+      : final_(clip / folder), temporary_(clip / ("." + folder + ".importing")) {
+    fs::remove_all(temporary_);
+    fs::create_directories(temporary_);
+  }
+  ~LayerWriter() {
+    std::error_code ec;
+    fs::remove_all(temporary_, ec);
+  }
+  fs::path path(const std::string& file) const { return temporary_ / file; }
+  void commit() {
+    fs::remove_all(final_);
+    fs::rename(temporary_, final_);
+  }
+
+ private:
+  fs::path final_, temporary_;
+};
+
+}  // namespace
+
+ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const ImportSettings& settings,
+                       const ProgressSink& progress) {
+  const std::string folder = layerFolder(settings.layer);
+  if (settings.step < 1) throw Error("import: --step must be at least 1");
+  FrameSource frames(source);
+  const int last = settings.end < 0 ? frames.count() - 1 : std::min(settings.end, frames.count() - 1);
+  if (settings.start < 0 || settings.start > last)
+    throw Error(source.string() + ": has " + std::to_string(frames.count()) + " frames; --start " +
+                std::to_string(settings.start) + " is outside them");
+  std::vector<int> picked;
+  for (int i = settings.start; i <= last; i += settings.step) picked.push_back(i);
+
+  ImportReport report;
+  const bool makingClip = settings.layer == "frames";
+  std::unique_ptr<Clip> clip;
+  if (makingClip) {
+    if (fs::exists(clipFolder / "frames") && !fs::is_empty(clipFolder / "frames"))
+      throw Error(clipFolder.string() + ": already has frames; import into a new folder");
+  } else {
+    clip = std::make_unique<Clip>(Clip::open(clipFolder));
+    if (static_cast<int>(picked.size()) != clip->frameCount())
+      throw Error(source.string() + ": gives " + std::to_string(picked.size()) + " frames, but the clip has " +
+                  std::to_string(clip->frameCount()) + " (choose them with --start, --end, --step)");
+    report.width = clip->width(), report.height = clip->height();
+  }
+  const std::vector<int> labelIds =
+      settings.labels.empty() ? std::vector<int>{} : parsingLabelIds(settings.labelSet, settings.labels);
+  const bool haveMasks = clip && clip->layerCount(ClipLayer::Mask) >= clip->frameCount();
+
+  LayerWriter writer(clipFolder, folder);
+  bool warnedResize = false;
+  cv::Size firstSize;
+  for (size_t k = 0; k < picked.size(); ++k) {
+    reportProgress(progress, double(k) / picked.size(),
+                   "importing " + folder + ": frame " + std::to_string(k + 1) + " of " + std::to_string(picked.size()));
+    const std::string name = frames.nameOf(picked[k]);
+    Image image = cropped(frames.frame(picked[k]), settings.crop, name);
+    if (makingClip) {
+      int w = image.width, h = image.height;
+      if (settings.maxSize > 0 && std::max(w, h) > settings.maxSize) {
+        const double scale = double(settings.maxSize) / std::max(w, h);
+        w = std::max(1, int(std::lround(w * scale))), h = std::max(1, int(std::lround(h * scale)));
+      }
+      if (k == 0) report.width = w, report.height = h, firstSize = cv::Size(image.width, image.height);
+      if (w != report.width || h != report.height)
+        throw Error(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) + ", but " +
+                    frames.nameOf(picked[0]) + " is " + std::to_string(firstSize.width) + "x" +
+                    std::to_string(firstSize.height) + ": a clip's frames share one size");
+      image = resized(std::move(image), w, h, false);
+      const bool deep = image.storedType == PixelType::Half || image.storedType == PixelType::Float;
+      if (image.channels == 4 || image.channels == 2) {  // the clip's frames are RGB; an alpha is a mask to import
+        Image rgb = Image::make(image.width, image.height, 3);
+        for (size_t p = 0; p < rgb.pixels.size() / 3; ++p)
+          for (int c = 0; c < 3; ++c) rgb.pixels[3 * p + c] = image.pixels[p * image.channels + std::min(c, image.channels - 2)];
+        rgb.storedType = image.storedType;
+        image = std::move(rgb);
+      }
+      writeImage(writer.path(frameFileName(int(k), deep ? ".exr" : ".png")), image,
+                 deep ? PixelType::Half : image.storedType);
+      continue;
+    }
+    // A layer: the same size as the frames, or resized to them when only the resolution differs.
+    if (image.width != report.width || image.height != report.height) {
+      const double aspect = double(image.width) / image.height, target = double(report.width) / report.height;
+      if (std::abs(aspect / target - 1) > kAspectTolerance)
+        throw Error(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                    ", but the clip's frames are " + std::to_string(report.width) + "x" + std::to_string(report.height) +
+                    " (another aspect ratio: crop it with --crop)");
+      if (!warnedResize)
+        report.warnings.push_back(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                  "; resized to the clip's " + std::to_string(report.width) + "x" +
+                                  std::to_string(report.height));
+      warnedResize = true;
+      image = resized(std::move(image), report.width, report.height, settings.layer != "normals");
+    }
+    const std::string file = frameFileName(clip->frameNumber(int(k)), settings.layer == "normals" ? ".exr" : ".png");
+    if (settings.layer == "masks" || settings.layer == "holdout") {
+      Image mask = !labelIds.empty()          ? maskFromLabels(image, labelIds, name)
+                   : !settings.screen.empty() ? maskFromScreen(image, settings.screen)
+                                              : maskFromImage(image, settings.threshold);
+      if (settings.cleanup.any()) mask = cleanMask(mask, settings.cleanup);
+      writeImage(writer.path(file), mask, PixelType::UInt8);
+    } else if (settings.layer == "densepose") {
+      writeDensePose(writer.path(file), densePoseFromImage(image, name));
+    } else {
+      const Image mask = haveMasks ? clip->mask(int(k)) : Image();
+      Image n = decodeNormals(image, settings.normals, haveMasks ? &mask : nullptr, name, report.warnings);
+      if (haveMasks)
+        for (const std::string& w : checkNormalConvention(n, mask, name)) report.warnings.push_back(w);
+      writeImage(writer.path(file), n, PixelType::Float);
+    }
+  }
+  writer.commit();
+
+  if (makingClip) {
+    ClipSettings clipSettings;
+    clipSettings.fps = settings.fps > 0 ? settings.fps : (frames.isVideo() ? frames.fps() : kImageFps) / settings.step;
+    clipSettings.colorSpace = settings.colorSpace;
+    if (frames.isVideo()) {
+      clipSettings.audioFrom = fs::absolute(frames.videoPath()).lexically_normal().string();
+      clipSettings.audioStartSeconds = settings.start / frames.fps();
+    }
+    writeClipSettings(clipFolder / "clip.json", clipSettings);
+  } else if (settings.layer == "normals") {
+    ClipSettings clipSettings = clip->settings();
+    clipSettings.normals = NormalConvention{};  // written in Weft's own convention
+    writeClipSettings(clipFolder / "clip.json", clipSettings);
+  }
+  report.frames = static_cast<int>(picked.size());
+  reportProgress(progress, 1.0, "imported " + std::to_string(report.frames) + " frames into " + (clipFolder / folder).string());
+  return report;
+}
+
+}  // namespace weft

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "common/Progress.h"
+#include "ingest/Masks.h"
+#include "ingest/Normals.h"
+
+namespace weft {
+
+//! What `weft-cli import` does: one plain value from the command line or the GUI to the importer.
+struct ImportSettings {
+  //! What the source holds: "frames" (makes the clip), or a layer of an existing clip: "masks",
+  //! "normals", "densepose", "holdout".
+  std::string layer = "frames";
+  int start = 0;   //!< first source frame
+  int end = -1;    //!< last source frame (-1: the last)
+  int step = 1;    //!< every step-th source frame
+  int maxSize = 0; //!< frames: the longer side at most this (0: as they are)
+  std::array<int, 4> crop{0, 0, 0, 0};  //!< x, y, width, height in source pixels (width 0: none)
+  double fps = 0;                       //!< frames: the clip's; 0 takes the source's (25 for images) / step
+  std::string colorSpace = "sRGB";      //!< frames: their colour space
+
+  // masks: labels of a human-parsing map, a screen key, or else the alpha / grey level
+  std::string labelSet = "lip";
+  std::vector<std::string> labels;
+  std::string screen;       //!< "green" or "blue": the source is a screen key (a person matte)
+  float threshold = 0.5f;
+  MaskCleanup cleanup;
+
+  NormalEncoding normals;   //!< normals: how the source stores them
+};
+
+//! What an import found.
+struct ImportReport {
+  int frames = 0;
+  int width = 0;
+  int height = 0;
+  std::vector<std::string> warnings;  //!< each names the file it is about
+};
+
+//! Imports SOURCE (a video file, an image, a folder of images or a #### / %04d sequence pattern)
+//! into the clip folder: with layer "frames" a new clip (frames/ as PNG, 16-bit PNG or half EXR as
+//! deep as the source, and clip.json with fps, colour space and the video's sound); otherwise one
+//! file per frame of the existing clip in that layer's folder, cropped like the frames were and
+//! resized to them (refused when the aspect ratio differs). Normals are written in Weft's
+//! convention as float EXR and checked against the masks when the clip has them. Throws
+//! weft::Error naming the file and the problem; never leaves a half-written layer under its name.
+ImportReport runImport(const std::filesystem::path& source, const std::filesystem::path& clipFolder,
+                       const ImportSettings& settings, const ProgressSink& progress);
+
+}  // namespace weft

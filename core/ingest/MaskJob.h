@@ -1,0 +1,31 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/Progress.h"
+#include "ingest/Masks.h"
+
+namespace weft {
+
+class Clip;
+
+//! What `weft-cli mask` does to a clip's masks/: make them from one source, optionally intersect
+//! them with the masks already there, then clean them up.
+struct MaskSettings {
+  std::vector<std::string> parts;  //!< from the clip's DensePose: body parts (densePoseParts)
+  std::string screen;              //!< from the frames: "green" or "blue" screen key
+  std::array<int, 4> grabCut{0, 0, 0, 0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
+  bool intersect = false;          //!< keep only what the existing masks also cover
+  MaskCleanup cleanup;
+  int firstFrame = 0;
+  int lastFrame = -1;
+};
+
+//! Rewrites masks/ of frames firstFrame..lastFrame (each file atomically). GrabCut refines the
+//! frame's existing mask when there is one; with `intersect` it starts from the rectangle alone and
+//! the existing mask (a person matte, say) then cuts its result. Throws weft::Error when the clip lacks what is asked.
+void runMaskEdit(const Clip& clip, const MaskSettings& settings, const ProgressSink& progress);
+
+}  // namespace weft
