@@ -46,6 +46,7 @@ add_library(weft_core STATIC
   ingest/Masks.cpp
   ingest/MaskJob.cpp
   ingest/Normals.cpp
+  ingest/NormalModel.cpp
   retexture/RenderJob.cpp
   retexture/ExportJob.cpp
 )

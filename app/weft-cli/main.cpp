@@ -26,6 +26,7 @@
 #include "retexture/ExportJob.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "ingest/NormalModel.h"
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
 #include "synth/SynthJob.h"
@@ -88,8 +89,14 @@ commands:
       --screen green|blue         from a screen key of the frames
       --grabcut X,Y,W,H           OpenCV GrabCut in this rectangle (from the existing mask)
       --intersect                 keep only what the existing masks also cover
+      --propagate K1,K2           carry the masks of these keyframes to the other frames along
+                                  optical flow, refined by GrabCut (the keyframes stay as they are)
       --fill-holes --largest --grow N --shrink N --feather PX   clean-up (also on import)
       --frames A-B                which frames (default all)
+  normals CLIP --model MODEL.pt   run a TorchScript normal estimator over the frames into
+                            normals/ (input size, normalisation and output convention in
+                            MODEL.json; docs/ingest.md)
+      --device cpu|cuda|auto      where to run it (default cpu)
   render CLIP --uv RESULT --texture IMAGE --out OUT
                             re-texture the garment: the new texture through the fitted UV map,
                             times the frames' shading, over the frames (video or sequence)
@@ -227,7 +234,7 @@ int runImportCommand(const cli::Arguments& args) {
 
 int runMaskCommand(const cli::Arguments& args) {
   args.requireKnown({"parts", "screen", "grabcut", "intersect", "fill-holes", "largest", "grow", "shrink", "feather",
-                     "frames"});
+                     "frames", "propagate"});
   const Clip clip = Clip::open(requireClip(args, "mask"));
   MaskSettings s;
   if (const auto parts = args.value("parts")) s.parts = commaList(*parts);
@@ -235,9 +242,31 @@ int runMaskCommand(const cli::Arguments& args) {
   s.grabCut = rectangle(args, "grabcut");
   s.intersect = args.flag("intersect");
   s.cleanup = maskCleanup(args);
+  if (const auto keys = args.value("propagate"))
+    for (const std::string& k : commaList(*keys)) {
+      try {
+        s.propagateFrom.push_back(std::stoi(k));
+      } catch (const std::exception&) {
+        throw Error("--propagate needs frame indices such as 0,24, not '" + *keys + "'");
+      }
+    }
   frameRange(args, s.firstFrame, s.lastFrame);
   cli::ProgressLine line;
   runMaskEdit(clip, s, line.sink());
+  return 0;
+}
+
+int runNormalsCommand(const cli::Arguments& args) {
+  args.requireKnown({"model", "device"});
+  const Clip clip = Clip::open(requireClip(args, "normals"));
+  const auto model = args.value("model");
+  if (!model) throw Error("normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it)");
+  std::vector<std::string> warnings;
+  {
+    cli::ProgressLine line;
+    warnings = runNormalModel(clip, *model, args.value("device", "cpu"), line.sink());
+  }
+  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
 }
 
@@ -480,6 +509,7 @@ int main(int argc, char** argv) {
     if (command == "render") return runRender(args);
     if (command == "import") return runImportCommand(args);
     if (command == "mask") return runMaskCommand(args);
+    if (command == "normals") return runNormalsCommand(args);
     if (command == "export") return runExport(args);
     if (command == "synth") return runSynthCommand(args);
     if (command == "baseline") return runBaseline(args);

@@ -18,6 +18,9 @@ struct MaskSettings {
   std::string screen;              //!< from the frames: "green" or "blue" screen key
   std::array<int, 4> grabCut{0, 0, 0, 0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
   bool intersect = false;          //!< keep only what the existing masks also cover
+  //! Instead of a source: carry the masks of these keyframes to the other frames along optical
+  //! flow, each carried mask refined by GrabCut; the keyframes' own masks stay exactly as they are.
+  std::vector<int> propagateFrom;
   MaskCleanup cleanup;
   int firstFrame = 0;
   int lastFrame = -1;
@@ -27,5 +30,9 @@ struct MaskSettings {
 //! frame's existing mask when there is one; with `intersect` it starts from the rectangle alone and
 //! the existing mask (a person matte, say) then cuts its result. Throws weft::Error when the clip lacks what is asked.
 void runMaskEdit(const Clip& clip, const MaskSettings& settings, const ProgressSink& progress);
+
+//! `mask` (of the frame `from`) carried to the frame `to` along DIS flow (every pixel of `to`
+//! takes the mask where the flow says it was), then refined by GrabCut on `to` around that edge.
+Image propagateMask(const Image& mask, const Image& from, const Image& to);
 
 }  // namespace weft

@@ -6,6 +6,7 @@
 #include "ExpectError.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
+#include "common/AtomicFile.h"
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "uvfit/FitJob.h"
@@ -16,7 +17,10 @@
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
 #include "ingest/Masks.h"
+#include "ingest/NormalModel.h"
 #include "ingest/Normals.h"
+
+#include <torch/script.h>
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -222,6 +226,47 @@ TEST(Masks, FromDensePosePartsIntersected) {
   test::expectError([&] { runMaskEdit(Clip::open(clip), s, nullptr); }, "wings");
 }
 
+TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
+  // A textured disk moving 3 px right per frame over a textured background; keyframe 0 is painted
+  // exactly, keyframe 7 a little too small on purpose (it must stay as painted).
+  test::TempDir dir;
+  const int w = 96, h = 64, frames = 8;
+  for (int t = 0; t < frames; ++t) {
+    Image f = Image::make(w, h, 3);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double dx = x - (30 + 3 * t), dy = y - 32;
+        const bool in = dx * dx + dy * dy <= 15 * 15;
+        const float tex = 0.1f * float(((x + (in ? 0 : 3 * t)) / 4 + y / 4) % 2);
+        f.at(x, y, 0) = in ? 0.8f + tex : 0.2f + tex;
+        f.at(x, y, 1) = in ? 0.3f : 0.5f + tex;
+        f.at(x, y, 2) = in ? 0.2f + tex : 0.6f;
+      }
+    writeImage(dir / "src" / (std::to_string(t) + ".png"), f, PixelType::UInt8);
+  }
+  runImport(dir / "src", dir / "clip", {}, nullptr);
+  auto truth = [&](int t, double r) {
+    Image m = Image::make(w, h, 1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) m.at(x, y) = std::hypot(x - (30 + 3 * t), y - 32.0) <= r ? 1.0f : 0.0f;
+    return m;
+  };
+  writeImage(dir / "clip/masks" / frameFileName(0, ".png"), truth(0, 15), PixelType::UInt8);
+  const Image key7 = truth(7, 12);
+  writeImage(dir / "clip/masks" / frameFileName(7, ".png"), key7, PixelType::UInt8);
+  MaskSettings s;
+  s.propagateFrom = {0, 7};
+  runMaskEdit(Clip::open(dir / "clip"), s, nullptr);
+  const Clip clip = Clip::open(dir / "clip");
+  EXPECT_EQ(clip.mask(7).pixels, key7.pixels);
+  for (int t : {1, 3}) {
+    const Image m = clip.mask(t), want = truth(t, 15);
+    size_t both = 0, either = 0;
+    for (size_t p = 0; p < m.pixels.size(); ++p) both += m.pixels[p] > 0.5f && want.pixels[p] > 0.5f, either += m.pixels[p] > 0.5f || want.pixels[p] > 0.5f;
+    EXPECT_GT(double(both) / either, 0.9) << "frame " << t;
+  }
+}
+
 TEST(Normals, ConventionsAreDecodedAndCheckedOnTheData) {
   const Image mask = disk(64, 64, 24);
   std::vector<std::string> warnings;
@@ -309,4 +354,31 @@ TEST(RealPhoto, HdnetSampleFitsWellBelowItsProxy) {
   const EvalReport fit = evaluateAgainstInputs(readUvMaps(work / "fit/uv", clip), clip, "fit", nullptr);
   const EvalReport proxy = evaluateAgainstInputs(densePoseProxy(clip), clip, "proxy", nullptr);
   EXPECT_LT(fit.geometric, 0.3 * proxy.geometric) << fit.geometric << " vs " << proxy.geometric;
+}
+
+// A user's normal estimator: a TorchScript model the test builds, which returns its input's
+// colours as normals stored in [0, 1], at half the input size.
+TEST(NormalModel, RunsAUsersTorchScriptModelWithItsSettings) {
+  test::TempDir dir;
+  const fs::path clip = makeClip(dir, 2, 64, 48);
+  torch::jit::Module model("Normals");
+  model.define(R"(
+    def forward(self, x):
+        return torch.avg_pool2d(x * 0.5 + 0.5, 2)
+  )");
+  model.save((dir / "normals.pt").string());
+  test::expectError([&] { runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr); }, "normals.json");
+  writeTextAtomically(dir / "normals.json",
+                      R"({"input_size": [32, 24], "mean": [0.5, 0.5, 0.5], "std": [0.5, 0.5, 0.5], "output": {"range": "unit"}})");
+  runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr);
+  const Clip c = Clip::open(clip);
+  ASSERT_EQ(c.layerCount(ClipLayer::Normals), 2);
+  // Frame 1 is a flat grey of 0.3: normalised to -0.4, returned as 0.3, decoded as 2c - 1 = -0.4 on
+  // every axis, made unit.
+  const Image n = c.normals(1);
+  EXPECT_EQ(n.width, 64);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(n.at(32, 24, k), -1 / std::sqrt(3.0f), 1e-3f);
+  writeTextAtomically(dir / "broken.pt", "not a model");
+  writeTextAtomically(dir / "broken.json", "{}");
+  test::expectError([&] { runNormalModel(c, dir / "broken.pt", "cpu", nullptr); }, "broken.pt");
 }

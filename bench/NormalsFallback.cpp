@@ -1,0 +1,132 @@
+// weft-bench-normals: how good Weft's fallback normals (estimateNormalsFromSilhouette) are, against
+// flat (0, 0, 1) normals: their angular error against the synthetic clips' true normals, and the
+// UV error of a fit made with them instead of the true normals. Writes the table into
+// docs/benchmarks.md.
+//
+// usage: weft-bench-normals [--docs DIR] [--work DIR] [--iters N] [--commit HASH]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "BenchClips.h"
+#include "BenchReport.h"
+#include "clip/Clip.h"
+#include "common/Allocator.h"
+#include "common/Error.h"
+#include "eval/Evaluator.h"
+#include "ingest/Normals.h"
+#include "io/ImageIO.h"
+#include "uvfit/FitJob.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+
+// Mean angle in degrees between the visible side of the true normals and `estimate`.
+double angularError(const Clip& clip, bool flat) {
+  double sum = 0;
+  size_t n = 0;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const Image mask = clip.mask(t), truth = clip.normals(t);
+    const Image estimate = flat ? Image() : estimateNormalsFromSilhouette(mask);
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x) {
+        if (mask.at(x, y) < 0.5f) continue;
+        const double side = truth.at(x, y, 2) < 0 ? -1 : 1;
+        double dot = 0;
+        for (int c = 0; c < 3; ++c) dot += side * truth.at(x, y, c) * (flat ? (c == 2 ? 1.0 : 0.0) : estimate.at(x, y, c));
+        sum += std::acos(std::clamp(dot, -1.0, 1.0)), ++n;
+      }
+  }
+  return n ? sum / n * 180 / M_PI : 0;
+}
+
+// A copy of the clip whose normals are flat or estimated; gt/ stays, for scoring.
+fs::path withNormals(const fs::path& clip, const fs::path& to, bool flat) {
+  fs::remove_all(to);
+  fs::copy(clip, to, fs::copy_options::recursive);
+  const Clip c = Clip::open(to);
+  for (int t = 0; t < c.frameCount(); ++t) {
+    const Image mask = c.mask(t);
+    Image n = flat ? Image::make(mask.width, mask.height, 3) : estimateNormalsFromSilhouette(mask);
+    if (flat)
+      for (size_t p = 0; p < mask.pixels.size(); ++p) n.pixels[3 * p + 2] = 1;
+    writeImage(to / "normals" / frameFileName(c.frameNumber(t), ".exr"), n, PixelType::Float);
+  }
+  return to;
+}
+
+double fitError(const fs::path& clipFolder, const fs::path& result, int iters) {
+  const Clip clip = Clip::open(clipFolder);
+  FitSettings s = FitSettings::named("default");
+  s.iterations = iters;
+  fs::remove_all(result);
+  runFit(clip, s, result, false, nullptr);
+  return evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr).uvErrorCm;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  reuseLargeBuffers();  // as weft-cli does
+  fs::path docs = "docs", work = "/tmp/weft-bench-fit";
+  std::string commit = "unknown";
+  int iters = 400;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    else {
+      std::fprintf(stderr, "weft-bench-normals: unknown option '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  try {
+    bench::makeClips(work / "clips", 8);
+    std::ostringstream table;
+    double sums[4] = {0, 0, 0, 0};
+    for (const bench::Preset& preset : bench::presets()) {
+      const fs::path clip = work / "clips" / preset.name;
+      const Clip c = Clip::open(clip);
+      const double angleFlat = angularError(c, true), angleSilhouette = angularError(c, false);
+      const double uvFlat = fitError(withNormals(clip, work / "normals-flat" / preset.name, true), work / "normals-flat-fit", iters);
+      const double uvSilhouette =
+          fitError(withNormals(clip, work / "normals-silhouette" / preset.name, false), work / "normals-silhouette-fit", iters);
+      char row[300];
+      std::snprintf(row, sizeof row, "| %s | %.1f | %.1f | %.2f | %.2f |\n", preset.name, angleFlat, angleSilhouette, uvFlat,
+                    uvSilhouette);
+      table << row;
+      std::fputs(row, stdout);
+      sums[0] += angleFlat, sums[1] += angleSilhouette, sums[2] += uvFlat, sums[3] += uvSilhouette;
+    }
+    const double k = static_cast<double>(bench::presets().size());
+    char mean[300];
+    std::snprintf(mean, sizeof mean, "| mean | %.1f | %.1f | %.2f | %.2f |\n", sums[0] / k, sums[1] / k, sums[2] / k, sums[3] / k);
+    table << mean;
+    std::ostringstream section;
+    section << "## Fallback normals against flat normals\n\n"
+            << "Written by `weft-bench-normals` (`scripts/benchmark.sh normals`) at commit `" << commit << "` on "
+            << bench::machineDescription() << ", one thread. The benchmark clips (seeds 101-104, 8 frames, 256 px) "
+               "with their normals replaced by flat (0, 0, 1) normals or by the silhouette inflation "
+               "(`weft-cli normals CLIP --from-silhouette`); angular error against the visible side of the true "
+               "normals, and the UV error (cm, clip-aligned) of a "
+            << iters << "-step default fit made with them (with the true normals see the \"fit\" table).\n\n"
+            << "| clip | angle flat (deg) | angle silhouette (deg) | UV cm, flat | UV cm, silhouette |\n"
+            << "|---|---|---|---|---|\n"
+            << table.str();
+    bench::writeSection(docs / "benchmarks.md", "normals", section.str());
+    std::fputs(mean, stdout);
+    std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "weft-bench-normals: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
