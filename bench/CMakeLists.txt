@@ -14,4 +14,5 @@ foreach(name baselines fit render shading real normals)
   target_compile_options(weft-bench-${name} PRIVATE ${WEFT_WARNINGS})
 endforeach()
 target_link_libraries(weft-bench-shading PRIVATE ${OpenCV_LIBS})  # blurs the normals it degrades
+target_link_libraries(weft-bench-normals PRIVATE ${OpenCV_LIBS})  # inflates silhouettes
 target_compile_definitions(weft-bench-real PRIVATE WEFT_RESOURCES="${CMAKE_SOURCE_DIR}/resources")

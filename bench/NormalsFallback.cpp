@@ -1,7 +1,8 @@
-// weft-bench-normals: how good Weft's fallback normals (estimateNormalsFromSilhouette) are, against
-// flat (0, 0, 1) normals: their angular error against the synthetic clips' true normals, and the
-// UV error of a fit made with them instead of the true normals. Writes the table into
-// docs/benchmarks.md.
+// weft-bench-normals: whether a built-in guess of the normals, for clips that have none, is worth
+// offering: the silhouette inflation below against flat (0, 0, 1) normals, by their angular error
+// against the synthetic clips' true normals and the UV error of a fit made with them instead of the
+// true normals. Weft offers it only if it wins on both; it does not (docs/ingest.md). Writes the
+// table into docs/benchmarks.md.
 //
 // usage: weft-bench-normals [--docs DIR] [--work DIR] [--iters N] [--commit HASH]
 #include <algorithm>
@@ -19,7 +20,8 @@
 #include "common/Allocator.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
-#include "ingest/Normals.h"
+#include <opencv2/imgproc.hpp>
+
 #include "io/ImageIO.h"
 #include "uvfit/FitJob.h"
 
@@ -27,6 +29,43 @@ namespace fs = std::filesystem;
 using namespace weft;
 
 namespace {
+
+// The garment's silhouette inflated into a rounded height field (each pixel raised on a circular
+// profile of the garment's half-width by its distance to the mask's edge, then smoothed), and that
+// surface's normals (x right, y up, z towards the camera). A relief from the luminance's local
+// detail on top, as texture tools make normal maps from photographs, made the angle worse on every
+// preset while tuning (the prints read as relief), so it is not here.
+Image estimateNormalsFromSilhouette(const Image& mask) {
+  const int w = mask.width, h = mask.height;
+  cv::Mat inside(h, w, CV_8U), distance;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) inside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 255 : 0;
+  cv::distanceTransform(inside, distance, cv::DIST_L2, 5);
+  double radius = 0;
+  cv::minMaxLoc(distance, nullptr, &radius);
+  radius = std::max(radius, 1.0);
+  cv::Mat height(h, w, CV_32F);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double d = std::min<double>(distance.at<float>(y, x), radius);
+      height.at<float>(y, x) = static_cast<float>(std::sqrt(std::max(0.0, d * (2 * radius - d))));
+    }
+  cv::GaussianBlur(height, height, cv::Size(), 0.02 * std::max(w, h));  // no ridge on the medial axis
+  cv::Mat gx, gy;
+  cv::Sobel(height, gx, CV_32F, 1, 0, 3, 1.0 / 8);
+  cv::Sobel(height, gy, CV_32F, 0, 1, 3, 1.0 / 8);
+  Image n = Image::make(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!inside.at<uint8_t>(y, x)) continue;
+      // The surface z = height(x, y) seen from the front: n ~ (-dz/dx, dz/dy, 1) with y up.
+      const double nx = -gx.at<float>(y, x), ny = gy.at<float>(y, x), len = std::sqrt(nx * nx + ny * ny + 1);
+      n.at(x, y, 0) = static_cast<float>(nx / len);
+      n.at(x, y, 1) = static_cast<float>(ny / len);
+      n.at(x, y, 2) = static_cast<float>(1 / len);
+    }
+  return n;
+}
 
 // Mean angle in degrees between the visible side of the true normals and `estimate`.
 double angularError(const Clip& clip, bool flat) {
@@ -50,6 +89,7 @@ double angularError(const Clip& clip, bool flat) {
 // A copy of the clip whose normals are flat or estimated; gt/ stays, for scoring.
 fs::path withNormals(const fs::path& clip, const fs::path& to, bool flat) {
   fs::remove_all(to);
+  fs::create_directories(to.parent_path());
   fs::copy(clip, to, fs::copy_options::recursive);
   const Clip c = Clip::open(to);
   for (int t = 0; t < c.frameCount(); ++t) {
@@ -115,7 +155,7 @@ int main(int argc, char** argv) {
             << "Written by `weft-bench-normals` (`scripts/benchmark.sh normals`) at commit `" << commit << "` on "
             << bench::machineDescription() << ", one thread. The benchmark clips (seeds 101-104, 8 frames, 256 px) "
                "with their normals replaced by flat (0, 0, 1) normals or by the silhouette inflation "
-               "(`weft-cli normals CLIP --from-silhouette`); angular error against the visible side of the true "
+               "(not offered: see docs/ingest.md); angular error against the visible side of the true "
                "normals, and the UV error (cm, clip-aligned) of a "
             << iters << "-step default fit made with them (with the true normals see the \"fit\" table).\n\n"
             << "| clip | angle flat (deg) | angle silhouette (deg) | UV cm, flat | UV cm, silhouette |\n"
@@ -124,7 +164,7 @@ int main(int argc, char** argv) {
     bench::writeSection(docs / "benchmarks.md", "normals", section.str());
     std::fputs(mean, stdout);
     std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "weft-bench-normals: %s\n", e.what());
     return 1;
   }

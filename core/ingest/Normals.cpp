@@ -105,36 +105,4 @@ std::vector<std::string> checkNormalConvention(const Image& normals, const Image
   return warnings;
 }
 
-Image estimateNormalsFromSilhouette(const Image& mask) {
-  const int w = mask.width, h = mask.height;
-  cv::Mat inside(h, w, CV_8U), distance;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) inside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 255 : 0;
-  cv::distanceTransform(inside, distance, cv::DIST_L2, 5);
-  double radius = 0;
-  cv::minMaxLoc(distance, nullptr, &radius);
-  radius = std::max(radius, 1.0);
-  cv::Mat height(h, w, CV_32F);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double d = std::min<double>(distance.at<float>(y, x), radius);
-      height.at<float>(y, x) = static_cast<float>(std::sqrt(std::max(0.0, d * (2 * radius - d))));
-    }
-  cv::GaussianBlur(height, height, cv::Size(), 0.02 * std::max(w, h));  // no ridge on the medial axis
-  cv::Mat gx, gy;
-  cv::Sobel(height, gx, CV_32F, 1, 0, 3, 1.0 / 8);
-  cv::Sobel(height, gy, CV_32F, 0, 1, 3, 1.0 / 8);
-  Image n = Image::make(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!inside.at<uint8_t>(y, x)) continue;
-      // The surface z = height(x, y) seen from the front: n ~ (-dz/dx, dz/dy, 1) with y up.
-      const double nx = -gx.at<float>(y, x), ny = gy.at<float>(y, x), len = std::sqrt(nx * nx + ny * ny + 1);
-      n.at(x, y, 0) = static_cast<float>(nx / len);
-      n.at(x, y, 1) = static_cast<float>(ny / len);
-      n.at(x, y, 2) = static_cast<float>(1 / len);
-    }
-  return n;
-}
-
 }  // namespace weft

@@ -29,12 +29,4 @@ Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const I
 //! warning naming `name` and the axis for each check that fails (empty when the map looks right).
 std::vector<std::string> checkNormalConvention(const Image& normals, const Image& mask, const std::string& name);
 
-//! Weft's fallback when a clip has no normals: the garment's silhouette inflated into a rounded
-//! height field (each pixel raised on a circular profile of the garment's half-width by its
-//! distance to the mask's edge, then smoothed), and that surface's normals. A shape-from-shading
-//! relief on top (the luminance's local detail as height, as texture tools do) was measured and
-//! made the normals worse on every synthetic preset, the prints being read as relief
-//! (docs/ingest.md). Unit normals in Weft's convention, 0 off the mask.
-Image estimateNormalsFromSilhouette(const Image& mask);
-
 }  // namespace weft

@@ -10,6 +10,7 @@
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Inpaint.h"
 #include "eval/UvMap.h"
 #include "io/FlowIO.h"
 #include "prepare/DensePoseProxy.h"
@@ -122,6 +123,7 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
       throw Error(clip.folder().string() + ": the flow of frame " + std::to_string(clip.frameNumber(t)) +
                   " does not fit the frames");
     p.frames[t].flow = forward;
+    p.frames[t + 1].backFlow = backward;
     p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
     for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
       if (p.frames[t].mask.pixels[i] < 0.5f) continue;
@@ -150,25 +152,36 @@ bool sampleProxy(const Image& proxy, const Image& mask, float px, float py, floa
   return true;
 }
 
-// Without DensePose: frame 0's pixel positions, carried to later frames along the backward flow.
+// Without DensePose: frame 0's pixel positions, carried to later frames along the flow. Cloth
+// the flow cannot follow (it came into view, or the flow failed there) continues its neighbours'
+// displacement (Telea), instead of restarting at its own position, which would tear the map.
 void identityProxy(PreparedClip& p) {
   const int w = p.crop.size;
   for (size_t t = 0; t < p.frames.size(); ++t) {
     Image proxy = Image::make(w, w, 2);
+    cv::Mat dx(w, w, CV_32F, cv::Scalar(0)), dy(w, w, CV_32F, cv::Scalar(0)), unknown(w, w, CV_8U, cv::Scalar(0));
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (p.frames[t].mask.at(x, y) < 0.5f) continue;
         float uv[2] = {x + 0.5f, y + 0.5f};
         if (t > 0) {
-          // The cloth at x came from about x - flow(x) in the previous frame (first order).
-          const Image& f = p.frames[t - 1].flow;
-          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x - f.at(x, y, 0), y - f.at(x, y, 1), uv)) {
-            uv[0] = x + 0.5f;
-            uv[1] = y + 0.5f;
+          // The cloth at x was at x + backward flow(x) in the previous frame.
+          const Image& b = p.frames[t].backFlow;
+          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0), y + b.at(x, y, 1), uv)) {
+            unknown.at<uint8_t>(y, x) = 255;
+            continue;
           }
         }
-        proxy.at(x, y, 0) = uv[0], proxy.at(x, y, 1) = uv[1];
+        dx.at<float>(y, x) = uv[0] - (x + 0.5f), dy.at<float>(y, x) = uv[1] - (y + 0.5f);
       }
+    if (cv::countNonZero(unknown) > 0) {
+      inpaintTelea(dx.clone(), unknown, dx, 5);
+      inpaintTelea(dy.clone(), unknown, dy, 5);
+    }
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x)
+        if (p.frames[t].mask.at(x, y) >= 0.5f)
+          proxy.at(x, y, 0) = x + 0.5f + dx.at<float>(y, x), proxy.at(x, y, 1) = y + 0.5f + dy.at<float>(y, x);
     p.frames[t].proxy = proxy;
   }
 }

@@ -28,6 +28,7 @@ struct PreparedFrame {
   Image colour;    //!< 3 channels, display-encoded frame, for the feature encoder
   Image flow;      //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
   Image flowValid; //!< 1 channel: 1 where the forward flow passed the consistency check
+  Image backFlow;  //!< 2 channels: backward flow t -> t-1 in working pixels (empty for the first)
 };
 
 //! What preparation found: reported before fitting and saved with the result.
