@@ -3,6 +3,8 @@ add_library(weft_ui STATIC
   ImageConversion.cpp
   ClipViewer.cpp
   Timeline.cpp
+  FitController.cpp
+  FitPanel.cpp
   MainWindow.cpp)
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)

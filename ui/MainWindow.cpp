@@ -19,12 +19,14 @@
 #include <QVBoxLayout>
 
 #include "ClipViewer.h"
+#include "FitPanel.h"
 #include "ImageConversion.h"
 #include "Timeline.h"
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
+#include "eval/UvMap.h"
 
 namespace weft::ui {
 
@@ -54,6 +56,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   layer_->addItem(tr("Frame only"), "none");
   layer_->addItem(tr("Garment mask"), "mask");
   layer_->addItem(tr("Normals"), "normals");
+  layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
   layer_->setToolTip(tr("What to blend over the frame"));
   layers->addWidget(layer_);
   layers->addWidget(new QLabel(tr("  Opacity: "), this));
@@ -71,6 +74,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   dock->setObjectName("clipDock");
   dock->setWidget(report_);
   addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  fitPanel_ = new FitPanel(this);
+  auto* fitDock = new QDockWidget(tr("Fit"), this);
+  fitDock->setObjectName("fitDock");
+  fitDock->setWidget(fitPanel_);
+  addDockWidget(Qt::RightDockWidgetArea, fitDock);
+  connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
+  connect(fitPanel_, &FitPanel::resultReady, this, [this] {
+    setLayer("uv-grid");
+    showFrame(timeline_->frame());
+  });
 
   buildMenus();
   connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
@@ -126,6 +140,7 @@ QString MainWindow::openClip(const QString& folder) {
     timeline_->setClip(clip_->frameCount(), clip_->frameNumber(0), clip_->settings().fps);
     setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
     rememberRecent(folder);
+    fitPanel_->setClip(folder, fitResultFolder());
     showFrame(0);
     viewer_->fitToWindow();
     statusBar()->showMessage(tr("Opened %1: %2 frames, %3×%4")
@@ -154,6 +169,12 @@ void MainWindow::setLayer(const QString& layer) {
   if (index >= 0) layer_->setCurrentIndex(index);
 }
 
+QString MainWindow::layer() const { return layer_->currentData().toString(); }
+
+QString MainWindow::fitResultFolder() const {
+  return clip_ ? QDir(QString::fromStdString(clip_->folder().string())).filePath("results/fit") : QString();
+}
+
 void MainWindow::showFrame(int index) {
   if (!clip_ || index < 0 || index >= clip_->frameCount()) return;
   std::string layer = layer_->currentData().toString().toStdString();
@@ -163,8 +184,14 @@ void MainWindow::showFrame(int index) {
     statusBar()->showMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
     layer = "none";
   }
+  const std::filesystem::path uvFolder = std::filesystem::path(fitResultFolder().toStdString()) / "uv";
+  if (layer == "uv-grid" && !std::filesystem::exists(uvFolder / frameFileName(clip_->frameNumber(index), ".exr"))) {
+    statusBar()->showMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
+    layer = "none";
+  }
   try {
-    Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f);
+    const UvMap map = layer == "uv-grid" ? readUvMap(uvFolder, *clip_, index) : UvMap();
+    Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f, layer == "uv-grid" ? &map : nullptr);
     colors_->toDisplay(frame, clip_->settings().colorSpace);
     viewer_->setImage(toQImage(frame));
   } catch (const Error& e) {

@@ -18,6 +18,7 @@ class ColorConfig;
 namespace weft::ui {
 
 class ClipViewer;
+class FitPanel;
 class Timeline;
 
 //! Weft's main window: the clip viewer with its layers, the timeline and the clip report.
@@ -35,8 +36,12 @@ class MainWindow : public QMainWindow {
   const Clip* clip() const { return clip_ ? &*clip_ : nullptr; }
   ClipViewer* viewer() const { return viewer_; }
   Timeline* timeline() const { return timeline_; }
-  //! Chooses the layer blended over the frame: "none", "mask" or "normals".
+  FitPanel* fitPanel() const { return fitPanel_; }
+  //! Chooses the layer blended over the frame: "none", "mask", "normals" or "uv-grid".
   void setLayer(const QString& layer);
+  QString layer() const;
+  //! Where the open clip's fit goes: CLIP/results/fit.
+  QString fitResultFolder() const;
 
  private:
   void buildMenus();
@@ -52,6 +57,7 @@ class MainWindow : public QMainWindow {
   QComboBox* layer_;
   QSlider* opacity_;
   QPlainTextEdit* report_;
+  FitPanel* fitPanel_;
   QMenu* recentMenu_ = nullptr;
 };
 

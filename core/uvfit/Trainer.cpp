@@ -250,7 +250,7 @@ FitStep Trainer::step() {
   return result;
 }
 
-void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress) {
+void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, const FitObserver& observer) {
   State& s = *state_;
   const int first = s.iteration;
   const double start = secondsNow();
@@ -258,6 +258,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress) {
     const FitStep r = step();
     if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty()) saveCheckpoint(checkpoint);
     if (s.iteration % 10 == 0 || done()) {
+      if (observer) observer(r);
       const double fraction = double(s.iteration) / s.settings.iterations;
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
       char line[200];

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct FitStep {
   double total = 0, geo = 0, prox = 0, z = 0, tmp = 0;
   double pixelsPerSecond = 0;
 };
+
+//! Sees every tenth step's losses as training runs (the GUI's loss chart).
+using FitObserver = std::function<void(const FitStep&)>;
 
 //! The core training job: owns the network, the optimiser and the prepared clip, runs steps,
 //! reports, checkpoints and resumes. The GUI drives this same object from a worker thread; the
@@ -43,7 +47,7 @@ class Trainer {
   //! Runs to the end, reporting to the sink (fraction, losses, pixels/s, ETA) and writing a
   //! checkpoint every settings().checkpointEvery steps and when asked to stop (then rethrows
   //! Cancelled). The best state by the training loss is restored at the end.
-  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress);
+  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress, const FitObserver& observer = {});
 
   //! Writes model, optimiser, step count, random-number state and trace, atomically.
   void saveCheckpoint(const std::filesystem::path& path) const;

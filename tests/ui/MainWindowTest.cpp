@@ -5,7 +5,15 @@
 #include <QTest>
 #include <QUrl>
 
+#include <QDir>
+#include <QFileInfo>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+
 #include "ClipViewer.h"
+#include "FitController.h"
+#include "FitPanel.h"
 #include "FoldClip.h"
 #include "MainWindow.h"
 #include "TempDir.h"
@@ -81,6 +89,36 @@ class MainWindowTest : public QObject {
     QCoreApplication::sendEvent(window.viewer(), &drop);
     QVERIFY(window.clip());
     QCOMPARE(window.clip()->frameCount(), 3);
+  }
+
+  // Start, cancel, resume and finish a (short) fit through the Fit panel's buttons; progress and
+  // losses arrive while the window stays live, and the UV grid layer shows the result.
+  void fittingStartsCancelsAndResumesFromThePanel() {
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    ui::FitPanel* panel = window.fitPanel();
+    QVERIFY(panel->startButton()->isEnabled());
+    QVERIFY(!panel->cancelButton()->isEnabled());
+    QVERIFY(!panel->resumeButton()->isEnabled());  // nothing to resume yet
+    auto* steps = panel->findChild<QSpinBox*>();
+    QVERIFY(steps);
+    steps->setValue(400);
+    QSignalSpy progressed(panel->controller(), &ui::FitController::progressed);
+    QSignalSpy cancelled(panel->controller(), &ui::FitController::cancelled);
+    QSignalSpy finished(panel->controller(), &ui::FitController::finished);
+    panel->startButton()->click();
+    QVERIFY(panel->cancelButton()->isEnabled());
+    QTRY_VERIFY_WITH_TIMEOUT(panel->chartedPoints() >= 8, 60000);  // two loss reports charted
+    QVERIFY(progressed.count() > 0);
+    panel->cancelButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 1, 30000);
+    QVERIFY(panel->resumeButton()->isEnabled());
+    QVERIFY(QFileInfo::exists(QDir(window.fitResultFolder()).filePath("checkpoint.pt")));
+    steps->setValue(60);  // resume with fewer steps: finishes at once from the checkpoint's step
+    panel->resumeButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+    QCOMPARE(window.layer(), QString("uv-grid"));
+    QCOMPARE(panel->progressBar()->value(), 1000);
   }
 
   void fitAndZoom() {

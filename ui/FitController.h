@@ -1,0 +1,42 @@
+#pragma once
+
+#include <QFutureWatcher>
+#include <QObject>
+#include <QString>
+#include <atomic>
+
+#include "uvfit/FitSettings.h"
+
+namespace weft::ui {
+
+//! The thin adapter between the GUI and core's fit job: runs runFit on a worker thread and turns
+//! its progress sink and loss observer into queued signals. Cancelling asks the job to stop at its
+//! next report; it writes a checkpoint, from which resume() continues.
+class FitController : public QObject {
+  Q_OBJECT
+ public:
+  explicit FitController(QObject* parent = nullptr);
+  ~FitController() override;
+
+  //! Starts a fit of the clip folder into `result` (false: one is already running).
+  bool start(const QString& clipFolder, const FitSettings& settings, const QString& result, bool resume = false);
+  void cancel();
+  bool running() const;
+  //! Blocks until the running fit has ended (tests, closing the window).
+  void wait();
+
+ signals:
+  void progressed(double fraction, const QString& message, const QString& eta);
+  //! Losses every ten steps.
+  void stepped(int iteration, double total, double geo, double prox, double tmp);
+  //! The fit ended: finished, cancelled (with its checkpoint kept) or failed with a message.
+  void finished(const QString& result);
+  void cancelled(const QString& result);
+  void failed(const QString& message);
+
+ private:
+  QFutureWatcher<void> watcher_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace weft::ui

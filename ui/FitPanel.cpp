@@ -1,0 +1,182 @@
+#include "FitPanel.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QDir>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <QValueAxis>
+
+#include "FitController.h"
+
+namespace weft::ui {
+
+namespace {
+// The panel's quality presets and the core presets they stand for.
+struct Quality {
+  const char* label;
+  const char* preset;
+  const char* tip;
+};
+const Quality kQualities[] = {
+    {"Preview", "preview", "A quick, coarse fit to judge the clip"},
+    {"Standard", "default", "Weft's default: follows the cloth in a few minutes on a CPU"},
+    {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
+};
+const char* kLossNames[] = {"total", "geometric", "proxy", "temporal"};
+}  // namespace
+
+FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitController(this)) {
+  preset_ = new QComboBox(this);
+  for (const Quality& q : kQualities) {
+    preset_->addItem(tr(q.label), q.preset);
+    preset_->setItemData(preset_->count() - 1, tr(q.tip), Qt::ToolTipRole);
+  }
+  preset_->setCurrentIndex(1);
+  preset_->setToolTip(tr("Quality preset of the fit"));
+  steps_ = new QSpinBox(this);
+  steps_->setRange(10, 100000);
+  steps_->setSingleStep(100);
+  steps_->setValue(FitSettings::named("default").iterations);
+  steps_->setToolTip(tr("Training steps"));
+  connect(preset_, &QComboBox::currentIndexChanged, this,
+          [this] { steps_->setValue(FitSettings::named(preset_->currentData().toString().toStdString()).iterations); });
+
+  start_ = new QPushButton(tr("Start"), this);
+  start_->setToolTip(tr("Fit the garment's UV map from scratch"));
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setToolTip(tr("Stop the fit; it keeps a checkpoint to resume from"));
+  resume_ = new QPushButton(tr("Resume"), this);
+  resume_->setToolTip(tr("Continue the stopped fit from its checkpoint"));
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  progress_->setTextVisible(true);
+  progress_->setFormat(tr("idle"));
+  status_ = new QLabel(tr("Open a clip to fit it."), this);
+  status_->setWordWrap(true);
+
+  auto* chart = new QChart();
+  chart->setTitle(tr("Losses"));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  xAxis_ = new QValueAxis(chart);
+  xAxis_->setTitleText(tr("step"));
+  xAxis_->setLabelFormat("%d");
+  yAxis_ = new QValueAxis(chart);
+  chart->addAxis(xAxis_, Qt::AlignBottom);
+  chart->addAxis(yAxis_, Qt::AlignLeft);
+  for (int k = 0; k < 4; ++k) {
+    series_[k] = new QLineSeries(chart);
+    series_[k]->setName(tr(kLossNames[k]));
+    chart->addSeries(series_[k]);
+    series_[k]->attachAxis(xAxis_);
+    series_[k]->attachAxis(yAxis_);
+  }
+  chart_ = new QChartView(chart, this);
+  chart_->setRenderHint(QPainter::Antialiasing);
+  chart_->setMinimumHeight(200);
+
+  auto* form = new QFormLayout();
+  form->addRow(tr("Quality:"), preset_);
+  form->addRow(tr("Steps:"), steps_);
+  auto* buttons = new QHBoxLayout();
+  buttons->addWidget(start_);
+  buttons->addWidget(cancel_);
+  buttons->addWidget(resume_);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(form);
+  layout->addLayout(buttons);
+  layout->addWidget(progress_);
+  layout->addWidget(status_);
+  layout->addWidget(chart_, 1);
+
+  connect(start_, &QPushButton::clicked, this, [this] { begin(false); });
+  connect(resume_, &QPushButton::clicked, this, [this] { begin(true); });
+  connect(cancel_, &QPushButton::clicked, controller_, &FitController::cancel);
+  connect(controller_, &FitController::progressed, this, [this](double f, const QString& message, const QString& eta) {
+    progress_->setValue(static_cast<int>(f * 1000));
+    progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
+    status_->setText(message);
+  });
+  connect(controller_, &FitController::stepped, this, [this](int step, double total, double geo, double prox, double tmp) {
+    const double values[4] = {total, geo, prox, tmp};
+    for (int k = 0; k < 4; ++k) {
+      series_[k]->append(step, values[k]);
+      maxLoss_ = std::max(maxLoss_, values[k]);
+    }
+    xAxis_->setRange(0, std::max(step, 10));
+    yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
+  });
+  connect(controller_, &FitController::finished, this, [this](const QString& result) {
+    setRunning(false);
+    progress_->setValue(1000);
+    progress_->setFormat(tr("done"));
+    status_->setText(tr("Fitted: %1").arg(result));
+    emit statusMessage(tr("Fit finished"));
+    emit resultReady(result);
+  });
+  connect(controller_, &FitController::cancelled, this, [this] {
+    setRunning(false);
+    progress_->setFormat(tr("stopped at %p% — Resume continues"));
+    status_->setText(tr("Stopped; the checkpoint is kept."));
+    emit statusMessage(tr("Fit stopped"));
+  });
+  connect(controller_, &FitController::failed, this, [this](const QString& message) {
+    setRunning(false);
+    progress_->setFormat(tr("failed"));
+    status_->setText(tr("The fit failed: %1").arg(message));
+    emit statusMessage(tr("Fit failed: %1").arg(message));
+  });
+  setClip(QString(), QString());
+}
+
+void FitPanel::setClip(const QString& clipFolder, const QString& resultFolder) {
+  clip_ = clipFolder;
+  result_ = resultFolder;
+  setRunning(false);
+  if (!clip_.isEmpty()) status_->setText(tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
+}
+
+FitSettings FitPanel::settings() const {
+  FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
+  s.iterations = steps_->value();
+  return s;
+}
+
+int FitPanel::chartedPoints() const {
+  int n = 0;
+  for (const QLineSeries* s : series_) n += s->count();
+  return n;
+}
+
+void FitPanel::begin(bool resume) {
+  if (clip_.isEmpty()) return;
+  if (!resume) {
+    for (QLineSeries* s : series_) s->clear();
+    maxLoss_ = 0;
+  }
+  if (controller_->start(clip_, settings(), result_, resume)) {
+    setRunning(true);
+    progress_->setFormat(tr("preparing…"));
+    emit statusMessage(resume ? tr("Resuming the fit") : tr("Fitting"));
+  }
+}
+
+void FitPanel::setRunning(bool running) {
+  const bool haveClip = !clip_.isEmpty();
+  const bool checkpoint = haveClip && QFileInfo::exists(QDir(result_).filePath("checkpoint.pt"));
+  start_->setEnabled(haveClip && !running);
+  resume_->setEnabled(haveClip && !running && checkpoint);
+  cancel_->setEnabled(running);
+  preset_->setEnabled(!running);
+  steps_->setEnabled(!running);
+}
+
+}  // namespace weft::ui

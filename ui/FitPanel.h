@@ -1,0 +1,64 @@
+#pragma once
+
+#include <QWidget>
+
+#include "uvfit/FitSettings.h"
+
+class QComboBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QLineSeries;
+class QChartView;
+class QValueAxis;
+
+namespace weft::ui {
+
+class FitController;
+
+//! The Fit panel: a quality preset and the number of steps, Start / Cancel / Resume, a progress
+//! bar with the time left, and a live chart of the losses. The work runs in a FitController.
+class FitPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit FitPanel(QWidget* parent = nullptr);
+
+  //! The clip to fit and the folder its result goes to ("" disables the panel).
+  void setClip(const QString& clipFolder, const QString& resultFolder);
+  //! The settings the controls describe.
+  FitSettings settings() const;
+  FitController* controller() const { return controller_; }
+  QPushButton* startButton() const { return start_; }
+  QPushButton* cancelButton() const { return cancel_; }
+  QPushButton* resumeButton() const { return resume_; }
+  QProgressBar* progressBar() const { return progress_; }
+  //! Loss points charted so far (all series together).
+  int chartedPoints() const;
+
+ signals:
+  //! A fit finished and wrote its result folder.
+  void resultReady(const QString& resultFolder);
+  void statusMessage(const QString& message);
+
+ private:
+  void begin(bool resume);
+  void setRunning(bool running);
+
+  QString clip_, result_;
+  FitController* controller_;
+  QComboBox* preset_;
+  QSpinBox* steps_;
+  QPushButton* start_;
+  QPushButton* cancel_;
+  QPushButton* resume_;
+  QProgressBar* progress_;
+  QLabel* status_;
+  QChartView* chart_;
+  QValueAxis* xAxis_;
+  QValueAxis* yAxis_;
+  QLineSeries* series_[4];
+  double maxLoss_ = 0;
+};
+
+}  // namespace weft::ui
