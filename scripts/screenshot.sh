@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# Starts weft under Xvfb with a clip and saves a screenshot of the screen: scripts/screenshot.sh CLIP OUT.png
+# Screenshot of weft for the README: a copy of the bundled clip is fitted (400 steps, about half a
+# minute), then weft opens it under Xvfb with the bundled check fabric applied, and the screen is
+# saved. scripts/screenshot.sh [OUT.png]
 set -euo pipefail
-clip=${1:-resources/clips/default}
-out=${2:-docs/images/weft-main-window.png}
 here=$(cd "$(dirname "$0")/.." && pwd)
-xvfb-run -a -s "-screen 0 1280x800x24" bash -c "
-  '$here/build/bin/weft' '$clip' & pid=\$!
-  sleep 4
-  import -window root -crop 1100x720+0+0 +repage '$out'
+out=${1:-$here/docs/images/weft-main-window.png}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$here/resources/clips/default" "$work/clip"
+"$here/build/bin/weft-cli" fit "$work/clip" --out "$work/clip/results/fit" --iters 400 > /dev/null
+xvfb-run -a -s "-screen 0 1400x900x24" bash -c "
+  '$here/build/bin/weft' '$work/clip' --texture '$here/resources/textures/checks.png' & pid=\$!
+  sleep 6
+  import -window root -crop 1280x800+0+0 +repage '$out'
   kill \$pid"
 echo "wrote $out"

@@ -5,8 +5,10 @@ add_library(weft_ui STATIC
   Timeline.cpp
   FitController.cpp
   FitPanel.cpp
+  TexturePanel.cpp
   MainWindow.cpp)
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)
 target_compile_options(weft_ui PRIVATE ${WEFT_WARNINGS})
 set_target_properties(weft_ui PROPERTIES AUTOMOC ON)
+target_compile_definitions(weft_ui PRIVATE WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures")

@@ -31,7 +31,7 @@ const Quality kQualities[] = {
     {"Standard", "default", "Weft's default: follows the cloth in a few minutes on a CPU"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
-const char* kLossNames[] = {"total", "geometric", "proxy", "temporal"};
+const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
 }  // namespace
 
 FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitController(this)) {
@@ -66,6 +66,10 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   auto* chart = new QChart();
   chart->setTitle(tr("Losses"));
   chart->legend()->setAlignment(Qt::AlignBottom);
+  QFont small = chart->legend()->font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  chart->legend()->setFont(small);
+  chart->setMargins(QMargins(4, 4, 4, 4));
   xAxis_ = new QValueAxis(chart);
   xAxis_->setTitleText(tr("step"));
   xAxis_->setLabelFormat("%d");
@@ -79,6 +83,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     series_[k]->attachAxis(xAxis_);
     series_[k]->attachAxis(yAxis_);
   }
+  xAxis_->setRange(0, steps_->value());
+  yAxis_->setRange(0, 1);
+  connect(steps_, &QSpinBox::valueChanged, this, [this](int steps) {
+    if (chartedPoints() == 0) xAxis_->setRange(0, steps);
+  });
   chart_ = new QChartView(chart, this);
   chart_->setRenderHint(QPainter::Antialiasing);
   chart_->setMinimumHeight(200);
@@ -111,7 +120,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
       series_[k]->append(step, values[k]);
       maxLoss_ = std::max(maxLoss_, values[k]);
     }
-    xAxis_->setRange(0, std::max(step, 10));
+    xAxis_->setRange(0, std::max(step, steps_->value()));
     yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
   });
   connect(controller_, &FitController::finished, this, [this](const QString& result) {
@@ -141,7 +150,10 @@ void FitPanel::setClip(const QString& clipFolder, const QString& resultFolder) {
   clip_ = clipFolder;
   result_ = resultFolder;
   setRunning(false);
-  if (!clip_.isEmpty()) status_->setText(tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
+  if (clip_.isEmpty()) return;
+  const bool fitted = QFileInfo::exists(QDir(result_).filePath("settings.json"));
+  status_->setText(fitted ? tr("Fitted before: %1 (Start fits again, Resume continues)").arg(result_)
+                          : tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
 }
 
 FitSettings FitPanel::settings() const {

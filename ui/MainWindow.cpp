@@ -20,6 +20,7 @@
 
 #include "ClipViewer.h"
 #include "FitPanel.h"
+#include "TexturePanel.h"
 #include "ImageConversion.h"
 #include "Timeline.h"
 #include "clip/ClipReport.h"
@@ -27,6 +28,10 @@
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "eval/UvMap.h"
+#include "io/ImageIO.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
+#include "retexture/Shading.h"
 
 namespace weft::ui {
 
@@ -37,7 +42,7 @@ const char* kRecentKey = "recentClips";
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConfig::load()) {
   setWindowTitle(tr("Weft"));
-  resize(1100, 720);
+  resize(1280, 800);
 
   viewer_ = new ClipViewer(this);
   timeline_ = new Timeline(this);
@@ -57,6 +62,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   layer_->addItem(tr("Garment mask"), "mask");
   layer_->addItem(tr("Normals"), "normals");
   layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
+  layer_->addItem(tr("Re-textured"), "retextured");
   layer_->setToolTip(tr("What to blend over the frame"));
   layers->addWidget(layer_);
   layers->addWidget(new QLabel(tr("  Opacity: "), this));
@@ -76,13 +82,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   addDockWidget(Qt::RightDockWidgetArea, dock);
 
   fitPanel_ = new FitPanel(this);
+  fitPanel_->setMinimumWidth(340);
   auto* fitDock = new QDockWidget(tr("Fit"), this);
   fitDock->setObjectName("fitDock");
   fitDock->setWidget(fitPanel_);
   addDockWidget(Qt::RightDockWidgetArea, fitDock);
   connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
+    previewShading_.reset();
     setLayer("uv-grid");
+    showFrame(timeline_->frame());
+  });
+
+  texturePanel_ = new TexturePanel(this);
+  texturePanel_->setShelf(WEFT_TEXTURE_SHELF);
+  auto* textureDock = new QDockWidget(tr("Texture"), this);
+  textureDock->setObjectName("textureDock");
+  textureDock->setWidget(texturePanel_);
+  addDockWidget(Qt::RightDockWidgetArea, textureDock);
+  connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
+    previewTexture_.reset();
+    if (layer() != "retextured") opacity_->setValue(100);  // show the result itself at first
+    setLayer("retextured");
     showFrame(timeline_->frame());
   });
 
@@ -141,6 +162,7 @@ QString MainWindow::openClip(const QString& folder) {
     setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
     rememberRecent(folder);
     fitPanel_->setClip(folder, fitResultFolder());
+    previewShading_.reset();
     showFrame(0);
     viewer_->fitToWindow();
     statusBar()->showMessage(tr("Opened %1: %2 frames, %3×%4")
@@ -185,11 +207,22 @@ void MainWindow::showFrame(int index) {
     layer = "none";
   }
   const std::filesystem::path uvFolder = std::filesystem::path(fitResultFolder().toStdString()) / "uv";
-  if (layer == "uv-grid" && !std::filesystem::exists(uvFolder / frameFileName(clip_->frameNumber(index), ".exr"))) {
+  const bool fitted = std::filesystem::exists(uvFolder / frameFileName(clip_->frameNumber(index), ".exr"));
+  if ((layer == "uv-grid" || layer == "retextured") && !fitted) {
     statusBar()->showMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
     layer = "none";
   }
+  if (layer == "retextured" && texturePanel_->placement().file.empty()) {
+    statusBar()->showMessage(tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
+    layer = "none";
+  }
   try {
+    if (layer == "retextured") {
+      Image frame = retexturedPreview(index);
+      colors_->toDisplay(frame, clip_->settings().colorSpace);
+      viewer_->setImage(toQImage(frame));
+      return;
+    }
     const UvMap map = layer == "uv-grid" ? readUvMap(uvFolder, *clip_, index) : UvMap();
     Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f, layer == "uv-grid" ? &map : nullptr);
     colors_->toDisplay(frame, clip_->settings().colorSpace);
@@ -198,6 +231,20 @@ void MainWindow::showFrame(int index) {
     timeline_->stop();
     statusBar()->showMessage(QString::fromStdString(e.what()));
   }
+}
+
+Image MainWindow::retexturedPreview(int index) {
+  const std::filesystem::path result = fitResultFolder().toStdString();
+  RenderSettings settings;
+  settings.texture = texturePanel_->placement();
+  if (!previewShading_) previewShading_ = clipShading(*clip_, *colors_, result / "uv", settings.shading, nullptr);
+  if (!previewTexture_) previewTexture_ = std::make_unique<FabricTexture>(settings.texture, *colors_, result / "cache");
+  const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
+  Image out = retexturedFrame(*clip_, *colors_, in, index, *previewShading_, *previewTexture_, settings);
+  // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
+  const float a = opacity_->value() / 100.0f;
+  for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
+  return out;
 }
 
 void MainWindow::rememberRecent(const QString& folder) {
@@ -220,6 +267,12 @@ void MainWindow::updateRecentMenu() {
 
 void MainWindow::openDropped(const QString& path) {
   QFileInfo info(path);
+  // An image from outside a clip's frames/ is a texture for the open clip.
+  if (clip_ && info.isFile() && info.dir().dirName() != "frames" && isImageFile(path.toStdString())) {
+    texturePanel_->applyTexture(info.absoluteFilePath());
+    statusBar()->showMessage(tr("Texture: %1").arg(info.fileName()));
+    return;
+  }
   // A file dropped from inside a clip (clip.json, a frame) opens the clip it belongs to.
   QString folder = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
   if (!info.isDir() && info.dir().dirName() == "frames") folder = QFileInfo(folder).absolutePath();

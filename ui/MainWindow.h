@@ -13,12 +13,15 @@ class QSlider;
 
 namespace weft {
 class ColorConfig;
+class FabricTexture;
+class ShadingEstimator;
 }
 
 namespace weft::ui {
 
 class ClipViewer;
 class FitPanel;
+class TexturePanel;
 class Timeline;
 
 //! Weft's main window: the clip viewer with its layers, the timeline and the clip report.
@@ -37,7 +40,9 @@ class MainWindow : public QMainWindow {
   ClipViewer* viewer() const { return viewer_; }
   Timeline* timeline() const { return timeline_; }
   FitPanel* fitPanel() const { return fitPanel_; }
-  //! Chooses the layer blended over the frame: "none", "mask", "normals" or "uv-grid".
+  TexturePanel* texturePanel() const { return texturePanel_; }
+  //! Chooses the layer blended over the frame: "none", "mask", "normals", "uv-grid" or
+  //! "retextured" (the CPU render of the frame with the texture panel's texture).
   void setLayer(const QString& layer);
   QString layer() const;
   //! Where the open clip's fit goes: CLIP/results/fit.
@@ -48,6 +53,8 @@ class MainWindow : public QMainWindow {
   void showFrame(int index);
   void openDropped(const QString& path);
   void rememberRecent(const QString& folder);
+  //! The re-textured frame, from the render job's own per-frame function.
+  Image retexturedPreview(int index);
   void updateRecentMenu();
 
   std::shared_ptr<const ColorConfig> colors_;
@@ -58,6 +65,10 @@ class MainWindow : public QMainWindow {
   QSlider* opacity_;
   QPlainTextEdit* report_;
   FitPanel* fitPanel_;
+  TexturePanel* texturePanel_;
+  // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.
+  std::unique_ptr<ShadingEstimator> previewShading_;
+  std::unique_ptr<FabricTexture> previewTexture_;
   QMenu* recentMenu_ = nullptr;
 };
 

@@ -1,7 +1,10 @@
 // weft: the desktop application. Everything it does lives in weft_ui and weft_core.
+// usage: weft [CLIP] [--texture IMAGE]
 #include <QApplication>
+#include <QCommandLineParser>
 
 #include "MainWindow.h"
+#include "TexturePanel.h"
 #include "common/Allocator.h"
 #include "common/Threads.h"
 
@@ -12,9 +15,17 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("Weft");
   QApplication::setApplicationName("Weft");
   QApplication::setApplicationVersion(WEFT_VERSION);
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Geometry-aware garment re-texturing");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("clip", "A clip folder to open");
+  const QCommandLineOption texture("texture", "Apply this image as the texture", "image");
+  parser.addOption(texture);
+  parser.process(app);
   weft::ui::MainWindow window;
   window.show();
-  const QStringList args = QApplication::arguments();
-  if (args.size() > 1) window.openClipOrExplain(args.at(1));
+  if (!parser.positionalArguments().isEmpty()) window.openClipOrExplain(parser.positionalArguments().first());
+  if (parser.isSet(texture) && window.clip()) window.texturePanel()->applyTexture(parser.value(texture));
   return QApplication::exec();
 }

@@ -96,6 +96,21 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
   return estimator;
 }
 
+Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in, int t,
+                      const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings) {
+  const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= clip.frameCount();
+  const Image holdout = holdouts ? clip.holdout(t) : Image();
+  const Image weight = compositeWeight(in.mask, holdouts ? &holdout : nullptr, in.uv, settings.featherPixels);
+  Image out = retextureFrame(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture, clothCmPerPixel(clip));
+  colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
+  // Outside the garment the input's own values, not a colour round trip of them.
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      if (weight.at(x, y) <= 0)
+        for (int c = 0; c < out.channels; ++c) out.at(x, y, c) = in.stored.at(x, y, c);
+  return out;
+}
+
 void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const RenderSettings& settings,
                const fs::path& cacheFolder, const ProgressSink& progress) {
   const int n = clip.frameCount();
@@ -111,23 +126,13 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
 
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart,
                      std::nullopt, videoOptionsFor(clip, settings));
-  const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= n;
-  const double cmPerPixel = clothCmPerPixel(clip);
   const int total = last - settings.firstFrame + 1;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals());
-    const Image holdout = holdouts ? clip.holdout(t) : Image();
-    const Image weight = compositeWeight(in.mask, holdouts ? &holdout : nullptr, in.uv, settings.featherPixels);
-    Image out = retextureFrame(in.linear, shading->shading(in.shadingFrame()), in.uv, weight, texture, cmPerPixel);
-    colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
-    // Outside the garment the input's own values, not a colour round trip of them.
-    for (int y = 0; y < out.height; ++y)
-      for (int x = 0; x < out.width; ++x)
-        if (weight.at(x, y) <= 0)
-          for (int c = 0; c < out.channels; ++c) out.at(x, y, c) = in.stored.at(x, y, c);
+    const Image out = retexturedFrame(clip, colors, in, t, *shading, texture, settings);
     writer.write(out);
   }
   writer.close();

@@ -70,6 +70,12 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
                                               const std::filesystem::path& uvFolder, const std::string& method,
                                               const ProgressSink& progress);
 
+//! Frame t re-textured (in the clip's colour space, the garment composited over the frame through
+//! its feathered mask and holdout, everything else the input's own values): what runRender writes
+//! and the GUI's preview shows.
+Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in, int t,
+                      const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings);
+
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges
 //! agree; frames stream, so memory does not grow with the clip's length), replaces the albedo by the placed texture, composites over the frame through the

@@ -17,6 +17,8 @@
 #include "FoldClip.h"
 #include "MainWindow.h"
 #include "TempDir.h"
+#include "TexturePanel.h"
+#include "uvfit/FitJob.h"
 #include "Timeline.h"
 
 using namespace weft;
@@ -119,6 +121,31 @@ class MainWindowTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
     QCOMPARE(window.layer(), QString("uv-grid"));
     QCOMPARE(panel->progressBar()->value(), 1000);
+  }
+
+  // With a fitted map, dropping an image file on the viewer applies it as the texture and shows
+  // the re-textured frame: the garment changes, the background stays exactly as it was.
+  void droppingATextureAppliesIt() {
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    const QImage plain = window.viewer()->image();
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 40;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    QMimeData data;
+    data.setUrls({QUrl::fromLocalFile(WEFT_TEXTURE_SHELF "/checks.png")});
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &enter);
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &drop);
+    QCOMPARE(window.layer(), QString("retextured"));
+    QCOMPARE(window.texturePanel()->placement().file, std::string(WEFT_TEXTURE_SHELF "/checks.png"));
+    const QImage textured = window.viewer()->image();
+    QCOMPARE(textured.pixel(0, 0), plain.pixel(0, 0));  // background
+    int changed = 0;
+    for (int y = 16; y < 32; ++y)
+      for (int x = 24; x < 40; ++x) changed += textured.pixel(x, y) != plain.pixel(x, y);
+    QVERIFY2(changed > 200, qPrintable(QString::number(changed)));
   }
 
   void fitAndZoom() {

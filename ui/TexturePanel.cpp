@@ -1,0 +1,92 @@
+#include "TexturePanel.h"
+
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QImageReader>
+#include <QListWidget>
+#include <QVBoxLayout>
+
+namespace weft::ui {
+
+namespace {
+QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step, const QString& suffix,
+                     const QString& tip) {
+  auto* s = new QDoubleSpinBox(parent);
+  s->setRange(low, high);
+  s->setValue(value);
+  s->setSingleStep(step);
+  s->setSuffix(suffix);
+  s->setToolTip(tip);
+  return s;
+}
+}  // namespace
+
+TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
+  const TexturePlacement defaults;
+  shelf_ = new QListWidget(this);
+  shelf_->setViewMode(QListView::IconMode);
+  shelf_->setIconSize(QSize(64, 64));
+  shelf_->setResizeMode(QListView::Adjust);
+  shelf_->setMinimumHeight(90);
+  shelf_->setToolTip(tr("Click a texture to apply it, or drop an image file on the viewer"));
+  scale_ = spin(this, 0.5, 1000, defaults.cmPerRepeat, 1, tr(" cm"), tr("Cloth per repeat of the texture"));
+  rotation_ = spin(this, -360, 360, defaults.rotationDegrees, 5, tr("°"), tr("Turn the pattern counter-clockwise"));
+  offsetU_ = spin(this, -100, 100, defaults.offsetU, 0.05, "", tr("Shift the pattern across, in repeats"));
+  offsetV_ = spin(this, -100, 100, defaults.offsetV, 0.05, "", tr("Shift the pattern along, in repeats"));
+  wrap_ = new QComboBox(this);
+  wrap_->addItem(tr("Tile (fabric)"), "periodic");
+  wrap_->addItem(tr("Clamp"), "clamp");
+  wrap_->addItem(tr("Decal (one copy, with alpha)"), "decal");
+  wrap_->setToolTip(tr("How the texture repeats over the cloth"));
+  auto* form = new QFormLayout();
+  form->addRow(tr("Scale:"), scale_);
+  form->addRow(tr("Rotation:"), rotation_);
+  form->addRow(tr("Offset across:"), offsetU_);
+  form->addRow(tr("Offset along:"), offsetV_);
+  form->addRow(tr("Wrap:"), wrap_);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(shelf_, 1);
+  layout->addLayout(form);
+
+  connect(shelf_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) { applyTexture(item->data(Qt::UserRole).toString()); });
+  for (QDoubleSpinBox* s : {scale_, rotation_, offsetU_, offsetV_})
+    connect(s, &QDoubleSpinBox::valueChanged, this, [this] {
+      if (!file_.isEmpty()) emit placementChanged();
+    });
+  connect(wrap_, &QComboBox::currentIndexChanged, this, [this] {
+    if (!file_.isEmpty()) emit placementChanged();
+  });
+}
+
+void TexturePanel::setShelf(const QString& folder) {
+  shelf_->clear();
+  const QFileInfoList files = QDir(folder).entryInfoList({"*.png", "*.jpg", "*.jpeg", "*.tif", "*.tiff", "*.exr"}, QDir::Files, QDir::Name);
+  for (const QFileInfo& file : files) {
+    QImageReader reader(file.absoluteFilePath());
+    reader.setScaledSize(QSize(64, 64));
+    auto* item = new QListWidgetItem(QIcon(QPixmap::fromImage(reader.read())), file.baseName(), shelf_);
+    item->setData(Qt::UserRole, file.absoluteFilePath());
+    item->setToolTip(file.absoluteFilePath());
+  }
+}
+
+void TexturePanel::applyTexture(const QString& file) {
+  file_ = file;
+  emit placementChanged();
+}
+
+TexturePlacement TexturePanel::placement() const {
+  TexturePlacement p;
+  p.file = file_.toStdString();
+  p.cmPerRepeat = scale_->value();
+  p.rotationDegrees = rotation_->value();
+  p.offsetU = offsetU_->value();
+  p.offsetV = offsetV_->value();
+  p.wrap = wrap_->currentData().toString().toStdString();
+  return p;
+}
+
+}  // namespace weft::ui

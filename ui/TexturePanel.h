@@ -1,0 +1,41 @@
+#pragma once
+
+#include <QWidget>
+
+#include "retexture/FabricTexture.h"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QListWidget;
+
+namespace weft::ui {
+
+//! The texture shelf and the placement of the chosen texture: a thumbnail per image of the shelf
+//! folder (click one, or drop an image on the viewer, to apply it), cm per repeat, rotation,
+//! offset and wrap. The placement is core's TexturePlacement, unchanged.
+class TexturePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TexturePanel(QWidget* parent = nullptr);
+
+  //! Fills the shelf with the images of `folder`.
+  void setShelf(const QString& folder);
+  //! Applies an image file as the texture (from the shelf or a drop).
+  void applyTexture(const QString& file);
+  TexturePlacement placement() const;
+  QListWidget* shelf() const { return shelf_; }
+
+ signals:
+  void placementChanged();
+
+ private:
+  QString file_;
+  QListWidget* shelf_;
+  QDoubleSpinBox* scale_;
+  QDoubleSpinBox* rotation_;
+  QDoubleSpinBox* offsetU_;
+  QDoubleSpinBox* offsetV_;
+  QComboBox* wrap_;
+};
+
+}  // namespace weft::ui
