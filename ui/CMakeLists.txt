@@ -5,6 +5,7 @@ add_library(weft_ui STATIC
   Timeline.cpp
   FitController.cpp
   FitPanel.cpp
+  MaskEditor.cpp
   TexturePanel.cpp
   MainWindow.cpp)
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,7 +14,7 @@ ClipViewer::ClipViewer(QWidget* parent) : QWidget(parent) {
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setAcceptDrops(true);
-  setToolTip(tr("Wheel: zoom  ·  Drag: pan  ·  F: fit"));
+  setToolTip(tr("Wheel: zoom  ·  Drag: pan (middle button while painting)  ·  F: fit  ·  B / E: brush / eraser"));
 }
 
 void ClipViewer::setImage(const QImage& image) {
@@ -66,9 +66,31 @@ void ClipViewer::wheelEvent(QWheelEvent* event) {
   update();
 }
 
-void ClipViewer::mousePressEvent(QMouseEvent* event) { dragStart_ = event->position(); }
+void ClipViewer::setPainting(bool painting) {
+  painting_ = painting;
+  setCursor(painting ? Qt::CrossCursor : Qt::ArrowCursor);
+}
+
+void ClipViewer::mousePressEvent(QMouseEvent* event) {
+  dragStart_ = event->position();
+  if (painting_ && event->button() == Qt::LeftButton && !image_.isNull()) {
+    stroking_ = true;
+    emit strokeBegan(toImage(event->position()));
+  }
+}
+
+void ClipViewer::mouseReleaseEvent(QMouseEvent* event) {
+  if (stroking_ && event->button() == Qt::LeftButton) {
+    stroking_ = false;
+    emit strokeEnded();
+  }
+}
 
 void ClipViewer::mouseMoveEvent(QMouseEvent* event) {
+  if (stroking_) {
+    emit strokeMoved(toImage(event->position()));
+    return;
+  }
   if (!(event->buttons() & (Qt::LeftButton | Qt::MiddleButton))) return;
   offset_ += event->position() - dragStart_;
   dragStart_ = event->position();

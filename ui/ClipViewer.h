@@ -16,6 +16,10 @@ class ClipViewer : public QWidget {
   void setImage(const QImage& image);
   const QImage& image() const { return image_; }
   double zoom() const { return zoom_; }
+  //! In painting mode the left button paints (stroke signals) and the middle button pans.
+  void setPainting(bool painting);
+  //! The picture's pixel coordinates of a widget position.
+  QPointF toImage(QPointF widgetPoint) const { return (widgetPoint - offset_) / zoom_; }
 
  public slots:
   //! Scales the picture to fill the widget, centred.
@@ -25,6 +29,10 @@ class ClipViewer : public QWidget {
  signals:
   //! A file or folder was dropped on the viewer.
   void pathDropped(const QString& path);
+  //! A paint stroke, in the picture's pixel coordinates.
+  void strokeBegan(QPointF imagePoint);
+  void strokeMoved(QPointF imagePoint);
+  void strokeEnded();
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -33,6 +41,7 @@ class ClipViewer : public QWidget {
   void wheelEvent(QWheelEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
 
  private:
@@ -41,6 +50,8 @@ class ClipViewer : public QWidget {
   QPointF offset_;  // widget position of the picture's top-left corner
   QPointF dragStart_;
   bool fitted_ = true;  // keep fitting on resize until the user zooms or pans
+  bool painting_ = false;
+  bool stroking_ = false;
 };
 
 }  // namespace weft::ui

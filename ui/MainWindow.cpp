@@ -14,12 +14,15 @@
 #include <QPlainTextEdit>
 #include <QSettings>
 #include <QSlider>
+#include <QSpinBox>
+#include <QUndoStack>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QVBoxLayout>
 
 #include "ClipViewer.h"
 #include "FitPanel.h"
+#include "MaskEditor.h"
 #include "TexturePanel.h"
 #include "ImageConversion.h"
 #include "Timeline.h"
@@ -73,6 +76,52 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   opacity_->setToolTip(tr("Opacity of the layer over the frame"));
   layers->addWidget(opacity_);
 
+  maskEditor_ = new MaskEditor(this);
+  auto* paint = addToolBar(tr("Mask"));
+  paint->setObjectName("maskToolBar");
+  paint->addWidget(new QLabel(tr(" Mask: "), this));
+  brush_ = paint->addAction(tr("Brush"));
+  brush_->setCheckable(true);
+  brush_->setShortcut(Qt::Key_B);
+  brush_->setToolTip(tr("Paint the garment mask (B)"));
+  eraser_ = paint->addAction(tr("Eraser"));
+  eraser_->setCheckable(true);
+  eraser_->setShortcut(Qt::Key_E);
+  eraser_->setToolTip(tr("Erase from the garment mask (E)"));
+  connect(brush_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "brush" : "none"); });
+  connect(eraser_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "eraser" : "none"); });
+  paint->addWidget(new QLabel(tr("  Size: "), this));
+  brushSize_ = new QSpinBox(this);
+  brushSize_->setRange(1, 500);
+  brushSize_->setValue(12);
+  brushSize_->setSuffix(tr(" px"));
+  brushSize_->setToolTip(tr("Brush size ([ and ] change it)"));
+  paint->addWidget(brushSize_);
+  connect(brushSize_, &QSpinBox::valueChanged, this, [this](int px) { maskEditor_->setSize(px); });
+  auto* smaller = new QAction(this);
+  smaller->setShortcut(Qt::Key_BracketLeft);
+  connect(smaller, &QAction::triggered, this, [this] { brushSize_->setValue(std::max(1, brushSize_->value() * 4 / 5)); });
+  auto* larger = new QAction(this);
+  larger->setShortcut(Qt::Key_BracketRight);
+  connect(larger, &QAction::triggered, this, [this] { brushSize_->setValue(brushSize_->value() * 5 / 4 + 1); });
+  addAction(smaller);
+  addAction(larger);
+  connect(viewer_, &ClipViewer::strokeBegan, maskEditor_, &MaskEditor::beginStroke);
+  connect(viewer_, &ClipViewer::strokeMoved, this, [this](QPointF p) {
+    maskEditor_->continueStroke(p);
+    showFrame(timeline_->frame());
+  });
+  connect(viewer_, &ClipViewer::strokeEnded, maskEditor_, &MaskEditor::endStroke);
+  connect(maskEditor_, &MaskEditor::maskChanged, this, [this](int frame) {
+    // A frame that had no mask file has one now: the clip must list it.
+    if (clip_ && !clip_->has(ClipLayer::Mask, frame)) {
+      clip_ = Clip::open(clip_->folder());
+      maskEditor_->rebind(&*clip_);
+    }
+    previewShading_.reset();
+    if (frame == timeline_->frame()) showFrame(frame);
+  });
+
   report_ = new QPlainTextEdit(this);
   report_->setReadOnly(true);
   report_->setPlaceholderText(tr("Open a clip to see what it holds and what is missing."));
@@ -109,6 +158,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
 
   buildMenus();
   connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
+  connect(timeline_, &Timeline::frameChanged, maskEditor_, &MaskEditor::setFrame);
   connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
   connect(layer_, &QComboBox::currentIndexChanged, this, [this] { showFrame(timeline_->frame()); });
   connect(opacity_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
@@ -130,6 +180,13 @@ void MainWindow::buildMenus() {
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = maskEditor_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = maskEditor_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
+  edit->addAction(undo);
+  edit->addAction(redo);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* fit = view->addAction(tr("&Fit to Window"), viewer_, &ClipViewer::fitToWindow);
   fit->setShortcut(Qt::Key_F);
@@ -162,6 +219,8 @@ QString MainWindow::openClip(const QString& folder) {
     setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
     rememberRecent(folder);
     fitPanel_->setClip(folder, fitResultFolder());
+    maskEditor_->setClip(&*clip_);
+    maskEditor_->setFrame(0);
     previewShading_.reset();
     showFrame(0);
     viewer_->fitToWindow();
@@ -192,6 +251,20 @@ void MainWindow::setLayer(const QString& layer) {
 }
 
 QString MainWindow::layer() const { return layer_->currentData().toString(); }
+
+void MainWindow::setMaskTool(const QString& tool) {
+  const MaskEditor::Tool t = tool == "brush" ? MaskEditor::Tool::Brush : tool == "eraser" ? MaskEditor::Tool::Eraser
+                                                                                         : MaskEditor::Tool::None;
+  maskEditor_->setTool(t);
+  brush_->setChecked(t == MaskEditor::Tool::Brush);
+  eraser_->setChecked(t == MaskEditor::Tool::Eraser);
+  viewer_->setPainting(t != MaskEditor::Tool::None);
+  if (t != MaskEditor::Tool::None) {
+    setLayer("mask");
+    statusBar()->showMessage(tr("Painting the mask of frame %1: left button paints, middle button pans, Ctrl+Z undoes")
+                                 .arg(timeline_->frame()));
+  }
+}
 
 QString MainWindow::fitResultFolder() const {
   return clip_ ? QDir(QString::fromStdString(clip_->folder().string())).filePath("results/fit") : QString();

@@ -10,6 +10,8 @@ class QComboBox;
 class QMenu;
 class QPlainTextEdit;
 class QSlider;
+class QSpinBox;
+class QAction;
 
 namespace weft {
 class ColorConfig;
@@ -21,6 +23,7 @@ namespace weft::ui {
 
 class ClipViewer;
 class FitPanel;
+class MaskEditor;
 class TexturePanel;
 class Timeline;
 
@@ -41,6 +44,9 @@ class MainWindow : public QMainWindow {
   Timeline* timeline() const { return timeline_; }
   FitPanel* fitPanel() const { return fitPanel_; }
   TexturePanel* texturePanel() const { return texturePanel_; }
+  MaskEditor* maskEditor() const { return maskEditor_; }
+  //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.
+  void setMaskTool(const QString& tool);
   //! Chooses the layer blended over the frame: "none", "mask", "normals", "uv-grid" or
   //! "retextured" (the CPU render of the frame with the texture panel's texture).
   void setLayer(const QString& layer);
@@ -66,6 +72,10 @@ class MainWindow : public QMainWindow {
   QPlainTextEdit* report_;
   FitPanel* fitPanel_;
   TexturePanel* texturePanel_;
+  MaskEditor* maskEditor_;
+  QAction* brush_ = nullptr;
+  QAction* eraser_ = nullptr;
+  QSpinBox* brushSize_ = nullptr;
   // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.
   std::unique_ptr<ShadingEstimator> previewShading_;
   std::unique_ptr<FabricTexture> previewTexture_;

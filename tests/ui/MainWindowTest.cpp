@@ -14,6 +14,7 @@
 #include "ClipViewer.h"
 #include "FitController.h"
 #include "FitPanel.h"
+#include "clip/Clip.h"
 #include "FoldClip.h"
 #include "MainWindow.h"
 #include "TempDir.h"
@@ -146,6 +147,40 @@ class MainWindowTest : public QObject {
     for (int y = 16; y < 32; ++y)
       for (int x = 24; x < 40; ++x) changed += textured.pixel(x, y) != plain.pixel(x, y);
     QVERIFY2(changed > 200, qPrintable(QString::number(changed)));
+  }
+
+  // Painting with the brush (B) changes the mask file; Ctrl+Z restores it, Ctrl+Shift+Z redoes.
+  void paintingChangesTheMaskAndUndoRestoresIt() {
+    test::writeFoldClip(dir_.path() / "paint", {});
+    const std::filesystem::path folder = dir_.path() / "paint";
+    ui::MainWindow window;
+    window.resize(900, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    const Image before = Clip::open(folder).mask(0);
+    // A background corner of the picture, where the mask is 0.
+    QCOMPARE(before.at(4, 4), 0.0f);
+    QTest::keyClick(&window, Qt::Key_B);
+    QCOMPARE(window.layer(), QString("mask"));
+    ui::ClipViewer* viewer = window.viewer();
+    auto widgetPoint = [&](double x, double y) {
+      const QPointF origin = viewer->toImage(QPointF(0, 0));
+      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
+    };
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
+    QTest::mouseMove(viewer, widgetPoint(10, 4));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(10, 4));
+    QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 1.0f);
+    QCOMPARE(Clip::open(folder).mask(0).at(8, 4), 1.0f);
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(Clip::open(folder).mask(0).pixels, before.pixels);
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 1.0f);
+    QTest::keyClick(&window, Qt::Key_E);  // the eraser takes it away again
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
+    QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 0.0f);
   }
 
   void fitAndZoom() {

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <QObject>
+#include <QPointF>
+#include <filesystem>
+
+#include "io/Image.h"
+
+class QUndoStack;
+
+namespace weft {
+class Clip;
+}
+
+namespace weft::ui {
+
+//! Mask painting on one frame at a time: a round brush or eraser of a size and hardness, strokes
+//! as undoable commands (each written to the clip's masks/ file when done or undone, atomically,
+//! so no stroke is lost).
+class MaskEditor : public QObject {
+  Q_OBJECT
+ public:
+  enum class Tool { None, Brush, Eraser };
+
+  explicit MaskEditor(QObject* parent = nullptr);
+  ~MaskEditor() override;
+
+  //! The clip whose masks are edited (nullptr: none); clears the undo history.
+  void setClip(const Clip* clip);
+  //! The same clip, opened again (it lists a new mask file): the history stays.
+  void rebind(const Clip* clip) { clip_ = clip; }
+  //! The frame strokes go to; loads its mask (an empty one where it has none).
+  void setFrame(int frame);
+  void setTool(Tool tool) { tool_ = tool; }
+  Tool tool() const { return tool_; }
+  void setSize(double pixels) { size_ = pixels; }
+  double size() const { return size_; }
+  void setHardness(double hardness) { hardness_ = hardness; }
+
+  void beginStroke(QPointF imagePoint);
+  void continueStroke(QPointF imagePoint);
+  void endStroke();
+
+  const Image& mask() const { return mask_; }
+  QUndoStack* undoStack() const { return undo_; }
+
+ signals:
+  //! The mask of `frame` changed on disk (a stroke, an undo or a redo).
+  void maskChanged(int frame);
+
+ private:
+  friend class MaskStroke;
+  void dab(QPointF centre);
+  void store(int frame, const Image& mask);
+
+  const Clip* clip_ = nullptr;
+  int frame_ = -1;
+  Image mask_;
+  Image before_;
+  QPointF last_;
+  bool stroking_ = false;
+  Tool tool_ = Tool::None;
+  double size_ = 12;
+  double hardness_ = 0.8;
+  QUndoStack* undo_;
+};
+
+}  // namespace weft::ui
