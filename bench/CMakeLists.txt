@@ -16,3 +16,9 @@ endforeach()
 target_link_libraries(weft-bench-shading PRIVATE ${OpenCV_LIBS})  # blurs the normals it degrades
 target_link_libraries(weft-bench-normals PRIVATE ${OpenCV_LIBS})  # inflates silhouettes
 target_compile_definitions(weft-bench-real PRIVATE WEFT_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
+if(WEFT_BUILD_GUI)
+  add_executable(weft-bench-gui GuiLatency.cpp)
+  target_link_libraries(weft-bench-gui PRIVATE weft_bench_support weft_ui)
+  target_compile_options(weft-bench-gui PRIVATE ${WEFT_WARNINGS})
+  target_compile_definitions(weft-bench-gui PRIVATE WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default")
+endif()
