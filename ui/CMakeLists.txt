@@ -3,8 +3,10 @@ add_library(weft_ui STATIC
   ImageConversion.cpp
   ClipViewer.cpp
   Timeline.cpp
+  JobRunner.cpp
   FitController.cpp
   FitPanel.cpp
+  ExportDialog.cpp
   MaskEditor.cpp
   TexturePanel.cpp
   MainWindow.cpp)

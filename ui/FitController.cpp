@@ -1,55 +1,42 @@
 #include "FitController.h"
 
 #include <QMetaObject>
-#include <QtConcurrent>
 
+#include "JobRunner.h"
 #include "clip/Clip.h"
-#include "common/Error.h"
-#include "common/Progress.h"
 #include "uvfit/FitJob.h"
 
 namespace weft::ui {
 
-FitController::FitController(QObject* parent) : QObject(parent) {}
+FitController::FitController(QObject* parent) : QObject(parent), runner_(new JobRunner(this)) {
+  connect(runner_, &JobRunner::progressed, this, &FitController::progressed);
+  connect(runner_, &JobRunner::finished, this, [this] { emit finished(result_); });
+  connect(runner_, &JobRunner::cancelled, this, [this] { emit cancelled(result_); });
+  connect(runner_, &JobRunner::failed, this, &FitController::failed);
+}
 
 FitController::~FitController() {
-  cancel();
-  wait();
+  runner_->cancel();
+  runner_->wait();  // before this object goes: the job reports to it
 }
 
 bool FitController::start(const QString& clipFolder, const FitSettings& settings, const QString& result, bool resume) {
   if (running()) return false;
-  stop_ = false;
+  result_ = result;
   const std::string folder = clipFolder.toStdString(), out = result.toStdString();
-  watcher_.setFuture(QtConcurrent::run([this, folder, settings, out, resume, result] {
-    auto eta = std::make_shared<EtaClock>();
-    const ProgressSink sink = [this, eta](double fraction, const std::string& message) {
-      const QString left = QString::fromStdString(EtaClock::format(eta->remaining(fraction)));
-      QMetaObject::invokeMethod(this, [this, fraction, message = QString::fromStdString(message), left] {
-        emit progressed(fraction, message, left);
-      }, Qt::QueuedConnection);
-      return !stop_.load();
-    };
+  return runner_->start([this, folder, settings, out, resume](const ProgressSink& sink) {
     const FitObserver observer = [this](const FitStep& s) {
       QMetaObject::invokeMethod(this, [this, s] { emit stepped(s.iteration, s.total, s.geo, s.prox, s.tmp); },
                                 Qt::QueuedConnection);
     };
-    try {
-      runFit(Clip::open(folder), settings, out, resume, sink, observer);
-      QMetaObject::invokeMethod(this, [this, result] { emit finished(result); }, Qt::QueuedConnection);
-    } catch (const Cancelled&) {
-      QMetaObject::invokeMethod(this, [this, result] { emit cancelled(result); }, Qt::QueuedConnection);
-    } catch (const std::exception& e) {
-      QMetaObject::invokeMethod(this, [this, m = QString::fromUtf8(e.what())] { emit failed(m); }, Qt::QueuedConnection);
-    }
-  }));
-  return true;
+    runFit(Clip::open(folder), settings, out, resume, sink, observer);
+  });
 }
 
-void FitController::cancel() { stop_ = true; }
+void FitController::cancel() { runner_->cancel(); }
 
-bool FitController::running() const { return watcher_.isRunning(); }
+bool FitController::running() const { return runner_->running(); }
 
-void FitController::wait() { watcher_.waitForFinished(); }
+void FitController::wait() { runner_->wait(); }
 
 }  // namespace weft::ui

@@ -1,17 +1,17 @@
 #pragma once
 
-#include <QFutureWatcher>
 #include <QObject>
 #include <QString>
-#include <atomic>
 
 #include "uvfit/FitSettings.h"
 
 namespace weft::ui {
 
-//! The thin adapter between the GUI and core's fit job: runs runFit on a worker thread and turns
-//! its progress sink and loss observer into queued signals. Cancelling asks the job to stop at its
-//! next report; it writes a checkpoint, from which resume() continues.
+class JobRunner;
+
+//! The thin adapter between the GUI and core's fit job: runs runFit in a JobRunner and adds the
+//! trainer's losses as a signal. Cancelling asks the job to stop at its next report; it writes a
+//! checkpoint, from which a start with `resume` continues.
 class FitController : public QObject {
   Q_OBJECT
  public:
@@ -35,8 +35,8 @@ class FitController : public QObject {
   void failed(const QString& message);
 
  private:
-  QFutureWatcher<void> watcher_;
-  std::atomic<bool> stop_{false};
+  JobRunner* runner_;
+  QString result_;
 };
 
 }  // namespace weft::ui

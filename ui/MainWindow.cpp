@@ -21,6 +21,7 @@
 #include <QVBoxLayout>
 
 #include "ClipViewer.h"
+#include "ExportDialog.h"
 #include "FitPanel.h"
 #include "MaskEditor.h"
 #include "TexturePanel.h"
@@ -177,6 +178,9 @@ void MainWindow::buildMenus() {
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   updateRecentMenu();
   file->addSeparator();
+  QAction* exportAction = file->addAction(tr("&Export…"), this, [this] { openExportDialog(); });
+  exportAction->setShortcut(Qt::CTRL | Qt::Key_E);
+  exportAction->setToolTip(tr("Write the re-textured video or sequence, and passes for compositing"));
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
@@ -251,6 +255,23 @@ void MainWindow::setLayer(const QString& layer) {
 }
 
 QString MainWindow::layer() const { return layer_->currentData().toString(); }
+
+ExportDialog* MainWindow::openExportDialog() {
+  QString missing;
+  if (!clip_) missing = tr("Open a clip first.");
+  else if (!std::filesystem::exists(std::filesystem::path(fitResultFolder().toStdString()) / "uv"))
+    missing = tr("Fit the clip first (the Fit panel): the export draws the texture through the fitted map.");
+  else if (texturePanel_->placement().file.empty())
+    missing = tr("Choose a texture first: click one on the shelf or drop an image on the viewer.");
+  if (!missing.isEmpty()) {
+    QMessageBox::information(this, tr("Export"), missing);
+    return nullptr;
+  }
+  auto* dialog = new ExportDialog(*clip_, colors_, fitResultFolder(), texturePanel_->placement(), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->show();
+  return dialog;
+}
 
 void MainWindow::setMaskTool(const QString& tool) {
   const MaskEditor::Tool t = tool == "brush" ? MaskEditor::Tool::Brush : tool == "eraser" ? MaskEditor::Tool::Eraser

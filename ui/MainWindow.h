@@ -22,6 +22,7 @@ class ShadingEstimator;
 namespace weft::ui {
 
 class ClipViewer;
+class ExportDialog;
 class FitPanel;
 class MaskEditor;
 class TexturePanel;
@@ -45,6 +46,8 @@ class MainWindow : public QMainWindow {
   FitPanel* fitPanel() const { return fitPanel_; }
   TexturePanel* texturePanel() const { return texturePanel_; }
   MaskEditor* maskEditor() const { return maskEditor_; }
+  //! Opens the export dialog (nullptr, with a message, when there is no fit or texture yet).
+  ExportDialog* openExportDialog();
   //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.
   void setMaskTool(const QString& tool);
   //! Chooses the layer blended over the frame: "none", "mask", "normals", "uv-grid" or

@@ -12,7 +12,11 @@
 #include <QSpinBox>
 
 #include "ClipViewer.h"
+#include "ExportDialog.h"
 #include "FitController.h"
+#include "JobRunner.h"
+#include <QCheckBox>
+#include <QLineEdit>
 #include "FitPanel.h"
 #include "clip/Clip.h"
 #include "FoldClip.h"
@@ -181,6 +185,33 @@ class MainWindowTest : public QObject {
     QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
     QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
     QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 0.0f);
+  }
+
+  // The export dialog writes the chosen frames and passes in the background, with progress.
+  void theExportDialogWritesFramesAndPasses() {
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 40;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/stripes.png");
+    ui::ExportDialog* dialog = window.openExportDialog();
+    QVERIFY(dialog);
+    test::TempDir out;
+    dialog->output()->setText(QString::fromStdString((out / "frame.####.png").string()));
+    dialog->passesFolder()->setText(QString::fromStdString((out / "passes").string()));
+    dialog->pass("stmap")->setChecked(true);
+    dialog->firstFrame()->setValue(1);
+    dialog->lastFrame()->setValue(2);
+    QSignalSpy progressed(dialog->runner(), &ui::JobRunner::progressed);
+    QSignalSpy finished(dialog->runner(), &ui::JobRunner::finished);
+    dialog->exportButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+    QVERIFY(progressed.count() > 0);
+    QVERIFY(std::filesystem::exists(out / "frame.1001.png"));
+    QVERIFY(std::filesystem::exists(out / "frame.1002.png"));
+    QVERIFY(!std::filesystem::exists(out / "frame.1003.png"));
+    QVERIFY(std::filesystem::exists(out / "passes/stmap/stmap.1001.exr"));
   }
 
   void fitAndZoom() {
