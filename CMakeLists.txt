@@ -45,7 +45,31 @@ add_subdirectory(app)
 if(WEFT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-install(DIRECTORY resources/clips DESTINATION ${CMAKE_INSTALL_DATADIR}/weft)
+# The install: binaries (app/), the bundled clip, the texture shelf, the preview's shaders, and the
+# desktop integration (packaging/).
+install(DIRECTORY resources/clips resources/textures DESTINATION ${CMAKE_INSTALL_DATADIR}/weft)
+install(DIRECTORY shaders DESTINATION ${CMAKE_INSTALL_DATADIR}/weft)
+if(WEFT_BUILD_GUI)
+  install(FILES packaging/io.github.weft.Weft.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES packaging/io.github.weft.Weft.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+  install(FILES packaging/io.github.weft.Weft.mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages
+          RENAME io.github.weft.Weft.xml)
+  install(FILES packaging/icons/io.github.weft.Weft.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+endif()
+
+# cpack -G DEB: a .deb whose dependencies are Debian 12's runtime packages of what Weft links.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME weft)
+set(CPACK_PACKAGE_CONTACT "The Weft developers <weft@users.noreply.github.com>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libtorch1.13, libopenblas0-pthread, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, \
+libopencv-videoio406, libopencv-video406, libopencv-photo406, libopenimageio2.4, libopencolorio2.1, ffmpeg, \
+libqt6widgets6, libqt6openglwidgets6, libqt6charts6, libqt6concurrent6, libqt6gui6, libqt6core6")
+include(CPack)
 
 if(WEFT_BUILD_TESTS)
   enable_testing()

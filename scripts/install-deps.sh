@@ -12,6 +12,7 @@ packages=(
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev libgl-dev libegl-dev
   libgtest-dev libgmock-dev
   xvfb xauth libgl1-mesa-dri imagemagick     # GUI checks and screenshots under a virtual display
+  appstream                                  # validates the AppStream metainfo the install carries
 )
 
 missing=()

@@ -86,3 +86,11 @@ set_tests_properties(cli.render_needs_a_texture PROPERTIES LABELS cli PASS_REGUL
 add_test(NAME cli.preview_uv_grid_needs_a_result COMMAND ${CLI} preview ${CMAKE_SOURCE_DIR}/resources/clips/default
          --layer uv-grid --out grid.mp4)
 set_tests_properties(cli.preview_uv_grid_needs_a_result PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "needs a fit result")
+
+# The install and the .deb (cmake --install into a temporary prefix, cpack -G DEB, dpkg-deb --info).
+if(WEFT_BUILD_GUI)
+  add_test(NAME packaging.install_and_deb
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/install_and_package.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(packaging.install_and_deb PROPERTIES LABELS packaging TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "install and package: ok")
+endif()

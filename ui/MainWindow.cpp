@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCoreApplication>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDir>
@@ -145,7 +146,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   });
 
   texturePanel_ = new TexturePanel(this);
-  texturePanel_->setShelf(WEFT_TEXTURE_SHELF);
+  // The installed shelf (PREFIX/share/weft/textures beside PREFIX/bin), else the source tree's.
+  const QString installedShelf = QCoreApplication::applicationDirPath() + "/../share/weft/textures";
+  texturePanel_->setShelf(QDir(installedShelf).exists() ? installedShelf : QString(WEFT_TEXTURE_SHELF));
   auto* textureDock = new QDockWidget(tr("Texture"), this);
   textureDock->setObjectName("textureDock");
   textureDock->setWidget(texturePanel_);
