@@ -42,6 +42,7 @@ add_library(weft_core STATIC
   retexture/FabricTexture.cpp
   retexture/Retexture.cpp
   retexture/Shading.cpp
+  project/Project.cpp
   ingest/Import.cpp
   ingest/Masks.cpp
   ingest/MaskJob.cpp

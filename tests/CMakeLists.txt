@@ -6,6 +6,10 @@ add_library(weft_test_support STATIC support/FoldClip.cpp support/SynthClip.cpp 
 target_include_directories(weft_test_support PUBLIC support)
 target_link_libraries(weft_test_support PUBLIC weft_core)
 
+# The crash test's victim: writes a project over and over until killed.
+add_executable(weft_project_writer support/ProjectWriter.cpp)
+target_link_libraries(weft_project_writer PRIVATE weft_core)
+
 add_executable(weft_core_tests
   core/common/AtomicFileTest.cpp
   core/common/DeviceTest.cpp
@@ -26,16 +30,18 @@ add_executable(weft_core_tests
   core/uvfit/UvNetworkTest.cpp
   core/uvfit/TrainerTest.cpp
   core/retexture/RetextureTest.cpp
-  core/ingest/IngestTest.cpp)
+  core/ingest/IngestTest.cpp
+  core/project/ProjectTest.cpp)
 target_link_libraries(weft_core_tests PRIVATE weft_test_support GTest::gtest_main ${OpenCV_LIBS})
 target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE
   WEFT_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
   WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default"
-  WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>")
+  WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>"
+  WEFT_PROJECT_WRITER="$<TARGET_FILE:weft_project_writer>")
 target_include_directories(weft_core_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_link_libraries(weft_core_tests PRIVATE ${TORCH_LIBRARIES})
-add_dependencies(weft_core_tests weft-cli)
+add_dependencies(weft_core_tests weft-cli weft_project_writer)
 if(WEFT_SANITIZE)
   target_sources(weft_core_tests PRIVATE sanitizer/SanitizerDefaults.cpp)
 endif()

@@ -157,9 +157,17 @@ void FitPanel::setClip(const QString& clipFolder, const QString& resultFolder) {
 }
 
 FitSettings FitPanel::settings() const {
-  FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
+  const std::string preset = preset_->currentData().toString().toStdString();
+  FitSettings s = base_.preset == preset ? base_ : FitSettings::named(preset);
   s.iterations = steps_->value();
   return s;
+}
+
+void FitPanel::setSettings(const FitSettings& settings) {
+  const int index = preset_->findData(QString::fromStdString(settings.preset));
+  if (index >= 0) preset_->setCurrentIndex(index);
+  base_ = settings;
+  steps_->setValue(settings.iterations);
 }
 
 int FitPanel::chartedPoints() const {

@@ -28,6 +28,8 @@ class FitPanel : public QWidget {
   void setClip(const QString& clipFolder, const QString& resultFolder);
   //! The settings the controls describe.
   FitSettings settings() const;
+  //! Shows these settings (a project's): their quality preset and number of steps.
+  void setSettings(const FitSettings& settings);
   FitController* controller() const { return controller_; }
   QPushButton* startButton() const { return start_; }
   QPushButton* cancelButton() const { return cancel_; }
@@ -59,6 +61,7 @@ class FitPanel : public QWidget {
   QValueAxis* yAxis_;
   QLineSeries* series_[4];
   double maxLoss_ = 0;
+  FitSettings base_;  // the settings the preset and steps are applied to (a project's own)
 };
 
 }  // namespace weft::ui

@@ -16,6 +16,7 @@
 #include <QSettings>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTimer>
 #include <QUndoStack>
 #include <QStatusBar>
 #include <QToolBar>
@@ -140,6 +141,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   addDockWidget(Qt::RightDockWidgetArea, fitDock);
   connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
+    autosave();  // after each finished job
     previewShading_.reset();
     setLayer("uv-grid");
     showFrame(timeline_->frame());
@@ -161,6 +163,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   });
 
   buildMenus();
+  // Autosave at the interval of the preferences (minutes; 0 turns it off).
+  autosaveTimer_ = new QTimer(this);
+  connect(autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
+  const int minutes = QSettings().value("autosaveMinutes", 2).toInt();
+  if (minutes > 0) autosaveTimer_->start(minutes * 60 * 1000);
   connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
   connect(timeline_, &Timeline::frameChanged, maskEditor_, &MaskEditor::setFrame);
   connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
@@ -180,6 +187,30 @@ void MainWindow::buildMenus() {
   open->setShortcut(QKeySequence::Open);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   updateRecentMenu();
+  file->addSeparator();
+  QAction* openProjectAction = file->addAction(tr("Open &Project…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open a Weft project"), QString(), tr("Weft projects (*.weft)"));
+    if (path.isEmpty()) return;
+    const QString error = openProject(path);
+    if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot open the project"), error);
+  });
+  openProjectAction->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_O);
+  auto saveAs = [this] {
+    if (!clip_) return;
+    const QString suggested = QDir(QString::fromStdString(clip_->folder().parent_path().string()))
+                                  .filePath(QString::fromStdString(clip_->folder().filename().string()) + ".weft");
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the project"), suggested, tr("Weft projects (*.weft)"));
+    if (path.isEmpty()) return;
+    const QString error = saveProject(path);
+    if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot save the project"), error);
+  };
+  QAction* saveAction = file->addAction(tr("&Save Project"), this, [this, saveAs] {
+    if (projectPath_.isEmpty()) return saveAs();
+    const QString error = saveProject(projectPath_);
+    if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot save the project"), error);
+  });
+  saveAction->setShortcut(QKeySequence::Save);
+  file->addAction(tr("Save Project &As…"), this, saveAs)->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
   QAction* exportAction = file->addAction(tr("&Export…"), this, [this] { openExportDialog(); });
   exportAction->setShortcut(Qt::CTRL | Qt::Key_E);
@@ -258,6 +289,60 @@ void MainWindow::setLayer(const QString& layer) {
 }
 
 QString MainWindow::layer() const { return layer_->currentData().toString(); }
+
+Project MainWindow::currentProject() const {
+  Project p;
+  if (!clip_) return p;
+  p.clip = std::filesystem::absolute(clip_->folder()).lexically_normal().string();
+  p.fit = fitPanel_->settings();
+  p.render.texture = texturePanel_->placement();
+  return p;
+}
+
+QString MainWindow::saveProject(const QString& file) {
+  if (!clip_) return tr("Open a clip first: a project is a clip and its settings.");
+  try {
+    writeProject(file.toStdString(), currentProject());
+    projectPath_ = file;
+    statusBar()->showMessage(tr("Saved %1").arg(file));
+    return {};
+  } catch (const Error& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
+QString MainWindow::openProject(const QString& file) {
+  try {
+    std::vector<std::string> warnings;
+    const Project p = readProject(file.toStdString(), &warnings);
+    const QString error = openClip(QString::fromStdString(p.clip));
+    if (!error.isEmpty()) return error;
+    projectPath_ = file;
+    fitPanel_->setSettings(p.fit);
+    texturePanel_->setPlacement(p.render.texture);
+    QString message = tr("Opened the project %1").arg(file);
+    for (const std::string& w : warnings) message += "; " + QString::fromStdString(w);
+    statusBar()->showMessage(message);
+    return {};
+  } catch (const Error& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
+QString MainWindow::autosavePath() const {
+  if (!projectPath_.isEmpty()) return projectPath_ + ".autosave";
+  return clip_ ? QDir(QString::fromStdString(clip_->folder().string())).filePath("results/autosave.weft") : QString();
+}
+
+void MainWindow::autosave() {
+  if (!clip_) return;
+  try {
+    std::filesystem::create_directories(std::filesystem::path(autosavePath().toStdString()).parent_path());
+    writeProject(autosavePath().toStdString(), currentProject());
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromUtf8(e.what())));
+  }
+}
 
 ExportDialog* MainWindow::openExportDialog() {
   QString missing;

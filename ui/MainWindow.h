@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "clip/Clip.h"
+#include "project/Project.h"
 
 class QComboBox;
 class QMenu;
@@ -46,6 +47,17 @@ class MainWindow : public QMainWindow {
   FitPanel* fitPanel() const { return fitPanel_; }
   TexturePanel* texturePanel() const { return texturePanel_; }
   MaskEditor* maskEditor() const { return maskEditor_; }
+  //! The project the window describes now: its clip, the Fit panel's settings, the texture.
+  Project currentProject() const;
+  //! Saves it to `file` (atomically); returns "" or the message shown to the user.
+  QString saveProject(const QString& file);
+  //! Opens a project: its clip, settings and texture; returns "" or the message.
+  QString openProject(const QString& file);
+  QString projectPath() const { return projectPath_; }
+  //! Writes the autosave beside the project (or in the clip folder): PROJECT.autosave.
+  void autosave();
+  QString autosavePath() const;
+
   //! Opens the export dialog (nullptr, with a message, when there is no fit or texture yet).
   ExportDialog* openExportDialog();
   //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.
@@ -83,6 +95,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ShadingEstimator> previewShading_;
   std::unique_ptr<FabricTexture> previewTexture_;
   QMenu* recentMenu_ = nullptr;
+  QString projectPath_;
+  class QTimer* autosaveTimer_ = nullptr;
 };
 
 }  // namespace weft::ui

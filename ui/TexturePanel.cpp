@@ -7,6 +7,7 @@
 #include <QFormLayout>
 #include <QImageReader>
 #include <QListWidget>
+#include <QSignalBlocker>
 #include <QVBoxLayout>
 
 namespace weft::ui {
@@ -75,12 +76,25 @@ void TexturePanel::setShelf(const QString& folder) {
 
 void TexturePanel::applyTexture(const QString& file) {
   file_ = file;
-  emit placementChanged();
+  if (!file_.isEmpty()) emit placementChanged();
+}
+
+void TexturePanel::setPlacement(const TexturePlacement& p) {
+  const QSignalBlocker blocks[] = {QSignalBlocker(scale_), QSignalBlocker(rotation_), QSignalBlocker(offsetU_),
+                                   QSignalBlocker(offsetV_), QSignalBlocker(wrap_)};
+  scale_->setValue(p.cmPerRepeat);
+  rotation_->setValue(p.rotationDegrees);
+  offsetU_->setValue(p.offsetU);
+  offsetV_->setValue(p.offsetV);
+  wrap_->setCurrentIndex(std::max(0, wrap_->findData(QString::fromStdString(p.wrap))));
+  colorSpace_ = p.colorSpace;
+  applyTexture(QString::fromStdString(p.file));
 }
 
 TexturePlacement TexturePanel::placement() const {
   TexturePlacement p;
   p.file = file_.toStdString();
+  p.colorSpace = colorSpace_;
   p.cmPerRepeat = scale_->value();
   p.rotationDegrees = rotation_->value();
   p.offsetU = offsetU_->value();

@@ -23,6 +23,8 @@ class TexturePanel : public QWidget {
   //! Applies an image file as the texture (from the shelf or a drop).
   void applyTexture(const QString& file);
   TexturePlacement placement() const;
+  //! Shows a placement (a project's), applying its texture.
+  void setPlacement(const TexturePlacement& placement);
   QListWidget* shelf() const { return shelf_; }
 
  signals:
@@ -30,6 +32,7 @@ class TexturePanel : public QWidget {
 
  private:
   QString file_;
+  std::string colorSpace_ = "sRGB";
   QListWidget* shelf_;
   QDoubleSpinBox* scale_;
   QDoubleSpinBox* rotation_;

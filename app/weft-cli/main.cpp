@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <algorithm>
 #include <array>
@@ -25,6 +26,7 @@
 #include "synth/ContactSheet.h"
 #include "retexture/ExportJob.h"
 #include "ingest/Import.h"
+#include "project/Project.h"
 #include "ingest/MaskJob.h"
 #include "ingest/NormalModel.h"
 #include "retexture/RenderJob.h"
@@ -98,6 +100,8 @@ commands:
                             MODEL.json; docs/ingest.md)
       --device cpu|cuda|auto      where to run it (default cpu)
   render CLIP --uv RESULT --texture IMAGE --out OUT
+  render PROJECT.weft --out OUT   the same with a project's clip, fit and settings (a farm renders
+                            a GUI project this way; options given here override the project's)
                             re-texture the garment: the new texture through the fitted UV map,
                             times the frames' shading, over the frames (video or sequence)
       --scale CM                  cm of cloth per repeat of the texture (default 20)
@@ -273,24 +277,33 @@ int runNormalsCommand(const cli::Arguments& args) {
 int runRender(const cli::Arguments& args) {
   args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
                      "feather", "frames", "start", "codec", "no-audio"});
-  const Clip clip = Clip::open(requireClip(args, "render"));
+  if (args.positional().size() < 3) throw Error("render needs a CLIP folder or a PROJECT.weft");
+  const std::filesystem::path target = args.positional()[2];
   const auto colors = ColorConfig::load(args.value("ocio", ""));
-  RenderSettings settings;
+  // A project brings its clip, fit result and render settings; options given here override them.
+  std::optional<Project> project;
+  if (target.extension() == ".weft") {
+    std::vector<std::string> warnings;
+    project = readProject(target, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
+  const Clip clip = Clip::open(project ? std::filesystem::path(project->clip) : target);
+  RenderSettings settings = project ? project->render : RenderSettings{};
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
   const auto result = args.value("uv");
-  if (!result) throw Error("render needs --uv RESULT (a fit result)");
+  const std::filesystem::path resultPath = result ? std::filesystem::path(*result) : project ? resultFolder(*project) : "";
+  if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
   texturePlacement(args, settings.texture);
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
   settings.shading = args.value("shading", settings.shading);
   settings.featherPixels = args.number("feather", settings.featherPixels);
   settings.codec = args.value("codec", settings.codec);
-  settings.keepAudio = !args.flag("no-audio");
+  if (args.flag("no-audio")) settings.keepAudio = false;
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
   frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;
-  runRender(clip, *colors, std::filesystem::path(*result) / "uv", settings, std::filesystem::path(*result) / "cache",
-            line.sink());
+  runRender(clip, *colors, resultPath / "uv", settings, resultPath / "cache", line.sink());
   return 0;
 }
 

@@ -19,6 +19,8 @@
 #include <QLineEdit>
 #include "FitPanel.h"
 #include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "project/Project.h"
 #include "FoldClip.h"
 #include "MainWindow.h"
 #include "TempDir.h"
@@ -212,6 +214,30 @@ class MainWindowTest : public QObject {
     QVERIFY(std::filesystem::exists(out / "frame.1002.png"));
     QVERIFY(!std::filesystem::exists(out / "frame.1003.png"));
     QVERIFY(std::filesystem::exists(out / "passes/stmap/stmap.1001.exr"));
+  }
+
+  // A project saved from the window reopens in a fresh window as the same project, and a broken
+  // one gives a message naming it; weft-cli renders a saved project exactly as the clip itself.
+  void aSavedProjectReopensIdentically() {
+    test::TempDir work;
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    window.fitPanel()->findChild<QSpinBox*>()->setValue(777);
+    window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/stripes.png");
+    const QString file = QString::fromStdString((work / "shot.weft").string());
+    QCOMPARE(window.saveProject(file), QString());
+    const Project saved = window.currentProject();
+    QCOMPARE(saved.fit.iterations, 777);
+
+    ui::MainWindow fresh;
+    QCOMPARE(fresh.openProject(file), QString());
+    QVERIFY(fresh.currentProject() == saved);
+    QCOMPARE(fresh.projectPath(), file);
+
+    writeTextAtomically(work / "broken.weft", "{\"weft_project\": 1, \"clip\"");
+    const QString error = fresh.openProject(QString::fromStdString((work / "broken.weft").string()));
+    QVERIFY2(error.contains("broken.weft"), qPrintable(error));
+    QVERIFY(fresh.currentProject() == saved);  // the open project is untouched
   }
 
   void fitAndZoom() {
