@@ -311,10 +311,24 @@ QString MainWindow::saveProject(const QString& file) {
   }
 }
 
-QString MainWindow::openProject(const QString& file) {
+QString MainWindow::openProject(const QString& file, Recovery recovery) {
   try {
     std::vector<std::string> warnings;
-    const Project p = readProject(file.toStdString(), &warnings);
+    Project p = readProject(file.toStdString(), &warnings);
+    // An autosave newer than the project: the work since the last save, left by a crash.
+    const QFileInfo saved(file), autosaved(file + ".autosave");
+    if (recovery != Recovery::Ignore && autosaved.exists() && autosaved.lastModified() > saved.lastModified()) {
+      const bool recover =
+          recovery == Recovery::Recover ||
+          QMessageBox::question(this, tr("Recover unsaved work?"),
+                                tr("%1 has an autosave newer than its last save (Weft may have stopped "
+                                   "unexpectedly). Open the autosaved state?")
+                                    .arg(file)) == QMessageBox::Yes;
+      if (recover) {
+        p = readProject(autosaved.filePath().toStdString(), &warnings);
+        warnings.push_back("recovered from " + autosaved.filePath().toStdString() + "; save to keep it");
+      }
+    }
     const QString error = openClip(QString::fromStdString(p.clip));
     if (!error.isEmpty()) return error;
     projectPath_ = file;

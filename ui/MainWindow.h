@@ -51,8 +51,11 @@ class MainWindow : public QMainWindow {
   Project currentProject() const;
   //! Saves it to `file` (atomically); returns "" or the message shown to the user.
   QString saveProject(const QString& file);
-  //! Opens a project: its clip, settings and texture; returns "" or the message.
-  QString openProject(const QString& file);
+  //! What to do when a project's autosave is newer than the project (after a crash).
+  enum class Recovery { Ask, Recover, Ignore };
+  //! Opens a project: its clip, settings and texture (from its autosave when that is newer and
+  //! `recovery` allows); returns "" or the message.
+  QString openProject(const QString& file, Recovery recovery = Recovery::Ask);
   QString projectPath() const { return projectPath_; }
   //! Writes the autosave beside the project (or in the clip folder): PROJECT.autosave.
   void autosave();

@@ -6,6 +6,9 @@
 #include <QUrl>
 
 #include <QDir>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
 #include <QFileInfo>
 #include <QProgressBar>
 #include <QPushButton>
@@ -238,6 +241,44 @@ class MainWindowTest : public QObject {
     const QString error = fresh.openProject(QString::fromStdString((work / "broken.weft").string()));
     QVERIFY2(error.contains("broken.weft"), qPrintable(error));
     QVERIFY(fresh.currentProject() == saved);  // the open project is untouched
+  }
+
+  // After a crash the autosave, newer than the project, is recovered on opening; the GUI's export
+  // of the project writes the same frames as weft-cli rendering the saved project.
+  void anAutosaveIsRecoveredAndTheExportMatchesTheCommandLine() {
+    test::TempDir work;
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 40;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/checks.png");
+    const QString file = QString::fromStdString((work / "shot.weft").string());
+    QCOMPARE(window.saveProject(file), QString());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    window.fitPanel()->findChild<QSpinBox*>()->setValue(555);  // unsaved work...
+    window.autosave();                                          // ...that the autosave holds
+    const Project autosaved = window.currentProject();
+
+    ui::MainWindow fresh;  // the next start
+    QCOMPARE(fresh.openProject(file, ui::MainWindow::Recovery::Recover), QString());
+    QVERIFY(fresh.currentProject() == autosaved);
+    QCOMPARE(fresh.saveProject(file), QString());
+
+    ui::ExportDialog* dialog = fresh.openExportDialog();
+    QVERIFY(dialog);
+    dialog->output()->setText(QString::fromStdString((work / "gui.####.png").string()));
+    QSignalSpy finished(dialog->runner(), &ui::JobRunner::finished);
+    dialog->exportButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+    const std::string command = std::string(WEFT_CLI_PATH) + " render '" + file.toStdString() + "' --out '" +
+                                (work / "cli.####.png").string() + "' > /dev/null 2>&1";
+    QCOMPARE(std::system(command.c_str()), 0);
+    for (int k = 1001; k <= 1003; ++k) {
+      const std::string name = "." + std::to_string(k) + ".png";
+      QVERIFY(std::filesystem::exists(work / ("gui" + name)));
+      QCOMPARE(readTextFile(work / ("gui" + name)), readTextFile(work / ("cli" + name)));
+    }
   }
 
   void fitAndZoom() {
