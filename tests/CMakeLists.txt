@@ -86,6 +86,11 @@ if(WEFT_BUILD_GUI)
                              WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>")
   add_dependencies(weft_ui_tests weft-cli)
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
+  # The walkthrough with screenshots (scripts/walkthrough.sh, under Xvfb); not part of ctest.
+  add_executable(weft_walkthrough ui/Walkthrough.cpp)
+  target_link_libraries(weft_walkthrough PRIVATE weft_ui)
+  target_compile_definitions(weft_walkthrough PRIVATE WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures"
+                             WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default")
   set_tests_properties(ui.main_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 add_test(NAME cli.render_needs_a_texture COMMAND ${CLI} render ${CMAKE_SOURCE_DIR}/resources/clips/default
