@@ -7,6 +7,7 @@ add_library(weft_ui STATIC
   FitController.cpp
   FitPanel.cpp
   ExportDialog.cpp
+  ImportDialog.cpp
   MaskEditor.cpp
   TexturePanel.cpp
   MainWindow.cpp)

@@ -24,6 +24,7 @@
 
 #include "ClipViewer.h"
 #include "ExportDialog.h"
+#include "ImportDialog.h"
 #include "FitPanel.h"
 #include "MaskEditor.h"
 #include "TexturePanel.h"
@@ -212,6 +213,8 @@ void MainWindow::buildMenus() {
   saveAction->setShortcut(QKeySequence::Save);
   file->addAction(tr("Save Project &As…"), this, saveAs)->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
+  QAction* importAction = file->addAction(tr("&Import Masks, Normals or DensePose…"), this, [this] { openImportDialog(); });
+  importAction->setShortcut(Qt::CTRL | Qt::Key_I);
   QAction* exportAction = file->addAction(tr("&Export…"), this, [this] { openExportDialog(); });
   exportAction->setShortcut(Qt::CTRL | Qt::Key_E);
   exportAction->setToolTip(tr("Write the re-textured video or sequence, and passes for compositing"));
@@ -356,6 +359,27 @@ void MainWindow::autosave() {
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromUtf8(e.what())));
   }
+}
+
+ImportDialog* MainWindow::openImportDialog() {
+  if (!clip_) {
+    QMessageBox::information(this, tr("Import"), tr("Open a clip first: layers are imported into it."));
+    return nullptr;
+  }
+  auto* dialog = new ImportDialog(QString::fromStdString(clip_->folder().string()), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &ImportDialog::imported, this, [this] {
+    // The clip lists its layers when opened: open it again, keeping the frame.
+    const int frame = timeline_->frame();
+    clip_ = Clip::open(clip_->folder());
+    maskEditor_->rebind(&*clip_);
+    maskEditor_->setFrame(frame);
+    previewShading_.reset();
+    report_->setPlainText(QString::fromStdString(inspectClip(*clip_, *colors_).text()));
+    showFrame(frame);
+  });
+  dialog->show();
+  return dialog;
 }
 
 ExportDialog* MainWindow::openExportDialog() {

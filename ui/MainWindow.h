@@ -24,6 +24,7 @@ namespace weft::ui {
 
 class ClipViewer;
 class ExportDialog;
+class ImportDialog;
 class FitPanel;
 class MaskEditor;
 class TexturePanel;
@@ -61,6 +62,8 @@ class MainWindow : public QMainWindow {
   void autosave();
   QString autosavePath() const;
 
+  //! Opens the import dialog for the open clip (nullptr without one).
+  ImportDialog* openImportDialog();
   //! Opens the export dialog (nullptr, with a message, when there is no fit or texture yet).
   ExportDialog* openExportDialog();
   //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.

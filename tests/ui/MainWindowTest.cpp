@@ -16,6 +16,10 @@
 
 #include "ClipViewer.h"
 #include "ExportDialog.h"
+#include "ImportDialog.h"
+#include "io/ImageIO.h"
+#include <QComboBox>
+#include <QPlainTextEdit>
 #include "FitController.h"
 #include "JobRunner.h"
 #include <QCheckBox>
@@ -279,6 +283,41 @@ class MainWindowTest : public QObject {
       QVERIFY(std::filesystem::exists(work / ("gui" + name)));
       QCOMPARE(readTextFile(work / ("gui" + name)), readTextFile(work / ("cli" + name)));
     }
+  }
+
+  // Importing normals through the dialog shows the convention check's findings, naming the frame;
+  // telling it how the axes are stored makes them go away.
+  void theImportDialogShowsConventionWarnings() {
+    test::writeFoldClip(dir_.path() / "import", {});
+    const std::filesystem::path folder = dir_.path() / "import";
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    const Clip clip = Clip::open(folder);
+    test::TempDir source;
+    for (int t = 0; t < clip.frameCount(); ++t) {  // the clip's normals stored with z pointing away, in [0, 1]
+      Image n = clip.normals(t);
+      for (size_t p = 0; p < n.pixels.size(); p += 3) {
+        n.pixels[p + 2] = -n.pixels[p + 2];
+        for (int c = 0; c < 3; ++c) n.pixels[p + c] = 0.5f * n.pixels[p + c] + 0.5f;
+      }
+      writeImage(source / ("n" + std::to_string(t) + ".png"), n, PixelType::UInt16);
+    }
+    ui::ImportDialog* dialog = window.openImportDialog();
+    QVERIFY(dialog);
+    dialog->source()->setText(QString::fromStdString(source.path().string()));
+    dialog->layer()->setCurrentIndex(dialog->layer()->findData("normals"));
+    QSignalSpy finished(dialog->runner(), &ui::JobRunner::finished);
+    dialog->importButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 30000);
+    const QString findings = dialog->findings()->toPlainText();
+    QVERIFY2(findings.contains("flip-z") && findings.contains("n0.png"), qPrintable(findings));
+    dialog->flip(2)->setChecked(true);
+    dialog->importButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, 30000);
+    QVERIFY2(!dialog->findings()->toPlainText().contains("Warning"), qPrintable(dialog->findings()->toPlainText()));
+    // The clip now holds the normals as they were.
+    const Image back = Clip::open(folder).normals(1), truth = clip.normals(1);
+    QVERIFY(std::abs(back.at(20, 20, 2) - truth.at(20, 20, 2)) < 1e-3f);
   }
 
   void fitAndZoom() {
