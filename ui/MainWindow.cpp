@@ -259,6 +259,7 @@ QString MainWindow::openClip(const QString& folder) {
     timeline_->setClip(clip_->frameCount(), clip_->frameNumber(0), clip_->settings().fps);
     setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
     rememberRecent(folder);
+    projectResult_.clear();  // a clip opened alone keeps its fit in CLIP/results/fit
     fitPanel_->setClip(folder, fitResultFolder());
     maskEditor_->setClip(&*clip_);
     maskEditor_->setFrame(0);
@@ -297,6 +298,7 @@ Project MainWindow::currentProject() const {
   Project p;
   if (!clip_) return p;
   p.clip = std::filesystem::absolute(clip_->folder()).lexically_normal().string();
+  p.result = projectResult_;
   p.fit = fitPanel_->settings();
   p.render.texture = texturePanel_->placement();
   return p;
@@ -335,6 +337,8 @@ QString MainWindow::openProject(const QString& file, Recovery recovery) {
     const QString error = openClip(QString::fromStdString(p.clip));
     if (!error.isEmpty()) return error;
     projectPath_ = file;
+    projectResult_ = p.result;
+    fitPanel_->setClip(QString::fromStdString(p.clip), fitResultFolder());
     fitPanel_->setSettings(p.fit);
     texturePanel_->setPlacement(p.render.texture);
     QString message = tr("Opened the project %1").arg(file);
@@ -414,7 +418,11 @@ void MainWindow::setMaskTool(const QString& tool) {
 }
 
 QString MainWindow::fitResultFolder() const {
-  return clip_ ? QDir(QString::fromStdString(clip_->folder().string())).filePath("results/fit") : QString();
+  if (!clip_) return {};
+  Project where;
+  where.clip = clip_->folder().string();
+  where.result = projectResult_;
+  return QString::fromStdString(resultFolder(where).string());
 }
 
 void MainWindow::showFrame(int index) {

@@ -72,7 +72,7 @@ class MainWindow : public QMainWindow {
   //! "retextured" (the CPU render of the frame with the texture panel's texture).
   void setLayer(const QString& layer);
   QString layer() const;
-  //! Where the open clip's fit goes: CLIP/results/fit.
+  //! Where the open clip's fit goes: the project's result folder (by default CLIP/results/fit).
   QString fitResultFolder() const;
 
  private:
@@ -102,6 +102,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<FabricTexture> previewTexture_;
   QMenu* recentMenu_ = nullptr;
   QString projectPath_;
+  std::string projectResult_;  // the open project's own result folder ("": the default)
   class QTimer* autosaveTimer_ = nullptr;
 };
 
