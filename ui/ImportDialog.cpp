@@ -10,9 +10,9 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QVBoxLayout>
-#include <sstream>
 
 #include "JobRunner.h"
+#include "common/Error.h"
 
 namespace weft::ui {
 
@@ -107,12 +107,9 @@ ImportDialog::ImportDialog(const QString& clipFolder, QWidget* parent)
 ImportSettings ImportDialog::settings() const {
   ImportSettings s;
   s.layer = layer_->currentData().toString().toStdString();
-  std::stringstream crop(crop_->text().toStdString());
-  char comma;
-  if (!crop_->text().trimmed().isEmpty()) crop >> s.crop[0] >> comma >> s.crop[1] >> comma >> s.crop[2] >> comma >> s.crop[3];
-  std::stringstream labels(labels_->text().toStdString());
-  for (std::string label; std::getline(labels, label, ',');)
-    if (!label.empty()) s.labels.push_back(label);
+  const QString crop = crop_->text().trimmed();
+  if (!crop.isEmpty()) s.crop = parseRectangle(crop.toStdString(), "the crop");
+  s.labels = splitList(labels_->text().trimmed().toStdString());
   s.labelSet = labelSet_->currentData().toString().toStdString();
   s.screen = screen_->currentData().toString().toStdString();
   s.normals.range = range_->currentData().toString().toStdString();
@@ -123,7 +120,13 @@ ImportSettings ImportDialog::settings() const {
 }
 
 void ImportDialog::run() {
-  const ImportSettings s = settings();
+  ImportSettings s;
+  try {
+    s = settings();
+  } catch (const Error& e) {
+    findings_->setPlainText(tr("Nothing was imported: %1").arg(QString::fromStdString(e.what())));
+    return;
+  }
   const std::string source = source_->text().toStdString(), clip = clip_.toStdString();
   auto report = report_;
   if (runner_->start([source, clip, s, report](const ProgressSink& sink) { *report = runImport(source, clip, s, sink); })) {

@@ -30,6 +30,7 @@ class ImportDialog : public QDialog {
   QPushButton* importButton() const { return import_; }
   QPlainTextEdit* findings() const { return findings_; }
   JobRunner* runner() const { return runner_; }
+  //! The settings the controls describe; throws weft::Error for a malformed crop.
   ImportSettings settings() const;
 
  signals:

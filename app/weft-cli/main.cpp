@@ -174,21 +174,9 @@ void frameRange(const cli::Arguments& args, int& first, int& last) {
   }
 }
 
-std::vector<std::string> commaList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream list(text);
-  for (std::string item; std::getline(list, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
 std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
-  std::array<int, 4> r{0, 0, 0, 0};
-  if (const auto text = args.value(name)) {
-    if (std::sscanf(text->c_str(), "%d,%d,%d,%d", &r[0], &r[1], &r[2], &r[3]) != 4 || r[2] <= 0 || r[3] <= 0)
-      throw Error("--" + name + " needs X,Y,W,H (pixels, W and H positive), not '" + *text + "'");
-  }
-  return r;
+  const auto text = args.value(name);
+  return text ? parseRectangle(*text, "--" + name) : std::array<int, 4>{0, 0, 0, 0};
 }
 
 MaskCleanup maskCleanup(const cli::Arguments& args) {
@@ -217,7 +205,7 @@ int runImportCommand(const cli::Arguments& args) {
   s.crop = rectangle(args, "crop");
   s.fps = args.number("fps", s.fps);
   s.colorSpace = args.value("color-space", s.colorSpace);
-  if (const auto labels = args.value("labels")) s.labels = commaList(*labels);
+  if (const auto labels = args.value("labels")) s.labels = splitList(*labels);
   s.labelSet = args.value("label-set", s.labelSet);
   s.screen = args.value("screen", s.screen);
   s.threshold = static_cast<float>(args.number("threshold", s.threshold));
@@ -241,13 +229,13 @@ int runMaskCommand(const cli::Arguments& args) {
                      "frames", "propagate"});
   const Clip clip = Clip::open(requireClip(args, "mask"));
   MaskSettings s;
-  if (const auto parts = args.value("parts")) s.parts = commaList(*parts);
+  if (const auto parts = args.value("parts")) s.parts = splitList(*parts);
   s.screen = args.value("screen", s.screen);
   s.grabCut = rectangle(args, "grabcut");
   s.intersect = args.flag("intersect");
   s.cleanup = maskCleanup(args);
   if (const auto keys = args.value("propagate"))
-    for (const std::string& k : commaList(*keys)) {
+    for (const std::string& k : splitList(*keys)) {
       try {
         s.propagateFrom.push_back(std::stoi(k));
       } catch (const std::exception&) {
@@ -332,12 +320,7 @@ int runExport(const cli::Arguments& args) {
   ExportSettings settings;
   texturePlacement(args, settings.texture);
   settings.shading = args.value("shading", settings.shading);
-  if (const auto passes = args.value("passes")) {
-    settings.passes.clear();
-    std::stringstream list(*passes);
-    for (std::string pass; std::getline(list, pass, ',');)
-      if (!pass.empty()) settings.passes.push_back(pass);
-  }
+  if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
   const bool needsTexture = std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
                                 std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
                                 std::count(settings.passes.begin(), settings.passes.end(), "matte") >

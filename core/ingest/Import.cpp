@@ -3,6 +3,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <sstream>
 #include <cmath>
 #include <memory>
 
@@ -129,6 +131,22 @@ class LayerWriter {
 };
 
 }  // namespace
+
+std::array<int, 4> parseRectangle(const std::string& text, const std::string& what) {
+  std::array<int, 4> r{0, 0, 0, 0};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r[0], &r[1], &r[2], &r[3], &tail) != 4 || r[2] <= 0 || r[3] <= 0)
+    throw Error(what + " needs X,Y,W,H (pixels, W and H positive), not '" + text + "'");
+  return r;
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
 
 ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const ImportSettings& settings,
                        const ProgressSink& progress) {

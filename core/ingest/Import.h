@@ -44,6 +44,12 @@ struct ImportReport {
   std::vector<std::string> warnings;  //!< each names the file it is about
 };
 
+//! "X,Y,W,H" (pixels, W and H positive) as a crop or a rectangle; throws weft::Error naming `what`
+//! and the text otherwise. The one reading of these options for the command line and the GUI.
+std::array<int, 4> parseRectangle(const std::string& text, const std::string& what);
+//! "a,b,c" as its non-empty items (label names, body parts, passes).
+std::vector<std::string> splitList(const std::string& text);
+
 //! Imports SOURCE (a video file, an image, a folder of images or a #### / %04d sequence pattern)
 //! into the clip folder: with layer "frames" a new clip (frames/ as PNG, 16-bit PNG or half EXR as
 //! deep as the source, and clip.json with fps, colour space and the video's sound); otherwise one

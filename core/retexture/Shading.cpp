@@ -131,10 +131,15 @@ Image normalsShading(const ShadingFrame& f) {
   }
   double sum = 0;
   size_t count = 0;
+  std::vector<size_t> withoutNormal;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
+      if (!inside(f.mask, x, y)) continue;
       std::array<double, 9> b;
-      if (!inside(f.mask, x, y) || !harmonics(*f.normals, x, y, b)) continue;
+      if (!harmonics(*f.normals, x, y, b)) {
+        withoutNormal.push_back(static_cast<size_t>(y) * w + x);
+        continue;
+      }
       double v = 0;
       for (int a = 0; a < 9; ++a) v += coefficients.at<double>(a) * b[a];
       s.at(x, y) = static_cast<float>(std::max(0.0, v));
@@ -142,11 +147,7 @@ Image normalsShading(const ShadingFrame& f) {
     }
   // Garment pixels without a usable normal get the frame's mean shading rather than black.
   const float mean = count ? static_cast<float>(sum / count) : 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::array<double, 9> b;
-      if (inside(f.mask, x, y) && !harmonics(*f.normals, x, y, b)) s.at(x, y) = mean;
-    }
+  for (size_t p : withoutNormal) s.pixels[p] = mean;
   return s;
 }
 
