@@ -10,6 +10,7 @@ add_library(weft_ui STATIC
   ImportDialog.cpp
   MaskEditor.cpp
   TexturePanel.cpp
+  Preferences.cpp
   MainWindow.cpp)
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)

@@ -20,16 +20,17 @@ FitController::~FitController() {
   runner_->wait();  // before this object goes: the job reports to it
 }
 
-bool FitController::start(const QString& clipFolder, const FitSettings& settings, const QString& result, bool resume) {
+bool FitController::start(const QString& clipFolder, const QString& assets, const FitSettings& settings, const QString& result,
+                          bool resume) {
   if (running()) return false;
   result_ = result;
-  const std::string folder = clipFolder.toStdString(), out = result.toStdString();
-  return runner_->start([this, folder, settings, out, resume](const ProgressSink& sink) {
+  const std::string folder = clipFolder.toStdString(), layers = assets.toStdString(), out = result.toStdString();
+  return runner_->start([this, folder, layers, settings, out, resume](const ProgressSink& sink) {
     const FitObserver observer = [this](const FitStep& s) {
       QMetaObject::invokeMethod(this, [this, s] { emit stepped(s.iteration, s.total, s.geo, s.prox, s.tmp); },
                                 Qt::QueuedConnection);
     };
-    runFit(Clip::open(folder), settings, out, resume, sink, observer);
+    runFit(Clip::open(folder, layers), settings, out, resume, sink, observer);
   });
 }
 

@@ -18,8 +18,9 @@ class FitController : public QObject {
   explicit FitController(QObject* parent = nullptr);
   ~FitController() override;
 
-  //! Starts a fit of the clip folder into `result` (false: one is already running).
-  bool start(const QString& clipFolder, const FitSettings& settings, const QString& result, bool resume = false);
+  //! Starts a fit of the clip folder (its layers from `assets` when set) into `result` (false: one is already running).
+  bool start(const QString& clipFolder, const QString& assets, const FitSettings& settings, const QString& result,
+             bool resume = false);
   void cancel();
   bool running() const;
   //! Blocks until the running fit has ended (tests, closing the window).

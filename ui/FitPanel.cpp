@@ -143,11 +143,12 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     status_->setText(tr("The fit failed: %1").arg(message));
     emit statusMessage(tr("Fit failed: %1").arg(message));
   });
-  setClip(QString(), QString());
+  setClip(QString(), QString(), QString());
 }
 
-void FitPanel::setClip(const QString& clipFolder, const QString& resultFolder) {
+void FitPanel::setClip(const QString& clipFolder, const QString& assets, const QString& resultFolder) {
   clip_ = clipFolder;
+  assets_ = assets;
   result_ = resultFolder;
   setRunning(false);
   if (clip_.isEmpty()) return;
@@ -182,7 +183,7 @@ void FitPanel::begin(bool resume) {
     for (QLineSeries* s : series_) s->clear();
     maxLoss_ = 0;
   }
-  if (controller_->start(clip_, settings(), result_, resume)) {
+  if (controller_->start(clip_, assets_, settings(), result_, resume)) {
     setRunning(true);
     progress_->setFormat(tr("preparing…"));
     emit statusMessage(resume ? tr("Resuming the fit") : tr("Fitting"));

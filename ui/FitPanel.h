@@ -25,7 +25,7 @@ class FitPanel : public QWidget {
   explicit FitPanel(QWidget* parent = nullptr);
 
   //! The clip to fit and the folder its result goes to ("" disables the panel).
-  void setClip(const QString& clipFolder, const QString& resultFolder);
+  void setClip(const QString& clipFolder, const QString& assets, const QString& resultFolder);
   //! The settings the controls describe.
   FitSettings settings() const;
   //! Shows these settings (a project's): their quality preset and number of steps.
@@ -47,7 +47,7 @@ class FitPanel : public QWidget {
   void begin(bool resume);
   void setRunning(bool running);
 
-  QString clip_, result_;
+  QString clip_, assets_, result_;
   FitController* controller_;
   QComboBox* preset_;
   QSpinBox* steps_;

@@ -16,8 +16,8 @@
 
 namespace weft::ui {
 
-ImportDialog::ImportDialog(const QString& clipFolder, QWidget* parent)
-    : QDialog(parent), clip_(clipFolder), runner_(new JobRunner(this)), report_(std::make_shared<ImportReport>()) {
+ImportDialog::ImportDialog(const QString& clipFolder, const QString& assets, QWidget* parent)
+    : QDialog(parent), clip_(clipFolder), assets_(assets), runner_(new JobRunner(this)), report_(std::make_shared<ImportReport>()) {
   setWindowTitle(tr("Import into the clip"));
   source_ = new QLineEdit(this);
   source_->setToolTip(tr("An image, a folder of images, a #### sequence or a video"));
@@ -127,9 +127,11 @@ void ImportDialog::run() {
     findings_->setPlainText(tr("Nothing was imported: %1").arg(QString::fromStdString(e.what())));
     return;
   }
-  const std::string source = source_->text().toStdString(), clip = clip_.toStdString();
+  const std::string source = source_->text().toStdString(), clip = clip_.toStdString(), assets = assets_.toStdString();
   auto report = report_;
-  if (runner_->start([source, clip, s, report](const ProgressSink& sink) { *report = runImport(source, clip, s, sink); })) {
+  if (runner_->start([source, clip, assets, s, report](const ProgressSink& sink) {
+        *report = runImport(source, clip, s, sink, assets);
+      })) {
     import_->setEnabled(false);
     findings_->clear();
   }

@@ -21,7 +21,8 @@ class JobRunner;
 class ImportDialog : public QDialog {
   Q_OBJECT
  public:
-  ImportDialog(const QString& clipFolder, QWidget* parent = nullptr);
+  //! Imports into the clip folder, or its layers into `assets` (a project's) when set.
+  ImportDialog(const QString& clipFolder, const QString& assets, QWidget* parent = nullptr);
 
   QLineEdit* source() const { return source_; }
   QComboBox* layer() const { return layer_; }
@@ -40,7 +41,7 @@ class ImportDialog : public QDialog {
  private:
   void run();
 
-  QString clip_;
+  QString clip_, assets_;
   QLineEdit* source_;
   QComboBox* layer_;
   QLineEdit* crop_;

@@ -47,7 +47,21 @@ constexpr int kMaxRecent = 8;
 const char* kRecentKey = "recentClips";
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConfig::load()) {
+namespace {
+// The config the preferences name; a preferred config that no longer loads gives way to the default.
+std::shared_ptr<const ColorConfig> loadColors(const Preferences& p, QString& problem) {
+  try {
+    return ColorConfig::load(p.ocioConfig.toStdString());
+  } catch (const Error& e) {
+    problem = QString::fromStdString(e.what());
+    return ColorConfig::load();
+  }
+}
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Preferences::load()) {
+  QString colorProblem;
+  colors_ = loadColors(preferences_, colorProblem);
   setWindowTitle(tr("Weft"));
   resize(1280, 800);
 
@@ -119,7 +133,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   connect(maskEditor_, &MaskEditor::maskChanged, this, [this](int frame) {
     // A frame that had no mask file has one now: the clip must list it.
     if (clip_ && !clip_->has(ClipLayer::Mask, frame)) {
-      clip_ = Clip::open(clip_->folder());
+      clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
       maskEditor_->rebind(&*clip_);
     }
     previewShading_.reset();
@@ -167,14 +181,38 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), colors_(ColorConf
   // Autosave at the interval of the preferences (minutes; 0 turns it off).
   autosaveTimer_ = new QTimer(this);
   connect(autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
-  const int minutes = QSettings().value("autosaveMinutes", 2).toInt();
-  if (minutes > 0) autosaveTimer_->start(minutes * 60 * 1000);
+  if (preferences_.autosaveMinutes > 0) autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
   connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
   connect(timeline_, &Timeline::frameChanged, maskEditor_, &MaskEditor::setFrame);
   connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
   connect(layer_, &QComboBox::currentIndexChanged, this, [this] { showFrame(timeline_->frame()); });
   connect(opacity_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
-  statusBar()->showMessage(tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source())));
+  statusBar()->showMessage(colorProblem.isEmpty()
+                               ? tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source()))
+                               : tr("The preferred OCIO config cannot be used (%1); using %2 (Edit ▸ Preferences)")
+                                     .arg(colorProblem, QString::fromStdString(colors_->source())));
+}
+
+QString MainWindow::applyPreferences(const Preferences& preferences) {
+  std::shared_ptr<const ColorConfig> colors;
+  try {
+    colors = ColorConfig::load(preferences.ocioConfig.toStdString());
+  } catch (const Error& e) {
+    return QString::fromStdString(e.what());
+  }
+  preferences_ = preferences;
+  preferences_.save();
+  colors_ = colors;
+  autosaveTimer_->stop();
+  if (preferences_.autosaveMinutes > 0) autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
+  previewShading_.reset();
+  previewTexture_.reset();
+  showFrame(timeline_->frame());
+  statusBar()->showMessage(tr("Colour: OCIO config %1, display %2, view %3")
+                               .arg(QString::fromStdString(colors_->source()),
+                                    preferences_.display.isEmpty() ? tr("default") : preferences_.display,
+                                    preferences_.view.isEmpty() ? tr("default") : preferences_.view));
+  return {};
 }
 
 MainWindow::~MainWindow() = default;
@@ -228,6 +266,14 @@ void MainWindow::buildMenus() {
   redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
   edit->addAction(undo);
   edit->addAction(redo);
+  edit->addSeparator();
+  QAction* prefs = edit->addAction(tr("&Preferences…"), this, [this] {
+    PreferencesDialog dialog(preferences_, this);
+    if (dialog.exec() != QDialog::Accepted) return;
+    const QString error = applyPreferences(dialog.preferences());
+    if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot use these preferences"), error);
+  });
+  prefs->setShortcuts({QKeySequence::Preferences, QKeySequence(Qt::CTRL | Qt::Key_Comma)});
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* fit = view->addAction(tr("&Fit to Window"), viewer_, &ClipViewer::fitToWindow);
   fit->setShortcut(Qt::Key_F);
@@ -250,9 +296,9 @@ void MainWindow::buildMenus() {
   });
 }
 
-QString MainWindow::openClip(const QString& folder) {
+QString MainWindow::openClip(const QString& folder, const QString& assets) {
   try {
-    Clip clip = Clip::open(folder.toStdString());
+    Clip clip = Clip::open(folder.toStdString(), assets.toStdString());
     const ClipReport report = inspectClip(clip, *colors_);
     clip_ = std::move(clip);
     report_->setPlainText(QString::fromStdString(report.text()));
@@ -260,7 +306,7 @@ QString MainWindow::openClip(const QString& folder) {
     setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
     rememberRecent(folder);
     projectResult_.clear();  // a clip opened alone keeps its fit in CLIP/results/fit
-    fitPanel_->setClip(folder, fitResultFolder());
+    fitPanel_->setClip(folder, assets, fitResultFolder());
     maskEditor_->setClip(&*clip_);
     maskEditor_->setFrame(0);
     previewShading_.reset();
@@ -298,6 +344,7 @@ Project MainWindow::currentProject() const {
   Project p;
   if (!clip_) return p;
   p.clip = std::filesystem::absolute(clip_->folder()).lexically_normal().string();
+  p.assets = clip_->assetFolder().string();
   p.result = projectResult_;
   p.fit = fitPanel_->settings();
   p.render.texture = texturePanel_->placement();
@@ -307,9 +354,19 @@ Project MainWindow::currentProject() const {
 QString MainWindow::saveProject(const QString& file) {
   if (!clip_) return tr("Open a clip first: a project is a clip and its settings.");
   try {
-    writeProject(file.toStdString(), currentProject());
+    const Project saved = saveProjectAs(file.toStdString(), currentProject());
     projectPath_ = file;
-    statusBar()->showMessage(tr("Saved %1").arg(file));
+    if (saved.assets != clip_->assetFolder().string()) {
+      // The project's layers and fit are in its new asset folder now: work on those.
+      const int frame = timeline_->frame();
+      clip_ = Clip::open(saved.clip, saved.assets);
+      maskEditor_->rebind(&*clip_);
+      maskEditor_->setFrame(frame);
+      fitPanel_->setClip(QString::fromStdString(saved.clip), QString::fromStdString(saved.assets), fitResultFolder());
+      previewShading_.reset();
+      previewTexture_.reset();
+    }
+    statusBar()->showMessage(tr("Saved %1 (its masks, normals and fit in %2)").arg(file, QString::fromStdString(saved.assets)));
     return {};
   } catch (const Error& e) {
     return QString::fromStdString(e.what());
@@ -334,11 +391,11 @@ QString MainWindow::openProject(const QString& file, Recovery recovery) {
         warnings.push_back("recovered from " + autosaved.filePath().toStdString() + "; save to keep it");
       }
     }
-    const QString error = openClip(QString::fromStdString(p.clip));
+    const QString error = openClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets));
     if (!error.isEmpty()) return error;
     projectPath_ = file;
     projectResult_ = p.result;
-    fitPanel_->setClip(QString::fromStdString(p.clip), fitResultFolder());
+    fitPanel_->setClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets), fitResultFolder());
     fitPanel_->setSettings(p.fit);
     texturePanel_->setPlacement(p.render.texture);
     QString message = tr("Opened the project %1").arg(file);
@@ -370,12 +427,13 @@ ImportDialog* MainWindow::openImportDialog() {
     QMessageBox::information(this, tr("Import"), tr("Open a clip first: layers are imported into it."));
     return nullptr;
   }
-  auto* dialog = new ImportDialog(QString::fromStdString(clip_->folder().string()), this);
+  auto* dialog = new ImportDialog(QString::fromStdString(clip_->folder().string()),
+                                  QString::fromStdString(clip_->assetFolder().string()), this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
   connect(dialog, &ImportDialog::imported, this, [this] {
     // The clip lists its layers when opened: open it again, keeping the frame.
     const int frame = timeline_->frame();
-    clip_ = Clip::open(clip_->folder());
+    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
     maskEditor_->rebind(&*clip_);
     maskEditor_->setFrame(frame);
     previewShading_.reset();
@@ -421,6 +479,7 @@ QString MainWindow::fitResultFolder() const {
   if (!clip_) return {};
   Project where;
   where.clip = clip_->folder().string();
+  where.assets = clip_->assetFolder().string();
   where.result = projectResult_;
   return QString::fromStdString(resultFolder(where).string());
 }
@@ -447,13 +506,13 @@ void MainWindow::showFrame(int index) {
   try {
     if (layer == "retextured") {
       Image frame = retexturedPreview(index);
-      colors_->toDisplay(frame, clip_->settings().colorSpace);
+      colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
       viewer_->setImage(toQImage(frame));
       return;
     }
     const UvMap map = layer == "uv-grid" ? readUvMap(uvFolder, *clip_, index) : UvMap();
     Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f, layer == "uv-grid" ? &map : nullptr);
-    colors_->toDisplay(frame, clip_->settings().colorSpace);
+    colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
     viewer_->setImage(toQImage(frame));
   } catch (const Error& e) {
     timeline_->stop();

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "clip/Clip.h"
+#include "Preferences.h"
 #include "project/Project.h"
 
 class QComboBox;
@@ -38,7 +39,7 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   //! Opens a clip folder; returns an empty string on success, else the message shown to the user.
-  QString openClip(const QString& folder);
+  QString openClip(const QString& folder, const QString& assets = {});
   //! Opens a clip folder, explaining in a dialog what to do when it cannot be opened.
   void openClipOrExplain(const QString& folder);
   //! The open clip, if any.
@@ -72,6 +73,10 @@ class MainWindow : public QMainWindow {
   //! "retextured" (the CPU render of the frame with the texture panel's texture).
   void setLayer(const QString& layer);
   QString layer() const;
+  //! Applies and keeps preferences (the OCIO config, display and view the viewer uses, the
+  //! autosave interval); returns "" or why the config cannot be used (nothing changes then).
+  QString applyPreferences(const Preferences& preferences);
+  const Preferences& preferences() const { return preferences_; }
   //! Where the open clip's fit goes: the project's result folder (by default CLIP/results/fit).
   QString fitResultFolder() const;
 
@@ -84,6 +89,7 @@ class MainWindow : public QMainWindow {
   Image retexturedPreview(int index);
   void updateRecentMenu();
 
+  Preferences preferences_;
   std::shared_ptr<const ColorConfig> colors_;
   std::optional<Clip> clip_;
   ClipViewer* viewer_;

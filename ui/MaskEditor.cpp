@@ -86,7 +86,10 @@ void MaskEditor::dab(QPointF centre) {
 void MaskEditor::store(int frame, const Image& mask) {
   if (!clip_) return;
   std::filesystem::path path = clip_->layerPath(ClipLayer::Mask, frame);
-  if (path.empty()) path = clip_->folder() / "masks" / frameFileName(clip_->frameNumber(frame), ".png");
+  if (path.empty()) {
+    path = clip_->layerDirectory(ClipLayer::Mask) / frameFileName(clip_->frameNumber(frame), ".png");
+    std::filesystem::create_directories(path.parent_path());
+  }
   writeImage(path, mask, PixelType::UInt8);
   if (frame == frame_) mask_ = mask;
   emit maskChanged(frame);

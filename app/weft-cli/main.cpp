@@ -275,7 +275,7 @@ int runRender(const cli::Arguments& args) {
     project = readProject(target, &warnings);
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
-  const Clip clip = Clip::open(project ? std::filesystem::path(project->clip) : target);
+  const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
   RenderSettings settings = project ? project->render : RenderSettings{};
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");

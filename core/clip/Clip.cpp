@@ -33,6 +33,8 @@ const std::vector<ClipLayer>& allClipLayers() {
   return layers;
 }
 
+bool isAssetLayer(ClipLayer layer) { return layer != ClipLayer::FlowForward && layer != ClipLayer::FlowBackward; }
+
 std::string frameFileName(int number, const std::string& extension) {
   char digits[16];
   std::snprintf(digits, sizeof digits, "%06d", number);
@@ -57,11 +59,12 @@ std::map<int, fs::path> numberedImageFiles(const fs::path& folder, const std::st
   return files;
 }
 
-Clip Clip::open(const fs::path& folder) {
+Clip Clip::open(const fs::path& folder, const fs::path& assets) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw Error(folder.string() + ": not a clip folder");
   Clip clip;
   clip.folder_ = folder;
+  clip.assets_ = assets;
   const fs::path settingsPath = folder / "clip.json";
   if (fs::exists(settingsPath, ec)) {
     clip.settings_ = readClipSettings(settingsPath);
@@ -84,11 +87,14 @@ Clip Clip::open(const fs::path& folder) {
     clip.width_ = info.width;
     clip.height_ = info.height;
   }
-  for (ClipLayer layer : allClipLayers()) {
-    const bool flow = layer == ClipLayer::FlowForward || layer == ClipLayer::FlowBackward;
-    clip.layers_[layer] = numberedImageFiles(folder / layerFolder(layer), flow ? ".flo" : "");
-  }
+  if (!assets.empty()) clip.settings_.normals = NormalConvention{};
+  for (ClipLayer layer : allClipLayers())
+    clip.layers_[layer] = numberedImageFiles(clip.layerDirectory(layer), isAssetLayer(layer) ? "" : ".flo");
   return clip;
+}
+
+fs::path Clip::layerDirectory(ClipLayer layer) const {
+  return (assets_.empty() || !isAssetLayer(layer) ? folder_ : assets_) / layerFolder(layer);
 }
 
 fs::path Clip::framePath(int i) const {
@@ -133,7 +139,7 @@ fs::path Clip::requireLayer(ClipLayer layer, int i) const {
   fs::path path = layerPath(layer, i);
   if (path.empty()) {
     throw Error(folder_.string() + ": frame " + std::to_string(frameNumber(i)) + " has no file in " +
-                layerFolder(layer) + "/");
+                (assets_.empty() || !isAssetLayer(layer) ? std::string(layerFolder(layer)) : layerDirectory(layer).string()) + "/");
   }
   return path;
 }

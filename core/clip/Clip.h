@@ -21,6 +21,9 @@ enum class ClipLayer { Mask, Normals, DensePose, FlowForward, FlowBackward, Hold
 const char* layerFolder(ClipLayer layer);
 //! All layers, in the order the clip format lists them.
 const std::vector<ClipLayer>& allClipLayers();
+//! The layers an artist makes for a clip (masks, normals, DensePose, holdouts), which a project's
+//! asset folder holds instead of the clip folder; the flow stays a cache of the frames.
+bool isAssetLayer(ClipLayer layer);
 
 //! A clip folder opened for reading: frames from an image sequence or a video with random access
 //! to frame i, and the layers that exist for each frame. Every read checks what it returns and
@@ -28,9 +31,15 @@ const std::vector<ClipLayer>& allClipLayers();
 class Clip {
  public:
   //! Opens a clip folder; throws weft::Error when it has no frames or its clip.json is malformed.
-  static Clip open(const std::filesystem::path& folder);
+  //! With an asset folder (a project's), the asset layers are read from there only, and normals
+  //! there are in Weft's own convention (settings().normals says so).
+  static Clip open(const std::filesystem::path& folder, const std::filesystem::path& assets = {});
 
   const std::filesystem::path& folder() const { return folder_; }
+  //! The asset folder the clip was opened with ("" when its layers are its own).
+  const std::filesystem::path& assetFolder() const { return assets_; }
+  //! The folder a layer is read from and written to: in the asset folder or the clip folder.
+  std::filesystem::path layerDirectory(ClipLayer layer) const;
   const ClipSettings& settings() const { return settings_; }
   //! False when the folder had no clip.json and defaults are in use.
   bool hasSettingsFile() const { return hasSettingsFile_; }
@@ -77,6 +86,7 @@ class Clip {
   Image readFlowLayer(ClipLayer layer, int i) const;  // .flo, the clip's size
 
   std::filesystem::path folder_;
+  std::filesystem::path assets_;
   ClipSettings settings_;
   bool hasSettingsFile_ = false;
   std::vector<int> frameNumbers_;

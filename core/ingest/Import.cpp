@@ -149,7 +149,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const ImportSettings& settings,
-                       const ProgressSink& progress) {
+                       const ProgressSink& progress, const fs::path& assets) {
   const std::string folder = layerFolder(settings.layer);
   if (settings.step < 1) throw Error("import: --step must be at least 1");
   FrameSource frames(source);
@@ -167,7 +167,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
     if (fs::exists(clipFolder / "frames") && !fs::is_empty(clipFolder / "frames"))
       throw Error(clipFolder.string() + ": already has frames; import into a new folder");
   } else {
-    clip = std::make_unique<Clip>(Clip::open(clipFolder));
+    clip = std::make_unique<Clip>(Clip::open(clipFolder, assets));
     if (static_cast<int>(picked.size()) != clip->frameCount())
       throw Error(source.string() + ": gives " + std::to_string(picked.size()) + " frames, but the clip has " +
                   std::to_string(clip->frameCount()) + " (choose them with --start, --end, --step)");
@@ -177,7 +177,8 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
       settings.labels.empty() ? std::vector<int>{} : parsingLabelIds(settings.labelSet, settings.labels);
   const bool haveMasks = clip && clip->layerCount(ClipLayer::Mask) >= clip->frameCount();
 
-  LayerWriter writer(clipFolder, folder);
+  const fs::path layerRoot = makingClip || assets.empty() ? clipFolder : assets;
+  LayerWriter writer(layerRoot, folder);
   bool warnedResize = false;
   cv::Size firstSize;
   for (size_t k = 0; k < picked.size(); ++k) {
@@ -251,13 +252,13 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
       clipSettings.audioStartSeconds = settings.start / frames.fps();
     }
     writeClipSettings(clipFolder / "clip.json", clipSettings);
-  } else if (settings.layer == "normals") {
+  } else if (settings.layer == "normals" && assets.empty()) {  // an asset folder's are in this convention anyway
     ClipSettings clipSettings = clip->settings();
     clipSettings.normals = NormalConvention{};  // written in Weft's own convention
     writeClipSettings(clipFolder / "clip.json", clipSettings);
   }
   report.frames = static_cast<int>(picked.size());
-  reportProgress(progress, 1.0, "imported " + std::to_string(report.frames) + " frames into " + (clipFolder / folder).string());
+  reportProgress(progress, 1.0, "imported " + std::to_string(report.frames) + " frames into " + (layerRoot / folder).string());
   return report;
 }
 

@@ -57,7 +57,9 @@ std::vector<std::string> splitList(const std::string& text);
 //! resized to them (refused when the aspect ratio differs). Normals are written in Weft's
 //! convention as float EXR and checked against the masks when the clip has them. Throws
 //! weft::Error naming the file and the problem; never leaves a half-written layer under its name.
+//! With an asset folder (a project's), layers go there instead of into the clip folder.
 ImportReport runImport(const std::filesystem::path& source, const std::filesystem::path& clipFolder,
-                       const ImportSettings& settings, const ProgressSink& progress);
+                       const ImportSettings& settings, const ProgressSink& progress,
+                       const std::filesystem::path& assets = {});
 
 }  // namespace weft

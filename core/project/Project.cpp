@@ -2,10 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <functional>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/ImageIO.h"
 
 namespace fs = std::filesystem;
 
@@ -14,13 +17,14 @@ namespace weft {
 bool Project::operator==(const Project& o) const { return nlohmann::json(*this) == nlohmann::json(o); }
 
 void to_json(nlohmann::json& j, const Project& p) {
-  j = nlohmann::json{{"weft_project", Project::kVersion}, {"clip", p.clip}, {"result", p.result}, {"fit", p.fit},
+  j = nlohmann::json{{"weft_project", Project::kVersion}, {"clip", p.clip}, {"assets", p.assets}, {"result", p.result}, {"fit", p.fit},
                      {"render", p.render}};
 }
 
 void from_json(const nlohmann::json& j, Project& p) {
   p = Project{};
   p.clip = j.at("clip").get<std::string>();
+  if (j.contains("assets")) p.assets = j.at("assets").get<std::string>();
   if (j.contains("result")) p.result = j.at("result").get<std::string>();
   if (j.contains("fit")) p.fit = j.at("fit").get<FitSettings>();
   if (j.contains("render")) p.render = j.at("render").get<RenderSettings>();
@@ -42,6 +46,7 @@ namespace {
 // The project's paths with `change` applied (to or from the project file's folder).
 Project withPaths(Project p, const std::function<std::string(const std::string&)>& change) {
   p.clip = change(p.clip);
+  p.assets = change(p.assets);
   p.result = change(p.result);
   p.render.texture.file = change(p.render.texture.file);
   return p;
@@ -75,6 +80,12 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
     return path.empty() || fs::path(path).is_absolute() ? path : (folder / path).lexically_normal().string();
   });
   if (!fs::is_directory(p.clip)) throw Error(file.string() + ": its clip folder " + p.clip + " is missing");
+  if (!p.assets.empty() && !fs::is_directory(p.assets)) {
+    if (warnings)
+      warnings->push_back(file.string() + ": its asset folder " + p.assets +
+                          " is missing; opened with the clip's own masks and normals, and without its fit result");
+    p.assets.clear();
+  }
   if (!p.render.texture.file.empty() && !fs::exists(p.render.texture.file)) {
     if (warnings) warnings->push_back(file.string() + ": its texture " + p.render.texture.file + " is missing; opened without it");
     p.render.texture.file.clear();
@@ -93,7 +104,86 @@ void writeProject(const fs::path& file, const Project& project) {
 }
 
 fs::path resultFolder(const Project& project) {
-  return project.result.empty() ? fs::path(project.clip) / "results/fit" : fs::path(project.result);
+  if (!project.result.empty()) return project.result;
+  return project.assets.empty() ? fs::path(project.clip) / "results/fit" : fs::path(project.assets) / "fit";
+}
+
+Clip openProjectClip(const Project& project) { return Clip::open(project.clip, project.assets); }
+
+namespace {
+// True when `assets` is FILE's own asset folder: NAME.assets or NAME.assets-N beside it.
+bool isOwnAssetFolder(const fs::path& file, const std::string& assets) {
+  if (assets.empty()) return false;
+  const fs::path a = fs::absolute(assets).lexically_normal();
+  const std::string prefix = file.stem().string() + ".assets", leaf = a.filename().string();
+  const bool named = leaf == prefix || (leaf.size() > prefix.size() + 1 && leaf.rfind(prefix + "-", 0) == 0 &&
+                                        leaf.find_first_not_of("0123456789", prefix.size() + 1) == std::string::npos);
+  return named && a.parent_path() == fs::absolute(file).lexically_normal().parent_path();
+}
+
+// Copies the clip's own asset layers into `to`; normals go into Weft's convention, which an asset
+// folder's normals are always in.
+void copyClipLayers(const Clip& clip, const fs::path& to) {
+  for (ClipLayer layer : allClipLayers()) {
+    if (!isAssetLayer(layer)) continue;
+    for (int i = 0; i < clip.frameCount(); ++i) {
+      const fs::path from = clip.layerPath(layer, i);
+      if (from.empty()) continue;
+      const fs::path folder = to / layerFolder(layer);
+      fs::create_directories(folder);
+      if (layer != ClipLayer::Normals) {
+        fs::copy_file(from, folder / from.filename());
+        continue;
+      }
+      Image n = clip.normals(i);
+      const auto toImage = clip.settings().normals.toImageFrame(), fromImage = NormalConvention{}.toImageFrame();
+      for (size_t p = 0; p < n.pixels.size(); ++p) n.pixels[p] *= toImage[p % 3] * fromImage[p % 3];
+      writeImage(folder / frameFileName(clip.frameNumber(i), ".exr"), n, PixelType::Float);
+    }
+  }
+}
+}  // namespace
+
+Project saveProjectAs(const fs::path& file, const Project& project) {
+  Project saved = project;
+  if (isOwnAssetFolder(file, project.assets)) {
+    writeProject(file, saved);
+    return saved;
+  }
+  const fs::path folder = fs::absolute(file).lexically_normal().parent_path();
+  const std::string name = file.stem().string() + ".assets";
+  fs::path target = folder / name;
+  for (int n = 2; fs::exists(target); ++n) target = folder / (name + "-" + std::to_string(n));
+  const fs::path partial = folder / ("." + target.filename().string() + ".partial");
+  try {
+    fs::remove_all(partial);
+    if (!project.assets.empty()) {
+      fs::copy(project.assets, partial, fs::copy_options::recursive);
+    } else {
+      fs::create_directories(partial);
+      copyClipLayers(Clip::open(project.clip), partial);
+      const fs::path fit = resultFolder(project);
+      if (project.result.empty() && fs::is_directory(fit)) fs::copy(fit, partial / "fit", fs::copy_options::recursive);
+    }
+    ::sync();  // the copies on disk before the folder and then the JSON name them
+    fs::rename(partial, target);
+  } catch (const fs::filesystem_error& e) {
+    std::error_code ignored;
+    fs::remove_all(partial, ignored);
+    throw Error(file.string() + ": could not write its asset folder " + target.string() + " (" + e.what() + ")");
+  }
+  saved.assets = target.string();
+  writeProject(file, saved);
+  // Once the new JSON is in place, the file's other asset folders (the one it named before, and
+  // any a crash left behind) are no one's.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string leaf = entry.path().filename().string();
+    const bool leftover = leaf.rfind("." + name, 0) == 0 && leaf.size() > 8 && leaf.substr(leaf.size() - 8) == ".partial";
+    if (entry.path() != target && entry.is_directory() && (isOwnAssetFolder(file, entry.path().string()) || leftover))
+      fs::remove_all(entry.path(), ec);
+  }
+  return saved;
 }
 
 }  // namespace weft

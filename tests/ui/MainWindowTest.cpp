@@ -30,6 +30,7 @@
 #include "project/Project.h"
 #include "FoldClip.h"
 #include "MainWindow.h"
+#include "Preferences.h"
 #include "TempDir.h"
 #include "TexturePanel.h"
 #include "uvfit/FitJob.h"
@@ -91,6 +92,56 @@ class MainWindowTest : public QObject {
     const QString error = window.openClip(missing);
     QVERIFY(error.contains(missing));
     QVERIFY(!window.clip());
+  }
+
+  // The OCIO config, display and view are preferences: kept in QSettings and used by the viewer;
+  // a config that cannot be read is refused and changes nothing.
+  void preferencesChooseTheViewersColourTransform() {
+    const std::filesystem::path config = dir_.path() / "dim.ocio";
+    writeTextAtomically(config, R"(ocio_profile_version: 2
+roles:
+  default: sRGB
+  scene_linear: sRGB
+displays:
+  monitor:
+    - !<View> {name: Standard, colorspace: sRGB}
+    - !<View> {name: Dim, colorspace: Half}
+colorspaces:
+  - !<ColorSpace>
+    name: sRGB
+  - !<ColorSpace>
+    name: Half
+    to_scene_reference: !<MatrixTransform> {matrix: [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1]}
+)");
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    auto meanRed = [&] {
+      const QImage image = window.viewer()->image();
+      double sum = 0;
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) sum += qRed(image.pixel(x, y));
+      return sum / (image.width() * image.height());
+    };
+    const double before = meanRed();
+    ui::Preferences dim;
+    dim.ocioConfig = QString::fromStdString(config.string());
+    dim.display = "monitor";
+    dim.view = "Dim";
+    dim.autosaveMinutes = 5;
+    QCOMPARE(window.applyPreferences(dim), QString());
+    QVERIFY(ui::Preferences::load() == dim);
+    QVERIFY2(std::abs(meanRed() - before / 2) < 1.5, qPrintable(QString::number(meanRed()) + " vs " + QString::number(before)));
+    ui::Preferences broken = dim;
+    broken.ocioConfig = QString::fromStdString((dir_.path() / "missing.ocio").string());
+    QVERIFY(window.applyPreferences(broken).contains("missing.ocio"));
+    QVERIFY(ui::Preferences::load() == dim);
+    // A new window starts with them; the dialog shows the config's displays and views.
+    ui::MainWindow next;
+    QVERIFY(next.preferences() == dim);
+    ui::PreferencesDialog dialog(dim);
+    QCOMPARE(dialog.display()->currentData().toString(), QString("monitor"));
+    QCOMPARE(dialog.view()->currentData().toString(), QString("Dim"));
+    QCOMPARE(window.applyPreferences(ui::Preferences{}), QString());
   }
 
   void droppingAClipFolderOpensIt() {

@@ -14,7 +14,9 @@
 #include "ExpectError.h"
 #include "FoldClip.h"
 #include "TempDir.h"
+#include "clip/Clip.h"
 #include "common/AtomicFile.h"
+#include "ingest/Import.h"
 #include "io/ImageIO.h"
 #include "project/Project.h"
 
@@ -99,23 +101,33 @@ TEST(Project, VersionZeroIsMigrated) {
   EXPECT_EQ(p.render.texture.file, (dir / "shot/fabric.png").string());
 }
 
-// A writer killed with SIGKILL at 50 random moments always leaves a project that opens as exactly
-// the old or the new version.
+// A writer killed with SIGKILL at 50 random moments, while it saves a project with its asset
+// folder, always leaves a project that opens as exactly the old or the new version, with that
+// version's assets.
 TEST(Project, AWriterKilledAtAnyMomentLeavesTheOldOrTheNewVersion) {
   test::TempDir dir;
   test::writeFoldClip(dir / "clip", {});
   const fs::path file = dir / "p.weft";
+  // Two versions of the assets, told apart by frame 0's mask.
+  for (const char* version : {"a", "b"}) {
+    writeImage(dir / version / "masks/000000.png", Image::make(64, 48, 1, version[0] == 'a' ? 0.0f : 1.0f), PixelType::UInt8);
+  }
   Project a, b;
   a.clip = b.clip = (dir / "clip").string();
+  a.assets = (dir / "a").string(), b.assets = (dir / "b").string();
   a.fit.iterations = 100, b.fit.iterations = 200;
   a.render.texture.cmPerRepeat = 20, b.render.texture.cmPerRepeat = 30;
-  writeProject(file, a);
+  const auto start = std::chrono::steady_clock::now();
+  saveProjectAs(file, a);
+  const auto saveMicroseconds =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
   std::mt19937 random(7);
-  std::uniform_int_distribution<int> delay(0, 4000);  // microseconds
+  // Kills land anywhere within the next few saves.
+  std::uniform_int_distribution<long> delay(0, 4000 + 3 * saveMicroseconds);
   int sawA = 0, sawB = 0;
   for (int k = 0; k < 50; ++k) {
-    std::string exe = WEFT_PROJECT_WRITER, path = file.string(), clip = (dir / "clip").string();
-    char* argv[] = {exe.data(), path.data(), clip.data(), nullptr};
+    std::string exe = WEFT_PROJECT_WRITER, path = file.string(), clip = a.clip, assetsA = a.assets, assetsB = b.assets;
+    char* argv[] = {exe.data(), path.data(), clip.data(), assetsA.data(), assetsB.data(), nullptr};
     pid_t child = 0;
     fs::remove(path + ".ready");
     ASSERT_EQ(posix_spawn(&child, exe.c_str(), nullptr, nullptr, argv, environ), 0);
@@ -126,12 +138,85 @@ TEST(Project, AWriterKilledAtAnyMomentLeavesTheOldOrTheNewVersion) {
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
-    const Project read = readProject(file);
-    ASSERT_TRUE(read == a || read == b) << "kill " << k << ": " << readTextFile(file);
-    (read == a ? sawA : sawB)++;
+    std::vector<std::string> warnings;
+    Project read = readProject(file, &warnings);
+    ASSERT_TRUE(warnings.empty()) << "kill " << k << ": " << warnings[0];
+    const bool isA = read.fit.iterations == 100;
+    const Image mask = readImage(fs::path(read.assets) / "masks/000000.png");
+    EXPECT_EQ(mask.pixels[0], isA ? 0.0f : 1.0f) << "kill " << k << ": the JSON and its assets disagree";
+    read.assets = (isA ? a : b).assets;
+    ASSERT_TRUE(read == (isA ? a : b)) << "kill " << k << ": " << readTextFile(file);
+    (isA ? sawA : sawB)++;
   }
   EXPECT_GT(sawA, 0);  // both versions seen: the kills did land between and during writes
   EXPECT_GT(sawB, 0);
+  // The next save clears what the crashes left: one asset folder, no partial copies.
+  saveProjectAs(file, b);
+  int folders = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    if (entry.path().filename().string().find("p.assets") != std::string::npos) ++folders;
+  EXPECT_EQ(folders, 1);
+}
+
+// Saving as a project gives it an asset folder holding copies of the clip's layers (normals in
+// Weft's convention) and its fit; later work goes there and leaves the clip folder alone.
+TEST(Project, SavingGivesTheProjectItsOwnAssetFolder) {
+  test::TempDir dir;
+  Project p = sample(dir);
+  ClipSettings stored = Clip::open(p.clip).settings();
+  stored.normals.xRight = false;  // not Weft's convention: the copy must convert
+  writeClipSettings(fs::path(p.clip) / "clip.json", stored);
+  const Clip original = Clip::open(p.clip);
+  ASSERT_GT(original.layerCount(ClipLayer::Mask), 0);
+  ASSERT_GT(original.layerCount(ClipLayer::Normals), 0);
+  writeTextAtomically(fs::path(p.clip) / "results/fit/uv/marker.txt", "fitted\n");
+  const fs::path file = dir / "shot/shot.weft";
+  const Project saved = saveProjectAs(file, p);
+  EXPECT_EQ(saved.assets, (dir / "shot/shot.assets").string());
+  EXPECT_EQ(readProject(file), saved);
+  EXPECT_NE(readTextFile(file).find("\"assets\": \"shot.assets\""), std::string::npos);
+  EXPECT_EQ(resultFolder(saved), dir / "shot/shot.assets/fit");
+  EXPECT_EQ(readTextFile(resultFolder(saved) / "uv/marker.txt"), "fitted\n");
+  const Clip clip = openProjectClip(saved);
+  EXPECT_EQ(clip.layerDirectory(ClipLayer::Mask), dir / "shot/shot.assets/masks");
+  EXPECT_EQ(clip.layerDirectory(ClipLayer::FlowForward), original.layerDirectory(ClipLayer::FlowForward));
+  for (int i = 0; i < clip.frameCount(); ++i) {
+    EXPECT_EQ(clip.mask(i).pixels, original.mask(i).pixels);
+    // The same directions in the image frame, whatever convention the clip stores them in.
+    const Image n = clip.normals(i), m = original.normals(i);
+    const auto s = clip.settings().normals.toImageFrame(), t = original.settings().normals.toImageFrame();
+    float worst = 0;
+    for (size_t k = 0; k < n.pixels.size(); ++k) worst = std::max(worst, std::abs(n.pixels[k] * s[k % 3] - m.pixels[k] * t[k % 3]));
+    EXPECT_LT(worst, 1e-6f) << "frame " << i;
+  }
+  // A mask changed in the project leaves the clip's own untouched.
+  writeImage(clip.layerPath(ClipLayer::Mask, 0), Image::make(clip.width(), clip.height(), 1, 0.0f), PixelType::UInt8);
+  EXPECT_EQ(Clip::open(p.clip).mask(0).pixels, original.mask(0).pixels);
+  // An import while the project is open goes into its assets too.
+  for (int i = 0; i < clip.frameCount(); ++i)
+    writeImage(dir / "matte" / (std::to_string(i) + ".png"), Image::make(clip.width(), clip.height(), 1, 1.0f), PixelType::UInt8);
+  ImportSettings matte;
+  matte.layer = "masks";
+  runImport(dir / "matte", saved.clip, matte, {}, saved.assets);
+  EXPECT_EQ(openProjectClip(saved).mask(1).pixels, std::vector<float>(clip.width() * clip.height(), 1.0f));
+  EXPECT_EQ(Clip::open(p.clip).mask(1).pixels, original.mask(1).pixels);
+  // Saving again keeps the folder; saving as another file copies it; saving another project over
+  // that file replaces its assets and removes the ones no project names any more.
+  EXPECT_EQ(saveProjectAs(file, saved).assets, saved.assets);
+  const Project copy = saveProjectAs(dir / "shot/take2.weft", saved);
+  EXPECT_EQ(copy.assets, (dir / "shot/take2.assets").string());
+  EXPECT_EQ(readImage(fs::path(copy.assets) / "masks/000000.png").pixels, openProjectClip(saved).mask(0).pixels);
+  const Project over = saveProjectAs(dir / "shot/take2.weft", p);
+  EXPECT_EQ(over.assets, (dir / "shot/take2.assets-2").string());
+  EXPECT_FALSE(fs::exists(dir / "shot/take2.assets"));
+  EXPECT_EQ(readImage(fs::path(over.assets) / "masks/000000.png").pixels, original.mask(0).pixels);
+  // A missing asset folder is recovered from: the project opens on the clip's own layers.
+  fs::remove_all(saved.assets);
+  std::vector<std::string> warnings;
+  const Project recovered = readProject(file, &warnings);
+  EXPECT_TRUE(recovered.assets.empty());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("asset folder"), std::string::npos);
 }
 
 // A farm renders a project with weft-cli exactly as the clip with the same settings.
