@@ -38,7 +38,7 @@ set(WEFT_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 add_subdirectory(core)
 if(WEFT_BUILD_GUI)
-  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets Charts Concurrent Test)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Charts Concurrent Test)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)

@@ -78,14 +78,23 @@ set_tests_properties(cli.info_missing_clip PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "no-such-clip: not a clip folder")
 
 if(WEFT_BUILD_GUI)
-  add_executable(weft_ui_tests ui/MainWindowTest.cpp)
-  target_link_libraries(weft_ui_tests PRIVATE weft_ui weft_test_support Qt6::Test)
-  set_target_properties(weft_ui_tests PROPERTIES AUTOMOC ON)
-  target_compile_options(weft_ui_tests PRIVATE ${WEFT_WARNINGS})
-  target_compile_definitions(weft_ui_tests PRIVATE WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures"
-                             WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>")
-  add_dependencies(weft_ui_tests weft-cli)
+  # A QtTest program over the real widgets, with the shelf, the bundled clip and weft-cli at hand.
+  function(weft_ui_test target source)
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE weft_ui weft_test_support Qt6::Test)
+    set_target_properties(${target} PROPERTIES AUTOMOC ON)
+    target_compile_options(${target} PRIVATE ${WEFT_WARNINGS})
+    target_compile_definitions(${target} PRIVATE WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures"
+                               WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default"
+                               WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>")
+    add_dependencies(${target} weft-cli)
+  endfunction()
+  weft_ui_test(weft_ui_tests ui/MainWindowTest.cpp)
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
+  # The GPU preview against the CPU render, under Xvfb with Mesa's OpenGL (the offscreen platform has none).
+  weft_ui_test(weft_gpu_preview_tests ui/GpuPreviewTest.cpp)
+  add_test(NAME ui.gpu_preview COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:weft_gpu_preview_tests>)
+  set_tests_properties(ui.gpu_preview PROPERTIES LABELS ui ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
   # The walkthrough with screenshots (scripts/walkthrough.sh, under Xvfb); not part of ctest.
   add_executable(weft_walkthrough ui/Walkthrough.cpp)
   target_link_libraries(weft_walkthrough PRIVATE weft_ui)

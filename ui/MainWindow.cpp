@@ -26,6 +26,7 @@
 #include "ExportDialog.h"
 #include "ImportDialog.h"
 #include "FitPanel.h"
+#include "GpuPreview.h"
 #include "MaskEditor.h"
 #include "TexturePanel.h"
 #include "ImageConversion.h"
@@ -136,7 +137,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
       clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
       maskEditor_->rebind(&*clip_);
     }
-    previewShading_.reset();
+    resetPreviewShading();
     if (frame == timeline_->frame()) showFrame(frame);
   });
 
@@ -157,7 +158,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
     autosave();  // after each finished job
-    previewShading_.reset();
+    resetPreviewShading();
     setLayer("uv-grid");
     showFrame(timeline_->frame());
   });
@@ -171,7 +172,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   textureDock->setWidget(texturePanel_);
   addDockWidget(Qt::RightDockWidgetArea, textureDock);
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
-    previewTexture_.reset();
+    resetPreviewTexture();
     if (layer() != "retextured") opacity_->setValue(100);  // show the result itself at first
     setLayer("retextured");
     showFrame(timeline_->frame());
@@ -187,10 +188,41 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
   connect(layer_, &QComboBox::currentIndexChanged, this, [this] { showFrame(timeline_->frame()); });
   connect(opacity_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
+  backendLabel_ = new QLabel(this);
+  statusBar()->addPermanentWidget(backendLabel_);
+  QString whyNot;
+  gpu_ = GpuPreview::create(whyNot);
+  previewBackend_ = tr("CPU (%1)").arg(whyNot);
+  updateGpuDisplay();
   statusBar()->showMessage(colorProblem.isEmpty()
                                ? tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source()))
                                : tr("The preferred OCIO config cannot be used (%1); using %2 (Edit ▸ Preferences)")
                                      .arg(colorProblem, QString::fromStdString(colors_->source())));
+}
+
+void MainWindow::updateGpuDisplay() {
+  if (gpu_) {
+    try {
+      gpu_->setDisplay(colors_->displayShader(colors_->linearSpace(), preferences_.display.toStdString(),
+                                              preferences_.view.toStdString(), "OCIODisplay"));
+      previewBackend_ = tr("GPU: %1").arg(gpu_->renderer());
+    } catch (const Error& e) {
+      gpu_.reset();
+      previewBackend_ = tr("CPU (the GPU preview cannot be used: %1)").arg(QString::fromStdString(e.what()));
+    }
+  }
+  backendLabel_->setText(previewBackend_.startsWith("GPU") ? tr("Preview: GPU") : tr("Preview: CPU"));
+  backendLabel_->setToolTip(tr("What draws the re-textured layer: %1").arg(previewBackend_));
+}
+
+void MainWindow::resetPreviewShading() {
+  previewShading_.reset();
+  gpuFrame_ = -1;
+}
+
+void MainWindow::resetPreviewTexture() {
+  previewTexture_.reset();
+  gpuTextureStale_ = true;
 }
 
 QString MainWindow::applyPreferences(const Preferences& preferences) {
@@ -203,10 +235,11 @@ QString MainWindow::applyPreferences(const Preferences& preferences) {
   preferences_ = preferences;
   preferences_.save();
   colors_ = colors;
+  updateGpuDisplay();
   autosaveTimer_->stop();
   if (preferences_.autosaveMinutes > 0) autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
-  previewShading_.reset();
-  previewTexture_.reset();
+  resetPreviewShading();
+  resetPreviewTexture();
   showFrame(timeline_->frame());
   statusBar()->showMessage(tr("Colour: OCIO config %1, display %2, view %3")
                                .arg(QString::fromStdString(colors_->source()),
@@ -309,7 +342,7 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
     fitPanel_->setClip(folder, assets, fitResultFolder());
     maskEditor_->setClip(&*clip_);
     maskEditor_->setFrame(0);
-    previewShading_.reset();
+    resetPreviewShading();
     showFrame(0);
     viewer_->fitToWindow();
     statusBar()->showMessage(tr("Opened %1: %2 frames, %3×%4")
@@ -363,8 +396,8 @@ QString MainWindow::saveProject(const QString& file) {
       maskEditor_->rebind(&*clip_);
       maskEditor_->setFrame(frame);
       fitPanel_->setClip(QString::fromStdString(saved.clip), QString::fromStdString(saved.assets), fitResultFolder());
-      previewShading_.reset();
-      previewTexture_.reset();
+      resetPreviewShading();
+      resetPreviewTexture();
     }
     statusBar()->showMessage(tr("Saved %1 (its masks, normals and fit in %2)").arg(file, QString::fromStdString(saved.assets)));
     return {};
@@ -436,7 +469,7 @@ ImportDialog* MainWindow::openImportDialog() {
     clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
     maskEditor_->rebind(&*clip_);
     maskEditor_->setFrame(frame);
-    previewShading_.reset();
+    resetPreviewShading();
     report_->setPlainText(QString::fromStdString(inspectClip(*clip_, *colors_).text()));
     showFrame(frame);
   });
@@ -505,9 +538,7 @@ void MainWindow::showFrame(int index) {
   }
   try {
     if (layer == "retextured") {
-      Image frame = retexturedPreview(index);
-      colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
-      viewer_->setImage(toQImage(frame));
+      viewer_->setImage(retexturedPreview(index));
       return;
     }
     const UvMap map = layer == "uv-grid" ? readUvMap(uvFolder, *clip_, index) : UvMap();
@@ -520,18 +551,42 @@ void MainWindow::showFrame(int index) {
   }
 }
 
-Image MainWindow::retexturedPreview(int index) {
+QImage MainWindow::retexturedPreview(int index) {
   const std::filesystem::path result = fitResultFolder().toStdString();
   RenderSettings settings;
   settings.texture = texturePanel_->placement();
-  if (!previewShading_) previewShading_ = clipShading(*clip_, *colors_, result / "uv", settings.shading, nullptr);
-  if (!previewTexture_) previewTexture_ = std::make_unique<FabricTexture>(settings.texture, *colors_, result / "cache");
+  if (!previewShading_) {
+    previewShading_ = clipShading(*clip_, *colors_, result / "uv", settings.shading, nullptr);
+    gpuFrame_ = -1;
+  }
+  if (!previewTexture_) {
+    previewTexture_ = std::make_unique<FabricTexture>(settings.texture, *colors_, result / "cache");
+    gpuTextureStale_ = true;
+  }
+  const float a = opacity_->value() / 100.0f;
+  if (gpu_) {
+    try {
+      if (gpuTextureStale_) gpu_->setTexture(*previewTexture_);
+      gpuTextureStale_ = false;
+      if (gpuFrame_ != index) {
+        const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
+        gpu_->setFrame(retextureLayers(*clip_, in, index, *previewShading_));
+        gpuFrame_ = index;
+      }
+      return gpu_->render(settings.featherPixels, a);
+    } catch (const Error& e) {
+      gpu_.reset();
+      previewBackend_ = tr("CPU (the GPU preview failed: %1)").arg(QString::fromStdString(e.what()));
+      updateGpuDisplay();
+      statusBar()->showMessage(previewBackend_);
+    }
+  }
   const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
   Image out = retexturedFrame(*clip_, *colors_, in, index, *previewShading_, *previewTexture_, settings);
   // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
-  const float a = opacity_->value() / 100.0f;
   for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
-  return out;
+  colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
+  return toQImage(out);
 }
 
 void MainWindow::rememberRecent(const QString& folder) {

@@ -29,6 +29,7 @@ class ImportDialog;
 class FitPanel;
 class MaskEditor;
 class TexturePanel;
+class GpuPreview;
 class Timeline;
 
 //! Weft's main window: the clip viewer with its layers, the timeline and the clip report.
@@ -76,6 +77,8 @@ class MainWindow : public QMainWindow {
   //! Applies and keeps preferences (the OCIO config, display and view the viewer uses, the
   //! autosave interval); returns "" or why the config cannot be used (nothing changes then).
   QString applyPreferences(const Preferences& preferences);
+  //! What draws the re-textured layer: "GPU: OpenGL ..." or "CPU (why there is no GPU preview)".
+  QString previewBackend() const { return previewBackend_; }
   const Preferences& preferences() const { return preferences_; }
   //! Where the open clip's fit goes: the project's result folder (by default CLIP/results/fit).
   QString fitResultFolder() const;
@@ -85,8 +88,13 @@ class MainWindow : public QMainWindow {
   void showFrame(int index);
   void openDropped(const QString& path);
   void rememberRecent(const QString& folder);
-  //! The re-textured frame, from the render job's own per-frame function.
-  Image retexturedPreview(int index);
+  //! The re-textured frame as the viewer shows it: drawn by the GPU preview where there is one,
+  //! else by the render job's own per-frame function.
+  QImage retexturedPreview(int index);
+  void resetPreviewShading();
+  void resetPreviewTexture();
+  //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
+  void updateGpuDisplay();
   void updateRecentMenu();
 
   Preferences preferences_;
@@ -106,6 +114,11 @@ class MainWindow : public QMainWindow {
   // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.
   std::unique_ptr<ShadingEstimator> previewShading_;
   std::unique_ptr<FabricTexture> previewTexture_;
+  std::unique_ptr<GpuPreview> gpu_;
+  QString previewBackend_;
+  class QLabel* backendLabel_ = nullptr;
+  int gpuFrame_ = -1;             // the frame whose layers the GPU preview holds
+  bool gpuTextureStale_ = true;
   QMenu* recentMenu_ = nullptr;
   QString projectPath_;
   std::string projectResult_;  // the open project's own result folder ("": the default)

@@ -151,22 +151,93 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
   }
 }
 
-void ColorConfig::toDisplay(Image& image, const std::string& from, const std::string& display,
-                            const std::string& view) const {
-  if (!hasColorSpace(from))
-    throw Error("colour space '" + from + "' is not in the OCIO config (" + source_ + ")");
-  const std::string d = display.empty() ? impl_->config->getDefaultDisplay() : display;
-  const std::string v = view.empty() ? impl_->config->getDefaultView(d.c_str()) : view;
+namespace {
+// The processor of a display/view transform (empty names: the config's defaults).
+OCIO::ConstProcessorRcPtr displayProcessor(const OCIO::ConstConfigRcPtr& config, const std::string& source,
+                                           const std::string& from, const std::string& display, const std::string& view) {
+  if (!config->getColorSpace(from.c_str()))
+    throw Error("colour space '" + from + "' is not in the OCIO config (" + source + ")");
+  const std::string d = display.empty() ? config->getDefaultDisplay() : display;
+  const std::string v = view.empty() ? config->getDefaultView(d.c_str()) : view;
   try {
     auto transform = OCIO::DisplayViewTransform::Create();
     transform->setSrc(from.c_str());
     transform->setDisplay(d.c_str());
     transform->setView(v.c_str());
-    apply(impl_->config->getProcessor(transform), image, from + " -> " + d + "/" + v);
+    return config->getProcessor(transform);
   } catch (const OCIO::Exception& e) {
-    throw Error("cannot show '" + from + "' on display '" + d + "', view '" + v +
-                "' with the OCIO config (" + source_ + "): " + e.what());
+    throw Error("cannot show '" + from + "' on display '" + d + "', view '" + v + "' with the OCIO config (" + source +
+                "): " + e.what());
   }
+}
+}  // namespace
+
+void ColorConfig::toDisplay(Image& image, const std::string& from, const std::string& display,
+                            const std::string& view) const {
+  apply(displayProcessor(impl_->config, source_, from, display, view), image, from + " -> display");
+}
+
+DisplayShader ColorConfig::displayShader(const std::string& from, const std::string& display, const std::string& view,
+                                         const std::string& functionName) const {
+  const auto processor = displayProcessor(impl_->config, source_, from, display, view);
+  DisplayShader shader;
+  shader.functionName = functionName;
+  try {
+    auto desc = OCIO::GpuShaderDesc::CreateShaderDesc();
+    desc->setLanguage(OCIO::GPU_LANGUAGE_GLSL_4_0);
+    desc->setFunctionName(functionName.c_str());
+    desc->setResourcePrefix((functionName + "_").c_str());
+    processor->getDefaultGPUProcessor()->extractGpuShaderInfo(desc);
+    shader.glsl = desc->getShaderText();
+    for (unsigned i = 0; i < desc->getNumTextures(); ++i) {
+      const char *texture = nullptr, *sampler = nullptr;
+      unsigned width = 0, height = 0;
+      OCIO::GpuShaderDesc::TextureType channels;
+      OCIO::Interpolation interpolation;
+      desc->getTexture(i, texture, sampler, width, height, channels, interpolation);
+      const float* values = nullptr;
+      desc->getTextureValues(i, values);
+      DisplayShader::Lut lut;
+      lut.sampler = sampler;
+      lut.width = int(width), lut.height = int(height);
+      lut.channels = channels == OCIO::GpuShaderDesc::TEXTURE_RED_CHANNEL ? 1 : 3;
+      lut.linear = interpolation != OCIO::INTERP_NEAREST;
+      lut.oneDimensional = height == 1;  // OCIO declares a sampler1D then
+      lut.values.assign(values, values + size_t(width) * height * lut.channels);
+      shader.luts.push_back(std::move(lut));
+    }
+    for (unsigned i = 0; i < desc->getNum3DTextures(); ++i) {
+      const char *texture = nullptr, *sampler = nullptr;
+      unsigned edge = 0;
+      OCIO::Interpolation interpolation;
+      desc->get3DTexture(i, texture, sampler, edge, interpolation);
+      const float* values = nullptr;
+      desc->get3DTextureValues(i, values);
+      DisplayShader::Lut lut;
+      lut.sampler = sampler;
+      lut.width = lut.height = lut.depth = int(edge);
+      lut.linear = interpolation != OCIO::INTERP_NEAREST;
+      lut.values.assign(values, values + size_t(edge) * edge * edge * 3);
+      shader.luts.push_back(std::move(lut));
+    }
+    for (unsigned i = 0; i < desc->getNumUniforms(); ++i) {
+      OCIO::GpuShaderDesc::UniformData data;
+      DisplayShader::Uniform uniform;
+      uniform.name = desc->getUniform(i, data);
+      if (data.m_type == OCIO::UNIFORM_DOUBLE) uniform.values = {float(data.m_getDouble())};
+      else if (data.m_type == OCIO::UNIFORM_BOOL) uniform.values = {data.m_getBool() ? 1.0f : 0.0f};
+      else if (data.m_type == OCIO::UNIFORM_FLOAT3) {
+        const auto v = data.m_getFloat3();
+        uniform.values = {v[0], v[1], v[2]};
+      } else {
+        throw Error("the display transform needs a uniform of a kind the preview does not set (" + uniform.name + ")");
+      }
+      shader.uniforms.push_back(std::move(uniform));
+    }
+  } catch (const OCIO::Exception& e) {
+    throw Error("cannot make the GPU form of the display transform of '" + from + "' (" + source_ + "): " + e.what());
+  }
+  return shader;
 }
 
 }  // namespace weft

@@ -100,6 +100,7 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
                                       : placement.wrap == "clamp"  ? OIIO::TextureOpt::WrapClamp
                                                                    : OIIO::TextureOpt::WrapBlack;
   m.options.fill = 0;
+  m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
   const double a = placement.rotationDegrees * M_PI / 180;
   m.c = std::cos(a);
   m.s = std::sin(a);
@@ -118,6 +119,46 @@ void FabricTexture::textureCoordinates(double u, double v, double& s, double& t)
   t = k * (m.s * u + m.c * v) + m.placement.offsetV;
 }
 
+std::array<double, 6> FabricTexture::coordinateMap() const {
+  const Impl& m = *impl_;
+  const double k = 1.0 / m.placement.cmPerRepeat;
+  return {k * m.c, -k * m.s, m.placement.offsetU, k * m.s, k * m.c, m.placement.offsetV};
+}
+
+std::vector<Image> FabricTexture::mipLevels() const {
+  auto input = OIIO::ImageInput::open(impl_->name.string());
+  if (!input) throw Error("texture " + impl_->placement.file + ": cannot read its MIP-mapped copy (" + OIIO::geterror() + ")");
+  std::vector<Image> levels;
+  for (int level = 0; input->seek_subimage(0, level); ++level) {
+    const OIIO::ImageSpec& spec = input->spec();
+    Image image = Image::make(spec.width, spec.height, 4);
+    if (!input->read_image(0, level, 0, 4, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+      throw Error("texture " + impl_->placement.file + ": cannot read MIP level " + std::to_string(level) + " (" +
+                  input->geterror() + ")");
+    levels.push_back(std::move(image));
+  }
+  return levels;
+}
+
+namespace {
+// Widens the narrow side of the footprint J = [[sx, sy], [tx, ty]] (columns: d(s,t)/dx, d(s,t)/dy)
+// so that its singular values differ by at most `limit`, keeping its axes: J = R(a) diag(s1, s2) R(b).
+void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limit) {
+  const double e = (sx + ty) / 2, f = (sx - ty) / 2, g = (tx + sy) / 2, h = (tx - sy) / 2;
+  const double q = std::hypot(e, h), r = std::hypot(f, g);
+  const double s1 = q + r, s2 = std::abs(q - r);
+  if (s1 <= 0 || s2 * limit >= s1) return;
+  const double a1 = std::atan2(g, f), a2 = std::atan2(h, e);
+  const double a = (a2 + a1) / 2, b = (a2 - a1) / 2;
+  const double narrow = q >= r ? s1 / limit : -s1 / limit;  // keeps the footprint's handedness
+  const double m00 = std::cos(a) * s1, m01 = -std::sin(a) * narrow, m10 = std::sin(a) * s1, m11 = std::cos(a) * narrow;
+  sx = m00 * std::cos(b) + m01 * std::sin(b);
+  sy = -m00 * std::sin(b) + m01 * std::cos(b);
+  tx = m10 * std::cos(b) + m11 * std::sin(b);
+  ty = -m10 * std::sin(b) + m11 * std::cos(b);
+}
+}  // namespace
+
 void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const {
   const Impl& m = *impl_;
   double s, t, sx, tx, sy, ty, s0, t0;
@@ -127,6 +168,7 @@ void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy,
   textureCoordinates(dudx, dvdx, sx, tx);
   textureCoordinates(dudy, dvdy, sy, ty);
   sx -= s0, tx -= t0, sy -= s0, ty -= t0;
+  limitAnisotropy(sx, tx, sy, ty, kMaxAnisotropy);
   OIIO::TextureOpt options = m.options;
   float result[4] = {0, 0, 0, 1};
   const int channels = 4;

@@ -3,8 +3,12 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
+#include <array>
 
 #include <nlohmann/json_fwd.hpp>
+
+#include "io/Image.h"
 
 namespace weft {
 
@@ -30,9 +34,15 @@ void from_json(const nlohmann::json& j, TexturePlacement& p);
 //! A texture ready for filtered lookups on the cloth: linearised with OpenColorIO from its own
 //! colour space (OIIO 2.4 has no colour transform at lookup), turned into a float MIP-mapped
 //! texture with OIIO's make_texture (cached by file, date and colour space), and sampled through
-//! OIIO's TextureSystem with the footprint of the pixel, so fine stripes do not alias.
+//! OIIO's TextureSystem with the footprint of the pixel (its elliptical, anisotropic filter with
+//! bilinear probes), so fine stripes do not alias. shaders/retexture.frag samples the same MIP
+//! levels the same way for the GPU preview.
 class FabricTexture {
  public:
+  //! Footprints are made at most this anisotropic (widening their narrow side) before the lookup,
+  //! so OIIO's own limit never acts and the GPU preview can follow the filter exactly.
+  static constexpr float kMaxAnisotropy = 15.75f;
+
   //! Throws weft::Error naming the file when it cannot be read or converted, or when the
   //! placement is unusable (cm per repeat not positive, unknown wrap or colour space).
   FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
@@ -48,6 +58,11 @@ class FabricTexture {
   void textureCoordinates(double u, double v, double& s, double& t) const;
 
   const TexturePlacement& placement() const;
+
+  //! The MIP levels the lookups read, finest first: linear RGBA, alpha premultiplied.
+  std::vector<Image> mipLevels() const;
+  //! textureCoordinates as an affine map: s = m[0] u + m[1] v + m[2], t = m[3] u + m[4] v + m[5].
+  std::array<double, 6> coordinateMap() const;
 
  private:
   struct Impl;

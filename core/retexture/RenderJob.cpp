@@ -111,6 +111,25 @@ Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFra
   return out;
 }
 
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, int t, const ShadingEstimator& shading) {
+  RetextureLayers layers;
+  layers.linear = in.linear;
+  layers.shading = shading.shading(in.shadingFrame());
+  layers.uv = in.uv;
+  layers.footprints = uvFootprints(in.uv);
+  const Image distance = insideDistance(in.mask, in.uv);
+  const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= clip.frameCount();
+  const Image holdout = holdouts ? clip.holdout(t) : Image();
+  layers.inside = Image::make(distance.width, distance.height, 2);
+  for (int y = 0; y < distance.height; ++y)
+    for (int x = 0; x < distance.width; ++x) {
+      layers.inside.at(x, y, 0) = distance.at(x, y);
+      layers.inside.at(x, y, 1) = holdouts ? holdout.at(x, y) : 0.0f;
+    }
+  layers.cmPerPixel = clothCmPerPixel(clip);
+  return layers;
+}
+
 void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const RenderSettings& settings,
                const fs::path& cacheFolder, const ProgressSink& progress) {
   const int n = clip.frameCount();

@@ -76,6 +76,18 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in, int t,
                       const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings);
 
+//! What retexturedFrame computes frame t from before the texture lookup, for a renderer that does
+//! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
+struct RetextureLayers {
+  Image linear;      //!< the frame in the config's scene-linear space, RGB
+  Image shading;     //!< 1 channel
+  UvMap uv;          //!< cloth positions (pixels of arc length) and validity
+  Image footprints;  //!< uvFootprints
+  Image inside;      //!< insideDistance and the holdout (0 without one): 2 channels
+  double cmPerPixel = 1;
+};
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, int t, const ShadingEstimator& shading);
+
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges
 //! agree; frames stream, so memory does not grow with the clip's length), replaces the albedo by the placed texture, composites over the frame through the

@@ -9,20 +9,30 @@
 
 namespace weft {
 
-Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, double featherPixels) {
+Image insideDistance(const Image& mask, const UvMap& uv) {
   const int w = mask.width, h = mask.height;
-  if (!uv.sameSize(mask) || (holdout && !holdout->sameSize(mask)))
-    throw Error("the UV map, mask and holdout of a frame differ in size");
+  if (!uv.sameSize(mask)) throw Error("the UV map and mask of a frame differ in size");
   cv::Mat inside(h, w, CV_8U), distance;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) inside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f ? 255 : 0;
   cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  Image out = Image::make(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at(x, y) = inside.at<uint8_t>(y, x) ? distance.at<float>(y, x) : 0.0f;
+  return out;
+}
+
+Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, double featherPixels) {
+  const int w = mask.width, h = mask.height;
+  if (!uv.sameSize(mask) || (holdout && !holdout->sameSize(mask)))
+    throw Error("the UV map, mask and holdout of a frame differ in size");
+  const Image distance = insideDistance(mask, uv);
   Image weight = Image::make(w, h, 1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      if (!inside.at<uint8_t>(y, x)) continue;
+      if (distance.at(x, y) <= 0) continue;
       // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
-      float a = featherPixels > 0 ? std::min(1.0f, distance.at<float>(y, x) / float(featherPixels + 1)) : 1.0f;
+      float a = featherPixels > 0 ? std::min(1.0f, distance.at(x, y) / float(featherPixels + 1)) : 1.0f;
       if (holdout) a *= 1.0f - std::clamp(holdout->at(x, y), 0.0f, 1.0f);
       weight.at(x, y) = a;
     }
@@ -35,6 +45,18 @@ void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTex
   float J[4] = {0, 0, 0, 0};
   uvJacobian(uv, x, y, maxStep, J);  // no footprint where it has no neighbours: point sample
   texture.lookup(k * uv.at(x, y, 0), k * uv.at(x, y, 1), k * J[0], k * J[2], k * J[1], k * J[3], rgba);
+}
+
+Image uvFootprints(const UvMap& uv) {
+  Image out = Image::make(uv.width, uv.height, 4);
+  const float maxStep = seamStep(uv);
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      float J[4] = {0, 0, 0, 0};
+      uvJacobian(uv, x, y, maxStep, J);
+      for (int c = 0; c < 4; ++c) out.at(x, y, c) = J[c];
+    }
+  return out;
 }
 
 Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,

@@ -7,6 +7,10 @@ namespace weft {
 
 class FabricTexture;
 
+//! Each garment pixel's distance to the nearest pixel outside it (mask >= 0.5 and a valid UV map;
+//! 0 outside), what the composite's feather is measured in. 1 channel.
+Image insideDistance(const Image& mask, const UvMap& uv);
+
 //! The garment's weight in the composite: the mask feathered inside the garment over
 //! `featherPixels` (distance to the nearest non-garment pixel), times 1 - holdout where an
 //! occluder mask is given, and 0 wherever the UV map is not valid. 1 channel.
@@ -17,6 +21,10 @@ Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, 
 //! eval/UvMap's seamStep; a point sample where the map has no neighbours).
 void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture, double cmPerPixel,
                    float rgba[4]);
+
+//! Each pixel's footprint on the cloth, the map's Jacobian as placedTexture takes it (du/dx, du/dy,
+//! dv/dx, dv/dy, in the map's pixels of arc length; 0 where it has no neighbours). 4 channels.
+Image uvFootprints(const UvMap& uv);
 
 //! METHOD.md's re-texturing of one frame, in linear light: the new albedo T(g(x)) (looked up with
 //! the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame through

@@ -29,7 +29,12 @@
 #include "common/AtomicFile.h"
 #include "project/Project.h"
 #include "FoldClip.h"
+#include "ImageConversion.h"
 #include "MainWindow.h"
+#include "color/ColorConfig.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
+#include "retexture/Shading.h"
 #include "Preferences.h"
 #include "TempDir.h"
 #include "TexturePanel.h"
@@ -211,6 +216,18 @@ colorspaces:
     for (int y = 16; y < 32; ++y)
       for (int x = 24; x < 40; ++x) changed += textured.pixel(x, y) != plain.pixel(x, y);
     QVERIFY2(changed > 200, qPrintable(QString::number(changed)));
+    // The offscreen platform has no OpenGL: the layer is the CPU render itself, and the window says so.
+    QVERIFY2(window.previewBackend().startsWith("CPU ("), qPrintable(window.previewBackend()));
+    const auto colors = ColorConfig::load();
+    const std::filesystem::path result = window.fitResultFolder().toStdString();
+    RenderSettings settings;
+    settings.texture = window.texturePanel()->placement();
+    const auto shading = clipShading(*window.clip(), *colors, result / "uv", settings.shading, nullptr);
+    const ClipFrame in(*window.clip(), *colors, result / "uv", 0, true, shading->needsNormals());
+    const FabricTexture texture(settings.texture, *colors, result / "cache");
+    Image cpu = retexturedFrame(*window.clip(), *colors, in, 0, *shading, texture, settings);
+    colors->toDisplay(cpu, window.clip()->settings().colorSpace);
+    QCOMPARE(textured, ui::toQImage(cpu));
   }
 
   // Painting with the brush (B) changes the mask file; Ctrl+Z restores it, Ctrl+Shift+Z redoes.

@@ -1,0 +1,148 @@
+// The GPU preview against the CPU render (run under Xvfb with Mesa's OpenGL: ctest ui.gpu_preview).
+// On the bundled clip with its true UV maps (folds, so footprints of every shape), the shelf's
+// textures at several placements and two display transforms, the GPU frame may differ from the
+// CPU's over the garment (2 px at the matte edge left out) by at most 1/255 on average and 3/255 at
+// the 99.5th percentile.
+#include <QTest>
+
+#include <algorithm>
+#include <filesystem>
+#include <vector>
+
+#include "GpuPreview.h"
+#include "ImageConversion.h"
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
+#include "retexture/Shading.h"
+
+using namespace weft;
+namespace fs = std::filesystem;
+
+namespace {
+struct Difference {
+  double mean = 0, p995 = 0;
+  size_t pixels = 0;
+};
+
+// Over the garment at least 3 px inside its matte.
+Difference compare(const QImage& a, const QImage& b, const Image& inside) {
+  std::vector<int> d;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      if (inside.at(x, y, 0) <= 2.0f) continue;
+      const QRgb p = a.pixel(x, y), q = b.pixel(x, y);
+      d.push_back(std::abs(qRed(p) - qRed(q)));
+      d.push_back(std::abs(qGreen(p) - qGreen(q)));
+      d.push_back(std::abs(qBlue(p) - qBlue(q)));
+    }
+  Difference r;
+  if (d.empty()) return r;
+  double sum = 0;
+  for (int v : d) sum += v;
+  r.mean = sum / d.size();
+  std::sort(d.begin(), d.end());
+  r.p995 = d[std::min(d.size() - 1, size_t(0.995 * d.size()))];
+  r.pixels = d.size() / 3;
+  return r;
+}
+}  // namespace
+
+class GpuPreviewTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void matchesTheCpuRenderOverTheGarment() {
+    QString whyNot;
+    auto gpu = ui::GpuPreview::create(whyNot);
+    QVERIFY2(gpu, qPrintable("no GPU preview under Xvfb: " + whyNot));
+    qInfo("%s", qPrintable(gpu->renderer()));
+    const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
+    const fs::path uv = fs::path(WEFT_DEFAULT_CLIP) / "gt/uv";
+    test::TempDir cache;
+    // A config whose view is a matrix, beside the built-in sRGB curve.
+    writeTextAtomically(cache / "dim.ocio", R"(ocio_profile_version: 2
+roles:
+  default: sRGB
+  scene_linear: linear
+displays:
+  monitor:
+    - !<View> {name: Dim, colorspace: dim}
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: sRGB
+    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
+  - !<ColorSpace>
+    name: dim
+    from_scene_reference: !<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]}
+)");
+    const std::shared_ptr<const ColorConfig> configs[] = {ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string())};
+    struct Case {
+      const char* texture;
+      double cmPerRepeat, rotation, offset;
+      const char* wrap;
+    } cases[] = {{"checks.png", 12, 0, 0, "periodic"},
+                 {"checks.png", 5, 30, 0.3, "periodic"},
+                 {"stripes.png", 20, 75, 0.1, "clamp"},
+                 {"stripes.png", 40, -20, 0.2, "decal"}};
+    for (const auto& colors : configs) {
+      gpu->setDisplay(colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay"));
+      const auto shading = clipShading(clip, *colors, uv, "auto", nullptr);
+      for (int t : {0, 5}) {
+        const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
+        const RetextureLayers layers = retextureLayers(clip, in, t, *shading);
+        gpu->setFrame(layers);
+        for (const Case& c : cases) {
+          RenderSettings settings;
+          settings.texture.file = std::string(WEFT_TEXTURE_SHELF) + "/" + c.texture;
+          settings.texture.cmPerRepeat = c.cmPerRepeat;
+          settings.texture.rotationDegrees = c.rotation;
+          settings.texture.offsetU = c.offset;
+          settings.texture.wrap = c.wrap;
+          const FabricTexture texture(settings.texture, *colors, cache.path());
+          gpu->setTexture(texture);
+          const QImage onGpu = gpu->render(settings.featherPixels, 1.0f);
+          Image cpu = retexturedFrame(clip, *colors, in, t, *shading, texture, settings);
+          colors->toDisplay(cpu, clip.settings().colorSpace);
+          const QImage onCpu = ui::toQImage(cpu);
+          const Difference d = compare(onGpu, onCpu, layers.inside);
+          if (qEnvironmentVariableIsSet("WEFT_GPU_TEST_IMAGES"))  // to look at
+            onGpu.save(QString("%1/gpu-%2-%3-%4.png").arg(qgetenv("WEFT_GPU_TEST_IMAGES")).arg(t).arg(c.texture).arg(c.wrap));
+          const QString what = QString("%1, frame %2, %3 at %4 cm, %5 deg, %6: mean %7/255, 99.5th percentile %8/255 over %9 px")
+                                   .arg(QString::fromStdString(colors->source()))
+                                   .arg(t)
+                                   .arg(c.texture)
+                                   .arg(c.cmPerRepeat)
+                                   .arg(c.rotation)
+                                   .arg(c.wrap)
+                                   .arg(d.mean, 0, 'f', 3)
+                                   .arg(d.p995)
+                                   .arg(d.pixels);
+          qInfo("%s", qPrintable(what));
+          QVERIFY2(d.pixels > 5000, qPrintable(what));
+          QVERIFY2(d.mean <= 1.0 && d.p995 <= 3.0, qPrintable(what));
+          // Outside the garment both are the frame itself.
+          QCOMPARE(onGpu.pixel(0, 0), onCpu.pixel(0, 0));
+        }
+        // The comparison can fail: another placement is far from this one.
+        RenderSettings other;
+        other.texture.file = std::string(WEFT_TEXTURE_SHELF) + "/checks.png";
+        other.texture.cmPerRepeat = 12;
+        other.texture.rotationDegrees = 10;
+        gpu->setTexture(FabricTexture(other.texture, *colors, cache.path()));
+        other.texture.rotationDegrees = 0;
+        Image cpu = retexturedFrame(clip, *colors, in, t, *shading, FabricTexture(other.texture, *colors, cache.path()), other);
+        colors->toDisplay(cpu, clip.settings().colorSpace);
+        const Difference wrong = compare(gpu->render(other.featherPixels, 1.0f), ui::toQImage(cpu), layers.inside);
+        QVERIFY2(wrong.p995 > 20, qPrintable(QString::number(wrong.p995)));
+      }
+    }
+  }
+};
+
+QTEST_MAIN(GpuPreviewTest)
+#include "GpuPreviewTest.moc"
