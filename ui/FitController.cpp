@@ -2,6 +2,8 @@
 
 #include <QMetaObject>
 
+#include <algorithm>
+
 #include "JobRunner.h"
 #include "clip/Clip.h"
 #include "uvfit/FitJob.h"
@@ -30,7 +32,13 @@ bool FitController::start(const QString& clipFolder, const QString& assets, cons
       QMetaObject::invokeMethod(this, [this, s] { emit stepped(s.iteration, s.total, s.geo, s.prox, s.tmp); },
                                 Qt::QueuedConnection);
     };
-    runFit(Clip::open(folder, layers), settings, out, resume, sink, observer);
+    const Clip clip = Clip::open(folder, layers);
+    const FitPeek peek{previewSeconds_, [this, &clip](const Trainer& trainer) {
+                         const int frame = std::clamp(previewFrame_.load(), 0, clip.frameCount() - 1);
+                         auto map = std::make_shared<const UvMap>(trainer.uvMap(clip, frame));
+                         QMetaObject::invokeMethod(this, [this, frame, map] { emit previewed(frame, map); }, Qt::QueuedConnection);
+                       }};
+    runFit(clip, settings, out, resume, sink, observer, peek);
   });
 }
 

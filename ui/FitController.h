@@ -2,7 +2,10 @@
 
 #include <QObject>
 #include <QString>
+#include <atomic>
+#include <memory>
 
+#include "eval/UvMap.h"
 #include "uvfit/FitSettings.h"
 
 namespace weft::ui {
@@ -23,6 +26,9 @@ class FitController : public QObject {
              bool resume = false);
   void cancel();
   bool running() const;
+  //! The frame whose map the live preview shows (the viewer's), and how often it is drawn.
+  void setPreviewFrame(int frame) { previewFrame_ = frame; }
+  void setPreviewSeconds(double seconds) { previewSeconds_ = seconds; }
   //! Blocks until the running fit has ended (tests, closing the window).
   void wait();
 
@@ -30,6 +36,8 @@ class FitController : public QObject {
   void progressed(double fraction, const QString& message, const QString& eta);
   //! Losses every ten steps.
   void stepped(int iteration, double total, double geo, double prox, double tmp);
+  //! The current network's map of one frame, every few seconds while training runs.
+  void previewed(int frame, std::shared_ptr<const UvMap> map);
   //! The fit ended: finished, cancelled (with its checkpoint kept) or failed with a message.
   void finished(const QString& result);
   void cancelled(const QString& result);
@@ -38,6 +46,8 @@ class FitController : public QObject {
  private:
   JobRunner* runner_;
   QString result_;
+  std::atomic<int> previewFrame_{0};
+  double previewSeconds_ = 3;
 };
 
 }  // namespace weft::ui

@@ -185,6 +185,7 @@ void FitPanel::begin(bool resume) {
   }
   if (controller_->start(clip_, assets_, settings(), result_, resume)) {
     setRunning(true);
+    emit fitStarted();
     progress_->setFormat(tr("preparing…"));
     emit statusMessage(resume ? tr("Resuming the fit") : tr("Fitting"));
   }

@@ -39,6 +39,8 @@ class FitPanel : public QWidget {
   int chartedPoints() const;
 
  signals:
+  //! A fit started (or resumed).
+  void fitStarted();
   //! A fit finished and wrote its result folder.
   void resultReady(const QString& resultFolder);
   void statusMessage(const QString& message);

@@ -25,6 +25,7 @@
 #include "ClipViewer.h"
 #include "ExportDialog.h"
 #include "ImportDialog.h"
+#include "FitController.h"
 #include "FitPanel.h"
 #include "GpuPreview.h"
 #include "MaskEditor.h"
@@ -33,6 +34,8 @@
 #include "Timeline.h"
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
+#include "JobRunner.h"
+#include "prepare/DensePoseProxy.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "eval/UvMap.h"
@@ -83,8 +86,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   layer_->addItem(tr("Frame only"), "none");
   layer_->addItem(tr("Garment mask"), "mask");
   layer_->addItem(tr("Normals"), "normals");
+  layer_->addItem(tr("Proxy UV grid (DensePose)"), "proxy-grid");
   layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
+  layer_->addItem(tr("UV as colours (fitted map)"), "uv-colours");
+  layer_->addItem(tr("Fit quality (distortion: green none, red large)"), "fit-quality");
   layer_->addItem(tr("Re-textured"), "retextured");
+  layer_->addItem(tr("Before / after split"), "split");
   layer_->setToolTip(tr("What to blend over the frame"));
   layers->addWidget(layer_);
   layers->addWidget(new QLabel(tr("  Opacity: "), this));
@@ -94,6 +101,29 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   opacity_->setMaximumWidth(140);
   opacity_->setToolTip(tr("Opacity of the layer over the frame"));
   layers->addWidget(opacity_);
+  gridSpacing_ = new QSpinBox(this);
+  gridSpacing_->setRange(3, 200);
+  gridSpacing_->setValue(10);
+  gridSpacing_->setPrefix(tr("  Grid every "));
+  gridSpacing_->setSuffix(tr(" px"));
+  gridSpacing_->setToolTip(tr("Spacing of the UV grid's lines, in pixels of the cloth"));
+  gridAction_ = layers->addWidget(gridSpacing_);
+  split_ = new QSlider(Qt::Horizontal, this);
+  split_->setRange(0, 100);
+  split_->setValue(50);
+  split_->setMaximumWidth(140);
+  split_->setToolTip(tr("Where the split falls: the frame as it is on the left, re-textured on the right"));
+  splitAction_ = layers->addWidget(split_);
+  connect(gridSpacing_, &QSpinBox::valueChanged, this, [this] { showFrame(timeline_->frame()); });
+  connect(split_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
+  proxyRunner_ = new JobRunner(this);
+  connect(proxyRunner_, &JobRunner::finished, this, [this] {
+    statusBar()->showMessage(tr("Built the DensePose proxy"));
+    showFrame(timeline_->frame());
+  });
+  connect(proxyRunner_, &JobRunner::failed, this, [this](const QString& m) {
+    QMessageBox::warning(this, tr("Cannot build the proxy"), m);
+  });
 
   maskEditor_ = new MaskEditor(this);
   auto* paint = addToolBar(tr("Mask"));
@@ -138,6 +168,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
       maskEditor_->rebind(&*clip_);
     }
     resetPreviewShading();
+    std::error_code ignored;  // the proxy follows the masks: build it again when next shown
+    std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
     if (frame == timeline_->frame()) showFrame(frame);
   });
 
@@ -156,7 +188,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   fitDock->setWidget(fitPanel_);
   addDockWidget(Qt::RightDockWidgetArea, fitDock);
   connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
+  connect(fitPanel_, &FitPanel::fitStarted, this, [this] {
+    liveMap_.reset();
+    fitPanel_->controller()->setPreviewFrame(timeline_->frame());
+    setLayer("uv-grid");  // the live grid of the network as it trains
+  });
+  connect(fitPanel_->controller(), &FitController::previewed, this, [this](int frame, std::shared_ptr<const UvMap> map) {
+    if (!fitPanel_->controller()->running()) return;  // arrived after the end: the result is on disk
+    liveMap_ = map;
+    liveFrame_ = frame;
+    if (frame == timeline_->frame() && layer() == "uv-grid") showFrame(frame);
+  });
+  connect(timeline_, &Timeline::frameChanged, fitPanel_->controller(), &FitController::setPreviewFrame);
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
+    liveMap_.reset();
     autosave();  // after each finished job
     resetPreviewShading();
     setLayer("uv-grid");
@@ -517,41 +562,89 @@ QString MainWindow::fitResultFolder() const {
   return QString::fromStdString(resultFolder(where).string());
 }
 
+QString MainWindow::proxyFolder() const {
+  return QString::fromStdString((std::filesystem::path(fitResultFolder().toStdString()).parent_path() / "proxy").string());
+}
+
+void MainWindow::buildProxy() {
+  if (proxyRunner_->running()) return;
+  const std::string clip = clip_->folder().string(), assets = clip_->assetFolder().string();
+  const std::string out = proxyFolder().toStdString();
+  statusBar()->showMessage(tr("Building the DensePose proxy of the clip…"));
+  proxyRunner_->start([clip, assets, out](const ProgressSink& progress) {
+    const Clip c = Clip::open(clip, assets);
+    reportProgress(progress, 0.0, "building the DensePose proxy");
+    const std::vector<UvMap> maps = densePoseProxy(c);
+    writeUvMaps(std::filesystem::path(out) / "uv", c, maps);
+  });
+}
+
 void MainWindow::showFrame(int index) {
   if (!clip_ || index < 0 || index >= clip_->frameCount()) return;
   std::string layer = layer_->currentData().toString().toStdString();
+  gridAction_->setVisible(layer == "uv-grid" || layer == "proxy-grid");
+  splitAction_->setVisible(layer == "split");
   // A layer this frame lacks falls back to the bare frame, and the status bar says so.
   if ((layer == "mask" && !clip_->has(ClipLayer::Mask, index)) ||
       (layer == "normals" && !clip_->has(ClipLayer::Normals, index))) {
     statusBar()->showMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
     layer = "none";
   }
-  const std::filesystem::path uvFolder = std::filesystem::path(fitResultFolder().toStdString()) / "uv";
-  const bool fitted = std::filesystem::exists(uvFolder / frameFileName(clip_->frameNumber(index), ".exr"));
-  if ((layer == "uv-grid" || layer == "retextured") && !fitted) {
+  const std::filesystem::path result = fitResultFolder().toStdString(), uvFolder = result / "uv";
+  const std::string frameFile = frameFileName(clip_->frameNumber(index), ".exr");
+  // While a fit runs, its network's current map of this frame (drawn every few seconds).
+  const bool live = layer == "uv-grid" && liveMap_ && liveFrame_ == index && fitPanel_->controller()->running();
+  const bool fitted = live || std::filesystem::exists(uvFolder / frameFile);
+  if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" || layer == "retextured" ||
+       layer == "split") && !fitted) {
     statusBar()->showMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
     layer = "none";
   }
-  if (layer == "retextured" && texturePanel_->placement().file.empty()) {
+  if ((layer == "retextured" || layer == "split") && texturePanel_->placement().file.empty()) {
     statusBar()->showMessage(tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
+    layer = "none";
+  }
+  const std::filesystem::path proxyUv = std::filesystem::path(proxyFolder().toStdString()) / "uv";
+  if (layer == "proxy-grid" && !std::filesystem::exists(proxyUv / frameFile)) {
+    if (clip_->layerCount(ClipLayer::DensePose) < clip_->frameCount())
+      statusBar()->showMessage(tr("The proxy needs DensePose for every frame: import it with File ▸ Import"));
+    else
+      buildProxy();
     layer = "none";
   }
   try {
     if (layer == "retextured") {
-      viewer_->setImage(retexturedPreview(index));
+      viewer_->setImage(retexturedPreview(index, opacity_->value() / 100.0f));
       return;
     }
-    const UvMap map = layer == "uv-grid" ? readUvMap(uvFolder, *clip_, index) : UvMap();
-    Image frame = previewFrame(*clip_, *colors_, index, layer, opacity_->value() / 100.0f, layer == "uv-grid" ? &map : nullptr);
+    const UvMap map = live                                          ? *liveMap_
+                      : layer == "uv-grid" || layer == "uv-colours" ? readUvMap(uvFolder, *clip_, index)
+                      : layer == "proxy-grid"                     ? readUvMap(proxyUv, *clip_, index)
+                                                                  : UvMap();
+    const Image quality = layer == "fit-quality" ? readImage(result / "quality" / frameFile) : Image();
+    const PreviewMaps maps{map.pixels.empty() ? nullptr : &map, quality.pixels.empty() ? nullptr : &quality,
+                           float(gridSpacing_->value())};
+    const std::string drawn = layer == "proxy-grid" ? "uv-grid" : layer == "split" ? "none" : layer;
+    Image frame = previewFrame(*clip_, *colors_, index, drawn, opacity_->value() / 100.0f, maps);
     colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
-    viewer_->setImage(toQImage(frame));
+    QImage shown = toQImage(frame);
+    if (layer == "split") {
+      // Before on the left of the line, after on its right.
+      const QImage after = retexturedPreview(index, 1.0f);
+      const int at = shown.width() * split_->value() / 100;
+      for (int y = 0; y < shown.height(); ++y)
+        for (int x = at; x < shown.width(); ++x) shown.setPixel(x, y, after.pixel(x, y));
+      for (int y = 0; y < shown.height(); ++y) shown.setPixel(std::min(at, shown.width() - 1), y, qRgb(255, 255, 255));
+    }
+    viewer_->setImage(shown);
+    if (live) statusBar()->showMessage(tr("Live UV grid of the network as it trains (frame %1)").arg(index));
   } catch (const Error& e) {
     timeline_->stop();
     statusBar()->showMessage(QString::fromStdString(e.what()));
   }
 }
 
-QImage MainWindow::retexturedPreview(int index) {
+QImage MainWindow::retexturedPreview(int index, float opacity) {
   const std::filesystem::path result = fitResultFolder().toStdString();
   RenderSettings settings;
   settings.texture = texturePanel_->placement();
@@ -563,7 +656,7 @@ QImage MainWindow::retexturedPreview(int index) {
     previewTexture_ = std::make_unique<FabricTexture>(settings.texture, *colors_, result / "cache");
     gpuTextureStale_ = true;
   }
-  const float a = opacity_->value() / 100.0f;
+  const float a = opacity;
   if (gpu_) {
     try {
       if (gpuTextureStale_) gpu_->setTexture(*previewTexture_);

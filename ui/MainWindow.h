@@ -70,8 +70,9 @@ class MainWindow : public QMainWindow {
   ExportDialog* openExportDialog();
   //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.
   void setMaskTool(const QString& tool);
-  //! Chooses the layer blended over the frame: "none", "mask", "normals", "uv-grid" or
-  //! "retextured" (the CPU render of the frame with the texture panel's texture).
+  //! Chooses the layer blended over the frame: "none", "mask", "normals", "proxy-grid", "uv-grid",
+  //! "uv-colours", "fit-quality", "retextured" (the render of the frame with the texture panel's
+  //! texture) or "split" (before on the left, after on the right).
   void setLayer(const QString& layer);
   QString layer() const;
   //! Applies and keeps preferences (the OCIO config, display and view the viewer uses, the
@@ -80,6 +81,8 @@ class MainWindow : public QMainWindow {
   //! What draws the re-textured layer: "GPU: OpenGL ..." or "CPU (why there is no GPU preview)".
   QString previewBackend() const { return previewBackend_; }
   const Preferences& preferences() const { return preferences_; }
+  //! Where the proxy's UV maps go, beside the fit result (RESULT/../proxy).
+  QString proxyFolder() const;
   //! Where the open clip's fit goes: the project's result folder (by default CLIP/results/fit).
   QString fitResultFolder() const;
 
@@ -90,7 +93,8 @@ class MainWindow : public QMainWindow {
   void rememberRecent(const QString& folder);
   //! The re-textured frame as the viewer shows it: drawn by the GPU preview where there is one,
   //! else by the render job's own per-frame function.
-  QImage retexturedPreview(int index);
+  QImage retexturedPreview(int index, float opacity);
+  void buildProxy();
   void resetPreviewShading();
   void resetPreviewTexture();
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
@@ -104,6 +108,11 @@ class MainWindow : public QMainWindow {
   Timeline* timeline_;
   QComboBox* layer_;
   QSlider* opacity_;
+  QSpinBox* gridSpacing_ = nullptr;
+  QAction* gridAction_ = nullptr;
+  QSlider* split_ = nullptr;
+  QAction* splitAction_ = nullptr;
+  class JobRunner* proxyRunner_ = nullptr;
   QPlainTextEdit* report_;
   FitPanel* fitPanel_;
   TexturePanel* texturePanel_;
@@ -117,6 +126,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<GpuPreview> gpu_;
   QString previewBackend_;
   class QLabel* backendLabel_ = nullptr;
+  std::shared_ptr<const UvMap> liveMap_;  // the training network's map of liveFrame_
+  int liveFrame_ = -1;
   int gpuFrame_ = -1;             // the frame whose layers the GPU preview holds
   bool gpuTextureStale_ = true;
   QMenu* recentMenu_ = nullptr;

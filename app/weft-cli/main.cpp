@@ -46,9 +46,10 @@ commands:
                             inconsistent (exit status 1 when there are problems)
   preview CLIP --out OUT    the frames with a layer blended over them, to a video (.mp4, .mkv
                             H.264, .mov ProRes, .avi) or an image sequence (out/frame.####.png)
-      --layer mask|normals|uv-grid|none   layer to blend (default mask)
-      --uv RESULT                 for uv-grid: a fit or baseline result (its uv/ folder)
+      --layer mask|normals|uv-grid|uv-colours|fit-quality|none   layer to blend (default mask)
+      --uv RESULT                 for the UV layers: a fit or baseline result (its uv/ and quality/)
       --opacity A                 of the layer, 0-1 (default 0.5)
+      --grid N                    uv-grid: lines every N pixels of the map (default 10)
       --frames A-B                frame indices to write (default all)
       --start N                   number of the first file of a sequence (default 1001)
   synth --preset NAME --out CLIP
@@ -337,7 +338,7 @@ int runExport(const cli::Arguments& args) {
 }
 
 int runPreview(const cli::Arguments& args) {
-  args.requireKnown({"ocio", "out", "layer", "uv", "opacity", "frames", "start"});
+  args.requireKnown({"ocio", "out", "layer", "uv", "opacity", "grid", "frames", "start"});
   const Clip clip = Clip::open(requireClip(args, "preview"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   PreviewSettings settings;
@@ -346,6 +347,7 @@ int runPreview(const cli::Arguments& args) {
   settings.layer = args.value("layer", settings.layer);
   if (const auto result = args.value("uv")) settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
   settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));
+  settings.gridSpacing = static_cast<float>(args.number("grid", settings.gridSpacing));
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
   frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;

@@ -9,6 +9,9 @@
 #include "common/Error.h"
 #include "eval/UvMap.h"
 #include "io/FrameWriter.h"
+#include "io/ImageIO.h"
+
+namespace fs = std::filesystem;
 
 namespace weft {
 
@@ -17,13 +20,16 @@ namespace {
 // A magenta that stands out against skin, cloth and backgrounds alike.
 constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
 constexpr float kGridColour[3] = {0.9f, 0.85f, 0.05f};
-constexpr float kGridSpacing = 10;  // grid lines every 10 typical UV steps (about 10 pixels)
+void checkMap(const Image& map, int channels, const Image& linear, const char* what) {
+  if (map.width != linear.width || map.height != linear.height || map.channels < channels)
+    throw Error(std::string("the ") + what + " to draw is " + std::to_string(map.width) + "x" + std::to_string(map.height) +
+                " with " + std::to_string(map.channels) + " channels; the frame is " + std::to_string(linear.width) +
+                "x" + std::to_string(linear.height) + " (needs " + std::to_string(channels) + " channels)");
+}
 
-void drawGrid(const Image& uv, float opacity, Image& linear) {
-  if (uv.width != linear.width || uv.height != linear.height || uv.channels < 4)
-    throw Error("the UV map to draw is " + std::to_string(uv.width) + "x" + std::to_string(uv.height) +
-                " with " + std::to_string(uv.channels) + " channels; the frame is " +
-                std::to_string(linear.width) + "x" + std::to_string(linear.height) + " (needs 4 channels)");
+void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) {
+  checkMap(uv, 4, linear, "UV map");
+  const float kGridSpacing = std::max(2.0f, gridSpacing);
   const float spacing = kGridSpacing * std::max(1e-6f, typicalUvStep(uv));
   for (int y = 0; y < linear.height; ++y)
     for (int x = 0; x < linear.width; ++x) {
@@ -40,7 +46,39 @@ void drawGrid(const Image& uv, float opacity, Image& linear) {
     }
 }
 
-void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity, const Image* uv, Image& linear) {
+// u and v over the frame's range as red and green (squared, so they read linearly on screen).
+void drawUvColours(const Image& uv, float a, Image& linear) {
+  checkMap(uv, 4, linear, "UV map");
+  float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x)
+      if (uv.at(x, y, 3) > 0.5f)
+        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], uv.at(x, y, c)), hi[c] = std::max(hi[c], uv.at(x, y, c));
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      if (uv.at(x, y, 3) <= 0.5f) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float v = c < 2 ? (uv.at(x, y, c) - lo[c]) / std::max(1e-6f, hi[c] - lo[c]) : 0.1f;
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * v * v;
+      }
+    }
+}
+
+// Green (no distortion) through yellow to red (a residual of 1 or more).
+void drawQuality(const Image& quality, float a, Image& linear) {
+  checkMap(quality, 1, linear, "quality map");
+  for (int y = 0; y < quality.height; ++y)
+    for (int x = 0; x < quality.width; ++x) {
+      const float q = quality.at(x, y, 0);
+      if (!(q > 0)) continue;  // outside the garment
+      const float t = std::min(1.0f, q);
+      const float colour[3] = {std::min(1.0f, 2 * t), std::min(1.0f, 2 * (1 - t)), 0.05f};
+      for (int c = 0; c < 3; ++c) linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour[c] * colour[c];
+    }
+}
+
+void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity, const PreviewMaps& maps,
+                Image& linear) {
   const float a = std::clamp(opacity, 0.0f, 1.0f);
   if (layer == "mask") {
     const Image mask = clip.mask(i);
@@ -62,23 +100,32 @@ void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity
           linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
         }
       }
-  } else if (layer == "uv-grid") {
-    if (!uv) throw Error("the uv-grid layer needs a UV map (a fit result's uv/ folder)");
-    drawGrid(*uv, opacity, linear);
+  } else if (layer == "uv-grid" || layer == "uv-colours") {
+    if (!maps.uv) throw Error("the " + layer + " layer needs a UV map (a fit result's uv/ folder)");
+    if (layer == "uv-grid") drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
+    else drawUvColours(*maps.uv, a, linear);
+  } else if (layer == "fit-quality") {
+    if (!maps.quality) throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
+    drawQuality(*maps.quality, a, linear);
   } else if (layer != "none") {
-    throw Error("preview layer '" + layer + "' is unknown (use mask, normals, uv-grid or none)");
+    throw Error("preview layer '" + layer + "' is unknown (use mask, normals, uv-grid, uv-colours, fit-quality or none)");
   }
 }
 
 }  // namespace
 
+const std::vector<std::string>& previewLayers() {
+  static const std::vector<std::string> layers{"none", "mask", "normals", "uv-grid", "uv-colours", "fit-quality"};
+  return layers;
+}
+
 Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
-                   float opacity, const Image* uv) {
+                   float opacity, const PreviewMaps& maps) {
   Image frame = clip.frame(i);
   if (layer == "none") return frame;
   const std::string space = clip.settings().colorSpace;
   colors.convert(frame, space, colors.linearSpace());
-  blendLayer(clip, i, layer, opacity, uv, frame);
+  blendLayer(clip, i, layer, opacity, maps, frame);
   colors.convert(frame, colors.linearSpace(), space);
   return frame;
 }
@@ -86,11 +133,9 @@ Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std
 void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettings& settings,
                 const ProgressSink& progress) {
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
-  std::vector<UvMap> maps;
-  if (settings.layer == "uv-grid") {
-    if (settings.uvFolder.empty()) throw Error("the uv-grid layer needs a fit result (--uv RESULT)");
-    maps = readUvMaps(settings.uvFolder, clip);
-  }
+  const bool needsUv = settings.layer == "uv-grid" || settings.layer == "uv-colours" || settings.layer == "fit-quality";
+  if (needsUv && settings.uvFolder.empty()) throw Error("the " + settings.layer + " layer needs a fit result (--uv RESULT)");
+  const fs::path qualityFolder = fs::path(settings.uvFolder).parent_path() / "quality";
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart);
   const int total = last - settings.firstFrame + 1;
@@ -98,7 +143,13 @@ void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettin
     const int done = i - settings.firstFrame;
     reportProgress(progress, static_cast<double>(done) / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    writer.write(previewFrame(clip, colors, i, settings.layer, settings.opacity, maps.empty() ? nullptr : &maps[i]));
+    // One frame's maps at a time, so memory does not grow with the clip.
+    const UvMap uv = needsUv && settings.layer != "fit-quality" ? readUvMap(settings.uvFolder, clip, i) : UvMap();
+    const Image quality = settings.layer == "fit-quality"
+                              ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
+                              : Image();
+    PreviewMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality, settings.gridSpacing};
+    writer.write(previewFrame(clip, colors, i, settings.layer, settings.opacity, maps));
   }
   writer.close();
   reportProgress(progress, 1.0, "wrote " + settings.output);

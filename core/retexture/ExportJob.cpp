@@ -105,7 +105,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
         }
       writers["matte"]->write(matte);
     }
-    if (wants(settings, "grid")) writers["grid"]->write(previewFrame(clip, colors, t, "uv-grid", kGridOpacity, &map));
+    if (wants(settings, "grid")) writers["grid"]->write(previewFrame(clip, colors, t, "uv-grid", kGridOpacity, PreviewMaps{&map}));
   }
   for (auto& [pass, w] : writers) w->close();
   reportProgress(progress, 1.0, "wrote " + out.string());

@@ -55,7 +55,7 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
 }  // namespace
 
 void runFit(const Clip& clip, const FitSettings& settings, const fs::path& result, bool resume,
-            const ProgressSink& progress, const FitObserver& observer) {
+            const ProgressSink& progress, const FitObserver& observer, const FitPeek& peek) {
   settings.validate();  // before the minutes of preparation
   const auto start = std::chrono::steady_clock::now();
   auto phase = [&](double from, double to) -> ProgressSink {
@@ -68,7 +68,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   const PrepareReport prep = prepared.report;
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
-  trainer.run(checkpoint, phase(0.05, 0.95), observer);
+  trainer.run(checkpoint, phase(0.05, 0.95), observer, peek);
 
   reportProgress(progress, 0.95, "writing the UV maps");
   const std::vector<UvMap> maps = trainer.uvMaps(clip);

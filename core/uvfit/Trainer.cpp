@@ -250,12 +250,18 @@ FitStep Trainer::step() {
   return result;
 }
 
-void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, const FitObserver& observer) {
+void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, const FitObserver& observer,
+                  const FitPeek& peek) {
   State& s = *state_;
   const int first = s.iteration;
   const double start = secondsNow();
+  double lastPeek = start;
   while (!done()) {
     const FitStep r = step();
+    if (peek.look && secondsNow() - lastPeek >= peek.seconds) {
+      peek.look(*this);
+      lastPeek = secondsNow();
+    }
     if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty()) saveCheckpoint(checkpoint);
     if (s.iteration % 10 == 0 || done()) {
       if (observer) observer(r);
@@ -342,41 +348,43 @@ void Trainer::loadCheckpoint(const fs::path& path) {
 }
 
 std::vector<UvMap> Trainer::uvMaps(const Clip& clip) const {
+  std::vector<UvMap> maps;
+  for (int t = 0; t < clip.frameCount(); ++t) maps.push_back(uvMap(clip, t));
+  return maps;
+}
+
+UvMap Trainer::uvMap(const Clip& clip, int t) const {
   const State& s = *state_;
   torch::NoGradGuard guard;
   const CropTransform& crop = s.prepared.crop;
-  std::vector<UvMap> maps;
-  for (int t = 0; t < clip.frameCount(); ++t) {
-    const Image mask = clip.mask(t);
-    std::vector<float> pos;
-    std::vector<int> where;
-    for (int y = 0; y < mask.height; ++y)
-      for (int x = 0; x < mask.width; ++x) {
-        if (mask.at(x, y) < 0.5f) continue;
-        pos.push_back(static_cast<float>(((x + 0.5) - crop.x0) * crop.scale / s.halfSize - 1));
-        pos.push_back(static_cast<float>(((y + 0.5) - crop.y0) * crop.scale / s.halfSize - 1));
-        where.push_back(y * mask.width + x);
-      }
-    UvMap map = Image::make(mask.width, mask.height, 4);
-    const int64_t n = static_cast<int64_t>(where.size());
-    if (n > 0) {
-      auto& net = const_cast<uvfit::UvNetwork&>(s.net);
-      const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
-      const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
-      std::vector<torch::Tensor> parts;
-      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
-      const auto uv = torch::cat(parts).to(torch::kCPU).contiguous();
-      const float* g = uv.data_ptr<float>();
-      for (int64_t i = 0; i < n; ++i) {
-        // Normalised -> working pixels -> full-resolution pixels of arc length.
-        map.pixels[4 * where[i]] = static_cast<float>((g[2 * i] * s.halfSize + s.prepared.proxyCentreX) / crop.scale);
-        map.pixels[4 * where[i] + 1] = static_cast<float>((g[2 * i + 1] * s.halfSize + s.prepared.proxyCentreY) / crop.scale);
-        map.pixels[4 * where[i] + 3] = 1;
-      }
+  const Image mask = clip.mask(t);
+  std::vector<float> pos;
+  std::vector<int> where;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      pos.push_back(static_cast<float>(((x + 0.5) - crop.x0) * crop.scale / s.halfSize - 1));
+      pos.push_back(static_cast<float>(((y + 0.5) - crop.y0) * crop.scale / s.halfSize - 1));
+      where.push_back(y * mask.width + x);
     }
-    maps.push_back(std::move(map));
+  UvMap map = Image::make(mask.width, mask.height, 4);
+  const int64_t n = static_cast<int64_t>(where.size());
+  if (n > 0) {
+    auto& net = const_cast<uvfit::UvNetwork&>(s.net);
+    const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
+    const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
+    std::vector<torch::Tensor> parts;
+    for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
+    const auto uv = torch::cat(parts).to(torch::kCPU).contiguous();
+    const float* g = uv.data_ptr<float>();
+    for (int64_t i = 0; i < n; ++i) {
+      // Normalised -> working pixels -> full-resolution pixels of arc length.
+      map.pixels[4 * where[i]] = static_cast<float>((g[2 * i] * s.halfSize + s.prepared.proxyCentreX) / crop.scale);
+      map.pixels[4 * where[i] + 1] = static_cast<float>((g[2 * i + 1] * s.halfSize + s.prepared.proxyCentreY) / crop.scale);
+      map.pixels[4 * where[i] + 3] = 1;
+    }
   }
-  return maps;
+  return map;
 }
 
 }  // namespace weft

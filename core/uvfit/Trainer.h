@@ -24,6 +24,15 @@ struct FitStep {
 //! Sees every tenth step's losses as training runs (the GUI's loss chart).
 using FitObserver = std::function<void(const FitStep&)>;
 
+class Trainer;
+
+//! A look at the network while it trains (the GUI's live UV grid): `look` is called on the
+//! training thread between steps, at most every `seconds`.
+struct FitPeek {
+  double seconds = 3;
+  std::function<void(const Trainer&)> look;
+};
+
 //! The core training job: owns the network, the optimiser and the prepared clip, runs steps,
 //! reports, checkpoints and resumes. The GUI drives this same object from a worker thread; the
 //! CLI from its main thread. No LibTorch type appears here, so the UI need not include it.
@@ -47,7 +56,8 @@ class Trainer {
   //! Runs to the end, reporting to the sink (fraction, losses, pixels/s, ETA) and writing a
   //! checkpoint every settings().checkpointEvery steps and when asked to stop (then rethrows
   //! Cancelled). The best state by the training loss is restored at the end.
-  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress, const FitObserver& observer = {});
+  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress, const FitObserver& observer = {},
+           const FitPeek& peek = {});
 
   //! Writes model, optimiser, step count, random-number state and trace, atomically.
   void saveCheckpoint(const std::filesystem::path& path) const;
@@ -58,6 +68,8 @@ class Trainer {
   //! The UV maps of every frame at the clip's full resolution, queried from the network at
   //! full-resolution pixel centres (not upsampled), in full-resolution pixels of arc length.
   std::vector<UvMap> uvMaps(const Clip& clip) const;
+  //! Frame t's map, as uvMaps gives it.
+  UvMap uvMap(const Clip& clip, int t) const;
 
  private:
   struct State;

@@ -99,6 +99,42 @@ class MainWindowTest : public QObject {
     QVERIFY(!window.clip());
   }
 
+  // After a fit every layer draws: the proxy is built in the background on first use, and the
+  // split shows the frame on the left of the line and the re-textured frame on its right.
+  void everyLayerDrawsAfterAFit() {
+    test::writeFoldClip(dir_.path() / "layers", {});
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(QString::fromStdString((dir_.path() / "layers").string())), QString());
+    const QImage plain = window.viewer()->image();
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 30;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/checks.png");
+    const QImage retextured = window.viewer()->image();
+    auto garmentPixelsChanged = [&] {
+      int changed = 0;
+      const QImage now = window.viewer()->image();
+      for (int y = 0; y < now.height(); ++y)
+        for (int x = 0; x < now.width(); ++x) changed += now.pixel(x, y) != plain.pixel(x, y);
+      return changed;
+    };
+    for (const char* layer : {"mask", "normals", "uv-grid", "uv-colours", "fit-quality"}) {
+      window.setLayer(layer);
+      QVERIFY2(garmentPixelsChanged() > 100, layer);
+    }
+    window.setLayer("proxy-grid");
+    const std::filesystem::path proxy = window.proxyFolder().toStdString();
+    QTRY_VERIFY_WITH_TIMEOUT(std::filesystem::exists(proxy / "uv/000000.exr"), 20000);
+    QTRY_VERIFY(garmentPixelsChanged() > 100);
+    window.setLayer("split");
+    const QImage split = window.viewer()->image();
+    const int line = split.width() / 2;
+    for (int y = 0; y < split.height(); ++y) {
+      QCOMPARE(split.pixel(line - 3, y), plain.pixel(line - 3, y));
+      QCOMPARE(split.pixel(line + 3, y), retextured.pixel(line + 3, y));
+    }
+  }
+
   // The OCIO config, display and view are preferences: kept in QSettings and used by the viewer;
   // a config that cannot be read is refused and changes nothing.
   void preferencesChooseTheViewersColourTransform() {
@@ -178,10 +214,18 @@ colorspaces:
     QSignalSpy progressed(panel->controller(), &ui::FitController::progressed);
     QSignalSpy cancelled(panel->controller(), &ui::FitController::cancelled);
     QSignalSpy finished(panel->controller(), &ui::FitController::finished);
+    QSignalSpy previewed(panel->controller(), &ui::FitController::previewed);
+    panel->controller()->setPreviewSeconds(0.2);
+    const QImage plain = window.viewer()->image();
     panel->startButton()->click();
     QVERIFY(panel->cancelButton()->isEnabled());
     QTRY_VERIFY_WITH_TIMEOUT(panel->chartedPoints() >= 8, 60000);  // two loss reports charted
     QVERIFY(progressed.count() > 0);
+    // The viewer draws the network's current grid while it trains, before any result exists.
+    QTRY_VERIFY_WITH_TIMEOUT(previewed.count() >= 1, 30000);
+    QCOMPARE(window.layer(), QString("uv-grid"));
+    QVERIFY(!QFileInfo::exists(QDir(window.fitResultFolder()).filePath("uv")));
+    QTRY_VERIFY(window.viewer()->image() != plain);
     panel->cancelButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 1, 30000);
     QVERIFY(panel->resumeButton()->isEnabled());

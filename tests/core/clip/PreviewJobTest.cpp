@@ -7,6 +7,7 @@
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
+#include "eval/UvMap.h"
 #include "io/ImageIO.h"
 #include "io/VideoReader.h"
 
@@ -63,4 +64,49 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
   settings.layer = "mask";
   settings.lastFrame = 7;
   EXPECT_THROW(runPreview(clip, *ColorConfig::builtIn(), settings, nullptr), Error);
+}
+
+// UV as colours runs red along u and green along v over the garment; the quality map turns a
+// large residual red and none green; pixels without a map keep the frame.
+TEST(PreviewJob, UvColoursAndFitQualityColourTheGarmentByTheirMaps) {
+  test::TempDir dir;
+  test::writeFoldClip(dir / "clip", {});
+  const Clip clip = Clip::open(dir / "clip");
+  const auto colors = ColorConfig::builtIn();
+  const std::vector<UvMap> maps = identityUvMaps(clip);
+  const Image& uv = maps[0];
+  const Image plain = previewFrame(clip, *colors, 0, "none", 1.0f);
+  const Image colours = previewFrame(clip, *colors, 0, "uv-colours", 1.0f, PreviewMaps{&uv});
+  // The garment's widest row, its ends.
+  int left = -1, right = -1, y0 = -1;
+  for (int y = 0; y < uv.height; ++y) {
+    int first = -1, last = -1;
+    for (int x = 0; x < uv.width; ++x)
+      if (uv.at(x, y, 3) > 0.5f) {
+        if (first < 0) first = x;
+        last = x;
+      }
+    if (first >= 0 && last - first > right - left) left = first, right = last, y0 = y;
+  }
+  ASSERT_GE(y0, 0);
+  EXPECT_GT(colours.at(right, y0, 0), colours.at(left, y0, 0) + 0.3f);  // red grows with u
+  Image quality = Image::make(uv.width, uv.height, 2);
+  quality.at(left, y0, 0) = 2.0f;    // far from isometric: red
+  quality.at(right, y0, 0) = 0.01f;  // nearly isometric: green
+  const Image shown = previewFrame(clip, *colors, 0, "fit-quality", 1.0f, PreviewMaps{nullptr, &quality});
+  EXPECT_GT(shown.at(left, y0, 0), 0.9f);
+  EXPECT_LT(shown.at(left, y0, 1), 0.1f);
+  EXPECT_GT(shown.at(right, y0, 1), 0.9f);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(shown.at(0, 0, c), plain.at(0, 0, c));
+  EXPECT_THROW(previewFrame(clip, *colors, 0, "fit-quality", 1.0f), Error);
+  // A wider grid draws fewer line pixels.
+  int fine = 0, coarse = 0;
+  const Image a = previewFrame(clip, *colors, 0, "uv-grid", 1.0f, PreviewMaps{&uv, nullptr, 4});
+  const Image b = previewFrame(clip, *colors, 0, "uv-grid", 1.0f, PreviewMaps{&uv, nullptr, 16});
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      fine += std::abs(a.at(x, y, 2) - plain.at(x, y, 2)) > 0.02f;
+      coarse += std::abs(b.at(x, y, 2) - plain.at(x, y, 2)) > 0.02f;
+    }
+  EXPECT_GT(fine, coarse * 2) << fine << " " << coarse;
 }
