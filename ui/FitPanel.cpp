@@ -2,6 +2,9 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFile>
 #include <QComboBox>
 #include <QDir>
 #include <QFileInfo>
@@ -47,13 +50,66 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   steps_->setSingleStep(100);
   steps_->setValue(FitSettings::named("default").iterations);
   steps_->setToolTip(tr("Training steps"));
-  connect(preset_, &QComboBox::currentIndexChanged, this,
-          [this] { steps_->setValue(FitSettings::named(preset_->currentData().toString().toStdString()).iterations); });
+  connect(preset_, &QComboBox::currentIndexChanged, this, [this] {
+    const FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
+    steps_->setValue(s.iterations);
+    showAdvanced(s);
+  });
+
+  steps_->setObjectName("steps");
+  // Advanced: the settings worth changing by hand; a preset fills them in.
+  advanced_ = new QWidget(this);
+  auto* advancedForm = new QFormLayout(advanced_);
+  advancedForm->setContentsMargins(0, 0, 0, 0);
+  auto spin = [this](int lo, int hi, int step, const QString& tip) {
+    auto* box = new QSpinBox(advanced_);
+    box->setRange(lo, hi);
+    box->setSingleStep(step);
+    box->setToolTip(tip);
+    return box;
+  };
+  auto real = [this](double lo, double hi, int decimals, const QString& tip) {
+    auto* box = new QDoubleSpinBox(advanced_);
+    box->setRange(lo, hi);
+    box->setDecimals(decimals);
+    box->setToolTip(tip);
+    return box;
+  };
+  workingSize_ = spin(64, 1024, 32, tr("Side of the square grid the garment is fitted on (the paper's 256)"));
+  batch_ = spin(64, 65536, 256, tr("Pixels sampled per training step"));
+  learningRate_ = real(1e-6, 1.0, 6, tr("Adam's learning rate"));
+  learningRate_->setSingleStep(1e-4);
+  weightProx_ = real(0, 100, 3, tr("Weight of L_prox: how closely the map keeps to the proxy"));
+  weightTmp_ = real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
+  batch_->setObjectName("batch");
+  weightTmp_->setObjectName("weightTmp");
+  layers_ = spin(1, 16, 1, tr("Hidden layers of the network"));
+  width_ = spin(16, 1024, 16, tr("Neurons per hidden layer"));
+  seed_ = spin(0, 1000000, 1, tr("Random seed (the same seed and settings give the same fit)"));
+  device_ = new QComboBox(advanced_);
+  for (const char* d : {"cpu", "auto", "cuda"}) device_->addItem(d, d);
+  device_->setToolTip(tr("Where the network trains: cpu, or cuda where LibTorch was built with it (auto picks)"));
+  advancedForm->addRow(tr("Working size:"), workingSize_);
+  advancedForm->addRow(tr("Pixels per step:"), batch_);
+  advancedForm->addRow(tr("Learning rate:"), learningRate_);
+  advancedForm->addRow(tr("Proxy weight:"), weightProx_);
+  advancedForm->addRow(tr("Temporal weight:"), weightTmp_);
+  advancedForm->addRow(tr("Layers × width:"), layers_);
+  advancedForm->addRow(QString(), width_);
+  advancedForm->addRow(tr("Seed:"), seed_);
+  advancedForm->addRow(tr("Device:"), device_);
+  advanced_->setVisible(false);
+  auto* showAdvancedBox = new QCheckBox(tr("Advanced settings"), this);
+  showAdvancedBox->setToolTip(tr("Show the network, loss and sampling settings the preset chose"));
+  connect(showAdvancedBox, &QCheckBox::toggled, advanced_, &QWidget::setVisible);
+  showAdvanced(FitSettings::named("default"));
 
   start_ = new QPushButton(tr("Start"), this);
   start_->setToolTip(tr("Fit the garment's UV map from scratch"));
+  pause_ = new QPushButton(tr("Pause"), this);
+  pause_->setToolTip(tr("Stop the fit and keep a checkpoint: Resume continues from it"));
   cancel_ = new QPushButton(tr("Cancel"), this);
-  cancel_->setToolTip(tr("Stop the fit; it keeps a checkpoint to resume from"));
+  cancel_->setToolTip(tr("Stop the fit and discard its checkpoint (the last finished result stays)"));
   resume_ = new QPushButton(tr("Resume"), this);
   resume_->setToolTip(tr("Continue the stopped fit from its checkpoint"));
   progress_ = new QProgressBar(this);
@@ -97,10 +153,13 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   form->addRow(tr("Steps:"), steps_);
   auto* buttons = new QHBoxLayout();
   buttons->addWidget(start_);
-  buttons->addWidget(cancel_);
+  buttons->addWidget(pause_);
   buttons->addWidget(resume_);
+  buttons->addWidget(cancel_);
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(form);
+  layout->addWidget(showAdvancedBox);
+  layout->addWidget(advanced_);
   layout->addLayout(buttons);
   layout->addWidget(progress_);
   layout->addWidget(status_);
@@ -108,7 +167,14 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
 
   connect(start_, &QPushButton::clicked, this, [this] { begin(false); });
   connect(resume_, &QPushButton::clicked, this, [this] { begin(true); });
-  connect(cancel_, &QPushButton::clicked, controller_, &FitController::cancel);
+  connect(pause_, &QPushButton::clicked, this, [this] {
+    discardOnStop_ = false;
+    controller_->cancel();
+  });
+  connect(cancel_, &QPushButton::clicked, this, [this] {
+    discardOnStop_ = true;
+    controller_->cancel();
+  });
   connect(controller_, &FitController::progressed, this, [this](double f, const QString& message, const QString& eta) {
     progress_->setValue(static_cast<int>(f * 1000));
     progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
@@ -132,10 +198,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     emit resultReady(result);
   });
   connect(controller_, &FitController::cancelled, this, [this] {
+    if (discardOnStop_) QFile::remove(QDir(result_).filePath("checkpoint.pt"));
     setRunning(false);
-    progress_->setFormat(tr("stopped at %p% — Resume continues"));
-    status_->setText(tr("Stopped; the checkpoint is kept."));
-    emit statusMessage(tr("Fit stopped"));
+    progress_->setFormat(discardOnStop_ ? tr("cancelled") : tr("paused at %p% — Resume continues"));
+    status_->setText(discardOnStop_ ? tr("Cancelled; its checkpoint was discarded.") : tr("Paused; the checkpoint is kept."));
+    emit statusMessage(discardOnStop_ ? tr("Fit cancelled") : tr("Fit paused"));
   });
   connect(controller_, &FitController::failed, this, [this](const QString& message) {
     setRunning(false);
@@ -161,6 +228,15 @@ FitSettings FitPanel::settings() const {
   const std::string preset = preset_->currentData().toString().toStdString();
   FitSettings s = base_.preset == preset ? base_ : FitSettings::named(preset);
   s.iterations = steps_->value();
+  s.workingSize = workingSize_->value();
+  s.batch = batch_->value();
+  s.learningRate = learningRate_->value();
+  s.weightProx = weightProx_->value();
+  s.weightTmp = weightTmp_->value();
+  s.layers = layers_->value();
+  s.width = width_->value();
+  s.seed = unsigned(seed_->value());
+  s.device = device_->currentData().toString().toStdString();
   return s;
 }
 
@@ -169,6 +245,21 @@ void FitPanel::setSettings(const FitSettings& settings) {
   if (index >= 0) preset_->setCurrentIndex(index);
   base_ = settings;
   steps_->setValue(settings.iterations);
+  showAdvanced(settings);
+}
+
+void FitPanel::showAdvanced(const FitSettings& s) {
+  workingSize_->setValue(s.workingSize);
+  batch_->setValue(s.batch);
+  learningRate_->setValue(s.learningRate);
+  weightProx_->setValue(s.weightProx);
+  weightTmp_->setValue(s.weightTmp);
+  layers_->setValue(s.layers);
+  width_->setValue(s.width);
+  seed_->setValue(int(s.seed));
+  const int device = device_->findData(QString::fromStdString(s.device));
+  if (device < 0) device_->addItem(QString::fromStdString(s.device), QString::fromStdString(s.device));
+  device_->setCurrentIndex(device_->findData(QString::fromStdString(s.device)));
 }
 
 int FitPanel::chartedPoints() const {
@@ -196,9 +287,11 @@ void FitPanel::setRunning(bool running) {
   const bool checkpoint = haveClip && QFileInfo::exists(QDir(result_).filePath("checkpoint.pt"));
   start_->setEnabled(haveClip && !running);
   resume_->setEnabled(haveClip && !running && checkpoint);
+  pause_->setEnabled(running);
   cancel_->setEnabled(running);
   preset_->setEnabled(!running);
   steps_->setEnabled(!running);
+  advanced_->setEnabled(!running);
 }
 
 }  // namespace weft::ui

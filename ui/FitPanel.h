@@ -9,6 +9,7 @@ class QLabel;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QDoubleSpinBox;
 class QLineSeries;
 class QChartView;
 class QValueAxis;
@@ -17,8 +18,9 @@ namespace weft::ui {
 
 class FitController;
 
-//! The Fit panel: a quality preset and the number of steps, Start / Cancel / Resume, a progress
-//! bar with the time left, and a live chart of the losses. The work runs in a FitController.
+//! The Fit panel: a quality preset and the number of steps, advanced settings (the FitSettings
+//! an artist may want to change), Start / Pause / Resume / Cancel, a progress bar with the time
+//! left, and a live chart of the losses. The work runs in a FitController.
 class FitPanel : public QWidget {
   Q_OBJECT
  public:
@@ -32,7 +34,9 @@ class FitPanel : public QWidget {
   void setSettings(const FitSettings& settings);
   FitController* controller() const { return controller_; }
   QPushButton* startButton() const { return start_; }
+  QPushButton* pauseButton() const { return pause_; }
   QPushButton* cancelButton() const { return cancel_; }
+  QSpinBox* stepsBox() const { return steps_; }
   QPushButton* resumeButton() const { return resume_; }
   QProgressBar* progressBar() const { return progress_; }
   //! Loss points charted so far (all series together).
@@ -48,13 +52,27 @@ class FitPanel : public QWidget {
  private:
   void begin(bool resume);
   void setRunning(bool running);
+  //! Shows a preset's (or a project's) advanced values.
+  void showAdvanced(const FitSettings& s);
 
   QString clip_, assets_, result_;
   FitController* controller_;
   QComboBox* preset_;
   QSpinBox* steps_;
   QPushButton* start_;
+  QPushButton* pause_;
   QPushButton* cancel_;
+  bool discardOnStop_ = false;  // Cancel (not Pause): the checkpoint goes too
+  QWidget* advanced_;
+  QSpinBox* workingSize_;
+  QSpinBox* batch_;
+  QDoubleSpinBox* learningRate_;
+  QDoubleSpinBox* weightProx_;
+  QDoubleSpinBox* weightTmp_;
+  QSpinBox* layers_;
+  QSpinBox* width_;
+  QSpinBox* seed_;
+  QComboBox* device_;
   QPushButton* resume_;
   QProgressBar* progress_;
   QLabel* status_;

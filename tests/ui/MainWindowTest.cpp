@@ -13,6 +13,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QDoubleSpinBox>
 
 #include "ClipViewer.h"
 #include "ExportDialog.h"
@@ -208,8 +209,7 @@ colorspaces:
     QVERIFY(panel->startButton()->isEnabled());
     QVERIFY(!panel->cancelButton()->isEnabled());
     QVERIFY(!panel->resumeButton()->isEnabled());  // nothing to resume yet
-    auto* steps = panel->findChild<QSpinBox*>();
-    QVERIFY(steps);
+    QSpinBox* steps = panel->stepsBox();
     steps->setValue(400);
     QSignalSpy progressed(panel->controller(), &ui::FitController::progressed);
     QSignalSpy cancelled(panel->controller(), &ui::FitController::cancelled);
@@ -226,7 +226,7 @@ colorspaces:
     QCOMPARE(window.layer(), QString("uv-grid"));
     QVERIFY(!QFileInfo::exists(QDir(window.fitResultFolder()).filePath("uv")));
     QTRY_VERIFY(window.viewer()->image() != plain);
-    panel->cancelButton()->click();
+    panel->pauseButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 1, 30000);
     QVERIFY(panel->resumeButton()->isEnabled());
     QVERIFY(QFileInfo::exists(QDir(window.fitResultFolder()).filePath("checkpoint.pt")));
@@ -235,6 +235,36 @@ colorspaces:
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
     QCOMPARE(window.layer(), QString("uv-grid"));
     QCOMPARE(panel->progressBar()->value(), 1000);
+    // Cancel, unlike Pause, discards the checkpoint: there is nothing to resume.
+    steps->setValue(400);
+    panel->startButton()->click();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->cancelButton()->isEnabled() && panel->chartedPoints() >= 8, 60000);
+    panel->cancelButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 2, 30000);
+    QVERIFY(!QFileInfo::exists(QDir(window.fitResultFolder()).filePath("checkpoint.pt")));
+    QVERIFY(!panel->resumeButton()->isEnabled());
+  }
+
+  // The advanced settings reach the fit, and a preset fills them in.
+  void advancedFitSettingsReachTheFit() {
+    ui::MainWindow window;
+    ui::FitPanel* panel = window.fitPanel();
+    FitSettings paper = FitSettings::named("paper");
+    panel->setSettings(paper);
+    QCOMPARE(panel->settings(), paper);
+    auto* batch = panel->findChild<QSpinBox*>("batch");
+    auto* weightTmp = panel->findChild<QDoubleSpinBox*>("weightTmp");
+    QVERIFY(batch && weightTmp);
+    QCOMPARE(batch->value(), paper.batch);
+    batch->setValue(512);
+    weightTmp->setValue(7);
+    QCOMPARE(panel->settings().batch, 512);
+    QCOMPARE(panel->settings().weightTmp, 7.0);
+    QCOMPARE(panel->settings().layers, paper.layers);
+    // Another preset brings its own values.
+    auto* preset = panel->findChild<QComboBox*>();
+    preset->setCurrentIndex(preset->findData("preview"));
+    QCOMPARE(batch->value(), FitSettings::named("preview").batch);
   }
 
   // With a fitted map, dropping an image file on the viewer applies it as the texture and shows

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   shot(&window, out / "1-open.png");
 
   weft::ui::FitPanel* fit = window.fitPanel();
-  fit->findChild<QSpinBox*>()->setValue(400);
+  fit->stepsBox()->setValue(400);
   fit->startButton()->click();
   settle(8000);
   shot(&window, out / "2-fitting.png");
