@@ -54,6 +54,15 @@ void ClipViewer::paintEvent(QPaintEvent*) {
   // Smooth when shrinking; nearest when magnifying, so pixels stay inspectable.
   painter.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
   painter.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+  if (!overlay_.isEmpty()) {
+    painter.setPen(QPen(QColor(255, 230, 60), 1.5, Qt::DashLine));
+    painter.drawRect(QRectF(offset_ + overlay_.topLeft() * zoom_, overlay_.size() * zoom_));
+  }
+}
+
+void ClipViewer::setOverlayRect(const QRectF& rect) {
+  overlay_ = rect;
+  update();
 }
 
 void ClipViewer::wheelEvent(QWheelEvent* event) {

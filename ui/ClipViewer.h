@@ -2,6 +2,7 @@
 
 #include <QImage>
 #include <QPointF>
+#include <QRectF>
 #include <QWidget>
 
 namespace weft::ui {
@@ -18,6 +19,8 @@ class ClipViewer : public QWidget {
   double zoom() const { return zoom_; }
   //! In painting mode the left button paints (stroke signals) and the middle button pans.
   void setPainting(bool painting);
+  //! A dashed rectangle drawn over the picture (picture pixels; empty: none), e.g. a GrabCut box.
+  void setOverlayRect(const QRectF& rect);
   //! The picture's pixel coordinates of a widget position.
   QPointF toImage(QPointF widgetPoint) const { return (widgetPoint - offset_) / zoom_; }
 
@@ -46,6 +49,7 @@ class ClipViewer : public QWidget {
 
  private:
   QImage image_;
+  QRectF overlay_;
   double zoom_ = 1.0;
   QPointF offset_;  // widget position of the picture's top-left corner
   QPointF dragStart_;

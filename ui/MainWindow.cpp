@@ -34,6 +34,7 @@
 #include "Timeline.h"
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
+#include "ingest/MaskJob.h"
 #include "JobRunner.h"
 #include "prepare/DensePoseProxy.h"
 #include "color/ColorConfig.h"
@@ -137,8 +138,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   eraser_->setCheckable(true);
   eraser_->setShortcut(Qt::Key_E);
   eraser_->setToolTip(tr("Erase from the garment mask (E)"));
+  box_ = paint->addAction(tr("Box"));
+  box_->setCheckable(true);
+  box_->setShortcut(Qt::Key_G);
+  box_->setToolTip(tr("Drag a box around the garment: GrabCut finds it inside (G)"));
   connect(brush_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "brush" : "none"); });
   connect(eraser_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "eraser" : "none"); });
+  connect(box_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "box" : "none"); });
+  QAction* refine = paint->addAction(tr("Refine"));
+  refine->setToolTip(tr("GrabCut from the painted mask: rough strokes snap to the garment's edge"));
+  connect(refine, &QAction::triggered, this, [this] {
+    if (!maskEditor_->refineWithGrabCut()) statusBar()->showMessage(tr("Paint a rough mask first: Refine snaps it to the edge"));
+  });
+  QAction* propagate = paint->addAction(tr("Propagate…"));
+  propagate->setToolTip(tr("Carry the masks you edited to the other frames along the optical flow"));
+  connect(propagate, &QAction::triggered, this, [this] { propagateMasks(false); });
   paint->addWidget(new QLabel(tr("  Size: "), this));
   brushSize_ = new QSpinBox(this);
   brushSize_->setRange(1, 500);
@@ -146,6 +160,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   brushSize_->setSuffix(tr(" px"));
   brushSize_->setToolTip(tr("Brush size ([ and ] change it)"));
   paint->addWidget(brushSize_);
+  hardness_ = new QSpinBox(this);
+  hardness_->setRange(0, 100);
+  hardness_->setValue(80);
+  hardness_->setPrefix(tr(" Hardness "));
+  hardness_->setSuffix(tr(" %"));
+  hardness_->setToolTip(tr("How much of the brush is solid; the rest fades out"));
+  paint->addWidget(hardness_);
+  connect(hardness_, &QSpinBox::valueChanged, this, [this](int percent) { maskEditor_->setHardness(percent / 100.0); });
   connect(brushSize_, &QSpinBox::valueChanged, this, [this](int px) { maskEditor_->setSize(px); });
   auto* smaller = new QAction(this);
   smaller->setShortcut(Qt::Key_BracketLeft);
@@ -158,9 +180,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   connect(viewer_, &ClipViewer::strokeBegan, maskEditor_, &MaskEditor::beginStroke);
   connect(viewer_, &ClipViewer::strokeMoved, this, [this](QPointF p) {
     maskEditor_->continueStroke(p);
-    showFrame(timeline_->frame());
+    if (maskEditor_->tool() == MaskEditor::Tool::Box) viewer_->setOverlayRect(maskEditor_->box());
+    else showFrame(timeline_->frame());
   });
-  connect(viewer_, &ClipViewer::strokeEnded, maskEditor_, &MaskEditor::endStroke);
+  connect(viewer_, &ClipViewer::strokeEnded, this, [this] {
+    const bool grabCut = maskEditor_->tool() == MaskEditor::Tool::Box;
+    if (grabCut) statusBar()->showMessage(tr("GrabCut is finding the garment in the box…"));
+    maskEditor_->endStroke();
+    viewer_->setOverlayRect({});
+    if (grabCut) statusBar()->showMessage(tr("GrabCut filled the box; Ctrl+Z undoes it"));
+  });
   connect(maskEditor_, &MaskEditor::maskChanged, this, [this](int frame) {
     // A frame that had no mask file has one now: the clip must list it.
     if (clip_ && !clip_->has(ClipLayer::Mask, frame)) {
@@ -540,11 +569,14 @@ ExportDialog* MainWindow::openExportDialog() {
 }
 
 void MainWindow::setMaskTool(const QString& tool) {
-  const MaskEditor::Tool t = tool == "brush" ? MaskEditor::Tool::Brush : tool == "eraser" ? MaskEditor::Tool::Eraser
-                                                                                         : MaskEditor::Tool::None;
+  const MaskEditor::Tool t = tool == "brush"    ? MaskEditor::Tool::Brush
+                             : tool == "eraser" ? MaskEditor::Tool::Eraser
+                             : tool == "box"    ? MaskEditor::Tool::Box
+                                                : MaskEditor::Tool::None;
   maskEditor_->setTool(t);
   brush_->setChecked(t == MaskEditor::Tool::Brush);
   eraser_->setChecked(t == MaskEditor::Tool::Eraser);
+  box_->setChecked(t == MaskEditor::Tool::Box);
   viewer_->setPainting(t != MaskEditor::Tool::None);
   if (t != MaskEditor::Tool::None) {
     setLayer("mask");
@@ -680,6 +712,55 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
   for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
   colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
   return toQImage(out);
+}
+
+JobRunner* MainWindow::propagateMasks(bool confirmed) {
+  if (!clip_) return nullptr;
+  std::vector<int> keys = maskEditor_->editedFrames();
+  if (keys.empty() && clip_->has(ClipLayer::Mask, timeline_->frame())) keys = {timeline_->frame()};
+  if (keys.empty()) {
+    QMessageBox::information(this, tr("Propagate"), tr("Paint or box the garment's mask on a frame first: its mask is carried to the others."));
+    return nullptr;
+  }
+  std::sort(keys.begin(), keys.end());
+  QStringList names;
+  for (int k : keys) names << QString::number(k);
+  if (!confirmed &&
+      QMessageBox::question(this, tr("Propagate the masks?"),
+                            tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, each refined "
+                               "by GrabCut? Their masks are replaced; the keyframes stay exactly as they are.")
+                                .arg(names.join(", "))
+                                .arg(clip_->frameCount() - int(keys.size()))) != QMessageBox::Yes)
+    return nullptr;
+  MaskSettings settings;
+  settings.propagateFrom = keys;
+  const std::string folder = clip_->folder().string(), assets = clip_->assetFolder().string();
+  auto* runner = new JobRunner(this);
+  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
+    statusBar()->showMessage(tr("Propagating: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+  });
+  auto done = [this, runner](const QString& message) {
+    const int frame = timeline_->frame();
+    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
+    maskEditor_->rebind(&*clip_);
+    maskEditor_->setFrame(frame);
+    resetPreviewShading();
+    std::error_code ignored;
+    std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
+    showFrame(frame);
+    statusBar()->showMessage(message);
+    runner->deleteLater();
+  };
+  connect(runner, &JobRunner::finished, this, [done] { done(QObject::tr("Propagated the masks to every frame")); });
+  connect(runner, &JobRunner::cancelled, this, [done] { done(QObject::tr("Propagation stopped")); });
+  connect(runner, &JobRunner::failed, this, [this, done](const QString& m) {
+    done(tr("Propagation failed"));
+    QMessageBox::warning(this, tr("Cannot propagate the masks"), m);
+  });
+  runner->start([folder, assets, settings](const ProgressSink& progress) {
+    runMaskEdit(Clip::open(folder, assets), settings, progress);
+  });
+  return runner;
 }
 
 void MainWindow::rememberRecent(const QString& folder) {

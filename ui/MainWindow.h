@@ -29,6 +29,7 @@ class ImportDialog;
 class FitPanel;
 class MaskEditor;
 class TexturePanel;
+class JobRunner;
 class GpuPreview;
 class Timeline;
 
@@ -68,7 +69,10 @@ class MainWindow : public QMainWindow {
   ImportDialog* openImportDialog();
   //! Opens the export dialog (nullptr, with a message, when there is no fit or texture yet).
   ExportDialog* openExportDialog();
-  //! Picks the mask tool ("none", "brush" or "eraser"), as the toolbar and B / E do.
+  //! Carries the masks of the frames edited so far (else the current frame's) to the others in
+  //! the background, after asking unless `confirmed`; returns the job (nullptr if none started).
+  JobRunner* propagateMasks(bool confirmed);
+  //! Picks the mask tool ("none", "brush", "eraser" or "box"), as the toolbar and B / E / G do.
   void setMaskTool(const QString& tool);
   //! Chooses the layer blended over the frame: "none", "mask", "normals", "proxy-grid", "uv-grid",
   //! "uv-colours", "fit-quality", "retextured" (the render of the frame with the texture panel's
@@ -112,13 +116,15 @@ class MainWindow : public QMainWindow {
   QAction* gridAction_ = nullptr;
   QSlider* split_ = nullptr;
   QAction* splitAction_ = nullptr;
-  class JobRunner* proxyRunner_ = nullptr;
+  JobRunner* proxyRunner_ = nullptr;
   QPlainTextEdit* report_;
   FitPanel* fitPanel_;
   TexturePanel* texturePanel_;
   MaskEditor* maskEditor_;
   QAction* brush_ = nullptr;
   QAction* eraser_ = nullptr;
+  QAction* box_ = nullptr;
+  QSpinBox* hardness_ = nullptr;
   QSpinBox* brushSize_ = nullptr;
   // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.
   std::unique_ptr<ShadingEstimator> previewShading_;

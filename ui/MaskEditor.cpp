@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "clip/Clip.h"
+#include "ingest/Masks.h"
 #include "io/ImageIO.h"
 
 namespace weft::ui {
@@ -12,8 +13,8 @@ namespace weft::ui {
 //! One finished stroke: the frame's mask before and after it.
 class MaskStroke : public QUndoCommand {
  public:
-  MaskStroke(MaskEditor* editor, int frame, Image before, Image after)
-      : QUndoCommand(QObject::tr("Paint the mask")), editor_(editor), frame_(frame), before_(std::move(before)),
+  MaskStroke(MaskEditor* editor, const QString& what, int frame, Image before, Image after)
+      : QUndoCommand(what), editor_(editor), frame_(frame), before_(std::move(before)),
         after_(std::move(after)) {}
   void undo() override { editor_->store(frame_, before_); }
   void redo() override { editor_->store(frame_, after_); }
@@ -31,6 +32,7 @@ MaskEditor::~MaskEditor() = default;
 void MaskEditor::setClip(const Clip* clip) {
   clip_ = clip;
   undo_->clear();
+  edited_.clear();
   frame_ = -1;
   mask_ = Image();
 }
@@ -51,11 +53,20 @@ void MaskEditor::beginStroke(QPointF p) {
   before_ = mask_;
   stroking_ = true;
   last_ = p;
+  if (tool_ == Tool::Box) {
+    boxStart_ = p;
+    box_ = QRectF(p, p);
+    return;
+  }
   dab(p);
 }
 
 void MaskEditor::continueStroke(QPointF p) {
   if (!stroking_) return;
+  if (tool_ == Tool::Box) {
+    box_ = QRectF(boxStart_, p).normalized();
+    return;
+  }
   // Dabs a quarter of the brush apart, so that fast strokes stay continuous.
   const double spacing = std::max(1.0, size_ / 4), length = std::hypot(p.x() - last_.x(), p.y() - last_.y());
   const int steps = std::max(1, static_cast<int>(length / spacing));
@@ -66,7 +77,39 @@ void MaskEditor::continueStroke(QPointF p) {
 void MaskEditor::endStroke() {
   if (!stroking_) return;
   stroking_ = false;
-  undo_->push(new MaskStroke(this, frame_, before_, mask_));  // push runs redo(): the file is written
+  if (tool_ != Tool::Box) {
+    push(tr("Paint the mask"), mask_);
+    return;
+  }
+  const QRect r = box_.toAlignedRect().intersected(QRect(0, 0, mask_.width, mask_.height));
+  box_ = QRectF();
+  if (r.width() < 4 || r.height() < 4) return;  // a click, not a box
+  const Image frame = clip_->frame(frame_);
+  push(tr("GrabCut in a box"), grabCutMask(frame, {r.x(), r.y(), r.width(), r.height()}, nullptr));
+}
+
+bool MaskEditor::refineWithGrabCut() {
+  if (!clip_ || frame_ < 0) return false;
+  // The painted mask's box, with room for its edge to move.
+  int x0 = mask_.width, y0 = mask_.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < mask_.height; ++y)
+    for (int x = 0; x < mask_.width; ++x)
+      if (mask_.at(x, y) >= 0.5f) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  if (x1 < 0) return false;
+  const int margin = 16;
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
+  x1 = std::min(mask_.width - 1, x1 + margin), y1 = std::min(mask_.height - 1, y1 + margin);
+  before_ = mask_;
+  push(tr("Refine the mask with GrabCut"), grabCutMask(clip_->frame(frame_), {x0, y0, x1 - x0 + 1, y1 - y0 + 1}, &before_));
+  return true;
+}
+
+std::vector<int> MaskEditor::editedFrames() const { return edited_; }
+
+void MaskEditor::push(const QString& what, Image after) {
+  if (std::find(edited_.begin(), edited_.end(), frame_) == edited_.end()) edited_.push_back(frame_);
+  after.storedType = PixelType::UInt8;
+  undo_->push(new MaskStroke(this, what, frame_, before_, std::move(after)));  // push runs redo(): the file is written
 }
 
 void MaskEditor::dab(QPointF centre) {

@@ -2,7 +2,9 @@
 
 #include <QObject>
 #include <QPointF>
+#include <QRectF>
 #include <filesystem>
+#include <vector>
 
 #include "io/Image.h"
 
@@ -14,13 +16,14 @@ class Clip;
 
 namespace weft::ui {
 
-//! Mask painting on one frame at a time: a round brush or eraser of a size and hardness, strokes
-//! as undoable commands (each written to the clip's masks/ file when done or undone, atomically,
-//! so no stroke is lost).
+//! Mask editing on one frame at a time: a round brush or eraser of a size and hardness, a box that
+//! GrabCut fills with the garment, and a GrabCut refinement of the painted mask; each edit an
+//! undoable command (written to the clip's masks/ file when done or undone, atomically, so no
+//! stroke is lost).
 class MaskEditor : public QObject {
   Q_OBJECT
  public:
-  enum class Tool { None, Brush, Eraser };
+  enum class Tool { None, Brush, Eraser, Box };
 
   explicit MaskEditor(QObject* parent = nullptr);
   ~MaskEditor() override;
@@ -41,6 +44,14 @@ class MaskEditor : public QObject {
   void continueStroke(QPointF imagePoint);
   void endStroke();
 
+  //! The box being dragged (Box tool), in picture pixels; empty when none.
+  QRectF box() const { return box_; }
+  //! GrabCut on the frame, started from the painted mask (its edge may move, its core stays):
+  //! rough strokes become the garment's outline. False (and nothing changes) without a mask.
+  bool refineWithGrabCut();
+  //! Frames edited since the clip was opened: the keyframes to propagate from.
+  std::vector<int> editedFrames() const;
+
   const Image& mask() const { return mask_; }
   QUndoStack* undoStack() const { return undo_; }
 
@@ -52,12 +63,16 @@ class MaskEditor : public QObject {
   friend class MaskStroke;
   void dab(QPointF centre);
   void store(int frame, const Image& mask);
+  void push(const QString& what, Image after);
 
   const Clip* clip_ = nullptr;
   int frame_ = -1;
   Image mask_;
   Image before_;
   QPointF last_;
+  QPointF boxStart_;
+  QRectF box_;
+  std::vector<int> edited_;
   bool stroking_ = false;
   Tool tool_ = Tool::None;
   double size_ = 12;

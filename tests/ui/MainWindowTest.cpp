@@ -32,6 +32,8 @@
 #include "FoldClip.h"
 #include "ImageConversion.h"
 #include "MainWindow.h"
+#include "MaskEditor.h"
+#include <QUndoStack>
 #include "color/ColorConfig.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
@@ -336,6 +338,55 @@ colorspaces:
     QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
     QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
     QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 0.0f);
+  }
+
+  // The box tool (G) lets GrabCut find the garment inside a dragged box, undoably; Propagate
+  // carries the edited frame's mask to the others, leaving the keyframe as it is.
+  void grabCutBoxAndPropagation() {
+    test::writeFoldClip(dir_.path() / "grabcut", {});
+    const std::filesystem::path folder = dir_.path() / "grabcut";
+    std::filesystem::remove_all(folder / "masks");  // no masks yet: the artist makes them
+    ui::MainWindow window;
+    window.resize(900, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    window.setMaskTool("box");
+    ui::ClipViewer* viewer = window.viewer();
+    auto widgetPoint = [&](double x, double y) {
+      const QPointF origin = viewer->toImage(QPointF(0, 0));
+      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
+    };
+    const QImage before = viewer->image();
+    // Around the cloth (an ellipse on grey), leaving a grey border outside the box.
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(3, 2));
+    QTest::mouseMove(viewer, widgetPoint(40, 30));
+    QTest::mouseMove(viewer, widgetPoint(61, 46));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(61, 46));
+    const Image boxed = Clip::open(folder).mask(0);
+    int inside = 0, outside = 0;
+    for (int y = 0; y < boxed.height; ++y)
+      for (int x = 0; x < boxed.width; ++x) {
+        const bool inBox = x >= 3 && x < 61 && y >= 2 && y < 46;
+        (inBox ? inside : outside) += boxed.at(x, y) >= 0.5f;
+      }
+    QVERIFY2(inside > 200, qPrintable(QString::number(inside)));
+    QCOMPARE(outside, 0);
+    QVERIFY(viewer->image() != before);
+    window.maskEditor()->undoStack()->undo();
+    const Image undone = Clip::open(folder).mask(0);
+    QCOMPARE(*std::max_element(undone.pixels.begin(), undone.pixels.end()), 0.0f);
+    window.maskEditor()->undoStack()->redo();
+    ui::JobRunner* job = window.propagateMasks(true);
+    QVERIFY(job);
+    QSignalSpy done(job, &ui::JobRunner::finished);
+    QVERIFY(done.wait(60000));
+    const Clip after = Clip::open(folder);
+    QCOMPARE(after.layerCount(ClipLayer::Mask), 3);
+    QCOMPARE(after.mask(0).pixels, boxed.pixels);
+    int carried = 0;
+    for (float m : after.mask(2).pixels) carried += m >= 0.5f;
+    QVERIFY2(carried > inside / 2, qPrintable(QString::number(carried)));
   }
 
   // The export dialog writes the chosen frames and passes in the background, with progress.
