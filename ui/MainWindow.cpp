@@ -34,6 +34,7 @@
 #include "Timeline.h"
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
+#include "ingest/Import.h"
 #include "ingest/MaskJob.h"
 #include "JobRunner.h"
 #include "prepare/DensePoseProxy.h"
@@ -331,6 +332,11 @@ void MainWindow::buildMenus() {
     if (!folder.isEmpty()) openClipOrExplain(folder);
   });
   open->setShortcut(QKeySequence::Open);
+  file->addAction(tr("Open &Video…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open a video"), QString(),
+                                                      tr("Videos (*.mp4 *.mov *.mkv *.avi *.webm *.m4v *.mxf);;All files (*)"));
+    if (!path.isEmpty()) openDropped(path);
+  })->setToolTip(tr("Make a clip of a video (NAME.clip beside it; frames are read from the video)"));
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   updateRecentMenu();
   file->addSeparator();
@@ -792,7 +798,55 @@ void MainWindow::openDropped(const QString& path) {
   // A file dropped from inside a clip (clip.json, a frame) opens the clip it belongs to.
   QString folder = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
   if (!info.isDir() && info.dir().dirName() == "frames") folder = QFileInfo(folder).absolutePath();
+  const bool inClip = QFileInfo::exists(folder + "/clip.json") || QFileInfo::exists(folder + "/frames");
+  if (!inClip && (info.isFile() || info.isDir())) {
+    openFootage(info.absoluteFilePath());
+    return;
+  }
   openClipOrExplain(folder);
+}
+
+JobRunner* MainWindow::footageImport() const { return importRunner_.data(); }
+
+void MainWindow::openFootage(const QString& path) {
+  // The clip made for it sits beside it, NAME.clip, and opens as it is when dropped again.
+  const QFileInfo info(path);
+  const QString clipFolder = info.absolutePath() + "/" + (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
+  if (QFileInfo::exists(clipFolder + "/clip.json")) {
+    openClipOrExplain(clipFolder);
+    return;
+  }
+  if (info.isFile()) {
+    try {
+      writeVideoClip(path.toStdString(), clipFolder.toStdString());
+    } catch (const Error& e) {
+      QMessageBox::warning(this, tr("Cannot open the file"),
+                           tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
+                               .arg(QString::fromStdString(e.what())));
+      return;
+    }
+    openClipOrExplain(clipFolder);
+    if (clip_) statusBar()->showMessage(tr("Made the clip %1 for %2: frames are read from the video").arg(clipFolder, info.fileName()));
+    return;
+  }
+  // A folder of images: its frames are copied into a new clip, in the background.
+  auto* runner = new JobRunner(this);
+  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
+    statusBar()->showMessage(tr("Importing: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+  });
+  connect(runner, &JobRunner::finished, this, [this, runner, clipFolder] {
+    openClipOrExplain(clipFolder);
+    runner->deleteLater();
+  });
+  connect(runner, &JobRunner::failed, this, [this, runner, clipFolder](const QString& m) {
+    std::error_code ignored;
+    std::filesystem::remove_all(clipFolder.toStdString(), ignored);
+    QMessageBox::warning(this, tr("Cannot import the image sequence"), m);
+    runner->deleteLater();
+  });
+  const std::string source = path.toStdString(), out = clipFolder.toStdString();
+  runner->start([source, out](const ProgressSink& progress) { runImport(source, out, ImportSettings{}, progress); });
+  importRunner_ = runner;
 }
 
 }  // namespace weft::ui

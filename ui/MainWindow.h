@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QPointer>
 #include <memory>
 #include <optional>
 
@@ -44,6 +45,8 @@ class MainWindow : public QMainWindow {
   QString openClip(const QString& folder, const QString& assets = {});
   //! Opens a clip folder, explaining in a dialog what to do when it cannot be opened.
   void openClipOrExplain(const QString& folder);
+  //! The job importing a dropped image sequence (nullptr before the first).
+  JobRunner* footageImport() const;
   //! The open clip, if any.
   const Clip* clip() const { return clip_ ? &*clip_ : nullptr; }
   ClipViewer* viewer() const { return viewer_; }
@@ -94,6 +97,8 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void showFrame(int index);
   void openDropped(const QString& path);
+  //! A video or a folder of images that is not a clip yet: makes NAME.clip beside it and opens it.
+  void openFootage(const QString& path);
   void rememberRecent(const QString& folder);
   //! The re-textured frame as the viewer shows it: drawn by the GPU preview where there is one,
   //! else by the render job's own per-frame function.
@@ -117,6 +122,7 @@ class MainWindow : public QMainWindow {
   QSlider* split_ = nullptr;
   QAction* splitAction_ = nullptr;
   JobRunner* proxyRunner_ = nullptr;
+  QPointer<JobRunner> importRunner_;  // the last footage import (tests wait on it)
   QPlainTextEdit* report_;
   FitPanel* fitPanel_;
   TexturePanel* texturePanel_;

@@ -33,6 +33,15 @@ const std::vector<ClipLayer>& allClipLayers() {
   return layers;
 }
 
+void writeVideoClip(const fs::path& video, const fs::path& folder) {
+  const VideoReader reader(video);  // names the video when it cannot be decoded
+  ClipSettings settings;
+  settings.fps = reader.fps();
+  settings.sourceVideo = fs::absolute(video).lexically_normal().string();
+  fs::create_directories(folder);
+  writeClipSettings(folder / "clip.json", settings);
+}
+
 bool isAssetLayer(ClipLayer layer) { return layer != ClipLayer::FlowForward && layer != ClipLayer::FlowBackward; }
 
 std::string frameFileName(int number, const std::string& extension) {

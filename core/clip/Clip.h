@@ -97,6 +97,11 @@ class Clip {
   int height_ = 0;
 };
 
+//! Makes `folder` a clip of `video`: a clip.json naming it (by its absolute path) with its frame
+//! rate, so that frames are decoded from the video and nothing is copied. Throws weft::Error naming
+//! the video when it cannot be opened.
+void writeVideoClip(const std::filesystem::path& video, const std::filesystem::path& folder);
+
 //! The file name the clip format gives frame number `number`: "000012" + extension.
 std::string frameFileName(int number, const std::string& extension);
 

@@ -127,6 +127,9 @@ bool isImageFile(const fs::path& path) {
       if (end == std::string::npos) end = list.size();
       const std::string entry = list.substr(start, end - start);
       const size_t colon = entry.find(':');
+      start = end + 1;
+      // OIIO's FFmpeg reader opens movies too; those are videos to Weft (VideoReader), not images.
+      if (colon != std::string::npos && entry.substr(0, colon) == "ffmpeg") continue;
       std::string exts = colon == std::string::npos ? entry : entry.substr(colon + 1);
       size_t s = 0;
       while (s <= exts.size()) {
@@ -135,7 +138,6 @@ bool isImageFile(const fs::path& path) {
         if (e > s) result.insert("." + exts.substr(s, e - s));
         s = e + 1;
       }
-      start = end + 1;
     }
     return result;
   }();

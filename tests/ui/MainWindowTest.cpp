@@ -188,6 +188,40 @@ colorspaces:
     QCOMPARE(window.applyPreferences(ui::Preferences{}), QString());
   }
 
+  // A dropped video becomes a clip that reads its frames from it (NAME.clip beside it, opened
+  // again on the next drop); a dropped folder of images is imported into one in the background.
+  void droppingAVideoOrAnImageFolderMakesAClip() {
+    test::FoldClipOptions video;
+    video.video = true;
+    test::writeFoldClip(dir_.path() / "videoclip", video);
+    std::filesystem::create_directories(dir_.path() / "footage");
+    std::filesystem::copy_file(dir_.path() / "videoclip/clip.mp4", dir_.path() / "footage/dance.mp4");
+    std::filesystem::copy(dir_.path() / "clip/frames", dir_.path() / "footage/shot");
+    ui::MainWindow window;
+    auto drop = [&](const std::filesystem::path& path) {
+      QMimeData data;
+      data.setUrls({QUrl::fromLocalFile(QString::fromStdString(path.string()))});
+      QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+      QCoreApplication::sendEvent(window.viewer(), &enter);
+      QDropEvent event(QPointF(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+      QCoreApplication::sendEvent(window.viewer(), &event);
+    };
+    drop(dir_.path() / "footage/dance.mp4");
+    QVERIFY2(window.clip(), qPrintable(window.statusBar()->currentMessage()));
+    QCOMPARE(window.clip()->folder(), dir_.path() / "footage/dance.clip");
+    QVERIFY(window.clip()->isVideo());
+    QCOMPARE(window.clip()->frameCount(), 3);
+    QCOMPARE(window.clip()->settings().fps, 24.0);
+    drop(dir_.path() / "footage/shot");
+    QVERIFY(window.footageImport());
+    QSignalSpy imported(window.footageImport(), &ui::JobRunner::finished);
+    QVERIFY(imported.wait(30000));
+    QCOMPARE(window.clip()->folder(), dir_.path() / "footage/shot.clip");
+    QCOMPARE(window.clip()->frameCount(), 3);
+    drop(dir_.path() / "footage/dance.mp4");  // the same clip again, with what was made for it
+    QCOMPARE(window.clip()->folder(), dir_.path() / "footage/dance.clip");
+  }
+
   void droppingAClipFolderOpensIt() {
     ui::MainWindow window;
     QMimeData data;
