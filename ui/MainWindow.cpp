@@ -246,6 +246,24 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   textureDock->setObjectName("textureDock");
   textureDock->setWidget(texturePanel_);
   addDockWidget(Qt::RightDockWidgetArea, textureDock);
+  connect(texturePanel_, &TexturePanel::clipScaleChanged, this, [this](std::optional<double> cm) {
+    if (!clip_) return;
+    try {
+      // The file's own settings (in memory an asset folder's normals change the convention).
+      ClipSettings settings = clip_->hasSettingsFile() ? readClipSettings(clip_->folder() / "clip.json") : ClipSettings{};
+      settings.cmPerPixel = cm;
+      writeClipSettings(clip_->folder() / "clip.json", settings);
+      const int frame = timeline_->frame();
+      clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
+      maskEditor_->rebind(&*clip_);
+      maskEditor_->setFrame(frame);
+      gpuFrame_ = -1;
+      showFrame(frame);
+      statusBar()->showMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm) : tr("Clip scale: a 165 cm person fills the frame"));
+    } catch (const Error& e) {
+      QMessageBox::warning(this, tr("Cannot set the clip's scale"), QString::fromStdString(e.what()));
+    }
+  });
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
     resetPreviewTexture();
     if (layer() != "retextured") opacity_->setValue(100);  // show the result itself at first
@@ -422,6 +440,7 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
     fitPanel_->setClip(folder, assets, fitResultFolder());
     maskEditor_->setClip(&*clip_);
     maskEditor_->setFrame(0);
+    texturePanel_->setClipScale(clip_->settings().cmPerPixel, personHeightPixels(*clip_));
     resetPreviewShading();
     showFrame(0);
     viewer_->fitToWindow();
@@ -598,6 +617,17 @@ QString MainWindow::fitResultFolder() const {
   where.assets = clip_->assetFolder().string();
   where.result = projectResult_;
   return QString::fromStdString(resultFolder(where).string());
+}
+
+int MainWindow::personHeightPixels(const Clip& clip) {
+  // DensePose's body parts on the first frame, where the clip has them; else the frame's height.
+  if (!clip.has(ClipLayer::DensePose, 0)) return clip.height();
+  const DensePoseIuv iuv = clip.densePose(0);
+  int top = iuv.height, bottom = -1;
+  for (int y = 0; y < iuv.height; ++y)
+    for (int x = 0; x < iuv.width; ++x)
+      if (iuv.part[iuv.index(x, y)] > 0) top = std::min(top, y), bottom = std::max(bottom, y);
+  return bottom >= top ? bottom - top + 1 : clip.height();
 }
 
 QString MainWindow::proxyFolder() const {

@@ -104,6 +104,8 @@ class MainWindow : public QMainWindow {
   //! else by the render job's own per-frame function.
   QImage retexturedPreview(int index, float opacity);
   void buildProxy();
+  //! How tall the person is in pixels: DensePose's extent on frame 0, else the frame's height.
+  static int personHeightPixels(const Clip& clip);
   void resetPreviewShading();
   void resetPreviewTexture();
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).

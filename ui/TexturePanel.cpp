@@ -42,7 +42,17 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   wrap_->addItem(tr("Clamp"), "clamp");
   wrap_->addItem(tr("Decal (one copy, with alpha)"), "decal");
   wrap_->setToolTip(tr("How the texture repeats over the cloth"));
+  // The clip's scale, so that cm per repeat is real cloth on real footage.
+  scaleMode_ = new QComboBox(this);
+  scaleMode_->addItem(tr("Automatic (a 165 cm person fills the frame)"), "auto");
+  scaleMode_->addItem(tr("Person height"), "person");
+  scaleMode_->addItem(tr("cm per pixel"), "cm-per-pixel");
+  scaleMode_->setToolTip(tr("How big the clip's pixels are on the cloth: texture sizes in cm depend on it"));
+  scaleValue_ = spin(this, 0.001, 1000, 170, 1, "", tr("The person's height in cm, or cm per pixel of the frame"));
+  scaleValue_->setDecimals(3);
   auto* form = new QFormLayout();
+  form->addRow(tr("Clip scale:"), scaleMode_);
+  form->addRow(QString(), scaleValue_);
   form->addRow(tr("Scale:"), scale_);
   form->addRow(tr("Rotation:"), rotation_);
   form->addRow(tr("Offset across:"), offsetU_);
@@ -60,6 +70,44 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   connect(wrap_, &QComboBox::currentIndexChanged, this, [this] {
     if (!file_.isEmpty()) emit placementChanged();
   });
+  auto scaleEdited = [this] {
+    const QString mode = scaleMode_->currentData().toString();
+    std::optional<double> cm;
+    if (mode == "person" && personPixels_ > 0) cm = scaleValue_->value() / personPixels_;
+    if (mode == "cm-per-pixel") cm = scaleValue_->value();
+    if (cm == cmPerPixel_) return;
+    cmPerPixel_ = cm;
+    emit clipScaleChanged(cm);
+  };
+  connect(scaleMode_, &QComboBox::currentIndexChanged, this, [this, scaleEdited] {
+    const QString mode = scaleMode_->currentData().toString();
+    scaleValue_->setEnabled(mode != "auto");
+    const QSignalBlocker block(scaleValue_);
+    if (mode == "person") {
+      scaleValue_->setSuffix(tr(" cm tall"));
+      scaleValue_->setValue(personPixels_ > 0 && cmPerPixel_ ? *cmPerPixel_ * personPixels_ : 170);
+    } else if (mode == "cm-per-pixel") {
+      scaleValue_->setSuffix(tr(" cm/px"));
+      scaleValue_->setValue(cmPerPixel_ ? *cmPerPixel_ : 0.5);
+    }
+    scaleEdited();
+  });
+  connect(scaleValue_, &QDoubleSpinBox::valueChanged, this, scaleEdited);
+  showClipScale();
+}
+
+void TexturePanel::setClipScale(std::optional<double> cmPerPixel, int personPixels) {
+  cmPerPixel_ = cmPerPixel;
+  personPixels_ = personPixels;
+  showClipScale();
+}
+
+void TexturePanel::showClipScale() {
+  const QSignalBlocker a(scaleMode_), b(scaleValue_);
+  scaleMode_->setCurrentIndex(cmPerPixel_ ? 2 : 0);
+  scaleValue_->setEnabled(bool(cmPerPixel_));
+  scaleValue_->setSuffix(tr(" cm/px"));
+  if (cmPerPixel_) scaleValue_->setValue(*cmPerPixel_);
 }
 
 void TexturePanel::setShelf(const QString& folder) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QWidget>
+#include <optional>
 
 #include "retexture/FabricTexture.h"
 
@@ -27,8 +28,16 @@ class TexturePanel : public QWidget {
   void setPlacement(const TexturePlacement& placement);
   QListWidget* shelf() const { return shelf_; }
 
+  //! The clip's physical scale (clip.json's cm_per_pixel, absent: the 165 cm convention) and how
+  //! many pixels tall the person is, for the person-height form of the control.
+  void setClipScale(std::optional<double> cmPerPixel, int personPixels);
+  QComboBox* scaleMode() const { return scaleMode_; }
+  QDoubleSpinBox* scaleValue() const { return scaleValue_; }
+
  signals:
   void placementChanged();
+  //! The artist set the clip's scale: cm per pixel, or none for the 165 cm convention.
+  void clipScaleChanged(std::optional<double> cmPerPixel);
 
  private:
   QString file_;
@@ -39,6 +48,11 @@ class TexturePanel : public QWidget {
   QDoubleSpinBox* offsetU_;
   QDoubleSpinBox* offsetV_;
   QComboBox* wrap_;
+  QComboBox* scaleMode_;
+  QDoubleSpinBox* scaleValue_;
+  std::optional<double> cmPerPixel_;
+  int personPixels_ = 0;
+  void showClipScale();
 };
 
 }  // namespace weft::ui

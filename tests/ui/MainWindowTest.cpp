@@ -27,6 +27,7 @@
 #include <QLineEdit>
 #include "FitPanel.h"
 #include "clip/Clip.h"
+#include "clip/ClipSettings.h"
 #include "common/AtomicFile.h"
 #include "project/Project.h"
 #include "FoldClip.h"
@@ -220,6 +221,26 @@ colorspaces:
     QCOMPARE(window.clip()->frameCount(), 3);
     drop(dir_.path() / "footage/dance.mp4");  // the same clip again, with what was made for it
     QCOMPARE(window.clip()->folder(), dir_.path() / "footage/dance.clip");
+  }
+
+  // The clip's scale, as cm per pixel or the person's height, goes into clip.json.
+  void theClipScaleControlWritesClipJson() {
+    test::writeFoldClip(dir_.path() / "scale", {});  // 0.5 cm per pixel
+    const std::filesystem::path folder = dir_.path() / "scale";
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    ui::TexturePanel* panel = window.texturePanel();
+    QCOMPARE(panel->scaleMode()->currentData().toString(), QString("cm-per-pixel"));
+    QCOMPARE(panel->scaleValue()->value(), 0.5);
+    const int person = ui::MainWindow::personHeightPixels(*window.clip());
+    QVERIFY(person > 20 && person < 48);  // the DensePose extent, not the frame
+    panel->scaleMode()->setCurrentIndex(panel->scaleMode()->findData("person"));
+    panel->scaleValue()->setValue(180);
+    QCOMPARE(*readClipSettings(folder / "clip.json").cmPerPixel, 180.0 / person);
+    QCOMPARE(*window.clip()->settings().cmPerPixel, 180.0 / person);
+    panel->scaleMode()->setCurrentIndex(panel->scaleMode()->findData("auto"));
+    QVERIFY(!readClipSettings(folder / "clip.json").cmPerPixel);
+    QCOMPARE(readClipSettings(folder / "clip.json").fps, 24.0);  // the rest of clip.json kept
   }
 
   void droppingAClipFolderOpensIt() {
