@@ -88,6 +88,8 @@ class MainWindow : public QMainWindow {
   //! What draws the re-textured layer: "GPU: OpenGL ..." or "CPU (why there is no GPU preview)".
   QString previewBackend() const { return previewBackend_; }
   const Preferences& preferences() const { return preferences_; }
+  //! How tall the person is in pixels: DensePose's extent on frame 0, else the frame's height.
+  static int personHeightPixels(const Clip& clip);
   //! Where the proxy's UV maps go, beside the fit result (RESULT/../proxy).
   QString proxyFolder() const;
   //! Where the open clip's fit goes: the project's result folder (by default CLIP/results/fit).
@@ -104,8 +106,6 @@ class MainWindow : public QMainWindow {
   //! else by the render job's own per-frame function.
   QImage retexturedPreview(int index, float opacity);
   void buildProxy();
-  //! How tall the person is in pixels: DensePose's extent on frame 0, else the frame's height.
-  static int personHeightPixels(const Clip& clip);
   void resetPreviewShading();
   void resetPreviewTexture();
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
