@@ -1,6 +1,7 @@
 #include "ClipViewer.h"
 
 #include <QDragEnterEvent>
+#include <QLineF>
 #include <QMimeData>
 #include <QMouseEvent>
 #include <QPainter>
@@ -54,10 +55,44 @@ void ClipViewer::paintEvent(QPaintEvent*) {
   // Smooth when shrinking; nearest when magnifying, so pixels stay inspectable.
   painter.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
   painter.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+  if (handles_) {
+    const QPointF c = offset_ + handleCentre_ * zoom_;
+    const double r = handleRadius_ * zoom_, a = handleAngle_ * M_PI / 180;
+    const QPointF knob = c + QPointF(std::cos(a), -std::sin(a)) * r;
+    for (const auto& [colour, width] : {std::pair{QColor(0, 0, 0, 150), 4.0}, std::pair{QColor(255, 230, 60), 1.5}}) {
+      painter.setPen(QPen(colour, width));
+      painter.setBrush(Qt::NoBrush);
+      painter.drawEllipse(c, r, r);
+      painter.drawLine(c - QPointF(8, 0), c + QPointF(8, 0));
+      painter.drawLine(c - QPointF(0, 8), c + QPointF(0, 8));
+      painter.drawLine(c, knob);
+      painter.drawRect(QRectF(knob - QPointF(5, 5), QSizeF(10, 10)));
+    }
+  }
   if (!overlay_.isEmpty()) {
     painter.setPen(QPen(QColor(255, 230, 60), 1.5, Qt::DashLine));
     painter.drawRect(QRectF(offset_ + overlay_.topLeft() * zoom_, overlay_.size() * zoom_));
   }
+}
+
+void ClipViewer::setPlacementHandles(bool visible, QPointF centre, double radius, double angleDegrees) {
+  handles_ = visible;
+  handleCentre_ = centre;
+  handleRadius_ = radius;
+  handleAngle_ = angleDegrees;
+  setCursor(visible ? Qt::SizeAllCursor : painting_ ? Qt::CrossCursor : Qt::ArrowCursor);
+  update();
+}
+
+QString ClipViewer::handleAt(QPointF widgetPoint) const {
+  if (!handles_) return {};
+  const QPointF c = offset_ + handleCentre_ * zoom_;
+  const double r = handleRadius_ * zoom_, a = handleAngle_ * M_PI / 180;
+  const QPointF knob = c + QPointF(std::cos(a), -std::sin(a)) * r;
+  if (QLineF(widgetPoint, knob).length() <= 8) return "scale";
+  const double d = QLineF(widgetPoint, c).length();
+  if (std::abs(d - r) <= 8) return "rotate";
+  return d < r ? "move" : QString();
 }
 
 void ClipViewer::setOverlayRect(const QRectF& rect) {
@@ -82,6 +117,10 @@ void ClipViewer::setPainting(bool painting) {
 
 void ClipViewer::mousePressEvent(QMouseEvent* event) {
   dragStart_ = event->position();
+  if (event->button() == Qt::LeftButton && !(dragging_ = handleAt(event->position())).isEmpty()) {
+    lastHandlePoint_ = toImage(event->position());
+    return;
+  }
   if (painting_ && event->button() == Qt::LeftButton && !image_.isNull()) {
     stroking_ = true;
     emit strokeBegan(toImage(event->position()));
@@ -89,6 +128,7 @@ void ClipViewer::mousePressEvent(QMouseEvent* event) {
 }
 
 void ClipViewer::mouseReleaseEvent(QMouseEvent* event) {
+  dragging_.clear();
   if (stroking_ && event->button() == Qt::LeftButton) {
     stroking_ = false;
     emit strokeEnded();
@@ -96,6 +136,12 @@ void ClipViewer::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void ClipViewer::mouseMoveEvent(QMouseEvent* event) {
+  if (!dragging_.isEmpty()) {
+    const QPointF to = toImage(event->position());
+    emit placementDragged(dragging_, lastHandlePoint_, to);
+    lastHandlePoint_ = to;
+    return;
+  }
   if (stroking_) {
     emit strokeMoved(toImage(event->position()));
     return;

@@ -19,6 +19,12 @@ class ClipViewer : public QWidget {
   double zoom() const { return zoom_; }
   //! In painting mode the left button paints (stroke signals) and the middle button pans.
   void setPainting(bool painting);
+  //! On-canvas placement handles about `centre` (picture pixels): drag inside the ring to move the
+  //! pattern, the ring to turn it, the square on the ring to scale it. Hidden when `visible` is off.
+  void setPlacementHandles(bool visible, QPointF centre = {}, double radius = 0, double angleDegrees = 0);
+  bool placementHandlesVisible() const { return handles_; }
+  QPointF handleCentre() const { return handleCentre_; }
+  double handleRadius() const { return handleRadius_; }
   //! A dashed rectangle drawn over the picture (picture pixels; empty: none), e.g. a GrabCut box.
   void setOverlayRect(const QRectF& rect);
   //! The picture's pixel coordinates of a widget position.
@@ -36,6 +42,8 @@ class ClipViewer : public QWidget {
   void strokeBegan(QPointF imagePoint);
   void strokeMoved(QPointF imagePoint);
   void strokeEnded();
+  //! A drag of a placement handle ("move", "rotate" or "scale") from one picture point to the next.
+  void placementDragged(const QString& handle, QPointF from, QPointF to);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -50,6 +58,13 @@ class ClipViewer : public QWidget {
  private:
   QImage image_;
   QRectF overlay_;
+  bool handles_ = false;
+  QPointF handleCentre_;
+  double handleRadius_ = 0, handleAngle_ = 0;
+  QString dragging_;  // the handle being dragged
+  QPointF lastHandlePoint_;
+  //! The handle under a widget position ("" for none).
+  QString handleAt(QPointF widgetPoint) const;
   double zoom_ = 1.0;
   QPointF offset_;  // widget position of the picture's top-left corner
   QPointF dragStart_;

@@ -103,6 +103,19 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   opacity_->setMaximumWidth(140);
   opacity_->setToolTip(tr("Opacity of the layer over the frame"));
   layers->addWidget(opacity_);
+  place_ = layers->addAction(tr("Place"));
+  place_->setCheckable(true);
+  place_->setShortcut(Qt::Key_P);
+  place_->setToolTip(tr("Handles on the garment: drag inside the ring to move the texture, the ring to turn it, "
+                        "the square to scale it (P)"));
+  connect(place_, &QAction::toggled, this, [this](bool on) {
+    if (on) {
+      setMaskTool("none");
+      if (layer() != "retextured" && layer() != "split") setLayer("retextured");
+    }
+    showFrame(timeline_->frame());
+  });
+  connect(viewer_, &ClipViewer::placementDragged, this, &MainWindow::dragPlacement);
   gridSpacing_ = new QSpinBox(this);
   gridSpacing_->setRange(3, 200);
   gridSpacing_->setValue(10);
@@ -619,6 +632,64 @@ QString MainWindow::fitResultFolder() const {
   return QString::fromStdString(resultFolder(where).string());
 }
 
+void MainWindow::updatePlacementHandles(int index, const std::string& layer) {
+  const bool on = place_->isChecked() && (layer == "retextured" || layer == "split") && clip_->has(ClipLayer::Mask, index);
+  if (!on) {
+    viewer_->setPlacementHandles(false);
+    return;
+  }
+  // About the garment's centre, a fifth of its size across.
+  const Image mask = clip_->mask(index);
+  double sx = 0, sy = 0, n = 0;
+  int x0 = mask.width, y0 = mask.height, x1 = 0, y1 = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask.at(x, y) >= 0.5f) {
+        sx += x + 0.5, sy += y + 0.5, ++n;
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+      }
+  if (n == 0) {
+    viewer_->setPlacementHandles(false);
+    return;
+  }
+  placeCentre_ = QPointF(sx / n, sy / n);
+  viewer_->setPlacementHandles(true, placeCentre_, 0.2 * std::min(x1 - x0 + 1, y1 - y0 + 1),
+                               texturePanel_->placement().rotationDegrees);
+}
+
+void MainWindow::dragPlacement(const QString& handle, QPointF from, QPointF to) {
+  if (!clip_) return;
+  const int t = timeline_->frame();
+  const std::filesystem::path uvFolder = std::filesystem::path(fitResultFolder().toStdString()) / "uv";
+  try {
+    const UvMap uv = readUvMap(uvFolder, *clip_, t);
+    const int cx = std::clamp(int(placeCentre_.x()), 0, uv.width - 1), cy = std::clamp(int(placeCentre_.y()), 0, uv.height - 1);
+    float J[4] = {1, 0, 0, 1};
+    if (uv.at(cx, cy, 3) <= 0.5f || !uvJacobian(uv, cx, cy, seamStep(uv), J)) return;  // no map under the handles
+    const double k = clothCmPerPixel(*clip_), u = k * uv.at(cx, cy, 0), v = k * uv.at(cx, cy, 1);
+    const TexturePlacement p = texturePanel_->placement();
+    TexturePlacement changed = p;
+    const QPointF c = placeCentre_, d = to - from;
+    if (handle == "move") {
+      changed = draggedBy(p, k * (J[0] * d.x() + J[1] * d.y()), k * (J[2] * d.x() + J[3] * d.y()));
+    } else if (handle == "rotate") {
+      // Clockwise on screen turns the pattern clockwise (on a mirrored map the cloth's sense flips).
+      const double turn = std::atan2(to.y() - c.y(), to.x() - c.x()) - std::atan2(from.y() - c.y(), from.x() - c.x());
+      const double sign = J[0] * J[3] - J[1] * J[2] >= 0 ? 1 : -1;
+      changed.rotationDegrees = std::remainder(p.rotationDegrees - sign * turn * 180 / M_PI, 360.0);
+      changed = keepingPointFixed(p, changed, u, v);
+    } else if (handle == "scale") {
+      const double before = QLineF(c, from).length(), after = QLineF(c, to).length();
+      if (before < 1) return;
+      changed.cmPerRepeat = std::clamp(p.cmPerRepeat * after / before, 0.5, 1000.0);
+      changed = keepingPointFixed(p, changed, u, v);
+    }
+    texturePanel_->setPlacement(changed);
+  } catch (const Error& e) {
+    statusBar()->showMessage(QString::fromStdString(e.what()));
+  }
+}
+
 int MainWindow::personHeightPixels(const Clip& clip) {
   // DensePose's body parts on the first frame, where the clip has them; else the frame's height.
   if (!clip.has(ClipLayer::DensePose, 0)) return clip.height();
@@ -683,6 +754,7 @@ void MainWindow::showFrame(int index) {
   try {
     if (layer == "retextured") {
       viewer_->setImage(retexturedPreview(index, opacity_->value() / 100.0f));
+      updatePlacementHandles(index, layer);
       return;
     }
     const UvMap map = live                                          ? *liveMap_
@@ -705,6 +777,7 @@ void MainWindow::showFrame(int index) {
       for (int y = 0; y < shown.height(); ++y) shown.setPixel(std::min(at, shown.width() - 1), y, qRgb(255, 255, 255));
     }
     viewer_->setImage(shown);
+    updatePlacementHandles(index, layer);
     if (live) statusBar()->showMessage(tr("Live UV grid of the network as it trains (frame %1)").arg(index));
   } catch (const Error& e) {
     timeline_->stop();

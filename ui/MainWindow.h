@@ -106,6 +106,9 @@ class MainWindow : public QMainWindow {
   //! else by the render job's own per-frame function.
   QImage retexturedPreview(int index, float opacity);
   void buildProxy();
+  //! The on-canvas placement handles, shown with the Place tool over the re-textured layers.
+  void updatePlacementHandles(int index, const std::string& layer);
+  void dragPlacement(const QString& handle, QPointF from, QPointF to);
   void resetPreviewShading();
   void resetPreviewTexture();
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
@@ -132,6 +135,8 @@ class MainWindow : public QMainWindow {
   QAction* brush_ = nullptr;
   QAction* eraser_ = nullptr;
   QAction* box_ = nullptr;
+  QAction* place_ = nullptr;
+  QPointF placeCentre_;
   QSpinBox* hardness_ = nullptr;
   QSpinBox* brushSize_ = nullptr;
   // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.

@@ -16,6 +16,7 @@ namespace {
 QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step, const QString& suffix,
                      const QString& tip) {
   auto* s = new QDoubleSpinBox(parent);
+  s->setDecimals(4);  // fine enough for the on-canvas handles' small moves
   s->setRange(low, high);
   s->setValue(value);
   s->setSingleStep(step);

@@ -41,6 +41,28 @@ void to_json(nlohmann::json& j, const TexturePlacement& p) { fieldsToJson(j, p, 
 
 void from_json(const nlohmann::json& j, TexturePlacement& p) { fieldsFromJson(j, p, Fields{}); }
 
+// Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right, v down,
+// as on screen) is counter-clockwise by a.
+std::array<double, 6> textureCoordinateMap(const TexturePlacement& p) {
+  const double k = 1.0 / p.cmPerRepeat, a = p.rotationDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  return {k * c, -k * s, p.offsetU, k * s, k * c, p.offsetV};
+}
+
+TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed, double u, double v) {
+  const auto a = textureCoordinateMap(before), b = textureCoordinateMap(changed);
+  changed.offsetU += (a[0] * u + a[1] * v + a[2]) - (b[0] * u + b[1] * v + b[2]);
+  changed.offsetV += (a[3] * u + a[4] * v + a[5]) - (b[3] * u + b[4] * v + b[5]);
+  return changed;
+}
+
+TexturePlacement draggedBy(TexturePlacement p, double du, double dv) {
+  // The pattern's point at g goes to g + d: s(g + d) after = s(g) before.
+  const auto m = textureCoordinateMap(p);
+  p.offsetU -= m[0] * du + m[1] * dv;
+  p.offsetV -= m[3] * du + m[4] * dv;
+  return p;
+}
+
 struct FabricTexture::Impl {
   TexturePlacement placement;
   OIIO::ustring name;
@@ -48,7 +70,7 @@ struct FabricTexture::Impl {
     OIIO::TextureSystem::destroy(ts, true);
   }};
   OIIO::TextureOpt options;
-  double c = 1, s = 0;  // rotation
+  std::array<double, 6> map{};  // textureCoordinateMap(placement)
 };
 
 FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
@@ -101,29 +123,20 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
                                                                    : OIIO::TextureOpt::WrapBlack;
   m.options.fill = 0;
   m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
-  const double a = placement.rotationDegrees * M_PI / 180;
-  m.c = std::cos(a);
-  m.s = std::sin(a);
+  m.map = textureCoordinateMap(placement);
 }
 
 FabricTexture::~FabricTexture() = default;
 
 const TexturePlacement& FabricTexture::placement() const { return impl_->placement; }
 
-// Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right, v down,
-// as on screen) is counter-clockwise by a.
 void FabricTexture::textureCoordinates(double u, double v, double& s, double& t) const {
-  const Impl& m = *impl_;
-  const double k = 1.0 / m.placement.cmPerRepeat;
-  s = k * (m.c * u - m.s * v) + m.placement.offsetU;
-  t = k * (m.s * u + m.c * v) + m.placement.offsetV;
+  const auto& m = impl_->map;
+  s = m[0] * u + m[1] * v + m[2];
+  t = m[3] * u + m[4] * v + m[5];
 }
 
-std::array<double, 6> FabricTexture::coordinateMap() const {
-  const Impl& m = *impl_;
-  const double k = 1.0 / m.placement.cmPerRepeat;
-  return {k * m.c, -k * m.s, m.placement.offsetU, k * m.s, k * m.c, m.placement.offsetV};
-}
+std::array<double, 6> FabricTexture::coordinateMap() const { return textureCoordinateMap(impl_->placement); }
 
 std::vector<Image> FabricTexture::mipLevels() const {
   auto input = OIIO::ImageInput::open(impl_->name.string());

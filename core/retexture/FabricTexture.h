@@ -31,6 +31,15 @@ struct TexturePlacement {
 void to_json(nlohmann::json& j, const TexturePlacement& p);
 void from_json(const nlohmann::json& j, TexturePlacement& p);
 
+//! Where cloth position (u, v) cm falls in the texture: s = m[0] u + m[1] v + m[2],
+//! t = m[3] u + m[4] v + m[5] (0-1 across the image, before wrapping).
+std::array<double, 6> textureCoordinateMap(const TexturePlacement& p);
+//! `changed` with its offsets set so that the pattern at cloth position (u, v) stays where it was
+//! under `before` (a rotation or rescale about that point, as the viewer's handles do).
+TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed, double u, double v);
+//! The pattern dragged over the cloth by (du, dv) cm.
+TexturePlacement draggedBy(TexturePlacement p, double du, double dv);
+
 //! A texture ready for filtered lookups on the cloth: linearised with OpenColorIO from its own
 //! colour space (OIIO 2.4 has no colour transform at lookup), turned into a float MIP-mapped
 //! texture with OIIO's make_texture (cached by file, date and colour space), and sampled through
@@ -61,7 +70,7 @@ class FabricTexture {
 
   //! The MIP levels the lookups read, finest first: linear RGBA, alpha premultiplied.
   std::vector<Image> mipLevels() const;
-  //! textureCoordinates as an affine map: s = m[0] u + m[1] v + m[2], t = m[3] u + m[4] v + m[5].
+  //! textureCoordinateMap of the placement.
   std::array<double, 6> coordinateMap() const;
 
  private:

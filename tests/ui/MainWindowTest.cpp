@@ -361,6 +361,64 @@ colorspaces:
     QCOMPARE(textured, ui::toQImage(cpu));
   }
 
+  // The Place tool's handles: dragging inside the ring moves the pattern with the cursor, the
+  // square on the ring scales it, the ring turns it.
+  void placementHandlesMoveTurnAndScaleTheTexture() {
+    ui::MainWindow window;
+    window.resize(900, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.openClip(clipPath()), QString());
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 40;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/checks.png");
+    QAction* place = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text() == "Place") place = a;
+    QVERIFY(place);
+    place->setChecked(true);
+    ui::ClipViewer* viewer = window.viewer();
+    QVERIFY(viewer->placementHandlesVisible());
+    auto widgetPoint = [&](QPointF p) {
+      const QPointF origin = viewer->toImage(QPointF(0, 0));
+      return QPoint(int((p.x() - origin.x()) * viewer->zoom()), int((p.y() - origin.y()) * viewer->zoom()));
+    };
+    QSignalSpy dragged(viewer, &ui::ClipViewer::placementDragged);
+    const TexturePlacement before = window.texturePanel()->placement();
+    // The handles sit at the garment's centre; drag from there.
+    const QImage shown = viewer->image();
+    const QPointF centre = viewer->handleCentre();
+    const double r = viewer->handleRadius();
+    QVERIFY(r > 2);
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre));
+    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(3, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre + QPointF(3, 0)));
+    QVERIFY(dragged.count() >= 1);
+    QCOMPARE(dragged.first().at(0).toString(), QString("move"));
+    const TexturePlacement moved = window.texturePanel()->placement();
+    QVERIFY(moved.offsetU != before.offsetU || moved.offsetV != before.offsetV);
+    QCOMPARE(moved.cmPerRepeat, before.cmPerRepeat);
+    QVERIFY(viewer->image() != shown);
+    // The square on the ring (at the rotation's angle, 0: to the right), dragged outwards.
+    const QPointF knob = centre + QPointF(r, 0);
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(knob));
+    QTest::mouseMove(viewer, widgetPoint(knob + QPointF(r, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(knob + QPointF(r, 0)));
+    QCOMPARE(dragged.last().at(0).toString(), QString("scale"));
+    const TexturePlacement scaled = window.texturePanel()->placement();
+    QVERIFY2(std::abs(scaled.cmPerRepeat / moved.cmPerRepeat - 2.0) < 0.15, qPrintable(QString::number(scaled.cmPerRepeat)));
+    // The ring's bottom, dragged a quarter turn to its left: clockwise on screen.
+    const QPointF bottom = centre + QPointF(0, r);
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(bottom));
+    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r * 0.7071, r * 0.7071)));
+    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre + QPointF(-r, 0)));
+    QCOMPARE(dragged.last().at(0).toString(), QString("rotate"));
+    QVERIFY2(std::abs(std::abs(window.texturePanel()->placement().rotationDegrees) - 90) < 12,
+             qPrintable(QString::number(window.texturePanel()->placement().rotationDegrees)));
+  }
+
   // Painting with the brush (B) changes the mask file; Ctrl+Z restores it, Ctrl+Shift+Z redoes.
   void paintingChangesTheMaskAndUndoRestoresIt() {
     test::writeFoldClip(dir_.path() / "paint", {});

@@ -322,3 +322,27 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
     }
   EXPECT_GT(opaque, 200);
 }
+
+// The viewer's handles: a rotation or rescale about a point keeps the pattern there; a drag moves
+// the pattern's point with it.
+TEST(TexturePlacement, HandlesKeepTheirPointAndDragsMoveThePattern) {
+  TexturePlacement p;
+  p.cmPerRepeat = 12;
+  p.rotationDegrees = 10;
+  p.offsetU = 0.3;
+  auto at = [](const TexturePlacement& q, double u, double v) {
+    const auto m = textureCoordinateMap(q);
+    return std::array<double, 2>{m[0] * u + m[1] * v + m[2], m[3] * u + m[4] * v + m[5]};
+  };
+  TexturePlacement turned = p;
+  turned.rotationDegrees += 35;
+  turned.cmPerRepeat *= 1.7;
+  const TexturePlacement kept = keepingPointFixed(p, turned, 40, -15);
+  EXPECT_NEAR(at(kept, 40, -15)[0], at(p, 40, -15)[0], 1e-12);
+  EXPECT_NEAR(at(kept, 40, -15)[1], at(p, 40, -15)[1], 1e-12);
+  EXPECT_EQ(kept.rotationDegrees, turned.rotationDegrees);
+  EXPECT_GT(std::abs(at(kept, 0, 0)[0] - at(p, 0, 0)[0]), 0.1);  // elsewhere the pattern turned
+  const TexturePlacement dragged = draggedBy(p, 5, 2);
+  EXPECT_NEAR(at(dragged, 45, -13)[0], at(p, 40, -15)[0], 1e-12);
+  EXPECT_NEAR(at(dragged, 45, -13)[1], at(p, 40, -15)[1], 1e-12);
+}
