@@ -2,9 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Small data the tests make themselves (no test depends on files outside tests/ and ../shared/).
-add_library(weft_test_support STATIC support/FoldClip.cpp support/SynthClip.cpp support/TempDir.cpp)
+add_library(weft_test_support STATIC support/FoldClip.cpp support/SynthClip.cpp support/TempDir.cpp
+            support/TinyModels.cpp)
 target_include_directories(weft_test_support PUBLIC support)
-target_link_libraries(weft_test_support PUBLIC weft_core)
+target_include_directories(weft_test_support SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(weft_test_support PUBLIC weft_core PRIVATE ${TORCH_LIBRARIES})
 
 # The crash test's victim: writes a project over and over until killed.
 add_executable(weft_project_writer support/ProjectWriter.cpp)

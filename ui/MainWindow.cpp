@@ -36,6 +36,7 @@
 #include "clip/PreviewJob.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "ingest/NormalModel.h"
 #include "JobRunner.h"
 #include "prepare/DensePoseProxy.h"
 #include "color/ColorConfig.h"
@@ -397,6 +398,12 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   QAction* importAction = file->addAction(tr("&Import Masks, Normals or DensePose…"), this, [this] { openImportDialog(); });
   importAction->setShortcut(Qt::CTRL | Qt::Key_I);
+  file->addAction(tr("Estimate &Normals with a Model…"), this, [this] {
+    if (!clip_) return;
+    const QString model = QFileDialog::getOpenFileName(this, tr("A TorchScript normal estimator (MODEL.json beside it)"),
+                                                       QString(), tr("TorchScript models (*.pt *.pth)"));
+    if (!model.isEmpty()) estimateNormals(model);
+  })->setToolTip(tr("Run your own TorchScript normal-estimation model over the frames (docs/ingest.md)"));
   QAction* exportAction = file->addAction(tr("&Export…"), this, [this] { openExportDialog(); });
   exportAction->setShortcut(Qt::CTRL | Qt::Key_E);
   exportAction->setToolTip(tr("Write the re-textured video or sequence, and passes for compositing"));
@@ -821,6 +828,44 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
   for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
   colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
   return toQImage(out);
+}
+
+JobRunner* MainWindow::estimateNormals(const QString& model) {
+  if (!clip_) return nullptr;
+  const std::string folder = clip_->folder().string(), assets = clip_->assetFolder().string(), file = model.toStdString();
+  const std::string device = fitPanel_->settings().device;
+  auto warnings = std::make_shared<std::vector<std::string>>();
+  auto* runner = new JobRunner(this);
+  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
+    statusBar()->showMessage(tr("Estimating normals: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+  });
+  connect(runner, &JobRunner::finished, this, [this, runner, warnings] {
+    const int frame = timeline_->frame();
+    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
+    maskEditor_->rebind(&*clip_);
+    maskEditor_->setFrame(frame);
+    resetPreviewShading();
+    setLayer("normals");
+    showFrame(frame);
+    // The convention check's findings stay in the Clip panel, naming the frames.
+    QString report = QString::fromStdString(inspectClip(*clip_, *colors_).text());
+    if (!warnings->empty()) {
+      report += tr("\nThe estimated normals look suspicious (set the output convention in the model's JSON, docs/ingest.md):\n");
+      for (const std::string& w : *warnings) report += "  " + QString::fromStdString(w) + "\n";
+    }
+    report_->setPlainText(report);
+    statusBar()->showMessage(warnings->empty() ? tr("Normals estimated for every frame")
+                                               : tr("Normals estimated; they look suspicious: see the Clip panel"));
+    runner->deleteLater();
+  });
+  connect(runner, &JobRunner::failed, this, [this, runner](const QString& m) {
+    QMessageBox::warning(this, tr("Cannot estimate the normals"), m);
+    runner->deleteLater();
+  });
+  runner->start([folder, assets, file, device, warnings](const ProgressSink& progress) {
+    *warnings = runNormalModel(Clip::open(folder, assets), file, device, progress);
+  });
+  return runner;
 }
 
 JobRunner* MainWindow::propagateMasks(bool confirmed) {

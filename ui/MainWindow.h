@@ -75,6 +75,9 @@ class MainWindow : public QMainWindow {
   //! Carries the masks of the frames edited so far (else the current frame's) to the others in
   //! the background, after asking unless `confirmed`; returns the job (nullptr if none started).
   JobRunner* propagateMasks(bool confirmed);
+  //! Runs a user's TorchScript normal estimator (MODEL.json beside it) over the frames in the
+  //! background; its convention warnings are shown when it ends. Returns the job.
+  JobRunner* estimateNormals(const QString& model);
   //! Picks the mask tool ("none", "brush", "eraser" or "box"), as the toolbar and B / E / G do.
   void setMaskTool(const QString& tool);
   //! Chooses the layer blended over the frame: "none", "mask", "normals", "proxy-grid", "uv-grid",

@@ -60,7 +60,7 @@ std::vector<std::string> runNormalModel(const Clip& clip, const fs::path& model,
   std::vector<std::string> warnings;
   const int n = clip.frameCount();
   const bool haveMasks = clip.layerCount(ClipLayer::Mask) >= n;
-  const fs::path folder = clip.folder() / "normals";
+  const fs::path folder = clip.layerDirectory(ClipLayer::Normals);
   for (int t = 0; t < n; ++t) {
     reportProgress(progress, double(t) / n, "normals: frame " + std::to_string(t + 1) + " of " + std::to_string(n));
     Image frame = clip.frame(t);
@@ -97,9 +97,11 @@ std::vector<std::string> runNormalModel(const Clip& clip, const fs::path& model,
       for (const std::string& w : checkNormalConvention(decoded, mask, name)) warnings.push_back(w);
     writeImage(folder / frameFileName(clip.frameNumber(t), ".exr"), decoded, PixelType::Float);
   }
-  ClipSettings settings = clip.settings();
-  settings.normals = NormalConvention{};
-  writeClipSettings(clip.folder() / "clip.json", settings);
+  if (clip.assetFolder().empty()) {  // an asset folder's normals are in Weft's convention anyway
+    ClipSettings settings = clip.settings();
+    settings.normals = NormalConvention{};
+    writeClipSettings(clip.folder() / "clip.json", settings);
+  }
   reportProgress(progress, 1.0, "normals written");
   return warnings;
 }

@@ -41,6 +41,7 @@
 #include "retexture/Shading.h"
 #include "Preferences.h"
 #include "TempDir.h"
+#include "TinyModels.h"
 #include "TexturePanel.h"
 #include "uvfit/FitJob.h"
 #include "Timeline.h"
@@ -500,6 +501,28 @@ colorspaces:
     int carried = 0;
     for (float m : after.mask(2).pixels) carried += m >= 0.5f;
     QVERIFY2(carried > inside / 2, qPrintable(QString::number(carried)));
+  }
+
+  // A user's TorchScript normal estimator runs from the GUI, in the background, into the clip.
+  void aNormalModelRunsFromTheWindow() {
+    test::writeFoldClip(dir_.path() / "estimate", {});
+    const std::filesystem::path folder = dir_.path() / "estimate";
+    std::filesystem::remove_all(folder / "normals");
+    // Flat grey frames: the tiny model's colours-as-normals then have a length (and face away,
+    // which the convention check reports).
+    for (int t = 0; t < 3; ++t)
+      writeImage(folder / "frames" / (std::string("00000") + char('0' + t) + ".png"), Image::make(64, 48, 3, 0.3f), PixelType::UInt8);
+    test::writeTinyNormalModel(dir_.path() / "estimator.pt");
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    QCOMPARE(window.clip()->layerCount(ClipLayer::Normals), 0);
+    ui::JobRunner* job = window.estimateNormals(QString::fromStdString((dir_.path() / "estimator.pt").string()));
+    QVERIFY(job);
+    QSignalSpy done(job, &ui::JobRunner::finished);
+    QVERIFY(done.wait(60000));
+    QCOMPARE(window.clip()->layerCount(ClipLayer::Normals), 3);
+    QCOMPARE(window.layer(), QString("normals"));
+    QVERIFY(window.findChild<QPlainTextEdit*>()->toPlainText().contains("suspicious"));
   }
 
   // The export dialog writes the chosen frames and passes in the background, with progress.

@@ -5,6 +5,7 @@
 
 #include "ExpectError.h"
 #include "TempDir.h"
+#include "TinyModels.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "eval/Evaluator.h"
@@ -361,15 +362,10 @@ TEST(RealPhoto, HdnetSampleFitsWellBelowItsProxy) {
 TEST(NormalModel, RunsAUsersTorchScriptModelWithItsSettings) {
   test::TempDir dir;
   const fs::path clip = makeClip(dir, 2, 64, 48);
-  torch::jit::Module model("Normals");
-  model.define(R"(
-    def forward(self, x):
-        return torch.avg_pool2d(x * 0.5 + 0.5, 2)
-  )");
-  model.save((dir / "normals.pt").string());
+  test::writeTinyNormalModel(dir / "normals.pt");
+  fs::remove(dir / "normals.json");
   test::expectError([&] { runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr); }, "normals.json");
-  writeTextAtomically(dir / "normals.json",
-                      R"({"input_size": [32, 24], "mean": [0.5, 0.5, 0.5], "std": [0.5, 0.5, 0.5], "output": {"range": "unit"}})");
+  test::writeTinyNormalModel(dir / "normals.pt");
   runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr);
   const Clip c = Clip::open(clip);
   ASSERT_EQ(c.layerCount(ClipLayer::Normals), 2);
