@@ -97,11 +97,16 @@ if(WEFT_BUILD_GUI)
   weft_ui_test(weft_gpu_preview_tests ui/GpuPreviewTest.cpp)
   add_test(NAME ui.gpu_preview COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:weft_gpu_preview_tests>)
   set_tests_properties(ui.gpu_preview PROPERTIES LABELS ui ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
-  # The walkthrough with screenshots (scripts/walkthrough.sh, under Xvfb); not part of ctest.
+  # The walkthrough (scripts/walkthrough.sh, under Xvfb): the whole job through the window, then a
+  # fresh start opens the saved project and must export the same frames.
   add_executable(weft_walkthrough ui/Walkthrough.cpp)
   target_link_libraries(weft_walkthrough PRIVATE weft_ui)
   target_compile_definitions(weft_walkthrough PRIVATE WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures"
                              WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default")
+  add_test(NAME ui.walkthrough COMMAND ${CMAKE_SOURCE_DIR}/scripts/walkthrough.sh ${CMAKE_BINARY_DIR}/walkthrough)
+  set_tests_properties(ui.walkthrough PROPERTIES LABELS ui TIMEOUT 900
+                       ENVIRONMENT "WEFT_BIN=$<TARGET_FILE_DIR:weft_walkthrough>;TMPDIR=${CMAKE_BINARY_DIR}"
+                       PASS_REGULAR_EXPRESSION "exports the same [0-9]+ frames")
   set_tests_properties(ui.main_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 add_test(NAME cli.render_needs_a_texture COMMAND ${CLI} render ${CMAKE_SOURCE_DIR}/resources/clips/default

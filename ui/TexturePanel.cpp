@@ -7,16 +7,34 @@
 #include <QFormLayout>
 #include <QImageReader>
 #include <QListWidget>
+#include <QMimeData>
+#include <QUrl>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
 
 namespace weft::ui {
 
 namespace {
+// The shelf's thumbnails drag out as their image files, so that the viewer takes them like a drop
+// from the file manager.
+class ShelfList : public QListWidget {
+ public:
+  using QListWidget::QListWidget;
+
+ protected:
+  QMimeData* mimeData(const QList<QListWidgetItem*>& items) const override {
+    auto* data = new QMimeData;
+    QList<QUrl> urls;
+    for (const QListWidgetItem* item : items) urls << QUrl::fromLocalFile(item->data(Qt::UserRole).toString());
+    data->setUrls(urls);
+    return data;
+  }
+  QStringList mimeTypes() const override { return {"text/uri-list"}; }
+};
+
 QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step, const QString& suffix,
                      const QString& tip) {
   auto* s = new QDoubleSpinBox(parent);
-  s->setDecimals(4);  // fine enough for the on-canvas handles' small moves
   s->setRange(low, high);
   s->setValue(value);
   s->setSingleStep(step);
@@ -28,16 +46,24 @@ QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, dou
 
 TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   const TexturePlacement defaults;
-  shelf_ = new QListWidget(this);
+  shelf_ = new ShelfList(this);
+  shelf_->setDragEnabled(true);
+  shelf_->setDragDropMode(QAbstractItemView::DragOnly);
+  shelf_->setMovement(QListView::Static);
   shelf_->setViewMode(QListView::IconMode);
   shelf_->setIconSize(QSize(64, 64));
   shelf_->setResizeMode(QListView::Adjust);
   shelf_->setMinimumHeight(90);
-  shelf_->setToolTip(tr("Click a texture to apply it, or drop an image file on the viewer"));
+  shelf_->setToolTip(tr("Click a texture, or drag it (or any image file) onto the garment, to apply it"));
   scale_ = spin(this, 0.5, 1000, defaults.cmPerRepeat, 1, tr(" cm"), tr("Cloth per repeat of the texture"));
   rotation_ = spin(this, -360, 360, defaults.rotationDegrees, 5, tr("°"), tr("Turn the pattern counter-clockwise"));
+  rotation_->setObjectName("rotation");
   offsetU_ = spin(this, -100, 100, defaults.offsetU, 0.05, "", tr("Shift the pattern across, in repeats"));
   offsetV_ = spin(this, -100, 100, defaults.offsetV, 0.05, "", tr("Shift the pattern along, in repeats"));
+  // Fine enough for the on-canvas handles' small moves.
+  rotation_->setDecimals(2);
+  offsetU_->setDecimals(4);
+  offsetV_->setDecimals(4);
   wrap_ = new QComboBox(this);
   wrap_->addItem(tr("Tile (fabric)"), "periodic");
   wrap_->addItem(tr("Clamp"), "clamp");
@@ -54,7 +80,7 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout();
   form->addRow(tr("Clip scale:"), scaleMode_);
   form->addRow(QString(), scaleValue_);
-  form->addRow(tr("Scale:"), scale_);
+  form->addRow(tr("Repeat size:"), scale_);
   form->addRow(tr("Rotation:"), rotation_);
   form->addRow(tr("Offset across:"), offsetU_);
   form->addRow(tr("Offset along:"), offsetV_);

@@ -1,5 +1,6 @@
 #include <QComboBox>
 #include <QMimeData>
+#include <QListWidget>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTest>
@@ -360,6 +361,22 @@ colorspaces:
     Image cpu = retexturedFrame(*window.clip(), *colors, in, 0, *shading, texture, settings);
     colors->toDisplay(cpu, window.clip()->settings().colorSpace);
     QCOMPARE(textured, ui::toQImage(cpu));
+  }
+
+  // A thumbnail dragged from the shelf onto the viewer applies its texture.
+  void aShelfThumbnailDragsOntoTheGarment() {
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(clipPath()), QString());
+    QListWidget* shelf = window.texturePanel()->shelf();
+    QVERIFY(shelf->count() >= 2);
+    const QModelIndex second = shelf->model()->index(1, 0);
+    std::unique_ptr<QMimeData> data(shelf->model()->mimeData({second}));
+    QVERIFY(data && data->hasUrls());
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, data.get(), Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &enter);
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, data.get(), Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window.viewer(), &drop);
+    QCOMPARE(QString::fromStdString(window.texturePanel()->placement().file), second.data(Qt::UserRole).toString());
   }
 
   // The Place tool's handles: dragging inside the ring moves the pattern with the cursor, the
