@@ -588,6 +588,7 @@ ImportDialog* MainWindow::openImportDialog() {
                                   QString::fromStdString(clip_->assetFolder().string()), this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
   connect(dialog, &ImportDialog::imported, this, [this] {
+    autosave();  // after each finished job
     // The clip lists its layers when opened: open it again, keeping the frame.
     const int frame = timeline_->frame();
     clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
@@ -614,6 +615,7 @@ ExportDialog* MainWindow::openExportDialog() {
   }
   auto* dialog = new ExportDialog(*clip_, colors_, fitResultFolder(), texturePanel_->placement(), this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog->runner(), &JobRunner::finished, this, &MainWindow::autosave);  // after each finished job
   dialog->show();
   return dialog;
 }
@@ -861,6 +863,7 @@ JobRunner* MainWindow::estimateNormals(const QString& model) {
     report_->setPlainText(report);
     statusBar()->showMessage(warnings->empty() ? tr("Normals estimated for every frame")
                                                : tr("Normals estimated; they look suspicious: see the Clip panel"));
+    autosave();  // after each finished job
     runner->deleteLater();
   });
   connect(runner, &JobRunner::failed, this, [this, runner](const QString& m) {
@@ -910,7 +913,10 @@ JobRunner* MainWindow::propagateMasks(bool confirmed) {
     statusBar()->showMessage(message);
     runner->deleteLater();
   };
-  connect(runner, &JobRunner::finished, this, [done] { done(QObject::tr("Propagated the masks to every frame")); });
+  connect(runner, &JobRunner::finished, this, [this, done] {
+    done(tr("Propagated the masks to every frame"));
+    autosave();  // after each finished job
+  });
   connect(runner, &JobRunner::cancelled, this, [done] { done(QObject::tr("Propagation stopped")); });
   connect(runner, &JobRunner::failed, this, [this, done](const QString& m) {
     done(tr("Propagation failed"));
