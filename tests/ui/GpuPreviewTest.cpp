@@ -6,6 +6,7 @@
 #include <QTest>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -80,7 +81,31 @@ colorspaces:
     name: dim
     from_scene_reference: !<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]}
 )");
-    const std::shared_ptr<const ColorConfig> configs[] = {ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string())};
+    // And one whose view goes through a 1D LUT file (a gamma of 1/2.2 in 65 steps): OCIO's GPU
+    // form then brings a LUT texture for the preview to upload.
+    std::string lut = "Version 1\nFrom 0.0 1.0\nLength 65\nComponents 1\n{\n";
+    for (int i = 0; i < 65; ++i) lut += std::to_string(std::pow(i / 64.0, 1 / 2.2)) + "\n";
+    writeTextAtomically(cache / "curve.spi1d", lut + "}\n");
+    writeTextAtomically(cache / "lut.ocio", R"(ocio_profile_version: 2
+search_path: "."
+roles:
+  default: sRGB
+  scene_linear: linear
+displays:
+  monitor:
+    - !<View> {name: Curve, colorspace: curve}
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: sRGB
+    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
+  - !<ColorSpace>
+    name: curve
+    from_scene_reference: !<FileTransform> {src: curve.spi1d, interpolation: linear}
+)");
+    const std::shared_ptr<const ColorConfig> configs[] = {ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string()),
+                                                          ColorConfig::load((cache / "lut.ocio").string())};
     struct Case {
       const char* texture;
       double cmPerRepeat, rotation, offset;
@@ -90,7 +115,9 @@ colorspaces:
                  {"stripes.png", 20, 75, 0.1, "clamp"},
                  {"stripes.png", 40, -20, 0.2, "decal"}};
     for (const auto& colors : configs) {
-      gpu->setDisplay(colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay"));
+      const DisplayShader display = colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay");
+      if (colors->source().find("lut.ocio") != std::string::npos) QVERIFY2(!display.luts.empty(), "the LUT view has no LUT");
+      gpu->setDisplay(display);
       const auto shading = clipShading(clip, *colors, uv, "auto", nullptr);
       for (int t : {0, 5}) {
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
