@@ -155,6 +155,8 @@ bool sampleProxy(const Image& proxy, const Image& mask, float px, float py, floa
 // Without DensePose: frame 0's pixel positions, carried to later frames along the flow. Cloth
 // the flow cannot follow (it came into view, or the flow failed there) continues its neighbours'
 // displacement (Telea), instead of restarting at its own position, which would tear the map.
+constexpr double kCarriedSmoothingShare = 0.04;  // of the working grid, as the DensePose proxy's
+
 void identityProxy(PreparedClip& p) {
   const int w = p.crop.size;
   for (size_t t = 0; t < p.frames.size(); ++t) {
@@ -177,6 +179,21 @@ void identityProxy(PreparedClip& p) {
     if (cv::countNonZero(unknown) > 0) {
       inpaintTelea(dx.clone(), unknown, dx, 5);
       inpaintTelea(dy.clone(), unknown, dy, 5);
+    }
+    if (t > 0) {
+      // Each frame's flow error would otherwise add up into a random walk that crumples the map
+      // within tens of frames: the carried displacement is smoothed over the garment every frame
+      // (normalised, so the edge does not pull towards zero), keeping the cloth's smooth motion.
+      cv::Mat inside(w, w, CV_32F, cv::Scalar(0)), weight;
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) inside.at<float>(y, x) = p.frames[t].mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
+      const double sigma = kCarriedSmoothingShare * w;
+      cv::GaussianBlur(inside, weight, cv::Size(), sigma);
+      for (cv::Mat* d : {&dx, &dy}) {
+        cv::Mat blurred;
+        cv::GaussianBlur(d->mul(inside), blurred, cv::Size(), sigma);
+        *d = blurred / cv::max(weight, 1e-6);
+      }
     }
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x)
