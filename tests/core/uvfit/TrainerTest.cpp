@@ -10,16 +10,19 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "ExpectError.h"
+#include "FoldClip.h"
 #include "SynthClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
+#include "io/FlowIO.h"
 #include "io/ImageIO.h"
 #include "uvfit/FitJob.h"
 #include "uvfit/UvNetwork.h"
@@ -259,4 +262,48 @@ TEST_F(TrainerTest, TheFlowCacheIsNotReusedForReplacedFrames) {
   fs::remove(frame);
   writeImage(frame, darker);
   EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "DIS");
+}
+
+// Without DensePose the starting map is frame 0's positions carried along the flow; the flow's
+// errors must not add up into a crumpled map over the clip.
+TEST(PreparedClipTest, TheCarriedProxyStaysSmoothUnderNoisyFlow) {
+  test::TempDir dir;
+  test::FoldClipOptions o;
+  o.frames = 16;
+  o.width = 96;
+  o.height = 72;
+  test::writeFoldClip(dir / "clip", o);
+  fs::remove_all(dir / "clip/densepose");
+  // Noise of 0.7 px on every flow vector, independent per pixel and frame.
+  std::mt19937 random(3);
+  std::normal_distribution<float> noise(0.0f, 0.7f);
+  for (const char* folder : {"flow/fwd", "flow/bwd"})
+    for (const auto& entry : fs::directory_iterator(dir / "clip" / folder)) {
+      Image flow = readFlow(entry.path());
+      for (float& v : flow.pixels) v += noise(random);
+      writeFlow(entry.path(), flow);
+    }
+  FitSettings s = FitSettings::named("preview");
+  s.workingSize = 96;
+  const PreparedClip p = PreparedClip::prepare(Clip::open(dir / "clip"), s, dir / "cache", nullptr);
+  ASSERT_EQ(p.report.proxySource, "identity + flow");
+  // The carried map's Jacobian on the last frame, against the scaled identity it started as.
+  const PreparedFrame& last = p.frames.back();
+  double deviation = 0;
+  int n = 0;
+  for (int y = 1; y + 1 < p.crop.size; ++y)
+    for (int x = 1; x + 1 < p.crop.size; ++x) {
+      if (last.mask.at(x, y) < 0.5f || last.mask.at(x + 1, y) < 0.5f || last.mask.at(x - 1, y) < 0.5f ||
+          last.mask.at(x, y + 1) < 0.5f || last.mask.at(x, y - 1) < 0.5f)
+        continue;
+      const double s0 = p.report.proxyScale;
+      const double J[4] = {(last.proxy.at(x + 1, y, 0) - last.proxy.at(x - 1, y, 0)) / 2 - s0,
+                           (last.proxy.at(x, y + 1, 0) - last.proxy.at(x, y - 1, 0)) / 2,
+                           (last.proxy.at(x + 1, y, 1) - last.proxy.at(x - 1, y, 1)) / 2,
+                           (last.proxy.at(x, y + 1, 1) - last.proxy.at(x, y - 1, 1)) / 2 - s0};
+      deviation += (J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]) / (s0 * s0);
+      ++n;
+    }
+  ASSERT_GT(n, 500);
+  EXPECT_LT(deviation / n, 0.02) << "mean relative |J - s I|^2 over " << n << " px";
 }
