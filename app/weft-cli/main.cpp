@@ -100,6 +100,8 @@ commands:
                             normals/ (input size, normalisation and output convention in
                             MODEL.json; docs/ingest.md)
       --device cpu|cuda|auto      where to run it (default cpu)
+  normals CLIP --flat       flat normals (0, 0, 1) for a clip that has none: the map then
+                            keeps to the image plane (the measured-best fallback; docs/ingest.md)
   render CLIP --uv RESULT --texture IMAGE --out OUT
   render PROJECT.weft --out OUT   the same with a project's clip, fit and settings (a farm renders
                             a GUI project this way; options given here override the project's)
@@ -250,10 +252,14 @@ int runMaskCommand(const cli::Arguments& args) {
 }
 
 int runNormalsCommand(const cli::Arguments& args) {
-  args.requireKnown({"model", "device"});
+  args.requireKnown({"model", "device", "flat"});
   const Clip clip = Clip::open(requireClip(args, "normals"));
+  if (args.flag("flat")) {
+    writeFlatNormals(clip);
+    return 0;
+  }
   const auto model = args.value("model");
-  if (!model) throw Error("normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it)");
+  if (!model) throw Error("normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it) or --flat");
   std::vector<std::string> warnings;
   {
     cli::ProgressLine line;
@@ -492,7 +498,7 @@ int main(int argc, char** argv) {
   preferSingleThreadedMath(argv);
   reuseLargeBuffers();
   try {
-    const cli::Arguments args(argc, argv, {"help", "version", "resume", "no-audio", "grid-video", "fill-holes",
+    const cli::Arguments args(argc, argv, {"help", "version", "resume", "no-audio", "grid-video", "fill-holes", "flat",
                                            "largest", "intersect", "flip-x", "flip-y", "flip-z"});
     const auto& words = args.positional();
     const std::string command = words.size() > 1 ? words[1] : "";

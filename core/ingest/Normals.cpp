@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "clip/Clip.h"
 #include "common/Error.h"
+#include "io/ImageIO.h"
 #include "common/Inpaint.h"
 
 namespace weft {
@@ -103,6 +105,19 @@ std::vector<std::string> checkNormalConvention(const Image& normals, const Image
   if (weightY > 0 && alongY / weightY < -0.05)
     warnings.push_back(name + ": along the silhouette the normals' y points inwards: is y flipped (--flip-y)?");
   return warnings;
+}
+
+void writeFlatNormals(const Clip& clip) {
+  Image flat = Image::make(clip.width(), clip.height(), 3);
+  for (size_t p = 0; p < flat.pixels.size(); p += 3) flat.pixels[p + 2] = 1.0f;
+  const std::filesystem::path folder = clip.layerDirectory(ClipLayer::Normals);
+  for (int t = 0; t < clip.frameCount(); ++t)
+    writeImage(folder / frameFileName(clip.frameNumber(t), ".exr"), flat, PixelType::Half);
+  if (clip.assetFolder().empty() && !(clip.settings().normals == NormalConvention{})) {
+    ClipSettings settings = readClipSettings(clip.folder() / "clip.json");
+    settings.normals = NormalConvention{};
+    writeClipSettings(clip.folder() / "clip.json", settings);
+  }
 }
 
 }  // namespace weft

@@ -7,6 +7,8 @@
 
 namespace weft {
 
+class Clip;
+
 //! How a normal map to import is stored.
 struct NormalEncoding {
   //! "unit": components stored in [0, 1] (n = 2c - 1, what 8/16-bit files and most visualisations
@@ -23,6 +25,12 @@ struct NormalEncoding {
 //! (more than 1% of its pixels; fewer are filled from their neighbours and reported in `warnings`).
 Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const Image* mask, const std::string& name,
                     std::vector<std::string>& warnings);
+
+//! The fallback for a clip without normals: (0, 0, 1) on every pixel of every frame, written in
+//! Weft's convention into the clip's normals layer. Flat normals make the fit an isometry of the
+//! image plane (the map follows the proxy and the flow, not the cloth's relief); measured, they
+//! beat Weft's shape-from-shading guesses (docs/ingest.md), so they are the fallback offered.
+void writeFlatNormals(const Clip& clip);
 
 //! Checks a decoded normal map against the garment's silhouette: most of the garment should face
 //! the camera (z > 0), and along the silhouette the normals should point outwards. Returns one

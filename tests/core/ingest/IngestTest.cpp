@@ -378,3 +378,21 @@ TEST(NormalModel, RunsAUsersTorchScriptModelWithItsSettings) {
   writeTextAtomically(dir / "broken.json", "{}");
   test::expectError([&] { runNormalModel(c, dir / "broken.pt", "cpu", nullptr); }, "broken.pt");
 }
+
+// The fallback for a clip without normals: flat (0, 0, 1) on every frame, in Weft's convention.
+TEST(Normals, FlatNormalsFillAClipThatHasNone) {
+  test::TempDir dir;
+  const fs::path clip = makeClip(dir, 2, 64, 48);
+  ASSERT_EQ(Clip::open(clip).layerCount(ClipLayer::Normals), 0);
+  ClipSettings stored = readClipSettings(clip / "clip.json");
+  stored.normals.xRight = false;  // a convention the flat map must not be read in
+  writeClipSettings(clip / "clip.json", stored);
+  writeFlatNormals(Clip::open(clip));
+  const Clip c = Clip::open(clip);
+  ASSERT_EQ(c.layerCount(ClipLayer::Normals), 2);
+  EXPECT_TRUE(c.settings().normals == NormalConvention{});
+  const Image n = c.normals(1);
+  EXPECT_EQ(n.at(10, 10, 0), 0.0f);
+  EXPECT_EQ(n.at(10, 10, 1), 0.0f);
+  EXPECT_EQ(n.at(10, 10, 2), 1.0f);
+}
