@@ -217,8 +217,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
       maskEditor_->rebind(&*clip_);
     }
     resetPreviewShading();
-    std::error_code ignored;  // the proxy follows the masks: build it again when next shown
-    std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
+    discardProxy();
     if (frame == timeline_->frame()) showFrame(frame);
   });
 
@@ -272,12 +271,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
       ClipSettings settings = clip_->hasSettingsFile() ? readClipSettings(clip_->folder() / "clip.json") : ClipSettings{};
       settings.cmPerPixel = cm;
       writeClipSettings(clip_->folder() / "clip.json", settings);
-      const int frame = timeline_->frame();
-      clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
-      maskEditor_->rebind(&*clip_);
-      maskEditor_->setFrame(frame);
-      gpuFrame_ = -1;
-      showFrame(frame);
+      reopenClip();
       statusBar()->showMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm) : tr("Clip scale: a 165 cm person fills the frame"));
     } catch (const Error& e) {
       QMessageBox::warning(this, tr("Cannot set the clip's scale"), QString::fromStdString(e.what()));
@@ -325,6 +319,21 @@ void MainWindow::updateGpuDisplay() {
   }
   backendLabel_->setText(previewBackend_.startsWith("GPU") ? tr("Preview: GPU") : tr("Preview: CPU"));
   backendLabel_->setToolTip(tr("What draws the re-textured layer: %1").arg(previewBackend_));
+}
+
+void MainWindow::reopenClip() {
+  const int frame = timeline_->frame();
+  clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
+  maskEditor_->rebind(&*clip_);
+  maskEditor_->setFrame(frame);
+  resetPreviewShading();
+  report_->setPlainText(QString::fromStdString(inspectClip(*clip_, *colors_).text()));
+  showFrame(frame);
+}
+
+void MainWindow::discardProxy() {
+  std::error_code ignored;  // the proxy follows the masks and DensePose: built again when next shown
+  std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
 }
 
 void MainWindow::resetPreviewShading() {
@@ -589,14 +598,8 @@ ImportDialog* MainWindow::openImportDialog() {
   dialog->setAttribute(Qt::WA_DeleteOnClose);
   connect(dialog, &ImportDialog::imported, this, [this] {
     autosave();  // after each finished job
-    // The clip lists its layers when opened: open it again, keeping the frame.
-    const int frame = timeline_->frame();
-    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
-    maskEditor_->rebind(&*clip_);
-    maskEditor_->setFrame(frame);
-    resetPreviewShading();
-    report_->setPlainText(QString::fromStdString(inspectClip(*clip_, *colors_).text()));
-    showFrame(frame);
+    discardProxy();
+    reopenClip();
   });
   dialog->show();
   return dialog;
@@ -847,20 +850,14 @@ JobRunner* MainWindow::estimateNormals(const QString& model) {
     statusBar()->showMessage(tr("Estimating normals: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
   });
   connect(runner, &JobRunner::finished, this, [this, runner, warnings] {
-    const int frame = timeline_->frame();
-    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
-    maskEditor_->rebind(&*clip_);
-    maskEditor_->setFrame(frame);
-    resetPreviewShading();
     setLayer("normals");
-    showFrame(frame);
-    // The convention check's findings stay in the Clip panel, naming the frames.
-    QString report = QString::fromStdString(inspectClip(*clip_, *colors_).text());
+    reopenClip();
+    // The convention check's findings stay in the Clip panel, under its report, naming the frames.
     if (!warnings->empty()) {
-      report += tr("\nThe estimated normals look suspicious (set the output convention in the model's JSON, docs/ingest.md):\n");
-      for (const std::string& w : *warnings) report += "  " + QString::fromStdString(w) + "\n";
+      QString findings = tr("\nThe estimated normals look suspicious (set the output convention in the model's JSON, docs/ingest.md):");
+      for (const std::string& w : *warnings) findings += "\n  " + QString::fromStdString(w);
+      report_->appendPlainText(findings);
     }
-    report_->setPlainText(report);
     statusBar()->showMessage(warnings->empty() ? tr("Normals estimated for every frame")
                                                : tr("Normals estimated; they look suspicious: see the Clip panel"));
     autosave();  // after each finished job
@@ -902,14 +899,8 @@ JobRunner* MainWindow::propagateMasks(bool confirmed) {
     statusBar()->showMessage(tr("Propagating: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
   });
   auto done = [this, runner](const QString& message) {
-    const int frame = timeline_->frame();
-    clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
-    maskEditor_->rebind(&*clip_);
-    maskEditor_->setFrame(frame);
-    resetPreviewShading();
-    std::error_code ignored;
-    std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
-    showFrame(frame);
+    discardProxy();
+    reopenClip();
     statusBar()->showMessage(message);
     runner->deleteLater();
   };

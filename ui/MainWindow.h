@@ -113,6 +113,11 @@ class MainWindow : public QMainWindow {
   void updatePlacementHandles(int index, const std::string& layer);
   void dragPlacement(const QString& handle, QPointF from, QPointF to);
   void resetPreviewShading();
+  //! A job changed the clip's files: open it again (it lists its layers when opened), keeping the
+  //! frame and the mask history, and drop the preview computed from the old layers.
+  void reopenClip();
+  //! Removes the proxy built from the masks and DensePose, so it is built again when next shown.
+  void discardProxy();
   void resetPreviewTexture();
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
   void updateGpuDisplay();
