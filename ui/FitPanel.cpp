@@ -94,8 +94,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Learning rate:"), learningRate_);
   advancedForm->addRow(tr("Proxy weight:"), weightProx_);
   advancedForm->addRow(tr("Temporal weight:"), weightTmp_);
-  advancedForm->addRow(tr("Layers × width:"), layers_);
-  advancedForm->addRow(QString(), width_);
+  advancedForm->addRow(tr("Hidden layers:"), layers_);
+  advancedForm->addRow(tr("Layer width:"), width_);
   advancedForm->addRow(tr("Seed:"), seed_);
   advancedForm->addRow(tr("Device:"), device_);
   advanced_->setVisible(false);
@@ -115,6 +115,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1000);
   progress_->setTextVisible(true);
+  progress_->setValue(0);  // a reset bar (value -1) would not show its text
   progress_->setFormat(tr("idle"));
   status_ = new QLabel(tr("Open a clip to fit it."), this);
   status_->setWordWrap(true);

@@ -36,6 +36,7 @@ void Preferences::save() const {
 
 PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("Preferences"));
+  setMinimumWidth(520);
   auto* form = new QFormLayout(this);
   config_ = new QLineEdit(current.ocioConfig, this);
   config_->setPlaceholderText(tr("$OCIO, else Weft's built-in config"));
