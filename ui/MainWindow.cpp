@@ -339,6 +339,7 @@ void MainWindow::discardProxy() {
 void MainWindow::resetPreviewShading() {
   previewShading_.reset();
   gpuFrame_ = -1;
+  anchor_.frame = -1;  // the handles' anchor follows the same masks and fit
 }
 
 void MainWindow::resetPreviewTexture() {
@@ -651,11 +652,18 @@ QString MainWindow::fitResultFolder() const {
 
 void MainWindow::updatePlacementHandles(int index, const std::string& layer) {
   const bool on = place_->isChecked() && (layer == "retextured" || layer == "split") && clip_->has(ClipLayer::Mask, index);
-  if (!on) {
+  if (on && anchor_.frame != index) anchor_ = placementAnchor(index);
+  if (!on || anchor_.radius <= 0) {
     viewer_->setPlacementHandles(false);
     return;
   }
+  viewer_->setPlacementHandles(true, anchor_.centre, anchor_.radius, texturePanel_->placement().rotationDegrees);
+}
+
+MainWindow::PlacementAnchor MainWindow::placementAnchor(int index) const {
   // About the garment's centre, a fifth of its size across.
+  PlacementAnchor a;
+  a.frame = index;
   const Image mask = clip_->mask(index);
   double sx = 0, sy = 0, n = 0;
   int x0 = mask.width, y0 = mask.height, x1 = 0, y1 = 0;
@@ -665,28 +673,26 @@ void MainWindow::updatePlacementHandles(int index, const std::string& layer) {
         sx += x + 0.5, sy += y + 0.5, ++n;
         x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
       }
-  if (n == 0) {
-    viewer_->setPlacementHandles(false);
-    return;
-  }
-  placeCentre_ = QPointF(sx / n, sy / n);
-  viewer_->setPlacementHandles(true, placeCentre_, 0.2 * std::min(x1 - x0 + 1, y1 - y0 + 1),
-                               texturePanel_->placement().rotationDegrees);
+  if (n == 0) return a;
+  a.centre = QPointF(sx / n, sy / n);
+  a.radius = 0.2 * std::min(x1 - x0 + 1, y1 - y0 + 1);
+  // The map under the centre: where the drags are measured on the cloth.
+  const UvMap uv = readUvMap(std::filesystem::path(fitResultFolder().toStdString()) / "uv", *clip_, index);
+  const int cx = std::clamp(int(a.centre.x()), 0, uv.width - 1), cy = std::clamp(int(a.centre.y()), 0, uv.height - 1);
+  a.onCloth = uv.at(cx, cy, 3) > 0.5f && uvJacobian(uv, cx, cy, seamStep(uv), a.jacobian);
+  a.u = uv.at(cx, cy, 0);
+  a.v = uv.at(cx, cy, 1);
+  return a;
 }
 
 void MainWindow::dragPlacement(const QString& handle, QPointF from, QPointF to) {
-  if (!clip_) return;
-  const int t = timeline_->frame();
-  const std::filesystem::path uvFolder = std::filesystem::path(fitResultFolder().toStdString()) / "uv";
+  if (!clip_ || anchor_.frame != timeline_->frame() || !anchor_.onCloth) return;  // no map under the handles
   try {
-    const UvMap uv = readUvMap(uvFolder, *clip_, t);
-    const int cx = std::clamp(int(placeCentre_.x()), 0, uv.width - 1), cy = std::clamp(int(placeCentre_.y()), 0, uv.height - 1);
-    float J[4] = {1, 0, 0, 1};
-    if (uv.at(cx, cy, 3) <= 0.5f || !uvJacobian(uv, cx, cy, seamStep(uv), J)) return;  // no map under the handles
-    const double k = clothCmPerPixel(*clip_), u = k * uv.at(cx, cy, 0), v = k * uv.at(cx, cy, 1);
+    const float* J = anchor_.jacobian;
+    const double k = clothCmPerPixel(*clip_), u = k * anchor_.u, v = k * anchor_.v;
     const TexturePlacement p = texturePanel_->placement();
     TexturePlacement changed = p;
-    const QPointF c = placeCentre_, d = to - from;
+    const QPointF c = anchor_.centre, d = to - from;
     if (handle == "move") {
       changed = draggedBy(p, k * (J[0] * d.x() + J[1] * d.y()), k * (J[2] * d.x() + J[3] * d.y()));
     } else if (handle == "rotate") {

@@ -144,7 +144,18 @@ class MainWindow : public QMainWindow {
   QAction* eraser_ = nullptr;
   QAction* box_ = nullptr;
   QAction* place_ = nullptr;
-  QPointF placeCentre_;
+  //! Where the placement handles sit on a frame and the fitted map under them, read once per
+  //! frame rather than on every mouse move of a drag.
+  struct PlacementAnchor {
+    int frame = -1;
+    QPointF centre;
+    double radius = 0;       // 0: no garment on the frame
+    bool onCloth = false;    // the map is valid, with neighbours, under the centre
+    double u = 0, v = 0;     // the map there, in its pixels of arc length
+    float jacobian[4] = {1, 0, 0, 1};
+  };
+  PlacementAnchor placementAnchor(int index) const;
+  PlacementAnchor anchor_;
   QSpinBox* hardness_ = nullptr;
   QSpinBox* brushSize_ = nullptr;
   // The re-textured preview's shading and texture, kept while the clip, fit and placement stay.
