@@ -827,7 +827,7 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
       gpuTextureStale_ = false;
       if (gpuFrame_ != index) {
         const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
-        gpu_->setFrame(retextureLayers(*clip_, in, index, *previewShading_));
+        gpu_->setFrame(retextureLayers(*clip_, in, *previewShading_));
         gpuFrame_ = index;
       }
       return gpu_->render(settings.featherPixels, a);
@@ -839,7 +839,7 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
     }
   }
   const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
-  Image out = retexturedFrame(*clip_, *colors_, in, index, *previewShading_, *previewTexture_, settings);
+  Image out = retexturedFrame(*clip_, *colors_, in, *previewShading_, *previewTexture_, settings);
   // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
   for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
   colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());

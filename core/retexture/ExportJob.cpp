@@ -34,7 +34,6 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   for (const std::string& pass : settings.passes)
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
       throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
-  const int n = clip.frameCount();
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   std::unique_ptr<FabricTexture> texture;
   if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
@@ -92,9 +91,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();
     if (wants(settings, "shading")) writers["shading"]->write(frameShading);
     if (wants(settings, "matte")) {
-      const bool holdout = clip.layerCount(ClipLayer::Holdout) >= n;
-      const Image occluder = holdout ? clip.holdout(t) : Image();
-      const Image weight = compositeWeight(mask, holdout ? &occluder : nullptr, map, kMatteFeather);
+      const Image weight = compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map, kMatteFeather);
       const Image garment = retextureFrame(in.linear, frameShading, map, weight, *texture, cmPerPixel);
       Image matte = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)

@@ -68,6 +68,7 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
                      bool withNormals)
     : stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
   colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+  if (clip.layerCount(ClipLayer::Holdout) >= clip.frameCount()) holdout = clip.holdout(t);
   if (withUv) uv = readUvMap(uvFolder, clip, t);
   if (withNormals) normals = clip.normals(t);
 }
@@ -96,11 +97,9 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
   return estimator;
 }
 
-Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in, int t,
+Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                       const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings) {
-  const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= clip.frameCount();
-  const Image holdout = holdouts ? clip.holdout(t) : Image();
-  const Image weight = compositeWeight(in.mask, holdouts ? &holdout : nullptr, in.uv, settings.featherPixels);
+  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv, settings.featherPixels);
   Image out = retextureFrame(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture, clothCmPerPixel(clip));
   colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
   // Outside the garment the input's own values, not a colour round trip of them.
@@ -111,20 +110,18 @@ Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFra
   return out;
 }
 
-RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, int t, const ShadingEstimator& shading) {
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading) {
   RetextureLayers layers;
   layers.linear = in.linear;
   layers.shading = shading.shading(in.shadingFrame());
   layers.uv = in.uv;
   layers.footprints = uvFootprints(in.uv);
   const Image distance = insideDistance(in.mask, in.uv);
-  const bool holdouts = clip.layerCount(ClipLayer::Holdout) >= clip.frameCount();
-  const Image holdout = holdouts ? clip.holdout(t) : Image();
   layers.inside = Image::make(distance.width, distance.height, 2);
   for (int y = 0; y < distance.height; ++y)
     for (int x = 0; x < distance.width; ++x) {
       layers.inside.at(x, y, 0) = distance.at(x, y);
-      layers.inside.at(x, y, 1) = holdouts ? holdout.at(x, y) : 0.0f;
+      layers.inside.at(x, y, 1) = in.holdout.empty() ? 0.0f : in.holdout.at(x, y);
     }
   layers.cmPerPixel = clothCmPerPixel(clip);
   return layers;
@@ -151,7 +148,7 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals());
-    const Image out = retexturedFrame(clip, colors, in, t, *shading, texture, settings);
+    const Image out = retexturedFrame(clip, colors, in, *shading, texture, settings);
     writer.write(out);
   }
   writer.close();

@@ -51,7 +51,7 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
 std::string shadingMethodFor(const Clip& clip, const std::string& method);
 
 //! One frame of a clip as the re-texturing jobs read it: the frame as stored and in linear RGB,
-//! its mask, and its UV map and normals when asked for.
+//! its mask and holdout, and its UV map and normals when asked for.
 struct ClipFrame {
   ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder, int t, bool withUv,
             bool withNormals);
@@ -60,6 +60,7 @@ struct ClipFrame {
   Image stored;
   Image linear;
   Image mask;
+  Image holdout;  //!< empty unless every frame of the clip has one
   UvMap uv;       //!< empty unless asked for
   Image normals;  //!< empty unless asked for
 };
@@ -70,13 +71,13 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
                                               const std::filesystem::path& uvFolder, const std::string& method,
                                               const ProgressSink& progress);
 
-//! Frame t re-textured (in the clip's colour space, the garment composited over the frame through
+//! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame through
 //! its feathered mask and holdout, everything else the input's own values): what runRender writes
 //! and the GUI's preview shows.
-Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in, int t,
+Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                       const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings);
 
-//! What retexturedFrame computes frame t from before the texture lookup, for a renderer that does
+//! What retexturedFrame computes the frame from before the texture lookup, for a renderer that does
 //! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
 struct RetextureLayers {
   Image linear;      //!< the frame in the config's scene-linear space, RGB
@@ -86,7 +87,7 @@ struct RetextureLayers {
   Image inside;      //!< insideDistance and the holdout (0 without one): 2 channels
   double cmPerPixel = 1;
 };
-RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, int t, const ShadingEstimator& shading);
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading);
 
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges

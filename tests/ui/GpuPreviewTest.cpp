@@ -121,7 +121,7 @@ colorspaces:
       const auto shading = clipShading(clip, *colors, uv, "auto", nullptr);
       for (int t : {0, 5}) {
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
-        const RetextureLayers layers = retextureLayers(clip, in, t, *shading);
+        const RetextureLayers layers = retextureLayers(clip, in, *shading);
         gpu->setFrame(layers);
         for (const Case& c : cases) {
           RenderSettings settings;
@@ -133,7 +133,7 @@ colorspaces:
           const FabricTexture texture(settings.texture, *colors, cache.path());
           gpu->setTexture(texture);
           const QImage onGpu = gpu->render(settings.featherPixels, 1.0f);
-          Image cpu = retexturedFrame(clip, *colors, in, t, *shading, texture, settings);
+          Image cpu = retexturedFrame(clip, *colors, in, *shading, texture, settings);
           colors->toDisplay(cpu, clip.settings().colorSpace);
           const QImage onCpu = ui::toQImage(cpu);
           const Difference d = compare(onGpu, onCpu, layers.inside);
@@ -162,7 +162,7 @@ colorspaces:
         other.texture.rotationDegrees = 10;
         gpu->setTexture(FabricTexture(other.texture, *colors, cache.path()));
         other.texture.rotationDegrees = 0;
-        Image cpu = retexturedFrame(clip, *colors, in, t, *shading, FabricTexture(other.texture, *colors, cache.path()), other);
+        Image cpu = retexturedFrame(clip, *colors, in, *shading, FabricTexture(other.texture, *colors, cache.path()), other);
         colors->toDisplay(cpu, clip.settings().colorSpace);
         const Difference wrong = compare(gpu->render(other.featherPixels, 1.0f), ui::toQImage(cpu), layers.inside);
         QVERIFY2(wrong.p995 > 20, qPrintable(QString::number(wrong.p995)));

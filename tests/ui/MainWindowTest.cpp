@@ -358,7 +358,7 @@ colorspaces:
     const auto shading = clipShading(*window.clip(), *colors, result / "uv", settings.shading, nullptr);
     const ClipFrame in(*window.clip(), *colors, result / "uv", 0, true, shading->needsNormals());
     const FabricTexture texture(settings.texture, *colors, result / "cache");
-    Image cpu = retexturedFrame(*window.clip(), *colors, in, 0, *shading, texture, settings);
+    Image cpu = retexturedFrame(*window.clip(), *colors, in, *shading, texture, settings);
     colors->toDisplay(cpu, window.clip()->settings().colorSpace);
     QCOMPARE(textured, ui::toQImage(cpu));
   }
