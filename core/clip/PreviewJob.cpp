@@ -29,8 +29,8 @@ void checkMap(const Image& map, int channels, const Image& linear, const char* w
 
 void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) {
   checkMap(uv, 4, linear, "UV map");
-  const float kGridSpacing = std::max(2.0f, gridSpacing);
-  const float spacing = kGridSpacing * std::max(1e-6f, typicalUvStep(uv));
+  const float stepsApart = std::max(2.0f, gridSpacing);  // lines this many typical map steps apart
+  const float spacing = stepsApart * std::max(1e-6f, typicalUvStep(uv));
   for (int y = 0; y < linear.height; ++y)
     for (int x = 0; x < linear.width; ++x) {
       if (uv.at(x, y, 3) < 0.5f) continue;
@@ -38,7 +38,7 @@ void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) 
       float line = 0;
       for (int c = 0; c < 2; ++c) {
         const float g = uv.at(x, y, c) / spacing;
-        const float distance = std::abs(g - std::round(g)) * kGridSpacing;
+        const float distance = std::abs(g - std::round(g)) * stepsApart;
         line = std::max(line, std::clamp(1.0f - distance, 0.0f, 1.0f));
       }
       const float a = std::clamp(opacity, 0.0f, 1.0f) * line;

@@ -50,6 +50,27 @@ Difference compare(const QImage& a, const QImage& b, const Image& inside) {
   r.pixels = d.size() / 3;
   return r;
 }
+// An OCIO config with linear, sRGB and one view whose colour space is `viewTransform` from the
+// scene reference.
+std::string configWithView(const std::string& viewTransform) {
+  return R"(ocio_profile_version: 2
+search_path: "."
+roles:
+  default: sRGB
+  scene_linear: linear
+displays:
+  monitor:
+    - !<View> {name: Test, colorspace: view}
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: sRGB
+    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
+  - !<ColorSpace>
+    name: view
+    from_scene_reference: )" + viewTransform + "\n";
+}
 }  // namespace
 
 class GpuPreviewTest : public QObject {
@@ -63,47 +84,14 @@ class GpuPreviewTest : public QObject {
     const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
     const fs::path uv = fs::path(WEFT_DEFAULT_CLIP) / "gt/uv";
     test::TempDir cache;
-    // A config whose view is a matrix, beside the built-in sRGB curve.
-    writeTextAtomically(cache / "dim.ocio", R"(ocio_profile_version: 2
-roles:
-  default: sRGB
-  scene_linear: linear
-displays:
-  monitor:
-    - !<View> {name: Dim, colorspace: dim}
-colorspaces:
-  - !<ColorSpace>
-    name: linear
-  - !<ColorSpace>
-    name: sRGB
-    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
-  - !<ColorSpace>
-    name: dim
-    from_scene_reference: !<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]}
-)");
-    // And one whose view goes through a 1D LUT file (a gamma of 1/2.2 in 65 steps): OCIO's GPU
-    // form then brings a LUT texture for the preview to upload.
+    // Beside the built-in sRGB curve: a config whose view is a matrix, and one whose view goes
+    // through a 1D LUT file (a gamma of 1/2.2 in 65 steps), so OCIO's GPU form brings a LUT
+    // texture for the preview to upload.
+    writeTextAtomically(cache / "dim.ocio", configWithView(R"(!<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]})"));
     std::string lut = "Version 1\nFrom 0.0 1.0\nLength 65\nComponents 1\n{\n";
     for (int i = 0; i < 65; ++i) lut += std::to_string(std::pow(i / 64.0, 1 / 2.2)) + "\n";
     writeTextAtomically(cache / "curve.spi1d", lut + "}\n");
-    writeTextAtomically(cache / "lut.ocio", R"(ocio_profile_version: 2
-search_path: "."
-roles:
-  default: sRGB
-  scene_linear: linear
-displays:
-  monitor:
-    - !<View> {name: Curve, colorspace: curve}
-colorspaces:
-  - !<ColorSpace>
-    name: linear
-  - !<ColorSpace>
-    name: sRGB
-    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
-  - !<ColorSpace>
-    name: curve
-    from_scene_reference: !<FileTransform> {src: curve.spi1d, interpolation: linear}
-)");
+    writeTextAtomically(cache / "lut.ocio", configWithView("!<FileTransform> {src: curve.spi1d, interpolation: linear}"));
     const std::shared_ptr<const ColorConfig> configs[] = {ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string()),
                                                           ColorConfig::load((cache / "lut.ocio").string())};
     struct Case {
@@ -123,6 +111,12 @@ colorspaces:
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
         const RetextureLayers layers = retextureLayers(clip, in, *shading);
         gpu->setFrame(layers);
+        // The CPU render as the viewer shows it.
+        auto onCpu = [&](const FabricTexture& texture, const RenderSettings& settings) {
+          Image cpu = retexturedFrame(clip, *colors, in, *shading, texture, settings);
+          colors->toDisplay(cpu, clip.settings().colorSpace);
+          return ui::toQImage(cpu);
+        };
         for (const Case& c : cases) {
           RenderSettings settings;
           settings.texture.file = std::string(WEFT_TEXTURE_SHELF) + "/" + c.texture;
@@ -132,11 +126,8 @@ colorspaces:
           settings.texture.wrap = c.wrap;
           const FabricTexture texture(settings.texture, *colors, cache.path());
           gpu->setTexture(texture);
-          const QImage onGpu = gpu->render(settings.featherPixels, 1.0f);
-          Image cpu = retexturedFrame(clip, *colors, in, *shading, texture, settings);
-          colors->toDisplay(cpu, clip.settings().colorSpace);
-          const QImage onCpu = ui::toQImage(cpu);
-          const Difference d = compare(onGpu, onCpu, layers.inside);
+          const QImage onGpu = gpu->render(settings.featherPixels, 1.0f), cpu = onCpu(texture, settings);
+          const Difference d = compare(onGpu, cpu, layers.inside);
           if (qEnvironmentVariableIsSet("WEFT_GPU_TEST_IMAGES"))  // to look at
             onGpu.save(QString("%1/gpu-%2-%3-%4.png").arg(qgetenv("WEFT_GPU_TEST_IMAGES")).arg(t).arg(c.texture).arg(c.wrap));
           const QString what = QString("%1, frame %2, %3 at %4 cm, %5 deg, %6: mean %7/255, 99.5th percentile %8/255 over %9 px")
@@ -153,7 +144,7 @@ colorspaces:
           QVERIFY2(d.pixels > 5000, qPrintable(what));
           QVERIFY2(d.mean <= 1.0 && d.p995 <= 3.0, qPrintable(what));
           // Outside the garment both are the frame itself.
-          QCOMPARE(onGpu.pixel(0, 0), onCpu.pixel(0, 0));
+          QCOMPARE(onGpu.pixel(0, 0), cpu.pixel(0, 0));
         }
         // The comparison can fail: another placement is far from this one.
         RenderSettings other;
@@ -162,9 +153,8 @@ colorspaces:
         other.texture.rotationDegrees = 10;
         gpu->setTexture(FabricTexture(other.texture, *colors, cache.path()));
         other.texture.rotationDegrees = 0;
-        Image cpu = retexturedFrame(clip, *colors, in, *shading, FabricTexture(other.texture, *colors, cache.path()), other);
-        colors->toDisplay(cpu, clip.settings().colorSpace);
-        const Difference wrong = compare(gpu->render(other.featherPixels, 1.0f), ui::toQImage(cpu), layers.inside);
+        const Difference wrong =
+            compare(gpu->render(other.featherPixels, 1.0f), onCpu(FabricTexture(other.texture, *colors, cache.path()), other), layers.inside);
         QVERIFY2(wrong.p995 > 20, qPrintable(QString::number(wrong.p995)));
       }
     }
