@@ -278,7 +278,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
     }
   });
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
-    resetPreviewTexture();
+    // The same image placed anew is only moved; another one is read and MIP-mapped.
+    const TexturePlacement p = texturePanel_->placement();
+    if (previewTexture_ && previewTexture_->placement().file == p.file && previewTexture_->placement().colorSpace == p.colorSpace) {
+      try {
+        previewTexture_->place(p);
+        gpuTextureStale_ = true;  // its uniforms only: GpuPreview keeps the uploaded levels of the same image
+      } catch (const Error& e) {
+        statusBar()->showMessage(QString::fromStdString(e.what()));
+      }
+    } else {
+      resetPreviewTexture();
+    }
     if (layer() != "retextured") opacity_->setValue(100);  // show the result itself at first
     setLayer("retextured");
     showFrame(timeline_->frame());

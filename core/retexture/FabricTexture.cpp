@@ -78,10 +78,7 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.placement = placement;
-  if (!(placement.cmPerRepeat > 0))
-    throw Error("texture " + placement.file + ": cm per repeat must be positive");
-  if (placement.wrap != "periodic" && placement.wrap != "clamp" && placement.wrap != "decal")
-    throw Error("texture wrap '" + placement.wrap + "' is unknown (use periodic, clamp or decal)");
+  place(placement);  // checks the placement before the image is read
   Image image = readImage(placement.file);  // names the file on failure
   // Always RGBA, alpha premultiplied: filtering then weighs colour by coverage, and a decal's edge
   // blends over the cloth correctly. Grey images repeat their channel; no alpha means opaque.
@@ -118,11 +115,22 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
   }
   m.name = OIIO::ustring(tx.string());
   m.system.reset(OIIO::TextureSystem::create(false));
+  m.options.fill = 0;
+  m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
+}
+
+void FabricTexture::place(const TexturePlacement& placement) {
+  Impl& m = *impl_;
+  if (placement.file != m.placement.file || placement.colorSpace != m.placement.colorSpace)
+    throw Error("texture " + m.placement.file + ": another image (" + placement.file + ") needs its own FabricTexture");
+  if (!(placement.cmPerRepeat > 0))
+    throw Error("texture " + placement.file + ": cm per repeat must be positive");
+  if (placement.wrap != "periodic" && placement.wrap != "clamp" && placement.wrap != "decal")
+    throw Error("texture wrap '" + placement.wrap + "' is unknown (use periodic, clamp or decal)");
+  m.placement = placement;
   m.options.swrap = m.options.twrap = placement.wrap == "periodic" ? OIIO::TextureOpt::WrapPeriodic
                                       : placement.wrap == "clamp"  ? OIIO::TextureOpt::WrapClamp
                                                                    : OIIO::TextureOpt::WrapBlack;
-  m.options.fill = 0;
-  m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
   m.map = textureCoordinateMap(placement);
 }
 

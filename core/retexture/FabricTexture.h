@@ -67,6 +67,9 @@ class FabricTexture {
   void textureCoordinates(double u, double v, double& s, double& t) const;
 
   const TexturePlacement& placement() const;
+  //! Moves, turns, rescales or rewraps the same image without reading it again (the GUI's
+  //! handles); throws weft::Error for an unusable placement or one of another image.
+  void place(const TexturePlacement& placement);
 
   //! The MIP levels the lookups read, finest first: linear RGBA, alpha premultiplied.
   std::vector<Image> mipLevels() const;

@@ -125,6 +125,31 @@ TEST(FabricTexture, BadTexturesAreRefusedByName) {
   test::expectError([&] { FabricTexture(p, *colors, dir / "cache"); }, "wrap");
 }
 
+// Placing the same image anew (the GUI's handles) looks up as a texture made with that placement.
+TEST(FabricTexture, PlacingAgainEqualsMakingAnew) {
+  test::TempDir dir;
+  const auto colors = ColorConfig::builtIn();
+  TexturePlacement p = linearPlacement(stripes(dir.path(), 64, 4), 10.0);
+  FabricTexture moved(p, *colors, dir / "cache");
+  p.cmPerRepeat = 7;
+  p.rotationDegrees = 25;
+  p.offsetU = 0.3;
+  p.wrap = "clamp";
+  moved.place(p);
+  const FabricTexture made(p, *colors, dir / "cache");
+  for (int k = 0; k < 20; ++k) {
+    float a[4], b[4];
+    moved.lookup(k * 1.7f - 10, k * 0.9f, 0.3f, 0, 0, 0.3f, a);
+    made.lookup(k * 1.7f - 10, k * 0.9f, 0.3f, 0, 0, 0.3f, b);
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(a[c], b[c]) << k;
+  }
+  p.cmPerRepeat = 0;
+  test::expectError([&] { moved.place(p); }, "cm per repeat");
+  p.cmPerRepeat = 7;
+  p.file = (dir / "other.png").string();
+  test::expectError([&] { moved.place(p); }, "another image");
+}
+
 TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
   // The texture: frame 0's true albedo laid out in its true UV space, at 4 texels per UV unit.
   const Clip c = clip();
