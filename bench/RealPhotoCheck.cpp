@@ -22,6 +22,7 @@
 #include "eval/Evaluator.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "ingest/Normals.h"
 #include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "retexture/RenderJob.h"
@@ -106,6 +107,73 @@ Sample importDavid(const fs::path& data, const fs::path& work) {
           "RGB panel, matte from the green panel, GrabCut below the collar; DAViD normal panel as stored", clip, 10, 20};
 }
 
+// TemporalUV's dress photo (720x940, background removed): no normals, so flat ones (Weft's
+// fallback, docs/ingest.md). The dress: GrabCut in its box, bare skin by DensePose as sure
+// background, cut by the photo's alpha matte.
+Sample importTemporalUv(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "temporaluv/1.setup_densepose", clip = work / "temporaluv";
+  fs::remove_all(clip);
+  runImport(dir / "img.png", clip, {}, nullptr);
+  ImportSettings layer;
+  layer.layer = "masks";
+  runImport(dir / "img.png", clip, layer, nullptr);
+  layer.layer = "densepose";
+  runImport(dir / "IUV_raw.png", clip, layer, nullptr);
+  MaskSettings dress;
+  dress.grabCut = {260, 150, 215, 450};
+  dress.intersect = true;
+  dress.excludeParts = {"head", "upper-arms", "lower-arms", "hands", "lower-legs", "feet"};
+  dress.cleanup.largestOnly = true;
+  dress.cleanup.fillHoles = true;
+  runMaskEdit(Clip::open(clip), dress, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"temporaluv dress (photo, 720x940)", "DensePose proxy",
+          "alpha matte, GrabCut in the dress's box with DensePose's head, arms, hands, lower legs and feet as sure "
+          "background; flat normals",
+          clip, 0, 20};
+}
+
+// DensePose's street photo: the man in the blue shirt (140x290 px of the 1116x600 frame).
+Sample importDensePoseStreet(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "densepose", clip = work / "densepose";
+  fs::remove_all(clip);
+  ImportSettings layer;
+  layer.crop = {160, 170, 140, 290};
+  runImport(dir / "demo_im.jpg", clip, layer, nullptr);
+  layer.layer = "densepose";
+  runImport(dir / "demo_im_IUV.png", clip, layer, nullptr);
+  MaskSettings shirt;
+  shirt.parts = {"torso", "upper-arms", "lower-arms"};
+  shirt.cleanup.largestOnly = true;
+  runMaskEdit(Clip::open(clip), shirt, nullptr);
+  MaskSettings refine;
+  refine.grabCut = {0, 0, 140, 290};
+  refine.excludeParts = {"head", "hands"};
+  runMaskEdit(Clip::open(clip), refine, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"densepose street (photo, 140x290 crop)", "DensePose proxy",
+          "crop around one person, DensePose torso + arms, GrabCut-refined with head and hands as sure background; "
+          "flat normals",
+          clip, 0, 15};
+}
+
+// SCHP's photo (2000x1333, shown at 800 px): the coat from the LIP label map; no DensePose and no
+// normals, so the baseline is the identity map, which flat normals call exact.
+Sample importSchp(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "schp", clip = work / "schp";
+  fs::remove_all(clip);
+  ImportSettings frames;
+  frames.maxSize = 800;
+  runImport(dir / "demo.jpg", clip, frames, nullptr);
+  ImportSettings coat;
+  coat.layer = "masks";
+  coat.labels = {"coat"};
+  coat.cleanup.largestOnly = true;
+  runImport(dir / "demo_lip.png", clip, coat, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"schp coat (photo, 800x533)", "identity", "LIP label 'coat'; flat normals", clip, 0, 30};
+}
+
 Image still(const fs::path& file) {
   Image image = readImage(file);
   if (image.channels > 3) {
@@ -153,7 +221,8 @@ int main(int argc, char** argv) {
   try {
     fs::create_directories(work);
     const auto colors = ColorConfig::builtIn();
-    const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work)};
+    const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work), importTemporalUv(data, work),
+                                      importDensePoseStreet(data, work), importSchp(data, work)};
     std::ostringstream table;
     char row[600];
     for (const Sample& sample : samples) {
@@ -169,9 +238,12 @@ int main(int argc, char** argv) {
       const std::vector<UvMap> baseline =
           clip.layerCount(ClipLayer::DensePose) >= clip.frameCount() ? densePoseProxy(clip) : identityUvMaps(clip);
       const EvalReport proxy = evaluateAgainstInputs(baseline, clip, sample.proxyName, nullptr);
-      std::snprintf(row, sizeof row, "| %s | %s | %.0f | %.4f | %.4f | %.2fx | %.3f | %.3f |\n", sample.name.c_str(),
-                    sample.proxyName.c_str(), seconds, fit.geometric, proxy.geometric, fit.geometric / proxy.geometric,
-                    fit.temporalPx, proxy.temporalPx);
+      // Against flat normals the identity map is exact: no ratio to speak of.
+      char ratio[32] = "n/a";
+      if (proxy.geometric > 1e-4) std::snprintf(ratio, sizeof ratio, "%.2fx", fit.geometric / proxy.geometric);
+      std::snprintf(row, sizeof row, "| %s | %s | %.0f | %.4f | %.4f | %s | %.3f | %.3f |\n", sample.name.c_str(),
+                    sample.proxyName.c_str(), seconds, fit.geometric, proxy.geometric, ratio, fit.temporalPx,
+                    proxy.temporalPx);
       table << row;
       std::fputs(row, stdout);
       // The still: the frame, re-textured with stripes, and with checks.
@@ -199,7 +271,11 @@ int main(int argc, char** argv) {
                "with a forward-backward occlusion check; the baseline is the DensePose proxy where the sample has "
                "DensePose, else the identity map. How each clip was made: ";
     for (const Sample& s : samples) section << s.name << ": " << s.notes << ". ";
-    section << "Stills: [hdnet](images/real-hdnet.png), [DAViD](images/real-david.png) (frame, stripes, checks).\n\n"
+    section << "Stills (frame, stripes, checks):";
+    for (const Sample& s : samples)
+      section << " [" << s.clip.filename().string() << "](images/real-" << s.clip.filename().string() << ".png)";
+    section << ". Flat normals (the fallback where a sample has none) make L_geo a check of flatness only: "
+               "it says nothing of the cloth's folds.\n\n"
             << "| sample | baseline | fit s | L_geo fit | L_geo baseline | ratio | temporal px fit | temporal px baseline |\n"
             << "|---|---|---|---|---|---|---|---|\n"
             << table.str();

@@ -37,6 +37,7 @@ add_library(weft_core STATIC
   uvfit/PreparedClip.cpp
   uvfit/Losses.cpp
   uvfit/UvNetwork.cpp
+  uvfit/UvField.cpp
   uvfit/Trainer.cpp
   uvfit/FitJob.cpp
   retexture/FabricTexture.cpp

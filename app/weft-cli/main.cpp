@@ -89,6 +89,8 @@ commands:
                                   when a convention looks wrong
   mask CLIP                 make or clean the clip's masks/
       --parts torso,upper-arms,lower-arms,hands,upper-legs,lower-legs,feet,head   from DensePose
+      --exclude-parts P1,P2       these DensePose parts are never garment (GrabCut's sure
+                                  background; cut from any source's mask), e.g. bare arms
       --screen green|blue         from a screen key of the frames
       --grabcut X,Y,W,H           OpenCV GrabCut in this rectangle (from the existing mask)
       --intersect                 keep only what the existing masks also cover
@@ -228,11 +230,12 @@ int runImportCommand(const cli::Arguments& args) {
 }
 
 int runMaskCommand(const cli::Arguments& args) {
-  args.requireKnown({"parts", "screen", "grabcut", "intersect", "fill-holes", "largest", "grow", "shrink", "feather",
+  args.requireKnown({"parts", "exclude-parts", "screen", "grabcut", "intersect", "fill-holes", "largest", "grow", "shrink", "feather",
                      "frames", "propagate"});
   const Clip clip = Clip::open(requireClip(args, "mask"));
   MaskSettings s;
   if (const auto parts = args.value("parts")) s.parts = splitList(*parts);
+  if (const auto parts = args.value("exclude-parts")) s.excludeParts = splitList(*parts);
   s.screen = args.value("screen", s.screen);
   s.grabCut = rectangle(args, "grabcut");
   s.intersect = args.flag("intersect");

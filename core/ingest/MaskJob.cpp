@@ -75,20 +75,32 @@ void runMaskEdit(const Clip& clip, const MaskSettings& settings, const ProgressS
   const bool haveMasks = clip.layerCount(ClipLayer::Mask) >= n;
   if ((sources == 0 || settings.intersect) && !haveMasks)
     throw Error(clip.folder().string() + ": has no masks/ to " + (sources ? "intersect with" : "clean up"));
-  if (!settings.parts.empty() && clip.layerCount(ClipLayer::DensePose) < n)
-    throw Error(clip.folder().string() + ": --parts needs densepose/ for every frame");
+  if ((!settings.parts.empty() || !settings.excludeParts.empty()) && clip.layerCount(ClipLayer::DensePose) < n)
+    throw Error(clip.folder().string() + ": body parts need densepose/ for every frame");
   const std::vector<int> parts = settings.parts.empty() ? std::vector<int>{} : densePoseParts(settings.parts);
+  const std::vector<int> excluded =
+      settings.excludeParts.empty() ? std::vector<int>{} : densePoseParts(settings.excludeParts);
+  MaskCleanup erodeExcluded;
+  erodeExcluded.shrink = 2;
   for (int t = settings.firstFrame; t <= last; ++t) {
     reportProgress(progress, double(t - settings.firstFrame) / (last - settings.firstFrame + 1),
                    "masks: frame " + std::to_string(t + 1) + " of " + std::to_string(n));
     const Image existing = haveMasks ? clip.mask(t) : Image();
+    const Image never = excluded.empty() ? Image() : cleanMask(maskFromDensePose(clip.densePose(t), excluded), erodeExcluded);
     Image mask;
     if (!parts.empty()) mask = maskFromDensePose(clip.densePose(t), parts);
     else if (!settings.screen.empty()) mask = maskFromScreen(clip.frame(t), settings.screen);
     else if (settings.grabCut[2] > 0)
-      mask = grabCutMask(clip.frame(t), settings.grabCut, haveMasks && !settings.intersect ? &existing : nullptr);
+      mask = grabCutMask(clip.frame(t), settings.grabCut, haveMasks && !settings.intersect ? &existing : nullptr,
+                         excluded.empty() ? nullptr : &never);
     else mask = existing;
     if (settings.intersect && sources) mask = intersectMasks(mask, existing);
+    if (!excluded.empty()) {
+      if (!never.sameSize(mask))
+        throw Error(clip.layerDirectory(ClipLayer::DensePose).string() + ": frame " + std::to_string(t) +
+                    "'s DensePose is not the size of its mask");
+      for (size_t p = 0; p < mask.pixels.size(); ++p) mask.pixels[p] *= 1.0f - never.pixels[p];
+    }
     if (settings.cleanup.any()) mask = cleanMask(mask, settings.cleanup);
     writeImage(clip.folder() / "masks" / frameFileName(clip.frameNumber(t), ".png"), mask, PixelType::UInt8);
   }

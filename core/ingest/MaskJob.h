@@ -15,6 +15,9 @@ class Clip;
 //! them with the masks already there, then clean them up.
 struct MaskSettings {
   std::vector<std::string> parts;  //!< from the clip's DensePose: body parts (densePoseParts)
+  //! Never garment: these DensePose parts (bare skin, say) are GrabCut's sure background and are
+  //! cut from any source's mask; their outline is eroded by 2 px, since DensePose's edges are rough.
+  std::vector<std::string> excludeParts;
   std::string screen;              //!< from the frames: "green" or "blue" screen key
   std::array<int, 4> grabCut{0, 0, 0, 0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
   bool intersect = false;          //!< keep only what the existing masks also cover

@@ -152,7 +152,8 @@ Image maskFromDensePose(const DensePoseIuv& iuv, const std::vector<int>& parts) 
   return mask;
 }
 
-Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint, int iterations) {
+Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint, const Image* sureBackground,
+                  int iterations) {
   cv::Mat bgr(frame.height, frame.width, CV_8UC3);
   for (int y = 0; y < frame.height; ++y)
     for (int x = 0; x < frame.width; ++x)
@@ -178,6 +179,7 @@ Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Imag
     outside(box).setTo(0);
     labels.setTo(cv::GC_BGD, outside);
   }
+  if (sureBackground) labels.setTo(cv::GC_BGD, toMat(*sureBackground) > 0);
   cv::grabCut(bgr, labels, box, background, foreground, iterations, cv::GC_INIT_WITH_MASK);
   cv::Mat garment = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
   return fromMat(garment);

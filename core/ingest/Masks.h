@@ -40,8 +40,9 @@ Image maskFromDensePose(const DensePoseIuv& iuv, const std::vector<int>& parts);
 
 //! OpenCV's GrabCut on a display-encoded frame, started from a rectangle (x, y, w, h) and, when
 //! `hint` is given, from that mask: its eroded core is sure garment, and its edge may move by up
-//! to 12 px (beyond that is sure background).
-Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint, int iterations = 5);
+//! to 12 px (beyond that is sure background). `sureBackground`, when given, is never garment.
+Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint,
+                  const Image* sureBackground = nullptr, int iterations = 5);
 
 //! Clean-up, applied in this order.
 struct MaskCleanup {

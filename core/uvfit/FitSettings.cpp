@@ -16,6 +16,9 @@ struct Fields {
     f("working_size", s.workingSize);
     f("crop_margin", s.cropMargin);
     f("min_normal_z", s.minNormalZ);
+    f("solver", s.solver);
+    f("field_levels", s.fieldLevels);
+    f("field_frames", s.fieldFrames);
     f("fourier_features", s.fourierFeatures);
     f("fourier_sigma", s.fourierSigma);
     f("layers", s.layers);
@@ -65,11 +68,14 @@ void FitSettings::validate() const {
   auto positive = [](const char* key, double value) {
     if (!(value > 0)) throw Error(std::string("fit setting ") + key + " must be positive");
   };
+  oneOf("solver", solver, {"field", "network"});
   oneOf("activation", activation, {"silu", "relu"});
   oneOf("schedule", schedule, {"cosine", "constant"});
   oneOf("jacobian", jacobian, {"autograd", "finite-difference"});
   oneOf("geo_terms", geoTerms, {"all", "distance", "angle"});
   positive("working_size", workingSize);
+  positive("field_levels", fieldLevels);
+  positive("field_frames", fieldFrames);
   positive("fourier_features", fourierFeatures);
   positive("layers", layers);
   positive("width", width);
@@ -90,6 +96,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "paper") {
     // The paper: 12-layer ReLU MLP (width not given: 256), Fourier features R^2 -> R^128,
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
+    s.solver = "network";
     s.layers = 12;
     s.width = 256;
     s.activation = "relu";
@@ -105,14 +112,17 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.iterations = 3000;
     return s;
   }
+  if (preset == "network") {
+    // Weft's network (its default before the field solver): the comparison the benchmark keeps.
+    s.solver = "network";
+    s.iterations = 1500;
+    return s;
+  }
   if (preset == "preview") {
-    s.layers = 4;
-    s.width = 64;
-    s.batch = 1024;
     s.iterations = 300;
     return s;
   }
-  throw Error("fit preset '" + preset + "' is unknown (use default, paper or preview)");
+  throw Error("fit preset '" + preset + "' is unknown (use default, preview, network or paper)");
 }
 
 }  // namespace weft

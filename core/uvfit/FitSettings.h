@@ -15,6 +15,11 @@ struct FitSettings {
   int workingSize = 256;            //!< side of the square working grid (the paper's 256)
   double cropMargin = 0.08;         //!< of the garment's union box, added on each side
   double minNormalZ = 0.25;         //!< |n_z| is clamped to this when forming E, F, G
+  // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
+  // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
+  std::string solver = "field";
+  int fieldLevels = 6;              //!< field: correction grids at the working size, 1/2, 1/4, ...
+  int fieldFrames = 8;              //!< field: consecutive frames each step sees (all their pixels)
   // Network g(x, f)
   int fourierFeatures = 64;         //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;        //!< std of the frequencies, cycles per half crop
@@ -39,7 +44,7 @@ struct FitSettings {
                                     //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
   // Optimisation
-  int iterations = 1500;
+  int iterations = 2000;
   int batch = 2048;                 //!< pixels per step
   double learningRate = 1e-3;
   std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
@@ -53,8 +58,9 @@ struct FitSettings {
   //! Throws weft::Error naming the first field with a value the trainer cannot use.
   void validate() const;
 
-  //! The named presets: "paper" (the paper's network and weights), "default" (Weft's, chosen on
-  //! measurements), "preview" (fast, for the GUI's live view). Throws weft::Error for other names.
+  //! The named presets: "default" (Weft's field solver, chosen on measurements), "preview" (the
+  //! same, fewer steps, for a first look), "network" (Weft's network, the default before the field
+  //! solver) and "paper" (the paper's network and weights). Throws weft::Error for other names.
   static FitSettings named(const std::string& preset);
 };
 

@@ -5,7 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -14,6 +16,7 @@
 #include "common/Device.h"
 #include "common/Error.h"
 #include "uvfit/Losses.h"
+#include "uvfit/UvField.h"
 #include "uvfit/UvNetwork.h"
 
 namespace fs = std::filesystem;
@@ -51,28 +54,52 @@ std::string tensorText(const torch::Tensor& t) {
   return text;
 }
 
-// The frame's proxy in the network's units, each pixel outside the mask taking the value of the
-// nearest garment pixel: bilinear samples at the mask's edge (and at full-resolution pixels just
-// outside the working grid's mask) then read the proxy rather than zeros.
-Image extendedProxy(const PreparedFrame& f, double centreX, double centreY, double halfSize) {
-  const int w = f.mask.width, h = f.mask.height;
+// Each pixel outside the mask takes the values of the nearest garment pixel (with `linearly`, plus
+// that pixel's differences times the offset: the map's first-order continuation): bilinear samples
+// at the mask's edge (and at full-resolution pixels just outside the working grid's mask) then read
+// the garment rather than zeros or values no loss has seen.
+Image extendPastMask(const Image& values, const Image& mask, bool linearly = false) {
+  const int w = mask.width, h = mask.height;
   cv::Mat outside(h, w, CV_8U), distance, nearest;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = f.mask.at(x, y) >= 0.5f ? 0 : 255;
+    for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 0 : 255;
   cv::distanceTransform(outside, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
   std::vector<int> labelPixel(static_cast<size_t>(w) * h + 1, -1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (!outside.at<uint8_t>(y, x)) labelPixel[nearest.at<int>(y, x)] = y * w + x;
-  Image out = Image::make(w, h, 2);
+  Image out = Image::make(w, h, values.channels);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int from = labelPixel[nearest.at<int>(y, x)];
       if (from < 0) continue;
-      out.at(x, y, 0) = static_cast<float>((f.proxy.pixels[2 * from] - centreX) / halfSize);
-      out.at(x, y, 1) = static_cast<float>((f.proxy.pixels[2 * from + 1] - centreY) / halfSize);
+      const int fx = from % w, fy = from / w;
+      auto inside = [&](int px, int py) { return px >= 0 && py >= 0 && px < w && py < h && !outside.at<uint8_t>(py, px); };
+      for (int c = 0; c < values.channels; ++c) {
+        auto at = [&](int px, int py) { return values.pixels[(static_cast<size_t>(py) * w + px) * values.channels + c]; };
+        float v = at(fx, fy);
+        if (linearly && (x != fx || y != fy)) {
+          auto slope = [&](int dx, int dy) {
+            return inside(fx + dx, fy + dy) ? at(fx + dx, fy + dy) - at(fx, fy)
+                   : inside(fx - dx, fy - dy) ? at(fx, fy) - at(fx - dx, fy - dy)
+                                              : 0.0f;
+          };
+          v += slope(1, 0) * (x - fx) + slope(0, 1) * (y - fy);
+        }
+        out.pixels[(static_cast<size_t>(y) * w + x) * values.channels + c] = v;
+      }
     }
   return out;
+}
+
+// The frame's proxy in the network's units, extended past the mask.
+Image extendedProxy(const PreparedFrame& f, double centreX, double centreY, double halfSize) {
+  Image proxy = Image::make(f.mask.width, f.mask.height, 2);
+  for (size_t i = 0; i < proxy.pixels.size() / 2; ++i) {
+    proxy.pixels[2 * i] = static_cast<float>((f.proxy.pixels[2 * i] - centreX) / halfSize);
+    proxy.pixels[2 * i + 1] = static_cast<float>((f.proxy.pixels[2 * i + 1] - centreY) / halfSize);
+  }
+  return extendPastMask(proxy, f.mask);
 }
 
 double secondsNow() {
@@ -92,13 +119,36 @@ struct FrameData {
   torch::Tensor proxyMap;   // (1, 2, H, W) normalised proxy, extended past the mask
 };
 
+// The field solver's view of one frame: indices of its working pixels (y * W + x) and what the
+// losses compare there.
+struct FieldPixels {
+  torch::Tensor xFrom, xTo, yFrom, yTo;  // (N) each pixel's horizontal and vertical neighbour pair:
+                                         // forward differences, backward ones at the garment's edge
+  torch::Tensor metric;             // (N, 4) E, F, G, weight
+  torch::Tensor garment;            // (M) every garment pixel
+  torch::Tensor proxy;              // (M, 2) normalised proxy there
+  torch::Tensor tmpFrom;            // (K) garment pixels with usable flow to the next frame
+  torch::Tensor tmpCorners;         // (K * 4) the next frame's pixels around x + flow
+  torch::Tensor tmpWeights;         // (K, 4) their bilinear weights
+  torch::Tensor tmpValid;           // (K)
+};
+
+// A step's losses before the optimiser sees them.
+struct StepLosses {
+  torch::Tensor total;
+  FitStep values;
+  int64_t pixels = 0;
+};
+
 struct Trainer::State {
   FitSettings settings;
   PreparedClip prepared;
   torch::Device device{torch::kCPU};
   torch::Generator generator;
   std::vector<FrameData> frames;
-  uvfit::UvNetwork net{nullptr};
+  uvfit::UvNetwork net{nullptr};  // the network solver's map
+  uvfit::UvField field{nullptr};  // or the field solver's
+  std::vector<FieldPixels> fieldPixels;  // per frame
   std::unique_ptr<torch::optim::Adam> optimizer;
   std::vector<FitStep> trace;
   int iteration = 0;
@@ -107,7 +157,73 @@ struct Trainer::State {
   double bestLoss = 1e30, smoothedLoss = -1;
   std::vector<torch::Tensor> best;
   uvfit::GeoTerms geoTerms = uvfit::GeoTerms::All;
+
+  bool fieldSolver() const { return settings.solver == "field"; }
+  torch::nn::Module& model() { return fieldSolver() ? static_cast<torch::nn::Module&>(*field) : *net; }
+  const torch::nn::Module& model() const { return const_cast<State*>(this)->model(); }
+  StepLosses networkLosses(bool warmup);
+  StepLosses fieldLosses(bool warmup);
+  void buildField();
 };
+
+void Trainer::State::buildField() {
+  const int w = prepared.crop.size, frameCount = static_cast<int>(frames.size());
+  std::vector<torch::Tensor> proxies;
+  for (const FrameData& f : frames) proxies.push_back(f.proxyMap);
+  field = uvfit::UvField(torch::cat(proxies), settings.fieldLevels);
+  field->to(device);
+  auto longs = [&](std::vector<int64_t>& v) {
+    return torch::from_blob(v.data(), {int64_t(v.size())}, torch::kLong).clone().to(device);
+  };
+  auto floats = [&](std::vector<float>& v, int64_t columns) {
+    return torch::from_blob(v.data(), {int64_t(v.size()) / columns, columns}, torch::kFloat32).clone().to(device);
+  };
+  for (int t = 0; t < frameCount; ++t) {
+    const PreparedFrame& f = prepared.frames[t];
+    auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f; };
+    std::vector<int64_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners;
+    std::vector<float> metric, proxy, weights, valid;
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!inside(x, y)) continue;
+        const int64_t i = int64_t(y) * w + x;
+        garment.push_back(i);
+        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - prepared.proxyCentreX) / halfSize));
+        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - prepared.proxyCentreY) / halfSize));
+        // Every garment pixel with a neighbour each way has a Jacobian, so none is left free.
+        const bool right = inside(x + 1, y), below = inside(x, y + 1);
+        if ((right || inside(x - 1, y)) && (below || inside(x, y - 1))) {
+          xFrom.push_back(right ? i : i - 1), xTo.push_back(right ? i + 1 : i);
+          yFrom.push_back(below ? i : i - w), yTo.push_back(below ? i + w : i);
+          for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
+          const float trace = 0.5f * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+          metric.push_back(f.metric.at(x, y, 3) / (settings.geoRelative ? trace * trace : 1.0f));
+        }
+        if (t + 1 < frameCount && !f.flow.empty() && f.flowValid.at(x, y) > 0) {
+          // Pixel centres sit at the integer positions of the grid's index space.
+          const float px = std::clamp(x + f.flow.at(x, y, 0), 0.0f, w - 1.0f);
+          const float py = std::clamp(y + f.flow.at(x, y, 1), 0.0f, w - 1.0f);
+          const int x0 = std::min(int(px), w - 2), y0 = std::min(int(py), w - 2);
+          const float ax = px - x0, ay = py - y0;
+          const int64_t next = int64_t(y0) * w + x0;
+          tmpFrom.push_back(i);
+          corners.insert(corners.end(), {next, next + 1, next + w, next + w + 1});
+          weights.insert(weights.end(), {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay});
+          valid.push_back(f.flowValid.at(x, y));
+        }
+      }
+    FieldPixels p;
+    p.xFrom = longs(xFrom), p.xTo = longs(xTo), p.yFrom = longs(yFrom), p.yTo = longs(yTo);
+    p.metric = floats(metric, 4);
+    p.garment = longs(garment);
+    p.proxy = floats(proxy, 2);
+    p.tmpFrom = longs(tmpFrom);
+    p.tmpCorners = longs(corners);
+    p.tmpWeights = floats(weights, 4);
+    p.tmpValid = torch::from_blob(valid.data(), {int64_t(valid.size())}, torch::kFloat32).clone().to(device);
+    fieldPixels.push_back(std::move(p));
+  }
+}
 
 Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make_unique<State>()) {
   State& s = *state_;
@@ -169,9 +285,13 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.geoTerms = s.settings.geoTerms == "distance" ? uvfit::GeoTerms::Distance
                : s.settings.geoTerms == "angle"  ? uvfit::GeoTerms::Angle
                                                  : uvfit::GeoTerms::All;
-  s.net = uvfit::UvNetwork(s.settings, static_cast<int>(s.frames.size()), s.generator);
-  s.net->to(s.device);
-  s.optimizer = std::make_unique<torch::optim::Adam>(s.net->parameters(),
+  if (s.fieldSolver()) {
+    s.buildField();
+  } else {
+    s.net = uvfit::UvNetwork(s.settings, static_cast<int>(s.frames.size()), s.generator);
+    s.net->to(s.device);
+  }
+  s.optimizer = std::make_unique<torch::optim::Adam>(s.model().parameters(),
                                                      torch::optim::AdamOptions(s.settings.learningRate));
 }
 
@@ -183,15 +303,87 @@ const FitSettings& Trainer::settings() const { return state_->settings; }
 const PreparedClip& Trainer::prepared() const { return state_->prepared; }
 const std::vector<FitStep>& Trainer::trace() const { return state_->trace; }
 
+StepLosses Trainer::State::networkLosses(bool warmup) {
+  const FitSettings& c = settings;
+  const int frameCount = static_cast<int>(frames.size());
+  const int t = static_cast<int>(torch::randint(0, frameCount, {1}, generator).item<int64_t>());
+  const FrameData& f = frames[t];
+  const auto pick = torch::randint(0, f.positions.size(0), {c.batch}, generator, torch::kLong).to(device);
+  const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
+  const auto metric = f.metric.index_select(0, pick);
+  const uvfit::FrameMaps now = net->frameMaps(f.colour, f.proxyMap, t);
+  const auto uv = net->forward(positions, now);
+  const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
+  StepLosses out{(warmup ? 1.0 : c.weightProx) * prox, {}, c.batch};
+  out.values.prox = prox.item<double>();
+  if (warmup) return out;
+  const auto J = uvfit::uvJacobian(net, positions, uv, now, c.jacobian == "autograd", 1.0 / halfSize);
+  const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2),
+                                        metric.select(1, 3), geoTerms);
+  const auto z = uvfit::orientationLoss(J, prepared.orientation);
+  out.total = out.total + c.weightGeo * geo + c.weightZ * z;
+  out.values.geo = geo.item<double>();
+  out.values.z = z.item<double>();
+  if (c.weightTmp > 0 && t + 1 < frameCount) {
+    const auto valid = f.valid.index_select(0, pick);
+    const auto next = net->forward(f.target.index_select(0, pick),
+                                   net->frameMaps(frames[t + 1].colour, frames[t + 1].proxyMap, t + 1));
+    const auto tmp = uvfit::temporalLoss(uv, next, valid);
+    out.total = out.total + c.weightTmp * tmp;
+    out.values.tmp = tmp.item<double>();
+  }
+  return out;
+}
+
+StepLosses Trainer::State::fieldLosses(bool warmup) {
+  const FitSettings& c = settings;
+  // A window of consecutive frames, all of their garment pixels: L_tmp pairs each frame with the next.
+  const int64_t frameCount = field->frameCount(), count = std::min<int64_t>(frameCount, c.fieldFrames);
+  const int64_t first = torch::randint(0, frameCount - count + 1, {1}, generator).item<int64_t>();
+  const int64_t plane = int64_t(prepared.crop.size) * prepared.crop.size;
+  std::vector<torch::Tensor> xFrom, xTo, yFrom, yTo, metric, garment, proxy, tmpFrom, tmpCorners, tmpWeights, tmpValid;
+  for (int64_t k = 0; k < count; ++k) {
+    const FieldPixels& p = fieldPixels[first + k];
+    const int64_t u = 2 * k * plane;  // frame k's u plane in the window's maps; v follows it
+    xFrom.push_back(p.xFrom + u), xTo.push_back(p.xTo + u), yFrom.push_back(p.yFrom + u), yTo.push_back(p.yTo + u);
+    metric.push_back(p.metric), garment.push_back(p.garment + u), proxy.push_back(p.proxy);
+    if (k + 1 < count) {
+      tmpFrom.push_back(p.tmpFrom + u), tmpCorners.push_back(p.tmpCorners + u + 2 * plane);
+      tmpWeights.push_back(p.tmpWeights), tmpValid.push_back(p.tmpValid);
+    }
+  }
+  const auto flat = field->maps(first, count).reshape({-1});
+  auto uvAt = [&](const torch::Tensor& u) {
+    return torch::stack({flat.index_select(0, u), flat.index_select(0, u + plane)}, 1);
+  };
+  const auto gp = torch::cat(garment);
+  const auto prox = uvfit::proximityLoss(uvAt(gp), torch::cat(proxy));
+  StepLosses out{(warmup ? 1.0 : c.weightProx) * prox, {}, gp.size(0)};
+  out.values.prox = prox.item<double>();
+  if (warmup) return out;
+  // J by differences of one working pixel, as the network's finite-difference Jacobian.
+  const auto J = torch::stack({(uvAt(torch::cat(xTo)) - uvAt(torch::cat(xFrom))) * halfSize,
+                               (uvAt(torch::cat(yTo)) - uvAt(torch::cat(yFrom))) * halfSize}, 2);
+  const auto m = torch::cat(metric);
+  const auto geoLoss = uvfit::geometricLoss(J, m.select(1, 0), m.select(1, 1), m.select(1, 2), m.select(1, 3), geoTerms);
+  const auto z = uvfit::orientationLoss(J, prepared.orientation);
+  out.total = out.total + c.weightGeo * geoLoss + c.weightZ * z;
+  out.values.geo = geoLoss.item<double>();
+  out.values.z = z.item<double>();
+  if (c.weightTmp > 0 && !tmpFrom.empty()) {
+    const auto corners = uvAt(torch::cat(tmpCorners)).view({-1, 4, 2});
+    const auto next = (corners * torch::cat(tmpWeights).unsqueeze(2)).sum(1);
+    const auto tmp = uvfit::temporalLoss(uvAt(torch::cat(tmpFrom)), next, torch::cat(tmpValid));
+    out.total = out.total + c.weightTmp * tmp;
+    out.values.tmp = tmp.item<double>();
+  }
+  return out;
+}
+
 FitStep Trainer::step() {
   State& s = *state_;
   const FitSettings& c = s.settings;
   const double start = secondsNow();
-  const int frameCount = static_cast<int>(s.frames.size());
-  const int t = static_cast<int>(torch::randint(0, frameCount, {1}, s.generator).item<int64_t>());
-  const FrameData& f = s.frames[t];
-  const auto pick = torch::randint(0, f.positions.size(0), {c.batch}, s.generator, torch::kLong).to(s.device);
-
   // Learning rate: constant, or a cosine down to 5% after the proxy warm-up.
   double lr = c.learningRate;
   if (c.schedule == "cosine" && s.iteration >= c.proxWarmup) {
@@ -202,40 +394,19 @@ FitStep Trainer::step() {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 
   const bool warmup = s.iteration < c.proxWarmup;
-  const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
-  const auto metric = f.metric.index_select(0, pick);
-  const uvfit::FrameMaps now = s.net->frameMaps(f.colour, f.proxyMap, t);
-  const auto uv = s.net->forward(positions, now);
-  const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
-  auto total = (warmup ? 1.0 : c.weightProx) * prox;
-  FitStep result;
+  StepLosses losses = s.fieldSolver() ? s.fieldLosses(warmup) : s.networkLosses(warmup);
+  FitStep result = losses.values;
   result.iteration = s.iteration;
-  result.prox = prox.item<double>();
-  if (!warmup) {
-    const auto J = uvfit::uvJacobian(s.net, positions, uv, now, c.jacobian == "autograd", 1.0 / s.halfSize);
-    const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2), metric.select(1, 3),
-                                          s.geoTerms);
-    const auto z = uvfit::orientationLoss(J, s.prepared.orientation);
-    total = total + c.weightGeo * geo + c.weightZ * z;
-    result.geo = geo.item<double>();
-    result.z = z.item<double>();
-    if (c.weightTmp > 0 && t + 1 < frameCount) {
-      const auto valid = f.valid.index_select(0, pick);
-      const auto next = s.net->forward(f.target.index_select(0, pick),
-                                       s.net->frameMaps(s.frames[t + 1].colour, s.frames[t + 1].proxyMap, t + 1));
-      const auto tmp = uvfit::temporalLoss(uv, next, valid);
-      total = total + c.weightTmp * tmp;
-      result.tmp = tmp.item<double>();
-    }
-  }
-  if (!std::isfinite(total.item<double>()))
+  if (!std::isfinite(losses.total.item<double>()))
     throw Error("the fit diverged at step " + std::to_string(s.iteration) +
                 " (its loss is not a number); the settings or the clip's normals are unusable");
-  s.optimizer->zero_grad();
-  total.backward();
+  // Gradients set to none, not zero: Adam then leaves the parameters a step did not reach (the
+  // field's frames outside its window) and their moments as they are.
+  for (auto& p : s.model().parameters()) p.mutable_grad().reset();
+  losses.total.backward();
   s.optimizer->step();
-  result.total = total.item<double>();
-  result.pixelsPerSecond = c.batch / std::max(1e-9, secondsNow() - start);
+  result.total = losses.total.item<double>();
+  result.pixelsPerSecond = losses.pixels / std::max(1e-9, secondsNow() - start);
   ++s.iteration;
   s.trace.push_back(result);
 
@@ -244,7 +415,7 @@ FitStep Trainer::step() {
     if (s.iteration % 25 == 0 && s.smoothedLoss < s.bestLoss) {
       s.bestLoss = s.smoothedLoss;
       s.best.clear();
-      for (const auto& p : s.net->parameters()) s.best.push_back(p.detach().clone());
+      for (const auto& p : s.model().parameters()) s.best.push_back(p.detach().clone());
     }
   }
   return result;
@@ -280,7 +451,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, cons
   }
   if (!s.best.empty()) {
     torch::NoGradGuard guard;
-    auto params = s.net->parameters();
+    auto params = s.model().parameters();
     for (size_t i = 0; i < params.size(); ++i) params[i].copy_(s.best[i]);
   }
   if (!checkpoint.empty()) saveCheckpoint(checkpoint);
@@ -289,7 +460,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, cons
 void Trainer::saveCheckpoint(const fs::path& path) const {
   const State& s = *state_;
   torch::serialize::OutputArchive archive;
-  s.net->save(archive);
+  s.model().save(archive);
   torch::serialize::OutputArchive optimizer;
   s.optimizer->save(optimizer);
   archive.write("optimizer", optimizer);
@@ -317,7 +488,7 @@ void Trainer::loadCheckpoint(const fs::path& path) {
     if (tensorText(stamp) != fingerprint(s.settings))
       throw Error(path.string() + ": the checkpoint was made with other fit settings (only the number "
                   "of steps, the device and the threads may change on resuming)");
-    s.net->load(archive);
+    s.model().load(archive);
     torch::serialize::InputArchive optimizer;
     archive.read("optimizer", optimizer);
     s.optimizer->load(optimizer);
@@ -337,7 +508,7 @@ void Trainer::loadCheckpoint(const fs::path& path) {
     for (int64_t k = 0; k + 6 < values.numel(); k += 7)
       s.trace.push_back({static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
     s.best.clear();
-    for (size_t i = 0; i < s.net->parameters().size(); ++i) {
+    for (size_t i = 0; i < s.model().parameters().size(); ++i) {
       torch::Tensor p;
       if (!archive.try_read("best_" + std::to_string(i), p)) break;
       s.best.push_back(p);
@@ -370,12 +541,27 @@ UvMap Trainer::uvMap(const Clip& clip, int t) const {
   UvMap map = Image::make(mask.width, mask.height, 4);
   const int64_t n = static_cast<int64_t>(where.size());
   if (n > 0) {
-    auto& net = const_cast<uvfit::UvNetwork&>(s.net);
-    const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
     const auto all = torch::from_blob(pos.data(), {n, 2}, torch::kFloat32).to(s.device);
-    std::vector<torch::Tensor> parts;
-    for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
-    const auto uv = torch::cat(parts).to(torch::kCPU).contiguous();
+    torch::Tensor uv;
+    if (s.fieldSolver()) {
+      // The working grid's field, extended past its mask, sampled bilinearly at the pixel centres.
+      const auto field = s.field->maps(t, 1)[0].permute({1, 2, 0}).to(torch::kCPU).contiguous();
+      Image values = Image::make(crop.size, crop.size, 2);
+      std::memcpy(values.pixels.data(), field.data_ptr<float>(), values.pixels.size() * sizeof(float));
+      const auto extended = tensorOf(extendPastMask(values, s.prepared.frames[t].mask, true), s.device).permute({2, 0, 1});
+      namespace F = torch::nn::functional;
+      uv = F::grid_sample(extended.unsqueeze(0), all.view({1, 1, n, 2}),
+                          F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(false))
+               .view({2, n})
+               .t();
+    } else {
+      auto& net = const_cast<uvfit::UvNetwork&>(s.net);
+      const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
+      std::vector<torch::Tensor> parts;
+      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
+      uv = torch::cat(parts);
+    }
+    uv = uv.to(torch::kCPU).contiguous();
     const float* g = uv.data_ptr<float>();
     for (int64_t i = 0; i < n; ++i) {
       // Normalised -> working pixels -> full-resolution pixels of arc length.

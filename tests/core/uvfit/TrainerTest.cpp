@@ -108,8 +108,11 @@ TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
 }
 
 TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
+  for (const char* solver : {"field", "network"}) {
+  SCOPED_TRACE(solver);
   test::TempDir out;
   FitSettings s = quick();
+  s.solver = solver;
   Trainer full(prepared(s), s);
   for (int k = 0; k < 30; ++k) full.step();
   full.saveCheckpoint(out / "c.pt");
@@ -125,11 +128,35 @@ TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
   Trainer extended(prepared(longer), longer);
   EXPECT_NO_THROW(extended.loadCheckpoint(out / "c.pt"));
   FitSettings other = s;
-  other.width = 32;
+  other.learningRate = 2e-3;
   Trainer mismatched(prepared(other), other);
   EXPECT_THROW(mismatched.loadCheckpoint(out / "c.pt"), Error);
   writeTextAtomically(out / "junk.pt", "not a checkpoint");
   EXPECT_THROW(resumed.loadCheckpoint(out / "junk.pt"), Error);
+  }
+}
+
+// The paper's settings as METHOD.md reads them, on the network solver; their losses fall too.
+TEST_F(TrainerTest, ThePaperPresetIsThePapersNetwork) {
+  const FitSettings paper = FitSettings::named("paper");
+  EXPECT_EQ(paper.solver, "network");
+  EXPECT_EQ(paper.layers, 12);
+  EXPECT_EQ(paper.width, 256);
+  EXPECT_EQ(paper.activation, "relu");
+  EXPECT_FALSE(paper.proxyResidual);
+  EXPECT_EQ(paper.jacobian, "autograd");
+  EXPECT_DOUBLE_EQ(paper.learningRate, 1e-4);
+  EXPECT_DOUBLE_EQ(paper.weightProx, 0.2);
+  EXPECT_DOUBLE_EQ(paper.weightZ, 0.01);
+  EXPECT_DOUBLE_EQ(paper.weightTmp, 0.3);
+  EXPECT_EQ(paper.batch, 2048);
+  FitSettings s = paper;
+  s.workingSize = 64, s.batch = 256, s.layers = 4, s.width = 32, s.iterations = 40, s.learningRate = 1e-3;
+  Trainer trainer(prepared(s), s);
+  for (int k = 0; k < 40; ++k) trainer.step();
+  const auto& t = trainer.trace();
+  EXPECT_LT(t[35].total + t[36].total + t[37].total + t[38].total + t[39].total,
+            0.8 * (t[0].total + t[1].total + t[2].total + t[3].total + t[4].total));
 }
 
 // A fit in a child process (weft-cli fit), killed with SIGKILL after it wrote a checkpoint, then
@@ -238,6 +265,7 @@ TEST_F(TrainerTest, AUsersTorchScriptBackboneGivesTheFeatures) {
   )");
   backbone.save((dir / "backbone.pt").string());
   FitSettings s = quick();
+  s.solver = "network";  // the backbone feeds the network's features
   s.backbone = (dir / "backbone.pt").string();
   Trainer trainer(prepared(s), s);
   for (int k = 0; k < 15; ++k) trainer.step();
