@@ -101,7 +101,7 @@ Run fit(const Clip& clip, const std::string& preset, const fs::path& result) {
     std::fprintf(stderr, "\r%s %5.1f%%  %s   ", preset.c_str(), 100 * fraction, line.c_str());
     return true;
   });
-  Run r{preset, settings.iterations, secondsSince(start), peakMemoryGiB(), {}};
+  Run r{preset, settings.stepsFor(clip.frameCount()), secondsSince(start), peakMemoryGiB(), {}};
   std::fprintf(stderr, "\n");
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, preset, nullptr);
   return r;

@@ -30,8 +30,8 @@ struct Quality {
   const char* tip;
 };
 const Quality kQualities[] = {
-    {"Preview", "preview", "A quick, coarse fit to judge the clip"},
-    {"Standard", "default", "Weft's default: follows the cloth in a few minutes on a CPU"},
+    {"Preview", "preview", "The field solver for a few seconds: a first look at the clip"},
+    {"Standard", "default", "Weft's default field solver: about 100 s for an 82-frame clip on two CPU cores"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
 const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
@@ -46,10 +46,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   preset_->setCurrentIndex(1);
   preset_->setToolTip(tr("Quality preset of the fit"));
   steps_ = new QSpinBox(this);
-  steps_->setRange(10, 100000);
+  steps_->setRange(0, 100000);
   steps_->setSingleStep(100);
+  steps_->setSpecialValueText(tr("auto"));  // 0: as many as the clip's length needs
   steps_->setValue(FitSettings::named("default").iterations);
-  steps_->setToolTip(tr("Training steps"));
+  steps_->setToolTip(tr("Training steps (auto: the field solver takes 25 per frame, at least 300)"));
   connect(preset_, &QComboBox::currentIndexChanged, this, [this] {
     const FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
     steps_->setValue(s.iterations);
@@ -75,6 +76,12 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     box->setToolTip(tip);
     return box;
   };
+  solver_ = new QComboBox(advanced_);
+  solver_->addItem(tr("Field"), "field");
+  solver_->addItem(tr("Network"), "network");
+  solver_->setToolTip(tr("Field: an explicit UV grid per frame (fast on a CPU); Network: the paper's MLP"));
+  solver_->setObjectName("solver");
+  fieldFrames_ = spin(1, 256, 1, tr("Consecutive frames each step of the field solver fits"));
   workingSize_ = spin(64, 1024, 32, tr("Side of the square grid the garment is fitted on (the paper's 256)"));
   batch_ = spin(64, 65536, 256, tr("Pixels sampled per training step"));
   learningRate_ = real(1e-6, 1.0, 6, tr("Adam's learning rate"));
@@ -89,6 +96,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   device_ = new QComboBox(advanced_);
   for (const char* d : {"cpu", "auto", "cuda"}) device_->addItem(d, d);
   device_->setToolTip(tr("Where the network trains: cpu, or cuda where LibTorch was built with it (auto picks)"));
+  advancedForm->addRow(tr("Map:"), solver_);
+  advancedForm->addRow(tr("Frames per step:"), fieldFrames_);
   advancedForm->addRow(tr("Working size:"), workingSize_);
   advancedForm->addRow(tr("Pixels per step:"), batch_);
   advancedForm->addRow(tr("Learning rate:"), learningRate_);
@@ -98,6 +107,14 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Layer width:"), width_);
   advancedForm->addRow(tr("Seed:"), seed_);
   advancedForm->addRow(tr("Device:"), device_);
+  // Each solver's own settings are editable only while it is chosen.
+  auto enableSolverSettings = [this] {
+    const bool network = solver_->currentData().toString() == "network";
+    for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_}) w->setEnabled(network);
+    fieldFrames_->setEnabled(!network);
+  };
+  connect(solver_, &QComboBox::currentIndexChanged, this, enableSolverSettings);
+  enableSolverSettings();
   advanced_->setVisible(false);
   auto* showAdvancedBox = new QCheckBox(tr("Advanced settings"), this);
   showAdvancedBox->setToolTip(tr("Show the network, loss and sampling settings the preset chose"));
@@ -140,10 +157,10 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     series_[k]->attachAxis(xAxis_);
     series_[k]->attachAxis(yAxis_);
   }
-  xAxis_->setRange(0, steps_->value());
+  xAxis_->setRange(0, std::max(1, steps_->value()));
   yAxis_->setRange(0, 1);
   connect(steps_, &QSpinBox::valueChanged, this, [this](int steps) {
-    if (chartedPoints() == 0) xAxis_->setRange(0, steps);
+    if (chartedPoints() == 0) xAxis_->setRange(0, std::max(1, steps));
   });
   chart_ = new QChartView(chart, this);
   chart_->setRenderHint(QPainter::Antialiasing);
@@ -187,7 +204,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
       series_[k]->append(step, values[k]);
       maxLoss_ = std::max(maxLoss_, values[k]);
     }
-    xAxis_->setRange(0, std::max(step, steps_->value()));
+    xAxis_->setRange(0, std::max({1, step, steps_->value()}));
     yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
   });
   connect(controller_, &FitController::finished, this, [this](const QString& result) {
@@ -229,6 +246,8 @@ FitSettings FitPanel::settings() const {
   const std::string preset = preset_->currentData().toString().toStdString();
   FitSettings s = base_.preset == preset ? base_ : FitSettings::named(preset);
   s.iterations = steps_->value();
+  s.solver = solver_->currentData().toString().toStdString();
+  s.fieldFrames = fieldFrames_->value();
   s.workingSize = workingSize_->value();
   s.batch = batch_->value();
   s.learningRate = learningRate_->value();
@@ -250,6 +269,8 @@ void FitPanel::setSettings(const FitSettings& settings) {
 }
 
 void FitPanel::showAdvanced(const FitSettings& s) {
+  solver_->setCurrentIndex(std::max(0, solver_->findData(QString::fromStdString(s.solver))));
+  fieldFrames_->setValue(s.fieldFrames);
   workingSize_->setValue(s.workingSize);
   batch_->setValue(s.batch);
   learningRate_->setValue(s.learningRate);

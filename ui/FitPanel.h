@@ -65,6 +65,8 @@ class FitPanel : public QWidget {
   bool discardOnStop_ = false;  // Cancel (not Pause): the checkpoint goes too
   QWidget* advanced_;
   QSpinBox* workingSize_;
+  QComboBox* solver_;
+  QSpinBox* fieldFrames_;
   QSpinBox* batch_;
   QDoubleSpinBox* learningRate_;
   QDoubleSpinBox* weightProx_;

@@ -1,5 +1,7 @@
 #include "uvfit/FitSettings.h"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "common/Error.h"
@@ -16,6 +18,7 @@ struct Fields {
     f("working_size", s.workingSize);
     f("crop_margin", s.cropMargin);
     f("min_normal_z", s.minNormalZ);
+    f("flow_input", s.flowInput);
     f("solver", s.solver);
     f("field_levels", s.fieldLevels);
     f("field_frames", s.fieldFrames);
@@ -69,6 +72,7 @@ void FitSettings::validate() const {
     if (!(value > 0)) throw Error(std::string("fit setting ") + key + " must be positive");
   };
   oneOf("solver", solver, {"field", "network"});
+  oneOf("flow_input", flowInput, {"deshaded", "frame"});
   oneOf("activation", activation, {"silu", "relu"});
   oneOf("schedule", schedule, {"cosine", "constant"});
   oneOf("jacobian", jacobian, {"autograd", "finite-difference"});
@@ -89,6 +93,11 @@ void FitSettings::validate() const {
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
 }
 
+int FitSettings::stepsFor(int frames) const {
+  if (iterations > 0) return iterations;
+  return solver == "field" ? std::max(300, 25 * frames) : 1500;
+}
+
 FitSettings FitSettings::named(const std::string& preset) {
   FitSettings s;
   if (preset == "default") return s;
@@ -97,6 +106,7 @@ FitSettings FitSettings::named(const std::string& preset) {
     // The paper: 12-layer ReLU MLP (width not given: 256), Fourier features R^2 -> R^128,
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
     s.solver = "network";
+    s.flowInput = "frame";  // DIS on the frames, as optical flow is usually run
     s.layers = 12;
     s.width = 256;
     s.activation = "relu";
@@ -115,7 +125,6 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "network") {
     // Weft's network (its default before the field solver): the comparison the benchmark keeps.
     s.solver = "network";
-    s.iterations = 1500;
     return s;
   }
   if (preset == "preview") {

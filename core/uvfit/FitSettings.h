@@ -15,6 +15,9 @@ struct FitSettings {
   int workingSize = 256;            //!< side of the square working grid (the paper's 256)
   double cropMargin = 0.08;         //!< of the garment's union box, added on each side
   double minNormalZ = 0.25;         //!< |n_z| is clamped to this when forming E, F, G
+  std::string flowInput = "deshaded";  //!< what DIS tracks: "deshaded" (each frame over its shading
+                                       //!< by the normals, so that moving folds are not taken for
+                                       //!< moving cloth) or "frame" (the frames as they are)
   // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
   // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
   std::string solver = "field";
@@ -44,7 +47,8 @@ struct FitSettings {
                                     //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
   // Optimisation
-  int iterations = 2000;
+  int iterations = 0;               //!< steps; 0: automatic (stepsFor: the field solver's need
+                                    //!< grows with the clip, since each step sees a window of it)
   int batch = 2048;                 //!< pixels per step
   double learningRate = 1e-3;
   std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
@@ -54,6 +58,11 @@ struct FitSettings {
   int threads = 1;                  //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
 
   bool operator==(const FitSettings& o) const;
+
+  //! The steps a fit of `frames` frames runs: `iterations`, or when that is 0, for the field
+  //! solver 25 per frame and at least 300 (each frame then sees about 200 updates of its window),
+  //! for the network 1500.
+  int stepsFor(int frames) const;
 
   //! Throws weft::Error naming the first field with a value the trainer cannot use.
   void validate() const;

@@ -16,6 +16,7 @@
 #include "prepare/DensePoseProxy.h"
 #include "prepare/OpticalFlow.h"
 #include "prepare/SurfaceMetric.h"
+#include "retexture/Shading.h"
 
 namespace fs = std::filesystem;
 
@@ -77,8 +78,27 @@ Image scaledFlow(const Image& fullFlow, const CropTransform& crop) {
   return w;
 }
 
+// What DIS tracks: each working frame over its shading as the normals give it (inside the
+// garment). A fold's shading moves over the cloth as the cloth moves, and on a faint print it is
+// the strongest pattern there, so flow on the frame itself follows the folds rather than the cloth
+// (synthetic dress, 8 frames: 5.1 px mean end-point error against the true flow, more than no
+// flow at all; on the frames over their shading, 1.5 px).
+std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& normals) {
+  std::vector<Image> colours, masks;
+  for (const PreparedFrame& f : p.frames) colours.push_back(f.colour), masks.push_back(f.mask);
+  const std::vector<Image> shading = estimateShading(colours, masks, {}, normals, "normals", nullptr);
+  for (size_t t = 0; t < colours.size(); ++t)
+    for (size_t i = 0; i < shading[t].pixels.size(); ++i) {
+      const float s = shading[t].pixels[i];
+      if (masks[t].pixels[i] < 0.5f || s < 0.05f) continue;
+      for (int c = 0; c < 3; ++c) colours[t].pixels[3 * i + c] = std::min(1.0f, 0.5f * colours[t].pixels[3 * i + c] / s);
+    }
+  return colours;
+}
+
 // DIS flow at the working size, forward and backward for each pair of frames, cached.
-void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const ProgressSink& progress) {
+void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& normals, bool deshaded,
+                 const fs::path& cache, const ProgressSink& progress) {
   const int n = clip.frameCount();
   const bool fromClip = n > 1 && clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
                         clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
@@ -94,14 +114,22 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
   if (clip.isVideo()) stamp(clip.folder() / clip.settings().sourceVideo);
   else
     for (int t = 0; t < n; ++t) stamp(clip.framePath(t));
+  if (deshaded)
+    for (int t = 0; t < n; ++t) stamp(clip.layerPath(ClipLayer::Normals, t));  // they shape the flow's input
   const nlohmann::json key{{"x0", p.crop.x0},   {"y0", p.crop.y0}, {"scale", p.crop.scale},
                            {"size", p.crop.size}, {"frames", n},     {"clip", fs::absolute(clip.folder()).string()},
-                           {"pictures", pictures}};
+                           {"pictures", pictures}, {"deshaded", deshaded}};
   const fs::path keyFile = cache / "flow.json";
   std::error_code ec;
   const bool cached = !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
   p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
   size_t garment = 0, occluded = 0;
+  std::vector<Image> inputs;
+  if (!fromClip && !cached) {
+    if (deshaded) inputs = flowInputs(p, normals);
+    else
+      for (const PreparedFrame& f : p.frames) inputs.push_back(f.colour);
+  }
   for (int t = 0; t + 1 < n; ++t) {
     reportProgress(progress, 0.5 + 0.5 * t / n, "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
     Image forward, backward;
@@ -114,8 +142,8 @@ void computeFlow(const Clip& clip, PreparedClip& p, const fs::path& cache, const
       forward = readFlow(fwdFile);
       backward = readFlow(bwdFile);
     } else {
-      forward = disFlow(p.frames[t].colour, p.frames[t + 1].colour);
-      backward = disFlow(p.frames[t + 1].colour, p.frames[t].colour);
+      forward = disFlow(inputs[t], inputs[t + 1]);
+      backward = disFlow(inputs[t + 1], inputs[t]);
       writeFlow(fwdFile, forward);
       writeFlow(bwdFile, backward);
     }
@@ -218,6 +246,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
   p.crop = cropFor(clip, s, masks);
   std::error_code ec;
   fs::create_directories(cache, ec);
+  std::vector<Image> normals;  // working grid, for the flow's input
   for (int t = 0; t < n; ++t) {
     reportProgress(progress, 0.5 * t / n, "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
     PreparedFrame f;
@@ -225,8 +254,8 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
     f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
     NormalCounts counts;
-    f.metric = clampedSurfaceMetric(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR),
-                                    clip.settings().normals, f.mask, s.minNormalZ, &counts);
+    normals.push_back(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR));
+    f.metric = clampedSurfaceMetric(normals.back(), clip.settings().normals, f.mask, s.minNormalZ, &counts);
     p.report.garmentPixels += counts.pixels;
     p.report.clampedNormals += counts.clamped;
     p.report.facingAway += counts.facingAway;
@@ -241,7 +270,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
     throw Error(clip.folder().string() + ": no garment pixel has a usable normal");
   if (p.report.clampedNormals > 0.9 * p.report.garmentPixels)
     throw Error(clip.folder().string() + ": almost every normal is edge-on (n_z ~ 0); check the normal convention");
-  computeFlow(clip, p, cache, progress);
+  computeFlow(clip, p, normals, s.flowInput == "deshaded", cache, progress);
 
   if (clip.layerCount(ClipLayer::DensePose) == n) {
     p.report.proxySource = "densepose";

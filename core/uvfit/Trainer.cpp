@@ -229,6 +229,7 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   State& s = *state_;
   s.settings = std::move(settings);
   s.settings.validate();
+  s.settings.iterations = s.settings.stepsFor(static_cast<int>(prepared.frames.size()));
   s.prepared = std::move(prepared);
   s.device = torch::Device(resolveDevice(s.settings.device));
   // Measured on 2 cores (200 steps of the default clip): everything on one thread (OMP_NUM_THREADS=1
@@ -438,9 +439,9 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, cons
       if (observer) observer(r);
       const double fraction = double(s.iteration) / s.settings.iterations;
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
-      char line[200];
-      std::snprintf(line, sizeof line, "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.0f px/s",
-                    s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate * s.settings.batch);
+      char line[240];
+      std::snprintf(line, sizeof line, "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
+                    s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate, r.pixelsPerSecond);
       try {
         reportProgress(progress, fraction, line);
       } catch (const Cancelled&) {

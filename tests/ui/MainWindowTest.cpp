@@ -324,6 +324,15 @@ colorspaces:
     auto* preset = panel->findChild<QComboBox*>();
     preset->setCurrentIndex(preset->findData("preview"));
     QCOMPARE(batch->value(), FitSettings::named("preview").batch);
+    // The preview runs the field solver: the network's own settings are not editable then.
+    auto* solver = panel->findChild<QComboBox*>("solver");
+    QVERIFY(solver);
+    QCOMPARE(solver->currentData().toString(), QString("field"));
+    QVERIFY(!batch->isEnabled());
+    QCOMPARE(panel->settings().solver, std::string("field"));
+    solver->setCurrentIndex(solver->findData("network"));
+    QVERIFY(batch->isEnabled());
+    QCOMPARE(panel->settings().solver, std::string("network"));
   }
 
   // With a fitted map, dropping an image file on the viewer applies it as the texture and shows

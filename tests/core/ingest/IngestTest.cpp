@@ -227,6 +227,46 @@ TEST(Masks, FromDensePosePartsIntersected) {
   test::expectError([&] { runMaskEdit(Clip::open(clip), s, nullptr); }, "wings");
 }
 
+// A bare arm the colour of the shirt beside it: GrabCut alone takes both, DensePose's arm as
+// sure background keeps the shirt only; any other source's mask loses the arm too.
+TEST(Masks, ExcludedPartsAreNeverGarment) {
+  test::TempDir dir;
+  const fs::path clip = makeClip(dir, 1, 64, 48);
+  Image frame = Image::make(64, 48, 3);
+  DensePoseIuv iuv;
+  iuv.width = 64, iuv.height = 48;
+  iuv.part.assign(64 * 48, 0), iuv.u.assign(64 * 48, 0.5f), iuv.v.assign(64 * 48, 0.5f);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const bool shirt = x >= 8 && x < 30 && y >= 8 && y < 40, arm = x >= 34 && x < 56 && y >= 8 && y < 40;
+      frame.at(x, y, 0) = shirt || arm ? 0.8f : 0.1f;
+      frame.at(x, y, 1) = shirt || arm ? 0.3f : 0.8f;
+      frame.at(x, y, 2) = 0.2f;
+      iuv.part[iuv.index(x, y)] = shirt ? 2 : arm ? 15 : 0;
+    }
+  writeImage(Clip::open(clip).framePath(0), frame, PixelType::UInt8);
+  writeDensePose(clip / "densepose" / frameFileName(0, ".png"), iuv);
+  MaskSettings s;
+  s.grabCut = {2, 2, 60, 44};
+  runMaskEdit(Clip::open(clip), s, nullptr);
+  EXPECT_EQ(Clip::open(clip).mask(0).at(45, 24), 1.0f) << "without the exclusion GrabCut takes the arm";
+  s.excludeParts = {"upper-arms"};
+  runMaskEdit(Clip::open(clip), s, nullptr);
+  Image m = Clip::open(clip).mask(0);
+  EXPECT_EQ(m.at(18, 24), 1.0f);  // shirt
+  EXPECT_EQ(m.at(45, 24), 0.0f);  // arm
+  EXPECT_EQ(m.at(4, 4), 0.0f);    // background
+  MaskSettings parts;             // DensePose's own parts, the arm taken out again
+  parts.parts = {"torso", "upper-arms"};
+  parts.excludeParts = {"upper-arms"};
+  runMaskEdit(Clip::open(clip), parts, nullptr);
+  m = Clip::open(clip).mask(0);
+  EXPECT_EQ(m.at(18, 24), 1.0f);
+  EXPECT_EQ(m.at(45, 24), 0.0f);
+  parts.excludeParts = {"tail"};
+  test::expectError([&] { runMaskEdit(Clip::open(clip), parts, nullptr); }, "tail");
+}
+
 TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
   // A textured disk moving 3 px right per frame over a textured background; keyframe 0 is painted
   // exactly, keyframe 7 a little too small on purpose (it must stay as painted).

@@ -136,6 +136,19 @@ TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
   }
 }
 
+// Automatic steps: the field solver's grow with the clip (each step sees a window of it).
+TEST(FitSettingsTest, AutomaticStepsFollowTheClipsLength) {
+  const FitSettings field = FitSettings::named("default");
+  EXPECT_EQ(field.iterations, 0);
+  EXPECT_EQ(field.stepsFor(1), 300);
+  EXPECT_EQ(field.stepsFor(82), 2050);
+  EXPECT_EQ(FitSettings::named("network").stepsFor(82), 1500);
+  EXPECT_EQ(FitSettings::named("paper").stepsFor(82), 3000);
+  FitSettings fixed = field;
+  fixed.iterations = 77;
+  EXPECT_EQ(fixed.stepsFor(82), 77);
+}
+
 // The paper's settings as METHOD.md reads them, on the network solver; their losses fall too.
 TEST_F(TrainerTest, ThePaperPresetIsThePapersNetwork) {
   const FitSettings paper = FitSettings::named("paper");
