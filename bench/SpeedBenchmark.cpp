@@ -174,8 +174,8 @@ int main(int argc, char** argv) {
     char time[64];
     std::snprintf(time, sizeof time, "%.0f", fast.seconds);
     table << row(fast, time);
-    std::snprintf(time, sizeof time, "%.0f (commit %s)", paper.seconds,
-                  paperJson.value("commit", "?").c_str());
+    std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds, paperJson.value("commit", "?").c_str(),
+                  paperJson.contains("note") ? ", see below" : "");
     table << row(paper, time);
     table << row(proxy, "-");
     char ratios[600];
@@ -219,6 +219,7 @@ int main(int argc, char** argv) {
                   "arrived after %.2f s (UV error %.2f cm; final %.2f cm; the proxy's %.2f cm).\n",
                   oneSeconds, firstPeek, firstUv, oneUv, oneProxy);
     section << single;
+    if (paperJson.contains("note")) section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
     bench::writeSection(docs / "benchmarks.md", "speed", section.str());
     std::fputs(section.str().c_str(), stdout);
   } catch (const Error& e) {

@@ -125,6 +125,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "network") {
     // Weft's network (its default before the field solver): the comparison the benchmark keeps.
     s.solver = "network";
+    s.learningRate = 1e-3;
     return s;
   }
   if (preset == "preview") {

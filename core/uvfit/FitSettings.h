@@ -21,7 +21,7 @@ struct FitSettings {
   // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
   // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
   std::string solver = "field";
-  int fieldLevels = 6;              //!< field: correction grids at the working size, 1/2, 1/4, ...
+  int fieldLevels = 8;              //!< field: correction grids at the working size, 1/2, 1/4, ...
   int fieldFrames = 8;              //!< field: consecutive frames each step sees (all their pixels)
   // Network g(x, f)
   int fourierFeatures = 64;         //!< frequencies; the encoding has 2x as many values
@@ -50,7 +50,7 @@ struct FitSettings {
   int iterations = 0;               //!< steps; 0: automatic (stepsFor: the field solver's need
                                     //!< grows with the clip, since each step sees a window of it)
   int batch = 2048;                 //!< pixels per step
-  double learningRate = 1e-3;
+  double learningRate = 3e-3;       //!< the network's presets: 1e-3 (Weft's), 1e-4 (the paper's)
   std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
   int checkpointEvery = 250;        //!< steps between checkpoints
   unsigned seed = 1;
