@@ -158,12 +158,14 @@ int main(int argc, char** argv) {
     // One frame alone: when the first live map arrives and how far it is from the final one.
     const Clip one = Clip::open(synthClip(work / "dress-1", 1));
     fs::remove_all(work / "one");
-    double firstPeek = -1, firstUv = 0;
+    // The GUI's live view draws what a peek sees; the last one within a second is the preview then.
+    double previewAt = -1, previewUv = 0;
     const auto start = std::chrono::steady_clock::now();
-    FitPeek peek{0.0, [&](const Trainer& trainer) {
-                   if (firstPeek >= 0) return;
-                   firstPeek = secondsSince(start);
-                   firstUv = evaluate({trainer.uvMap(one, 0)}, one, "peek", nullptr).uvErrorCm;
+    FitPeek peek{0.1, [&](const Trainer& trainer) {
+                   const double now = secondsSince(start);
+                   if (now > 1.0) return;
+                   previewAt = now;
+                   previewUv = evaluate({trainer.uvMap(one, 0)}, one, "peek", nullptr).uvErrorCm;
                  }};
     runFit(one, FitSettings::named("default"), work / "one", false, nullptr, {}, peek);
     const double oneSeconds = secondsSince(start);
@@ -181,13 +183,14 @@ int main(int argc, char** argv) {
     char ratios[600];
     std::snprintf(ratios, sizeof ratios,
                   "| default / paper | %.3f | %.2f | %.2f | %.2f | %.2f | %.2f |\n"
-                  "| default / proxy | | | | %.2f | %.2f | %.2f |\n",
+                  "| default / proxy | | | %.2f | %.2f | %.2f | %.2f |\n",
                   fast.seconds / paper.seconds, fast.peakGiB / paper.peakGiB,
                   fast.scores.uvErrorCm / paper.scores.uvErrorCm,
                   fast.scores.uvErrorFrameCm / paper.scores.uvErrorFrameCm,
                   fast.scores.geometric / paper.scores.geometric,
                   fast.scores.temporalPx / paper.scores.temporalPx,
                   fast.scores.uvErrorCm / proxy.scores.uvErrorCm,
+                  fast.scores.uvErrorFrameCm / proxy.scores.uvErrorFrameCm,
                   fast.scores.geometric / proxy.scores.geometric,
                   fast.scores.temporalPx / proxy.scores.temporalPx);
     std::ostringstream section;
@@ -214,10 +217,10 @@ int main(int argc, char** argv) {
             << std::string(ratios).substr(std::strlen("| default / paper | "));
     char single[400];
     std::snprintf(single, sizeof single,
-                  "\nOne frame alone (the same dress, 1 frame): the default fit took %.1f s in "
-                  "all; the first live map "
-                  "arrived after %.2f s (UV error %.2f cm; final %.2f cm; the proxy's %.2f cm).\n",
-                  oneSeconds, firstPeek, firstUv, oneUv, oneProxy);
+                  "\nOne frame alone (the same dress, 1 frame, from a cold start): the default fit took "
+                  "%.1f s in all. The live map (a peek every 0.1 s, as the GUI's view draws it) at %.2f s, "
+                  "the last within the first second: UV error %.2f cm; the final map %.2f cm; the proxy %.2f cm.\n",
+                  oneSeconds, previewAt, previewUv, oneUv, oneProxy);
     section << single;
     if (paperJson.contains("note")) section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
     bench::writeSection(docs / "benchmarks.md", "speed", section.str());

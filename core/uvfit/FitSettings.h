@@ -42,7 +42,8 @@ struct FitSettings {
                                     //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
   double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
-  double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2
+  double weightTmp = 1000.0;        //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
+                                    //!< network's presets: 100 (Weft's), 0.3 (the paper's)
   int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
                                     //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
