@@ -1,7 +1,7 @@
 // weft-bench-fit: fits the UV map of generated clips with the trainer exactly as `weft-cli fit`
 // does (flow by DIS: the generator's flow lies in gt/, which fitting never reads), scores every
-// result with the evaluator, and writes the table into docs/benchmarks.md: the default and the
-// paper preset on the four synthetic presets, the paper's ablations on the dress, and the dress with
+// result with the evaluator, and writes the table into docs/benchmarks.md: the default, the
+// network and the paper preset on the four synthetic presets, the paper's ablations on the dress, and the dress with
 // noisy normals, each with its step count and wall time.
 //
 // usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
@@ -52,6 +52,7 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   for (const bench::Preset& p : bench::presets()) {
     runs.push_back({std::string(p.name) + "-proxy", p.name, "proxy", {}});
     fit(p.name, "default", FitSettings::named("default"), iters);
+    fit(p.name, "network", FitSettings::named("network"), iters);
     fit(p.name, "paper", FitSettings::named("paper"), paperIters);
   }
   FitSettings s = FitSettings::named("default");
@@ -129,7 +130,9 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
           << bench::machineDescription() << ". Clips: " << frames
           << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used seed 7). "
              "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is not read). "
-             "Wall time: preparation, training and writing the result, one thread. `dress-noisy`: the dress "
+             "`default` is the field solver, `network` Weft's network, `paper` the paper's settings "
+             "(docs/method.md). Wall time: preparation, training and writing the result, one thread. "
+             "`dress-noisy`: the dress "
              "with Gaussian noise of std "
           << bench::kNormalNoise << " added to each normal component.\n\n"
           << table.str() << "\n" << ratios.str();
