@@ -1,5 +1,7 @@
 #include "retexture/RenderJob.h"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "clip/Clip.h"
@@ -59,9 +61,21 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings) {
   return video;
 }
 
+namespace {
+// Flat normals (weft-cli normals --flat) stand in for missing ones: they say nothing of the shading.
+bool normalsAreFlat(const Clip& clip) {
+  const Image n = clip.normals(0), mask = clip.mask(0);
+  for (int y = 0; y < n.height; ++y)
+    for (int x = 0; x < n.width; ++x)
+      if (mask.at(x, y) >= 0.5f && (std::abs(n.at(x, y, 0)) > 1e-3f || std::abs(n.at(x, y, 1)) > 1e-3f)) return false;
+  return true;
+}
+}  // namespace
+
 std::string shadingMethodFor(const Clip& clip, const std::string& method) {
   if (method != "auto") return method;
-  return clip.layerCount(ClipLayer::Normals) >= clip.frameCount() ? "normals" : "blurred-luminance";
+  const bool normals = clip.layerCount(ClipLayer::Normals) >= clip.frameCount() && !normalsAreFlat(clip);
+  return normals ? "normals" : "blurred-luminance";
 }
 
 ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t, bool withUv,

@@ -47,7 +47,8 @@ double clothCmPerPixel(const Clip& clip);
 //! of the clip's source video from the first frame's time on (unless keepAudio is off).
 VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
 
-//! The method "auto" stands for on this clip.
+//! The method "auto" stands for on this clip: "normals" where it has normals that are not the flat
+//! stand-in (0, 0, 1) everywhere, else "blurred-luminance".
 std::string shadingMethodFor(const Clip& clip, const std::string& method);
 
 //! One frame of a clip as the re-texturing jobs read it: the frame as stored and in linear RGB,

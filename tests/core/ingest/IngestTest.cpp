@@ -20,6 +20,7 @@
 #include "ingest/Masks.h"
 #include "ingest/NormalModel.h"
 #include "ingest/Normals.h"
+#include "retexture/RenderJob.h"
 
 #include <torch/script.h>
 
@@ -435,4 +436,10 @@ TEST(Normals, FlatNormalsFillAClipThatHasNone) {
   EXPECT_EQ(n.at(10, 10, 0), 0.0f);
   EXPECT_EQ(n.at(10, 10, 1), 0.0f);
   EXPECT_EQ(n.at(10, 10, 2), 1.0f);
+  // They say nothing of the shading, so the render's automatic shading reads the luminance.
+  EXPECT_EQ(shadingMethodFor(c, "auto"), "blurred-luminance");
+  Image tilted = n;
+  for (size_t p = 0; p < tilted.pixels.size(); p += 3) tilted.pixels[p] = 0.6f, tilted.pixels[p + 2] = 0.8f;
+  writeImage(c.layerPath(ClipLayer::Normals, 0), tilted, PixelType::Float);
+  EXPECT_EQ(shadingMethodFor(Clip::open(clip), "auto"), "normals");
 }
