@@ -22,7 +22,7 @@ $cli baseline "$clip" --method proxy --out "$out/proxy"
 $cli eval "$out/proxy" --gt "$clip" --json "$out/proxy/scores.json" --plot "$out/proxy/ap.png"
 # Fit the garment's UV map (a short run: about a minute and a half on two cores), score it the same way,
 # and draw its UV grid over the frames: the grid should stick to the cloth as it moves.
-$cli fit "$clip" --out "$out/fit" --iters 800
+$cli fit "$clip" --out "$out/fit"
 $cli eval "$out/fit" --gt "$clip" --json "$out/fit/scores.json" --plot "$out/fit/ap.png"
 $cli preview "$clip" --layer uv-grid --uv "$out/fit" --opacity 0.9 --out "$out/fit-uv-grid.mp4"
 # Re-texture the T-shirt with a bundled check fabric through the fitted map.
