@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
           << ". The real main window (offscreen platform) with a copy of the bundled clip; the Fit panel's Start "
              "runs the Standard preset on its worker thread (one thread of math) while a 10 ms timer on the "
              "event loop records how late it fires: the delay a click, a scrub or a repaint would see, with the "
-             "progress bar, the loss chart and the live UV grid (drawn from the network every 3 s) updating. "
+             "progress bar, the loss chart and the live UV grid (drawn from the map being fitted every 3 s) updating. "
              "Target: under 50 ms.\n\n"
           << "| steps | wall s | timer ticks | mean late ms | 99th percentile ms | worst ms |\n"
           << "|---|---|---|---|---|---|\n"

@@ -765,7 +765,7 @@ void MainWindow::showFrame(int index) {
   }
   const std::filesystem::path result = fitResultFolder().toStdString(), uvFolder = result / "uv";
   const std::string frameFile = frameFileName(clip_->frameNumber(index), ".exr");
-  // While a fit runs, its network's current map of this frame (drawn every few seconds).
+  // While a fit runs, the current map of this frame (drawn every few seconds).
   const bool live = layer == "uv-grid" && liveMap_ && liveFrame_ == index && fitPanel_->controller()->running();
   const bool fitted = live || std::filesystem::exists(uvFolder / frameFile);
   if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" || layer == "retextured" ||

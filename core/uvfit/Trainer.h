@@ -26,19 +26,19 @@ using FitObserver = std::function<void(const FitStep&)>;
 
 class Trainer;
 
-//! A look at the network while it trains (the GUI's live UV grid): `look` is called on the
+//! A look at the map while it trains (the GUI's live UV grid): `look` is called on the
 //! training thread between steps, at most every `seconds`.
 struct FitPeek {
   double seconds = 3;
   std::function<void(const Trainer&)> look;
 };
 
-//! The core training job: owns the network, the optimiser and the prepared clip, runs steps,
+//! The core training job: owns the map (network or field), the optimiser and the prepared clip, runs steps,
 //! reports, checkpoints and resumes. The GUI drives this same object from a worker thread; the
 //! CLI from its main thread. No LibTorch type appears here, so the UI need not include it.
 class Trainer {
  public:
-  //! Builds the network on the device the settings name; throws weft::Error if it is not there.
+  //! Builds the map on the device the settings name; throws weft::Error if it is not there.
   Trainer(PreparedClip prepared, FitSettings settings);
   ~Trainer();
   Trainer(const Trainer&) = delete;
@@ -65,8 +65,8 @@ class Trainer {
   //! (the number of steps, the device and the thread count may differ).
   void loadCheckpoint(const std::filesystem::path& path);
 
-  //! The UV maps of every frame at the clip's full resolution, queried from the network at
-  //! full-resolution pixel centres (not upsampled), in full-resolution pixels of arc length.
+  //! The UV maps of every frame at the clip's full resolution, in full-resolution pixels of arc
+  //! length: the network queried at full-resolution pixel centres, or the field sampled there.
   std::vector<UvMap> uvMaps(const Clip& clip) const;
   //! Frame t's map, as uvMaps gives it.
   UvMap uvMap(const Clip& clip, int t) const;
