@@ -106,7 +106,6 @@ FitSettings FitSettings::named(const std::string& preset) {
     // The paper: 12-layer ReLU MLP (width not given: 256), Fourier features R^2 -> R^128,
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
     s.solver = "network";
-    s.threads = 1;
     s.flowInput = "frame";  // DIS on the frames, as optical flow is usually run
     s.layers = 12;
     s.width = 256;
@@ -128,7 +127,6 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.solver = "network";
     s.learningRate = 1e-3;
     s.weightTmp = 100;
-    s.threads = 1;
     return s;
   }
   if (preset == "preview") {

@@ -56,9 +56,8 @@ struct FitSettings {
   int checkpointEvery = 250;        //!< steps between checkpoints
   unsigned seed = 1;
   std::string device = "cpu";       //!< cpu, cuda, cuda:N or auto
-  int threads = 2;                  //!< LibTorch and OpenBLAS threads. On 2 cores the field solver's
-                                    //!< element-wise steps ran 1.4x faster on 2, the network's
-                                    //!< small matrix products fastest on 1 (docs/method.md)
+  int threads = 1;                  //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
+                                    //!< for the network, and as fast for the field (docs/method.md)
 
   bool operator==(const FitSettings& o) const;
 
