@@ -92,6 +92,12 @@ Image extendPastMask(const Image& values, const Image& mask, bool linearly = fal
   return out;
 }
 
+// A pixel's weight in L_geo: the preparation's, over ((E + G) / 2)^2 with relative weights.
+float geoWeight(const PreparedFrame& f, int x, int y, bool relative) {
+  const float trace = 0.5f * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+  return f.metric.at(x, y, 3) / (relative ? trace * trace : 1.0f);
+}
+
 // The frame's proxy in the network's units, extended past the mask.
 Image extendedProxy(const PreparedFrame& f, double centreX, double centreY, double halfSize) {
   Image proxy = Image::make(f.mask.width, f.mask.height, 2);
@@ -196,8 +202,7 @@ void Trainer::State::buildField() {
           xFrom.push_back(right ? i : i - 1), xTo.push_back(right ? i + 1 : i);
           yFrom.push_back(below ? i : i - w), yTo.push_back(below ? i + w : i);
           for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
-          const float trace = 0.5f * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
-          metric.push_back(f.metric.at(x, y, 3) / (settings.geoRelative ? trace * trace : 1.0f));
+          metric.push_back(geoWeight(f, x, y, settings.geoRelative));
         }
         if (t + 1 < frameCount && !f.flow.empty() && f.flowValid.at(x, y) > 0) {
           // Pixel centres sit at the integer positions of the grid's index space.
@@ -242,14 +247,22 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   const int w = s.prepared.crop.size;
   s.halfSize = 0.5 * w;
   for (const PreparedFrame& f : s.prepared.frames) {
+    FrameData d;
+    d.proxyMap = tensorOf(extendedProxy(f, s.prepared.proxyCentreX, s.prepared.proxyCentreY, s.halfSize), s.device)
+                     .permute({2, 0, 1})
+                     .unsqueeze(0)
+                     .contiguous();
+    if (s.fieldSolver()) {  // the field reads the proxy maps alone (buildField has its own pixels)
+      s.frames.push_back(std::move(d));
+      continue;
+    }
     std::vector<float> pos, metric, proxy, target, valid;
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (f.mask.at(x, y) < 0.5f) continue;
         pos.push_back((x + 0.5f) / s.halfSize - 1), pos.push_back((y + 0.5f) / s.halfSize - 1);
         for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
-        const float trace = 0.5f * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
-        metric.push_back(f.metric.at(x, y, 3) / (s.settings.geoRelative ? trace * trace : 1.0f));
+        metric.push_back(geoWeight(f, x, y, s.settings.geoRelative));
         proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - s.prepared.proxyCentreX) / s.halfSize));
         proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - s.prepared.proxyCentreY) / s.halfSize));
         const bool hasFlow = !f.flow.empty();
@@ -258,7 +271,6 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
         valid.push_back(hasFlow ? f.flowValid.at(x, y) : 0.0f);
       }
     const int64_t n = static_cast<int64_t>(valid.size());
-    FrameData d;
     auto make = [&](std::vector<float>& v, std::vector<int64_t> shape) {
       return torch::from_blob(v.data(), shape, torch::kFloat32).clone().to(s.device);
     };
@@ -277,10 +289,6 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
       input.pixels[6 * i + 5] = inside;
     }
     d.colour = tensorOf(input, s.device).permute({2, 0, 1}).unsqueeze(0).contiguous();
-    d.proxyMap = tensorOf(extendedProxy(f, s.prepared.proxyCentreX, s.prepared.proxyCentreY, s.halfSize), s.device)
-                     .permute({2, 0, 1})
-                     .unsqueeze(0)
-                     .contiguous();
     s.frames.push_back(std::move(d));
   }
   s.geoTerms = s.settings.geoTerms == "distance" ? uvfit::GeoTerms::Distance
