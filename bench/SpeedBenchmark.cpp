@@ -8,10 +8,12 @@
 //
 // usage: weft-bench-speed [--work DIR] [--docs DIR] [--record FILE] [--run-paper] [--commit HASH]
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -22,6 +24,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
+#include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
@@ -105,6 +108,111 @@ Run fit(const Clip& clip, const std::string& preset, const fs::path& result) {
   std::fprintf(stderr, "\n");
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, preset, nullptr);
   return r;
+}
+
+// What a map that follows the visible surface exactly can reach on this clip. Where neighbouring
+// pixels' true UV differs by more than kHiddenStep px, a fold hides cloth between them, which no
+// map fitted to the visible normals can know about: the truth with each such step replaced by the
+// one the normals show, re-integrated from its steps in least squares (conjugate gradients, pinned
+// weakly to the truth), scored frame-aligned like the fits. Also returns the hidden steps' share of
+// the truth's arc length.
+constexpr double kHiddenStep = 5;
+
+struct ClosedFolds {
+  double uvFrameCm = 0;
+  double hiddenShare = 0;
+};
+
+ClosedFolds closedFolds(const Clip& clip) {
+  const std::vector<UvMap> truth = readUvMaps(clip.folder() / "gt/uv", clip);
+  ClosedFolds result;
+  double hidden = 0, arc = 0;
+  for (size_t t = 0; t < truth.size(); ++t) {
+    const UvMap& m = truth[t];
+    const Image normals = clip.normals(static_cast<int>(t));
+    const int w = m.width, h = m.height;
+    std::vector<int> index(size_t(w) * h, -1);
+    std::vector<std::pair<int, int>> pixels;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (m.at(x, y, 3) >= 0.5f)
+          index[size_t(y) * w + x] = static_cast<int>(pixels.size()), pixels.push_back({x, y});
+    struct Step {
+      int from, to;
+      double d[2];
+    };
+    std::vector<Step> steps;
+    for (const auto& [x, y] : pixels)
+      for (int axis = 0; axis < 2; ++axis) {
+        const int nx = x + (axis == 0), ny = y + (axis == 1);
+        if (nx >= w || ny >= h || index[size_t(ny) * w + nx] < 0 ||
+            m.at(nx, ny, 2) != m.at(x, y, 2))
+          continue;
+        Step s{index[size_t(y) * w + x],
+               index[size_t(ny) * w + nx],
+               {m.at(nx, ny, 0) - m.at(x, y, 0), m.at(nx, ny, 1) - m.at(x, y, 1)}};
+        const double length = std::hypot(s.d[0], s.d[1]);
+        arc += length;
+        if (length > kHiddenStep) {
+          // The visible arc length of one pixel along this axis: sqrt(1 + (n_axis / n_z)^2).
+          auto visible = [&](int px, int py) {
+            const double a = normals.at(px, py, axis),
+                         z = std::max(std::fabs(double(normals.at(px, py, 2))), 0.2);
+            return std::sqrt(1 + a * a / (z * z));
+          };
+          const double shown = std::min(kHiddenStep, 0.5 * (visible(x, y) + visible(nx, ny)));
+          hidden += length - shown;
+          s.d[0] *= shown / length, s.d[1] *= shown / length;
+        }
+        steps.push_back(s);
+      }
+    const size_t n = pixels.size();
+    const double pin = 1e-4;
+    std::vector<double> degree(n, pin);
+    for (const Step& s : steps) degree[s.from] += 1, degree[s.to] += 1;
+    auto apply = [&](const std::vector<double>& v, std::vector<double>& out) {
+      for (size_t i = 0; i < n; ++i) out[i] = degree[i] * v[i];
+      for (const Step& s : steps) out[s.from] -= v[s.to], out[s.to] -= v[s.from];
+    };
+    std::vector<double> closed[2];
+    for (int c = 0; c < 2; ++c) {
+      std::vector<double> x(n), b(n), r(n), p(n), ap(n);
+      for (size_t i = 0; i < n; ++i)
+        x[i] = m.at(pixels[i].first, pixels[i].second, c), b[i] = pin * x[i];
+      for (const Step& s : steps) b[s.to] += s.d[c], b[s.from] -= s.d[c];
+      apply(x, ap);
+      double rr = 0;
+      for (size_t i = 0; i < n; ++i) r[i] = b[i] - ap[i], p[i] = r[i], rr += r[i] * r[i];
+      for (int iteration = 0; iteration < 5000 && rr > 1e-10; ++iteration) {
+        apply(p, ap);
+        double pap = 0, next = 0;
+        for (size_t i = 0; i < n; ++i) pap += p[i] * ap[i];
+        const double alpha = rr / pap;
+        for (size_t i = 0; i < n; ++i)
+          x[i] += alpha * p[i], r[i] -= alpha * ap[i], next += r[i] * r[i];
+        for (size_t i = 0; i < n; ++i) p[i] = r[i] + next / rr * p[i];
+        rr = next;
+      }
+      closed[c] = std::move(x);
+    }
+    std::map<int, ProcrustesFit> fits;
+    for (size_t i = 0; i < n; ++i) {
+      const auto [x, y] = pixels[i];
+      fits[int(m.at(x, y, 2))].add(closed[0][i], closed[1][i], m.at(x, y, 0), m.at(x, y, 1));
+    }
+    std::map<int, Similarity> align;
+    for (const auto& [chart, fit] : fits) align[chart] = fit.solve();
+    double error = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const auto [x, y] = pixels[i];
+      double qx, qy;
+      align[int(m.at(x, y, 2))].apply(closed[0][i], closed[1][i], qx, qy);
+      error += std::hypot(qx - m.at(x, y, 0), qy - m.at(x, y, 1));
+    }
+    result.uvFrameCm += n ? error / n * clip.settings().cmPerPixel.value_or(1) / truth.size() : 0;
+  }
+  result.hiddenShare = arc > 0 ? hidden / arc : 0;
+  return result;
 }
 
 std::string row(const Run& r, const char* time) {
@@ -222,6 +330,20 @@ int main(int argc, char** argv) {
                   "the last within the first second: UV error %.2f cm; the final map %.2f cm; the proxy %.2f cm.\n",
                   oneSeconds, previewAt, previewUv, oneUv, oneProxy);
     section << single;
+    const ClosedFolds floor = closedFolds(clip);
+    char folds[900];
+    std::snprintf(
+        folds, sizeof folds,
+        "\nHidden cloth: on this dress, %.0f%% of the truth's arc length between neighbouring "
+        "pixels lies in "
+        "steps of more than %.0f px, where a fold hides cloth that no map fitted to the visible "
+        "normals "
+        "can know about. The truth with those steps closed to what the normals show (re-integrated "
+        "in least squares) scores %.2f cm frame-aligned: about the least a map that follows the "
+        "visible "
+        "surface exactly could reach; half the proxy's clip-aligned error is %.2f cm.\n",
+        100 * floor.hiddenShare, kHiddenStep, floor.uvFrameCm, 0.5 * proxy.scores.uvErrorCm);
+    section << folds;
     if (paperJson.contains("note")) section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
     bench::writeSection(docs / "benchmarks.md", "speed", section.str());
     std::fputs(section.str().c_str(), stdout);

@@ -90,6 +90,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   weightTmp_ = real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
   batch_->setObjectName("batch");
   weightTmp_->setObjectName("weightTmp");
+  proxyAlongFlow_ = new QCheckBox(tr("Follow the cloth"), advanced_);
+  proxyAlongFlow_->setToolTip(
+      tr("Turn and shift each frame's proxy so that it moves with the cloth along the "
+         "optical flow, not with the body under it"));
+  proxyAlongFlow_->setObjectName("proxyAlongFlow");
   layers_ = spin(1, 16, 1, tr("Hidden layers of the network"));
   width_ = spin(16, 1024, 16, tr("Neurons per hidden layer"));
   seed_ = spin(0, 1000000, 1, tr("Random seed (the same seed and settings give the same fit)"));
@@ -103,6 +108,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Learning rate:"), learningRate_);
   advancedForm->addRow(tr("Proxy weight:"), weightProx_);
   advancedForm->addRow(tr("Temporal weight:"), weightTmp_);
+  advancedForm->addRow(tr("Proxy:"), proxyAlongFlow_);
   advancedForm->addRow(tr("Hidden layers:"), layers_);
   advancedForm->addRow(tr("Layer width:"), width_);
   advancedForm->addRow(tr("Seed:"), seed_);
@@ -253,6 +259,7 @@ FitSettings FitPanel::settings() const {
   s.learningRate = learningRate_->value();
   s.weightProx = weightProx_->value();
   s.weightTmp = weightTmp_->value();
+  s.proxyAlongFlow = proxyAlongFlow_->isChecked();
   s.layers = layers_->value();
   s.width = width_->value();
   s.seed = unsigned(seed_->value());
@@ -276,6 +283,7 @@ void FitPanel::showAdvanced(const FitSettings& s) {
   learningRate_->setValue(s.learningRate);
   weightProx_->setValue(s.weightProx);
   weightTmp_->setValue(s.weightTmp);
+  proxyAlongFlow_->setChecked(s.proxyAlongFlow);
   layers_->setValue(s.layers);
   width_->setValue(s.width);
   seed_->setValue(int(s.seed));

@@ -4,6 +4,7 @@
 
 #include "uvfit/FitSettings.h"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QProgressBar;
@@ -71,6 +72,7 @@ class FitPanel : public QWidget {
   QDoubleSpinBox* learningRate_;
   QDoubleSpinBox* weightProx_;
   QDoubleSpinBox* weightTmp_;
+  QCheckBox* proxyAlongFlow_;
   QSpinBox* layers_;
   QSpinBox* width_;
   QSpinBox* seed_;

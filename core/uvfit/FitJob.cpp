@@ -84,13 +84,23 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
         << r.pixelsPerSecond << "\n";
   writeTextAtomically(result / "losses.csv", csv.str());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json report{{"garment_pixels", prep.garmentPixels},     {"clamped_normals", prep.clampedNormals},
-                              {"facing_away", prep.facingAway}, {"missing_normals", prep.missingNormals},           {"flow", prep.flowSource},
-                              {"proxy", prep.proxySource},                {"proxy_scale", prep.proxyScale},
-                              {"proxy_flipped_fraction", prep.proxyFlipped}, {"occluded_fraction", prep.occludedFraction},
-                              {"iterations", trainer.iteration()},       {"seconds", seconds},
-                              {"crop", {{"x0", trainer.prepared().crop.x0}, {"y0", trainer.prepared().crop.y0},
-                                        {"scale", trainer.prepared().crop.scale}, {"size", trainer.prepared().crop.size}}}};
+  const nlohmann::json report{{"garment_pixels", prep.garmentPixels},
+                              {"clamped_normals", prep.clampedNormals},
+                              {"facing_away", prep.facingAway},
+                              {"missing_normals", prep.missingNormals},
+                              {"flow", prep.flowSource},
+                              {"proxy", prep.proxySource},
+                              {"proxy_scale", prep.proxyScale},
+                              {"proxy_flipped_fraction", prep.proxyFlipped},
+                              {"occluded_fraction", prep.occludedFraction},
+                              {"proxy_flow_shift_px", prep.proxyFlowShift},
+                              {"iterations", trainer.iteration()},
+                              {"seconds", seconds},
+                              {"crop",
+                               {{"x0", trainer.prepared().crop.x0},
+                                {"y0", trainer.prepared().crop.y0},
+                                {"scale", trainer.prepared().crop.scale},
+                                {"size", trainer.prepared().crop.size}}}};
   writeTextAtomically(result / "report.json", report.dump(2) + "\n");
   reportProgress(progress, 1.0, "wrote " + result.string());
 }

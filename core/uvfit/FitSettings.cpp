@@ -19,6 +19,7 @@ struct Fields {
     f("crop_margin", s.cropMargin);
     f("min_normal_z", s.minNormalZ);
     f("flow_input", s.flowInput);
+    f("proxy_along_flow", s.proxyAlongFlow);
     f("solver", s.solver);
     f("field_levels", s.fieldLevels);
     f("field_frames", s.fieldFrames);
@@ -107,6 +108,7 @@ FitSettings FitSettings::named(const std::string& preset) {
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
     s.solver = "network";
     s.flowInput = "frame";  // DIS on the frames, as optical flow is usually run
+    s.proxyAlongFlow = false;
     s.layers = 12;
     s.width = 256;
     s.activation = "relu";
@@ -126,7 +128,7 @@ FitSettings FitSettings::named(const std::string& preset) {
     // Weft's network (its default before the field solver): the comparison the benchmark keeps.
     s.solver = "network";
     s.learningRate = 1e-3;
-    s.weightTmp = 100;
+    s.proxyAlongFlow = false;
     return s;
   }
   if (preset == "preview") {

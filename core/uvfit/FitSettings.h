@@ -18,6 +18,8 @@ struct FitSettings {
   std::string flowInput = "deshaded";  //!< what DIS tracks: "deshaded" (each frame over its shading
                                        //!< by the normals, so that moving folds are not taken for
                                        //!< moving cloth) or "frame" (the frames as they are)
+  bool proxyAlongFlow = true;          //!< turn and shift each frame's proxy so that it follows the
+                                       //!< flow (the cloth), not the body, over the whole clip
   // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
   // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
   std::string solver = "field";
@@ -42,8 +44,8 @@ struct FitSettings {
                                     //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
   double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
-  double weightTmp = 1000.0;        //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
-                                    //!< network's presets: 100 (Weft's), 0.3 (the paper's)
+  double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2 (the
+                             //!< paper's preset: 0.3); it also sets proxy_along_flow's balance
   int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
                                     //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)

@@ -1,11 +1,11 @@
 #include "uvfit/PreparedClip.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
-#include <cstring>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
@@ -233,6 +233,90 @@ void identityProxy(PreparedClip& p) {
 
 }  // namespace
 
+// Linear in (angle, shift) for small angles; a few rounds take care of the rest.
+void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
+  const int n = static_cast<int>(p.frames.size()), w = p.crop.size;
+  if (n < 2 || weightTmp <= 0 || weightProx <= 0) return;
+  double cx = 0, cy = 0, count = 0;
+  for (const auto& f : p.frames)
+    for (int i = 0; i < w * w; ++i)
+      if (f.mask.pixels[i] >= 0.5f)
+        cx += f.proxy.pixels[2 * i], cy += f.proxy.pixels[2 * i + 1], ++count;
+  if (count == 0) return;
+  cx /= count, cy /= count;
+  std::vector<Image> before;
+  for (const auto& f : p.frames) before.push_back(f.proxy);
+  for (int round = 0; round < 3; ++round) {
+    // Normal equations of the weighted least squares in q = (angle, shift x, shift y) per frame.
+    // A frame's motion moves its proxy value u (relative to the centre) by angle * perp(u) + shift.
+    cv::Mat A(3 * n, 3 * n, CV_64F, cv::Scalar(0)), rhs(3 * n, 1, CV_64F, cv::Scalar(0));
+    struct Term {
+      int frame;
+      double u, v, sign;  // the proxy value it moves, and whether it adds or subtracts
+    };
+    // Adds weight * |r0 + sum of the terms' motions|^2.
+    auto add = [&](double weight, double r0x, double r0y, std::initializer_list<Term> terms) {
+      for (const Term& a : terms) {
+        const double ga[2][3] = {{-a.v * a.sign, a.sign, 0}, {a.u * a.sign, 0, a.sign}};
+        for (int i = 0; i < 3; ++i) {
+          rhs.at<double>(3 * a.frame + i) -= weight * (ga[0][i] * r0x + ga[1][i] * r0y);
+          for (const Term& b : terms) {
+            const double gb[2][3] = {{-b.v * b.sign, b.sign, 0}, {b.u * b.sign, 0, b.sign}};
+            for (int j = 0; j < 3; ++j)
+              A.at<double>(3 * a.frame + i, 3 * b.frame + j) +=
+                  weight * (ga[0][i] * gb[0][j] + ga[1][i] * gb[1][j]);
+          }
+        }
+      }
+    };
+    for (int t = 0; t < n; ++t) {
+      const PreparedFrame& f = p.frames[t];
+      std::vector<std::array<double, 4>>
+          links;  // this frame's proxy and the next one's along the flow
+      size_t pixels = 0;
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+          if (f.mask.at(x, y) < 0.5f) continue;
+          ++pixels;
+          if (t + 1 >= n || f.flowValid.at(x, y) < 0.5f) continue;
+          float next[2];
+          const PreparedFrame& g = p.frames[t + 1];
+          if (!sampleProxy(g.proxy, g.mask, x + f.flow.at(x, y, 0), y + f.flow.at(x, y, 1), next))
+            continue;
+          links.push_back(
+              {f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, next[0] - cx, next[1] - cy});
+        }
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x)
+          if (f.mask.at(x, y) >= 0.5f)
+            add(weightProx / pixels, 0, 0,
+                {{t, f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, 1}});
+      for (const auto& l : links)
+        add(weightTmp / links.size(), l[0] - l[2], l[1] - l[3],
+            {{t, l[0], l[1], 1}, {t + 1, l[2], l[3], -1}});
+    }
+    cv::Mat q;
+    if (!cv::solve(A, rhs, q, cv::DECOMP_CHOLESKY)) return;
+    for (int t = 0; t < n; ++t) {
+      const double angle = q.at<double>(3 * t), c = std::cos(angle), s = std::sin(angle);
+      const double tx = q.at<double>(3 * t + 1), ty = q.at<double>(3 * t + 2);
+      Image& proxy = p.frames[t].proxy;
+      for (int i = 0; i < w * w; ++i) {
+        const double u = proxy.pixels[2 * i] - cx, v = proxy.pixels[2 * i + 1] - cy;
+        proxy.pixels[2 * i] = static_cast<float>(cx + c * u - s * v + tx);
+        proxy.pixels[2 * i + 1] = static_cast<float>(cy + s * u + c * v + ty);
+      }
+    }
+  }
+  double moved = 0;
+  for (int t = 0; t < n; ++t)
+    for (int i = 0; i < w * w; ++i)
+      if (p.frames[t].mask.pixels[i] >= 0.5f)
+        moved += std::hypot(p.frames[t].proxy.pixels[2 * i] - before[t].pixels[2 * i],
+                            p.frames[t].proxy.pixels[2 * i + 1] - before[t].pixels[2 * i + 1]);
+  p.report.proxyFlowShift = moved / count;
+}
+
 PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const fs::path& cache,
                                    const ProgressSink& progress) {
   const int n = clip.frameCount();
@@ -330,6 +414,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
       f.proxy.pixels[2 * i] *= static_cast<float>(p.report.proxyScale);
       f.proxy.pixels[2 * i + 1] *= static_cast<float>(p.report.proxyScale);
     }
+  if (s.proxyAlongFlow) trackProxyAlongFlow(p, s.weightTmp, s.weightProx);
   const PreparedFrame& first = p.frames.front();
   for (int i = 0; i < p.crop.size * p.crop.size; ++i)
     if (first.mask.pixels[i] >= 0.5f) cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;

@@ -42,6 +42,7 @@ struct PrepareReport {
   double proxyScale = 1;       //!< the factor that brought the proxy to the isometry's scale
   double proxyFlipped = 0;     //!< share of proxy pixels whose det J has the minority sign
   double occludedFraction = 0; //!< share of garment pixels failing the flow consistency check
+  double proxyFlowShift = 0;   //!< mean distance (working px) trackProxyAlongFlow moved the proxy
 };
 
 //! A clip made ready for the trainer (METHOD.md): cropped to the garment with one scale for all
@@ -61,5 +62,12 @@ struct PreparedClip {
   static PreparedClip prepare(const Clip& clip, const FitSettings& settings,
                               const std::filesystem::path& cacheFolder, const ProgressSink& progress);
 };
+
+//! The proxy (DensePose) follows the body, but the cloth slides over it: turns and shifts each
+//! frame's proxy rigidly about the chart's centre so that neighbouring frames agree along the flow
+//! while the clip's proxy stays, on average, where it was. The balance is the trainer's: `L_tmp`
+//! against `L_prox` (means over pixels, with their weights), solved for all frames at once, which
+//! the trainer's windows of a few frames cannot do for drift over a long clip.
+void trackProxyAlongFlow(PreparedClip& clip, double weightTmp, double weightProx);
 
 }  // namespace weft

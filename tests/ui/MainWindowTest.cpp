@@ -333,6 +333,14 @@ colorspaces:
     solver->setCurrentIndex(solver->findData("network"));
     QVERIFY(batch->isEnabled());
     QCOMPARE(panel->settings().solver, std::string("network"));
+    // The proxy follows the cloth in the preview, not in the paper's preset, and the box says so.
+    auto* alongFlow = panel->findChild<QCheckBox*>("proxyAlongFlow");
+    QVERIFY(alongFlow);
+    QVERIFY(alongFlow->isChecked());
+    alongFlow->setChecked(false);
+    QVERIFY(!panel->settings().proxyAlongFlow);
+    panel->setSettings(paper);
+    QVERIFY(!alongFlow->isChecked());
   }
 
   // With a fitted map, dropping an image file on the viewer applies it as the texture and shows

@@ -348,3 +348,74 @@ TEST(PreparedClipTest, TheCarriedProxyStaysSmoothUnderNoisyFlow) {
   ASSERT_GT(n, 500);
   EXPECT_LT(deviation / n, 0.02) << "mean relative |J - s I|^2 over " << n << " px";
 }
+
+namespace {
+
+// Three frames of a still square with flow that says so, whose proxies disagree by a rigid motion
+// each: frame t's proxy is the identity turned by angle[t] and shifted by shift[t].
+PreparedClip stillSquare(const double angle[3], const double shift[3]) {
+  PreparedClip p;
+  p.crop.size = 40;
+  for (int t = 0; t < 3; ++t) {
+    PreparedFrame f;
+    f.mask = Image::make(40, 40, 1);
+    f.proxy = Image::make(40, 40, 2);
+    for (int y = 8; y < 32; ++y)
+      for (int x = 8; x < 32; ++x) {
+        const double u = x - 20, v = y - 20, c = std::cos(angle[t]), s = std::sin(angle[t]);
+        f.mask.at(x, y) = 1;
+        f.proxy.at(x, y, 0) = static_cast<float>(20 + c * u - s * v + shift[t]);
+        f.proxy.at(x, y, 1) = static_cast<float>(20 + s * u + c * v);
+      }
+    if (t < 2) {
+      f.flow = Image::make(40, 40, 2);
+      f.flowValid = f.mask;
+    }
+    p.frames.push_back(std::move(f));
+  }
+  return p;
+}
+
+// The largest distance between the frames' proxies at the same pixel.
+double largestDisagreement(const PreparedClip& p) {
+  double worst = 0;
+  for (int i = 0; i < 40 * 40; ++i) {
+    if (p.frames[0].mask.pixels[i] < 0.5f) continue;
+    for (int t = 1; t < 3; ++t)
+      worst = std::max(
+          worst, double(std::hypot(
+                     p.frames[t].proxy.pixels[2 * i] - p.frames[0].proxy.pixels[2 * i],
+                     p.frames[t].proxy.pixels[2 * i + 1] - p.frames[0].proxy.pixels[2 * i + 1])));
+  }
+  return worst;
+}
+
+}  // namespace
+
+// Nothing moves, so the flow says every frame shows the same cloth: the proxies, which slid with
+// the "body", must come to agree, and where they meet is their average, not one frame's.
+TEST(PreparedClipTest, TheProxyFollowsTheFlowNotTheBody) {
+  const double none[3] = {0, 0, 0}, shift[3] = {-4, 0, 6}, angle[3] = {0.06, 0, -0.04};
+  PreparedClip shifted = stillSquare(none, shift);
+  ASSERT_GT(largestDisagreement(shifted), 9.9);
+  trackProxyAlongFlow(shifted, 1000, 0.2);
+  EXPECT_LT(largestDisagreement(shifted), 0.05);
+  // The mean shift (2/3 px) is kept: pixel (20, 20) sits at 20 + 2/3 in every frame.
+  const int centre = 20 * 40 + 20;
+  for (int t = 0; t < 3; ++t)
+    EXPECT_NEAR(shifted.frames[t].proxy.pixels[2 * centre], 20 + 2.0 / 3, 0.05) << t;
+  EXPECT_NEAR(shifted.report.proxyFlowShift, (4 + 2.0 / 3 + 2.0 / 3 + 6 - 2.0 / 3) / 3, 0.05);
+
+  PreparedClip turned = stillSquare(angle, none);
+  ASSERT_GT(largestDisagreement(turned), 1.5);
+  trackProxyAlongFlow(turned, 1000, 0.2);
+  EXPECT_LT(largestDisagreement(turned), 0.05);
+
+  // Without L_tmp (or for the paper's preset, which turns it off) nothing moves.
+  PreparedClip untouched = stillSquare(none, shift);
+  trackProxyAlongFlow(untouched, 0, 0.2);
+  EXPECT_GT(largestDisagreement(untouched), 9.9);
+  EXPECT_EQ(untouched.report.proxyFlowShift, 0);
+  EXPECT_FALSE(FitSettings::named("paper").proxyAlongFlow);
+  EXPECT_TRUE(FitSettings::named("default").proxyAlongFlow);
+}
