@@ -128,6 +128,7 @@ FitSettings FitSettings::named(const std::string& preset) {
     // Weft's network (its default before the field solver): the comparison the benchmark keeps.
     s.solver = "network";
     s.learningRate = 1e-3;
+    s.weightTmp = 100;
     s.proxyAlongFlow = false;
     return s;
   }

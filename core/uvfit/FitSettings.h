@@ -44,8 +44,9 @@ struct FitSettings {
                                     //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
   double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
-  double weightTmp = 100.0;         //!< in the normalised units, 1 px^2 is 1/(half grid)^2 (the
-                             //!< paper's preset: 0.3); it also sets proxy_along_flow's balance
+  double weightTmp = 1000.0;        //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
+                                    //!< network preset: 100, the paper's: 0.3; it also sets
+                                    //!< proxy_along_flow's balance
   int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
                                     //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
