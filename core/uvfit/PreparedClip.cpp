@@ -271,8 +271,8 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
     };
     for (int t = 0; t < n; ++t) {
       const PreparedFrame& f = p.frames[t];
-      std::vector<std::array<double, 4>>
-          links;  // this frame's proxy and the next one's along the flow
+      // Pairs of this frame's proxy value and the next frame's along the flow, both centred.
+      std::vector<std::array<double, 4>> links;
       size_t pixels = 0;
       for (int y = 0; y < w; ++y)
         for (int x = 0; x < w; ++x) {
