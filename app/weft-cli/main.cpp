@@ -422,11 +422,18 @@ int runFitCommand(const cli::Arguments& args) {
   if (out.empty()) throw Error("fit needs --out RESULT");
   FitSettings settings = FitSettings::named(args.value("preset", "default"));
   if (const auto file = args.value("settings")) {
+    nlohmann::json json;
     try {
-      settings = nlohmann::json::parse(readTextFile(*file)).get<FitSettings>();
+      json = nlohmann::json::parse(readTextFile(*file));
+      settings = json.get<FitSettings>();
     } catch (const nlohmann::json::exception& e) {
       throw Error(*file + ": malformed fit settings (" + e.what() + ")");
     }
+    // A misspelt key would otherwise fit with the default without a word.
+    const nlohmann::json known = FitSettings{};
+    for (const auto& [key, value] : json.items())
+      if (!known.contains(key))
+        throw Error(*file + ": unknown fit setting '" + key + "' (a result's settings.json lists them all)");
   }
   settings.iterations = static_cast<int>(args.number("iters", settings.iterations));
   settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));

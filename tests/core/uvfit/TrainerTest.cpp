@@ -419,3 +419,21 @@ TEST(PreparedClipTest, TheProxyFollowsTheFlowNotTheBody) {
   EXPECT_FALSE(FitSettings::named("paper").proxyAlongFlow);
   EXPECT_TRUE(FitSettings::named("default").proxyAlongFlow);
 }
+
+// A misspelt key in a settings file is refused, naming the file and the key, before any work.
+TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
+  test::TempDir out;
+  writeTextAtomically(out / "settings.json", R"({"weight_prox": 0.5, "weightTmp": 7})");
+  const std::string command = std::string(WEFT_CLI_PATH) + " fit '" + (dir_->path() / "clip").string() +
+                              "' --out '" + (out / "result").string() + "' --settings '" +
+                              (out / "settings.json").string() + "' 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[256];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(output.find("settings.json: unknown fit setting 'weightTmp'"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out / "result" / "uv"));
+}
