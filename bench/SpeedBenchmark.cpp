@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 
@@ -23,11 +24,14 @@
 #include "common/Allocator.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Inpaint.h"
 #include "eval/Evaluator.h"
 #include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/PreparedClip.h"
+#include "uvfit/Trainer.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -121,11 +125,13 @@ constexpr double kHiddenStep = 5;
 struct ClosedFolds {
   double uvFrameCm = 0;
   double hiddenShare = 0;
+  std::vector<UvMap> maps;  //!< the closed truth, each frame at its alignment to the truth
 };
 
 ClosedFolds closedFolds(const Clip& clip) {
   const std::vector<UvMap> truth = readUvMaps(clip.folder() / "gt/uv", clip);
   ClosedFolds result;
+  result.maps = truth;
   double hidden = 0, arc = 0;
   for (size_t t = 0; t < truth.size(); ++t) {
     const UvMap& m = truth[t];
@@ -208,11 +214,79 @@ ClosedFolds closedFolds(const Clip& clip) {
       double qx, qy;
       align[int(m.at(x, y, 2))].apply(closed[0][i], closed[1][i], qx, qy);
       error += std::hypot(qx - m.at(x, y, 0), qy - m.at(x, y, 1));
+      result.maps[t].at(x, y, 0) = static_cast<float>(qx);
+      result.maps[t].at(x, y, 1) = static_cast<float>(qy);
     }
     result.uvFrameCm += n ? error / n * clip.settings().cmPerPixel.value_or(1) / truth.size() : 0;
   }
   result.hiddenShare = arc > 0 ? hidden / arc : 0;
   return result;
+}
+
+// The default fit started from given maps instead of the proxy (`L_prox` then holds it to them),
+// with the `L_tmp` weight given: where the method's own losses take a map that already follows
+// the visible surface. No tracking, since the start already sits where the truth is.
+Run fitFrom(const Clip& clip, const std::vector<UvMap>& start, double weightTmp,
+            const std::string& name, const fs::path& cache, const fs::path& checkpoint) {
+  FitSettings settings = FitSettings::named("default");
+  settings.proxyAlongFlow = false;
+  settings.weightTmp = weightTmp;
+  PreparedClip prepared = PreparedClip::prepare(clip, settings, cache, nullptr);
+  const CropTransform& crop = prepared.crop;
+  const cv::Mat toWorking = (cv::Mat_<double>(2, 3) << crop.scale, 0, -crop.x0 * crop.scale, 0,
+                             crop.scale, -crop.y0 * crop.scale);
+  size_t positive = 0, negative = 0;
+  for (size_t t = 0; t < start.size(); ++t) {
+    // Working-grid pixels of arc length, filled beyond the map's pixels so that sampling at the
+    // garment's edge does not mix in zeros.
+    const UvMap& m = start[t];
+    cv::Mat holes(m.height, m.width, CV_8U), channel[2];
+    for (int c = 0; c < 2; ++c) channel[c].create(m.height, m.width, CV_32F);
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        const bool valid = m.at(x, y, 3) >= 0.5f;
+        holes.at<uchar>(y, x) = valid ? 0 : 255;
+        for (int c = 0; c < 2; ++c)
+          channel[c].at<float>(y, x) =
+              valid ? m.at(x, y, c) * static_cast<float>(crop.scale) : 0.0f;
+      }
+    PreparedFrame& f = prepared.frames[t];
+    for (int c = 0; c < 2; ++c) {
+      cv::Mat filled, working;
+      inpaintTelea(channel[c], holes, filled, 3);
+      cv::warpAffine(filled, working, toWorking, cv::Size(crop.size, crop.size), cv::INTER_LINEAR,
+                     cv::BORDER_REPLICATE);
+      for (int y = 0; y < crop.size; ++y)
+        for (int x = 0; x < crop.size; ++x) f.proxy.at(x, y, c) = working.at<float>(y, x);
+    }
+    for (int y = 0; y + 1 < crop.size; ++y)
+      for (int x = 0; x + 1 < crop.size; ++x) {
+        if (f.mask.at(x, y) < 0.5f || f.mask.at(x + 1, y) < 0.5f || f.mask.at(x, y + 1) < 0.5f)
+          continue;
+        const double a = f.proxy.at(x + 1, y, 0) - f.proxy.at(x, y, 0),
+                     b = f.proxy.at(x, y + 1, 0) - f.proxy.at(x, y, 0);
+        const double c = f.proxy.at(x + 1, y, 1) - f.proxy.at(x, y, 1),
+                     d = f.proxy.at(x, y + 1, 1) - f.proxy.at(x, y, 1);
+        (a * d - b * c >= 0 ? positive : negative)++;
+      }
+  }
+  prepared.orientation = positive >= negative ? 1.0f : -1.0f;  // the truth's charts may be mirrored
+  double cx = 0, cy = 0, count = 0;
+  const PreparedFrame& first = prepared.frames.front();
+  for (int i = 0; i < crop.size * crop.size; ++i)
+    if (first.mask.pixels[i] >= 0.5f)
+      cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
+  prepared.proxyCentreX = cx / count, prepared.proxyCentreY = cy / count;
+  Trainer trainer(std::move(prepared), settings);
+  fs::remove(checkpoint);
+  trainer.run(checkpoint, [&](double fraction, const std::string& line) {
+    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", name.c_str(), 100 * fraction, line.c_str());
+    return true;
+  });
+  std::fprintf(stderr, "\n");
+  Run r{name, settings.stepsFor(clip.frameCount()), 0, 0, {}};
+  r.scores = evaluate(trainer.uvMaps(clip), clip, r.name, nullptr);
+  return r;
 }
 
 std::string row(const Run& r, const char* time) {
@@ -344,6 +418,24 @@ int main(int argc, char** argv) {
         "surface exactly could reach; half the proxy's clip-aligned error is %.2f cm.\n",
         100 * floor.hiddenShare, kHiddenStep, floor.uvFrameCm, 0.5 * proxy.scores.uvErrorCm);
     section << folds;
+    // Where the method's losses take that map (after the timed fits, so as not to disturb them).
+    const fs::path cache = work / "default/cache";
+    const Run settled = fitFrom(clip, floor.maps, FitSettings::named("default").weightTmp,
+                                "default from the floor", cache, work / "floor.pt");
+    const Run geoOnly = fitFrom(clip, floor.maps, 0, "default without L_tmp from the floor", cache,
+                                work / "floor.pt");
+    char losses[900];
+    std::snprintf(
+        losses, sizeof losses,
+        "\nThe losses move away from it: the default fit started from those maps (its proxy "
+        "replaced by them, so that `L_prox` holds it there) ends at %.2f cm clip-aligned (%.2f "
+        "frame-aligned), %.2fx the proxy's; without `L_tmp` (`L_geo` against `L_prox`) at %.2f "
+        "(%.2f), %.2fx. The minimum of the method's losses near the best visible map lies above "
+        "half the proxy's error on this dress.\n",
+        settled.scores.uvErrorCm, settled.scores.uvErrorFrameCm,
+        settled.scores.uvErrorCm / proxy.scores.uvErrorCm, geoOnly.scores.uvErrorCm,
+        geoOnly.scores.uvErrorFrameCm, geoOnly.scores.uvErrorCm / proxy.scores.uvErrorCm);
+    section << losses;
     if (paperJson.contains("note")) section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
     bench::writeSection(docs / "benchmarks.md", "speed", section.str());
     std::fputs(section.str().c_str(), stdout);
