@@ -78,8 +78,11 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
     args.insert(args.end(), {"-ss", std::to_string(options.audioStartSeconds), "-i", options.audioFrom.string()});
     args.insert(args.end(), {"-map", "0:v", "-map", "1:a:0?", "-shortest"});
   }
-  // 4:2:0 needs even sizes: pad by a pixel rather than refuse. BT.709 matrix, tagged as such.
-  const std::string convert = "scale=out_color_matrix=bt709:out_range=tv";
+  // 4:2:0 needs even sizes: pad by a pixel rather than refuse. BT.709 matrix, tagged as such
+  // (setparams tags the frames, the only tag ProRes in .mov keeps).
+  const std::string convert =
+      "scale=out_color_matrix=bt709:out_range=tv,setparams=colorspace=bt709:color_primaries=bt709:"
+      "color_trc=iec61966-2-1";
   if (codec == "h264") {
     args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2," + convert, "-c:v", "libx264", "-preset", "medium",
                              "-crf", "16", "-pix_fmt", "yuv420p"});

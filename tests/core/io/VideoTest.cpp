@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -115,6 +116,66 @@ TEST(Video, KeepsTheSourcesAudioTrackWhenItHasOne) {
   noAudio.write(flatFrame(1));
   noAudio.close();
   EXPECT_EQ(streamsOf(dir / "quiet.mp4").find("audio"), std::string::npos);
+}
+
+namespace {
+
+// Saturated patches side by side (red, green, blue, a skin tone): grey survives any Y'CbCr
+// matrix, these do not.
+constexpr float kPatches[4][3] = {
+    {0.8f, 0.1f, 0.1f}, {0.1f, 0.8f, 0.1f}, {0.1f, 0.1f, 0.8f}, {0.9f, 0.7f, 0.55f}};
+
+// The largest difference, in 8-bit levels, between a patch's colour and its mean in the frame
+// (away from the patch edges, where chroma subsampling blurs).
+double worstPatchError(const Image& frame) {
+  const int w = frame.width / 4;
+  double worst = 0;
+  for (int p = 0; p < 4; ++p)
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0;
+      int n = 0;
+      for (int y = 4; y < frame.height - 4; ++y)
+        for (int x = p * w + 4; x < (p + 1) * w - 4; ++x) sum += frame.at(x, y, c), ++n;
+      worst = std::max(worst, std::abs(255 * (sum / n - kPatches[p][c])));
+    }
+  return worst;
+}
+
+}  // namespace
+
+TEST(Video, ColoursSurviveTheRoundTripInEveryFormat) {
+  test::TempDir dir;
+  Image patches = Image::make(128, 32, 3);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 128; ++x)
+      for (int c = 0; c < 3; ++c) patches.at(x, y, c) = kPatches[x / 32][c];
+  // Weft's exports: BT.709 H.264 and ProRes, BT.601 (JPEG's) MJPEG; the decoder's own
+  // conversion is BT.601 (green came back 30 levels too bright from the first two).
+  for (const char* name : {"clip.mp4", "clip.mov", "clip.avi"}) {
+    FrameWriter writer((dir / name).string(), 128, 32, 25.0);
+    for (int i = 0; i < 3; ++i) writer.write(patches);
+    writer.close();
+    EXPECT_LT(worstPatchError(VideoReader(dir / name).frame(1)), 4.0) << name;
+  }
+  // Untagged streams (as many cameras and tools write them): BT.709 from 720 lines up, else BT.601.
+  struct Untagged {
+    const char* size;
+    const char* matrix;
+  };
+  for (const Untagged& u : {Untagged{"1280x720", "bt709"}, Untagged{"128x96", "bt601"}}) {
+    const auto png = dir / "patches.png";
+    writeImage(png, patches, PixelType::UInt8);
+    const auto video = dir / (std::string("untagged-") + u.matrix + ".mp4");
+    const std::string make =
+        std::string("ffmpeg -v error -y -loop 1 -i '") + png.string() +
+        "' -frames:v 3 -vf scale=" + u.size + ":flags=neighbor:out_color_matrix=" + u.matrix +
+        ":out_range=tv -c:v libx264 -crf 10 -pix_fmt yuv420p '" + video.string() + "'";
+    ASSERT_EQ(std::system(make.c_str()), 0) << make;
+    const Image frame = VideoReader(video).frame(1);
+    ASSERT_EQ(frame.height,
+              std::stoi(std::string(u.size).substr(std::string(u.size).find('x') + 1)));
+    EXPECT_LT(worstPatchError(frame), 4.0) << u.matrix << " at " << u.size;
+  }
 }
 
 TEST(Video, OddSizesAndUnknownCodecs) {
