@@ -132,10 +132,10 @@ struct FieldPixels {
                                          // forward differences, backward ones at the garment's edge
   torch::Tensor metric;             // (N, 4) E, F, G, weight
   torch::Tensor garment;            // (M) every garment pixel
-  torch::Tensor proxy;              // (M, 2) normalised proxy there
+  torch::Tensor proxyU, proxyV;     // (M) normalised proxy there
   torch::Tensor tmpFrom;            // (K) garment pixels with usable flow to the next frame
-  torch::Tensor tmpCorners;         // (K * 4) the next frame's pixels around x + flow
-  torch::Tensor tmpWeights;         // (K, 4) their bilinear weights
+  torch::Tensor tmpCorner[4];       // (K) the next frame's pixels around x + flow
+  torch::Tensor tmpWeight[4];       // (K) their bilinear weights
   torch::Tensor tmpValid;           // (K)
 };
 
@@ -187,15 +187,17 @@ void Trainer::State::buildField() {
   for (int t = 0; t < frameCount; ++t) {
     const PreparedFrame& f = prepared.frames[t];
     auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f; };
-    std::vector<int64_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners;
-    std::vector<float> metric, proxy, weights, valid;
+    std::vector<int64_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners[4];
+    std::vector<float> metric, proxyU, proxyV, weights[4], valid;
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (!inside(x, y)) continue;
         const int64_t i = int64_t(y) * w + x;
         garment.push_back(i);
-        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - prepared.proxyCentreX) / halfSize));
-        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - prepared.proxyCentreY) / halfSize));
+        proxyU.push_back(
+            static_cast<float>((f.proxy.at(x, y, 0) - prepared.proxyCentreX) / halfSize));
+        proxyV.push_back(
+            static_cast<float>((f.proxy.at(x, y, 1) - prepared.proxyCentreY) / halfSize));
         // Every garment pixel with a neighbour each way has a Jacobian, so none is left free.
         const bool right = inside(x + 1, y), below = inside(x, y + 1);
         if ((right || inside(x - 1, y)) && (below || inside(x, y - 1))) {
@@ -212,8 +214,10 @@ void Trainer::State::buildField() {
           const float ax = px - x0, ay = py - y0;
           const int64_t next = int64_t(y0) * w + x0;
           tmpFrom.push_back(i);
-          corners.insert(corners.end(), {next, next + 1, next + w, next + w + 1});
-          weights.insert(weights.end(), {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay});
+          const int64_t corner[4] = {next, next + 1, next + w, next + w + 1};
+          const float weight[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+          for (int k = 0; k < 4; ++k)
+            corners[k].push_back(corner[k]), weights[k].push_back(weight[k]);
           valid.push_back(f.flowValid.at(x, y));
         }
       }
@@ -221,11 +225,11 @@ void Trainer::State::buildField() {
     p.xFrom = longs(xFrom), p.xTo = longs(xTo), p.yFrom = longs(yFrom), p.yTo = longs(yTo);
     p.metric = floats(metric, 4);
     p.garment = longs(garment);
-    p.proxy = floats(proxy, 2);
+    p.proxyU = floats(proxyU, 1).view({-1}), p.proxyV = floats(proxyV, 1).view({-1});
     p.tmpFrom = longs(tmpFrom);
-    p.tmpCorners = longs(corners);
-    p.tmpWeights = floats(weights, 4);
-    p.tmpValid = torch::from_blob(valid.data(), {int64_t(valid.size())}, torch::kFloat32).clone().to(device);
+    for (int k = 0; k < 4; ++k)
+      p.tmpCorner[k] = longs(corners[k]), p.tmpWeight[k] = floats(weights[k], 1).view({-1});
+    p.tmpValid = floats(valid, 1).view({-1});
     fieldPixels.push_back(std::move(p));
   }
 }
@@ -322,11 +326,13 @@ StepLosses Trainer::State::networkLosses(bool warmup) {
   const auto metric = f.metric.index_select(0, pick);
   const uvfit::FrameMaps now = net->frameMaps(f.colour, f.proxyMap, t);
   const auto uv = net->forward(positions, now);
-  const auto prox = uvfit::proximityLoss(uv, f.proxy.index_select(0, pick));
+  const auto prox = uvfit::proximityLoss(uvfit::UvBatch::of(uv),
+                                         uvfit::UvBatch::of(f.proxy.index_select(0, pick)));
   StepLosses out{(warmup ? 1.0 : c.weightProx) * prox, {}, c.batch};
   out.values.prox = prox.item<double>();
   if (warmup) return out;
-  const auto J = uvfit::uvJacobian(net, positions, uv, now, c.jacobian == "autograd", 1.0 / halfSize);
+  const auto J = uvfit::Jacobian::of(
+      uvfit::uvJacobian(net, positions, uv, now, c.jacobian == "autograd", 1.0 / halfSize));
   const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2),
                                         metric.select(1, 3), geoTerms);
   const auto z = uvfit::orientationLoss(J, prepared.orientation);
@@ -337,7 +343,7 @@ StepLosses Trainer::State::networkLosses(bool warmup) {
     const auto valid = f.valid.index_select(0, pick);
     const auto next = net->forward(f.target.index_select(0, pick),
                                    net->frameMaps(frames[t + 1].colour, frames[t + 1].proxyMap, t + 1));
-    const auto tmp = uvfit::temporalLoss(uv, next, valid);
+    const auto tmp = uvfit::temporalLoss(uvfit::UvBatch::of(uv), uvfit::UvBatch::of(next), valid);
     out.total = out.total + c.weightTmp * tmp;
     out.values.tmp = tmp.item<double>();
   }
@@ -350,39 +356,62 @@ StepLosses Trainer::State::fieldLosses(bool warmup) {
   const int64_t frameCount = field->frameCount(), count = std::min<int64_t>(frameCount, c.fieldFrames);
   const int64_t first = torch::randint(0, frameCount - count + 1, {1}, generator).item<int64_t>();
   const int64_t plane = int64_t(prepared.crop.size) * prepared.crop.size;
-  std::vector<torch::Tensor> xFrom, xTo, yFrom, yTo, metric, garment, proxy, tmpFrom, tmpCorners, tmpWeights, tmpValid;
+  // Every pixel the losses read, in one gather per coordinate: each gather's backward fills the
+  // window's whole maps, so one of each is much cheaper than one per use. The parts, in order:
+  enum Part { Garment, XTo, XFrom, YTo, YFrom, TmpFrom, Corner0, Parts = Corner0 + 4 };
+  std::vector<torch::Tensor> pieces[Parts], metric, proxyU, proxyV, tmpWeight[4], tmpValid;
+  const bool temporal = !warmup && c.weightTmp > 0;
   for (int64_t k = 0; k < count; ++k) {
     const FieldPixels& p = fieldPixels[first + k];
     const int64_t u = 2 * k * plane;  // frame k's u plane in the window's maps; v follows it
-    xFrom.push_back(p.xFrom + u), xTo.push_back(p.xTo + u), yFrom.push_back(p.yFrom + u), yTo.push_back(p.yTo + u);
-    metric.push_back(p.metric), garment.push_back(p.garment + u), proxy.push_back(p.proxy);
-    if (k + 1 < count) {
-      tmpFrom.push_back(p.tmpFrom + u), tmpCorners.push_back(p.tmpCorners + u + 2 * plane);
-      tmpWeights.push_back(p.tmpWeights), tmpValid.push_back(p.tmpValid);
+    pieces[Garment].push_back(p.garment + u), proxyU.push_back(p.proxyU),
+        proxyV.push_back(p.proxyV);
+    pieces[XTo].push_back(p.xTo + u), pieces[XFrom].push_back(p.xFrom + u);
+    pieces[YTo].push_back(p.yTo + u), pieces[YFrom].push_back(p.yFrom + u);
+    metric.push_back(p.metric);
+    if (temporal && k + 1 < count) {
+      pieces[TmpFrom].push_back(p.tmpFrom + u);
+      for (int j = 0; j < 4; ++j)
+        pieces[Corner0 + j].push_back(p.tmpCorner[j] + u + 2 * plane),
+            tmpWeight[j].push_back(p.tmpWeight[j]);
+      tmpValid.push_back(p.tmpValid);
     }
   }
+  std::vector<torch::Tensor> all;
+  std::vector<int64_t> sizes;
+  for (const auto& part : pieces) {
+    int64_t size = 0;
+    for (const auto& piece : part) all.push_back(piece), size += piece.size(0);
+    sizes.push_back(size);
+  }
+  const auto index = torch::cat(all);
   const auto flat = field->maps(first, count).reshape({-1});
-  auto uvAt = [&](const torch::Tensor& u) {
-    return torch::stack({flat.index_select(0, u), flat.index_select(0, u + plane)}, 1);
-  };
-  const auto gp = torch::cat(garment);
-  const auto prox = uvfit::proximityLoss(uvAt(gp), torch::cat(proxy));
-  StepLosses out{(warmup ? 1.0 : c.weightProx) * prox, {}, gp.size(0)};
+  const auto us = flat.index_select(0, index).split_with_sizes(sizes);
+  const auto vs = flat.index_select(0, index + plane).split_with_sizes(sizes);
+  auto at = [&](int part) { return uvfit::UvBatch{us[part], vs[part]}; };
+
+  const auto prox = uvfit::proximityLoss(at(Garment), {torch::cat(proxyU), torch::cat(proxyV)});
+  StepLosses out{(warmup ? 1.0 : c.weightProx) * prox, {}, sizes[Garment]};
   out.values.prox = prox.item<double>();
   if (warmup) return out;
   // J by differences of one working pixel, as the network's finite-difference Jacobian.
-  const auto J = torch::stack({(uvAt(torch::cat(xTo)) - uvAt(torch::cat(xFrom))) * halfSize,
-                               (uvAt(torch::cat(yTo)) - uvAt(torch::cat(yFrom))) * halfSize}, 2);
+  const uvfit::Jacobian J{(us[XTo] - us[XFrom]) * halfSize, (us[YTo] - us[YFrom]) * halfSize,
+                          (vs[XTo] - vs[XFrom]) * halfSize, (vs[YTo] - vs[YFrom]) * halfSize};
   const auto m = torch::cat(metric);
   const auto geoLoss = uvfit::geometricLoss(J, m.select(1, 0), m.select(1, 1), m.select(1, 2), m.select(1, 3), geoTerms);
   const auto z = uvfit::orientationLoss(J, prepared.orientation);
   out.total = out.total + c.weightGeo * geoLoss + c.weightZ * z;
   out.values.geo = geoLoss.item<double>();
   out.values.z = z.item<double>();
-  if (c.weightTmp > 0 && !tmpFrom.empty()) {
-    const auto corners = uvAt(torch::cat(tmpCorners)).view({-1, 4, 2});
-    const auto next = (corners * torch::cat(tmpWeights).unsqueeze(2)).sum(1);
-    const auto tmp = uvfit::temporalLoss(uvAt(torch::cat(tmpFrom)), next, torch::cat(tmpValid));
+  if (temporal && sizes[TmpFrom] > 0) {
+    uvfit::UvBatch next;  // bilinear between the next frame's four pixels around x + flow
+    for (int j = 0; j < 4; ++j) {
+      const auto w = torch::cat(tmpWeight[j]);
+      const uvfit::UvBatch corner = at(Corner0 + j);
+      next.u = j ? next.u + corner.u * w : corner.u * w;
+      next.v = j ? next.v + corner.v * w : corner.v * w;
+    }
+    const auto tmp = uvfit::temporalLoss(at(TmpFrom), next, torch::cat(tmpValid));
     out.total = out.total + c.weightTmp * tmp;
     out.values.tmp = tmp.item<double>();
   }

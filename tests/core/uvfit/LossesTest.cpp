@@ -55,7 +55,7 @@ double foldGeo(const NormalConvention& convention) {
   const int64_t n = size * size;
   auto t = [&](std::vector<float>& v) { return torch::from_blob(v.data(), {n}, torch::kFloat32).clone(); };
   const auto J = torch::from_blob(jac.data(), {n, 2, 2}, torch::kFloat32).clone();
-  return uvfit::geometricLoss(J, t(E), t(F), t(G), t(w)).item<double>();
+  return uvfit::geometricLoss(uvfit::Jacobian::of(J), t(E), t(F), t(G), t(w)).item<double>();
 }
 
 }  // namespace
@@ -72,14 +72,15 @@ TEST(Losses, GeoIsZeroForTheIsometryOfAKnownSurfaceAndCatchesTheWrongYConvention
 TEST(Losses, OrientationIsZeroWhenKeptAndPositiveWhenMirrored) {
   const auto keep = torch::tensor({1.0f, 0.2f, -0.1f, 0.9f}).view({1, 2, 2});
   const auto mirror = torch::tensor({-1.0f, 0.2f, 0.1f, 0.9f}).view({1, 2, 2});
-  EXPECT_DOUBLE_EQ(uvfit::orientationLoss(keep, 1.0).item<double>(), 0.0);
-  EXPECT_GT(uvfit::orientationLoss(mirror, 1.0).item<double>(), 0.5);
-  EXPECT_DOUBLE_EQ(uvfit::orientationLoss(mirror, -1.0).item<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(uvfit::orientationLoss(uvfit::Jacobian::of(keep), 1.0).item<double>(), 0.0);
+  EXPECT_GT(uvfit::orientationLoss(uvfit::Jacobian::of(mirror), 1.0).item<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(uvfit::orientationLoss(uvfit::Jacobian::of(mirror), -1.0).item<double>(), 0.0);
 }
 
 TEST(Losses, ProximityAndTemporalAreMeanSquaredDistances) {
   const auto a = torch::tensor({0.0f, 0.0f, 1.0f, 1.0f}).view({2, 2});
   const auto b = torch::tensor({3.0f, 4.0f, 1.0f, 1.0f}).view({2, 2});
-  EXPECT_NEAR(uvfit::proximityLoss(a, b).item<double>(), 12.5, 1e-6);
-  EXPECT_NEAR(uvfit::temporalLoss(a, b, torch::tensor({1.0f, 0.0f})).item<double>(), 25.0, 1e-6);
+  const auto ua = uvfit::UvBatch::of(a), ub = uvfit::UvBatch::of(b);
+  EXPECT_NEAR(uvfit::proximityLoss(ua, ub).item<double>(), 12.5, 1e-6);
+  EXPECT_NEAR(uvfit::temporalLoss(ua, ub, torch::tensor({1.0f, 0.0f})).item<double>(), 25.0, 1e-6);
 }
