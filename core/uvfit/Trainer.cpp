@@ -216,8 +216,10 @@ void Trainer::State::buildField() {
           tmpFrom.push_back(i);
           const int64_t corner[4] = {next, next + 1, next + w, next + w + 1};
           const float weight[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-          for (int k = 0; k < 4; ++k)
-            corners[k].push_back(corner[k]), weights[k].push_back(weight[k]);
+          for (int k = 0; k < 4; ++k) {
+            corners[k].push_back(corner[k]);
+            weights[k].push_back(weight[k]);
+          }
           valid.push_back(f.flowValid.at(x, y));
         }
       }
@@ -227,8 +229,10 @@ void Trainer::State::buildField() {
     p.garment = longs(garment);
     p.proxyU = floats(proxyU, 1).view({-1}), p.proxyV = floats(proxyV, 1).view({-1});
     p.tmpFrom = longs(tmpFrom);
-    for (int k = 0; k < 4; ++k)
-      p.tmpCorner[k] = longs(corners[k]), p.tmpWeight[k] = floats(weights[k], 1).view({-1});
+    for (int k = 0; k < 4; ++k) {
+      p.tmpCorner[k] = longs(corners[k]);
+      p.tmpWeight[k] = floats(weights[k], 1).view({-1});
+    }
     p.tmpValid = floats(valid, 1).view({-1});
     fieldPixels.push_back(std::move(p));
   }
@@ -364,16 +368,20 @@ StepLosses Trainer::State::fieldLosses(bool warmup) {
   for (int64_t k = 0; k < count; ++k) {
     const FieldPixels& p = fieldPixels[first + k];
     const int64_t u = 2 * k * plane;  // frame k's u plane in the window's maps; v follows it
-    pieces[Garment].push_back(p.garment + u), proxyU.push_back(p.proxyU),
-        proxyV.push_back(p.proxyV);
-    pieces[XTo].push_back(p.xTo + u), pieces[XFrom].push_back(p.xFrom + u);
-    pieces[YTo].push_back(p.yTo + u), pieces[YFrom].push_back(p.yFrom + u);
+    pieces[Garment].push_back(p.garment + u);
+    pieces[XTo].push_back(p.xTo + u);
+    pieces[XFrom].push_back(p.xFrom + u);
+    pieces[YTo].push_back(p.yTo + u);
+    pieces[YFrom].push_back(p.yFrom + u);
+    proxyU.push_back(p.proxyU);
+    proxyV.push_back(p.proxyV);
     metric.push_back(p.metric);
     if (temporal && k + 1 < count) {
       pieces[TmpFrom].push_back(p.tmpFrom + u);
-      for (int j = 0; j < 4; ++j)
-        pieces[Corner0 + j].push_back(p.tmpCorner[j] + u + 2 * plane),
-            tmpWeight[j].push_back(p.tmpWeight[j]);
+      for (int j = 0; j < 4; ++j) {
+        pieces[Corner0 + j].push_back(p.tmpCorner[j] + u + 2 * plane);  // in frame k + 1
+        tmpWeight[j].push_back(p.tmpWeight[j]);
+      }
       tmpValid.push_back(p.tmpValid);
     }
   }
