@@ -16,7 +16,6 @@ foreach(name baselines fit render shading real normals speed)
 endforeach()
 target_link_libraries(weft-bench-shading PRIVATE ${OpenCV_LIBS})  # blurs the normals it degrades
 target_link_libraries(weft-bench-normals PRIVATE ${OpenCV_LIBS})  # inflates silhouettes
-target_link_libraries(weft-bench-speed PRIVATE ${OpenCV_LIBS})  # lays a start map onto the working grid
 target_compile_definitions(weft-bench-real PRIVATE WEFT_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 if(WEFT_BUILD_GUI)
   add_executable(weft-bench-gui GuiLatency.cpp)

@@ -15,7 +15,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 
@@ -24,7 +23,6 @@
 #include "common/Allocator.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
-#include "common/Inpaint.h"
 #include "eval/Evaluator.h"
 #include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
@@ -232,51 +230,7 @@ Run fitFrom(const Clip& clip, const std::vector<UvMap>& start, double weightTmp,
   settings.proxyAlongFlow = false;
   settings.weightTmp = weightTmp;
   PreparedClip prepared = PreparedClip::prepare(clip, settings, cache, nullptr);
-  const CropTransform& crop = prepared.crop;
-  const cv::Mat toWorking = (cv::Mat_<double>(2, 3) << crop.scale, 0, -crop.x0 * crop.scale, 0,
-                             crop.scale, -crop.y0 * crop.scale);
-  size_t positive = 0, negative = 0;
-  for (size_t t = 0; t < start.size(); ++t) {
-    // Working-grid pixels of arc length, filled beyond the map's pixels so that sampling at the
-    // garment's edge does not mix in zeros.
-    const UvMap& m = start[t];
-    cv::Mat holes(m.height, m.width, CV_8U), channel[2];
-    for (int c = 0; c < 2; ++c) channel[c].create(m.height, m.width, CV_32F);
-    for (int y = 0; y < m.height; ++y)
-      for (int x = 0; x < m.width; ++x) {
-        const bool valid = m.at(x, y, 3) >= 0.5f;
-        holes.at<uchar>(y, x) = valid ? 0 : 255;
-        for (int c = 0; c < 2; ++c)
-          channel[c].at<float>(y, x) =
-              valid ? m.at(x, y, c) * static_cast<float>(crop.scale) : 0.0f;
-      }
-    PreparedFrame& f = prepared.frames[t];
-    for (int c = 0; c < 2; ++c) {
-      cv::Mat filled, working;
-      inpaintTelea(channel[c], holes, filled, 3);
-      cv::warpAffine(filled, working, toWorking, cv::Size(crop.size, crop.size), cv::INTER_LINEAR,
-                     cv::BORDER_REPLICATE);
-      for (int y = 0; y < crop.size; ++y)
-        for (int x = 0; x < crop.size; ++x) f.proxy.at(x, y, c) = working.at<float>(y, x);
-    }
-    for (int y = 0; y + 1 < crop.size; ++y)
-      for (int x = 0; x + 1 < crop.size; ++x) {
-        if (f.mask.at(x, y) < 0.5f || f.mask.at(x + 1, y) < 0.5f || f.mask.at(x, y + 1) < 0.5f)
-          continue;
-        const double a = f.proxy.at(x + 1, y, 0) - f.proxy.at(x, y, 0),
-                     b = f.proxy.at(x, y + 1, 0) - f.proxy.at(x, y, 0);
-        const double c = f.proxy.at(x + 1, y, 1) - f.proxy.at(x, y, 1),
-                     d = f.proxy.at(x, y + 1, 1) - f.proxy.at(x, y, 1);
-        (a * d - b * c >= 0 ? positive : negative)++;
-      }
-  }
-  prepared.orientation = positive >= negative ? 1.0f : -1.0f;  // the truth's charts may be mirrored
-  double cx = 0, cy = 0, count = 0;
-  const PreparedFrame& first = prepared.frames.front();
-  for (int i = 0; i < crop.size * crop.size; ++i)
-    if (first.mask.pixels[i] >= 0.5f)
-      cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
-  prepared.proxyCentreX = cx / count, prepared.proxyCentreY = cy / count;
+  startFromMaps(prepared, start);
   Trainer trainer(std::move(prepared), settings);
   fs::remove(checkpoint);
   trainer.run(checkpoint, [&](double fraction, const std::string& line) {

@@ -231,7 +231,103 @@ void identityProxy(PreparedClip& p) {
   }
 }
 
+// A full-resolution UV map (pixels of arc length) on the working grid, resampled with its valid
+// channel as weight so that it does not blend into the zeros outside the garment at its edge;
+// `coverage`, when given, receives that weight (0 where no pixel of the map reached).
+Image workingUv(const UvMap& full, const CropTransform& crop, Image* coverage = nullptr) {
+  Image weighted = full;
+  for (size_t i = 0; i < weighted.pixels.size(); i += 4)
+    weighted.pixels[i] *= weighted.pixels[i + 3], weighted.pixels[i + 1] *= weighted.pixels[i + 3];
+  const Image w = toWorking(weighted, crop, cv::INTER_LINEAR);
+  Image uv = Image::make(crop.size, crop.size, 2);
+  if (coverage) *coverage = Image::make(crop.size, crop.size, 1);
+  for (int i = 0; i < crop.size * crop.size; ++i) {
+    const float valid = std::max(w.pixels[4 * i + 3], 1e-6f);
+    uv.pixels[2 * i] = w.pixels[4 * i] / valid * static_cast<float>(crop.scale);
+    uv.pixels[2 * i + 1] = w.pixels[4 * i + 1] / valid * static_cast<float>(crop.scale);
+    if (coverage) coverage->pixels[i] = w.pixels[4 * i + 3];
+  }
+  return uv;
+}
+
+// Sums over the frames' interior garment pixels: the metric's and the proxy's Jacobian's (for the
+// isometry's scale), and how many pixels the proxy keeps each way round (its orientation).
+struct ProxyJacobians {
+  double metricSum = 0, jacobianSum = 0;
+  size_t positive = 0, negative = 0;
+};
+
+ProxyJacobians proxyJacobians(const PreparedClip& p) {
+  ProxyJacobians sums;
+  const int w = p.crop.size;
+  auto jacobian = [&](const PreparedFrame& f, int x, int y, double J[4]) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const int dx = axis == 0, dy = axis == 1;
+      // Interior pixels only: the scale must not come from the garment's ragged edge.
+      const bool next = x + dx < w && y + dy < w && f.mask.at(x + dx, y + dy) >= 0.5f;
+      const bool prev = x - dx >= 0 && y - dy >= 0 && f.mask.at(x - dx, y - dy) >= 0.5f;
+      if (!next || !prev) return false;
+      J[axis] = (f.proxy.at(x + dx, y + dy, 0) - f.proxy.at(x - dx, y - dy, 0)) / 2;
+      J[2 + axis] = (f.proxy.at(x + dx, y + dy, 1) - f.proxy.at(x - dx, y - dy, 1)) / 2;
+    }
+    return true;
+  };
+  for (const auto& f : p.frames)
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        double J[4];
+        const float weight = f.metric.at(x, y, 3);
+        if (weight == 0 || !jacobian(f, x, y, J)) continue;
+        sums.metricSum += weight * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+        sums.jacobianSum += weight * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]);
+        (J[0] * J[3] - J[1] * J[2] >= 0 ? sums.positive : sums.negative)++;
+      }
+  return sums;
+}
+
+void setOrientation(PreparedClip& p, const ProxyJacobians& sums) {
+  p.orientation = sums.positive >= sums.negative ? 1.0f : -1.0f;
+  const size_t all = sums.positive + sums.negative;
+  p.report.proxyFlipped = all ? std::min(sums.positive, sums.negative) / double(all) : 0;
+}
+
+// The trainer works in proxy units relative to frame 0's mean proxy.
+void centreOnFrameZero(PreparedClip& p) {
+  double cx = 0, cy = 0, count = 0;
+  const PreparedFrame& first = p.frames.front();
+  for (int i = 0; i < p.crop.size * p.crop.size; ++i)
+    if (first.mask.pixels[i] >= 0.5f)
+      cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
+  p.proxyCentreX = count ? cx / count : 0;
+  p.proxyCentreY = count ? cy / count : 0;
+}
+
 }  // namespace
+
+void startFromMaps(PreparedClip& p, const std::vector<UvMap>& maps) {
+  if (maps.size() != p.frames.size())
+    throw Error("startFromMaps: " + std::to_string(maps.size()) + " maps for a clip of " +
+                std::to_string(p.frames.size()) + " frames");
+  for (size_t t = 0; t < maps.size(); ++t) {
+    Image coverage;
+    Image uv = workingUv(maps[t], p.crop, &coverage);
+    // Garment pixels the maps do not reach continue their neighbours (Telea) rather than jump to 0.
+    const int pixels = p.crop.size * p.crop.size;
+    cv::Mat holes(p.crop.size, p.crop.size, CV_8U, cv::Scalar(0));
+    for (int i = 0; i < pixels; ++i)
+      if (p.frames[t].mask.pixels[i] >= 0.5f && coverage.pixels[i] < 1e-3f) holes.data[i] = 255;
+    if (cv::countNonZero(holes) > 0)
+      for (int c = 0; c < 2; ++c) {
+        cv::Mat channel(p.crop.size, p.crop.size, CV_32F), filled;
+        for (int i = 0; i < pixels; ++i) channel.at<float>(i) = uv.pixels[2 * i + c];
+        inpaintTelea(channel, holes, filled, 3);
+        for (int i = 0; i < pixels; ++i) uv.pixels[2 * i + c] = filled.at<float>(i);
+      }
+    p.frames[t].proxy = std::move(uv);
+  }
+  setOrientation(p, proxyJacobians(p));
+  centreOnFrameZero(p);
+}
 
 // Linear in (angle, shift) for small angles; a few rounds take care of the rest.
 void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
@@ -359,67 +455,23 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
   if (clip.layerCount(ClipLayer::DensePose) == n) {
     p.report.proxySource = "densepose";
     const std::vector<UvMap> proxy = densePoseProxy(clip);
-    for (int t = 0; t < n; ++t) {
-      // Resampled with the valid channel as weight, so that the map does not blend into the
-      // zeros outside the garment at its edge.
-      Image weighted = proxy[t];
-      for (size_t i = 0; i < weighted.pixels.size(); i += 4)
-        weighted.pixels[i] *= weighted.pixels[i + 3], weighted.pixels[i + 1] *= weighted.pixels[i + 3];
-      const Image w = toWorking(weighted, p.crop, cv::INTER_LINEAR);
-      Image uv = Image::make(p.crop.size, p.crop.size, 2);
-      for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
-        const float valid = std::max(w.pixels[4 * i + 3], 1e-6f);
-        uv.pixels[2 * i] = w.pixels[4 * i] / valid * static_cast<float>(p.crop.scale);
-        uv.pixels[2 * i + 1] = w.pixels[4 * i + 1] / valid * static_cast<float>(p.crop.scale);
-      }
-      p.frames[t].proxy = uv;
-    }
+    for (int t = 0; t < n; ++t) p.frames[t].proxy = workingUv(proxy[t], p.crop);
   } else {
     p.report.proxySource = "identity + flow";
     identityProxy(p);
   }
 
   // The isometry's scale: s^2 = sum w (E + G) / sum w |J|^2; and the proxy's orientation.
-  double metricSum = 0, jacobianSum = 0;
-  size_t positive = 0, negative = 0;
-  auto jacobian = [&](const PreparedFrame& f, int x, int y, double J[4]) {
-    const int w = p.crop.size;
-    for (int axis = 0; axis < 2; ++axis) {
-      const int dx = axis == 0, dy = axis == 1;
-      // Interior pixels only: the scale must not come from the garment's ragged edge.
-      const bool next = x + dx < w && y + dy < w && f.mask.at(x + dx, y + dy) >= 0.5f;
-      const bool prev = x - dx >= 0 && y - dy >= 0 && f.mask.at(x - dx, y - dy) >= 0.5f;
-      if (!next || !prev) return false;
-      J[axis] = (f.proxy.at(x + dx, y + dy, 0) - f.proxy.at(x - dx, y - dy, 0)) / 2;
-      J[2 + axis] = (f.proxy.at(x + dx, y + dy, 1) - f.proxy.at(x - dx, y - dy, 1)) / 2;
-    }
-    return true;
-  };
-  for (const auto& f : p.frames)
-    for (int y = 0; y < p.crop.size; ++y)
-      for (int x = 0; x < p.crop.size; ++x) {
-        double J[4];
-        const float w = f.metric.at(x, y, 3);
-        if (w == 0 || !jacobian(f, x, y, J)) continue;
-        metricSum += w * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
-        jacobianSum += w * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]);
-        (J[0] * J[3] - J[1] * J[2] >= 0 ? positive : negative)++;
-      }
-  p.report.proxyScale = jacobianSum > 0 ? std::sqrt(metricSum / jacobianSum) : 1.0;
-  p.orientation = positive >= negative ? 1.0f : -1.0f;
-  p.report.proxyFlipped = positive + negative ? std::min(positive, negative) / double(positive + negative) : 0;
-  double cx = 0, cy = 0, count = 0;
+  const ProxyJacobians sums = proxyJacobians(p);
+  p.report.proxyScale = sums.jacobianSum > 0 ? std::sqrt(sums.metricSum / sums.jacobianSum) : 1.0;
+  setOrientation(p, sums);
   for (auto& f : p.frames)
     for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
       f.proxy.pixels[2 * i] *= static_cast<float>(p.report.proxyScale);
       f.proxy.pixels[2 * i + 1] *= static_cast<float>(p.report.proxyScale);
     }
   if (s.proxyAlongFlow) trackProxyAlongFlow(p, s.weightTmp, s.weightProx);
-  const PreparedFrame& first = p.frames.front();
-  for (int i = 0; i < p.crop.size * p.crop.size; ++i)
-    if (first.mask.pixels[i] >= 0.5f) cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
-  p.proxyCentreX = count ? cx / count : 0;
-  p.proxyCentreY = count ? cy / count : 0;
+  centreOnFrameZero(p);
   reportProgress(progress, 1.0, "prepared");
   return p;
 }

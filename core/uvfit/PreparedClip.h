@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/Progress.h"
+#include "eval/UvMap.h"
 #include "io/Image.h"
 #include "uvfit/FitSettings.h"
 
@@ -69,5 +70,11 @@ struct PreparedClip {
 //! against `L_prox` (means over pixels, with their weights), solved for all frames at once, which
 //! the trainer's windows of a few frames cannot do for drift over a long clip.
 void trackProxyAlongFlow(PreparedClip& clip, double weightTmp, double weightProx);
+
+//! Puts full-resolution UV maps (one per frame, as a result's uv/ holds them) in place of the
+//! proxy, on the working grid, and takes the orientation and centre from them: the fit then
+//! starts from these maps and `L_prox` holds it to them. Garment pixels the maps leave out are
+//! filled from their neighbours. Throws weft::Error when the count of maps is not the clip's.
+void startFromMaps(PreparedClip& clip, const std::vector<UvMap>& maps);
 
 }  // namespace weft

@@ -420,6 +420,56 @@ TEST(PreparedClipTest, TheProxyFollowsTheFlowNotTheBody) {
   EXPECT_TRUE(FitSettings::named("default").proxyAlongFlow);
 }
 
+// Maps given at full resolution become the proxy on the working grid (here half the size, so
+// values halve too), their facing sets the orientation, and a pixel they leave out is filled.
+TEST(PreparedClipTest, AFitCanStartFromGivenMaps) {
+  auto clipOf = [] {
+    PreparedClip p;
+    p.crop.size = 20, p.crop.scale = 0.5, p.crop.x0 = 0, p.crop.y0 = 0;
+    for (int t = 0; t < 2; ++t) {
+      PreparedFrame f;
+      f.mask = Image::make(20, 20, 1, 1.0f);
+      f.metric = Image::make(20, 20, 4, 1.0f);
+      f.proxy = Image::make(20, 20, 2);
+      p.frames.push_back(std::move(f));
+    }
+    return p;
+  };
+  auto mapsOf = [](float uPerPixel) {
+    std::vector<UvMap> maps;
+    for (int t = 0; t < 2; ++t) {
+      UvMap m = Image::make(40, 40, 4);
+      for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 40; ++x) {
+          m.at(x, y, 0) = uPerPixel * (x + 0.5f) + 10 * t;
+          m.at(x, y, 1) = 3 * (y + 0.5f);
+          m.at(x, y, 3) = 1;
+        }
+      maps.push_back(m);
+    }
+    for (int y = 20; y < 24; ++y)
+      for (int x = 20; x < 24; ++x) maps[1].at(x, y, 3) = 0;  // a hole the maps leave out
+    return maps;
+  };
+  PreparedClip p = clipOf();
+  startFromMaps(p, mapsOf(2));
+  // Working pixel (3, 4) samples full-resolution pixel (6, 8): u = 2 * 6.5, v = 3 * 8.5, halved.
+  EXPECT_NEAR(p.frames[0].proxy.at(3, 4, 0), 6.5f, 1e-4);
+  EXPECT_NEAR(p.frames[0].proxy.at(3, 4, 1), 12.75f, 1e-4);
+  EXPECT_NEAR(p.frames[1].proxy.at(3, 4, 0), 11.5f, 1e-4);
+  // The hole continues its neighbours (there: u 27.5, v 33.75) instead of dropping to zero.
+  EXPECT_NEAR(p.frames[1].proxy.at(11, 11, 0), 27.5, 2.0);
+  EXPECT_NEAR(p.frames[1].proxy.at(11, 11, 1), 33.75, 3.0);
+  EXPECT_EQ(p.orientation, 1.0f);
+  EXPECT_NEAR(p.proxyCentreX, 19.5, 1e-3);  // frame 0's mean u over the working grid
+  PreparedClip mirrored = clipOf();
+  startFromMaps(mirrored, mapsOf(-2));
+  EXPECT_EQ(mirrored.orientation, -1.0f);
+  PreparedClip short1 = clipOf();
+  test::expectError([&] { startFromMaps(short1, {mapsOf(2)[0]}); },
+                    "1 maps for a clip of 2 frames");
+}
+
 // A misspelt key in a settings file is refused, naming the file and the key, before any work.
 TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   test::TempDir out;
