@@ -97,15 +97,20 @@ Run fromJson(const nlohmann::json& j) {
   return r;
 }
 
+// A fit's progress on one line of stderr, labelled.
+ProgressSink progressLine(const std::string& label) {
+  return [label](double fraction, const std::string& line) {
+    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", label.c_str(), 100 * fraction, line.c_str());
+    return true;
+  };
+}
+
 Run fit(const Clip& clip, const std::string& preset, const fs::path& result) {
   fs::remove_all(result);  // a cold start: no checkpoint, no flow cache
   const FitSettings settings = FitSettings::named(preset);
   resetPeakMemory();
   const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, [&](double fraction, const std::string& line) {
-    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", preset.c_str(), 100 * fraction, line.c_str());
-    return true;
-  });
+  runFit(clip, settings, result, false, progressLine(preset));
   Run r{preset, settings.stepsFor(clip.frameCount()), secondsSince(start), peakMemoryGiB(), {}};
   std::fprintf(stderr, "\n");
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, preset, nullptr);
@@ -233,10 +238,7 @@ Run fitFrom(const Clip& clip, const std::vector<UvMap>& start, double weightTmp,
   startFromMaps(prepared, start);
   Trainer trainer(std::move(prepared), settings);
   fs::remove(checkpoint);
-  trainer.run(checkpoint, [&](double fraction, const std::string& line) {
-    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", name.c_str(), 100 * fraction, line.c_str());
-    return true;
-  });
+  trainer.run(checkpoint, progressLine(name));
   std::fprintf(stderr, "\n");
   Run r{name, settings.stepsFor(clip.frameCount()), 0, 0, {}};
   r.scores = evaluate(trainer.uvMaps(clip), clip, r.name, nullptr);
