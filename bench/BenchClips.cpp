@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 namespace weft::bench {
 
 const std::vector<Preset>& presets() {
-  static const std::vector<Preset> list{{"sheet", 101}, {"skirt", 102}, {"dress", 103}, {"tshirt", 104}};
+  static const std::vector<Preset> list{
+      {"sheet", 101}, {"skirt", 102}, {"dress", 103}, {"tshirt", 104}};
   return list;
 }
 
@@ -45,7 +46,8 @@ void makeClips(const fs::path& folder, int frames) {
     s.size = 256;
     runSynth(s, path, nullptr);
   }
-  if (!fs::exists(folder / "dress-noisy/clip.json")) writeNoisyCopy(folder / "dress", folder / "dress-noisy", 17);
+  if (!fs::exists(folder / "dress-noisy/clip.json"))
+    writeNoisyCopy(folder / "dress", folder / "dress-noisy", 17);
 }
 
 }  // namespace weft::bench

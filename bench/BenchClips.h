@@ -5,7 +5,8 @@
 
 namespace weft::bench {
 
-//! One synthetic preset of the benchmark set, with its seed (never used while tuning, which used 7).
+//! One synthetic preset of the benchmark set, with its seed (never used while tuning, which used
+//! 7).
 struct Preset {
   const char* name;
   unsigned seed;
@@ -21,6 +22,7 @@ void makeClips(const std::filesystem::path& folder, int frames);
 
 //! A copy of the clip with its normals perturbed by Gaussian noise (kNormalNoise per component,
 //! then renormalised).
-void writeNoisyCopy(const std::filesystem::path& from, const std::filesystem::path& to, unsigned seed);
+void writeNoisyCopy(const std::filesystem::path& from, const std::filesystem::path& to,
+                    unsigned seed);
 
 }  // namespace weft::bench

@@ -25,7 +25,9 @@ void writeSection(const std::filesystem::path& markdown, const std::string& name
   std::string text;
   std::error_code ec;
   if (std::filesystem::exists(markdown, ec)) text = readTextFile(markdown);
-  if (text.empty()) text = "# Benchmarks\n\nEach section is written by the program it names; rerun it to refresh.\n";
+  if (text.empty())
+    text =
+        "# Benchmarks\n\nEach section is written by the program it names; rerun it to refresh.\n";
   const std::string begin = "<!-- " + name + ":begin -->", end = "<!-- " + name + ":end -->";
   const std::string section = begin + "\n" + content + end;
   const size_t b = text.find(begin), e = text.find(end);

@@ -1,16 +1,14 @@
 // weft-bench-fit: fits the UV map of generated clips with the trainer exactly as `weft-cli fit`
 // does (flow by DIS: the generator's flow lies in gt/, which fitting never reads), scores every
 // result with the evaluator, and writes the table into docs/benchmarks.md: the default, the
-// network and the paper preset on the four synthetic presets, the paper's ablations on the dress, and the dress with
-// noisy normals, each with its step count and wall time.
+// network and the paper preset on the four synthetic presets, the paper's ablations on the dress,
+// and the dress with noisy normals, each with its step count and wall time.
 //
 // usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
 //                       [--commit HASH] [--make-clips | --part K/N | --collect]
 // --make-clips only generates the clips; --part K/N then runs every N-th fit (from the K-th) and
 // leaves its row in WORK/rows, so that N processes can share the cores; --collect only writes the
 // table from WORK/rows.
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,8 +24,8 @@
 #include "BenchClips.h"
 #include "BenchReport.h"
 #include "clip/Clip.h"
-#include "common/AtomicFile.h"
 #include "common/Allocator.h"
+#include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/Threads.h"
 #include "eval/Evaluator.h"
@@ -85,24 +84,30 @@ void runOne(const Run& run, const fs::path& work) {
     runFit(clip, run.settings, result, false, nullptr);
     maps = readUvMaps(result / "uv", clip);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int steps = run.method == "proxy" ? 0 : run.settings.iterations;
   std::string label = run.method;
-  if (steps) label += " (" + std::to_string(steps) + " steps, " + std::to_string(int(std::lround(seconds))) + " s)";
+  if (steps)
+    label += " (" + std::to_string(steps) + " steps, " + std::to_string(int(std::lround(seconds))) +
+             " s)";
   const EvalReport report = evaluate(maps, clip, label, nullptr);
-  const nlohmann::json row = {{"clip", run.clip}, {"method", run.method}, {"row", markdownRow(report, run.clip)},
-                              {"uv_cm", report.uvErrorCm}, {"geo", report.geometric}, {"seconds", seconds},
+  const nlohmann::json row = {{"clip", run.clip},
+                              {"method", run.method},
+                              {"row", markdownRow(report, run.clip)},
+                              {"uv_cm", report.uvErrorCm},
+                              {"geo", report.geometric},
+                              {"seconds", seconds},
                               {"steps", steps}};
   fs::create_directories(work / "rows");
-  writeAtomically(work / "rows" / (run.id + ".json"), [&](const fs::path& temporary) {
-    std::ofstream(temporary) << row.dump(1);
-  });
+  writeAtomically(work / "rows" / (run.id + ".json"),
+                  [&](const fs::path& temporary) { std::ofstream(temporary) << row.dump(1); });
   std::fputs(row["row"].get<std::string>().c_str(), stdout);
   std::fflush(stdout);
 }
 
-void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs, const std::string& commit,
-             int frames) {
+void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs,
+             const std::string& commit, int frames) {
   std::ostringstream table, ratios;
   table << markdownHeader();
   ratios << "| clip | method | UV error / proxy's | L_geo / proxy's |\n|---|---|---|---|\n";
@@ -110,7 +115,8 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
   std::vector<nlohmann::json> rows;
   for (const Run& run : runs) {
     std::ifstream in(work / "rows" / (run.id + ".json"));
-    if (!in) throw Error((work / "rows" / (run.id + ".json")).string() + ": missing; run the fits first");
+    if (!in)
+      throw Error((work / "rows" / (run.id + ".json")).string() + ": missing; run the fits first");
     rows.push_back(nlohmann::json::parse(in));
     if (run.method == "proxy") proxy[run.clip] = rows.back();
   }
@@ -119,23 +125,28 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
     if (row["method"] == "proxy") continue;
     const auto& base = proxy.at(row["clip"].get<std::string>());
     char line[256];
-    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f |\n", row["clip"].get<std::string>().c_str(),
-                  row["method"].get<std::string>().c_str(), row["uv_cm"].get<double>() / base["uv_cm"].get<double>(),
+    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f |\n",
+                  row["clip"].get<std::string>().c_str(), row["method"].get<std::string>().c_str(),
+                  row["uv_cm"].get<double>() / base["uv_cm"].get<double>(),
                   row["geo"].get<double>() / base["geo"].get<double>());
     ratios << line;
   }
   std::ostringstream section;
-  section << "## The trainer on the synthetic benchmark\n\n"
-          << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << commit << "` on "
-          << bench::machineDescription() << ". Clips: " << frames
-          << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used seed 7). "
-             "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is not read). "
-             "`default` is the field solver, `network` Weft's network, `paper` the paper's settings "
-             "(docs/method.md). Wall time: preparation, training and writing the result, one thread. "
-             "`dress-noisy`: the dress "
-             "with Gaussian noise of std "
-          << bench::kNormalNoise << " added to each normal component.\n\n"
-          << table.str() << "\n" << ratios.str();
+  section
+      << "## The trainer on the synthetic benchmark\n\n"
+      << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << commit << "` on "
+      << bench::machineDescription() << ". Clips: " << frames
+      << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used "
+         "seed 7). "
+         "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is "
+         "not read). "
+         "`default` is the field solver, `network` Weft's network, `paper` the paper's settings "
+         "(docs/method.md). Wall time: preparation, training and writing the result, one thread. "
+         "`dress-noisy`: the dress "
+         "with Gaussian noise of std "
+      << bench::kNormalNoise << " added to each normal component.\n\n"
+      << table.str() << "\n"
+      << ratios.str();
   bench::writeSection(docs / "benchmarks.md", "fit", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
 }
@@ -146,20 +157,31 @@ int main(int argc, char** argv) {
   reuseLargeBuffers();  // as weft-cli does
   preferSingleThreadedMath(argv);
   fs::path docs = "docs", work = fs::temp_directory_path() / "weft-bench-fit";
-  int frames = 8, iters = 1000, paperIters = 600, part = 1, parts = 1;  // step budgets that fit a session
+  int frames = 8, iters = 1000, paperIters = 600, part = 1,
+      parts = 1;  // step budgets that fit a session
   bool collectOnly = false, clipsOnly = false;
   std::string commit = "unknown";
   for (int i = 1; i < argc; ++i) {
     const bool hasValue = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--collect")) collectOnly = true;
-    else if (!std::strcmp(argv[i], "--make-clips")) clipsOnly = true;
-    else if (hasValue && !std::strcmp(argv[i], "--docs")) docs = argv[++i];
-    else if (hasValue && !std::strcmp(argv[i], "--work")) work = argv[++i];
-    else if (hasValue && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
-    else if (hasValue && !std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[++i]);
-    else if (hasValue && !std::strcmp(argv[i], "--paper-iters")) paperIters = std::atoi(argv[++i]);
-    else if (hasValue && !std::strcmp(argv[i], "--commit")) commit = argv[++i];
-    else if (hasValue && !std::strcmp(argv[i], "--part") && std::sscanf(argv[i + 1], "%d/%d", &part, &parts) == 2) ++i;
+    if (!std::strcmp(argv[i], "--collect"))
+      collectOnly = true;
+    else if (!std::strcmp(argv[i], "--make-clips"))
+      clipsOnly = true;
+    else if (hasValue && !std::strcmp(argv[i], "--docs"))
+      docs = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--work"))
+      work = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--iters"))
+      iters = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--paper-iters"))
+      paperIters = std::atoi(argv[++i]);
+    else if (hasValue && !std::strcmp(argv[i], "--commit"))
+      commit = argv[++i];
+    else if (hasValue && !std::strcmp(argv[i], "--part") &&
+             std::sscanf(argv[i + 1], "%d/%d", &part, &parts) == 2)
+      ++i;
     else {
       std::fprintf(stderr, "weft-bench-fit: unknown or incomplete option '%s'\n", argv[i]);
       return 2;

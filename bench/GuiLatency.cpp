@@ -9,7 +9,6 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTimer>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -35,10 +34,14 @@ int main(int argc, char** argv) {
   std::string commit = "unknown";
   int iters = 300;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--clip")) clip = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--clip"))
+      clip = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--iters"))
+      iters = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
   }
   const fs::path work = fs::temp_directory_path() / "weft-bench-gui";
   fs::remove_all(work);
@@ -60,8 +63,10 @@ int main(int argc, char** argv) {
     clock.restart();
   });
   QElapsedTimer wall;
-  QObject::connect(panel->controller(), &weft::ui::FitController::finished, &app, &QApplication::quit);
-  QObject::connect(panel->controller(), &weft::ui::FitController::failed, &app, [&] { app.exit(1); });
+  QObject::connect(panel->controller(), &weft::ui::FitController::finished, &app,
+                   &QApplication::quit);
+  QObject::connect(panel->controller(), &weft::ui::FitController::failed, &app,
+                   [&] { app.exit(1); });
   QTimer::singleShot(0, [&] {
     wall.start();
     clock.start();
@@ -77,15 +82,20 @@ int main(int argc, char** argv) {
   const double p99 = lateness.empty() ? 0 : lateness[lateness.size() * 99 / 100];
   const double worst = lateness.empty() ? 0 : lateness.back();
   char row[300];
-  std::snprintf(row, sizeof row, "| %d | %.1f | %zu | %.1f | %.1f | %.1f |\n", iters, seconds, lateness.size(), mean, p99, worst);
+  std::snprintf(row, sizeof row, "| %d | %.1f | %zu | %.1f | %.1f | %.1f |\n", iters, seconds,
+                lateness.size(), mean, p99, worst);
   std::ostringstream section;
   section << "## The window while a fit runs\n\n"
-          << "Written by `weft-bench-gui` (`scripts/benchmark.sh gui`) at commit `" << commit << "` on "
-          << weft::bench::machineDescription()
-          << ". The real main window (offscreen platform) with a copy of the bundled clip; the Fit panel's Start "
-             "runs the Standard preset on its worker thread (one thread of math) while a 10 ms timer on the "
-             "event loop records how late it fires: the delay a click, a scrub or a repaint would see, with the "
-             "progress bar, the loss chart and the live UV grid (drawn from the map being fitted every 3 s) updating. "
+          << "Written by `weft-bench-gui` (`scripts/benchmark.sh gui`) at commit `" << commit
+          << "` on " << weft::bench::machineDescription()
+          << ". The real main window (offscreen platform) with a copy of the bundled clip; the Fit "
+             "panel's Start "
+             "runs the Standard preset on its worker thread (one thread of math) while a 10 ms "
+             "timer on the "
+             "event loop records how late it fires: the delay a click, a scrub or a repaint would "
+             "see, with the "
+             "progress bar, the loss chart and the live UV grid (drawn from the map being fitted "
+             "every 3 s) updating. "
              "Target: under 50 ms.\n\n"
           << "| steps | wall s | timer ticks | mean late ms | 99th percentile ms | worst ms |\n"
           << "|---|---|---|---|---|---|\n"

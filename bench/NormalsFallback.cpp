@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 
@@ -20,8 +21,6 @@
 #include "common/Allocator.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
-#include <opencv2/imgproc.hpp>
-
 #include "io/ImageIO.h"
 #include "uvfit/FitJob.h"
 
@@ -50,7 +49,8 @@ Image estimateNormalsFromSilhouette(const Image& mask) {
       const double d = std::min<double>(distance.at<float>(y, x), radius);
       height.at<float>(y, x) = static_cast<float>(std::sqrt(std::max(0.0, d * (2 * radius - d))));
     }
-  cv::GaussianBlur(height, height, cv::Size(), 0.02 * std::max(w, h));  // no ridge on the medial axis
+  cv::GaussianBlur(height, height, cv::Size(),
+                   0.02 * std::max(w, h));  // no ridge on the medial axis
   cv::Mat gx, gy;
   cv::Sobel(height, gx, CV_32F, 1, 0, 3, 1.0 / 8);
   cv::Sobel(height, gy, CV_32F, 0, 1, 3, 1.0 / 8);
@@ -59,7 +59,8 @@ Image estimateNormalsFromSilhouette(const Image& mask) {
     for (int x = 0; x < w; ++x) {
       if (!inside.at<uint8_t>(y, x)) continue;
       // The surface z = height(x, y) seen from the front: n ~ (-dz/dx, dz/dy, 1) with y up.
-      const double nx = -gx.at<float>(y, x), ny = gy.at<float>(y, x), len = std::sqrt(nx * nx + ny * ny + 1);
+      const double nx = -gx.at<float>(y, x), ny = gy.at<float>(y, x),
+                   len = std::sqrt(nx * nx + ny * ny + 1);
       n.at(x, y, 0) = static_cast<float>(nx / len);
       n.at(x, y, 1) = static_cast<float>(ny / len);
       n.at(x, y, 2) = static_cast<float>(1 / len);
@@ -79,7 +80,8 @@ double angularError(const Clip& clip, bool flat) {
         if (mask.at(x, y) < 0.5f) continue;
         const double side = truth.at(x, y, 2) < 0 ? -1 : 1;
         double dot = 0;
-        for (int c = 0; c < 3; ++c) dot += side * truth.at(x, y, c) * (flat ? (c == 2 ? 1.0 : 0.0) : estimate.at(x, y, c));
+        for (int c = 0; c < 3; ++c)
+          dot += side * truth.at(x, y, c) * (flat ? (c == 2 ? 1.0 : 0.0) : estimate.at(x, y, c));
         sum += std::acos(std::clamp(dot, -1.0, 1.0)), ++n;
       }
   }
@@ -119,10 +121,14 @@ int main(int argc, char** argv) {
   std::string commit = "unknown";
   int iters = 400;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--work"))
+      work = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--iters"))
+      iters = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
     else {
       std::fprintf(stderr, "weft-bench-normals: unknown option '%s'\n", argv[i]);
       return 2;
@@ -136,31 +142,38 @@ int main(int argc, char** argv) {
       const fs::path clip = work / "clips" / preset.name;
       const Clip c = Clip::open(clip);
       const double angleFlat = angularError(c, true), angleSilhouette = angularError(c, false);
-      const double uvFlat = fitError(withNormals(clip, work / "normals-flat" / preset.name, true), work / "normals-flat-fit", iters);
+      const double uvFlat = fitError(withNormals(clip, work / "normals-flat" / preset.name, true),
+                                     work / "normals-flat-fit", iters);
       const double uvSilhouette =
-          fitError(withNormals(clip, work / "normals-silhouette" / preset.name, false), work / "normals-silhouette-fit", iters);
+          fitError(withNormals(clip, work / "normals-silhouette" / preset.name, false),
+                   work / "normals-silhouette-fit", iters);
       char row[300];
-      std::snprintf(row, sizeof row, "| %s | %.1f | %.1f | %.2f | %.2f |\n", preset.name, angleFlat, angleSilhouette, uvFlat,
-                    uvSilhouette);
+      std::snprintf(row, sizeof row, "| %s | %.1f | %.1f | %.2f | %.2f |\n", preset.name, angleFlat,
+                    angleSilhouette, uvFlat, uvSilhouette);
       table << row;
       std::fputs(row, stdout);
       sums[0] += angleFlat, sums[1] += angleSilhouette, sums[2] += uvFlat, sums[3] += uvSilhouette;
     }
     const double k = static_cast<double>(bench::presets().size());
     char mean[300];
-    std::snprintf(mean, sizeof mean, "| mean | %.1f | %.1f | %.2f | %.2f |\n", sums[0] / k, sums[1] / k, sums[2] / k, sums[3] / k);
+    std::snprintf(mean, sizeof mean, "| mean | %.1f | %.1f | %.2f | %.2f |\n", sums[0] / k,
+                  sums[1] / k, sums[2] / k, sums[3] / k);
     table << mean;
     std::ostringstream section;
-    section << "## Fallback normals against flat normals\n\n"
-            << "Written by `weft-bench-normals` (`scripts/benchmark.sh normals`) at commit `" << commit << "` on "
-            << bench::machineDescription() << ", one thread. The benchmark clips (seeds 101-104, 8 frames, 256 px) "
-               "with their normals replaced by flat (0, 0, 1) normals or by the silhouette inflation "
-               "(not offered: see docs/ingest.md); angular error against the visible side of the true "
-               "normals, and the UV error (cm, clip-aligned) of a "
-            << iters << "-step default fit made with them (with the true normals see the \"fit\" table).\n\n"
-            << "| clip | angle flat (deg) | angle silhouette (deg) | UV cm, flat | UV cm, silhouette |\n"
-            << "|---|---|---|---|---|\n"
-            << table.str();
+    section
+        << "## Fallback normals against flat normals\n\n"
+        << "Written by `weft-bench-normals` (`scripts/benchmark.sh normals`) at commit `" << commit
+        << "` on " << bench::machineDescription()
+        << ", one thread. The benchmark clips (seeds 101-104, 8 frames, 256 px) "
+           "with their normals replaced by flat (0, 0, 1) normals or by the silhouette inflation "
+           "(not offered: see docs/ingest.md); angular error against the visible side of the true "
+           "normals, and the UV error (cm, clip-aligned) of a "
+        << iters
+        << "-step default fit made with them (with the true normals see the \"fit\" table).\n\n"
+        << "| clip | angle flat (deg) | angle silhouette (deg) | UV cm, flat | UV cm, silhouette "
+           "|\n"
+        << "|---|---|---|---|---|\n"
+        << table.str();
     bench::writeSection(docs / "benchmarks.md", "normals", section.str());
     std::fputs(mean, stdout);
     std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());

@@ -73,8 +73,13 @@ Sample importHdnet(const fs::path& data, const fs::path& work) {
   normals.normals.flipX = true;
   std::printf("hdnet normals with --flip-x:\n");
   printWarnings(runImport(dir / "0043_results.png", clip, normals, nullptr));
-  return {"hdnet_tiktok/0043 (photo, 256 px)", "DensePose proxy",
-          "person mask and DensePose torso + arms, GrabCut-refined; HDNet normal panel with x flipped", clip, 0, 25};
+  return {
+      "hdnet_tiktok/0043 (photo, 256 px)",
+      "DensePose proxy",
+      "person mask and DensePose torso + arms, GrabCut-refined; HDNet normal panel with x flipped",
+      clip,
+      0,
+      25};
 }
 
 // DAViD's results video: a 2x2 grid per frame (RGB, foreground on green, depth, normals).
@@ -103,8 +108,13 @@ Sample importDavid(const fs::path& data, const fs::path& work) {
   s.crop = {540, 960, 540, 960};
   std::printf("david normals as stored:\n");
   printWarnings(runImport(video, clip, s, nullptr));
-  return {"DAViD 7774623 (video, 24 frames, 216x384)", "identity",
-          "RGB panel, matte from the green panel, GrabCut below the collar; DAViD normal panel as stored", clip, 10, 20};
+  return {"DAViD 7774623 (video, 24 frames, 216x384)",
+          "identity",
+          "RGB panel, matte from the green panel, GrabCut below the collar; DAViD normal panel as "
+          "stored",
+          clip,
+          10,
+          20};
 }
 
 // TemporalUV's dress photo (720x940, background removed): no normals, so flat ones (Weft's
@@ -127,10 +137,14 @@ Sample importTemporalUv(const fs::path& data, const fs::path& work) {
   dress.cleanup.fillHoles = true;
   runMaskEdit(Clip::open(clip), dress, nullptr);
   writeFlatNormals(Clip::open(clip));
-  return {"temporaluv dress (photo, 720x940)", "DensePose proxy",
-          "alpha matte, GrabCut in the dress's box with DensePose's head, arms, hands, lower legs and feet as sure "
+  return {"temporaluv dress (photo, 720x940)",
+          "DensePose proxy",
+          "alpha matte, GrabCut in the dress's box with DensePose's head, arms, hands, lower legs "
+          "and feet as sure "
           "background; flat normals",
-          clip, 0, 20};
+          clip,
+          0,
+          20};
 }
 
 // DensePose's street photo: the man in the blue shirt (140x290 px of the 1116x600 frame).
@@ -151,10 +165,14 @@ Sample importDensePoseStreet(const fs::path& data, const fs::path& work) {
   refine.excludeParts = {"head", "hands"};
   runMaskEdit(Clip::open(clip), refine, nullptr);
   writeFlatNormals(Clip::open(clip));
-  return {"densepose street (photo, 140x290 crop)", "DensePose proxy",
-          "crop around one person, DensePose torso + arms, GrabCut-refined with head and hands as sure background; "
+  return {"densepose street (photo, 140x290 crop)",
+          "DensePose proxy",
+          "crop around one person, DensePose torso + arms, GrabCut-refined with head and hands as "
+          "sure background; "
           "flat normals",
-          clip, 0, 15};
+          clip,
+          0,
+          15};
 }
 
 // SCHP's photo (2000x1333, shown at 800 px): the coat from the LIP label map; no DensePose and no
@@ -208,11 +226,16 @@ int main(int argc, char** argv) {
   std::string commit = "unknown";
   int iters = 600;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--data")) data = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--iters")) iters = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    if (!std::strcmp(argv[i], "--data"))
+      data = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--work"))
+      work = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--iters"))
+      iters = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
     else {
       std::fprintf(stderr, "weft-bench-real: unknown option '%s'\n", argv[i]);
       return 2;
@@ -221,7 +244,8 @@ int main(int argc, char** argv) {
   try {
     fs::create_directories(work);
     const auto colors = ColorConfig::builtIn();
-    const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work), importTemporalUv(data, work),
+    const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work),
+                                      importTemporalUv(data, work),
                                       importDensePoseStreet(data, work), importSchp(data, work)};
     std::ostringstream table;
     char row[600];
@@ -233,30 +257,37 @@ int main(int argc, char** argv) {
       fs::remove_all(result);
       const auto start = std::chrono::steady_clock::now();
       runFit(clip, settings, result, false, nullptr);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const EvalReport fit = evaluateAgainstInputs(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
-      const std::vector<UvMap> baseline =
-          clip.layerCount(ClipLayer::DensePose) >= clip.frameCount() ? densePoseProxy(clip) : identityUvMaps(clip);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const EvalReport fit =
+          evaluateAgainstInputs(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
+      const std::vector<UvMap> baseline = clip.layerCount(ClipLayer::DensePose) >= clip.frameCount()
+                                              ? densePoseProxy(clip)
+                                              : identityUvMaps(clip);
       const EvalReport proxy = evaluateAgainstInputs(baseline, clip, sample.proxyName, nullptr);
       // Against flat normals the identity map is exact: no ratio to speak of.
       char ratio[32] = "n/a";
-      if (proxy.geometric > 1e-4) std::snprintf(ratio, sizeof ratio, "%.2fx", fit.geometric / proxy.geometric);
-      std::snprintf(row, sizeof row, "| %s | %s | %.0f | %.4f | %.4f | %s | %.3f | %.3f |\n", sample.name.c_str(),
-                    sample.proxyName.c_str(), seconds, fit.geometric, proxy.geometric, ratio, fit.temporalPx,
-                    proxy.temporalPx);
+      if (proxy.geometric > 1e-4)
+        std::snprintf(ratio, sizeof ratio, "%.2fx", fit.geometric / proxy.geometric);
+      std::snprintf(row, sizeof row, "| %s | %s | %.0f | %.4f | %.4f | %s | %.3f | %.3f |\n",
+                    sample.name.c_str(), sample.proxyName.c_str(), seconds, fit.geometric,
+                    proxy.geometric, ratio, fit.temporalPx, proxy.temporalPx);
       table << row;
       std::fputs(row, stdout);
       // The still: the frame, re-textured with stripes, and with checks.
       std::vector<Image> panels{still(clip.framePath(sample.stillFrame))};
       for (const char* texture : {"stripes", "checks"}) {
         RenderSettings render;
-        render.texture.file = (fs::path(WEFT_RESOURCES) / "textures" / (std::string(texture) + ".png")).string();
+        render.texture.file =
+            (fs::path(WEFT_RESOURCES) / "textures" / (std::string(texture) + ".png")).string();
         render.texture.cmPerRepeat = sample.cmPerRepeat;
         render.firstFrame = render.lastFrame = sample.stillFrame;
-        render.output = (work / (sample.clip.filename().string() + "-" + texture + ".#.png")).string();
+        render.output =
+            (work / (sample.clip.filename().string() + "-" + texture + ".#.png")).string();
         render.sequenceStart = 0;
         runRender(clip, *colors, result / "uv", render, result / "cache", nullptr);
-        panels.push_back(still(work / (sample.clip.filename().string() + "-" + texture + ".0.png")));
+        panels.push_back(
+            still(work / (sample.clip.filename().string() + "-" + texture + ".0.png")));
       }
       const fs::path image = docs / "images" / ("real-" + sample.clip.filename().string() + ".png");
       writeImage(image, sideBySide(panels), PixelType::UInt8);
@@ -264,19 +295,25 @@ int main(int argc, char** argv) {
     }
     std::ostringstream section;
     section << "## Real photos: geometric and temporal error\n\n"
-            << "Written by `weft-bench-real` (`scripts/benchmark.sh real`) at commit `" << commit << "` on "
-            << bench::machineDescription() << ", one thread, " << iters
-            << " steps of the default preset. Real samples have no true UV, so the scores are those the inputs "
-               "allow: L_geo against the sample's own normals and the temporal error (UV pixels) along DIS flow "
-               "with a forward-backward occlusion check; the baseline is the DensePose proxy where the sample has "
+            << "Written by `weft-bench-real` (`scripts/benchmark.sh real`) at commit `" << commit
+            << "` on " << bench::machineDescription() << ", one thread, " << iters
+            << " steps of the default preset. Real samples have no true UV, so the scores are "
+               "those the inputs "
+               "allow: L_geo against the sample's own normals and the temporal error (UV pixels) "
+               "along DIS flow "
+               "with a forward-backward occlusion check; the baseline is the DensePose proxy where "
+               "the sample has "
                "DensePose, else the identity map. How each clip was made: ";
     for (const Sample& s : samples) section << s.name << ": " << s.notes << ". ";
     section << "Stills (frame, stripes, checks):";
     for (const Sample& s : samples)
-      section << " [" << s.clip.filename().string() << "](images/real-" << s.clip.filename().string() << ".png)";
-    section << ". Flat normals (the fallback where a sample has none) make L_geo a check of flatness only: "
+      section << " [" << s.clip.filename().string() << "](images/real-"
+              << s.clip.filename().string() << ".png)";
+    section << ". Flat normals (the fallback where a sample has none) make L_geo a check of "
+               "flatness only: "
                "it says nothing of the cloth's folds.\n\n"
-            << "| sample | baseline | fit s | L_geo fit | L_geo baseline | ratio | temporal px fit | temporal px baseline |\n"
+            << "| sample | baseline | fit s | L_geo fit | L_geo baseline | ratio | temporal px fit "
+               "| temporal px baseline |\n"
             << "|---|---|---|---|---|---|---|---|\n"
             << table.str();
     bench::writeSection(docs / "benchmarks.md", "real", section.str());

@@ -21,9 +21,9 @@
 #include "color/ColorConfig.h"
 #include "common/Allocator.h"
 #include "common/Error.h"
-#include "retexture/RenderJob.h"
 #include "io/ImageIO.h"
 #include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
 #include "retexture/Shading.h"
 
@@ -49,9 +49,12 @@ int main(int argc, char** argv) {
   int frames = 3, clipFrames = 48;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--clip-frames")) clipFrames = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
   }
   try {
     const int w = 1920, h = 1080;
@@ -62,9 +65,11 @@ int main(int argc, char** argv) {
     Image texture = Image::make(1024, 1024, 3);
     for (int y = 0; y < 1024; ++y)
       for (int x = 0; x < 1024; ++x)
-        for (int c = 0; c < 3; ++c) texture.at(x, y, c) = ((x / 32 + y / 32) % 2 ? 0.8f : 0.2f) * (0.6f + 0.4f * c / 2);
+        for (int c = 0; c < 3; ++c)
+          texture.at(x, y, c) = ((x / 32 + y / 32) % 2 ? 0.8f : 0.2f) * (0.6f + 0.4f * c / 2);
     writeImage(work / "texture.png", texture, PixelType::UInt8);
-    Image frame = Image::make(w, h, 3, 0.3f), mask = Image::make(w, h, 1), normals = Image::make(w, h, 3);
+    Image frame = Image::make(w, h, 3, 0.3f), mask = Image::make(w, h, 1),
+          normals = Image::make(w, h, 3);
     UvMap uv = Image::make(w, h, 4);
     size_t garment = 0;
     for (int y = 0; y < h; ++y)
@@ -77,12 +82,14 @@ int main(int argc, char** argv) {
         uv.at(x, y, 1) = static_cast<float>(y + 15 * std::sin(x / 70.0));
         uv.at(x, y, 3) = 1;
         // An ellipsoid's normals, rippled like folds.
-        const double nx = ex + 0.2 * std::sin(x / 25.0), ny = -ey, nz = std::sqrt(std::max(0.05, 1 - ex * ex - ey * ey));
+        const double nx = ex + 0.2 * std::sin(x / 25.0), ny = -ey,
+                     nz = std::sqrt(std::max(0.05, 1 - ex * ex - ey * ey));
         const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
         normals.at(x, y, 0) = static_cast<float>(nx / len);
         normals.at(x, y, 1) = static_cast<float>(ny / len);
         normals.at(x, y, 2) = static_cast<float>(nz / len);
-        for (int c = 0; c < 3; ++c) frame.at(x, y, c) = 0.5f + 0.3f * static_cast<float>(std::sin(x / 40.0));
+        for (int c = 0; c < 3; ++c)
+          frame.at(x, y, c) = 0.5f + 0.3f * static_cast<float>(std::sin(x / 40.0));
       }
     const auto colors = ColorConfig::builtIn();
     TexturePlacement placement;
@@ -95,7 +102,8 @@ int main(int argc, char** argv) {
     const std::vector<Image> frameList{frame}, maskList{mask}, normalsList{normals};
     for (int k = 0; k < frames; ++k) {
       start = std::chrono::steady_clock::now();
-      const std::vector<Image> shading = estimateShading(frameList, maskList, {}, normalsList, "normals", nullptr);
+      const std::vector<Image> shading =
+          estimateShading(frameList, maskList, {}, normalsList, "normals", nullptr);
       shadingSeconds += secondsSince(start);
       start = std::chrono::steady_clock::now();
       const Image weight = compositeWeight(mask, nullptr, uv, 1.5);
@@ -130,25 +138,34 @@ int main(int argc, char** argv) {
 
     std::ostringstream section;
     char row[400], clipRow[400];
-    std::snprintf(clipRow, sizeof clipRow, "| %d | %.1f | %.2f | %.2f | %.2f |\n", clipFrames, clipSeconds,
-                  clipSeconds / clipFrames, memoryBefore, memoryAfter);
-    std::snprintf(row, sizeof row,
-                  "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f |\n", w, h, 100.0 * garment / (w * h), prepare,
-                  shadingSeconds / frames, weightSeconds / frames, renderSeconds / frames,
+    std::snprintf(clipRow, sizeof clipRow, "| %d | %.1f | %.2f | %.2f | %.2f |\n", clipFrames,
+                  clipSeconds, clipSeconds / clipFrames, memoryBefore, memoryAfter);
+    std::snprintf(row, sizeof row, "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f |\n", w, h,
+                  100.0 * garment / (w * h), prepare, shadingSeconds / frames,
+                  weightSeconds / frames, renderSeconds / frames,
                   (shadingSeconds + weightSeconds + renderSeconds) / frames);
     section << "## Re-texturing one frame on the CPU\n\n"
-            << "Written by `weft-bench-render` (`scripts/benchmark.sh render`) at commit `" << commit << "` on "
-            << bench::machineDescription() << ", one thread, mean of " << frames
-            << " frames. A generated 1080p frame with an elliptical garment and a bent UV map, a 1024 px "
-               "texture (MIP-mapping it, once per texture, is the first column), shading from the normals.\n\n"
-            << "| frame | garment | make texture s | shading s | weight s | lookup + composite s | total per frame s |\n"
+            << "Written by `weft-bench-render` (`scripts/benchmark.sh render`) at commit `"
+            << commit << "` on " << bench::machineDescription() << ", one thread, mean of "
+            << frames
+            << " frames. A generated 1080p frame with an elliptical garment and a bent UV map, a "
+               "1024 px "
+               "texture (MIP-mapping it, once per texture, is the first column), shading from the "
+               "normals.\n\n"
+            << "| frame | garment | make texture s | shading s | weight s | lookup + composite s | "
+               "total per frame s |\n"
             << "|---|---|---|---|---|---|---|\n"
             << row
-            << "\nThe render job over a whole 1080p clip of such frames (PNG frames, masks, half-float normals and "
-               "float UV EXRs in; H.264 out through ffmpeg): every frame is read twice (the shading's pass over "
-               "the clip, then the render), one at a time, so memory does not grow with the clip. Peak memory "
-               "is the process's resident peak before the render (the benchmark's own frames) and after it.\n\n"
-            << "| frames | wall s | s per frame | peak GiB before | peak GiB after |\n|---|---|---|---|---|\n"
+            << "\nThe render job over a whole 1080p clip of such frames (PNG frames, masks, "
+               "half-float normals and "
+               "float UV EXRs in; H.264 out through ffmpeg): every frame is read twice (the "
+               "shading's pass over "
+               "the clip, then the render), one at a time, so memory does not grow with the clip. "
+               "Peak memory "
+               "is the process's resident peak before the render (the benchmark's own frames) and "
+               "after it.\n\n"
+            << "| frames | wall s | s per frame | peak GiB before | peak GiB after "
+               "|\n|---|---|---|---|---|\n"
             << clipRow;
     std::fputs(row, stdout);
     std::fputs(clipRow, stdout);

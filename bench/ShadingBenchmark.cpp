@@ -5,14 +5,13 @@
 // would deliver them: with per-pixel noise, and blurred (fine wrinkles lost).
 //
 // usage: weft-bench-shading [--docs DIR] [--work DIR] [--frames N] [--commit HASH]
-#include <opencv2/imgproc.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -56,7 +55,8 @@ std::vector<Image> noisy(std::vector<Image> normals, unsigned seed) {
 std::vector<Image> blurred(std::vector<Image> normals) {
   for (Image& n : normals) {
     cv::Mat m(n.height, n.width, CV_32FC3, n.pixels.data());
-    cv::GaussianBlur(m, m, cv::Size(), kBlurPixels);  // the background's zero vectors add no direction
+    cv::GaussianBlur(m, m, cv::Size(),
+                     kBlurPixels);  // the background's zero vectors add no direction
     renormalise(n);
   }
   return normals;
@@ -73,10 +73,14 @@ int main(int argc, char** argv) {
   std::string commit = "unknown";
   int frames = 8;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
+    if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--work"))
+      work = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
     else {
       std::fprintf(stderr, "weft-bench-shading: unknown option '%s'\n", argv[i]);
       return 2;
@@ -85,8 +89,9 @@ int main(int argc, char** argv) {
   try {
     bench::makeClips(work / "clips", frames);
     const auto colors = ColorConfig::builtIn();
-    const std::vector<std::string> columns{"constant", "blurred-luminance", "bilateral", "texture-median", "normals",
-                                           "normals, noisy", "normals, blurred"};
+    const std::vector<std::string> columns{"constant",        "blurred-luminance", "bilateral",
+                                           "texture-median",  "normals",           "normals, noisy",
+                                           "normals, blurred"};
     std::ostringstream table;
     std::map<std::string, double> seconds;
     int framesScored = 0;
@@ -108,12 +113,14 @@ int main(int argc, char** argv) {
       table << "| " << preset.name;
       for (const std::string& column : columns) {
         const std::string method = column.rfind("normals", 0) == 0 ? "normals" : column;
-        const std::vector<Image> given = column == "normals, noisy"     ? noisy(normals, preset.seed)
+        const std::vector<Image> given = column == "normals, noisy" ? noisy(normals, preset.seed)
                                          : column == "normals, blurred" ? blurred(normals)
                                                                         : normals;
         const auto start = std::chrono::steady_clock::now();
-        const std::vector<Image> estimate = estimateShading(linear, masks, uv, given, method, nullptr);
-        seconds[column] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const std::vector<Image> estimate =
+            estimateShading(linear, masks, uv, given, method, nullptr);
+        seconds[column] +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         char cell[32];
         std::snprintf(cell, sizeof cell, " | %.3f", shadingError(estimate, truth, masks));
         table << cell;
@@ -130,15 +137,21 @@ int main(int argc, char** argv) {
     table << " |\n";
     std::ostringstream section;
     section << "## Shading estimates against the true shading\n\n"
-            << "Written by `weft-bench-shading` (`scripts/benchmark.sh shading`) at commit `" << commit << "` on "
-            << bench::machineDescription() << ", one thread. The benchmark clips (seeds 101-104, " << frames
-            << " frames, 256 px); the error is the mean absolute difference to the true shading over garment pixels "
-               "after the one scale that fits best (the true shading runs from 0.3 to 1). texture-median reads the "
+            << "Written by `weft-bench-shading` (`scripts/benchmark.sh shading`) at commit `"
+            << commit << "` on " << bench::machineDescription()
+            << ", one thread. The benchmark clips (seeds 101-104, " << frames
+            << " frames, 256 px); the error is the mean absolute difference to the true shading "
+               "over garment pixels "
+               "after the one scale that fits best (the true shading runs from 0.3 to 1). "
+               "texture-median reads the "
                "true UV maps (its best case). `normals, noisy`: Gaussian noise of std "
-            << bench::kNormalNoise << " on each normal component; `normals, blurred`: the normal maps blurred by a "
+            << bench::kNormalNoise
+            << " on each normal component; `normals, blurred`: the normal maps blurred by a "
             << kBlurPixels
-            << " px Gaussian. The clips are rendered with Lambertian shading of exactly the normals they come with "
-               "(no cast shadows), which is the normals method's best case; real footage has no true shading to score against.\n\n"
+            << " px Gaussian. The clips are rendered with Lambertian shading of exactly the "
+               "normals they come with "
+               "(no cast shadows), which is the normals method's best case; real footage has no "
+               "true shading to score against.\n\n"
             << "| clip |";
     for (const std::string& column : columns) section << " " << column << " |";
     section << "\n|---|";

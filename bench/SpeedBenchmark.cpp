@@ -314,7 +314,8 @@ int main(int argc, char** argv) {
     char time[64];
     std::snprintf(time, sizeof time, "%.0f", fast.seconds);
     table << row(fast, time);
-    std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds, paperJson.value("commit", "?").c_str(),
+    std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds,
+                  paperJson.value("commit", "?").c_str(),
                   paperJson.contains("note") ? ", see below" : "");
     table << row(paper, time);
     table << row(proxy, "-");
@@ -354,11 +355,13 @@ int main(int argc, char** argv) {
             << "| default / paper | "
             << std::string(ratios).substr(std::strlen("| default / paper | "));
     char single[400];
-    std::snprintf(single, sizeof single,
-                  "\nOne frame alone (the same dress, 1 frame, from a cold start): the default fit took "
-                  "%.1f s in all. The live map (a peek every 0.1 s, as the GUI's view draws it) at %.2f s, "
-                  "the last within the first second: UV error %.2f cm; the final map %.2f cm; the proxy %.2f cm.\n",
-                  oneSeconds, previewAt, previewUv, oneUv, oneProxy);
+    std::snprintf(
+        single, sizeof single,
+        "\nOne frame alone (the same dress, 1 frame, from a cold start): the default fit took "
+        "%.1f s in all. The live map (a peek every 0.1 s, as the GUI's view draws it) at %.2f s, "
+        "the last within the first second: UV error %.2f cm; the final map %.2f cm; the proxy %.2f "
+        "cm.\n",
+        oneSeconds, previewAt, previewUv, oneUv, oneProxy);
     section << single;
     const ClosedFolds floor = closedFolds(clip);
     char folds[900];
@@ -392,7 +395,8 @@ int main(int argc, char** argv) {
         settled.scores.uvErrorCm / proxy.scores.uvErrorCm, geoOnly.scores.uvErrorCm,
         geoOnly.scores.uvErrorFrameCm, geoOnly.scores.uvErrorCm / proxy.scores.uvErrorCm);
     section << losses;
-    if (paperJson.contains("note")) section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
+    if (paperJson.contains("note"))
+      section << "\nThe paper preset's run: " << paperJson["note"].get<std::string>() << ".\n";
     bench::writeSection(docs / "benchmarks.md", "speed", section.str());
     std::fputs(section.str().c_str(), stdout);
   } catch (const Error& e) {

@@ -1,6 +1,7 @@
 // weft-bench-baselines: generates the four synthetic presets, scores the methods that need no
 // training (ground truth, identity map, extrapolated-DensePose proxy) with the evaluator, prints
-// the tables and writes them into docs/benchmarks.md, with contact sheets and AP plots in docs/images.
+// the tables and writes them into docs/benchmarks.md, with contact sheets and AP plots in
+// docs/images.
 //
 // usage: weft-bench-baselines [--docs DIR] [--frames N] [--size S] [--commit HASH] [--work DIR]
 #include <chrono>
@@ -41,16 +42,22 @@ int main(int argc, char** argv) {
   int frames = 16, size = 256;
   std::string commit = "unknown";
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--docs")) docs = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--size")) size = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--commit")) commit = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
+    if (!std::strcmp(argv[i], "--docs"))
+      docs = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--size"))
+      size = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--commit"))
+      commit = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--work"))
+      work = argv[i + 1];
   }
   const Preset presets[] = {{"sheet", 101}, {"skirt", 102}, {"dress", 103}, {"tshirt", 104}};
   std::ostringstream generator, scores;
-  generator << "| preset | seed | frames | cm/px | mean strain | tilted > 25 deg | mean flow px/frame | "
-               "occluded next frame | simulate + render s |\n|---|---|---|---|---|---|---|---|---|\n";
+  generator
+      << "| preset | seed | frames | cm/px | mean strain | tilted > 25 deg | mean flow px/frame | "
+         "occluded next frame | simulate + render s |\n|---|---|---|---|---|---|---|---|---|\n";
   scores << markdownHeader();
   try {
     for (const Preset& p : presets) {
@@ -64,8 +71,9 @@ int main(int argc, char** argv) {
       auto start = std::chrono::steady_clock::now();
       const SynthReport synth = runSynth(s, clipPath, nullptr);
       char row[256];
-      std::snprintf(row, sizeof row, "| %s | %u | %d | %.3f | %.4f | %.1f%% | %.2f | %.2f%% | %.1f |\n",
-                    p.name, p.seed, frames, synth.cmPerPixel, synth.meanStrain, 100 * synth.tiltedFraction,
+      std::snprintf(row, sizeof row,
+                    "| %s | %u | %d | %.3f | %.4f | %.1f%% | %.2f | %.2f%% | %.1f |\n", p.name,
+                    p.seed, frames, synth.cmPerPixel, synth.meanStrain, 100 * synth.tiltedFraction,
                     synth.meanFlow, 100 * synth.occludedFraction, secondsSince(start));
       generator << row;
       std::fputs(row, stdout);
@@ -73,7 +81,8 @@ int main(int argc, char** argv) {
 
       const Clip clip = Clip::open(clipPath);
       std::vector<EvalReport> reports;
-      reports.push_back(evaluate(readUvMaps(clipPath / "gt/uv", clip), clip, "ground truth", nullptr));
+      reports.push_back(
+          evaluate(readUvMaps(clipPath / "gt/uv", clip), clip, "ground truth", nullptr));
       reports.push_back(evaluate(identityUvMaps(clip), clip, "identity", nullptr));
       reports.push_back(evaluate(densePoseProxy(clip), clip, "proxy", nullptr));
       for (const auto& r : reports) {
@@ -88,18 +97,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ostringstream section;
-  section << "## Synthetic benchmark: the generator and the baselines\n\n"
-          << "Written by `weft-bench-baselines` (`scripts/benchmark.sh`) at commit `" << commit
-          << "` on " << bench::machineDescription() << ". Clips: " << frames << " frames at " << size
-          << "x" << size << " px, generated with the seeds shown (never used while tuning).\n\n"
-          << "### The generated clips\n\n" << generator.str()
-          << "\n### Scores (definitions in docs/synthetic.md)\n\n" << scores.str()
-          << "\nThe ground-truth rows are the floors of the metrics on these clips: the photometric "
-             "floor is the shading that moves over the cloth between frame 0 and frame t; the "
-             "geometric floor is what a piecewise-linear map on a 1 cm render mesh leaves against "
-             "interpolated normals, largest where the dress folds hide cloth; the temporal floor is "
-             "bilinear interpolation. AP curves: `docs/images/ap-PRESET.png`; contact sheets: "
-             "`docs/images/synth-PRESET.png`.\n";
+  section
+      << "## Synthetic benchmark: the generator and the baselines\n\n"
+      << "Written by `weft-bench-baselines` (`scripts/benchmark.sh`) at commit `" << commit
+      << "` on " << bench::machineDescription() << ". Clips: " << frames << " frames at " << size
+      << "x" << size << " px, generated with the seeds shown (never used while tuning).\n\n"
+      << "### The generated clips\n\n"
+      << generator.str() << "\n### Scores (definitions in docs/synthetic.md)\n\n"
+      << scores.str()
+      << "\nThe ground-truth rows are the floors of the metrics on these clips: the photometric "
+         "floor is the shading that moves over the cloth between frame 0 and frame t; the "
+         "geometric floor is what a piecewise-linear map on a 1 cm render mesh leaves against "
+         "interpolated normals, largest where the dress folds hide cloth; the temporal floor is "
+         "bilinear interpolation. AP curves: `docs/images/ap-PRESET.png`; contact sheets: "
+         "`docs/images/synth-PRESET.png`.\n";
   bench::writeSection(docs / "benchmarks.md", "baselines", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
   return 0;

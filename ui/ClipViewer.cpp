@@ -15,7 +15,9 @@ ClipViewer::ClipViewer(QWidget* parent) : QWidget(parent) {
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setAcceptDrops(true);
-  setToolTip(tr("Wheel: zoom  ·  Drag: pan (middle button while painting)  ·  F: fit  ·  B / E: brush / eraser"));
+  setToolTip(
+      tr("Wheel: zoom  ·  Drag: pan (middle button while painting)  ·  F: fit  ·  B / E: brush / "
+         "eraser"));
 }
 
 void ClipViewer::setImage(const QImage& image) {
@@ -29,7 +31,8 @@ void ClipViewer::fitToWindow() {
   fitted_ = true;
   if (image_.isNull()) return;
   zoom_ = std::min(width() / double(image_.width()), height() / double(image_.height()));
-  offset_ = QPointF((width() - zoom_ * image_.width()) / 2, (height() - zoom_ * image_.height()) / 2);
+  offset_ =
+      QPointF((width() - zoom_ * image_.width()) / 2, (height() - zoom_ * image_.height()) / 2);
   update();
 }
 
@@ -54,12 +57,14 @@ void ClipViewer::paintEvent(QPaintEvent*) {
   }
   // Smooth when shrinking; nearest when magnifying, so pixels stay inspectable.
   painter.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
-  painter.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+  painter.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)),
+                    image_);
   if (handles_) {
     const QPointF c = offset_ + handleCentre_ * zoom_;
     const double r = handleRadius_ * zoom_, a = handleAngle_ * M_PI / 180;
     const QPointF knob = c + QPointF(std::cos(a), -std::sin(a)) * r;
-    for (const auto& [colour, width] : {std::pair{QColor(0, 0, 0, 150), 4.0}, std::pair{QColor(255, 230, 60), 1.5}}) {
+    for (const auto& [colour, width] :
+         {std::pair{QColor(0, 0, 0, 150), 4.0}, std::pair{QColor(255, 230, 60), 1.5}}) {
       painter.setPen(QPen(colour, width));
       painter.setBrush(Qt::NoBrush);
       painter.drawEllipse(c, r, r);
@@ -75,7 +80,8 @@ void ClipViewer::paintEvent(QPaintEvent*) {
   }
 }
 
-void ClipViewer::setPlacementHandles(bool visible, QPointF centre, double radius, double angleDegrees) {
+void ClipViewer::setPlacementHandles(bool visible, QPointF centre, double radius,
+                                     double angleDegrees) {
   handles_ = visible;
   handleCentre_ = centre;
   handleRadius_ = radius;

@@ -20,8 +20,10 @@ class ClipViewer : public QWidget {
   //! In painting mode the left button paints (stroke signals) and the middle button pans.
   void setPainting(bool painting);
   //! On-canvas placement handles about `centre` (picture pixels): drag inside the ring to move the
-  //! pattern, the ring to turn it, the square on the ring to scale it. Hidden when `visible` is off.
-  void setPlacementHandles(bool visible, QPointF centre = {}, double radius = 0, double angleDegrees = 0);
+  //! pattern, the ring to turn it, the square on the ring to scale it. Hidden when `visible` is
+  //! off.
+  void setPlacementHandles(bool visible, QPointF centre = {}, double radius = 0,
+                           double angleDegrees = 0);
   bool placementHandlesVisible() const { return handles_; }
   QPointF handleCentre() const { return handleCentre_; }
   double handleRadius() const { return handleRadius_; }

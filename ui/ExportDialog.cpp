@@ -21,23 +21,31 @@ namespace weft::ui {
 
 namespace {
 const char* kPassNames[] = {"stmap", "uv", "albedo", "shading", "matte", "grid"};
-const char* kPassTips[] = {"Nuke STMap of the placed texture (float EXR)", "The raw UV map (float EXR)",
-                           "The new albedo on the garment (linear EXR)", "The garment's shading (linear EXR)",
-                           "The re-textured garment alone, premultiplied RGBA", "The UV grid over the frames (PNG)"};
+const char* kPassTips[] = {
+    "Nuke STMap of the placed texture (float EXR)",      "The raw UV map (float EXR)",
+    "The new albedo on the garment (linear EXR)",        "The garment's shading (linear EXR)",
+    "The re-textured garment alone, premultiplied RGBA", "The UV grid over the frames (PNG)"};
 }  // namespace
 
-ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors, const QString& resultFolder,
-                           const TexturePlacement& texture, QWidget* parent)
-    : QDialog(parent), clip_(clip), colors_(std::move(colors)), result_(resultFolder), texture_(texture),
+ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors,
+                           const QString& resultFolder, const TexturePlacement& texture,
+                           QWidget* parent)
+    : QDialog(parent),
+      clip_(clip),
+      colors_(std::move(colors)),
+      result_(resultFolder),
+      texture_(texture),
       runner_(new JobRunner(this)) {
   setWindowTitle(tr("Export"));
   const QDir clipDir(QString::fromStdString(clip.folder().string()));
   output_ = new QLineEdit(clipDir.filePath("results/retextured.mp4"), this);
-  output_->setToolTip(tr("A video (.mp4 H.264, .mov ProRes) or an image sequence such as out/frame.####.exr"));
+  output_->setToolTip(
+      tr("A video (.mp4 H.264, .mov ProRes) or an image sequence such as out/frame.####.exr"));
   auto* browse = new QPushButton(tr("Browse…"), this);
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString file = QFileDialog::getSaveFileName(this, tr("Re-textured output"), output_->text(),
-                                                      tr("Videos (*.mp4 *.mov *.mkv);;Image sequences (*.png *.exr *.tif)"));
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Re-textured output"), output_->text(),
+        tr("Videos (*.mp4 *.mov *.mkv);;Image sequences (*.png *.exr *.tif)"));
     if (!file.isEmpty()) output_->setText(file);
   });
   passesFolder_ = new QLineEdit(clipDir.filePath("results/passes"), this);
@@ -98,11 +106,12 @@ ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> 
     runner_->wait();
     accept();
   });
-  connect(runner_, &JobRunner::progressed, this, [this](double f, const QString& message, const QString& eta) {
-    progress_->setValue(static_cast<int>(f * 1000));
-    progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
-    status_->setText(message);
-  });
+  connect(runner_, &JobRunner::progressed, this,
+          [this](double f, const QString& message, const QString& eta) {
+            progress_->setValue(static_cast<int>(f * 1000));
+            progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
+            status_->setText(message);
+          });
   auto ended = [this](const QString& text, const QString& format) {
     export_->setEnabled(true);
     cancel_->setEnabled(false);
@@ -113,11 +122,15 @@ ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> 
     progress_->setValue(1000);
     ended(tr("Wrote %1").arg(output_->text()), tr("done"));
   });
-  connect(runner_, &JobRunner::cancelled, this, [ended] { ended(tr("Cancelled; no partial video was left."), tr("cancelled")); });
-  connect(runner_, &JobRunner::failed, this, [ended](const QString& m) { ended(tr("The export failed: %1").arg(m), tr("failed")); });
+  connect(runner_, &JobRunner::cancelled, this,
+          [ended] { ended(tr("Cancelled; no partial video was left."), tr("cancelled")); });
+  connect(runner_, &JobRunner::failed, this,
+          [ended](const QString& m) { ended(tr("The export failed: %1").arg(m), tr("failed")); });
 }
 
-QCheckBox* ExportDialog::pass(const QString& name) const { return findChild<QCheckBox*>(name); }
+QCheckBox* ExportDialog::pass(const QString& name) const {
+  return findChild<QCheckBox*>(name);
+}
 
 RenderSettings ExportDialog::renderSettings() const {
   RenderSettings s;
@@ -142,17 +155,20 @@ ExportSettings ExportDialog::exportSettings() const {
 void ExportDialog::run() {
   const RenderSettings render = renderSettings();
   const ExportSettings passes = exportSettings();
-  const std::filesystem::path result = result_.toStdString(), passesOut = passesFolder_->text().toStdString();
+  const std::filesystem::path result = result_.toStdString(),
+                              passesOut = passesFolder_->text().toStdString();
   const bool withPasses = !passes.passes.empty();
   const Clip& clip = clip_;
   const ColorConfig& colors = *colors_;
-  if (runner_->start([&clip, &colors, render, passes, result, passesOut, withPasses](const ProgressSink& sink) {
+  if (runner_->start([&clip, &colors, render, passes, result, passesOut,
+                      withPasses](const ProgressSink& sink) {
         const double share = withPasses ? 0.5 : 1.0;
         runRender(clip, colors, result / "uv", render, result / "cache",
                   [&](double f, const std::string& m) { return !sink || sink(share * f, m); });
         if (withPasses)
-          runExport(clip, colors, result / "uv", passes, passesOut, result / "cache",
-                    [&](double f, const std::string& m) { return !sink || sink(0.5 + 0.5 * f, m); });
+          runExport(
+              clip, colors, result / "uv", passes, passesOut, result / "cache",
+              [&](double f, const std::string& m) { return !sink || sink(0.5 + 0.5 * f, m); });
       })) {
     export_->setEnabled(false);
     cancel_->setEnabled(true);

@@ -16,7 +16,7 @@ class QSpinBox;
 namespace weft {
 class Clip;
 class ColorConfig;
-}
+}  // namespace weft
 
 namespace weft::ui {
 
@@ -28,8 +28,9 @@ class JobRunner;
 class ExportDialog : public QDialog {
   Q_OBJECT
  public:
-  ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors, const QString& resultFolder,
-               const TexturePlacement& texture, QWidget* parent = nullptr);
+  ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors,
+               const QString& resultFolder, const TexturePlacement& texture,
+               QWidget* parent = nullptr);
 
   QLineEdit* output() const { return output_; }
   QLineEdit* passesFolder() const { return passesFolder_; }

@@ -1,7 +1,6 @@
 #include "FitController.h"
 
 #include <QMetaObject>
-
 #include <algorithm>
 
 #include "JobRunner.h"
@@ -22,30 +21,40 @@ FitController::~FitController() {
   runner_->wait();  // before this object goes: the job reports to it
 }
 
-bool FitController::start(const QString& clipFolder, const QString& assets, const FitSettings& settings, const QString& result,
-                          bool resume) {
+bool FitController::start(const QString& clipFolder, const QString& assets,
+                          const FitSettings& settings, const QString& result, bool resume) {
   if (running()) return false;
   result_ = result;
-  const std::string folder = clipFolder.toStdString(), layers = assets.toStdString(), out = result.toStdString();
+  const std::string folder = clipFolder.toStdString(), layers = assets.toStdString(),
+                    out = result.toStdString();
   return runner_->start([this, folder, layers, settings, out, resume](const ProgressSink& sink) {
     const FitObserver observer = [this](const FitStep& s) {
-      QMetaObject::invokeMethod(this, [this, s] { emit stepped(s.iteration, s.total, s.geo, s.prox, s.tmp); },
-                                Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this, s] { emit stepped(s.iteration, s.total, s.geo, s.prox, s.tmp); },
+          Qt::QueuedConnection);
     };
     const Clip clip = Clip::open(folder, layers);
-    const FitPeek peek{previewSeconds_, [this, &clip](const Trainer& trainer) {
-                         const int frame = std::clamp(previewFrame_.load(), 0, clip.frameCount() - 1);
-                         auto map = std::make_shared<const UvMap>(trainer.uvMap(clip, frame));
-                         QMetaObject::invokeMethod(this, [this, frame, map] { emit previewed(frame, map); }, Qt::QueuedConnection);
-                       }};
+    const FitPeek peek{
+        previewSeconds_, [this, &clip](const Trainer& trainer) {
+          const int frame = std::clamp(previewFrame_.load(), 0, clip.frameCount() - 1);
+          auto map = std::make_shared<const UvMap>(trainer.uvMap(clip, frame));
+          QMetaObject::invokeMethod(
+              this, [this, frame, map] { emit previewed(frame, map); }, Qt::QueuedConnection);
+        }};
     runFit(clip, settings, out, resume, sink, observer, peek);
   });
 }
 
-void FitController::cancel() { runner_->cancel(); }
+void FitController::cancel() {
+  runner_->cancel();
+}
 
-bool FitController::running() const { return runner_->running(); }
+bool FitController::running() const {
+  return runner_->running();
+}
 
-void FitController::wait() { runner_->wait(); }
+void FitController::wait() {
+  runner_->wait();
+}
 
 }  // namespace weft::ui

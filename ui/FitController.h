@@ -21,9 +21,10 @@ class FitController : public QObject {
   explicit FitController(QObject* parent = nullptr);
   ~FitController() override;
 
-  //! Starts a fit of the clip folder (its layers from `assets` when set) into `result` (false: one is already running).
-  bool start(const QString& clipFolder, const QString& assets, const FitSettings& settings, const QString& result,
-             bool resume = false);
+  //! Starts a fit of the clip folder (its layers from `assets` when set) into `result` (false: one
+  //! is already running).
+  bool start(const QString& clipFolder, const QString& assets, const FitSettings& settings,
+             const QString& result, bool resume = false);
   void cancel();
   bool running() const;
   //! The frame whose map the live preview shows (the viewer's), and how often it is drawn.

@@ -3,10 +3,10 @@
 #include <QChart>
 #include <QChartView>
 #include <QCheckBox>
-#include <QDoubleSpinBox>
-#include <QFile>
 #include <QComboBox>
 #include <QDir>
+#include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -31,7 +31,8 @@ struct Quality {
 };
 const Quality kQualities[] = {
     {"Preview", "preview", "The field solver for a few seconds: a first look at the clip"},
-    {"Standard", "default", "Weft's default field solver: about 100 s for an 82-frame clip on two CPU cores"},
+    {"Standard", "default",
+     "Weft's default field solver: about 100 s for an 82-frame clip on two CPU cores"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
 const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
@@ -50,7 +51,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   steps_->setSingleStep(100);
   steps_->setSpecialValueText(tr("auto"));  // 0: as many as the clip's length needs
   steps_->setValue(FitSettings::named("default").iterations);
-  steps_->setToolTip(tr("Training steps (auto: the field solver takes 25 per frame, at least 300)"));
+  steps_->setToolTip(
+      tr("Training steps (auto: the field solver takes 25 per frame, at least 300)"));
   connect(preset_, &QComboBox::currentIndexChanged, this, [this] {
     const FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
     steps_->setValue(s.iterations);
@@ -79,15 +81,18 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   solver_ = new QComboBox(advanced_);
   solver_->addItem(tr("Field"), "field");
   solver_->addItem(tr("Network"), "network");
-  solver_->setToolTip(tr("Field: an explicit UV grid per frame (fast on a CPU); Network: the paper's MLP"));
+  solver_->setToolTip(
+      tr("Field: an explicit UV grid per frame (fast on a CPU); Network: the paper's MLP"));
   solver_->setObjectName("solver");
   fieldFrames_ = spin(1, 256, 1, tr("Consecutive frames each step of the field solver fits"));
-  workingSize_ = spin(64, 1024, 32, tr("Side of the square grid the garment is fitted on (the paper's 256)"));
+  workingSize_ =
+      spin(64, 1024, 32, tr("Side of the square grid the garment is fitted on (the paper's 256)"));
   batch_ = spin(64, 65536, 256, tr("Pixels sampled per training step"));
   learningRate_ = real(1e-6, 1.0, 6, tr("Adam's learning rate"));
   learningRate_->setSingleStep(1e-4);
   weightProx_ = real(0, 100, 3, tr("Weight of L_prox: how closely the map keeps to the proxy"));
-  weightTmp_ = real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
+  weightTmp_ =
+      real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
   batch_->setObjectName("batch");
   weightTmp_->setObjectName("weightTmp");
   proxyAlongFlow_ = new QCheckBox(tr("Follow the cloth"), advanced_);
@@ -100,7 +105,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   seed_ = spin(0, 1000000, 1, tr("Random seed (the same seed and settings give the same fit)"));
   device_ = new QComboBox(advanced_);
   for (const char* d : {"cpu", "auto", "cuda"}) device_->addItem(d, d);
-  device_->setToolTip(tr("Where the network trains: cpu, or cuda where LibTorch was built with it (auto picks)"));
+  device_->setToolTip(
+      tr("Where the network trains: cpu, or cuda where LibTorch was built with it (auto picks)"));
   advancedForm->addRow(tr("Map:"), solver_);
   advancedForm->addRow(tr("Frames per step:"), fieldFrames_);
   advancedForm->addRow(tr("Working size:"), workingSize_);
@@ -116,7 +122,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   // Each solver's own settings are editable only while it is chosen.
   auto enableSolverSettings = [this] {
     const bool network = solver_->currentData().toString() == "network";
-    for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_}) w->setEnabled(network);
+    for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_})
+      w->setEnabled(network);
     fieldFrames_->setEnabled(!network);
   };
   connect(solver_, &QComboBox::currentIndexChanged, this, enableSolverSettings);
@@ -132,7 +139,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   pause_ = new QPushButton(tr("Pause"), this);
   pause_->setToolTip(tr("Stop the fit and keep a checkpoint: Resume continues from it"));
   cancel_ = new QPushButton(tr("Cancel"), this);
-  cancel_->setToolTip(tr("Stop the fit and discard its checkpoint (the last finished result stays)"));
+  cancel_->setToolTip(
+      tr("Stop the fit and discard its checkpoint (the last finished result stays)"));
   resume_ = new QPushButton(tr("Resume"), this);
   resume_->setToolTip(tr("Continue the stopped fit from its checkpoint"));
   progress_ = new QProgressBar(this);
@@ -199,20 +207,22 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     discardOnStop_ = true;
     controller_->cancel();
   });
-  connect(controller_, &FitController::progressed, this, [this](double f, const QString& message, const QString& eta) {
-    progress_->setValue(static_cast<int>(f * 1000));
-    progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
-    status_->setText(message);
-  });
-  connect(controller_, &FitController::stepped, this, [this](int step, double total, double geo, double prox, double tmp) {
-    const double values[4] = {total, geo, prox, tmp};
-    for (int k = 0; k < 4; ++k) {
-      series_[k]->append(step, values[k]);
-      maxLoss_ = std::max(maxLoss_, values[k]);
-    }
-    xAxis_->setRange(0, std::max({1, step, steps_->value()}));
-    yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
-  });
+  connect(controller_, &FitController::progressed, this,
+          [this](double f, const QString& message, const QString& eta) {
+            progress_->setValue(static_cast<int>(f * 1000));
+            progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
+            status_->setText(message);
+          });
+  connect(controller_, &FitController::stepped, this,
+          [this](int step, double total, double geo, double prox, double tmp) {
+            const double values[4] = {total, geo, prox, tmp};
+            for (int k = 0; k < 4; ++k) {
+              series_[k]->append(step, values[k]);
+              maxLoss_ = std::max(maxLoss_, values[k]);
+            }
+            xAxis_->setRange(0, std::max({1, step, steps_->value()}));
+            yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
+          });
   connect(controller_, &FitController::finished, this, [this](const QString& result) {
     setRunning(false);
     progress_->setValue(1000);
@@ -225,7 +235,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     if (discardOnStop_) QFile::remove(QDir(result_).filePath("checkpoint.pt"));
     setRunning(false);
     progress_->setFormat(discardOnStop_ ? tr("cancelled") : tr("paused at %p% — Resume continues"));
-    status_->setText(discardOnStop_ ? tr("Cancelled; its checkpoint was discarded.") : tr("Paused; the checkpoint is kept."));
+    status_->setText(discardOnStop_ ? tr("Cancelled; its checkpoint was discarded.")
+                                    : tr("Paused; the checkpoint is kept."));
     emit statusMessage(discardOnStop_ ? tr("Fit cancelled") : tr("Fit paused"));
   });
   connect(controller_, &FitController::failed, this, [this](const QString& message) {
@@ -237,15 +248,17 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   setClip(QString(), QString(), QString());
 }
 
-void FitPanel::setClip(const QString& clipFolder, const QString& assets, const QString& resultFolder) {
+void FitPanel::setClip(const QString& clipFolder, const QString& assets,
+                       const QString& resultFolder) {
   clip_ = clipFolder;
   assets_ = assets;
   result_ = resultFolder;
   setRunning(false);
   if (clip_.isEmpty()) return;
   const bool fitted = QFileInfo::exists(QDir(result_).filePath("settings.json"));
-  status_->setText(fitted ? tr("Fitted before: %1 (Start fits again, Resume continues)").arg(result_)
-                          : tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
+  status_->setText(fitted
+                       ? tr("Fitted before: %1 (Start fits again, Resume continues)").arg(result_)
+                       : tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
 }
 
 FitSettings FitPanel::settings() const {
@@ -288,7 +301,8 @@ void FitPanel::showAdvanced(const FitSettings& s) {
   width_->setValue(s.width);
   seed_->setValue(int(s.seed));
   const int device = device_->findData(QString::fromStdString(s.device));
-  if (device < 0) device_->addItem(QString::fromStdString(s.device), QString::fromStdString(s.device));
+  if (device < 0)
+    device_->addItem(QString::fromStdString(s.device), QString::fromStdString(s.device));
   device_->setCurrentIndex(device_->findData(QString::fromStdString(s.device)));
 }
 

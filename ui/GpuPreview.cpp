@@ -7,7 +7,6 @@
 #include <QOpenGLFramebufferObject>
 #include <QOpenGLShaderProgram>
 #include <QOpenGLVertexArrayObject>
-
 #include <algorithm>
 #include <vector>
 
@@ -24,11 +23,13 @@ enum Unit { kFrame, kShading, kUv, kFootprints, kInside, kAtlas, kFirstLut };
 
 QString resourceText(const QString& name) {
   QFile file(name);
-  if (!file.open(QIODevice::ReadOnly)) throw Error("the preview's shader " + name.toStdString() + " is missing from the program");
+  if (!file.open(QIODevice::ReadOnly))
+    throw Error("the preview's shader " + name.toStdString() + " is missing from the program");
   return QString::fromUtf8(file.readAll());
 }
 
-using TexImage1D = void(QOPENGLF_APIENTRYP)(GLenum, GLint, GLint, GLsizei, GLint, GLenum, GLenum, const void*);
+using TexImage1D = void(QOPENGLF_APIENTRYP)(GLenum, GLint, GLint, GLsizei, GLint, GLenum, GLenum,
+                                            const void*);
 }  // namespace
 
 struct GpuPreview::Impl {
@@ -53,7 +54,8 @@ struct GpuPreview::Impl {
   void makeCurrent() {
     if (!context.makeCurrent(&surface)) throw Error("the GPU preview lost its OpenGL context");
   }
-  GLuint texture2D(GLuint existing, GLenum internal, int w, int h, GLenum format, const float* data) {
+  GLuint texture2D(GLuint existing, GLenum internal, int w, int h, GLenum format,
+                   const float* data) {
     GLuint id = existing;
     if (!id) gl->glGenTextures(1, &id);
     gl->glBindTexture(GL_TEXTURE_2D, id);
@@ -78,7 +80,9 @@ std::unique_ptr<GpuPreview> GpuPreview::create(QString& whyNot) {
   }
   const QSurfaceFormat got = impl->context.format();
   if (got.majorVersion() < 4) {
-    whyNot = QObject::tr("OpenGL %1.%2 is too old (the preview needs 4.0)").arg(got.majorVersion()).arg(got.minorVersion());
+    whyNot = QObject::tr("OpenGL %1.%2 is too old (the preview needs 4.0)")
+                 .arg(got.majorVersion())
+                 .arg(got.minorVersion());
     return nullptr;
   }
   impl->surface.setFormat(got);
@@ -127,7 +131,8 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
   const int end = fragment.indexOf('\n', at);
   fragment.replace(at, end - at, QString::fromStdString(display.glsl));
   auto program = std::make_unique<QOpenGLShaderProgram>();
-  if (!program->addShaderFromSourceCode(QOpenGLShader::Vertex, resourceText(":/shaders/fullscreen.vert")) ||
+  if (!program->addShaderFromSourceCode(QOpenGLShader::Vertex,
+                                        resourceText(":/shaders/fullscreen.vert")) ||
       !program->addShaderFromSourceCode(QOpenGLShader::Fragment, fragment) || !program->link())
     throw Error("the GPU preview's shaders do not compile here: " + program->log().toStdString());
   if (!m.luts.empty()) m.gl->glDeleteTextures(GLsizei(m.luts.size()), m.luts.data());
@@ -137,30 +142,40 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
   program->bind();
   for (size_t i = 0; i < display.luts.size(); ++i) {
     const DisplayShader::Lut& lut = display.luts[i];
-    const GLenum target = lut.depth > 1 ? GL_TEXTURE_3D : lut.oneDimensional ? GL_TEXTURE_1D : GL_TEXTURE_2D;
-    const GLenum format = lut.channels == 1 ? GL_RED : GL_RGB, internal = lut.channels == 1 ? GL_R32F : GL_RGB32F;
+    const GLenum target = lut.depth > 1        ? GL_TEXTURE_3D
+                          : lut.oneDimensional ? GL_TEXTURE_1D
+                                               : GL_TEXTURE_2D;
+    const GLenum format = lut.channels == 1 ? GL_RED : GL_RGB,
+                 internal = lut.channels == 1 ? GL_R32F : GL_RGB32F;
     m.gl->glActiveTexture(GL_TEXTURE0 + kFirstLut + GLenum(i));
     m.gl->glBindTexture(target, m.luts[i]);
     m.gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     if (target == GL_TEXTURE_3D)
-      m.gl->glTexImage3D(target, 0, internal, lut.width, lut.height, lut.depth, 0, format, GL_FLOAT, lut.values.data());
+      m.gl->glTexImage3D(target, 0, internal, lut.width, lut.height, lut.depth, 0, format, GL_FLOAT,
+                         lut.values.data());
     else if (target == GL_TEXTURE_1D) {
-      if (!m.texImage1D) throw Error("the OpenGL driver has no 1D textures, which the display transform needs");
+      if (!m.texImage1D)
+        throw Error("the OpenGL driver has no 1D textures, which the display transform needs");
       m.texImage1D(target, 0, internal, lut.width, 0, format, GL_FLOAT, lut.values.data());
     } else
-      m.gl->glTexImage2D(target, 0, internal, lut.width, lut.height, 0, format, GL_FLOAT, lut.values.data());
+      m.gl->glTexImage2D(target, 0, internal, lut.width, lut.height, 0, format, GL_FLOAT,
+                         lut.values.data());
     const GLint filter = lut.linear ? GL_LINEAR : GL_NEAREST;
     m.gl->glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
     m.gl->glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
-    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) m.gl->glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      m.gl->glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
     program->setUniformValue(lut.sampler.c_str(), GLint(kFirstLut + i));
     m.lutTargets.push_back(target);
   }
   for (const DisplayShader::Uniform& u : display.uniforms) {
-    if (u.values.size() == 3) program->setUniformValue(u.name.c_str(), u.values[0], u.values[1], u.values[2]);
-    else program->setUniformValue(u.name.c_str(), u.values.at(0));
+    if (u.values.size() == 3)
+      program->setUniformValue(u.name.c_str(), u.values[0], u.values[1], u.values[2]);
+    else
+      program->setUniformValue(u.name.c_str(), u.values.at(0));
   }
-  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap", "footprints", "inside", "fabricAtlas"};
+  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap",
+                            "footprints",  "inside",     "fabricAtlas"};
   for (int unit = 0; unit <= kAtlas; ++unit) program->setUniformValue(samplers[unit], unit);
   program->setUniformValue("maxAnisotropy", FabricTexture::kMaxAnisotropy);
   m.program = std::move(program);
@@ -176,7 +191,8 @@ void GpuPreview::setTexture(const FabricTexture& texture) {
   if (key == m.atlasKey) return;
   // The levels side by side: the finest on the left, the others stacked to its right.
   const std::vector<Image> levels = texture.mipLevels();
-  if (levels.empty() || int(levels.size()) > kMaxLevels) throw Error("texture " + p.file + ": unexpected MIP levels");
+  if (levels.empty() || int(levels.size()) > kMaxLevels)
+    throw Error("texture " + p.file + ": unexpected MIP levels");
   m.levels.clear();
   int width = levels[0].width, height = levels[0].height, y = 0;
   m.levels.push_back({0, 0, levels[0].width, levels[0].height});
@@ -189,13 +205,14 @@ void GpuPreview::setTexture(const FabricTexture& texture) {
   GLint largest = 0;
   m.gl->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
   if (width > largest || height > largest)
-    throw Error("texture " + p.file + ": too large for this GPU (" + std::to_string(width) + " px, at most " +
-                std::to_string(largest) + ")");
+    throw Error("texture " + p.file + ": too large for this GPU (" + std::to_string(width) +
+                " px, at most " + std::to_string(largest) + ")");
   std::vector<float> pixels(size_t(width) * height * 4, 0.0f);
   for (size_t i = 0; i < levels.size(); ++i) {
     const auto& [x0, y0, w, h] = m.levels[i];
     for (int row = 0; row < h; ++row)
-      std::copy_n(&levels[i].pixels[size_t(row) * w * 4], size_t(w) * 4, &pixels[(size_t(y0 + row) * width + x0) * 4]);
+      std::copy_n(&levels[i].pixels[size_t(row) * w * 4], size_t(w) * 4,
+                  &pixels[(size_t(y0 + row) * width + x0) * 4]);
   }
   m.gl->glActiveTexture(GL_TEXTURE0 + kAtlas);
   m.atlas = m.texture2D(m.atlas, GL_RGBA32F, width, height, GL_RGBA, pixels.data());
@@ -221,17 +238,18 @@ void GpuPreview::setFrame(const RetextureLayers& layers) {
     if (image.width != m.width || image.height != m.height)
       throw Error("the preview's layers of a frame differ in size");
     m.gl->glActiveTexture(GL_TEXTURE0 + kFrame + i);
-    m.frameTextures[i] = m.texture2D(m.frameTextures[i], uploads[i].internal, m.width, m.height, uploads[i].format,
-                                     image.pixels.data());
+    m.frameTextures[i] = m.texture2D(m.frameTextures[i], uploads[i].internal, m.width, m.height,
+                                     uploads[i].format, image.pixels.data());
   }
   if (!m.target || m.target->width() != m.width || m.target->height() != m.height)
-    m.target = std::make_unique<QOpenGLFramebufferObject>(m.width, m.height, QOpenGLFramebufferObject::NoAttachment,
-                                                          GL_TEXTURE_2D, GL_RGBA8);
+    m.target = std::make_unique<QOpenGLFramebufferObject>(
+        m.width, m.height, QOpenGLFramebufferObject::NoAttachment, GL_TEXTURE_2D, GL_RGBA8);
 }
 
 QImage GpuPreview::render(double featherPixels, float opacity) {
   Impl& m = *impl_;
-  if (!m.program || !m.target || !m.atlas) throw Error("the GPU preview has no display, frame or texture yet");
+  if (!m.program || !m.target || !m.atlas)
+    throw Error("the GPU preview has no display, frame or texture yet");
   m.makeCurrent();
   m.target->bind();
   m.gl->glViewport(0, 0, m.width, m.height);

@@ -17,7 +17,11 @@
 namespace weft::ui {
 
 ImportDialog::ImportDialog(const QString& clipFolder, const QString& assets, QWidget* parent)
-    : QDialog(parent), clip_(clipFolder), assets_(assets), runner_(new JobRunner(this)), report_(std::make_shared<ImportReport>()) {
+    : QDialog(parent),
+      clip_(clipFolder),
+      assets_(assets),
+      runner_(new JobRunner(this)),
+      report_(std::make_shared<ImportReport>()) {
   setWindowTitle(tr("Import into the clip"));
   source_ = new QLineEdit(this);
   source_->setToolTip(tr("An image, a folder of images, a #### sequence or a video"));
@@ -57,7 +61,8 @@ ImportDialog::ImportDialog(const QString& clipFolder, const QString& assets, QWi
   progress_->setRange(0, 1000);
   findings_ = new QPlainTextEdit(this);
   findings_->setReadOnly(true);
-  findings_->setPlaceholderText(tr("What the import finds (conventions that look wrong, resized layers) appears here."));
+  findings_->setPlaceholderText(
+      tr("What the import finds (conventions that look wrong, resized layers) appears here."));
   import_ = new QPushButton(tr("Import"), this);
   auto* close = new QPushButton(tr("Close"), this);
 
@@ -94,7 +99,8 @@ ImportDialog::ImportDialog(const QString& clipFolder, const QString& assets, QWi
   connect(runner_, &JobRunner::finished, this, [this] {
     import_->setEnabled(true);
     QString text = tr("Imported %1 frames.").arg(report_->frames);
-    for (const std::string& w : report_->warnings) text += "\n" + tr("Warning: ") + QString::fromStdString(w);
+    for (const std::string& w : report_->warnings)
+      text += "\n" + tr("Warning: ") + QString::fromStdString(w);
     findings_->setPlainText(text);
     emit imported();
   });
@@ -127,7 +133,8 @@ void ImportDialog::run() {
     findings_->setPlainText(tr("Nothing was imported: %1").arg(QString::fromStdString(e.what())));
     return;
   }
-  const std::string source = source_->text().toStdString(), clip = clip_.toStdString(), assets = assets_.toStdString();
+  const std::string source = source_->text().toStdString(), clip = clip_.toStdString(),
+                    assets = assets_.toStdString();
   auto report = report_;
   if (runner_->start([source, clip, assets, s, report](const ProgressSink& sink) {
         *report = runImport(source, clip, s, sink, assets);

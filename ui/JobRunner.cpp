@@ -20,18 +20,24 @@ bool JobRunner::start(Job job) {
     auto eta = std::make_shared<EtaClock>();
     const ProgressSink sink = [this, eta](double fraction, const std::string& message) {
       const QString left = QString::fromStdString(EtaClock::format(eta->remaining(fraction)));
-      QMetaObject::invokeMethod(this, [this, fraction, m = QString::fromStdString(message), left] {
-        emit progressed(fraction, m, left);
-      }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this,
+          [this, fraction, m = QString::fromStdString(message), left] {
+            emit progressed(fraction, m, left);
+          },
+          Qt::QueuedConnection);
       return !stop_.load();
     };
     try {
       job(sink);
-      QMetaObject::invokeMethod(this, [this] { emit finished(); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this] { emit finished(); }, Qt::QueuedConnection);
     } catch (const Cancelled&) {
-      QMetaObject::invokeMethod(this, [this] { emit cancelled(); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this] { emit cancelled(); }, Qt::QueuedConnection);
     } catch (const std::exception& e) {
-      QMetaObject::invokeMethod(this, [this, m = QString::fromUtf8(e.what())] { emit failed(m); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this, m = QString::fromUtf8(e.what())] { emit failed(m); }, Qt::QueuedConnection);
     }
   }));
   return true;

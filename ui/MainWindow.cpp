@@ -2,10 +2,10 @@
 
 #include <QAction>
 #include <QApplication>
-#include <QCoreApplication>
 #include <QComboBox>
-#include <QDockWidget>
+#include <QCoreApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -16,33 +16,33 @@
 #include <QSettings>
 #include <QSlider>
 #include <QSpinBox>
-#include <QTimer>
-#include <QUndoStack>
 #include <QStatusBar>
+#include <QTimer>
 #include <QToolBar>
+#include <QUndoStack>
 #include <QVBoxLayout>
 
 #include "ClipViewer.h"
 #include "ExportDialog.h"
-#include "ImportDialog.h"
 #include "FitController.h"
 #include "FitPanel.h"
 #include "GpuPreview.h"
+#include "ImageConversion.h"
+#include "ImportDialog.h"
+#include "JobRunner.h"
 #include "MaskEditor.h"
 #include "TexturePanel.h"
-#include "ImageConversion.h"
 #include "Timeline.h"
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
-#include "ingest/Import.h"
-#include "ingest/MaskJob.h"
-#include "ingest/NormalModel.h"
-#include "JobRunner.h"
-#include "prepare/DensePoseProxy.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "eval/UvMap.h"
+#include "ingest/Import.h"
+#include "ingest/MaskJob.h"
+#include "ingest/NormalModel.h"
 #include "io/ImageIO.h"
+#include "prepare/DensePoseProxy.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Shading.h"
@@ -55,7 +55,8 @@ const char* kRecentKey = "recentClips";
 }  // namespace
 
 namespace {
-// The config the preferences name; a preferred config that no longer loads gives way to the default.
+// The config the preferences name; a preferred config that no longer loads gives way to the
+// default.
 std::shared_ptr<const ColorConfig> loadColors(const Preferences& p, QString& problem) {
   try {
     return ColorConfig::load(p.ocioConfig.toStdString());
@@ -107,8 +108,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   place_ = layers->addAction(tr("Place"));
   place_->setCheckable(true);
   place_->setShortcut(Qt::Key_P);
-  place_->setToolTip(tr("Handles on the garment: drag inside the ring to move the texture, the ring to turn it, "
-                        "the square to scale it (P)"));
+  place_->setToolTip(
+      tr("Handles on the garment: drag inside the ring to move the texture, the ring to turn it, "
+         "the square to scale it (P)"));
   connect(place_, &QAction::toggled, this, [this](bool on) {
     if (on) {
       setMaskTool("none");
@@ -133,7 +135,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   split_->setRange(0, 100);
   split_->setValue(50);
   split_->setMaximumWidth(140);
-  split_->setToolTip(tr("Where the split falls: the frame as it is on the left, re-textured on the right"));
+  split_->setToolTip(
+      tr("Where the split falls: the frame as it is on the left, re-textured on the right"));
   splitAction_ = layers->addWidget(splitBox);
   connect(gridSpacing_, &QSpinBox::valueChanged, this, [this] { showFrame(timeline_->frame()); });
   connect(split_, &QSlider::valueChanged, this, [this] { showFrame(timeline_->frame()); });
@@ -162,16 +165,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   box_->setCheckable(true);
   box_->setShortcut(Qt::Key_G);
   box_->setToolTip(tr("Drag a box around the garment: GrabCut finds it inside (G)"));
-  connect(brush_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "brush" : "none"); });
-  connect(eraser_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "eraser" : "none"); });
+  connect(brush_, &QAction::triggered, this,
+          [this](bool on) { setMaskTool(on ? "brush" : "none"); });
+  connect(eraser_, &QAction::triggered, this,
+          [this](bool on) { setMaskTool(on ? "eraser" : "none"); });
   connect(box_, &QAction::triggered, this, [this](bool on) { setMaskTool(on ? "box" : "none"); });
   QAction* refine = paint->addAction(tr("Refine"));
   refine->setToolTip(tr("GrabCut from the painted mask: rough strokes snap to the garment's edge"));
   connect(refine, &QAction::triggered, this, [this] {
-    if (!maskEditor_->refineWithGrabCut()) statusBar()->showMessage(tr("Paint a rough mask first: Refine snaps it to the edge"));
+    if (!maskEditor_->refineWithGrabCut())
+      statusBar()->showMessage(tr("Paint a rough mask first: Refine snaps it to the edge"));
   });
   QAction* propagate = paint->addAction(tr("Propagate…"));
-  propagate->setToolTip(tr("Carry the masks you edited to the other frames along the optical flow"));
+  propagate->setToolTip(
+      tr("Carry the masks you edited to the other frames along the optical flow"));
   connect(propagate, &QAction::triggered, this, [this] { propagateMasks(false); });
   paint->addWidget(new QLabel(tr("  Size: "), this));
   brushSize_ = new QSpinBox(this);
@@ -187,21 +194,26 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   hardness_->setSuffix(tr(" %"));
   hardness_->setToolTip(tr("How much of the brush is solid; the rest fades out"));
   paint->addWidget(hardness_);
-  connect(hardness_, &QSpinBox::valueChanged, this, [this](int percent) { maskEditor_->setHardness(percent / 100.0); });
+  connect(hardness_, &QSpinBox::valueChanged, this,
+          [this](int percent) { maskEditor_->setHardness(percent / 100.0); });
   connect(brushSize_, &QSpinBox::valueChanged, this, [this](int px) { maskEditor_->setSize(px); });
   auto* smaller = new QAction(this);
   smaller->setShortcut(Qt::Key_BracketLeft);
-  connect(smaller, &QAction::triggered, this, [this] { brushSize_->setValue(std::max(1, brushSize_->value() * 4 / 5)); });
+  connect(smaller, &QAction::triggered, this,
+          [this] { brushSize_->setValue(std::max(1, brushSize_->value() * 4 / 5)); });
   auto* larger = new QAction(this);
   larger->setShortcut(Qt::Key_BracketRight);
-  connect(larger, &QAction::triggered, this, [this] { brushSize_->setValue(brushSize_->value() * 5 / 4 + 1); });
+  connect(larger, &QAction::triggered, this,
+          [this] { brushSize_->setValue(brushSize_->value() * 5 / 4 + 1); });
   addAction(smaller);
   addAction(larger);
   connect(viewer_, &ClipViewer::strokeBegan, maskEditor_, &MaskEditor::beginStroke);
   connect(viewer_, &ClipViewer::strokeMoved, this, [this](QPointF p) {
     maskEditor_->continueStroke(p);
-    if (maskEditor_->tool() == MaskEditor::Tool::Box) viewer_->setOverlayRect(maskEditor_->box());
-    else showFrame(timeline_->frame());
+    if (maskEditor_->tool() == MaskEditor::Tool::Box)
+      viewer_->setOverlayRect(maskEditor_->box());
+    else
+      showFrame(timeline_->frame());
   });
   connect(viewer_, &ClipViewer::strokeEnded, this, [this] {
     const bool grabCut = maskEditor_->tool() == MaskEditor::Tool::Box;
@@ -235,19 +247,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   fitDock->setObjectName("fitDock");
   fitDock->setWidget(fitPanel_);
   addDockWidget(Qt::RightDockWidgetArea, fitDock);
-  connect(fitPanel_, &FitPanel::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m); });
+  connect(fitPanel_, &FitPanel::statusMessage, this,
+          [this](const QString& m) { statusBar()->showMessage(m); });
   connect(fitPanel_, &FitPanel::fitStarted, this, [this] {
     liveMap_.reset();
     fitPanel_->controller()->setPreviewFrame(timeline_->frame());
     setLayer("uv-grid");  // the live grid of the network as it trains
   });
-  connect(fitPanel_->controller(), &FitController::previewed, this, [this](int frame, std::shared_ptr<const UvMap> map) {
-    if (!fitPanel_->controller()->running()) return;  // arrived after the end: the result is on disk
-    liveMap_ = map;
-    liveFrame_ = frame;
-    if (frame == timeline_->frame() && layer() == "uv-grid") showFrame(frame);
-  });
-  connect(timeline_, &Timeline::frameChanged, fitPanel_->controller(), &FitController::setPreviewFrame);
+  connect(fitPanel_->controller(), &FitController::previewed, this,
+          [this](int frame, std::shared_ptr<const UvMap> map) {
+            if (!fitPanel_->controller()->running())
+              return;  // arrived after the end: the result is on disk
+            liveMap_ = map;
+            liveFrame_ = frame;
+            if (frame == timeline_->frame() && layer() == "uv-grid") showFrame(frame);
+          });
+  connect(timeline_, &Timeline::frameChanged, fitPanel_->controller(),
+          &FitController::setPreviewFrame);
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
     liveMap_.reset();
     autosave();  // after each finished job
@@ -259,7 +275,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   texturePanel_ = new TexturePanel(this);
   // The installed shelf (PREFIX/share/weft/textures beside PREFIX/bin), else the source tree's.
   const QString installedShelf = QCoreApplication::applicationDirPath() + "/../share/weft/textures";
-  texturePanel_->setShelf(QDir(installedShelf).exists() ? installedShelf : QString(WEFT_TEXTURE_SHELF));
+  texturePanel_->setShelf(QDir(installedShelf).exists() ? installedShelf
+                                                        : QString(WEFT_TEXTURE_SHELF));
   auto* textureDock = new QDockWidget(tr("Texture"), this);
   textureDock->setObjectName("textureDock");
   textureDock->setWidget(texturePanel_);
@@ -268,22 +285,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
     if (!clip_) return;
     try {
       // The file's own settings (in memory an asset folder's normals change the convention).
-      ClipSettings settings = clip_->hasSettingsFile() ? readClipSettings(clip_->folder() / "clip.json") : ClipSettings{};
+      ClipSettings settings = clip_->hasSettingsFile()
+                                  ? readClipSettings(clip_->folder() / "clip.json")
+                                  : ClipSettings{};
       settings.cmPerPixel = cm;
       writeClipSettings(clip_->folder() / "clip.json", settings);
       reopenClip();
-      statusBar()->showMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm) : tr("Clip scale: a 165 cm person fills the frame"));
+      statusBar()->showMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm)
+                                  : tr("Clip scale: a 165 cm person fills the frame"));
     } catch (const Error& e) {
-      QMessageBox::warning(this, tr("Cannot set the clip's scale"), QString::fromStdString(e.what()));
+      QMessageBox::warning(this, tr("Cannot set the clip's scale"),
+                           QString::fromStdString(e.what()));
     }
   });
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
     // The same image placed anew is only moved; another one is read and MIP-mapped.
     const TexturePlacement p = texturePanel_->placement();
-    if (previewTexture_ && previewTexture_->placement().file == p.file && previewTexture_->placement().colorSpace == p.colorSpace) {
+    if (previewTexture_ && previewTexture_->placement().file == p.file &&
+        previewTexture_->placement().colorSpace == p.colorSpace) {
       try {
         previewTexture_->place(p);
-        gpuTextureStale_ = true;  // its uniforms only: GpuPreview keeps the uploaded levels of the same image
+        gpuTextureStale_ =
+            true;  // its uniforms only: GpuPreview keeps the uploaded levels of the same image
       } catch (const Error& e) {
         statusBar()->showMessage(QString::fromStdString(e.what()));
       }
@@ -299,7 +322,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   // Autosave at the interval of the preferences (minutes; 0 turns it off).
   autosaveTimer_ = new QTimer(this);
   connect(autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
-  if (preferences_.autosaveMinutes > 0) autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
+  if (preferences_.autosaveMinutes > 0)
+    autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
   connect(timeline_, &Timeline::frameChanged, this, &MainWindow::showFrame);
   connect(timeline_, &Timeline::frameChanged, maskEditor_, &MaskEditor::setFrame);
   connect(viewer_, &ClipViewer::pathDropped, this, &MainWindow::openDropped);
@@ -311,24 +335,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   gpu_ = GpuPreview::create(whyNot);
   previewBackend_ = tr("CPU (%1)").arg(whyNot);
   updateGpuDisplay();
-  statusBar()->showMessage(colorProblem.isEmpty()
-                               ? tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source()))
-                               : tr("The preferred OCIO config cannot be used (%1); using %2 (Edit ▸ Preferences)")
-                                     .arg(colorProblem, QString::fromStdString(colors_->source())));
+  statusBar()->showMessage(
+      colorProblem.isEmpty()
+          ? tr("Colour: OCIO config %1").arg(QString::fromStdString(colors_->source()))
+          : tr("The preferred OCIO config cannot be used (%1); using %2 (Edit ▸ Preferences)")
+                .arg(colorProblem, QString::fromStdString(colors_->source())));
 }
 
 void MainWindow::updateGpuDisplay() {
   if (gpu_) {
     try {
-      gpu_->setDisplay(colors_->displayShader(colors_->linearSpace(), preferences_.display.toStdString(),
+      gpu_->setDisplay(colors_->displayShader(colors_->linearSpace(),
+                                              preferences_.display.toStdString(),
                                               preferences_.view.toStdString(), "OCIODisplay"));
       previewBackend_ = tr("GPU: %1").arg(gpu_->renderer());
     } catch (const Error& e) {
       gpu_.reset();
-      previewBackend_ = tr("CPU (the GPU preview cannot be used: %1)").arg(QString::fromStdString(e.what()));
+      previewBackend_ =
+          tr("CPU (the GPU preview cannot be used: %1)").arg(QString::fromStdString(e.what()));
     }
   }
-  backendLabel_->setText(previewBackend_.startsWith("GPU") ? tr("Preview: GPU") : tr("Preview: CPU"));
+  backendLabel_->setText(previewBackend_.startsWith("GPU") ? tr("Preview: GPU")
+                                                           : tr("Preview: CPU"));
   backendLabel_->setToolTip(tr("What draws the re-textured layer: %1").arg(previewBackend_));
 }
 
@@ -343,7 +371,8 @@ void MainWindow::reopenClip() {
 }
 
 void MainWindow::discardProxy() {
-  std::error_code ignored;  // the proxy follows the masks and DensePose: built again when next shown
+  std::error_code
+      ignored;  // the proxy follows the masks and DensePose: built again when next shown
   std::filesystem::remove_all(proxyFolder().toStdString(), ignored);
 }
 
@@ -370,14 +399,16 @@ QString MainWindow::applyPreferences(const Preferences& preferences) {
   colors_ = colors;
   updateGpuDisplay();
   autosaveTimer_->stop();
-  if (preferences_.autosaveMinutes > 0) autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
+  if (preferences_.autosaveMinutes > 0)
+    autosaveTimer_->start(preferences_.autosaveMinutes * 60 * 1000);
   resetPreviewShading();
   resetPreviewTexture();
   showFrame(timeline_->frame());
-  statusBar()->showMessage(tr("Colour: OCIO config %1, display %2, view %3")
-                               .arg(QString::fromStdString(colors_->source()),
-                                    preferences_.display.isEmpty() ? tr("default") : preferences_.display,
-                                    preferences_.view.isEmpty() ? tr("default") : preferences_.view));
+  statusBar()->showMessage(
+      tr("Colour: OCIO config %1, display %2, view %3")
+          .arg(QString::fromStdString(colors_->source()),
+               preferences_.display.isEmpty() ? tr("default") : preferences_.display,
+               preferences_.view.isEmpty() ? tr("default") : preferences_.view));
   return {};
 }
 
@@ -390,16 +421,21 @@ void MainWindow::buildMenus() {
     if (!folder.isEmpty()) openClipOrExplain(folder);
   });
   open->setShortcut(QKeySequence::Open);
-  file->addAction(tr("Open &Video…"), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open a video"), QString(),
-                                                      tr("Videos (*.mp4 *.mov *.mkv *.avi *.webm *.m4v *.mxf);;All files (*)"));
-    if (!path.isEmpty()) openDropped(path);
-  })->setToolTip(tr("Make a clip of a video (NAME.clip beside it; frames are read from the video)"));
+  file->addAction(tr("Open &Video…"), this,
+                  [this] {
+                    const QString path = QFileDialog::getOpenFileName(
+                        this, tr("Open a video"), QString(),
+                        tr("Videos (*.mp4 *.mov *.mkv *.avi *.webm *.m4v *.mxf);;All files (*)"));
+                    if (!path.isEmpty()) openDropped(path);
+                  })
+      ->setToolTip(
+          tr("Make a clip of a video (NAME.clip beside it; frames are read from the video)"));
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   updateRecentMenu();
   file->addSeparator();
   QAction* openProjectAction = file->addAction(tr("Open &Project…"), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open a Weft project"), QString(), tr("Weft projects (*.weft)"));
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open a Weft project"), QString(),
+                                                      tr("Weft projects (*.weft)"));
     if (path.isEmpty()) return;
     const QString error = openProject(path);
     if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot open the project"), error);
@@ -407,9 +443,11 @@ void MainWindow::buildMenus() {
   openProjectAction->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_O);
   auto saveAs = [this] {
     if (!clip_) return;
-    const QString suggested = QDir(QString::fromStdString(clip_->folder().parent_path().string()))
-                                  .filePath(QString::fromStdString(clip_->folder().filename().string()) + ".weft");
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save the project"), suggested, tr("Weft projects (*.weft)"));
+    const QString suggested =
+        QDir(QString::fromStdString(clip_->folder().parent_path().string()))
+            .filePath(QString::fromStdString(clip_->folder().filename().string()) + ".weft");
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the project"), suggested,
+                                                      tr("Weft projects (*.weft)"));
     if (path.isEmpty()) return;
     const QString error = saveProject(path);
     if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot save the project"), error);
@@ -422,17 +460,23 @@ void MainWindow::buildMenus() {
   saveAction->setShortcut(QKeySequence::Save);
   file->addAction(tr("Save Project &As…"), this, saveAs)->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
-  QAction* importAction = file->addAction(tr("&Import Masks, Normals or DensePose…"), this, [this] { openImportDialog(); });
+  QAction* importAction = file->addAction(tr("&Import Masks, Normals or DensePose…"), this,
+                                          [this] { openImportDialog(); });
   importAction->setShortcut(Qt::CTRL | Qt::Key_I);
-  file->addAction(tr("Estimate &Normals with a Model…"), this, [this] {
-    if (!clip_) return;
-    const QString model = QFileDialog::getOpenFileName(this, tr("A TorchScript normal estimator (MODEL.json beside it)"),
-                                                       QString(), tr("TorchScript models (*.pt *.pth)"));
-    if (!model.isEmpty()) estimateNormals(model);
-  })->setToolTip(tr("Run your own TorchScript normal-estimation model over the frames (docs/ingest.md)"));
+  file->addAction(tr("Estimate &Normals with a Model…"), this,
+                  [this] {
+                    if (!clip_) return;
+                    const QString model = QFileDialog::getOpenFileName(
+                        this, tr("A TorchScript normal estimator (MODEL.json beside it)"),
+                        QString(), tr("TorchScript models (*.pt *.pth)"));
+                    if (!model.isEmpty()) estimateNormals(model);
+                  })
+      ->setToolTip(
+          tr("Run your own TorchScript normal-estimation model over the frames (docs/ingest.md)"));
   QAction* exportAction = file->addAction(tr("&Export…"), this, [this] { openExportDialog(); });
   exportAction->setShortcut(Qt::CTRL | Qt::Key_E);
-  exportAction->setToolTip(tr("Write the re-textured video or sequence, and passes for compositing"));
+  exportAction->setToolTip(
+      tr("Write the re-textured video or sequence, and passes for compositing"));
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
@@ -467,9 +511,9 @@ void MainWindow::buildMenus() {
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About Weft"), this, [this] {
-    QMessageBox::about(this, tr("About Weft"),
-                       tr("<b>Weft %1</b><p>Geometry-aware garment re-texturing.</p>")
-                           .arg(WEFT_VERSION));
+    QMessageBox::about(
+        this, tr("About Weft"),
+        tr("<b>Weft %1</b><p>Geometry-aware garment re-texturing.</p>").arg(WEFT_VERSION));
   });
 }
 
@@ -504,10 +548,11 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
 void MainWindow::openClipOrExplain(const QString& folder) {
   const QString error = openClip(folder);
   if (!error.isEmpty()) {
-    QMessageBox::warning(this, tr("Cannot open the clip"),
-                         tr("%1\n\nA clip is a folder with frames/ (or a video named in clip.json), "
-                            "masks/ and normals/; see docs/clip-format.md.")
-                             .arg(error));
+    QMessageBox::warning(
+        this, tr("Cannot open the clip"),
+        tr("%1\n\nA clip is a folder with frames/ (or a video named in clip.json), "
+           "masks/ and normals/; see docs/clip-format.md.")
+            .arg(error));
   }
 }
 
@@ -516,7 +561,9 @@ void MainWindow::setLayer(const QString& layer) {
   if (index >= 0) layer_->setCurrentIndex(index);
 }
 
-QString MainWindow::layer() const { return layer_->currentData().toString(); }
+QString MainWindow::layer() const {
+  return layer_->currentData().toString();
+}
 
 Project MainWindow::currentProject() const {
   Project p;
@@ -540,11 +587,13 @@ QString MainWindow::saveProject(const QString& file) {
       clip_ = Clip::open(saved.clip, saved.assets);
       maskEditor_->rebind(&*clip_);
       maskEditor_->setFrame(frame);
-      fitPanel_->setClip(QString::fromStdString(saved.clip), QString::fromStdString(saved.assets), fitResultFolder());
+      fitPanel_->setClip(QString::fromStdString(saved.clip), QString::fromStdString(saved.assets),
+                         fitResultFolder());
       resetPreviewShading();
       resetPreviewTexture();
     }
-    statusBar()->showMessage(tr("Saved %1 (its masks, normals and fit in %2)").arg(file, QString::fromStdString(saved.assets)));
+    statusBar()->showMessage(tr("Saved %1 (its masks, normals and fit in %2)")
+                                 .arg(file, QString::fromStdString(saved.assets)));
     return {};
   } catch (const Error& e) {
     return QString::fromStdString(e.what());
@@ -557,23 +606,28 @@ QString MainWindow::openProject(const QString& file, Recovery recovery) {
     Project p = readProject(file.toStdString(), &warnings);
     // An autosave newer than the project: the work since the last save, left by a crash.
     const QFileInfo saved(file), autosaved(file + ".autosave");
-    if (recovery != Recovery::Ignore && autosaved.exists() && autosaved.lastModified() > saved.lastModified()) {
+    if (recovery != Recovery::Ignore && autosaved.exists() &&
+        autosaved.lastModified() > saved.lastModified()) {
       const bool recover =
           recovery == Recovery::Recover ||
-          QMessageBox::question(this, tr("Recover unsaved work?"),
-                                tr("%1 has an autosave newer than its last save (Weft may have stopped "
-                                   "unexpectedly). Open the autosaved state?")
-                                    .arg(file)) == QMessageBox::Yes;
+          QMessageBox::question(
+              this, tr("Recover unsaved work?"),
+              tr("%1 has an autosave newer than its last save (Weft may have stopped "
+                 "unexpectedly). Open the autosaved state?")
+                  .arg(file)) == QMessageBox::Yes;
       if (recover) {
         p = readProject(autosaved.filePath().toStdString(), &warnings);
-        warnings.push_back("recovered from " + autosaved.filePath().toStdString() + "; save to keep it");
+        warnings.push_back("recovered from " + autosaved.filePath().toStdString() +
+                           "; save to keep it");
       }
     }
-    const QString error = openClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets));
+    const QString error =
+        openClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets));
     if (!error.isEmpty()) return error;
     projectPath_ = file;
     projectResult_ = p.result;
-    fitPanel_->setClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets), fitResultFolder());
+    fitPanel_->setClip(QString::fromStdString(p.clip), QString::fromStdString(p.assets),
+                       fitResultFolder());
     fitPanel_->setSettings(p.fit);
     texturePanel_->setPlacement(p.render.texture);
     QString message = tr("Opened the project %1").arg(file);
@@ -587,13 +641,16 @@ QString MainWindow::openProject(const QString& file, Recovery recovery) {
 
 QString MainWindow::autosavePath() const {
   if (!projectPath_.isEmpty()) return projectPath_ + ".autosave";
-  return clip_ ? QDir(QString::fromStdString(clip_->folder().string())).filePath("results/autosave.weft") : QString();
+  return clip_ ? QDir(QString::fromStdString(clip_->folder().string()))
+                     .filePath("results/autosave.weft")
+               : QString();
 }
 
 void MainWindow::autosave() {
   if (!clip_) return;
   try {
-    std::filesystem::create_directories(std::filesystem::path(autosavePath().toStdString()).parent_path());
+    std::filesystem::create_directories(
+        std::filesystem::path(autosavePath().toStdString()).parent_path());
     writeProject(autosavePath().toStdString(), currentProject());
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromUtf8(e.what())));
@@ -602,7 +659,8 @@ void MainWindow::autosave() {
 
 ImportDialog* MainWindow::openImportDialog() {
   if (!clip_) {
-    QMessageBox::information(this, tr("Import"), tr("Open a clip first: layers are imported into it."));
+    QMessageBox::information(this, tr("Import"),
+                             tr("Open a clip first: layers are imported into it."));
     return nullptr;
   }
   auto* dialog = new ImportDialog(QString::fromStdString(clip_->folder().string()),
@@ -619,18 +677,22 @@ ImportDialog* MainWindow::openImportDialog() {
 
 ExportDialog* MainWindow::openExportDialog() {
   QString missing;
-  if (!clip_) missing = tr("Open a clip first.");
+  if (!clip_)
+    missing = tr("Open a clip first.");
   else if (!std::filesystem::exists(std::filesystem::path(fitResultFolder().toStdString()) / "uv"))
-    missing = tr("Fit the clip first (the Fit panel): the export draws the texture through the fitted map.");
+    missing = tr(
+        "Fit the clip first (the Fit panel): the export draws the texture through the fitted map.");
   else if (texturePanel_->placement().file.empty())
     missing = tr("Choose a texture first: click one on the shelf or drop an image on the viewer.");
   if (!missing.isEmpty()) {
     QMessageBox::information(this, tr("Export"), missing);
     return nullptr;
   }
-  auto* dialog = new ExportDialog(*clip_, colors_, fitResultFolder(), texturePanel_->placement(), this);
+  auto* dialog =
+      new ExportDialog(*clip_, colors_, fitResultFolder(), texturePanel_->placement(), this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
-  connect(dialog->runner(), &JobRunner::finished, this, &MainWindow::autosave);  // after each finished job
+  connect(dialog->runner(), &JobRunner::finished, this,
+          &MainWindow::autosave);  // after each finished job
   dialog->show();
   return dialog;
 }
@@ -647,8 +709,9 @@ void MainWindow::setMaskTool(const QString& tool) {
   viewer_->setPainting(t != MaskEditor::Tool::None);
   if (t != MaskEditor::Tool::None) {
     setLayer("mask");
-    statusBar()->showMessage(tr("Painting the mask of frame %1: left button paints, middle button pans, Ctrl+Z undoes")
-                                 .arg(timeline_->frame()));
+    statusBar()->showMessage(
+        tr("Painting the mask of frame %1: left button paints, middle button pans, Ctrl+Z undoes")
+            .arg(timeline_->frame()));
   }
 }
 
@@ -662,13 +725,15 @@ QString MainWindow::fitResultFolder() const {
 }
 
 void MainWindow::updatePlacementHandles(int index, const std::string& layer) {
-  const bool on = place_->isChecked() && (layer == "retextured" || layer == "split") && clip_->has(ClipLayer::Mask, index);
+  const bool on = place_->isChecked() && (layer == "retextured" || layer == "split") &&
+                  clip_->has(ClipLayer::Mask, index);
   if (on && anchor_.frame != index) anchor_ = placementAnchor(index);
   if (!on || anchor_.radius <= 0) {
     viewer_->setPlacementHandles(false);
     return;
   }
-  viewer_->setPlacementHandles(true, anchor_.centre, anchor_.radius, texturePanel_->placement().rotationDegrees);
+  viewer_->setPlacementHandles(true, anchor_.centre, anchor_.radius,
+                               texturePanel_->placement().rotationDegrees);
 }
 
 MainWindow::PlacementAnchor MainWindow::placementAnchor(int index) const {
@@ -688,8 +753,10 @@ MainWindow::PlacementAnchor MainWindow::placementAnchor(int index) const {
   a.centre = QPointF(sx / n, sy / n);
   a.radius = 0.2 * std::min(x1 - x0 + 1, y1 - y0 + 1);
   // The map under the centre: where the drags are measured on the cloth.
-  const UvMap uv = readUvMap(std::filesystem::path(fitResultFolder().toStdString()) / "uv", *clip_, index);
-  const int cx = std::clamp(int(a.centre.x()), 0, uv.width - 1), cy = std::clamp(int(a.centre.y()), 0, uv.height - 1);
+  const UvMap uv =
+      readUvMap(std::filesystem::path(fitResultFolder().toStdString()) / "uv", *clip_, index);
+  const int cx = std::clamp(int(a.centre.x()), 0, uv.width - 1),
+            cy = std::clamp(int(a.centre.y()), 0, uv.height - 1);
   a.onCloth = uv.at(cx, cy, 3) > 0.5f && uvJacobian(uv, cx, cy, seamStep(uv), a.jacobian);
   a.u = uv.at(cx, cy, 0);
   a.v = uv.at(cx, cy, 1);
@@ -697,7 +764,8 @@ MainWindow::PlacementAnchor MainWindow::placementAnchor(int index) const {
 }
 
 void MainWindow::dragPlacement(const QString& handle, QPointF from, QPointF to) {
-  if (!clip_ || anchor_.frame != timeline_->frame() || !anchor_.onCloth) return;  // no map under the handles
+  if (!clip_ || anchor_.frame != timeline_->frame() || !anchor_.onCloth)
+    return;  // no map under the handles
   try {
     const float* J = anchor_.jacobian;
     const double k = clothCmPerPixel(*clip_), u = k * anchor_.u, v = k * anchor_.v;
@@ -707,8 +775,10 @@ void MainWindow::dragPlacement(const QString& handle, QPointF from, QPointF to) 
     if (handle == "move") {
       changed = draggedBy(p, k * (J[0] * d.x() + J[1] * d.y()), k * (J[2] * d.x() + J[3] * d.y()));
     } else if (handle == "rotate") {
-      // Clockwise on screen turns the pattern clockwise (on a mirrored map the cloth's sense flips).
-      const double turn = std::atan2(to.y() - c.y(), to.x() - c.x()) - std::atan2(from.y() - c.y(), from.x() - c.x());
+      // Clockwise on screen turns the pattern clockwise (on a mirrored map the cloth's sense
+      // flips).
+      const double turn = std::atan2(to.y() - c.y(), to.x() - c.x()) -
+                          std::atan2(from.y() - c.y(), from.x() - c.x());
       const double sign = J[0] * J[3] - J[1] * J[2] >= 0 ? 1 : -1;
       changed.rotationDegrees = std::remainder(p.rotationDegrees - sign * turn * 180 / M_PI, 360.0);
       changed = keepingPointFixed(p, changed, u, v);
@@ -736,7 +806,8 @@ int MainWindow::personHeightPixels(const Clip& clip) {
 }
 
 QString MainWindow::proxyFolder() const {
-  return QString::fromStdString((std::filesystem::path(fitResultFolder().toStdString()).parent_path() / "proxy").string());
+  return QString::fromStdString(
+      (std::filesystem::path(fitResultFolder().toStdString()).parent_path() / "proxy").string());
 }
 
 void MainWindow::buildProxy() {
@@ -766,21 +837,25 @@ void MainWindow::showFrame(int index) {
   const std::filesystem::path result = fitResultFolder().toStdString(), uvFolder = result / "uv";
   const std::string frameFile = frameFileName(clip_->frameNumber(index), ".exr");
   // While a fit runs, the current map of this frame (drawn every few seconds).
-  const bool live = layer == "uv-grid" && liveMap_ && liveFrame_ == index && fitPanel_->controller()->running();
+  const bool live =
+      layer == "uv-grid" && liveMap_ && liveFrame_ == index && fitPanel_->controller()->running();
   const bool fitted = live || std::filesystem::exists(uvFolder / frameFile);
-  if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" || layer == "retextured" ||
-       layer == "split") && !fitted) {
+  if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" ||
+       layer == "retextured" || layer == "split") &&
+      !fitted) {
     statusBar()->showMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
     layer = "none";
   }
   if ((layer == "retextured" || layer == "split") && texturePanel_->placement().file.empty()) {
-    statusBar()->showMessage(tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
+    statusBar()->showMessage(
+        tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
     layer = "none";
   }
   const std::filesystem::path proxyUv = std::filesystem::path(proxyFolder().toStdString()) / "uv";
   if (layer == "proxy-grid" && !std::filesystem::exists(proxyUv / frameFile)) {
     if (clip_->layerCount(ClipLayer::DensePose) < clip_->frameCount())
-      statusBar()->showMessage(tr("The proxy needs DensePose for every frame: import it with File ▸ Import"));
+      statusBar()->showMessage(
+          tr("The proxy needs DensePose for every frame: import it with File ▸ Import"));
     else
       buildProxy();
     layer = "none";
@@ -791,16 +866,20 @@ void MainWindow::showFrame(int index) {
       updatePlacementHandles(index, layer);
       return;
     }
-    const UvMap map = live                                          ? *liveMap_
-                      : layer == "uv-grid" || layer == "uv-colours" ? readUvMap(uvFolder, *clip_, index)
-                      : layer == "proxy-grid"                     ? readUvMap(proxyUv, *clip_, index)
-                                                                  : UvMap();
-    const Image quality = layer == "fit-quality" ? readImage(result / "quality" / frameFile) : Image();
-    const PreviewMaps maps{map.pixels.empty() ? nullptr : &map, quality.pixels.empty() ? nullptr : &quality,
+    const UvMap map = live ? *liveMap_
+                      : layer == "uv-grid" || layer == "uv-colours"
+                          ? readUvMap(uvFolder, *clip_, index)
+                      : layer == "proxy-grid" ? readUvMap(proxyUv, *clip_, index)
+                                              : UvMap();
+    const Image quality =
+        layer == "fit-quality" ? readImage(result / "quality" / frameFile) : Image();
+    const PreviewMaps maps{map.pixels.empty() ? nullptr : &map,
+                           quality.pixels.empty() ? nullptr : &quality,
                            float(gridSpacing_->value())};
     const std::string drawn = layer == "proxy-grid" ? "uv-grid" : layer == "split" ? "none" : layer;
     Image frame = previewFrame(*clip_, *colors_, index, drawn, opacity_->value() / 100.0f, maps);
-    colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
+    colors_->toDisplay(frame, clip_->settings().colorSpace, preferences_.display.toStdString(),
+                       preferences_.view.toStdString());
     QImage shown = toQImage(frame);
     if (layer == "split") {
       // Before on the left of the line, after on its right.
@@ -808,11 +887,14 @@ void MainWindow::showFrame(int index) {
       const int at = shown.width() * split_->value() / 100;
       for (int y = 0; y < shown.height(); ++y)
         for (int x = at; x < shown.width(); ++x) shown.setPixel(x, y, after.pixel(x, y));
-      for (int y = 0; y < shown.height(); ++y) shown.setPixel(std::min(at, shown.width() - 1), y, qRgb(255, 255, 255));
+      for (int y = 0; y < shown.height(); ++y)
+        shown.setPixel(std::min(at, shown.width() - 1), y, qRgb(255, 255, 255));
     }
     viewer_->setImage(shown);
     updatePlacementHandles(index, layer);
-    if (live) statusBar()->showMessage(tr("Live UV grid of the network as it trains (frame %1)").arg(index));
+    if (live)
+      statusBar()->showMessage(
+          tr("Live UV grid of the network as it trains (frame %1)").arg(index));
   } catch (const Error& e) {
     timeline_->stop();
     statusBar()->showMessage(QString::fromStdString(e.what()));
@@ -837,14 +919,16 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
       if (gpuTextureStale_) gpu_->setTexture(*previewTexture_);
       gpuTextureStale_ = false;
       if (gpuFrame_ != index) {
-        const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
+        const ClipFrame in(*clip_, *colors_, result / "uv", index, true,
+                           previewShading_->needsNormals());
         gpu_->setFrame(retextureLayers(*clip_, in, *previewShading_));
         gpuFrame_ = index;
       }
       return gpu_->render(settings.featherPixels, a);
     } catch (const Error& e) {
       gpu_.reset();
-      previewBackend_ = tr("CPU (the GPU preview failed: %1)").arg(QString::fromStdString(e.what()));
+      previewBackend_ =
+          tr("CPU (the GPU preview failed: %1)").arg(QString::fromStdString(e.what()));
       updateGpuDisplay();
       statusBar()->showMessage(previewBackend_);
     }
@@ -852,31 +936,39 @@ QImage MainWindow::retexturedPreview(int index, float opacity) {
   const ClipFrame in(*clip_, *colors_, result / "uv", index, true, previewShading_->needsNormals());
   Image out = retexturedFrame(*clip_, *colors_, in, *previewShading_, *previewTexture_, settings);
   // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
-  for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
-  colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(), preferences_.view.toStdString());
+  for (size_t p = 0; p < out.pixels.size(); ++p)
+    out.pixels[p] = a * out.pixels[p] + (1 - a) * in.stored.pixels[p];
+  colors_->toDisplay(out, clip_->settings().colorSpace, preferences_.display.toStdString(),
+                     preferences_.view.toStdString());
   return toQImage(out);
 }
 
 JobRunner* MainWindow::estimateNormals(const QString& model) {
   if (!clip_) return nullptr;
-  const std::string folder = clip_->folder().string(), assets = clip_->assetFolder().string(), file = model.toStdString();
+  const std::string folder = clip_->folder().string(), assets = clip_->assetFolder().string(),
+                    file = model.toStdString();
   const std::string device = fitPanel_->settings().device;
   auto warnings = std::make_shared<std::vector<std::string>>();
   auto* runner = new JobRunner(this);
-  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
-    statusBar()->showMessage(tr("Estimating normals: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
-  });
+  connect(runner, &JobRunner::progressed, this,
+          [this](double f, const QString& m, const QString& eta) {
+            statusBar()->showMessage(
+                tr("Estimating normals: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+          });
   connect(runner, &JobRunner::finished, this, [this, runner, warnings] {
     setLayer("normals");
     reopenClip();
     // The convention check's findings stay in the Clip panel, under its report, naming the frames.
     if (!warnings->empty()) {
-      QString findings = tr("\nThe estimated normals look suspicious (set the output convention in the model's JSON, docs/ingest.md):");
+      QString findings =
+          tr("\nThe estimated normals look suspicious (set the output convention in the model's "
+             "JSON, docs/ingest.md):");
       for (const std::string& w : *warnings) findings += "\n  " + QString::fromStdString(w);
       report_->appendPlainText(findings);
     }
-    statusBar()->showMessage(warnings->empty() ? tr("Normals estimated for every frame")
-                                               : tr("Normals estimated; they look suspicious: see the Clip panel"));
+    statusBar()->showMessage(
+        warnings->empty() ? tr("Normals estimated for every frame")
+                          : tr("Normals estimated; they look suspicious: see the Clip panel"));
     autosave();  // after each finished job
     runner->deleteLater();
   });
@@ -895,26 +987,32 @@ JobRunner* MainWindow::propagateMasks(bool confirmed) {
   std::vector<int> keys = maskEditor_->editedFrames();
   if (keys.empty() && clip_->has(ClipLayer::Mask, timeline_->frame())) keys = {timeline_->frame()};
   if (keys.empty()) {
-    QMessageBox::information(this, tr("Propagate"), tr("Paint or box the garment's mask on a frame first: its mask is carried to the others."));
+    QMessageBox::information(
+        this, tr("Propagate"),
+        tr("Paint or box the garment's mask on a frame first: its mask is carried to the others."));
     return nullptr;
   }
   std::sort(keys.begin(), keys.end());
   QStringList names;
   for (int k : keys) names << QString::number(k);
   if (!confirmed &&
-      QMessageBox::question(this, tr("Propagate the masks?"),
-                            tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, each refined "
-                               "by GrabCut? Their masks are replaced; the keyframes stay exactly as they are.")
-                                .arg(names.join(", "))
-                                .arg(clip_->frameCount() - int(keys.size()))) != QMessageBox::Yes)
+      QMessageBox::question(
+          this, tr("Propagate the masks?"),
+          tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, each "
+             "refined "
+             "by GrabCut? Their masks are replaced; the keyframes stay exactly as they are.")
+              .arg(names.join(", "))
+              .arg(clip_->frameCount() - int(keys.size()))) != QMessageBox::Yes)
     return nullptr;
   MaskSettings settings;
   settings.propagateFrom = keys;
   const std::string folder = clip_->folder().string(), assets = clip_->assetFolder().string();
   auto* runner = new JobRunner(this);
-  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
-    statusBar()->showMessage(tr("Propagating: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
-  });
+  connect(runner, &JobRunner::progressed, this,
+          [this](double f, const QString& m, const QString& eta) {
+            statusBar()->showMessage(
+                tr("Propagating: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+          });
   auto done = [this, runner](const QString& message) {
     discardProxy();
     reopenClip();
@@ -925,7 +1023,8 @@ JobRunner* MainWindow::propagateMasks(bool confirmed) {
     done(tr("Propagated the masks to every frame"));
     autosave();  // after each finished job
   });
-  connect(runner, &JobRunner::cancelled, this, [done] { done(QObject::tr("Propagation stopped")); });
+  connect(runner, &JobRunner::cancelled, this,
+          [done] { done(QObject::tr("Propagation stopped")); });
   connect(runner, &JobRunner::failed, this, [this, done](const QString& m) {
     done(tr("Propagation failed"));
     QMessageBox::warning(this, tr("Cannot propagate the masks"), m);
@@ -957,7 +1056,8 @@ void MainWindow::updateRecentMenu() {
 void MainWindow::openDropped(const QString& path) {
   QFileInfo info(path);
   // An image from outside a clip's frames/ is a texture for the open clip.
-  if (clip_ && info.isFile() && info.dir().dirName() != "frames" && isImageFile(path.toStdString())) {
+  if (clip_ && info.isFile() && info.dir().dirName() != "frames" &&
+      isImageFile(path.toStdString())) {
     texturePanel_->applyTexture(info.absoluteFilePath());
     statusBar()->showMessage(tr("Texture: %1").arg(info.fileName()));
     return;
@@ -965,7 +1065,8 @@ void MainWindow::openDropped(const QString& path) {
   // A file dropped from inside a clip (clip.json, a frame) opens the clip it belongs to.
   QString folder = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
   if (!info.isDir() && info.dir().dirName() == "frames") folder = QFileInfo(folder).absolutePath();
-  const bool inClip = QFileInfo::exists(folder + "/clip.json") || QFileInfo::exists(folder + "/frames");
+  const bool inClip =
+      QFileInfo::exists(folder + "/clip.json") || QFileInfo::exists(folder + "/frames");
   if (!inClip && (info.isFile() || info.isDir())) {
     openFootage(info.absoluteFilePath());
     return;
@@ -973,12 +1074,15 @@ void MainWindow::openDropped(const QString& path) {
   openClipOrExplain(folder);
 }
 
-JobRunner* MainWindow::footageImport() const { return importRunner_.data(); }
+JobRunner* MainWindow::footageImport() const {
+  return importRunner_.data();
+}
 
 void MainWindow::openFootage(const QString& path) {
   // The clip made for it sits beside it, NAME.clip, and opens as it is when dropped again.
   const QFileInfo info(path);
-  const QString clipFolder = info.absolutePath() + "/" + (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
+  const QString clipFolder = info.absolutePath() + "/" +
+                             (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
   if (QFileInfo::exists(clipFolder + "/clip.json")) {
     openClipOrExplain(clipFolder);
     return;
@@ -987,20 +1091,24 @@ void MainWindow::openFootage(const QString& path) {
     try {
       writeVideoClip(path.toStdString(), clipFolder.toStdString());
     } catch (const Error& e) {
-      QMessageBox::warning(this, tr("Cannot open the file"),
-                           tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
-                               .arg(QString::fromStdString(e.what())));
+      QMessageBox::warning(
+          this, tr("Cannot open the file"),
+          tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
+              .arg(QString::fromStdString(e.what())));
       return;
     }
     openClipOrExplain(clipFolder);
-    if (clip_) statusBar()->showMessage(tr("Made the clip %1 for %2: frames are read from the video").arg(clipFolder, info.fileName()));
+    if (clip_)
+      statusBar()->showMessage(tr("Made the clip %1 for %2: frames are read from the video")
+                                   .arg(clipFolder, info.fileName()));
     return;
   }
   // A folder of images: its frames are copied into a new clip, in the background.
   auto* runner = new JobRunner(this);
-  connect(runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
-    statusBar()->showMessage(tr("Importing: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
-  });
+  connect(
+      runner, &JobRunner::progressed, this, [this](double f, const QString& m, const QString& eta) {
+        statusBar()->showMessage(tr("Importing: %1% — %2 (%3 left)").arg(int(f * 100)).arg(m, eta));
+      });
   connect(runner, &JobRunner::finished, this, [this, runner, clipFolder] {
     openClipOrExplain(clipFolder);
     runner->deleteLater();
@@ -1012,7 +1120,9 @@ void MainWindow::openFootage(const QString& path) {
     runner->deleteLater();
   });
   const std::string source = path.toStdString(), out = clipFolder.toStdString();
-  runner->start([source, out](const ProgressSink& progress) { runImport(source, out, ImportSettings{}, progress); });
+  runner->start([source, out](const ProgressSink& progress) {
+    runImport(source, out, ImportSettings{}, progress);
+  });
   importRunner_ = runner;
 }
 

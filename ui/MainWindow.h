@@ -5,8 +5,8 @@
 #include <memory>
 #include <optional>
 
-#include "clip/Clip.h"
 #include "Preferences.h"
+#include "clip/Clip.h"
 #include "project/Project.h"
 
 class QComboBox;
@@ -20,7 +20,7 @@ namespace weft {
 class ColorConfig;
 class FabricTexture;
 class ShadingEstimator;
-}
+}  // namespace weft
 
 namespace weft::ui {
 
@@ -149,9 +149,9 @@ class MainWindow : public QMainWindow {
   struct PlacementAnchor {
     int frame = -1;
     QPointF centre;
-    double radius = 0;       // 0: no garment on the frame
-    bool onCloth = false;    // the map is valid, with neighbours, under the centre
-    double u = 0, v = 0;     // the map there, in its pixels of arc length
+    double radius = 0;     // 0: no garment on the frame
+    bool onCloth = false;  // the map is valid, with neighbours, under the centre
+    double u = 0, v = 0;   // the map there, in its pixels of arc length
     float jacobian[4] = {1, 0, 0, 1};
   };
   PlacementAnchor placementAnchor(int index) const;
@@ -166,7 +166,7 @@ class MainWindow : public QMainWindow {
   class QLabel* backendLabel_ = nullptr;
   std::shared_ptr<const UvMap> liveMap_;  // the training network's map of liveFrame_
   int liveFrame_ = -1;
-  int gpuFrame_ = -1;             // the frame whose layers the GPU preview holds
+  int gpuFrame_ = -1;  // the frame whose layers the GPU preview holds
   bool gpuTextureStale_ = true;
   QMenu* recentMenu_ = nullptr;
   QString projectPath_;

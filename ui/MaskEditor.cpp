@@ -14,7 +14,10 @@ namespace weft::ui {
 class MaskStroke : public QUndoCommand {
  public:
   MaskStroke(MaskEditor* editor, const QString& what, int frame, Image before, Image after)
-      : QUndoCommand(what), editor_(editor), frame_(frame), before_(std::move(before)),
+      : QUndoCommand(what),
+        editor_(editor),
+        frame_(frame),
+        before_(std::move(before)),
         after_(std::move(after)) {}
   void undo() override { editor_->store(frame_, before_); }
   void redo() override { editor_->store(frame_, after_); }
@@ -68,7 +71,8 @@ void MaskEditor::continueStroke(QPointF p) {
     return;
   }
   // Dabs a quarter of the brush apart, so that fast strokes stay continuous.
-  const double spacing = std::max(1.0, size_ / 4), length = std::hypot(p.x() - last_.x(), p.y() - last_.y());
+  const double spacing = std::max(1.0, size_ / 4),
+               length = std::hypot(p.x() - last_.x(), p.y() - last_.y());
   const int steps = std::max(1, static_cast<int>(length / spacing));
   for (int k = 1; k <= steps; ++k) dab(last_ + (p - last_) * (double(k) / steps));
   last_ = p;
@@ -94,33 +98,41 @@ bool MaskEditor::refineWithGrabCut() {
   int x0 = mask_.width, y0 = mask_.height, x1 = -1, y1 = -1;
   for (int y = 0; y < mask_.height; ++y)
     for (int x = 0; x < mask_.width; ++x)
-      if (mask_.at(x, y) >= 0.5f) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+      if (mask_.at(x, y) >= 0.5f)
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
   if (x1 < 0) return false;
   const int margin = 16;
   x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
   x1 = std::min(mask_.width - 1, x1 + margin), y1 = std::min(mask_.height - 1, y1 + margin);
   before_ = mask_;
-  push(tr("Refine the mask with GrabCut"), grabCutMask(clip_->frame(frame_), {x0, y0, x1 - x0 + 1, y1 - y0 + 1}, &before_));
+  push(tr("Refine the mask with GrabCut"),
+       grabCutMask(clip_->frame(frame_), {x0, y0, x1 - x0 + 1, y1 - y0 + 1}, &before_));
   return true;
 }
 
-std::vector<int> MaskEditor::editedFrames() const { return edited_; }
+std::vector<int> MaskEditor::editedFrames() const {
+  return edited_;
+}
 
 void MaskEditor::push(const QString& what, Image after) {
   if (std::find(edited_.begin(), edited_.end(), frame_) == edited_.end()) edited_.push_back(frame_);
   after.storedType = PixelType::UInt8;
-  undo_->push(new MaskStroke(this, what, frame_, before_, std::move(after)));  // push runs redo(): the file is written
+  undo_->push(new MaskStroke(this, what, frame_, before_,
+                             std::move(after)));  // push runs redo(): the file is written
 }
 
 void MaskEditor::dab(QPointF centre) {
   const double radius = size_ / 2, core = radius * std::clamp(hardness_, 0.0, 1.0);
-  const int x0 = std::max(0, int(std::floor(centre.x() - radius))), x1 = std::min(mask_.width - 1, int(std::ceil(centre.x() + radius)));
-  const int y0 = std::max(0, int(std::floor(centre.y() - radius))), y1 = std::min(mask_.height - 1, int(std::ceil(centre.y() + radius)));
+  const int x0 = std::max(0, int(std::floor(centre.x() - radius))),
+            x1 = std::min(mask_.width - 1, int(std::ceil(centre.x() + radius)));
+  const int y0 = std::max(0, int(std::floor(centre.y() - radius))),
+            y1 = std::min(mask_.height - 1, int(std::ceil(centre.y() + radius)));
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const double d = std::hypot(x + 0.5 - centre.x(), y + 0.5 - centre.y());
       if (d > radius) continue;
-      const float w = static_cast<float>(d <= core ? 1.0 : (radius - d) / std::max(1e-6, radius - core));
+      const float w =
+          static_cast<float>(d <= core ? 1.0 : (radius - d) / std::max(1e-6, radius - core));
       float& m = mask_.at(x, y);
       m = tool_ == Tool::Brush ? std::max(m, w) : std::min(m, 1 - w);
     }
@@ -130,7 +142,8 @@ void MaskEditor::store(int frame, const Image& mask) {
   if (!clip_) return;
   std::filesystem::path path = clip_->layerPath(ClipLayer::Mask, frame);
   if (path.empty()) {
-    path = clip_->layerDirectory(ClipLayer::Mask) / frameFileName(clip_->frameNumber(frame), ".png");
+    path =
+        clip_->layerDirectory(ClipLayer::Mask) / frameFileName(clip_->frameNumber(frame), ".png");
     std::filesystem::create_directories(path.parent_path());
   }
   writeImage(path, mask, PixelType::UInt8);

@@ -34,13 +34,15 @@ void Preferences::save() const {
   s.setValue("autosaveMinutes", autosaveMinutes);
 }
 
-PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent) : QDialog(parent) {
+PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent)
+    : QDialog(parent) {
   setWindowTitle(tr("Preferences"));
   setMinimumWidth(520);
   auto* form = new QFormLayout(this);
   config_ = new QLineEdit(current.ocioConfig, this);
   config_->setPlaceholderText(tr("$OCIO, else Weft's built-in config"));
-  config_->setToolTip(tr("The OpenColorIO config (config.ocio) the viewer and renders convert colours with"));
+  config_->setToolTip(
+      tr("The OpenColorIO config (config.ocio) the viewer and renders convert colours with"));
   auto* browse = new QPushButton(tr("Browse…"), this);
   auto* configRow = new QHBoxLayout;
   configRow->addWidget(config_, 1);
@@ -57,7 +59,8 @@ PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent
   autosave_->setSuffix(tr(" min"));
   autosave_->setSpecialValueText(tr("Off"));
   autosave_->setValue(current.autosaveMinutes);
-  autosave_->setToolTip(tr("How often the open project is autosaved (it is also saved after each fit)"));
+  autosave_->setToolTip(
+      tr("How often the open project is autosaved (it is also saved after each fit)"));
   form->addRow(tr("Autosave every:"), autosave_);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
@@ -67,13 +70,15 @@ PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent
   connect(buttons, &QDialogButtonBox::accepted, this, &PreferencesDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString file = QFileDialog::getOpenFileName(this, tr("Choose an OCIO config"), config_->text(), tr("OCIO configs (*.ocio)"));
+    const QString file = QFileDialog::getOpenFileName(this, tr("Choose an OCIO config"),
+                                                      config_->text(), tr("OCIO configs (*.ocio)"));
     if (!file.isEmpty()) {
       config_->setText(file);
       reloadConfig({}, {});
     }
   });
-  connect(config_, &QLineEdit::editingFinished, this, [this] { reloadConfig(display_->currentData().toString(), {}); });
+  connect(config_, &QLineEdit::editingFinished, this,
+          [this] { reloadConfig(display_->currentData().toString(), {}); });
   connect(display_, &QComboBox::currentIndexChanged, this, [this] {
     try {
       const auto colors = ColorConfig::load(config_->text().toStdString());
@@ -93,7 +98,8 @@ bool PreferencesDialog::reloadConfig(const QString& display, const QString& view
     const QSignalBlocker block(display_);
     display_->clear();
     display_->addItem(tr("Default"), QString());
-    for (const std::string& d : colors->displays()) display_->addItem(QString::fromStdString(d), QString::fromStdString(d));
+    for (const std::string& d : colors->displays())
+      display_->addItem(QString::fromStdString(d), QString::fromStdString(d));
     display_->setCurrentIndex(std::max(0, display_->findData(display)));
     view_->clear();
     view_->addItem(tr("Default"), QString());
@@ -119,7 +125,8 @@ Preferences PreferencesDialog::preferences() const {
 
 void PreferencesDialog::accept() {
   // Only a config that loads is kept; the message says why another is refused.
-  if (reloadConfig(display_->currentData().toString(), view_->currentData().toString())) QDialog::accept();
+  if (reloadConfig(display_->currentData().toString(), view_->currentData().toString()))
+    QDialog::accept();
 }
 
 }  // namespace weft::ui

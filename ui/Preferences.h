@@ -12,15 +12,16 @@ namespace weft::ui {
 
 //! The user's preferences, kept in QSettings (recent files are kept there too, by MainWindow).
 struct Preferences {
-  QString ocioConfig;   //!< an OCIO config file ("": $OCIO, else Weft's built-in config)
-  QString display;      //!< the viewer's OCIO display ("": the config's default)
-  QString view;         //!< the display's view ("": its default)
+  QString ocioConfig;       //!< an OCIO config file ("": $OCIO, else Weft's built-in config)
+  QString display;          //!< the viewer's OCIO display ("": the config's default)
+  QString view;             //!< the display's view ("": its default)
   int autosaveMinutes = 2;  //!< 0 turns autosave off
 
   static Preferences load();
   void save() const;
   bool operator==(const Preferences& o) const {
-    return ocioConfig == o.ocioConfig && display == o.display && view == o.view && autosaveMinutes == o.autosaveMinutes;
+    return ocioConfig == o.ocioConfig && display == o.display && view == o.view &&
+           autosaveMinutes == o.autosaveMinutes;
   }
 };
 
@@ -37,7 +38,8 @@ class PreferencesDialog : public QDialog {
   QComboBox* view() const { return view_; }
 
  private:
-  //! Refills the display and view lists from the config field; false (with a message) when it cannot be read.
+  //! Refills the display and view lists from the config field; false (with a message) when it
+  //! cannot be read.
   bool reloadConfig(const QString& display, const QString& view);
   void accept() override;
 

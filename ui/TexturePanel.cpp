@@ -8,8 +8,8 @@
 #include <QImageReader>
 #include <QListWidget>
 #include <QMimeData>
-#include <QUrl>
 #include <QSignalBlocker>
+#include <QUrl>
 #include <QVBoxLayout>
 
 namespace weft::ui {
@@ -25,15 +25,16 @@ class ShelfList : public QListWidget {
   QMimeData* mimeData(const QList<QListWidgetItem*>& items) const override {
     auto* data = new QMimeData;
     QList<QUrl> urls;
-    for (const QListWidgetItem* item : items) urls << QUrl::fromLocalFile(item->data(Qt::UserRole).toString());
+    for (const QListWidgetItem* item : items)
+      urls << QUrl::fromLocalFile(item->data(Qt::UserRole).toString());
     data->setUrls(urls);
     return data;
   }
   QStringList mimeTypes() const override { return {"text/uri-list"}; }
 };
 
-QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step, const QString& suffix,
-                     const QString& tip) {
+QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step,
+                     const QString& suffix, const QString& tip) {
   auto* s = new QDoubleSpinBox(parent);
   s->setRange(low, high);
   s->setValue(value);
@@ -54,12 +55,17 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   shelf_->setIconSize(QSize(64, 64));
   shelf_->setResizeMode(QListView::Adjust);
   shelf_->setMinimumHeight(90);
-  shelf_->setToolTip(tr("Click a texture, or drag it (or any image file) onto the garment, to apply it"));
-  scale_ = spin(this, 0.5, 1000, defaults.cmPerRepeat, 1, tr(" cm"), tr("Cloth per repeat of the texture"));
-  rotation_ = spin(this, -360, 360, defaults.rotationDegrees, 5, tr("°"), tr("Turn the pattern counter-clockwise"));
+  shelf_->setToolTip(
+      tr("Click a texture, or drag it (or any image file) onto the garment, to apply it"));
+  scale_ = spin(this, 0.5, 1000, defaults.cmPerRepeat, 1, tr(" cm"),
+                tr("Cloth per repeat of the texture"));
+  rotation_ = spin(this, -360, 360, defaults.rotationDegrees, 5, tr("°"),
+                   tr("Turn the pattern counter-clockwise"));
   rotation_->setObjectName("rotation");
-  offsetU_ = spin(this, -100, 100, defaults.offsetU, 0.05, "", tr("Shift the pattern across, in repeats"));
-  offsetV_ = spin(this, -100, 100, defaults.offsetV, 0.05, "", tr("Shift the pattern along, in repeats"));
+  offsetU_ =
+      spin(this, -100, 100, defaults.offsetU, 0.05, "", tr("Shift the pattern across, in repeats"));
+  offsetV_ =
+      spin(this, -100, 100, defaults.offsetV, 0.05, "", tr("Shift the pattern along, in repeats"));
   // Fine enough for the on-canvas handles' small moves.
   rotation_->setDecimals(2);
   offsetU_->setDecimals(4);
@@ -74,8 +80,10 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   scaleMode_->addItem(tr("Automatic (a 165 cm person fills the frame)"), "auto");
   scaleMode_->addItem(tr("Person height"), "person");
   scaleMode_->addItem(tr("cm per pixel"), "cm-per-pixel");
-  scaleMode_->setToolTip(tr("How big the clip's pixels are on the cloth: texture sizes in cm depend on it"));
-  scaleValue_ = spin(this, 0.001, 1000, 170, 1, "", tr("The person's height in cm, or cm per pixel of the frame"));
+  scaleMode_->setToolTip(
+      tr("How big the clip's pixels are on the cloth: texture sizes in cm depend on it"));
+  scaleValue_ = spin(this, 0.001, 1000, 170, 1, "",
+                     tr("The person's height in cm, or cm per pixel of the frame"));
   scaleValue_->setDecimals(3);
   auto* form = new QFormLayout();
   form->addRow(tr("Clip scale:"), scaleMode_);
@@ -89,7 +97,8 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(shelf_, 1);
   layout->addLayout(form);
 
-  connect(shelf_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) { applyTexture(item->data(Qt::UserRole).toString()); });
+  connect(shelf_, &QListWidget::itemClicked, this,
+          [this](QListWidgetItem* item) { applyTexture(item->data(Qt::UserRole).toString()); });
   for (QDoubleSpinBox* s : {scale_, rotation_, offsetU_, offsetV_})
     connect(s, &QDoubleSpinBox::valueChanged, this, [this] {
       if (!file_.isEmpty()) emit placementChanged();
@@ -139,11 +148,13 @@ void TexturePanel::showClipScale() {
 
 void TexturePanel::setShelf(const QString& folder) {
   shelf_->clear();
-  const QFileInfoList files = QDir(folder).entryInfoList({"*.png", "*.jpg", "*.jpeg", "*.tif", "*.tiff", "*.exr"}, QDir::Files, QDir::Name);
+  const QFileInfoList files = QDir(folder).entryInfoList(
+      {"*.png", "*.jpg", "*.jpeg", "*.tif", "*.tiff", "*.exr"}, QDir::Files, QDir::Name);
   for (const QFileInfo& file : files) {
     QImageReader reader(file.absoluteFilePath());
     reader.setScaledSize(QSize(64, 64));
-    auto* item = new QListWidgetItem(QIcon(QPixmap::fromImage(reader.read())), file.baseName(), shelf_);
+    auto* item =
+        new QListWidgetItem(QIcon(QPixmap::fromImage(reader.read())), file.baseName(), shelf_);
     item->setData(Qt::UserRole, file.absoluteFilePath());
     item->setToolTip(file.absoluteFilePath());
   }
@@ -155,8 +166,9 @@ void TexturePanel::applyTexture(const QString& file) {
 }
 
 void TexturePanel::setPlacement(const TexturePlacement& p) {
-  const QSignalBlocker blocks[] = {QSignalBlocker(scale_), QSignalBlocker(rotation_), QSignalBlocker(offsetU_),
-                                   QSignalBlocker(offsetV_), QSignalBlocker(wrap_)};
+  const QSignalBlocker blocks[] = {QSignalBlocker(scale_), QSignalBlocker(rotation_),
+                                   QSignalBlocker(offsetU_), QSignalBlocker(offsetV_),
+                                   QSignalBlocker(wrap_)};
   scale_->setValue(p.cmPerRepeat);
   rotation_->setValue(p.rotationDegrees);
   offsetU_->setValue(p.offsetU);

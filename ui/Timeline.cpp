@@ -45,9 +45,15 @@ void Timeline::setClip(int frameCount, int firstNumber, double fps) {
   updateLabel();
 }
 
-int Timeline::frame() const { return slider_->value(); }
-bool Timeline::isPlaying() const { return timer_->isActive(); }
-void Timeline::setFrame(int index) { slider_->setValue(index); }
+int Timeline::frame() const {
+  return slider_->value();
+}
+bool Timeline::isPlaying() const {
+  return timer_->isActive();
+}
+void Timeline::setFrame(int index) {
+  slider_->setValue(index);
+}
 
 void Timeline::togglePlay() {
   if (timer_->isActive()) {

@@ -10,7 +10,9 @@ namespace weft::cli {
 
 namespace {
 std::atomic<bool> gInterrupted{false};
-void onInterrupt(int) { gInterrupted = true; }
+void onInterrupt(int) {
+  gInterrupted = true;
+}
 }  // namespace
 
 ProgressLine::ProgressLine() : terminal_(::isatty(STDERR_FILENO) != 0) {
@@ -25,7 +27,9 @@ ProgressLine::~ProgressLine() {
   if (terminal_) std::fputc('\n', stderr);
 }
 
-bool ProgressLine::interrupted() { return gInterrupted; }
+bool ProgressLine::interrupted() {
+  return gInterrupted;
+}
 
 ProgressSink ProgressLine::sink() {
   return [this](double fraction, const std::string& message) {
@@ -33,7 +37,9 @@ ProgressSink ProgressLine::sink() {
     const bool finished = fraction >= 1.0;
     if (finished || now - lastPrint_ >= (terminal_ ? 0.2 : 10.0)) {
       lastPrint_ = now;
-      std::fprintf(stderr, terminal_ ? "\r\033[K%5.1f%%  %s  elapsed %s  eta %s" : "%5.1f%%  %s  elapsed %s  eta %s\n",
+      std::fprintf(stderr,
+                   terminal_ ? "\r\033[K%5.1f%%  %s  elapsed %s  eta %s"
+                             : "%5.1f%%  %s  elapsed %s  eta %s\n",
                    100.0 * fraction, message.c_str(), EtaClock::format(now).c_str(),
                    EtaClock::format(finished ? 0.0 : clock_.remaining(fraction)).c_str());
       std::fflush(stderr);

@@ -1,12 +1,12 @@
 // weft-cli: the headless face of Weft, for batch work and render farms. Links weft_core only.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <optional>
-#include <nlohmann/json.hpp>
-#include <algorithm>
-#include <array>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -16,22 +16,22 @@
 #include "clip/ClipReport.h"
 #include "clip/PreviewJob.h"
 #include "color/ColorConfig.h"
-#include "common/Device.h"
-#include "common/AtomicFile.h"
-#include "common/Error.h"
 #include "common/Allocator.h"
+#include "common/AtomicFile.h"
+#include "common/Device.h"
+#include "common/Error.h"
 #include "common/Threads.h"
 #include "eval/Evaluator.h"
-#include "prepare/DensePoseProxy.h"
-#include "synth/ContactSheet.h"
-#include "retexture/ExportJob.h"
 #include "ingest/Import.h"
-#include "project/Project.h"
 #include "ingest/MaskJob.h"
 #include "ingest/NormalModel.h"
+#include "prepare/DensePoseProxy.h"
+#include "project/Project.h"
+#include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
-#include "uvfit/FitJob.h"
+#include "synth/ContactSheet.h"
 #include "synth/SynthJob.h"
+#include "uvfit/FitJob.h"
 
 using namespace weft;
 
@@ -195,10 +195,12 @@ MaskCleanup maskCleanup(const cli::Arguments& args) {
 }
 
 int runImportCommand(const cli::Arguments& args) {
-  args.requireKnown({"out", "as", "start", "end", "step", "max-size", "crop", "fps", "color-space", "labels",
-                     "label-set", "screen", "threshold", "fill-holes", "largest", "grow", "shrink", "feather",
-                     "range", "flip-x", "flip-y", "flip-z"});
-  if (args.positional().size() < 3) throw Error("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
+  args.requireKnown({"out",       "as",         "start",       "end",    "step",      "max-size",
+                     "crop",      "fps",        "color-space", "labels", "label-set", "screen",
+                     "threshold", "fill-holes", "largest",     "grow",   "shrink",    "feather",
+                     "range",     "flip-x",     "flip-y",      "flip-z"});
+  if (args.positional().size() < 3)
+    throw Error("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
   const auto out = args.value("out");
   if (!out) throw Error("import needs --out CLIP");
   ImportSettings s;
@@ -224,14 +226,15 @@ int runImportCommand(const cli::Arguments& args) {
     cli::ProgressLine line;
     report = runImport(args.positional()[2], *out, s, line.sink());
   }
-  std::printf("%d frames of %dx%d into %s/%s\n", report.frames, report.width, report.height, out->c_str(), s.layer.c_str());
+  std::printf("%d frames of %dx%d into %s/%s\n", report.frames, report.width, report.height,
+              out->c_str(), s.layer.c_str());
   for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
 }
 
 int runMaskCommand(const cli::Arguments& args) {
-  args.requireKnown({"parts", "exclude-parts", "screen", "grabcut", "intersect", "fill-holes", "largest", "grow", "shrink", "feather",
-                     "frames", "propagate"});
+  args.requireKnown({"parts", "exclude-parts", "screen", "grabcut", "intersect", "fill-holes",
+                     "largest", "grow", "shrink", "feather", "frames", "propagate"});
   const Clip clip = Clip::open(requireClip(args, "mask"));
   MaskSettings s;
   if (const auto parts = args.value("parts")) s.parts = splitList(*parts);
@@ -262,7 +265,10 @@ int runNormalsCommand(const cli::Arguments& args) {
     return 0;
   }
   const auto model = args.value("model");
-  if (!model) throw Error("normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it) or --flat");
+  if (!model)
+    throw Error(
+        "normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it) "
+        "or --flat");
   std::vector<std::string> warnings;
   {
     cli::ProgressLine line;
@@ -273,8 +279,8 @@ int runNormalsCommand(const cli::Arguments& args) {
 }
 
 int runRender(const cli::Arguments& args) {
-  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
-                     "feather", "frames", "start", "codec", "no-audio"});
+  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset",
+                     "wrap", "shading", "feather", "frames", "start", "codec", "no-audio"});
   if (args.positional().size() < 3) throw Error("render needs a CLIP folder or a PROJECT.weft");
   const std::filesystem::path target = args.positional()[2];
   const auto colors = ColorConfig::load(args.value("ocio", ""));
@@ -290,7 +296,9 @@ int runRender(const cli::Arguments& args) {
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
   const auto result = args.value("uv");
-  const std::filesystem::path resultPath = result ? std::filesystem::path(*result) : project ? resultFolder(*project) : "";
+  const std::filesystem::path resultPath = result    ? std::filesystem::path(*result)
+                                           : project ? resultFolder(*project)
+                                                     : "";
   if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
   texturePlacement(args, settings.texture);
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
@@ -319,8 +327,8 @@ void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
 }
 
 int runExport(const cli::Arguments& args) {
-  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset", "wrap", "shading",
-                     "passes", "frames", "start", "grid-video"});
+  args.requireKnown({"ocio", "out", "uv", "texture", "texture-space", "scale", "rotate", "offset",
+                     "wrap", "shading", "passes", "frames", "start", "grid-video"});
   const Clip clip = Clip::open(requireClip(args, "export"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   const auto out = args.value("out");
@@ -331,10 +339,11 @@ int runExport(const cli::Arguments& args) {
   texturePlacement(args, settings.texture);
   settings.shading = args.value("shading", settings.shading);
   if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
-  const bool needsTexture = std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
-                                std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
-                                std::count(settings.passes.begin(), settings.passes.end(), "matte") >
-                            0;
+  const bool needsTexture =
+      std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
+          std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
+          std::count(settings.passes.begin(), settings.passes.end(), "matte") >
+      0;
   if (needsTexture && settings.texture.file.empty())
     throw Error("the stmap, albedo and matte passes need --texture IMAGE");
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
@@ -354,7 +363,8 @@ int runPreview(const cli::Arguments& args) {
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("preview needs --out (a video or a #### pattern)");
   settings.layer = args.value("layer", settings.layer);
-  if (const auto result = args.value("uv")) settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
+  if (const auto result = args.value("uv"))
+    settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
   settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));
   settings.gridSpacing = static_cast<float>(args.number("grid", settings.gridSpacing));
   settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
@@ -385,10 +395,11 @@ int runSynthCommand(const cli::Arguments& args) {
   }
   std::printf("%s: %d frames of %s at %dx%d, %.4f cm per pixel\n", out.c_str(), settings.frames,
               settings.preset.c_str(), settings.size, settings.size, report.cmPerPixel);
-  std::printf("  mean strain |sigma - 1|   %.4f\n  tilted > 25 degrees       %.1f%%\n"
-              "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
-              report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
-              100 * report.occludedFraction);
+  std::printf(
+      "  mean strain |sigma - 1|   %.4f\n  tilted > 25 degrees       %.1f%%\n"
+      "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
+      report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
+      100 * report.occludedFraction);
   if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
   return 0;
 }
@@ -404,10 +415,11 @@ int runBaseline(const cli::Arguments& args) {
   } else if (method == "proxy") {
     ProxyReport report;
     maps = densePoseProxy(clip, &report);
-    std::printf("proxy: %zu DensePose parts, %.1f%% of the garment covered (rest inpainted), "
-                "scale %.3f, %.2f%% of pixels with flipped det J\n",
-                report.parts.size(), 100 * report.coveredFraction, report.scale,
-                100 * report.flippedFraction);
+    std::printf(
+        "proxy: %zu DensePose parts, %.1f%% of the garment covered (rest inpainted), "
+        "scale %.3f, %.2f%% of pixels with flipped det J\n",
+        report.parts.size(), 100 * report.coveredFraction, report.scale,
+        100 * report.flippedFraction);
   } else {
     throw Error("baseline method '" + method + "' is unknown (use identity or proxy)");
   }
@@ -433,7 +445,8 @@ int runFitCommand(const cli::Arguments& args) {
     const nlohmann::json known = FitSettings{};
     for (const auto& [key, value] : json.items())
       if (!known.contains(key))
-        throw Error(*file + ": unknown fit setting '" + key + "' (a result's settings.json lists them all)");
+        throw Error(*file + ": unknown fit setting '" + key +
+                    "' (a result's settings.json lists them all)");
   }
   settings.iterations = static_cast<int>(args.number("iters", settings.iterations));
   settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
@@ -442,7 +455,10 @@ int runFitCommand(const cli::Arguments& args) {
   try {
     runFit(clip, settings, out, args.flag("resume"), line.sink());
   } catch (const Cancelled&) {
-    std::fprintf(stderr, "\nweft-cli: stopped; the checkpoint is in %s/checkpoint.pt (continue with --resume)\n", out.c_str());
+    std::fprintf(
+        stderr,
+        "\nweft-cli: stopped; the checkpoint is in %s/checkpoint.pt (continue with --resume)\n",
+        out.c_str());
     return 130;
   }
   return 0;
@@ -454,14 +470,19 @@ int runEval(const cli::Arguments& args) {
   const std::filesystem::path result = args.positional()[2];
   const auto gt = args.value("gt");
   const auto inputs = args.value("clip");
-  if (!gt && !inputs) throw Error("eval needs --gt CLIP (a synthetic clip with gt/) or --clip CLIP (any clip: geometric and temporal scores only)");
+  if (!gt && !inputs)
+    throw Error(
+        "eval needs --gt CLIP (a synthetic clip with gt/) or --clip CLIP (any clip: geometric and "
+        "temporal scores only)");
   const Clip clip = Clip::open(gt ? *gt : *inputs);
   const std::vector<UvMap> maps = readUvMaps(result / "uv", clip);
-  const std::string name = args.value("name", std::filesystem::absolute(result).filename().string());
+  const std::string name =
+      args.value("name", std::filesystem::absolute(result).filename().string());
   EvalReport report;
   {
     cli::ProgressLine line;
-    report = gt ? evaluate(maps, clip, name, line.sink()) : evaluateAgainstInputs(maps, clip, name, line.sink());
+    report = gt ? evaluate(maps, clip, name, line.sink())
+                : evaluateAgainstInputs(maps, clip, name, line.sink());
   }
   const std::string clipName = std::filesystem::absolute(clip.folder()).filename().string();
   std::cout << markdownHeader() << markdownRow(report, clipName);
@@ -470,8 +491,10 @@ int runEval(const cli::Arguments& args) {
     for (double a : report.ap) std::printf(" %.3f", a);
     std::cout << "\n";
   }
-  if (const auto json = args.value("json")) writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
-  if (const auto md = args.value("markdown")) writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
+  if (const auto json = args.value("json"))
+    writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
+  if (const auto md = args.value("markdown"))
+    writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
   if (const auto plot = args.value("plot")) {
     if (!gt) throw Error("--plot needs --gt (the AP curve needs ground truth)");
     writeApPlot(*plot, {report}, "AP: " + clipName);
@@ -508,8 +531,9 @@ int main(int argc, char** argv) {
   preferSingleThreadedMath(argv);
   reuseLargeBuffers();
   try {
-    const cli::Arguments args(argc, argv, {"help", "version", "resume", "no-audio", "grid-video", "fill-holes", "flat",
-                                           "largest", "intersect", "flip-x", "flip-y", "flip-z"});
+    const cli::Arguments args(argc, argv,
+                              {"help", "version", "resume", "no-audio", "grid-video", "fill-holes",
+                               "flat", "largest", "intersect", "flip-x", "flip-y", "flip-z"});
     const auto& words = args.positional();
     const std::string command = words.size() > 1 ? words[1] : "";
     if (args.flag("help") || command == "-h" || command == "help") {

@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   parser.process(app);
   weft::ui::MainWindow window;
   window.show();
-  if (!parser.positionalArguments().isEmpty()) window.openClipOrExplain(parser.positionalArguments().first());
-  if (parser.isSet(texture) && window.clip()) window.texturePanel()->applyTexture(parser.value(texture));
+  if (!parser.positionalArguments().isEmpty())
+    window.openClipOrExplain(parser.positionalArguments().first());
+  if (parser.isSet(texture) && window.clip())
+    window.texturePanel()->applyTexture(parser.value(texture));
   return QApplication::exec();
 }

@@ -16,19 +16,25 @@ namespace weft {
 
 const char* layerFolder(ClipLayer layer) {
   switch (layer) {
-    case ClipLayer::Mask: return "masks";
-    case ClipLayer::Normals: return "normals";
-    case ClipLayer::DensePose: return "densepose";
-    case ClipLayer::FlowForward: return "flow/fwd";
-    case ClipLayer::FlowBackward: return "flow/bwd";
-    case ClipLayer::Holdout: return "holdout";
+    case ClipLayer::Mask:
+      return "masks";
+    case ClipLayer::Normals:
+      return "normals";
+    case ClipLayer::DensePose:
+      return "densepose";
+    case ClipLayer::FlowForward:
+      return "flow/fwd";
+    case ClipLayer::FlowBackward:
+      return "flow/bwd";
+    case ClipLayer::Holdout:
+      return "holdout";
   }
   return "";
 }
 
 const std::vector<ClipLayer>& allClipLayers() {
-  static const std::vector<ClipLayer> layers{ClipLayer::Mask,        ClipLayer::Normals,
-                                             ClipLayer::DensePose,   ClipLayer::FlowForward,
+  static const std::vector<ClipLayer> layers{ClipLayer::Mask,         ClipLayer::Normals,
+                                             ClipLayer::DensePose,    ClipLayer::FlowForward,
                                              ClipLayer::FlowBackward, ClipLayer::Holdout};
   return layers;
 }
@@ -42,7 +48,9 @@ void writeVideoClip(const fs::path& video, const fs::path& folder) {
   writeClipSettings(folder / "clip.json", settings);
 }
 
-bool isAssetLayer(ClipLayer layer) { return layer != ClipLayer::FlowForward && layer != ClipLayer::FlowBackward; }
+bool isAssetLayer(ClipLayer layer) {
+  return layer != ClipLayer::FlowForward && layer != ClipLayer::FlowBackward;
+}
 
 std::string frameFileName(int number, const std::string& extension) {
   char digits[16];
@@ -98,7 +106,8 @@ Clip Clip::open(const fs::path& folder, const fs::path& assets) {
   }
   if (!assets.empty()) clip.settings_.normals = NormalConvention{};
   for (ClipLayer layer : allClipLayers())
-    clip.layers_[layer] = numberedImageFiles(clip.layerDirectory(layer), isAssetLayer(layer) ? "" : ".flo");
+    clip.layers_[layer] =
+        numberedImageFiles(clip.layerDirectory(layer), isAssetLayer(layer) ? "" : ".flo");
   return clip;
 }
 
@@ -143,12 +152,15 @@ std::vector<std::string> Clip::groundTruthLayers() const {
 
 fs::path Clip::requireLayer(ClipLayer layer, int i) const {
   if (i < 0 || i >= frameCount())
-    throw Error(folder_.string() + ": frame " + std::to_string(i) + " is out of range (the clip has " +
-                std::to_string(frameCount()) + " frames)");
+    throw Error(folder_.string() + ": frame " + std::to_string(i) +
+                " is out of range (the clip has " + std::to_string(frameCount()) + " frames)");
   fs::path path = layerPath(layer, i);
   if (path.empty()) {
-    throw Error(folder_.string() + ": frame " + std::to_string(frameNumber(i)) + " has no file in " +
-                (assets_.empty() || !isAssetLayer(layer) ? std::string(layerFolder(layer)) : layerDirectory(layer).string()) + "/");
+    throw Error(folder_.string() + ": frame " + std::to_string(frameNumber(i)) +
+                " has no file in " +
+                (assets_.empty() || !isAssetLayer(layer) ? std::string(layerFolder(layer))
+                                                         : layerDirectory(layer).string()) +
+                "/");
   }
   return path;
 }
@@ -163,8 +175,8 @@ void Clip::checkSize(const fs::path& path, int width, int height) const {
 
 Image Clip::frame(int i) const {
   if (i < 0 || i >= frameCount())
-    throw Error(folder_.string() + ": frame " + std::to_string(i) + " is out of range (the clip has " +
-                std::to_string(frameCount()) + " frames)");
+    throw Error(folder_.string() + ": frame " + std::to_string(i) +
+                " is out of range (the clip has " + std::to_string(frameCount()) + " frames)");
   if (video_) return video_->frame(i);
   const fs::path path = framePath(i);
   Image image = readImage(path);
@@ -196,9 +208,13 @@ Image Clip::readMatte(ClipLayer layer, int i) const {
   return firstChannel(image);
 }
 
-Image Clip::mask(int i) const { return readMatte(ClipLayer::Mask, i); }
+Image Clip::mask(int i) const {
+  return readMatte(ClipLayer::Mask, i);
+}
 
-Image Clip::holdout(int i) const { return readMatte(ClipLayer::Holdout, i); }
+Image Clip::holdout(int i) const {
+  return readMatte(ClipLayer::Holdout, i);
+}
 
 Image Clip::normals(int i) const {
   const fs::path path = requireLayer(ClipLayer::Normals, i);
@@ -207,7 +223,8 @@ Image Clip::normals(int i) const {
   if (image.channels < 3)
     throw Error(path.string() + ": normal maps need 3 channels, this has " +
                 std::to_string(image.channels));
-  const bool encoded = image.storedType == PixelType::UInt8 || image.storedType == PixelType::UInt16;
+  const bool encoded =
+      image.storedType == PixelType::UInt8 || image.storedType == PixelType::UInt16;
   Image n = Image::make(image.width, image.height, 3);
   size_t bad = 0;
   for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
@@ -238,16 +255,20 @@ Image Clip::readFlowLayer(ClipLayer layer, int i) const {
   return flow;
 }
 
-Image Clip::forwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowForward, i); }
+Image Clip::forwardFlow(int i) const {
+  return readFlowLayer(ClipLayer::FlowForward, i);
+}
 
-Image Clip::backwardFlow(int i) const { return readFlowLayer(ClipLayer::FlowBackward, i); }
+Image Clip::backwardFlow(int i) const {
+  return readFlowLayer(ClipLayer::FlowBackward, i);
+}
 
 int lastFrameOf(const Clip& clip, int first, int last) {
   const int n = clip.frameCount();
   const int end = last < 0 ? n - 1 : last;
   if (first < 0 || end >= n || first > end)
-    throw Error(clip.folder().string() + ": frame range " + std::to_string(first) + "-" + std::to_string(end) +
-                " is outside the clip's 0-" + std::to_string(n - 1));
+    throw Error(clip.folder().string() + ": frame range " + std::to_string(first) + "-" +
+                std::to_string(end) + " is outside the clip's 0-" + std::to_string(n - 1));
   return end;
 }
 

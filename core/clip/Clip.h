@@ -82,7 +82,7 @@ class Clip {
   Clip() = default;
   std::filesystem::path requireLayer(ClipLayer layer, int i) const;
   void checkSize(const std::filesystem::path& path, int width, int height) const;
-  Image readMatte(ClipLayer layer, int i) const;     // one channel, the clip's size
+  Image readMatte(ClipLayer layer, int i) const;      // one channel, the clip's size
   Image readFlowLayer(ClipLayer layer, int i) const;  // .flo, the clip's size
 
   std::filesystem::path folder_;

@@ -30,11 +30,21 @@ void checkLayerFile(const Clip& clip, ClipLayer layer, int i, ClipReport& report
         report.problems.push_back(clip.layerPath(layer, i).string() + ": no garment pixels");
       break;
     }
-    case ClipLayer::Normals: clip.normals(i); break;
-    case ClipLayer::DensePose: clip.densePose(i); break;
-    case ClipLayer::FlowForward: clip.forwardFlow(i); break;
-    case ClipLayer::FlowBackward: clip.backwardFlow(i); break;
-    case ClipLayer::Holdout: clip.holdout(i); break;
+    case ClipLayer::Normals:
+      clip.normals(i);
+      break;
+    case ClipLayer::DensePose:
+      clip.densePose(i);
+      break;
+    case ClipLayer::FlowForward:
+      clip.forwardFlow(i);
+      break;
+    case ClipLayer::FlowBackward:
+      clip.backwardFlow(i);
+      break;
+    case ClipLayer::Holdout:
+      clip.holdout(i);
+      break;
   }
 }
 
@@ -67,8 +77,9 @@ ClipReport inspectClip(const Clip& clip, const ColorConfig& colors) {
   if (!colors.hasColorSpace(s.colorSpace))
     report.problems.push_back("clip.json: colour space '" + s.colorSpace +
                               "' is not in the OCIO config (" + colors.source() + ")");
-  report.facts.push_back(std::string("normal convention: x ") + (s.normals.xRight ? "right" : "left") +
-                         ", y " + (s.normals.yUp ? "up" : "down") + ", z " +
+  report.facts.push_back(std::string("normal convention: x ") +
+                         (s.normals.xRight ? "right" : "left") + ", y " +
+                         (s.normals.yUp ? "up" : "down") + ", z " +
                          (s.normals.zTowardsCamera ? "towards" : "away from") + " the camera");
   std::ostringstream scale;
   if (s.cmPerPixel)
@@ -87,11 +98,10 @@ ClipReport inspectClip(const Clip& clip, const ColorConfig& colors) {
       try {
         const ImageInfo info = readImageInfo(clip.framePath(i));
         if (info.width != clip.width() || info.height != clip.height())
-          report.problems.push_back(clip.framePath(i).string() + ": is " +
-                                    std::to_string(info.width) + "x" + std::to_string(info.height) +
-                                    ", but frame " + std::to_string(clip.frameNumber(0)) + " is " +
-                                    std::to_string(clip.width()) + "x" +
-                                    std::to_string(clip.height()));
+          report.problems.push_back(
+              clip.framePath(i).string() + ": is " + std::to_string(info.width) + "x" +
+              std::to_string(info.height) + ", but frame " + std::to_string(clip.frameNumber(0)) +
+              " is " + std::to_string(clip.width()) + "x" + std::to_string(clip.height()));
       } catch (const Error& e) {
         report.problems.push_back(e.what());
       }
@@ -120,7 +130,8 @@ ClipReport inspectClip(const Clip& clip, const ColorConfig& colors) {
                          (layer == ClipLayer::FlowBackward && absent.size() == 1 &&
                           absent[0] == clip.frameNumber(0));
     if (present == 0) {
-      if (required) report.missing.push_back(folder + " (needed for fitting)");
+      if (required)
+        report.missing.push_back(folder + " (needed for fitting)");
       else if (layer != ClipLayer::FlowBackward && layer != ClipLayer::Holdout)
         report.missing.push_back(folder + " (optional)");
     } else {

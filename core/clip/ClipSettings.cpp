@@ -44,7 +44,8 @@ void to_json(json& j, const ClipSettings& s) {
              {"z", s.normals.zTowardsCamera ? "towards-camera" : "away-from-camera"}}}};
   if (!s.sourceVideo.empty()) j["source_video"] = s.sourceVideo;
   if (s.cmPerPixel) j["cm_per_pixel"] = *s.cmPerPixel;
-  if (!s.audioFrom.empty()) j["audio"] = {{"file", s.audioFrom}, {"start_seconds", s.audioStartSeconds}};
+  if (!s.audioFrom.empty())
+    j["audio"] = {{"file", s.audioFrom}, {"start_seconds", s.audioStartSeconds}};
 }
 
 void from_json(const json& j, ClipSettings& s) {

@@ -2,10 +2,9 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json_fwd.hpp>
 
 namespace weft {
 
@@ -33,13 +32,15 @@ struct ClipSettings {
   std::string sourceVideo;           //!< frames come from this video (relative to the clip) if set
   std::optional<double> cmPerPixel;  //!< physical scale at the clip's full resolution
   //! Sound for rendered videos: this file's first audio track (relative to the clip or absolute),
-  //! from audioStartSeconds at frame 0. Set by an import from a video; a source_video's own sound is used otherwise.
+  //! from audioStartSeconds at frame 0. Set by an import from a video; a source_video's own sound
+  //! is used otherwise.
   std::string audioFrom;
   double audioStartSeconds = 0;
 
   bool operator==(const ClipSettings& o) const {
-    return fps == o.fps && colorSpace == o.colorSpace && normals == o.normals && sourceVideo == o.sourceVideo &&
-           cmPerPixel == o.cmPerPixel && audioFrom == o.audioFrom && audioStartSeconds == o.audioStartSeconds;
+    return fps == o.fps && colorSpace == o.colorSpace && normals == o.normals &&
+           sourceVideo == o.sourceVideo && cmPerPixel == o.cmPerPixel && audioFrom == o.audioFrom &&
+           audioStartSeconds == o.audioStartSeconds;
   }
 };
 

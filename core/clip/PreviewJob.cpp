@@ -22,9 +22,11 @@ constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
 constexpr float kGridColour[3] = {0.9f, 0.85f, 0.05f};
 void checkMap(const Image& map, int channels, const Image& linear, const char* what) {
   if (map.width != linear.width || map.height != linear.height || map.channels < channels)
-    throw Error(std::string("the ") + what + " to draw is " + std::to_string(map.width) + "x" + std::to_string(map.height) +
-                " with " + std::to_string(map.channels) + " channels; the frame is " + std::to_string(linear.width) +
-                "x" + std::to_string(linear.height) + " (needs " + std::to_string(channels) + " channels)");
+    throw Error(std::string("the ") + what + " to draw is " + std::to_string(map.width) + "x" +
+                std::to_string(map.height) + " with " + std::to_string(map.channels) +
+                " channels; the frame is " + std::to_string(linear.width) + "x" +
+                std::to_string(linear.height) + " (needs " + std::to_string(channels) +
+                " channels)");
 }
 
 void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) {
@@ -42,7 +44,8 @@ void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) 
         line = std::max(line, std::clamp(1.0f - distance, 0.0f, 1.0f));
       }
       const float a = std::clamp(opacity, 0.0f, 1.0f) * line;
-      for (int c = 0; c < 3; ++c) linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kGridColour[c];
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kGridColour[c];
     }
 }
 
@@ -53,7 +56,8 @@ void drawUvColours(const Image& uv, float a, Image& linear) {
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x)
       if (uv.at(x, y, 3) > 0.5f)
-        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], uv.at(x, y, c)), hi[c] = std::max(hi[c], uv.at(x, y, c));
+        for (int c = 0; c < 2; ++c)
+          lo[c] = std::min(lo[c], uv.at(x, y, c)), hi[c] = std::max(hi[c], uv.at(x, y, c));
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       if (uv.at(x, y, 3) <= 0.5f) continue;
@@ -73,12 +77,13 @@ void drawQuality(const Image& quality, float a, Image& linear) {
       if (!(q > 0)) continue;  // outside the garment
       const float t = std::min(1.0f, q);
       const float colour[3] = {std::min(1.0f, 2 * t), std::min(1.0f, 2 * (1 - t)), 0.05f};
-      for (int c = 0; c < 3; ++c) linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour[c] * colour[c];
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour[c] * colour[c];
     }
 }
 
-void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity, const PreviewMaps& maps,
-                Image& linear) {
+void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity,
+                const PreviewMaps& maps, Image& linear) {
   const float a = std::clamp(opacity, 0.0f, 1.0f);
   if (layer == "mask") {
     const Image mask = clip.mask(i);
@@ -102,20 +107,25 @@ void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity
       }
   } else if (layer == "uv-grid" || layer == "uv-colours") {
     if (!maps.uv) throw Error("the " + layer + " layer needs a UV map (a fit result's uv/ folder)");
-    if (layer == "uv-grid") drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
-    else drawUvColours(*maps.uv, a, linear);
+    if (layer == "uv-grid")
+      drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
+    else
+      drawUvColours(*maps.uv, a, linear);
   } else if (layer == "fit-quality") {
-    if (!maps.quality) throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
+    if (!maps.quality)
+      throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
     drawQuality(*maps.quality, a, linear);
   } else if (layer != "none") {
-    throw Error("preview layer '" + layer + "' is unknown (use mask, normals, uv-grid, uv-colours, fit-quality or none)");
+    throw Error("preview layer '" + layer +
+                "' is unknown (use mask, normals, uv-grid, uv-colours, fit-quality or none)");
   }
 }
 
 }  // namespace
 
 const std::vector<std::string>& previewLayers() {
-  static const std::vector<std::string> layers{"none", "mask", "normals", "uv-grid", "uv-colours", "fit-quality"};
+  static const std::vector<std::string> layers{"none",    "mask",       "normals",
+                                               "uv-grid", "uv-colours", "fit-quality"};
   return layers;
 }
 
@@ -133,8 +143,10 @@ Image previewFrame(const Clip& clip, const ColorConfig& colors, int i, const std
 void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettings& settings,
                 const ProgressSink& progress) {
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
-  const bool needsUv = settings.layer == "uv-grid" || settings.layer == "uv-colours" || settings.layer == "fit-quality";
-  if (needsUv && settings.uvFolder.empty()) throw Error("the " + settings.layer + " layer needs a fit result (--uv RESULT)");
+  const bool needsUv = settings.layer == "uv-grid" || settings.layer == "uv-colours" ||
+                       settings.layer == "fit-quality";
+  if (needsUv && settings.uvFolder.empty())
+    throw Error("the " + settings.layer + " layer needs a fit result (--uv RESULT)");
   const fs::path qualityFolder = fs::path(settings.uvFolder).parent_path() / "quality";
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart);
@@ -144,11 +156,15 @@ void runPreview(const Clip& clip, const ColorConfig& colors, const PreviewSettin
     reportProgress(progress, static_cast<double>(done) / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     // One frame's maps at a time, so memory does not grow with the clip.
-    const UvMap uv = needsUv && settings.layer != "fit-quality" ? readUvMap(settings.uvFolder, clip, i) : UvMap();
-    const Image quality = settings.layer == "fit-quality"
-                              ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
-                              : Image();
-    PreviewMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality, settings.gridSpacing};
+    const UvMap uv = needsUv && settings.layer != "fit-quality"
+                         ? readUvMap(settings.uvFolder, clip, i)
+                         : UvMap();
+    const Image quality =
+        settings.layer == "fit-quality"
+            ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
+            : Image();
+    PreviewMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality,
+                     settings.gridSpacing};
     writer.write(previewFrame(clip, colors, i, settings.layer, settings.opacity, maps));
   }
   writer.close();

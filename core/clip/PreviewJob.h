@@ -14,20 +14,19 @@ class ColorConfig;
 //! What `weft-cli preview` writes: the clip's frames with one layer blended over them, to check
 //! that masks and normals line up with the pictures.
 struct PreviewSettings {
-  std::string output;            //!< a video name (.mp4 ...) or a sequence pattern (####)
-  std::string layer = "mask";    //!< one of previewLayers()
-  std::string uvFolder;          //!< for the UV layers: a result's uv/ folder (one map per frame)
-  float opacity = 0.5f;          //!< of the layer over the frame
-  float gridSpacing = 10;        //!< uv-grid: lines every this many of the map's typical pixel steps
-  int firstFrame = 0;            //!< index of the first frame to write
-  int lastFrame = -1;            //!< index of the last frame to write (-1: the clip's last)
-  int sequenceStart = 1001;      //!< number of the first file of a sequence output
+  std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
+  std::string layer = "mask";  //!< one of previewLayers()
+  std::string uvFolder;        //!< for the UV layers: a result's uv/ folder (one map per frame)
+  float opacity = 0.5f;        //!< of the layer over the frame
+  float gridSpacing = 10;      //!< uv-grid: lines every this many of the map's typical pixel steps
+  int firstFrame = 0;          //!< index of the first frame to write
+  int lastFrame = -1;          //!< index of the last frame to write (-1: the clip's last)
+  int sequenceStart = 1001;    //!< number of the first file of a sequence output
 
   bool operator==(const PreviewSettings& o) const {
-    return output == o.output && layer == o.layer && uvFolder == o.uvFolder && opacity == o.opacity &&
-           gridSpacing == o.gridSpacing &&
-           firstFrame == o.firstFrame && lastFrame == o.lastFrame &&
-           sequenceStart == o.sequenceStart;
+    return output == o.output && layer == o.layer && uvFolder == o.uvFolder &&
+           opacity == o.opacity && gridSpacing == o.gridSpacing && firstFrame == o.firstFrame &&
+           lastFrame == o.lastFrame && sequenceStart == o.sequenceStart;
   }
 };
 

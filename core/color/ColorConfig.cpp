@@ -153,8 +153,9 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
 
 namespace {
 // The processor of a display/view transform (empty names: the config's defaults).
-OCIO::ConstProcessorRcPtr displayProcessor(const OCIO::ConstConfigRcPtr& config, const std::string& source,
-                                           const std::string& from, const std::string& display, const std::string& view) {
+OCIO::ConstProcessorRcPtr displayProcessor(const OCIO::ConstConfigRcPtr& config,
+                                           const std::string& source, const std::string& from,
+                                           const std::string& display, const std::string& view) {
   if (!config->getColorSpace(from.c_str()))
     throw Error("colour space '" + from + "' is not in the OCIO config (" + source + ")");
   const std::string d = display.empty() ? config->getDefaultDisplay() : display;
@@ -166,8 +167,8 @@ OCIO::ConstProcessorRcPtr displayProcessor(const OCIO::ConstConfigRcPtr& config,
     transform->setView(v.c_str());
     return config->getProcessor(transform);
   } catch (const OCIO::Exception& e) {
-    throw Error("cannot show '" + from + "' on display '" + d + "', view '" + v + "' with the OCIO config (" + source +
-                "): " + e.what());
+    throw Error("cannot show '" + from + "' on display '" + d + "', view '" + v +
+                "' with the OCIO config (" + source + "): " + e.what());
   }
 }
 }  // namespace
@@ -177,7 +178,8 @@ void ColorConfig::toDisplay(Image& image, const std::string& from, const std::st
   apply(displayProcessor(impl_->config, source_, from, display, view), image, from + " -> display");
 }
 
-DisplayShader ColorConfig::displayShader(const std::string& from, const std::string& display, const std::string& view,
+DisplayShader ColorConfig::displayShader(const std::string& from, const std::string& display,
+                                         const std::string& view,
                                          const std::string& functionName) const {
   const auto processor = displayProcessor(impl_->config, source_, from, display, view);
   DisplayShader shader;
@@ -224,18 +226,22 @@ DisplayShader ColorConfig::displayShader(const std::string& from, const std::str
       OCIO::GpuShaderDesc::UniformData data;
       DisplayShader::Uniform uniform;
       uniform.name = desc->getUniform(i, data);
-      if (data.m_type == OCIO::UNIFORM_DOUBLE) uniform.values = {float(data.m_getDouble())};
-      else if (data.m_type == OCIO::UNIFORM_BOOL) uniform.values = {data.m_getBool() ? 1.0f : 0.0f};
+      if (data.m_type == OCIO::UNIFORM_DOUBLE)
+        uniform.values = {float(data.m_getDouble())};
+      else if (data.m_type == OCIO::UNIFORM_BOOL)
+        uniform.values = {data.m_getBool() ? 1.0f : 0.0f};
       else if (data.m_type == OCIO::UNIFORM_FLOAT3) {
         const auto v = data.m_getFloat3();
         uniform.values = {v[0], v[1], v[2]};
       } else {
-        throw Error("the display transform needs a uniform of a kind the preview does not set (" + uniform.name + ")");
+        throw Error("the display transform needs a uniform of a kind the preview does not set (" +
+                    uniform.name + ")");
       }
       shader.uniforms.push_back(std::move(uniform));
     }
   } catch (const OCIO::Exception& e) {
-    throw Error("cannot make the GPU form of the display transform of '" + from + "' (" + source_ + "): " + e.what());
+    throw Error("cannot make the GPU form of the display transform of '" + from + "' (" + source_ +
+                "): " + e.what());
   }
   return shader;
 }

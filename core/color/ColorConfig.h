@@ -12,16 +12,16 @@ namespace weft {
 //! and uniforms it reads, for a renderer to upload (core knows no OpenGL).
 struct DisplayShader {
   struct Lut {
-    std::string sampler;             //!< the sampler uniform's name in the GLSL
+    std::string sampler;                   //!< the sampler uniform's name in the GLSL
     int width = 0, height = 1, depth = 1;  //!< depth > 1: a 3D LUT (width = height = depth)
-    int channels = 3;                //!< 1 (red) or 3 (RGB)
-    bool linear = true;              //!< linear interpolation, else nearest
-    bool oneDimensional = false;     //!< declared as sampler1D
+    int channels = 3;                      //!< 1 (red) or 3 (RGB)
+    bool linear = true;                    //!< linear interpolation, else nearest
+    bool oneDimensional = false;           //!< declared as sampler1D
     std::vector<float> values;
   };
   struct Uniform {
     std::string name;
-    std::vector<float> values;       //!< 1 (a float or bool as 0/1) or 3
+    std::vector<float> values;  //!< 1 (a float or bool as 0/1) or 3
   };
   std::string glsl;
   std::string functionName;
@@ -59,8 +59,8 @@ class ColorConfig {
                  const std::string& view = "") const;
 
   //! The same transform as toDisplay, as GLSL 4.0 for the GPU preview (function `functionName`).
-  DisplayShader displayShader(const std::string& from, const std::string& display, const std::string& view,
-                              const std::string& functionName) const;
+  DisplayShader displayShader(const std::string& from, const std::string& display,
+                              const std::string& view, const std::string& functionName) const;
 
   struct Impl;
 

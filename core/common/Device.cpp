@@ -1,9 +1,9 @@
 #include "common/Device.h"
 
-#include <torch/torch.h>
-
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
+#include <torch/torch.h>
+
 #include <opencv2/core/version.hpp>
 
 #include "common/Error.h"

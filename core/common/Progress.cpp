@@ -19,7 +19,9 @@ void reportProgress(const ProgressSink& sink, double fraction, const std::string
 
 EtaClock::EtaClock() : start_(nowSeconds()) {}
 
-double EtaClock::elapsed() const { return nowSeconds() - start_; }
+double EtaClock::elapsed() const {
+  return nowSeconds() - start_;
+}
 
 double EtaClock::remaining(double fraction) const {
   if (fraction <= 0.01) return -1.0;

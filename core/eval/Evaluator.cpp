@@ -1,25 +1,24 @@
 #include "eval/Evaluator.h"
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/photo.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
 #include <set>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include "clip/Clip.h"
 #include "common/Error.h"
 #include "common/Inpaint.h"
-#include "prepare/OpticalFlow.h"
 #include "eval/Procrustes.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
+#include "prepare/OpticalFlow.h"
 #include "prepare/SurfaceMetric.h"
 
 namespace fs = std::filesystem;
@@ -35,7 +34,9 @@ bool scored(const UvMap& truth, const UvMap& prediction, int x, int y) {
   return truth.at(x, y, 3) > 0.5f && prediction.at(x, y, 3) > 0.5f;
 }
 
-int chartOf(const UvMap& map, int x, int y) { return static_cast<int>(map.at(x, y, 2)); }
+int chartOf(const UvMap& map, int x, int y) {
+  return static_cast<int>(map.at(x, y, 2));
+}
 
 // UV errors in cm of one frame's scored pixels under per-panel alignments.
 void uvErrors(const UvMap& truth, const UvMap& prediction, const std::map<int, Similarity>& align,
@@ -76,7 +77,8 @@ double geometricError(const UvMap& prediction, const Image& metric, const Image&
   for (int y = 0; y < prediction.height; ++y)
     for (int x = 0; x < prediction.width; ++x) {
       float J[4];
-      if (mask.at(x, y) < 0.5f || metric.at(x, y, 3) == 0 || !uvJacobian(prediction, x, y, maxStep, J))
+      if (mask.at(x, y) < 0.5f || metric.at(x, y, 3) == 0 ||
+          !uvJacobian(prediction, x, y, maxStep, J))
         continue;
       const double r1 = J[0] * J[0] + J[2] * J[2] - metric.at(x, y, 0);
       const double r2 = J[1] * J[1] + J[3] * J[3] - metric.at(x, y, 2);
@@ -115,7 +117,8 @@ std::map<int, UvTexture> textureOf(const Image& frame, const UvMap& uv) {
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       if (uv.at(x, y, 3) < 0.5f) continue;
-      auto [it, fresh] = bounds.try_emplace(chartOf(uv, x, y), std::array<double, 4>{1e30, 1e30, -1e30, -1e30});
+      auto [it, fresh] =
+          bounds.try_emplace(chartOf(uv, x, y), std::array<double, 4>{1e30, 1e30, -1e30, -1e30});
       auto& b = it->second;
       b[0] = std::min<double>(b[0], uv.at(x, y, 0)), b[1] = std::min<double>(b[1], uv.at(x, y, 1));
       b[2] = std::max<double>(b[2], uv.at(x, y, 0)), b[3] = std::max<double>(b[3], uv.at(x, y, 1));
@@ -125,17 +128,20 @@ std::map<int, UvTexture> textureOf(const Image& frame, const UvMap& uv) {
     UvTexture& t = textures[chart];
     t.texel = std::max(1.0, std::max(b[2] - b[0], b[3] - b[1]) / 2048.0);  // keep textures bounded
     t.u0 = b[0] - 2 * t.texel, t.v0 = b[1] - 2 * t.texel;
-    const int w = static_cast<int>((b[2] - t.u0) / t.texel) + 4, h = static_cast<int>((b[3] - t.v0) / t.texel) + 4;
+    const int w = static_cast<int>((b[2] - t.u0) / t.texel) + 4,
+              h = static_cast<int>((b[3] - t.v0) / t.texel) + 4;
     cv::Mat sum(h, w, CV_32FC3, cv::Scalar::all(0)), weight(h, w, CV_32F, cv::Scalar(0));
     for (int y = 0; y < uv.height; ++y)
       for (int x = 0; x < uv.width; ++x) {
         if (uv.at(x, y, 3) < 0.5f || chartOf(uv, x, y) != chart) continue;
-        const double fx = (uv.at(x, y, 0) - t.u0) / t.texel - 0.5, fy = (uv.at(x, y, 1) - t.v0) / t.texel - 0.5;
+        const double fx = (uv.at(x, y, 0) - t.u0) / t.texel - 0.5,
+                     fy = (uv.at(x, y, 1) - t.v0) / t.texel - 0.5;
         const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
         for (int k = 0; k < 4; ++k) {
           const int cx = ix + (k & 1), cy = iy + (k >> 1);
           if (cx < 0 || cy < 0 || cx >= w || cy >= h) continue;
-          const float wgt = static_cast<float>(((k & 1) ? fx - ix : 1 - (fx - ix)) * ((k >> 1) ? fy - iy : 1 - (fy - iy)));
+          const float wgt = static_cast<float>(((k & 1) ? fx - ix : 1 - (fx - ix)) *
+                                               ((k >> 1) ? fy - iy : 1 - (fy - iy)));
           auto& s = sum.at<cv::Vec3f>(cy, cx);
           for (int c = 0; c < 3; ++c) s[c] += wgt * frame.at(x, y, c);
           weight.at<float>(cy, cx) += wgt;
@@ -145,8 +151,10 @@ std::map<int, UvTexture> textureOf(const Image& frame, const UvMap& uv) {
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const float wgt = weight.at<float>(y, x);
-        if (wgt > 1e-3f) sum.at<cv::Vec3f>(y, x) /= wgt;
-        else holes.at<uint8_t>(y, x) = 255;
+        if (wgt > 1e-3f)
+          sum.at<cv::Vec3f>(y, x) /= wgt;
+        else
+          holes.at<uint8_t>(y, x) = 255;
       }
     std::vector<cv::Mat> channels;
     cv::split(sum, channels);
@@ -203,7 +211,9 @@ double photometricError(const std::map<int, UvTexture>& textures, const Image& f
 }  // namespace
 
 void to_json(nlohmann::json& j, const EvalReport& r) {
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json frames = nlohmann::json::array();
   for (const auto& f : r.perFrame)
     frames.push_back({{"uv_error_cm", number(f.uvErrorCm)},
@@ -226,14 +236,15 @@ void to_json(nlohmann::json& j, const EvalReport& r) {
        {"per_frame", frames}};
 }
 
-EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, const std::string& method,
-                    const ProgressSink& progress) {
+EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
+                    const std::string& method, const ProgressSink& progress) {
   const int n = clip.frameCount();
   if (static_cast<int>(prediction.size()) != n)
     throw Error("evaluation: the result has " + std::to_string(prediction.size()) +
                 " UV maps, the clip " + std::to_string(n) + " frames");
   if (!clip.settings().cmPerPixel)
-    throw Error(clip.folder().string() + ": clip.json has no cm_per_pixel, so UV errors in cm are undefined");
+    throw Error(clip.folder().string() +
+                ": clip.json has no cm_per_pixel, so UV errors in cm are undefined");
   const fs::path gt = clip.folder() / "gt";
   const std::vector<UvMap> truth = readUvMaps(gt / "uv", clip);
   EvalReport report;
@@ -267,9 +278,10 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, cons
     if (!errors.empty()) frameAlignedSum += f.uvErrorFrameCm, ++frameAlignedCount;
 
     const Image mask = clip.mask(i);
-    f.photometric = i == 0 ? kNaN
-                           : photometricError(textures, clip.frame(i), prediction[i],
-                                              seenInFirstFrame(truth[0], truth[i], report.cmPerPixel));
+    f.photometric = i == 0
+                        ? kNaN
+                        : photometricError(textures, clip.frame(i), prediction[i],
+                                           seenInFirstFrame(truth[0], truth[i], report.cmPerPixel));
     if (std::isfinite(f.photometric)) photoSum += f.photometric, ++photoCount;
     const Image metric = surfaceMetric(clip.normals(i), clip.settings().normals, mask);
     f.geometric = geometricError(prediction[i], metric, mask);
@@ -277,7 +289,8 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, cons
     f.temporalPx = kNaN;
     if (i + 1 < n) {
       const Image flow = readFlow(gt / "flow/fwd" / frameFileName(clip.frameNumber(i), ".flo"));
-      const Image occluded = readImage(gt / "occlusion/fwd" / frameFileName(clip.frameNumber(i), ".png"));
+      const Image occluded =
+          readImage(gt / "occlusion/fwd" / frameFileName(clip.frameNumber(i), ".png"));
       f.temporalPx = temporalError(prediction[i], prediction[i + 1], flow, occluded, mask);
       if (std::isfinite(f.temporalPx)) tmpSum += f.temporalPx, ++tmpCount;
     }
@@ -300,18 +313,19 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip, cons
   return report;
 }
 
-EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip, const std::string& method,
-                                 const ProgressSink& progress) {
+EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip,
+                                 const std::string& method, const ProgressSink& progress) {
   const int n = clip.frameCount();
   if (static_cast<int>(prediction.size()) != n)
-    throw Error("evaluation: the result has " + std::to_string(prediction.size()) + " UV maps, the clip " +
-                std::to_string(n) + " frames");
+    throw Error("evaluation: the result has " + std::to_string(prediction.size()) +
+                " UV maps, the clip " + std::to_string(n) + " frames");
   EvalReport report;
   report.method = method;
   report.frames = n;
   report.uvErrorCm = report.uvErrorStdCm = report.uvErrorFrameCm = report.photometric = kNaN;
   report.perFrame.resize(n);
-  const bool clipFlow = clip.layerCount(ClipLayer::FlowForward) >= n - 1 && clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
+  const bool clipFlow = clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
+                        clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
   double geoSum = 0, tmpSum = 0;
   int geoCount = 0, tmpCount = 0;
   Image frame = clip.frame(0);
@@ -320,9 +334,11 @@ EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Cli
     FrameScores& f = report.perFrame[i];
     f.uvErrorCm = f.uvErrorFrameCm = f.photometric = f.temporalPx = kNaN;
     const Image mask = clip.mask(i);
-    f.geometric = geometricError(prediction[i], surfaceMetric(clip.normals(i), clip.settings().normals, mask), mask);
+    f.geometric = geometricError(
+        prediction[i], surfaceMetric(clip.normals(i), clip.settings().normals, mask), mask);
     if (std::isfinite(f.geometric)) geoSum += f.geometric, ++geoCount;
-    report.pixels += static_cast<size_t>(std::count_if(mask.pixels.begin(), mask.pixels.end(), [](float v) { return v >= 0.5f; }));
+    report.pixels += static_cast<size_t>(
+        std::count_if(mask.pixels.begin(), mask.pixels.end(), [](float v) { return v >= 0.5f; }));
     if (i + 1 >= n) continue;
     const Image next = clip.frame(i + 1);
     const Image forward = clipFlow ? clip.forwardFlow(i) : disFlow(frame, next);
@@ -353,7 +369,8 @@ std::string markdownRow(const EvalReport& r, const std::string& clipName) {
   return row;
 }
 
-void writeApPlot(const fs::path& png, const std::vector<EvalReport>& reports, const std::string& title) {
+void writeApPlot(const fs::path& png, const std::vector<EvalReport>& reports,
+                 const std::string& title) {
   const int w = 640, h = 420, left = 60, right = 170, top = 40, bottom = 50;
   cv::Mat plot(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(40, 40, 40), grid(225, 225, 225);
@@ -362,7 +379,8 @@ void writeApPlot(const fs::path& png, const std::vector<EvalReport>& reports, co
   for (int t = 1; t <= 15; ++t) {
     cv::line(plot, {px(t), py(0)}, {px(t), py(1)}, grid);
     if (t % 2 == 1)
-      cv::putText(plot, std::to_string(t), {px(t) - 6, h - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
+      cv::putText(plot, std::to_string(t), {px(t) - 6, h - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.45, axis);
   }
   for (int k = 0; k <= 10; k += 2) {
     cv::line(plot, {px(1), py(k / 10.0)}, {px(15), py(k / 10.0)}, grid);
@@ -371,15 +389,20 @@ void writeApPlot(const fs::path& png, const std::vector<EvalReport>& reports, co
     cv::putText(plot, label, {left - 34, py(k / 10.0) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
   }
   cv::rectangle(plot, {px(1), py(1)}, {px(15), py(0)}, axis);
-  cv::putText(plot, "UV error threshold (cm)", {left + 120, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis);
+  cv::putText(plot, "UV error threshold (cm)", {left + 120, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              axis);
   cv::putText(plot, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, axis);
-  const cv::Scalar colours[] = {{200, 90, 30}, {40, 140, 40}, {40, 40, 210}, {150, 60, 150}, {30, 160, 200}};
+  const cv::Scalar colours[] = {
+      {200, 90, 30}, {40, 140, 40}, {40, 40, 210}, {150, 60, 150}, {30, 160, 200}};
   for (size_t r = 0; r < reports.size(); ++r) {
     const cv::Scalar c = colours[r % 5];
     for (size_t t = 1; t < reports[r].ap.size(); ++t)
-      cv::line(plot, {px(t), py(reports[r].ap[t - 1])}, {px(t + 1.0), py(reports[r].ap[t])}, c, 2, cv::LINE_AA);
-    cv::line(plot, {w - right + 12, top + 20 + 22 * int(r)}, {w - right + 36, top + 20 + 22 * int(r)}, c, 2);
-    cv::putText(plot, reports[r].method, {w - right + 42, top + 25 + 22 * int(r)}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
+      cv::line(plot, {px(t), py(reports[r].ap[t - 1])}, {px(t + 1.0), py(reports[r].ap[t])}, c, 2,
+               cv::LINE_AA);
+    cv::line(plot, {w - right + 12, top + 20 + 22 * int(r)},
+             {w - right + 36, top + 20 + 22 * int(r)}, c, 2);
+    cv::putText(plot, reports[r].method, {w - right + 42, top + 25 + 22 * int(r)},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
   }
   Image image = Image::make(w, h, 3);
   image.storedType = PixelType::UInt8;

@@ -1,10 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "common/Progress.h"
 #include "eval/UvMap.h"
@@ -29,14 +28,14 @@ struct EvalReport {
   std::string method;
   int frames = 0;
   double cmPerPixel = 0;
-  size_t pixels = 0;           //!< garment pixels scored, over all frames
-  double uvErrorCm = 0;        //!< mean UV error, one similarity alignment per panel for the clip
+  size_t pixels = 0;     //!< garment pixels scored, over all frames
+  double uvErrorCm = 0;  //!< mean UV error, one similarity alignment per panel for the clip
   double uvErrorStdCm = 0;
-  double uvErrorFrameCm = 0;   //!< mean over frames of the error with per-frame alignments
-  std::vector<double> ap;      //!< share of pixels with UV error below 1, 2, ... 15 cm
-  double photometric = 0;      //!< mean over frames 1..n-1
-  double geometric = 0;        //!< mean over frames
-  double temporalPx = 0;       //!< mean over frames 0..n-2 (NaN for one frame)
+  double uvErrorFrameCm = 0;  //!< mean over frames of the error with per-frame alignments
+  std::vector<double> ap;     //!< share of pixels with UV error below 1, 2, ... 15 cm
+  double photometric = 0;     //!< mean over frames 1..n-1
+  double geometric = 0;       //!< mean over frames
+  double temporalPx = 0;      //!< mean over frames 0..n-2 (NaN for one frame)
   std::vector<FrameScores> perFrame;
 };
 
@@ -45,15 +44,15 @@ void to_json(nlohmann::json& j, const EvalReport& r);
 //! Scores `prediction` (one map per frame of the clip) against the clip's gt/ folder: gt/uv for
 //! the UV error, gt/flow and gt/occlusion for the temporal error, normals/ for the geometric
 //! error, frames/ for the photometric error. Throws weft::Error naming what is missing.
-EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& truth, const std::string& method,
-                    const ProgressSink& progress);
+EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& truth,
+                    const std::string& method, const ProgressSink& progress);
 
 //! What can be scored without ground truth (real clips): the geometric error against the clip's
 //! normals and the temporal error along optical flow (the clip's flow/ where it has it, else DIS
 //! with a forward-backward check for occlusion), per frame and as means; UV, AP and photometric
 //! scores are NaN.
-EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip, const std::string& method,
-                                 const ProgressSink& progress);
+EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Clip& clip,
+                                 const std::string& method, const ProgressSink& progress);
 
 //! The header and separator lines of the markdown table that markdownRow fills.
 std::string markdownHeader();

@@ -27,7 +27,7 @@ class ProcrustesFit {
  private:
   std::size_t n_ = 0;
   double sp[2] = {0, 0}, sq[2] = {0, 0};
-  double spp = 0;                        // sum |p|^2
+  double spp = 0;                             // sum |p|^2
   double sxx = 0, sxy = 0, syx = 0, syy = 0;  // sum p_i q_j
 };
 

@@ -23,8 +23,9 @@ UvMap readUvMap(const fs::path& folder, const Clip& clip, int i) {
   const fs::path path = folder / frameFileName(clip.frameNumber(i), ".exr");
   UvMap map = readImage(path);
   if (map.width != clip.width() || map.height != clip.height())
-    throw Error(path.string() + ": is " + std::to_string(map.width) + "x" + std::to_string(map.height) +
-                ", but the clip's frames are " + std::to_string(clip.width()) + "x" + std::to_string(clip.height()));
+    throw Error(path.string() + ": is " + std::to_string(map.width) + "x" +
+                std::to_string(map.height) + ", but the clip's frames are " +
+                std::to_string(clip.width()) + "x" + std::to_string(clip.height()));
   if (map.channels == 3 || map.channels == 2) {  // no chart / valid channels: one chart, all valid
     UvMap full = Image::make(map.width, map.height, 4);
     for (size_t p = 0; p < static_cast<size_t>(map.width) * map.height; ++p) {
@@ -70,8 +71,10 @@ float typicalUvStep(const UvMap& uv) {
   std::vector<float> steps;
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x + 1 < uv.width; ++x)
-      if (uv.at(x, y, 3) > 0.5f && uv.at(x + 1, y, 3) > 0.5f && uv.at(x, y, 2) == uv.at(x + 1, y, 2))
-        steps.push_back(std::hypot(uv.at(x + 1, y, 0) - uv.at(x, y, 0), uv.at(x + 1, y, 1) - uv.at(x, y, 1)));
+      if (uv.at(x, y, 3) > 0.5f && uv.at(x + 1, y, 3) > 0.5f &&
+          uv.at(x, y, 2) == uv.at(x + 1, y, 2))
+        steps.push_back(
+            std::hypot(uv.at(x + 1, y, 0) - uv.at(x, y, 0), uv.at(x + 1, y, 1) - uv.at(x, y, 1)));
   if (steps.empty()) return 1.0f;
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   return std::max(steps[steps.size() / 2], 1e-6f);
@@ -81,8 +84,8 @@ bool uvJacobian(const UvMap& uv, int x, int y, float maxStep, float J[4]) {
   const float chart = uv.at(x, y, 2);
   if (!usable(uv, x, y, chart)) return false;
   auto near = [&](int nx, int ny) {
-    return usable(uv, nx, ny, chart) &&
-           std::hypot(uv.at(nx, ny, 0) - uv.at(x, y, 0), uv.at(nx, ny, 1) - uv.at(x, y, 1)) <= maxStep;
+    return usable(uv, nx, ny, chart) && std::hypot(uv.at(nx, ny, 0) - uv.at(x, y, 0),
+                                                   uv.at(nx, ny, 1) - uv.at(x, y, 1)) <= maxStep;
   };
   for (int axis = 0; axis < 2; ++axis) {
     const int dx = axis == 0 ? 1 : 0, dy = 1 - dx;

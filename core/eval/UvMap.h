@@ -20,9 +20,11 @@ UvMap readUvMap(const std::filesystem::path& folder, const Clip& clip, int i);
 //! readUvMap for every frame of the clip.
 std::vector<UvMap> readUvMaps(const std::filesystem::path& folder, const Clip& clip);
 //! Writes the maps as FOLDER/NNNNNN.exr, one per frame of the clip.
-void writeUvMaps(const std::filesystem::path& folder, const Clip& clip, const std::vector<UvMap>& maps);
+void writeUvMaps(const std::filesystem::path& folder, const Clip& clip,
+                 const std::vector<UvMap>& maps);
 
-//! The identity map (u, v) = (x, y) over each frame's garment mask: the baseline that knows nothing.
+//! The identity map (u, v) = (x, y) over each frame's garment mask: the baseline that knows
+//! nothing.
 std::vector<UvMap> identityUvMaps(const Clip& clip);
 
 //! The median length of the UV step between horizontal neighbours: the map's scale.
@@ -35,7 +37,9 @@ bool uvJacobian(const UvMap& uv, int x, int y, float maxStep, float J[4]);
 
 //! The maxStep for uvJacobian: 8 times the map's typical step, so that seams (where the texture
 //! coordinates jump) are not read as huge derivatives, whatever the map's scale.
-inline float seamStep(const UvMap& uv) { return 8.0f * typicalUvStep(uv); }
+inline float seamStep(const UvMap& uv) {
+  return 8.0f * typicalUvStep(uv);
+}
 
 //! Bilinear sample of (u, v) at a continuous pixel position (pixel centres at i + 0.5); false when
 //! any of the four neighbours is invalid or of another chart than `chart`.

@@ -1,12 +1,11 @@
 #include "ingest/Import.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
-#include <cstdio>
-#include <sstream>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
@@ -23,8 +22,9 @@ namespace weft {
 
 namespace {
 
-constexpr double kAspectTolerance = 0.02;  // a layer this close to the frames' aspect is resized to them
-constexpr double kImageFps = 25;           // frames from images, unless told
+constexpr double kAspectTolerance =
+    0.02;                         // a layer this close to the frames' aspect is resized to them
+constexpr double kImageFps = 25;  // frames from images, unless told
 
 // The frames of a source, by index.
 class FrameSource {
@@ -53,7 +53,8 @@ class FrameSource {
       if (files_.empty()) throw Error(source.string() + ": no files match the sequence pattern");
     } else {
       if (!fs::exists(source)) throw Error(source.string() + ": no such file");
-      if (!isImageFile(source)) throw Error(source.string() + ": neither a video, an image, a folder nor a #### pattern");
+      if (!isImageFile(source))
+        throw Error(source.string() + ": neither a video, an image, a folder nor a #### pattern");
       files_.push_back(source);
     }
     count_ = static_cast<int>(files_.size());
@@ -81,15 +82,19 @@ Image fromMat(const cv::Mat& m, PixelType type) {
   return image;
 }
 
-cv::Mat toMat(Image& image) { return cv::Mat(image.height, image.width, CV_32FC(image.channels), image.pixels.data()); }
+cv::Mat toMat(Image& image) {
+  return cv::Mat(image.height, image.width, CV_32FC(image.channels), image.pixels.data());
+}
 
 Image cropped(Image image, const std::array<int, 4>& crop, const std::string& name) {
   if (crop[2] <= 0) return image;
   const cv::Rect box(crop[0], crop[1], crop[2], crop[3]);
-  if (box.x < 0 || box.y < 0 || box.height <= 0 || box.x + box.width > image.width || box.y + box.height > image.height)
-    throw Error(name + ": the crop " + std::to_string(crop[0]) + "," + std::to_string(crop[1]) + "," +
-                std::to_string(crop[2]) + "," + std::to_string(crop[3]) + " does not fit in its " +
-                std::to_string(image.width) + "x" + std::to_string(image.height));
+  if (box.x < 0 || box.y < 0 || box.height <= 0 || box.x + box.width > image.width ||
+      box.y + box.height > image.height)
+    throw Error(name + ": the crop " + std::to_string(crop[0]) + "," + std::to_string(crop[1]) +
+                "," + std::to_string(crop[2]) + "," + std::to_string(crop[3]) +
+                " does not fit in its " + std::to_string(image.width) + "x" +
+                std::to_string(image.height));
   return fromMat(toMat(image)(box).clone(), image.storedType);
 }
 
@@ -98,14 +103,17 @@ Image cropped(Image image, const std::array<int, 4>& crop, const std::string& na
 Image resized(Image image, int width, int height, bool nearest) {
   if (image.width == width && image.height == height) return image;
   cv::Mat out;
-  cv::resize(toMat(image), out, cv::Size(width, height), 0, 0, nearest ? cv::INTER_NEAREST : cv::INTER_AREA);
+  cv::resize(toMat(image), out, cv::Size(width, height), 0, 0,
+             nearest ? cv::INTER_NEAREST : cv::INTER_AREA);
   return fromMat(out.reshape(image.channels), image.storedType);
 }
 
 std::string layerFolder(const std::string& layer) {
-  if (layer == "frames" || layer == "masks" || layer == "normals" || layer == "densepose" || layer == "holdout")
+  if (layer == "frames" || layer == "masks" || layer == "normals" || layer == "densepose" ||
+      layer == "holdout")
     return layer;
-  throw Error("import layer '" + layer + "' is unknown (use frames, masks, normals, densepose or holdout)");
+  throw Error("import layer '" + layer +
+              "' is unknown (use frames, masks, normals, densepose or holdout)");
 }
 
 // Writes into a temporary folder that replaces the layer's folder only when every file is there.
@@ -135,7 +143,8 @@ class LayerWriter {
 std::array<int, 4> parseRectangle(const std::string& text, const std::string& what) {
   std::array<int, 4> r{0, 0, 0, 0};
   char tail = 0;
-  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r[0], &r[1], &r[2], &r[3], &tail) != 4 || r[2] <= 0 || r[3] <= 0)
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r[0], &r[1], &r[2], &r[3], &tail) != 4 ||
+      r[2] <= 0 || r[3] <= 0)
     throw Error(what + " needs X,Y,W,H (pixels, W and H positive), not '" + text + "'");
   return r;
 }
@@ -148,12 +157,14 @@ std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
-ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const ImportSettings& settings,
-                       const ProgressSink& progress, const fs::path& assets) {
+ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
+                       const ImportSettings& settings, const ProgressSink& progress,
+                       const fs::path& assets) {
   const std::string folder = layerFolder(settings.layer);
   if (settings.step < 1) throw Error("import: --step must be at least 1");
   FrameSource frames(source);
-  const int last = settings.end < 0 ? frames.count() - 1 : std::min(settings.end, frames.count() - 1);
+  const int last =
+      settings.end < 0 ? frames.count() - 1 : std::min(settings.end, frames.count() - 1);
   if (settings.start < 0 || settings.start > last)
     throw Error(source.string() + ": has " + std::to_string(frames.count()) + " frames; --start " +
                 std::to_string(settings.start) + " is outside them");
@@ -169,12 +180,14 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
   } else {
     clip = std::make_unique<Clip>(Clip::open(clipFolder, assets));
     if (static_cast<int>(picked.size()) != clip->frameCount())
-      throw Error(source.string() + ": gives " + std::to_string(picked.size()) + " frames, but the clip has " +
-                  std::to_string(clip->frameCount()) + " (choose them with --start, --end, --step)");
+      throw Error(source.string() + ": gives " + std::to_string(picked.size()) +
+                  " frames, but the clip has " + std::to_string(clip->frameCount()) +
+                  " (choose them with --start, --end, --step)");
     report.width = clip->width(), report.height = clip->height();
   }
-  const std::vector<int> labelIds =
-      settings.labels.empty() ? std::vector<int>{} : parsingLabelIds(settings.labelSet, settings.labels);
+  const std::vector<int> labelIds = settings.labels.empty()
+                                        ? std::vector<int>{}
+                                        : parsingLabelIds(settings.labelSet, settings.labels);
   const bool haveMasks = clip && clip->layerCount(ClipLayer::Mask) >= clip->frameCount();
 
   const fs::path layerRoot = makingClip || assets.empty() ? clipFolder : assets;
@@ -183,7 +196,8 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
   cv::Size firstSize;
   for (size_t k = 0; k < picked.size(); ++k) {
     reportProgress(progress, double(k) / picked.size(),
-                   "importing " + folder + ": frame " + std::to_string(k + 1) + " of " + std::to_string(picked.size()));
+                   "importing " + folder + ": frame " + std::to_string(k + 1) + " of " +
+                       std::to_string(picked.size()));
     const std::string name = frames.nameOf(picked[k]);
     Image image = cropped(frames.frame(picked[k]), settings.crop, name);
     if (makingClip) {
@@ -192,17 +206,22 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
         const double scale = double(settings.maxSize) / std::max(w, h);
         w = std::max(1, int(std::lround(w * scale))), h = std::max(1, int(std::lround(h * scale)));
       }
-      if (k == 0) report.width = w, report.height = h, firstSize = cv::Size(image.width, image.height);
+      if (k == 0)
+        report.width = w, report.height = h, firstSize = cv::Size(image.width, image.height);
       if (w != report.width || h != report.height)
-        throw Error(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) + ", but " +
-                    frames.nameOf(picked[0]) + " is " + std::to_string(firstSize.width) + "x" +
-                    std::to_string(firstSize.height) + ": a clip's frames share one size");
+        throw Error(name + ": is " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + ", but " + frames.nameOf(picked[0]) + " is " +
+                    std::to_string(firstSize.width) + "x" + std::to_string(firstSize.height) +
+                    ": a clip's frames share one size");
       image = resized(std::move(image), w, h, false);
       const bool deep = image.storedType == PixelType::Half || image.storedType == PixelType::Float;
-      if (image.channels == 4 || image.channels == 2) {  // the clip's frames are RGB; an alpha is a mask to import
+      if (image.channels == 4 ||
+          image.channels == 2) {  // the clip's frames are RGB; an alpha is a mask to import
         Image rgb = Image::make(image.width, image.height, 3);
         for (size_t p = 0; p < rgb.pixels.size() / 3; ++p)
-          for (int c = 0; c < 3; ++c) rgb.pixels[3 * p + c] = image.pixels[p * image.channels + std::min(c, image.channels - 2)];
+          for (int c = 0; c < 3; ++c)
+            rgb.pixels[3 * p + c] =
+                image.pixels[p * image.channels + std::min(c, image.channels - 2)];
         rgb.storedType = image.storedType;
         image = std::move(rgb);
       }
@@ -212,19 +231,23 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
     }
     // A layer: the same size as the frames, or resized to them when only the resolution differs.
     if (image.width != report.width || image.height != report.height) {
-      const double aspect = double(image.width) / image.height, target = double(report.width) / report.height;
+      const double aspect = double(image.width) / image.height,
+                   target = double(report.width) / report.height;
       if (std::abs(aspect / target - 1) > kAspectTolerance)
-        throw Error(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                    ", but the clip's frames are " + std::to_string(report.width) + "x" + std::to_string(report.height) +
+        throw Error(name + ": is " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + ", but the clip's frames are " +
+                    std::to_string(report.width) + "x" + std::to_string(report.height) +
                     " (another aspect ratio: crop it with --crop)");
       if (!warnedResize)
-        report.warnings.push_back(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                                  "; resized to the clip's " + std::to_string(report.width) + "x" +
+        report.warnings.push_back(name + ": is " + std::to_string(image.width) + "x" +
+                                  std::to_string(image.height) + "; resized to the clip's " +
+                                  std::to_string(report.width) + "x" +
                                   std::to_string(report.height));
       warnedResize = true;
       image = resized(std::move(image), report.width, report.height, settings.layer != "normals");
     }
-    const std::string file = frameFileName(clip->frameNumber(int(k)), settings.layer == "normals" ? ".exr" : ".png");
+    const std::string file =
+        frameFileName(clip->frameNumber(int(k)), settings.layer == "normals" ? ".exr" : ".png");
     if (settings.layer == "masks" || settings.layer == "holdout") {
       Image mask = !labelIds.empty()          ? maskFromLabels(image, labelIds, name)
                    : !settings.screen.empty() ? maskFromScreen(image, settings.screen)
@@ -235,9 +258,11 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
       writeDensePose(writer.path(file), densePoseFromImage(image, name));
     } else {
       const Image mask = haveMasks ? clip->mask(int(k)) : Image();
-      Image n = decodeNormals(image, settings.normals, haveMasks ? &mask : nullptr, name, report.warnings);
+      Image n = decodeNormals(image, settings.normals, haveMasks ? &mask : nullptr, name,
+                              report.warnings);
       if (haveMasks)
-        for (const std::string& w : checkNormalConvention(n, mask, name)) report.warnings.push_back(w);
+        for (const std::string& w : checkNormalConvention(n, mask, name))
+          report.warnings.push_back(w);
       writeImage(writer.path(file), n, PixelType::Float);
     }
   }
@@ -245,20 +270,25 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder, const
 
   if (makingClip) {
     ClipSettings clipSettings;
-    clipSettings.fps = settings.fps > 0 ? settings.fps : (frames.isVideo() ? frames.fps() : kImageFps) / settings.step;
+    clipSettings.fps = settings.fps > 0
+                           ? settings.fps
+                           : (frames.isVideo() ? frames.fps() : kImageFps) / settings.step;
     clipSettings.colorSpace = settings.colorSpace;
     if (frames.isVideo()) {
       clipSettings.audioFrom = fs::absolute(frames.videoPath()).lexically_normal().string();
       clipSettings.audioStartSeconds = settings.start / frames.fps();
     }
     writeClipSettings(clipFolder / "clip.json", clipSettings);
-  } else if (settings.layer == "normals" && assets.empty()) {  // an asset folder's are in this convention anyway
+  } else if (settings.layer == "normals" &&
+             assets.empty()) {  // an asset folder's are in this convention anyway
     ClipSettings clipSettings = clip->settings();
     clipSettings.normals = NormalConvention{};  // written in Weft's own convention
     writeClipSettings(clipFolder / "clip.json", clipSettings);
   }
   report.frames = static_cast<int>(picked.size());
-  reportProgress(progress, 1.0, "imported " + std::to_string(report.frames) + " frames into " + (layerRoot / folder).string());
+  reportProgress(progress, 1.0,
+                 "imported " + std::to_string(report.frames) + " frames into " +
+                     (layerRoot / folder).string());
   return report;
 }
 

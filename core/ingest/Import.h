@@ -2,10 +2,9 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "common/Progress.h"
 #include "ingest/Masks.h"
@@ -18,22 +17,22 @@ struct ImportSettings {
   //! What the source holds: "frames" (makes the clip), or a layer of an existing clip: "masks",
   //! "normals", "densepose", "holdout".
   std::string layer = "frames";
-  int start = 0;   //!< first source frame
-  int end = -1;    //!< last source frame (-1: the last)
-  int step = 1;    //!< every step-th source frame
-  int maxSize = 0; //!< frames: the longer side at most this (0: as they are)
+  int start = 0;                        //!< first source frame
+  int end = -1;                         //!< last source frame (-1: the last)
+  int step = 1;                         //!< every step-th source frame
+  int maxSize = 0;                      //!< frames: the longer side at most this (0: as they are)
   std::array<int, 4> crop{0, 0, 0, 0};  //!< x, y, width, height in source pixels (width 0: none)
-  double fps = 0;                       //!< frames: the clip's; 0 takes the source's (25 for images) / step
-  std::string colorSpace = "sRGB";      //!< frames: their colour space
+  double fps = 0;  //!< frames: the clip's; 0 takes the source's (25 for images) / step
+  std::string colorSpace = "sRGB";  //!< frames: their colour space
 
   // masks: labels of a human-parsing map, a screen key, or else the alpha / grey level
   std::string labelSet = "lip";
   std::vector<std::string> labels;
-  std::string screen;       //!< "green" or "blue": the source is a screen key (a person matte)
+  std::string screen;  //!< "green" or "blue": the source is a screen key (a person matte)
   float threshold = 0.5f;
   MaskCleanup cleanup;
 
-  NormalEncoding normals;   //!< normals: how the source stores them
+  NormalEncoding normals;  //!< normals: how the source stores them
 };
 
 //! What an import found.

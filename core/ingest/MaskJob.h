@@ -16,11 +16,13 @@ class Clip;
 struct MaskSettings {
   std::vector<std::string> parts;  //!< from the clip's DensePose: body parts (densePoseParts)
   //! Never garment: these DensePose parts (bare skin, say) are GrabCut's sure background and are
-  //! cut from any source's mask; their outline is eroded by 2 px, since DensePose's edges are rough.
+  //! cut from any source's mask; their outline is eroded by 2 px, since DensePose's edges are
+  //! rough.
   std::vector<std::string> excludeParts;
-  std::string screen;              //!< from the frames: "green" or "blue" screen key
-  std::array<int, 4> grabCut{0, 0, 0, 0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
-  bool intersect = false;          //!< keep only what the existing masks also cover
+  std::string screen;  //!< from the frames: "green" or "blue" screen key
+  std::array<int, 4> grabCut{0, 0, 0,
+                             0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
+  bool intersect = false;         //!< keep only what the existing masks also cover
   //! Instead of a source: carry the masks of these keyframes to the other frames along optical
   //! flow, each carried mask refined by GrabCut; the keyframes' own masks stay exactly as they are.
   std::vector<int> propagateFrom;
@@ -31,7 +33,8 @@ struct MaskSettings {
 
 //! Rewrites masks/ of frames firstFrame..lastFrame (each file atomically). GrabCut refines the
 //! frame's existing mask when there is one; with `intersect` it starts from the rectangle alone and
-//! the existing mask (a person matte, say) then cuts its result. Throws weft::Error when the clip lacks what is asked.
+//! the existing mask (a person matte, say) then cuts its result. Throws weft::Error when the clip
+//! lacks what is asked.
 void runMaskEdit(const Clip& clip, const MaskSettings& settings, const ProgressSink& progress);
 
 //! `mask` (of the frame `from`) carried to the frame `to` along DIS flow (every pixel of `to`

@@ -1,10 +1,9 @@
 #include "ingest/Masks.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
 
@@ -13,12 +12,14 @@ namespace weft {
 namespace {
 
 const std::vector<std::string>& labelNames(const std::string& labelSet) {
-  static const std::vector<std::string> lip{"background", "hat", "hair", "glove", "sunglasses", "upper-clothes",
-                                            "dress", "coat", "socks", "pants", "jumpsuits", "scarf", "skirt", "face",
-                                            "left-arm", "right-arm", "left-leg", "right-leg", "left-shoe", "right-shoe"};
-  static const std::vector<std::string> atr{"background", "hat", "hair", "sunglasses", "upper-clothes", "skirt",
-                                            "pants", "dress", "belt", "left-shoe", "right-shoe", "face", "left-leg",
-                                            "right-leg", "left-arm", "right-arm", "bag", "scarf"};
+  static const std::vector<std::string> lip{
+      "background", "hat",       "hair",     "glove",     "sunglasses", "upper-clothes", "dress",
+      "coat",       "socks",     "pants",    "jumpsuits", "scarf",      "skirt",         "face",
+      "left-arm",   "right-arm", "left-leg", "right-leg", "left-shoe",  "right-shoe"};
+  static const std::vector<std::string> atr{
+      "background", "hat",       "hair",     "sunglasses", "upper-clothes", "skirt",
+      "pants",      "dress",     "belt",     "left-shoe",  "right-shoe",    "face",
+      "left-leg",   "right-leg", "left-arm", "right-arm",  "bag",           "scarf"};
   if (labelSet == "lip") return lip;
   if (labelSet == "atr") return atr;
   throw Error("label set '" + labelSet + "' is unknown (use lip or atr)");
@@ -49,11 +50,14 @@ Image fromMat(const cv::Mat& m) {
 
 constexpr int kGrabCutBand = 12;  // pixels around a hint's edge where GrabCut may move it
 
-cv::Mat disk(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)); }
+cv::Mat disk(int radius) {
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+}
 
 }  // namespace
 
-std::vector<int> parsingLabelIds(const std::string& labelSet, const std::vector<std::string>& names) {
+std::vector<int> parsingLabelIds(const std::string& labelSet,
+                                 const std::vector<std::string>& names) {
   const auto& known = labelNames(labelSet);
   std::vector<int> ids;
   for (const std::string& name : names) {
@@ -83,11 +87,14 @@ std::vector<int> labelIndices(const Image& labelMap, const std::string& name) {
       ids[p] = static_cast<int>(std::lround(v[0] * 255));
       continue;
     }
-    const int packed = (int(std::lround(v[0] * 255)) << 16) | (int(std::lround(v[1] * 255)) << 8) | int(std::lround(v[2] * 255));
+    const int packed = (int(std::lround(v[0] * 255)) << 16) | (int(std::lround(v[1] * 255)) << 8) |
+                       int(std::lround(v[2] * 255));
     const auto it = palette.find(packed);
     if (it == palette.end())
-      throw Error(name + ": pixel (" + std::to_string(p % labelMap.width) + ", " + std::to_string(p / labelMap.width) +
-                  ") has a colour outside the PASCAL VOC palette: not a label map (or one saved lossily)");
+      throw Error(
+          name + ": pixel (" + std::to_string(p % labelMap.width) + ", " +
+          std::to_string(p / labelMap.width) +
+          ") has a colour outside the PASCAL VOC palette: not a label map (or one saved lossily)");
     ids[p] = it->second;
   }
   return ids;
@@ -108,15 +115,18 @@ Image maskFromImage(const Image& image, float threshold) {
   for (size_t p = 0; p < mask.pixels.size(); ++p) {
     const float* v = &image.pixels[p * image.channels];
     float value = v[0];
-    if (image.channels == 2 || image.channels == 4) value = v[image.channels - 1];
-    else if (image.channels == 3) value = 0.2126f * v[0] + 0.7152f * v[1] + 0.0722f * v[2];
+    if (image.channels == 2 || image.channels == 4)
+      value = v[image.channels - 1];
+    else if (image.channels == 3)
+      value = 0.2126f * v[0] + 0.7152f * v[1] + 0.0722f * v[2];
     mask.pixels[p] = value > threshold ? 1.0f : 0.0f;
   }
   return mask;
 }
 
 Image maskFromScreen(const Image& frame, const std::string& screen, float margin) {
-  if (screen != "green" && screen != "blue") throw Error("screen '" + screen + "' is unknown (use green or blue)");
+  if (screen != "green" && screen != "blue")
+    throw Error("screen '" + screen + "' is unknown (use green or blue)");
   if (frame.channels < 3) throw Error("a screen key needs a colour frame");
   const int key = screen == "green" ? 1 : 2, a = 0, b = screen == "green" ? 2 : 1;
   Image mask = Image::make(frame.width, frame.height, 1);
@@ -129,15 +139,20 @@ Image maskFromScreen(const Image& frame, const std::string& screen, float margin
 }
 
 std::vector<int> densePoseParts(const std::vector<std::string>& names) {
-  static const std::map<std::string, std::vector<int>> groups{
-      {"torso", {1, 2}},          {"hands", {3, 4}},          {"feet", {5, 6}},
-      {"upper-legs", {7, 8, 9, 10}}, {"lower-legs", {11, 12, 13, 14}}, {"upper-arms", {15, 16, 17, 18}},
-      {"lower-arms", {19, 20, 21, 22}}, {"head", {23, 24}}};
+  static const std::map<std::string, std::vector<int>> groups{{"torso", {1, 2}},
+                                                              {"hands", {3, 4}},
+                                                              {"feet", {5, 6}},
+                                                              {"upper-legs", {7, 8, 9, 10}},
+                                                              {"lower-legs", {11, 12, 13, 14}},
+                                                              {"upper-arms", {15, 16, 17, 18}},
+                                                              {"lower-arms", {19, 20, 21, 22}},
+                                                              {"head", {23, 24}}};
   std::vector<int> parts;
   for (const std::string& name : names) {
     const auto it = groups.find(name);
     if (it == groups.end())
-      throw Error("body part '" + name + "' is unknown (use torso, upper-arms, lower-arms, hands, upper-legs, "
+      throw Error("body part '" + name +
+                  "' is unknown (use torso, upper-arms, lower-arms, hands, upper-legs, "
                   "lower-legs, feet, head)");
     parts.insert(parts.end(), it->second.begin(), it->second.end());
   }
@@ -148,18 +163,19 @@ Image maskFromDensePose(const DensePoseIuv& iuv, const std::vector<int>& parts) 
   Image mask = Image::make(iuv.width, iuv.height, 1);
   mask.storedType = PixelType::UInt8;
   for (size_t p = 0; p < iuv.part.size(); ++p)
-    mask.pixels[p] = std::find(parts.begin(), parts.end(), iuv.part[p]) != parts.end() ? 1.0f : 0.0f;
+    mask.pixels[p] =
+        std::find(parts.begin(), parts.end(), iuv.part[p]) != parts.end() ? 1.0f : 0.0f;
   return mask;
 }
 
-Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint, const Image* sureBackground,
-                  int iterations) {
+Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Image* hint,
+                  const Image* sureBackground, int iterations) {
   cv::Mat bgr(frame.height, frame.width, CV_8UC3);
   for (int y = 0; y < frame.height; ++y)
     for (int x = 0; x < frame.width; ++x)
       for (int c = 0; c < 3; ++c)
-        bgr.at<cv::Vec3b>(y, x)[2 - c] =
-            static_cast<uint8_t>(std::lround(std::clamp(frame.at(x, y, std::min(c, frame.channels - 1)), 0.0f, 1.0f) * 255));
+        bgr.at<cv::Vec3b>(y, x)[2 - c] = static_cast<uint8_t>(std::lround(
+            std::clamp(frame.at(x, y, std::min(c, frame.channels - 1)), 0.0f, 1.0f) * 255));
   cv::Rect box(rect[0], rect[1], rect[2], rect[3]);
   box &= cv::Rect(0, 0, frame.width, frame.height);
   if (box.area() <= 0) throw Error("GrabCut: the rectangle lies outside the frame");
@@ -200,7 +216,8 @@ Image cleanMask(const Image& mask, const MaskCleanup& cleanup) {
     const int n = cv::connectedComponentsWithStats(m, components, stats, centroids, 8);
     int best = 0, bestArea = 0;
     for (int k = 1; k < n; ++k)
-      if (stats.at<int>(k, cv::CC_STAT_AREA) > bestArea) best = k, bestArea = stats.at<int>(k, cv::CC_STAT_AREA);
+      if (stats.at<int>(k, cv::CC_STAT_AREA) > bestArea)
+        best = k, bestArea = stats.at<int>(k, cv::CC_STAT_AREA);
     m = best ? (components == best) : cv::Mat::zeros(m.size(), CV_8U);
   }
   if (cleanup.grow > 0) cv::dilate(m, m, disk(cleanup.grow));
@@ -212,7 +229,8 @@ Image cleanMask(const Image& mask, const MaskCleanup& cleanup) {
     cv::distanceTransform(m, distance, cv::DIST_L2, 3);
     for (int y = 0; y < m.rows; ++y)
       for (int x = 0; x < m.cols; ++x)
-        out.at(x, y) = static_cast<float>(std::min(1.0, distance.at<float>(y, x) / cleanup.feather));
+        out.at(x, y) =
+            static_cast<float>(std::min(1.0, distance.at<float>(y, x) / cleanup.feather));
   }
   return out;
 }

@@ -14,8 +14,10 @@ namespace weft {
 
 //! The label ids of human-parsing label names in a label set: "lip" (20 labels) or "atr" (18), as
 //! the Self-Correction Human Parsing models write them. Names are lower case with hyphens
-//! ("upper-clothes", "dress", "left-arm"); throws weft::Error listing the set's names for an unknown one.
-std::vector<int> parsingLabelIds(const std::string& labelSet, const std::vector<std::string>& names);
+//! ("upper-clothes", "dress", "left-arm"); throws weft::Error listing the set's names for an
+//! unknown one.
+std::vector<int> parsingLabelIds(const std::string& labelSet,
+                                 const std::vector<std::string>& names);
 
 //! The label id of every pixel of a label map: a grey map holds the ids themselves, a colour map
 //! (a palette PNG, which image readers expand to RGB) the PASCAL VOC palette's colours. Throws
@@ -46,11 +48,11 @@ Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Imag
 
 //! Clean-up, applied in this order.
 struct MaskCleanup {
-  bool fillHoles = false;   //!< fill background regions that do not reach the border
-  bool largestOnly = false; //!< keep the largest connected garment region
-  int grow = 0;             //!< dilate by this many pixels
-  int shrink = 0;           //!< erode by this many pixels
-  double feather = 0;       //!< soften the edge over this many pixels (a soft mask)
+  bool fillHoles = false;    //!< fill background regions that do not reach the border
+  bool largestOnly = false;  //!< keep the largest connected garment region
+  int grow = 0;              //!< dilate by this many pixels
+  int shrink = 0;            //!< erode by this many pixels
+  double feather = 0;        //!< soften the edge over this many pixels (a soft mask)
 
   bool any() const { return fillHoles || largestOnly || grow > 0 || shrink > 0 || feather > 0; }
 };

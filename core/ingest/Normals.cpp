@@ -1,13 +1,12 @@
 #include "ingest/Normals.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "clip/Clip.h"
 #include "common/Error.h"
-#include "io/ImageIO.h"
 #include "common/Inpaint.h"
+#include "io/ImageIO.h"
 
 namespace weft {
 
@@ -15,19 +14,25 @@ namespace {
 constexpr double kMaxBadShare = 0.01;  // more bad normals than this on the garment is an error
 }
 
-Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const Image* mask, const std::string& name,
-                    std::vector<std::string>& warnings) {
-  if (stored.channels < 3) throw Error(name + ": a normal map needs 3 channels, this has " + std::to_string(stored.channels));
-  if (mask && !mask->sameSize(stored)) throw Error(name + ": the normal map and the garment mask differ in size");
+Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const Image* mask,
+                    const std::string& name, std::vector<std::string>& warnings) {
+  if (stored.channels < 3)
+    throw Error(name + ": a normal map needs 3 channels, this has " +
+                std::to_string(stored.channels));
+  if (mask && !mask->sameSize(stored))
+    throw Error(name + ": the normal map and the garment mask differ in size");
   std::string range = encoding.range;
   if (range == "auto") {
-    const bool integer = stored.storedType == PixelType::UInt8 || stored.storedType == PixelType::UInt16;
+    const bool integer =
+        stored.storedType == PixelType::UInt8 || stored.storedType == PixelType::UInt16;
     bool negative = false;
     for (float v : stored.pixels) negative = negative || v < 0;
     range = integer || !negative ? "unit" : "signed";
   }
-  if (range != "unit" && range != "signed") throw Error("normal range '" + encoding.range + "' is unknown (use auto, unit or signed)");
-  const float sign[3] = {encoding.flipX ? -1.0f : 1.0f, encoding.flipY ? -1.0f : 1.0f, encoding.flipZ ? -1.0f : 1.0f};
+  if (range != "unit" && range != "signed")
+    throw Error("normal range '" + encoding.range + "' is unknown (use auto, unit or signed)");
+  const float sign[3] = {encoding.flipX ? -1.0f : 1.0f, encoding.flipY ? -1.0f : 1.0f,
+                         encoding.flipZ ? -1.0f : 1.0f};
   Image n = Image::make(stored.width, stored.height, 3);
   cv::Mat bad(stored.height, stored.width, CV_8U, cv::Scalar(0));
   size_t badCount = 0, garment = 0;
@@ -49,8 +54,8 @@ Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const I
       for (int c = 0; c < 3; ++c) n.at(x, y, c) = v[c] / len;
     }
   if (badCount > kMaxBadShare * std::max<size_t>(garment, 1))
-    throw Error(name + ": " + std::to_string(badCount) + " of the garment's " + std::to_string(garment) +
-                " normals are NaN or (nearly) zero vectors");
+    throw Error(name + ": " + std::to_string(badCount) + " of the garment's " +
+                std::to_string(garment) + " normals are NaN or (nearly) zero vectors");
   if (badCount > 0) {
     // A few holes: Telea inpainting fills them from their neighbours, per component.
     std::vector<cv::Mat> planes(3);
@@ -68,12 +73,14 @@ Image decodeNormals(const Image& stored, const NormalEncoding& encoding, const I
           len = std::sqrt(len);
           for (int c = 0; c < 3; ++c) n.at(x, y, c) = len > 0 ? v[c] / len : (c == 2 ? 1.0f : 0.0f);
         }
-    warnings.push_back(name + ": " + std::to_string(badCount) + " NaN or zero normals filled from their neighbours");
+    warnings.push_back(name + ": " + std::to_string(badCount) +
+                       " NaN or zero normals filled from their neighbours");
   }
   return n;
 }
 
-std::vector<std::string> checkNormalConvention(const Image& normals, const Image& mask, const std::string& name) {
+std::vector<std::string> checkNormalConvention(const Image& normals, const Image& mask,
+                                               const std::string& name) {
   std::vector<std::string> warnings;
   size_t garment = 0, facing = 0;
   for (int y = 0; y < mask.height; ++y)
@@ -101,9 +108,11 @@ std::vector<std::string> checkNormalConvention(const Image& normals, const Image
       alongY += oy * normals.at(x, y, 1), weightY += std::abs(oy);
     }
   if (weightX > 0 && alongX / weightX < -0.05)
-    warnings.push_back(name + ": along the silhouette the normals' x points inwards: is x flipped (--flip-x)?");
+    warnings.push_back(
+        name + ": along the silhouette the normals' x points inwards: is x flipped (--flip-x)?");
   if (weightY > 0 && alongY / weightY < -0.05)
-    warnings.push_back(name + ": along the silhouette the normals' y points inwards: is y flipped (--flip-y)?");
+    warnings.push_back(
+        name + ": along the silhouette the normals' y points inwards: is y flipped (--flip-y)?");
   return warnings;
 }
 

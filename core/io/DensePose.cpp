@@ -14,11 +14,13 @@ namespace {
 constexpr int kMaxPart = 24;
 
 // In RGB file order (what readImage returns) legacy keeps the part in B, detectron2 in R.
-int partChannel(IuvLayout layout) { return layout == IuvLayout::LegacyCaffe2 ? 2 : 0; }
+int partChannel(IuvLayout layout) {
+  return layout == IuvLayout::LegacyCaffe2 ? 2 : 0;
+}
 
 struct ChannelCheck {
-  bool partIndicesValid = true;   // every value is an integer in 0..24
-  size_t backgroundWithUv = 0;    // pixels with part 0 but non-zero U or V
+  bool partIndicesValid = true;  // every value is an integer in 0..24
+  size_t backgroundWithUv = 0;   // pixels with part 0 but non-zero U or V
 };
 
 ChannelCheck check(const Image& rgb, int partC) {
@@ -51,7 +53,7 @@ IuvLayout detectIuvLayout(const Image& rgb, const std::string& name) {
     // Both channels look like indices (U or V small everywhere): the part channel is the one
     // whose zeros are background, with U and V zero there too.
     return legacy.backgroundWithUv <= detectron.backgroundWithUv ? IuvLayout::LegacyCaffe2
-                                                                  : IuvLayout::Detectron2;
+                                                                 : IuvLayout::Detectron2;
   }
   return legacy.partIndicesValid ? IuvLayout::LegacyCaffe2 : IuvLayout::Detectron2;
 }
@@ -60,13 +62,16 @@ DensePoseIuv readDensePose(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".jpg" || ext == ".jpeg")
-    throw Error(path.string() + ": a JPEG cannot hold a DensePose IUV (compression damages the "
+    throw Error(path.string() +
+                ": a JPEG cannot hold a DensePose IUV (compression damages the "
                 "part indices); export it as PNG");
   return densePoseFromImage(readImage(path), path.string());
 }
 
 DensePoseIuv densePoseFromImage(const Image& rgb, const std::string& name) {
-  if (rgb.channels < 3) throw Error(name + ": a DensePose IUV needs 3 channels, this has " + std::to_string(rgb.channels));
+  if (rgb.channels < 3)
+    throw Error(name + ": a DensePose IUV needs 3 channels, this has " +
+                std::to_string(rgb.channels));
   DensePoseIuv iuv;
   iuv.layout = detectIuvLayout(rgb, name);
   iuv.width = rgb.width;

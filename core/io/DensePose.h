@@ -31,7 +31,8 @@ struct DensePoseIuv {
 //! layout (part indices above 24, or indices damaged by JPEG compression).
 DensePoseIuv readDensePose(const std::filesystem::path& path);
 
-//! The IUV held by an 8-bit RGB image (file order, as readImage returns it); throws like readDensePose.
+//! The IUV held by an 8-bit RGB image (file order, as readImage returns it); throws like
+//! readDensePose.
 DensePoseIuv densePoseFromImage(const Image& rgb, const std::string& name);
 
 //! Decides the layout of 8-bit IUV samples (RGB file order, as readImage returns them); throws

@@ -1,8 +1,7 @@
 #include "io/FlowIO.h"
 
-#include <opencv2/video/tracking.hpp>
-
 #include <cstring>
+#include <opencv2/video/tracking.hpp>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"

@@ -14,7 +14,8 @@ FrameWriter::FrameWriter(const std::string& output, int width, int height, doubl
   }
   pattern_ = SequencePattern::parse(output);
   if (!pattern_ || !isImageFile(pattern_->path(0))) {
-    throw Error(output + ": not a video file name or an image sequence pattern (write e.g. "
+    throw Error(output +
+                ": not a video file name or an image sequence pattern (write e.g. "
                 "out.mp4 or out/frame.####.png)");
   }
 }

@@ -27,9 +27,7 @@ struct Image {
   }
   float& at(int x, int y, int c = 0) { return pixels[index(x, y, c)]; }
   float at(int x, int y, int c = 0) const { return pixels[index(x, y, c)]; }
-  bool sameSize(const Image& other) const {
-    return width == other.width && height == other.height;
-  }
+  bool sameSize(const Image& other) const { return width == other.width && height == other.height; }
 };
 
 }  // namespace weft

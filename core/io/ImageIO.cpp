@@ -19,27 +19,36 @@ namespace {
 PixelType fromOiio(TypeDesc type) {
   switch (type.basetype) {
     case TypeDesc::UINT8:
-    case TypeDesc::INT8: return PixelType::UInt8;
+    case TypeDesc::INT8:
+      return PixelType::UInt8;
     case TypeDesc::UINT16:
-    case TypeDesc::INT16: return PixelType::UInt16;
-    case TypeDesc::HALF: return PixelType::Half;
-    default: return PixelType::Float;
+    case TypeDesc::INT16:
+      return PixelType::UInt16;
+    case TypeDesc::HALF:
+      return PixelType::Half;
+    default:
+      return PixelType::Float;
   }
 }
 
 TypeDesc toOiio(PixelType type) {
   switch (type) {
-    case PixelType::UInt8: return TypeDesc::UINT8;
-    case PixelType::UInt16: return TypeDesc::UINT16;
-    case PixelType::Half: return TypeDesc::HALF;
-    case PixelType::Float: return TypeDesc::FLOAT;
+    case PixelType::UInt8:
+      return TypeDesc::UINT8;
+    case PixelType::UInt16:
+      return TypeDesc::UINT16;
+    case PixelType::Half:
+      return TypeDesc::HALF;
+    case PixelType::Float:
+      return TypeDesc::FLOAT;
   }
   return TypeDesc::FLOAT;
 }
 
 std::string lowerExtension(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 

@@ -17,7 +17,8 @@ struct ImageInfo {
 };
 
 //! Reads any format OpenImageIO supports (PNG, JPEG, TIFF, EXR, ...), 1-4 channels, 8/16/32-bit.
-//! Throws weft::Error naming the file and OIIO's reason when it is missing, unreadable or truncated.
+//! Throws weft::Error naming the file and OIIO's reason when it is missing, unreadable or
+//! truncated.
 Image readImage(const std::filesystem::path& path);
 
 //! Reads only the header of an image file; throws like readImage.

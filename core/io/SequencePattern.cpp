@@ -31,11 +31,14 @@ std::filesystem::path SequencePattern::path(int frameNumber) const {
 
 std::optional<int> SequencePattern::numberOf(const std::filesystem::path& file) const {
   const std::string name = file.string();
-  if (name.size() <= prefix_.size() + suffix_.size() || name.compare(0, prefix_.size(), prefix_) != 0 ||
+  if (name.size() <= prefix_.size() + suffix_.size() ||
+      name.compare(0, prefix_.size(), prefix_) != 0 ||
       name.compare(name.size() - suffix_.size(), suffix_.size(), suffix_) != 0)
     return std::nullopt;
-  const std::string digits = name.substr(prefix_.size(), name.size() - prefix_.size() - suffix_.size());
-  if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+  const std::string digits =
+      name.substr(prefix_.size(), name.size() - prefix_.size() - suffix_.size());
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
     return std::nullopt;
   return std::stoi(digits);
 }

@@ -141,8 +141,8 @@ Image VideoReader::decodeNext() {
 
 Image VideoReader::frame(int i) {
   if (i < 0 || i >= frameCount_) {
-    throw Error(path_.string() + ": frame " + std::to_string(i) + " is out of range (the video has " +
-                std::to_string(frameCount_) + " frames)");
+    throw Error(path_.string() + ": frame " + std::to_string(i) +
+                " is out of range (the video has " + std::to_string(frameCount_) + " frames)");
   }
   for (auto it = cache_.begin(); it != cache_.end(); ++it) {
     if (it->first == i) {

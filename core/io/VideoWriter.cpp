@@ -26,7 +26,8 @@ namespace weft {
 namespace {
 std::string lowerExtension(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -37,7 +38,8 @@ std::string tailOf(const fs::path& log) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) lines.push_back(line);
   std::string tail;
-  for (size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) tail += (tail.empty() ? "" : " / ") + lines[i];
+  for (size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i)
+    tail += (tail.empty() ? "" : " / ") + lines[i];
   return tail.empty() ? "no message" : tail;
 }
 }  // namespace
@@ -53,12 +55,15 @@ std::string VideoWriter::codecFor(const fs::path& path, const std::string& codec
   return ext == ".mov" ? "prores" : ext == ".avi" ? "mjpeg" : "h264";
 }
 
-VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps, const VideoOptions& options)
+VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps,
+                         const VideoOptions& options)
     : path_(path), width_(width), height_(height) {
-  if (!isVideoFile(path)) throw Error(path.string() + ": not a video file name (use .mp4, .mov, .mkv or .avi)");
+  if (!isVideoFile(path))
+    throw Error(path.string() + ": not a video file name (use .mp4, .mov, .mkv or .avi)");
   const std::string codec = codecFor(path, options.codec);
   if (codec != "h264" && codec != "prores" && codec != "mjpeg")
-    throw Error(path.string() + ": video codec '" + codec + "' is unknown (use h264, prores, mjpeg or auto)");
+    throw Error(path.string() + ": video codec '" + codec +
+                "' is unknown (use h264, prores, mjpeg or auto)");
   if (codec == "prores" && lowerExtension(path) != ".mov" && lowerExtension(path) != ".mkv")
     throw Error(path.string() + ": ProRes goes in a .mov (or .mkv) file");
   std::error_code ec;
@@ -71,11 +76,13 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
   size << width << "x" << height;
   rate.precision(10);
   rate << fps;
-  std::vector<std::string> args{"ffmpeg", "-hide_banner", "-nostdin", "-loglevel", "error", "-y",
-                                "-f", "rawvideo", "-pix_fmt", "rgb48le", "-s", size.str(), "-r", rate.str(), "-i", "pipe:0"};
+  std::vector<std::string> args{
+      "ffmpeg",   "-hide_banner", "-nostdin", "-loglevel", "error", "-y",       "-f", "rawvideo",
+      "-pix_fmt", "rgb48le",      "-s",       size.str(),  "-r",    rate.str(), "-i", "pipe:0"};
   const bool audio = !options.audioFrom.empty() && fs::exists(options.audioFrom);
   if (audio) {
-    args.insert(args.end(), {"-ss", std::to_string(options.audioStartSeconds), "-i", options.audioFrom.string()});
+    args.insert(args.end(), {"-ss", std::to_string(options.audioStartSeconds), "-i",
+                             options.audioFrom.string()});
     args.insert(args.end(), {"-map", "0:v", "-map", "1:a:0?", "-shortest"});
   }
   // 4:2:0 needs even sizes: pad by a pixel rather than refuse. BT.709 matrix, tagged as such
@@ -84,17 +91,20 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
       "scale=out_color_matrix=bt709:out_range=tv,setparams=colorspace=bt709:color_primaries=bt709:"
       "color_trc=iec61966-2-1";
   if (codec == "h264") {
-    args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2," + convert, "-c:v", "libx264", "-preset", "medium",
-                             "-crf", "16", "-pix_fmt", "yuv420p"});
+    args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2," + convert, "-c:v", "libx264",
+                             "-preset", "medium", "-crf", "16", "-pix_fmt", "yuv420p"});
     if (lowerExtension(path) == ".mp4") args.insert(args.end(), {"-movflags", "+faststart"});
   } else if (codec == "prores") {
-    args.insert(args.end(), {"-vf", convert, "-c:v", "prores_ks", "-profile:v", "3", "-vendor", "apl0", "-pix_fmt",
-                             "yuv422p10le"});
+    args.insert(args.end(), {"-vf", convert, "-c:v", "prores_ks", "-profile:v", "3", "-vendor",
+                             "apl0", "-pix_fmt", "yuv422p10le"});
   } else {
-    args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "mjpeg", "-q:v", "2", "-pix_fmt", "yuvj420p"});
+    args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "mjpeg", "-q:v", "2",
+                             "-pix_fmt", "yuvj420p"});
   }
-  args.insert(args.end(), {"-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "iec61966-2-1"});
-  if (audio) args.insert(args.end(), {"-c:a", codec == "prores" ? "pcm_s16le" : "aac", "-b:a", "192k"});
+  args.insert(args.end(),
+              {"-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "iec61966-2-1"});
+  if (audio)
+    args.insert(args.end(), {"-c:a", codec == "prores" ? "pcm_s16le" : "aac", "-b:a", "192k"});
   args.push_back(temporary_.string());
 
   int sockets[2];
@@ -155,8 +165,9 @@ void VideoWriter::fail(const std::string& what) {
 
 void VideoWriter::write(const Image& frame) {
   if (frame.width != width_ || frame.height != height_ || frame.channels < 3) {
-    throw Error(path_.string() + ": frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) + "x" +
-                std::to_string(frame.channels) + " does not fit the video's " + std::to_string(width_) + "x" +
+    throw Error(path_.string() + ": frame of " + std::to_string(frame.width) + "x" +
+                std::to_string(frame.height) + "x" + std::to_string(frame.channels) +
+                " does not fit the video's " + std::to_string(width_) + "x" +
                 std::to_string(height_) + " RGB");
   }
   if (encoder_ < 0) throw Error(path_.string() + ": the video is already closed");
@@ -164,8 +175,8 @@ void VideoWriter::write(const Image& frame) {
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x)
       for (int c = 0; c < 3; ++c)
-        rgb[(static_cast<size_t>(y) * width_ + x) * 3 + c] =
-            static_cast<uint16_t>(std::lround(std::clamp(frame.at(x, y, c), 0.0f, 1.0f) * 65535.0f));
+        rgb[(static_cast<size_t>(y) * width_ + x) * 3 + c] = static_cast<uint16_t>(
+            std::lround(std::clamp(frame.at(x, y, c), 0.0f, 1.0f) * 65535.0f));
   const char* data = reinterpret_cast<const char*>(rgb.data());
   size_t left = rgb.size() * sizeof(uint16_t);
   while (left > 0) {

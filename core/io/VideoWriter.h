@@ -25,7 +25,8 @@ struct VideoOptions {
 class VideoWriter {
  public:
   //! Throws weft::Error naming the file when the name, the codec or ffmpeg itself is unusable.
-  VideoWriter(const std::filesystem::path& path, int width, int height, double fps, const VideoOptions& options = {});
+  VideoWriter(const std::filesystem::path& path, int width, int height, double fps,
+              const VideoOptions& options = {});
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

@@ -1,12 +1,11 @@
 #include "prepare/DensePoseProxy.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/photo.hpp>
-
 #include <array>
 #include <cmath>
 #include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
 
 #include "clip/Clip.h"
 #include "common/Error.h"
@@ -24,7 +23,7 @@ constexpr int kFoldRepairPasses = 30;
 // Smoothing widths as shares of the frame's larger side: DensePose's 8-bit U, V quantise each part
 // into steps whose size in pixels grows with the resolution (measured: 4% removed the T-shirt's
 // sleeve wiggles at 256 px, where 3 px left an L_geo of 24).
-constexpr double kSmoothingShare = 0.04;     // over the DensePose chart
+constexpr double kSmoothingShare = 0.04;      // over the DensePose chart
 constexpr double kExtrapolationShare = 0.03;  // over what Telea extrapolated
 
 // Least-squares affine map (U, V) -> (x, y): x = a0 U + a1 V + a2, y = a3 U + a4 V + a5.
@@ -36,7 +35,8 @@ struct Affine {
 Affine fitAffine(const std::vector<std::array<double, 4>>& samples) {
   Affine fit;
   if (samples.size() < 20) return fit;
-  cv::Mat A(static_cast<int>(samples.size()), 3, CV_64F), bx(A.rows, 1, CV_64F), by(A.rows, 1, CV_64F);
+  cv::Mat A(static_cast<int>(samples.size()), 3, CV_64F), bx(A.rows, 1, CV_64F),
+      by(A.rows, 1, CV_64F);
   for (int r = 0; r < A.rows; ++r) {
     const auto& s = samples[r];
     A.at<double>(r, 0) = s[0], A.at<double>(r, 1) = s[1], A.at<double>(r, 2) = 1;
@@ -50,13 +50,13 @@ Affine fitAffine(const std::vector<std::array<double, 4>>& samples) {
   return fit;
 }
 
-
 // Least-squares affine map of the frame's chart, pixel (x, y) -> (u, v).
 Affine fitChartAffine(const cv::Mat& u, const cv::Mat& v, const cv::Mat& unknown) {
   std::vector<std::array<double, 4>> samples;
   for (int y = 0; y < u.rows; ++y)
     for (int x = 0; x < u.cols; ++x)
-      if (!unknown.at<uint8_t>(y, x)) samples.push_back({x + 0.5, y + 0.5, u.at<float>(y, x), v.at<float>(y, x)});
+      if (!unknown.at<uint8_t>(y, x))
+        samples.push_back({x + 0.5, y + 0.5, u.at<float>(y, x), v.at<float>(y, x)});
   return fitAffine(samples);
 }
 
@@ -67,7 +67,9 @@ cv::Mat foldedPixels(const cv::Mat& du, const cv::Mat& dv, const Affine& A, cons
   cv::Mat folded(du.size(), CV_8U, cv::Scalar(0));
   for (int y = 1; y + 1 < du.rows; ++y)
     for (int x = 1; x + 1 < du.cols; ++x) {
-      if (inside.at<float>(y, x - 1) * inside.at<float>(y, x + 1) * inside.at<float>(y - 1, x) * inside.at<float>(y + 1, x) == 0)
+      if (inside.at<float>(y, x - 1) * inside.at<float>(y, x + 1) * inside.at<float>(y - 1, x) *
+              inside.at<float>(y + 1, x) ==
+          0)
         continue;
       const double ux = A.a[0] + 0.5 * (du.at<float>(y, x + 1) - du.at<float>(y, x - 1));
       const double uy = A.a[1] + 0.5 * (du.at<float>(y + 1, x) - du.at<float>(y - 1, x));
@@ -88,7 +90,8 @@ cv::Mat foldedPixels(const cv::Mat& du, const cv::Mat& dv, const Affine& A, cons
 // filled from both sides), the departure is smoothed further, locally, until the fold is gone.
 void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& mask) {
   const int w = u.cols, h = u.rows;
-  const double smoothing = kSmoothingShare * std::max(w, h), extrapolation = kExtrapolationShare * std::max(w, h);
+  const double smoothing = kSmoothingShare * std::max(w, h),
+               extrapolation = kExtrapolationShare * std::max(w, h);
   const Affine A = fitChartAffine(u, v, unknown);
   cv::Mat known, weight, inside(h, w, CV_32F, cv::Scalar(0));
   cv::bitwise_not(unknown, known);
@@ -103,7 +106,8 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
     affine[c].create(h, w, CV_32F);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        affine[c].at<float>(y, x) = static_cast<float>(A.a[3 * c] * (x + 0.5) + A.a[3 * c + 1] * (y + 0.5) + A.a[3 * c + 2]);
+        affine[c].at<float>(y, x) = static_cast<float>(A.a[3 * c] * (x + 0.5) +
+                                                       A.a[3 * c + 1] * (y + 0.5) + A.a[3 * c + 2]);
     cv::Mat blurred;
     cv::GaussianBlur(((c == 0 ? u : v) - affine[c]).mul(weight), blurred, cv::Size(), smoothing);
     cv::divide(blurred, chartWeight + 1e-6, departure[c]);
@@ -116,7 +120,8 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
   if (A.ok) {
     cv::Mat insideWeight;
     cv::GaussianBlur(inside, insideWeight, cv::Size(), smoothing);
-    const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(1, 1) * (2 * int(smoothing) + 1));
+    const cv::Mat grow =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(1, 1) * (2 * int(smoothing) + 1));
     for (int pass = 0; pass < kFoldRepairPasses; ++pass) {
       cv::Mat folded = foldedPixels(departure[0], departure[1], A, inside);
       if (cv::countNonZero(folded) == 0) break;
@@ -150,7 +155,8 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
       if (mask0.at(x, y) < 0.5f) continue;
       ++garment0;
       const size_t i = iuv0.index(x, y);
-      if (iuv0.part[i] > 0) samples[iuv0.part[i]].push_back({iuv0.u[i], iuv0.v[i], x + 0.5, y + 0.5});
+      if (iuv0.part[i] > 0)
+        samples[iuv0.part[i]].push_back({iuv0.u[i], iuv0.v[i], x + 0.5, y + 0.5});
     }
   std::array<Affine, kParts> placement;
   ProxyReport found;
@@ -222,7 +228,8 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
       }
   }
   found.coveredFraction = garment ? static_cast<double>(covered) / garment : 0;
-  found.flippedFraction = positive + negative ? std::min(positive, negative) / double(positive + negative) : 0;
+  found.flippedFraction =
+      positive + negative ? std::min(positive, negative) / double(positive + negative) : 0;
   if (report) *report = found;
   return maps;
 }

@@ -10,10 +10,10 @@ class Clip;
 
 //! What building the proxy found, for reports and tests.
 struct ProxyReport {
-  std::vector<int> parts;       //!< DensePose parts that form the garment chart
-  double coveredFraction = 0;   //!< garment pixels that had a DensePose part (the rest inpainted)
-  double scale = 1;             //!< the factor that brought the chart to the isometry's scale
-  double flippedFraction = 0;   //!< chart pixels whose det J has the minority sign
+  std::vector<int> parts;      //!< DensePose parts that form the garment chart
+  double coveredFraction = 0;  //!< garment pixels that had a DensePose part (the rest inpainted)
+  double scale = 1;            //!< the factor that brought the chart to the isometry's scale
+  double flippedFraction = 0;  //!< chart pixels whose det J has the minority sign
 };
 
 //! The paper's proxy, "extrapolated DensePose": the DensePose parts covering the garment are laid

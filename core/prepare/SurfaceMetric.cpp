@@ -44,8 +44,8 @@ Image surfaceMetric(const Image& normals, const NormalConvention& convention, co
   return metric;
 }
 
-Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
-                           double minNormalZ, NormalCounts* counts) {
+Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention,
+                           const Image& mask, double minNormalZ, NormalCounts* counts) {
   NormalCounts found;
   const auto sign = convention.toImageFrame();
   Image metric = Image::make(mask.width, mask.height, 4);

@@ -34,7 +34,7 @@ struct NormalCounts {
 //! The metric the trainer fits: E, F, G with |n_z| clamped at `minNormalZ` instead of left out,
 //! and a weight that fades from 1 at twice the clamp to 0 at the clamp, so that edge-on pixels,
 //! whose E and G are mostly error, cannot dominate a loss that is quartic in the Jacobian.
-Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask,
-                           double minNormalZ, NormalCounts* counts = nullptr);
+Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention,
+                           const Image& mask, double minNormalZ, NormalCounts* counts = nullptr);
 
 }  // namespace weft

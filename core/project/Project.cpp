@@ -1,10 +1,9 @@
 #include "project/Project.h"
 
-#include <nlohmann/json.hpp>
-
 #include <unistd.h>
 
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -14,10 +13,16 @@ namespace fs = std::filesystem;
 
 namespace weft {
 
-bool Project::operator==(const Project& o) const { return nlohmann::json(*this) == nlohmann::json(o); }
+bool Project::operator==(const Project& o) const {
+  return nlohmann::json(*this) == nlohmann::json(o);
+}
 
 void to_json(nlohmann::json& j, const Project& p) {
-  j = nlohmann::json{{"weft_project", Project::kVersion}, {"clip", p.clip}, {"assets", p.assets}, {"result", p.result}, {"fit", p.fit},
+  j = nlohmann::json{{"weft_project", Project::kVersion},
+                     {"clip", p.clip},
+                     {"assets", p.assets},
+                     {"result", p.result},
+                     {"fit", p.fit},
                      {"render", p.render}};
 }
 
@@ -59,14 +64,16 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw Error(file.string() + ": not a readable Weft project (" + (text.empty() ? std::string("the file is empty") : e.what()) +
+    throw Error(file.string() + ": not a readable Weft project (" +
+                (text.empty() ? std::string("the file is empty") : e.what()) +
                 "); nothing was changed");
   }
   if (!j.is_object() || !j.contains("weft_project") || !j.at("weft_project").is_number_integer())
     throw Error(file.string() + ": not a Weft project (no \"weft_project\" version)");
   const int version = j.at("weft_project").get<int>();
   if (version > Project::kVersion)
-    throw Error(file.string() + ": made by a newer Weft (project version " + std::to_string(version) + "; this one reads up to " +
+    throw Error(file.string() + ": made by a newer Weft (project version " +
+                std::to_string(version) + "; this one reads up to " +
                 std::to_string(Project::kVersion) + ")");
   migrate(j, version);
   Project p;
@@ -77,17 +84,23 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
   }
   const fs::path folder = fs::absolute(file).parent_path();
   p = withPaths(p, [&](const std::string& path) {
-    return path.empty() || fs::path(path).is_absolute() ? path : (folder / path).lexically_normal().string();
+    return path.empty() || fs::path(path).is_absolute()
+               ? path
+               : (folder / path).lexically_normal().string();
   });
-  if (!fs::is_directory(p.clip)) throw Error(file.string() + ": its clip folder " + p.clip + " is missing");
+  if (!fs::is_directory(p.clip))
+    throw Error(file.string() + ": its clip folder " + p.clip + " is missing");
   if (!p.assets.empty() && !fs::is_directory(p.assets)) {
     if (warnings)
-      warnings->push_back(file.string() + ": its asset folder " + p.assets +
-                          " is missing; opened with the clip's own masks and normals, and without its fit result");
+      warnings->push_back(
+          file.string() + ": its asset folder " + p.assets +
+          " is missing; opened with the clip's own masks and normals, and without its fit result");
     p.assets.clear();
   }
   if (!p.render.texture.file.empty() && !fs::exists(p.render.texture.file)) {
-    if (warnings) warnings->push_back(file.string() + ": its texture " + p.render.texture.file + " is missing; opened without it");
+    if (warnings)
+      warnings->push_back(file.string() + ": its texture " + p.render.texture.file +
+                          " is missing; opened without it");
     p.render.texture.file.clear();
   }
   return p;
@@ -105,10 +118,13 @@ void writeProject(const fs::path& file, const Project& project) {
 
 fs::path resultFolder(const Project& project) {
   if (!project.result.empty()) return project.result;
-  return project.assets.empty() ? fs::path(project.clip) / "results/fit" : fs::path(project.assets) / "fit";
+  return project.assets.empty() ? fs::path(project.clip) / "results/fit"
+                                : fs::path(project.assets) / "fit";
 }
 
-Clip openProjectClip(const Project& project) { return Clip::open(project.clip, project.assets); }
+Clip openProjectClip(const Project& project) {
+  return Clip::open(project.clip, project.assets);
+}
 
 namespace {
 // True when `assets` is FILE's own asset folder: NAME.assets or NAME.assets-N beside it.
@@ -116,8 +132,9 @@ bool isOwnAssetFolder(const fs::path& file, const std::string& assets) {
   if (assets.empty()) return false;
   const fs::path a = fs::absolute(assets).lexically_normal();
   const std::string prefix = file.stem().string() + ".assets", leaf = a.filename().string();
-  const bool named = leaf == prefix || (leaf.size() > prefix.size() + 1 && leaf.rfind(prefix + "-", 0) == 0 &&
-                                        leaf.find_first_not_of("0123456789", prefix.size() + 1) == std::string::npos);
+  const bool named = leaf == prefix ||
+                     (leaf.size() > prefix.size() + 1 && leaf.rfind(prefix + "-", 0) == 0 &&
+                      leaf.find_first_not_of("0123456789", prefix.size() + 1) == std::string::npos);
   return named && a.parent_path() == fs::absolute(file).lexically_normal().parent_path();
 }
 
@@ -136,7 +153,8 @@ void copyClipLayers(const Clip& clip, const fs::path& to) {
         continue;
       }
       Image n = clip.normals(i);
-      const auto toImage = clip.settings().normals.toImageFrame(), fromImage = NormalConvention{}.toImageFrame();
+      const auto toImage = clip.settings().normals.toImageFrame(),
+                 fromImage = NormalConvention{}.toImageFrame();
       for (size_t p = 0; p < n.pixels.size(); ++p) n.pixels[p] *= toImage[p % 3] * fromImage[p % 3];
       writeImage(folder / frameFileName(clip.frameNumber(i), ".exr"), n, PixelType::Float);
     }
@@ -163,14 +181,16 @@ Project saveProjectAs(const fs::path& file, const Project& project) {
       fs::create_directories(partial);
       copyClipLayers(Clip::open(project.clip), partial);
       const fs::path fit = resultFolder(project);
-      if (project.result.empty() && fs::is_directory(fit)) fs::copy(fit, partial / "fit", fs::copy_options::recursive);
+      if (project.result.empty() && fs::is_directory(fit))
+        fs::copy(fit, partial / "fit", fs::copy_options::recursive);
     }
     ::sync();  // the copies on disk before the folder and then the JSON name them
     fs::rename(partial, target);
   } catch (const fs::filesystem_error& e) {
     std::error_code ignored;
     fs::remove_all(partial, ignored);
-    throw Error(file.string() + ": could not write its asset folder " + target.string() + " (" + e.what() + ")");
+    throw Error(file.string() + ": could not write its asset folder " + target.string() + " (" +
+                e.what() + ")");
   }
   saved.assets = target.string();
   writeProject(file, saved);
@@ -179,8 +199,10 @@ Project saveProjectAs(const fs::path& file, const Project& project) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string leaf = entry.path().filename().string();
-    const bool leftover = leaf.rfind("." + name, 0) == 0 && leaf.size() > 8 && leaf.substr(leaf.size() - 8) == ".partial";
-    if (entry.path() != target && entry.is_directory() && (isOwnAssetFolder(file, entry.path().string()) || leftover))
+    const bool leftover = leaf.rfind("." + name, 0) == 0 && leaf.size() > 8 &&
+                          leaf.substr(leaf.size() - 8) == ".partial";
+    if (entry.path() != target && entry.is_directory() &&
+        (isOwnAssetFolder(file, entry.path().string()) || leftover))
       fs::remove_all(entry.path(), ec);
   }
   return saved;

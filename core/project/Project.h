@@ -1,10 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "clip/Clip.h"
 #include "retexture/RenderJob.h"
@@ -21,11 +20,11 @@ namespace weft {
 struct Project {
   static constexpr int kVersion = 1;
 
-  std::string clip;            //!< the clip folder
-  std::string assets;          //!< the asset folder ("": the clip folder holds the layers)
-  std::string result;          //!< the fit result folder ("": ASSETS/fit, or CLIP/results/fit)
+  std::string clip;    //!< the clip folder
+  std::string assets;  //!< the asset folder ("": the clip folder holds the layers)
+  std::string result;  //!< the fit result folder ("": ASSETS/fit, or CLIP/results/fit)
   FitSettings fit;
-  RenderSettings render;       //!< texture placement, shading, output
+  RenderSettings render;  //!< texture placement, shading, output
 
   bool operator==(const Project& o) const;
 };
@@ -37,7 +36,8 @@ void from_json(const nlohmann::json& j, Project& p);
 //! weft::Error naming the file and what is wrong (not JSON, truncated, a newer version, a missing
 //! clip folder) without touching anything on disk. A missing texture is not fatal: the project
 //! opens without it and `warnings` (when given) says so.
-Project readProject(const std::filesystem::path& file, std::vector<std::string>* warnings = nullptr);
+Project readProject(const std::filesystem::path& file,
+                    std::vector<std::string>* warnings = nullptr);
 //! Writes the project atomically (temporary file, fsync, rename): a crash leaves the old version.
 void writeProject(const std::filesystem::path& file, const Project& project);
 

@@ -29,38 +29,42 @@ bool wants(const ExportSettings& s, const std::string& pass) {
 }
 }  // namespace
 
-void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const ExportSettings& settings,
-               const fs::path& out, const fs::path& cacheFolder, const ProgressSink& progress) {
+void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder,
+               const ExportSettings& settings, const fs::path& out, const fs::path& cacheFolder,
+               const ProgressSink& progress) {
   for (const std::string& pass : settings.passes)
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
-      throw Error("export pass '" + pass + "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
+      throw Error("export pass '" + pass +
+                  "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   std::unique_ptr<FabricTexture> texture;
   if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
     texture = std::make_unique<FabricTexture>(settings.texture, colors, cacheFolder);
   std::unique_ptr<ShadingEstimator> shading;
   if (wants(settings, "shading") || wants(settings, "matte"))
-    shading = clipShading(clip, colors, uvFolder, settings.shading, [&](double f, const std::string& m) {
-      return !progress || progress(0.3 * f, m);
-    });
+    shading = clipShading(
+        clip, colors, uvFolder, settings.shading,
+        [&](double f, const std::string& m) { return !progress || progress(0.3 * f, m); });
   const bool withNormals = shading && shading->needsNormals();
   auto writer = [&](const std::string& pass, const char* extension) {
     fs::create_directories(out / pass);
     const bool video = pass == "grid" && settings.gridVideo;
     const fs::path name = out / pass / (video ? pass + ".mp4" : pass + ".####." + extension);
-    return std::make_unique<FrameWriter>(name.string(), clip.width(), clip.height(), clip.settings().fps,
-                                         settings.sequenceStart,
-                                         std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
+    return std::make_unique<FrameWriter>(
+        name.string(), clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart,
+        std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
   };
   std::map<std::string, std::unique_ptr<FrameWriter>> writers;
-  for (const std::string& pass : settings.passes) writers[pass] = writer(pass, pass == "grid" ? "png" : "exr");
+  for (const std::string& pass : settings.passes)
+    writers[pass] = writer(pass, pass == "grid" ? "png" : "exr");
 
   const double cmPerPixel = clothCmPerPixel(clip);
   const bool periodic = settings.texture.wrap == "periodic";
   const int total = last - settings.firstFrame + 1;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
-    reportProgress(progress, 0.3 + 0.7 * done / total, "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    reportProgress(progress, 0.3 + 0.7 * done / total,
+                   "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in(clip, colors, uvFolder, t, true, withNormals);
     const UvMap& map = in.uv;
     const Image& mask = in.mask;
@@ -70,7 +74,8 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
         for (int x = 0; x < map.width; ++x) {
           if (mask.at(x, y) < 0.5f || map.at(x, y, 3) < 0.5f) continue;
           double s, tt;
-          texture->textureCoordinates(cmPerPixel * map.at(x, y, 0), cmPerPixel * map.at(x, y, 1), s, tt);
+          texture->textureCoordinates(cmPerPixel * map.at(x, y, 0), cmPerPixel * map.at(x, y, 1), s,
+                                      tt);
           if (periodic) s -= std::floor(s), tt -= std::floor(tt);
           st.at(x, y, 0) = static_cast<float>(s);
           st.at(x, y, 1) = static_cast<float>(1 - tt);  // Nuke: origin at the bottom-left
@@ -85,14 +90,17 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
       const float maxStep = seamStep(map);
       for (int y = 0; y < map.height; ++y)
         for (int x = 0; x < map.width; ++x)
-          if (weight.at(x, y) > 0) placedTexture(map, x, y, maxStep, *texture, cmPerPixel, &albedo.at(x, y, 0));
+          if (weight.at(x, y) > 0)
+            placedTexture(map, x, y, maxStep, *texture, cmPerPixel, &albedo.at(x, y, 0));
       writers["albedo"]->write(albedo);
     }
     const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();
     if (wants(settings, "shading")) writers["shading"]->write(frameShading);
     if (wants(settings, "matte")) {
-      const Image weight = compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map, kMatteFeather);
-      const Image garment = retextureFrame(in.linear, frameShading, map, weight, *texture, cmPerPixel);
+      const Image weight =
+          compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map, kMatteFeather);
+      const Image garment =
+          retextureFrame(in.linear, frameShading, map, weight, *texture, cmPerPixel);
       Image matte = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)
         for (int x = 0; x < map.width; ++x) {
@@ -102,7 +110,9 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
         }
       writers["matte"]->write(matte);
     }
-    if (wants(settings, "grid")) writers["grid"]->write(previewFrame(clip, colors, t, "uv-grid", kGridOpacity, PreviewMaps{&map}));
+    if (wants(settings, "grid"))
+      writers["grid"]->write(
+          previewFrame(clip, colors, t, "uv-grid", kGridOpacity, PreviewMaps{&map}));
   }
   for (auto& [pass, w] : writers) w->close();
   reportProgress(progress, 1.0, "wrote " + out.string());

@@ -17,15 +17,16 @@ class ColorConfig;
 //!   0-1 across the texture image with the origin at its bottom-left, linear, unfiltered (wrapped
 //!   into 0-1 for a periodic texture); A = 1 on the garment;
 //! - uv: the raw UV map (R = u, G = v in pixels of arc length, B = chart, A = valid);
-//! - albedo: the placed texture on the garment, linear RGBA (premultiplied by the garment's weight);
+//! - albedo: the placed texture on the garment, linear RGBA (premultiplied by the garment's
+//! weight);
 //! - shading: the garment's estimated shading, linear, one channel;
 //! - matte: the re-textured garment alone, linear RGBA premultiplied by its feathered weight
 //!   (holdouts cut out), to composite over the plate in another package;
 //! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG frames, or
 //!   OUT/grid/grid.mp4 with gridVideo).
 struct ExportSettings {
-  TexturePlacement texture;                 //!< for stmap and albedo
-  std::string shading = "auto";             //!< as RenderSettings::shading
+  TexturePlacement texture;      //!< for stmap and albedo
+  std::string shading = "auto";  //!< as RenderSettings::shading
   std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grid"};
   int firstFrame = 0;
   int lastFrame = -1;

@@ -37,18 +37,24 @@ bool TexturePlacement::operator==(const TexturePlacement& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
 }
 
-void to_json(nlohmann::json& j, const TexturePlacement& p) { fieldsToJson(j, p, Fields{}); }
+void to_json(nlohmann::json& j, const TexturePlacement& p) {
+  fieldsToJson(j, p, Fields{});
+}
 
-void from_json(const nlohmann::json& j, TexturePlacement& p) { fieldsFromJson(j, p, Fields{}); }
+void from_json(const nlohmann::json& j, TexturePlacement& p) {
+  fieldsFromJson(j, p, Fields{});
+}
 
-// Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right, v down,
-// as on screen) is counter-clockwise by a.
+// Sampling through a rotation by +a turns the pattern by -a, which in the UV plane (u right, v
+// down, as on screen) is counter-clockwise by a.
 std::array<double, 6> textureCoordinateMap(const TexturePlacement& p) {
-  const double k = 1.0 / p.cmPerRepeat, a = p.rotationDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  const double k = 1.0 / p.cmPerRepeat, a = p.rotationDegrees * M_PI / 180, c = std::cos(a),
+               s = std::sin(a);
   return {k * c, -k * s, p.offsetU, k * s, k * c, p.offsetV};
 }
 
-TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed, double u, double v) {
+TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed,
+                                   double u, double v) {
   const auto a = textureCoordinateMap(before), b = textureCoordinateMap(changed);
   changed.offsetU += (a[0] * u + a[1] * v + a[2]) - (b[0] * u + b[1] * v + b[2]);
   changed.offsetV += (a[3] * u + a[4] * v + a[5]) - (b[3] * u + b[4] * v + b[5]);
@@ -66,9 +72,8 @@ TexturePlacement draggedBy(TexturePlacement p, double du, double dv) {
 struct FabricTexture::Impl {
   TexturePlacement placement;
   OIIO::ustring name;
-  std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> system{nullptr, [](OIIO::TextureSystem* ts) {
-    OIIO::TextureSystem::destroy(ts, true);
-  }};
+  std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> system{
+      nullptr, [](OIIO::TextureSystem* ts) { OIIO::TextureSystem::destroy(ts, true); }};
   OIIO::TextureOpt options;
   std::array<double, 6> map{};  // textureCoordinateMap(placement)
 };
@@ -78,7 +83,7 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.placement = placement;
-  place(placement);  // checks the placement before the image is read
+  place(placement);                         // checks the placement before the image is read
   Image image = readImage(placement.file);  // names the file on failure
   // Always RGBA, alpha premultiplied: filtering then weighs colour by coverage, and a decal's edge
   // blends over the cloth correctly. Grey images repeat their channel; no alpha means opaque.
@@ -86,7 +91,8 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
   for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
     const float* in = &image.pixels[p * image.channels];
     for (int c = 0; c < 3; ++c) rgba.pixels[4 * p + c] = in[image.channels >= 3 ? c : 0];
-    if (image.channels == 2 || image.channels >= 4) rgba.pixels[4 * p + 3] = in[image.channels == 2 ? 1 : 3];
+    if (image.channels == 2 || image.channels >= 4)
+      rgba.pixels[4 * p + 3] = in[image.channels == 2 ? 1 : 3];
   }
   colors.convert(rgba, placement.colorSpace, colors.linearSpace());
   for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p)
@@ -97,8 +103,9 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
   std::error_code ec;
   const auto stamp = fs::last_write_time(placement.file, ec).time_since_epoch().count();
   const auto size = fs::file_size(placement.file, ec);
-  const size_t key = std::hash<std::string>{}(fs::absolute(placement.file).string() + "|" + std::to_string(stamp) +
-                                              "|" + std::to_string(size) + "|" + placement.colorSpace);
+  const size_t key =
+      std::hash<std::string>{}(fs::absolute(placement.file).string() + "|" + std::to_string(stamp) +
+                               "|" + std::to_string(size) + "|" + placement.colorSpace);
   fs::create_directories(cacheFolder);
   const fs::path tx = cacheFolder / ("texture-" + std::to_string(key) + ".exr");
   if (!fs::exists(tx)) {
@@ -109,8 +116,10 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     config.attribute("tile_width", 64);
     config.attribute("tile_height", 64);
     writeAtomically(tx, [&](const fs::path& temporary) {
-      if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, buffer, temporary.string(), config))
-        throw Error("texture " + placement.file + ": could not make its MIP-mapped copy (" + OIIO::geterror() + ")");
+      if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, buffer,
+                                            temporary.string(), config))
+        throw Error("texture " + placement.file + ": could not make its MIP-mapped copy (" +
+                    OIIO::geterror() + ")");
     });
   }
   m.name = OIIO::ustring(tx.string());
@@ -122,7 +131,8 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
 void FabricTexture::place(const TexturePlacement& placement) {
   Impl& m = *impl_;
   if (placement.file != m.placement.file || placement.colorSpace != m.placement.colorSpace)
-    throw Error("texture " + m.placement.file + ": another image (" + placement.file + ") needs its own FabricTexture");
+    throw Error("texture " + m.placement.file + ": another image (" + placement.file +
+                ") needs its own FabricTexture");
   if (!(placement.cmPerRepeat > 0))
     throw Error("texture " + placement.file + ": cm per repeat must be positive");
   if (placement.wrap != "periodic" && placement.wrap != "clamp" && placement.wrap != "decal")
@@ -136,7 +146,9 @@ void FabricTexture::place(const TexturePlacement& placement) {
 
 FabricTexture::~FabricTexture() = default;
 
-const TexturePlacement& FabricTexture::placement() const { return impl_->placement; }
+const TexturePlacement& FabricTexture::placement() const {
+  return impl_->placement;
+}
 
 void FabricTexture::textureCoordinates(double u, double v, double& s, double& t) const {
   const auto& m = impl_->map;
@@ -144,18 +156,22 @@ void FabricTexture::textureCoordinates(double u, double v, double& s, double& t)
   t = m[3] * u + m[4] * v + m[5];
 }
 
-std::array<double, 6> FabricTexture::coordinateMap() const { return textureCoordinateMap(impl_->placement); }
+std::array<double, 6> FabricTexture::coordinateMap() const {
+  return textureCoordinateMap(impl_->placement);
+}
 
 std::vector<Image> FabricTexture::mipLevels() const {
   auto input = OIIO::ImageInput::open(impl_->name.string());
-  if (!input) throw Error("texture " + impl_->placement.file + ": cannot read its MIP-mapped copy (" + OIIO::geterror() + ")");
+  if (!input)
+    throw Error("texture " + impl_->placement.file + ": cannot read its MIP-mapped copy (" +
+                OIIO::geterror() + ")");
   std::vector<Image> levels;
   for (int level = 0; input->seek_subimage(0, level); ++level) {
     const OIIO::ImageSpec& spec = input->spec();
     Image image = Image::make(spec.width, spec.height, 4);
     if (!input->read_image(0, level, 0, 4, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-      throw Error("texture " + impl_->placement.file + ": cannot read MIP level " + std::to_string(level) + " (" +
-                  input->geterror() + ")");
+      throw Error("texture " + impl_->placement.file + ": cannot read MIP level " +
+                  std::to_string(level) + " (" + input->geterror() + ")");
     levels.push_back(std::move(image));
   }
   return levels;
@@ -163,7 +179,8 @@ std::vector<Image> FabricTexture::mipLevels() const {
 
 namespace {
 // Widens the narrow side of the footprint J = [[sx, sy], [tx, ty]] (columns: d(s,t)/dx, d(s,t)/dy)
-// so that its singular values differ by at most `limit`, keeping its axes: J = R(a) diag(s1, s2) R(b).
+// so that its singular values differ by at most `limit`, keeping its axes: J = R(a) diag(s1, s2)
+// R(b).
 void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limit) {
   const double e = (sx + ty) / 2, f = (sx - ty) / 2, g = (tx + sy) / 2, h = (tx - sy) / 2;
   const double q = std::hypot(e, h), r = std::hypot(f, g);
@@ -172,7 +189,8 @@ void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limi
   const double a1 = std::atan2(g, f), a2 = std::atan2(h, e);
   const double a = (a2 + a1) / 2, b = (a2 - a1) / 2;
   const double narrow = q >= r ? s1 / limit : -s1 / limit;  // keeps the footprint's handedness
-  const double m00 = std::cos(a) * s1, m01 = -std::sin(a) * narrow, m10 = std::sin(a) * s1, m11 = std::cos(a) * narrow;
+  const double m00 = std::cos(a) * s1, m01 = -std::sin(a) * narrow, m10 = std::sin(a) * s1,
+               m11 = std::cos(a) * narrow;
   sx = m00 * std::cos(b) + m01 * std::sin(b);
   sy = -m00 * std::sin(b) + m01 * std::cos(b);
   tx = m10 * std::cos(b) + m11 * std::sin(b);
@@ -180,7 +198,8 @@ void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limi
 }
 }  // namespace
 
-void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const {
+void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
+                           float rgba[4]) const {
   const Impl& m = *impl_;
   double s, t, sx, tx, sy, ty, s0, t0;
   textureCoordinates(u, v, s, t);
@@ -194,8 +213,8 @@ void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy,
   float result[4] = {0, 0, 0, 1};
   const int channels = 4;
   options.firstchannel = 0;
-  if (!m.system->texture(m.name, options, float(s), float(t), float(sx), float(tx), float(sy), float(ty), channels,
-                         result))
+  if (!m.system->texture(m.name, options, float(s), float(t), float(sx), float(tx), float(sy),
+                         float(ty), channels, result))
     throw Error("texture " + m.placement.file + ": lookup failed (" + m.system->geterror() + ")");
   for (int c = 0; c < 4; ++c) rgba[c] = result[c];
 }

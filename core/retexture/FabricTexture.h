@@ -1,12 +1,11 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-#include <array>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "io/Image.h"
 
@@ -17,13 +16,13 @@ class ColorConfig;
 //! Where a new texture lies on the cloth: one plain value, from the GUI or the command line into
 //! the renderer and the project file. Cloth positions are the UV map's, in cm of arc length.
 struct TexturePlacement {
-  std::string file;                //!< any image OpenImageIO reads
-  std::string colorSpace = "sRGB"; //!< the texture's own colour space (OCIO name)
-  double cmPerRepeat = 20;         //!< size on the cloth of one repeat of the texture
-  double rotationDegrees = 0;      //!< turns the pattern on the cloth, counter-clockwise
-  double offsetU = 0, offsetV = 0; //!< shifts the pattern, in repeats
-  std::string wrap = "periodic";   //!< periodic (a tiling fabric), clamp, or decal (one copy,
-                                   //!< with the image's alpha; nothing outside it)
+  std::string file;                 //!< any image OpenImageIO reads
+  std::string colorSpace = "sRGB";  //!< the texture's own colour space (OCIO name)
+  double cmPerRepeat = 20;          //!< size on the cloth of one repeat of the texture
+  double rotationDegrees = 0;       //!< turns the pattern on the cloth, counter-clockwise
+  double offsetU = 0, offsetV = 0;  //!< shifts the pattern, in repeats
+  std::string wrap = "periodic";    //!< periodic (a tiling fabric), clamp, or decal (one copy,
+                                    //!< with the image's alpha; nothing outside it)
 
   bool operator==(const TexturePlacement& o) const;
 };
@@ -36,7 +35,8 @@ void from_json(const nlohmann::json& j, TexturePlacement& p);
 std::array<double, 6> textureCoordinateMap(const TexturePlacement& p);
 //! `changed` with its offsets set so that the pattern at cloth position (u, v) stays where it was
 //! under `before` (a rotation or rescale about that point, as the viewer's handles do).
-TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed, double u, double v);
+TexturePlacement keepingPointFixed(const TexturePlacement& before, TexturePlacement changed,
+                                   double u, double v);
 //! The pattern dragged over the cloth by (du, dv) cm.
 TexturePlacement draggedBy(TexturePlacement p, double du, double dv);
 
@@ -60,7 +60,8 @@ class FabricTexture {
 
   //! Linear RGBA, alpha premultiplied, at cloth position (u, v) (cm) whose pixel spans
   //! (dudx, dvdx) and (dudy, dvdy) (cm per pixel). Decal: alpha 0 outside the image.
-  void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy, float rgba[4]) const;
+  void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
+              float rgba[4]) const;
 
   //! The texture coordinates (s, t) (0-1 across the image, t down, before wrapping) of cloth
   //! position (u, v) in cm: what the STMap pass stores.

@@ -1,7 +1,6 @@
 #include "retexture/RenderJob.h"
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "clip/Clip.h"
@@ -18,7 +17,8 @@ namespace fs = std::filesystem;
 namespace weft {
 
 namespace {
-constexpr double kPersonHeightCm = 165;  // the paper's convention (METHOD.md, "How the paper measures")
+constexpr double kPersonHeightCm =
+    165;  // the paper's convention (METHOD.md, "How the paper measures")
 
 struct Fields {
   template <typename S, typename F>
@@ -40,12 +40,17 @@ bool RenderSettings::operator==(const RenderSettings& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
 }
 
-void to_json(nlohmann::json& j, const RenderSettings& s) { fieldsToJson(j, s, Fields{}); }
+void to_json(nlohmann::json& j, const RenderSettings& s) {
+  fieldsToJson(j, s, Fields{});
+}
 
-void from_json(const nlohmann::json& j, RenderSettings& s) { fieldsFromJson(j, s, Fields{}); }
+void from_json(const nlohmann::json& j, RenderSettings& s) {
+  fieldsFromJson(j, s, Fields{});
+}
 
 double clothCmPerPixel(const Clip& clip) {
-  if (clip.settings().cmPerPixel && *clip.settings().cmPerPixel > 0) return *clip.settings().cmPerPixel;
+  if (clip.settings().cmPerPixel && *clip.settings().cmPerPixel > 0)
+    return *clip.settings().cmPerPixel;
   return kPersonHeightCm / clip.height();
 }
 
@@ -57,29 +62,34 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings) {
   const fs::path from = !s.audioFrom.empty() ? fs::path(s.audioFrom) : fs::path(s.sourceVideo);
   if (from.empty()) return video;
   video.audioFrom = from.is_absolute() ? from : clip.folder() / from;
-  video.audioStartSeconds = (s.audioFrom.empty() ? 0.0 : s.audioStartSeconds) + settings.firstFrame / s.fps;
+  video.audioStartSeconds =
+      (s.audioFrom.empty() ? 0.0 : s.audioStartSeconds) + settings.firstFrame / s.fps;
   return video;
 }
 
 namespace {
-// Flat normals (weft-cli normals --flat) stand in for missing ones: they say nothing of the shading.
+// Flat normals (weft-cli normals --flat) stand in for missing ones: they say nothing of the
+// shading.
 bool normalsAreFlat(const Clip& clip) {
   const Image n = clip.normals(0), mask = clip.mask(0);
   for (int y = 0; y < n.height; ++y)
     for (int x = 0; x < n.width; ++x)
-      if (mask.at(x, y) >= 0.5f && (std::abs(n.at(x, y, 0)) > 1e-3f || std::abs(n.at(x, y, 1)) > 1e-3f)) return false;
+      if (mask.at(x, y) >= 0.5f &&
+          (std::abs(n.at(x, y, 0)) > 1e-3f || std::abs(n.at(x, y, 1)) > 1e-3f))
+        return false;
   return true;
 }
 }  // namespace
 
 std::string shadingMethodFor(const Clip& clip, const std::string& method) {
   if (method != "auto") return method;
-  const bool normals = clip.layerCount(ClipLayer::Normals) >= clip.frameCount() && !normalsAreFlat(clip);
+  const bool normals =
+      clip.layerCount(ClipLayer::Normals) >= clip.frameCount() && !normalsAreFlat(clip);
   return normals ? "normals" : "blurred-luminance";
 }
 
-ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t, bool withUv,
-                     bool withNormals)
+ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t,
+                     bool withUv, bool withNormals)
     : stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
   colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
   if (clip.layerCount(ClipLayer::Holdout) >= clip.frameCount()) holdout = clip.holdout(t);
@@ -88,23 +98,28 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
 }
 
 ShadingFrame ClipFrame::shadingFrame() const {
-  return ShadingFrame{linear, mask, uv.empty() ? nullptr : &uv, normals.empty() ? nullptr : &normals};
+  return ShadingFrame{linear, mask, uv.empty() ? nullptr : &uv,
+                      normals.empty() ? nullptr : &normals};
 }
 
-std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder,
-                                              const std::string& method, const ProgressSink& progress) {
+std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
+                                              const fs::path& uvFolder, const std::string& method,
+                                              const ProgressSink& progress) {
   const std::string resolved = shadingMethodFor(clip, method);
   auto estimator = std::make_unique<ShadingEstimator>(resolved);
   const int n = clip.frameCount();
   if (estimator->needsNormals() && clip.layerCount(ClipLayer::Normals) < n)
-    throw Error(clip.folder().string() + ": shading '" + resolved + "' needs normals/ for every frame");
+    throw Error(clip.folder().string() + ": shading '" + resolved +
+                "' needs normals/ for every frame");
   const std::vector<int> frames = estimator->framesToObserve(n);
   const int steps = estimator->passes() * static_cast<int>(frames.size());
   int done = 0;
   for (int pass = 0; pass < estimator->passes(); ++pass)
     for (int t : frames) {
-      reportProgress(progress, double(done++) / steps, "shading: frame " + std::to_string(t + 1) + " of " + std::to_string(n));
-      const ClipFrame in(clip, colors, uvFolder, t, estimator->needsUv(), estimator->needsNormals());
+      reportProgress(progress, double(done++) / steps,
+                     "shading: frame " + std::to_string(t + 1) + " of " + std::to_string(n));
+      const ClipFrame in(clip, colors, uvFolder, t, estimator->needsUv(),
+                         estimator->needsNormals());
       estimator->observe(pass, in.shadingFrame());
     }
   estimator->finish(nullptr);
@@ -112,9 +127,12 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 }
 
 Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
-                      const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings) {
-  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv, settings.featherPixels);
-  Image out = retextureFrame(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture, clothCmPerPixel(clip));
+                      const ShadingEstimator& shading, const FabricTexture& texture,
+                      const RenderSettings& settings) {
+  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
+                                       settings.featherPixels);
+  Image out = retextureFrame(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
+                             clothCmPerPixel(clip));
   colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
   // Outside the garment the input's own values, not a colour round trip of them.
   for (int y = 0; y < out.height; ++y)
@@ -124,7 +142,8 @@ Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFra
   return out;
 }
 
-RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading) {
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
+                                const ShadingEstimator& shading) {
   RetextureLayers layers;
   layers.linear = in.linear;
   layers.shading = shading.shading(in.shadingFrame());
@@ -141,21 +160,23 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, const Sha
   return layers;
 }
 
-void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, const RenderSettings& settings,
-               const fs::path& cacheFolder, const ProgressSink& progress) {
+void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder,
+               const RenderSettings& settings, const fs::path& cacheFolder,
+               const ProgressSink& progress) {
   const int n = clip.frameCount();
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
   if (settings.output.empty()) throw Error("render needs an output (a video or a #### pattern)");
   if (clip.layerCount(ClipLayer::Mask) < n)
     throw Error(clip.folder().string() + ": re-texturing needs masks/ for every frame");
-  const FabricTexture texture(settings.texture, colors, cacheFolder);  // fails early on a bad texture
+  const FabricTexture texture(settings.texture, colors,
+                              cacheFolder);  // fails early on a bad texture
   // Over the whole clip, so that a farm's frame ranges agree.
-  const auto shading = clipShading(clip, colors, uvFolder, settings.shading, [&](double f, const std::string& m) {
-    return !progress || progress(0.3 * f, m);
-  });
+  const auto shading = clipShading(
+      clip, colors, uvFolder, settings.shading,
+      [&](double f, const std::string& m) { return !progress || progress(0.3 * f, m); });
 
-  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart,
-                     std::nullopt, videoOptionsFor(clip, settings));
+  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
+                     settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));
   const int total = last - settings.firstFrame + 1;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;

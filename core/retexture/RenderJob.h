@@ -2,9 +2,8 @@
 
 #include <filesystem>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "common/Progress.h"
 #include "eval/UvMap.h"
@@ -25,13 +24,13 @@ struct RenderSettings {
   TexturePlacement texture;
   //! A ShadingEstimator method, or "auto": normals where the clip has them, else blurred-luminance.
   std::string shading = "auto";
-  double featherPixels = 1.5;    //!< the garment's edge fades in over this many pixels inside it
-  std::string output;            //!< a video name (.mp4 ...) or a sequence pattern (####)
-  std::string codec = "auto";    //!< a video's codec (VideoOptions)
-  bool keepAudio = true;         //!< a video keeps the audio of the clip's source video
-  int firstFrame = 0;            //!< index of the first frame to write
-  int lastFrame = -1;            //!< index of the last frame to write (-1: the clip's last)
-  int sequenceStart = 1001;      //!< number of the first file of a sequence output
+  double featherPixels = 1.5;  //!< the garment's edge fades in over this many pixels inside it
+  std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
+  std::string codec = "auto";  //!< a video's codec (VideoOptions)
+  bool keepAudio = true;       //!< a video keeps the audio of the clip's source video
+  int firstFrame = 0;          //!< index of the first frame to write
+  int lastFrame = -1;          //!< index of the last frame to write (-1: the clip's last)
+  int sequenceStart = 1001;    //!< number of the first file of a sequence output
 
   bool operator==(const RenderSettings& o) const;
 };
@@ -54,8 +53,8 @@ std::string shadingMethodFor(const Clip& clip, const std::string& method);
 //! One frame of a clip as the re-texturing jobs read it: the frame as stored and in linear RGB,
 //! its mask and holdout, and its UV map and normals when asked for.
 struct ClipFrame {
-  ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder, int t, bool withUv,
-            bool withNormals);
+  ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
+            int t, bool withUv, bool withNormals);
   ShadingFrame shadingFrame() const;
 
   Image stored;
@@ -67,16 +66,19 @@ struct ClipFrame {
 };
 
 //! The shading estimate over the whole clip (every frame observed, one frame in memory at a time),
-//! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method needs.
+//! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method
+//! needs.
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
-                                              const std::filesystem::path& uvFolder, const std::string& method,
+                                              const std::filesystem::path& uvFolder,
+                                              const std::string& method,
                                               const ProgressSink& progress);
 
-//! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame through
-//! its feathered mask and holdout, everything else the input's own values): what runRender writes
-//! and the GUI's preview shows.
+//! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
+//! through its feathered mask and holdout, everything else the input's own values): what runRender
+//! writes and the GUI's preview shows.
 Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
-                      const ShadingEstimator& shading, const FabricTexture& texture, const RenderSettings& settings);
+                      const ShadingEstimator& shading, const FabricTexture& texture,
+                      const RenderSettings& settings);
 
 //! What retexturedFrame computes the frame from before the texture lookup, for a renderer that does
 //! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
@@ -88,14 +90,16 @@ struct RetextureLayers {
   Image inside;      //!< insideDistance and the holdout (0 without one): 2 channels
   double cmPerPixel = 1;
 };
-RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading);
+RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
+                                const ShadingEstimator& shading);
 
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges
-//! agree; frames stream, so memory does not grow with the clip's length), replaces the albedo by the placed texture, composites over the frame through the
-//! feathered mask (and the holdout mask where the clip has one), converts back to the clip's
-//! colour space and writes the frames. Pixels outside the garment are the input's, unchanged.
-//! Throws weft::Error on bad input and Cancelled when the sink asks to stop.
+//! agree; frames stream, so memory does not grow with the clip's length), replaces the albedo by
+//! the placed texture, composites over the frame through the feathered mask (and the holdout mask
+//! where the clip has one), converts back to the clip's colour space and writes the frames. Pixels
+//! outside the garment are the input's, unchanged. Throws weft::Error on bad input and Cancelled
+//! when the sink asks to stop.
 void runRender(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
                const RenderSettings& settings, const std::filesystem::path& cacheFolder,
                const ProgressSink& progress);

@@ -14,13 +14,14 @@ Image insideDistance(const Image& mask, const UvMap& uv);
 //! The garment's weight in the composite: the mask feathered inside the garment over
 //! `featherPixels` (distance to the nearest non-garment pixel), times 1 - holdout where an
 //! occluder mask is given, and 0 wherever the UV map is not valid. 1 channel.
-Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv, double featherPixels);
+Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv,
+                      double featherPixels);
 
 //! The placed texture (linear RGBA, premultiplied) at pixel (x, y) of `uv`, filtered over the
 //! pixel's footprint on the cloth (the map's Jacobian by central differences, `maxStep` as
 //! eval/UvMap's seamStep; a point sample where the map has no neighbours).
-void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture, double cmPerPixel,
-                   float rgba[4]);
+void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture,
+                   double cmPerPixel, float rgba[4]);
 
 //! Each pixel's footprint on the cloth, the map's Jacobian as placedTexture takes it (du/dx, du/dy,
 //! dv/dx, dv/dy, in the map's pixels of arc length; 0 where it has no neighbours). 4 channels.
@@ -28,10 +29,10 @@ Image uvFootprints(const UvMap& uv);
 
 //! METHOD.md's re-texturing of one frame, in linear light: the new albedo T(g(x)) (looked up with
 //! the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame through
-//! `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv` its map in
-//! pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over the frame.
-//! Pixels of weight 0 are returned unchanged.
-Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
-                     const FabricTexture& texture, double cmPerPixel);
+//! `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv` its map
+//! in pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over the
+//! frame. Pixels of weight 0 are returned unchanged.
+Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv,
+                     const Image& weight, const FabricTexture& texture, double cmPerPixel);
 
 }  // namespace weft

@@ -1,12 +1,11 @@
 #include "retexture/Shading.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
 
@@ -14,19 +13,21 @@ namespace weft {
 
 namespace {
 
-constexpr float kLogFloor = 1e-4f;     // luminance below this is black: its log is clamped
-constexpr int kMaxTexels = 384;        // the texture-space grid's longer side
+constexpr float kLogFloor = 1e-4f;  // luminance below this is black: its log is clamped
+constexpr int kMaxTexels = 384;     // the texture-space grid's longer side
 constexpr int kPoissonIterations = 800;
-constexpr double kBrightShare = 0.05;  // the brightest 5% of shading is scaled to 1
-constexpr size_t kScaleSamples = 4096; // garment pixels per frame kept for the clip-wide scale
-constexpr size_t kFitSamples = 40000;  // garment pixels per frame the lighting fit reads at most
-constexpr int kScaleFrames = 16;       // frames a single-frame method takes the clip-wide scale from
+constexpr double kBrightShare = 0.05;   // the brightest 5% of shading is scaled to 1
+constexpr size_t kScaleSamples = 4096;  // garment pixels per frame kept for the clip-wide scale
+constexpr size_t kFitSamples = 40000;   // garment pixels per frame the lighting fit reads at most
+constexpr int kScaleFrames = 16;  // frames a single-frame method takes the clip-wide scale from
 
 float luminance(const Image& linear, int x, int y) {
   return 0.2126f * linear.at(x, y, 0) + 0.7152f * linear.at(x, y, 1) + 0.0722f * linear.at(x, y, 2);
 }
 
-bool inside(const Image& mask, int x, int y) { return mask.at(x, y) >= 0.5f; }
+bool inside(const Image& mask, int x, int y) {
+  return mask.at(x, y) >= 0.5f;
+}
 
 size_t garmentPixels(const Image& mask) {
   size_t n = 0;
@@ -116,7 +117,8 @@ Image normalsShading(const ShadingFrame& f) {
     for (size_t i = 0; i < basis.size(); ++i)
       for (int a = 0; a < 9; ++a) {
         rhs.at<double>(a) += weights[i] * basis[i][a] * target[i];
-        for (int c = 0; c < 9; ++c) normal.at<double>(a, c) += weights[i] * basis[i][a] * basis[i][c];
+        for (int c = 0; c < 9; ++c)
+          normal.at<double>(a, c) += weights[i] * basis[i][a] * basis[i][c];
       }
     cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
     std::vector<float> residuals(basis.size());
@@ -127,7 +129,8 @@ Image normalsShading(const ShadingFrame& f) {
     }
     std::vector<float> sorted = residuals;
     const double spread = std::max(1e-6, 1.4826 * median(sorted));
-    for (size_t i = 0; i < basis.size(); ++i) weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
+    for (size_t i = 0; i < basis.size(); ++i)
+      weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
   }
   double sum = 0;
   size_t count = 0;
@@ -153,7 +156,8 @@ Image normalsShading(const ShadingFrame& f) {
 
 // ---- Weiss in texture space -------------------------------------------------------------------
 
-// One chart of the texture-space grid: texel (i, j) is centred at UV (u0, v0) + (i + 0.5, j + 0.5) texel.
+// One chart of the texture-space grid: texel (i, j) is centred at UV (u0, v0) + (i + 0.5, j + 0.5)
+// texel.
 struct TexelGrid {
   double u0 = 0, v0 = 0, texel = 1;
   int width = 0, height = 0;
@@ -176,7 +180,8 @@ struct TexelGrid {
 struct Chart {
   std::array<double, 4> bounds{1e30, 1e30, -1e30, -1e30};  // u min, v min, u max, v max
   TexelGrid grid;
-  std::vector<std::vector<float>> dx, dy;  // per texel: each frame's log-luminance difference to the next texel
+  std::vector<std::vector<float>> dx,
+      dy;  // per texel: each frame's log-luminance difference to the next texel
   std::vector<uint8_t> covered;
   std::vector<double> logAlbedo;
 };
@@ -189,8 +194,9 @@ int chartAt(const ShadingFrame& f, int x, int y) {
 // Poisson: minimise sum over edges (A[k+1] - A[k] - g)^2 by conjugate gradients on the edge
 // graph's Laplacian (Neumann at the domain's border), started at 0; A is fixed only up to a
 // constant, which the clip-wide scale absorbs.
-std::vector<double> solvePoisson(const TexelGrid& grid, const std::vector<float>& gx, const std::vector<float>& gy,
-                                 const std::vector<uint8_t>& hasX, const std::vector<uint8_t>& hasY) {
+std::vector<double> solvePoisson(const TexelGrid& grid, const std::vector<float>& gx,
+                                 const std::vector<float>& gy, const std::vector<uint8_t>& hasX,
+                                 const std::vector<uint8_t>& hasY) {
   const size_t texels = grid.size();
   std::vector<double> A(texels, 0), r(texels, 0), p, Ap(texels, 0);
   auto applyLaplacian = [&](const std::vector<double>& v, std::vector<double>& out) {
@@ -251,10 +257,12 @@ struct ShadingEstimator::State {
 
   Image unscaled(const ShadingFrame& f) const {
     if (method == "normals") return normalsShading(f);
-    if (method == "blurred-luminance" || method == "bilateral") return smoothedLuminance(f, method == "bilateral");
+    if (method == "blurred-luminance" || method == "bilateral")
+      return smoothedLuminance(f, method == "bilateral");
     if (method == "constant") {
       Image s = Image::make(f.mask.width, f.mask.height, 1);
-      for (size_t p = 0; p < s.pixels.size(); ++p) s.pixels[p] = f.mask.pixels[p] >= 0.5f ? 1.0f : 0.0f;
+      for (size_t p = 0; p < s.pixels.size(); ++p)
+        s.pixels[p] = f.mask.pixels[p] >= 0.5f ? 1.0f : 0.0f;
       return s;
     }
     return textureShading(f);
@@ -276,7 +284,8 @@ struct ShadingEstimator::State {
         const auto chart = charts.find(chartAt(f, x, y));
         if (chart == charts.end()) continue;
         bool seen = false;
-        const float logAlbedo = logAlbedoAt(chart->second, f.uv->at(x, y, 0), f.uv->at(x, y, 1), seen);
+        const float logAlbedo =
+            logAlbedoAt(chart->second, f.uv->at(x, y, 0), f.uv->at(x, y, 1), seen);
         if (seen) s.at(x, y) = std::max(luminance(f.linear, x, y), kLogFloor) / std::exp(logAlbedo);
       }
     return s;
@@ -338,7 +347,8 @@ struct ShadingEstimator::State {
           if (i + 1 < grid.width && weight[k + 1] >= kMinWeight)
             chart.dx[k].push_back(static_cast<float>(sum[k + 1] / weight[k + 1] - here));
           if (j + 1 < grid.height && weight[k + grid.width] >= kMinWeight)
-            chart.dy[k].push_back(static_cast<float>(sum[k + grid.width] / weight[k + grid.width] - here));
+            chart.dy[k].push_back(
+                static_cast<float>(sum[k + grid.width] / weight[k + grid.width] - here));
         }
     }
     const size_t stride = std::max<size_t>(1, garmentPixels(f.mask) / kScaleSamples);
@@ -347,7 +357,8 @@ struct ShadingEstimator::State {
       for (int x = 0; x < f.uv->width; ++x) {
         const int chart = chartAt(f, x, y);
         if (chart >= 0 && k++ % stride == 0)
-          texelSamples.push_back({f.uv->at(x, y, 0), f.uv->at(x, y, 1), luminance(f.linear, x, y), chart});
+          texelSamples.push_back(
+              {f.uv->at(x, y, 0), f.uv->at(x, y, 1), luminance(f.linear, x, y), chart});
       }
   }
 
@@ -377,37 +388,53 @@ struct ShadingEstimator::State {
 ShadingEstimator::ShadingEstimator(const std::string& method) : state_(std::make_unique<State>()) {
   const auto& known = methods();
   if (std::find(known.begin(), known.end(), method) == known.end())
-    throw Error("shading method '" + method + "' is unknown (use normals, texture-median, blurred-luminance, bilateral or constant)");
+    throw Error(
+        "shading method '" + method +
+        "' is unknown (use normals, texture-median, blurred-luminance, bilateral or constant)");
   state_->method = method;
 }
 
 ShadingEstimator::~ShadingEstimator() = default;
 
 const std::vector<std::string>& ShadingEstimator::methods() {
-  static const std::vector<std::string> names{"normals", "texture-median", "blurred-luminance", "bilateral", "constant"};
+  static const std::vector<std::string> names{"normals", "texture-median", "blurred-luminance",
+                                              "bilateral", "constant"};
   return names;
 }
 
-bool ShadingEstimator::needsUv() const { return state_->textureSpace(); }
-bool ShadingEstimator::needsNormals() const { return state_->method == "normals"; }
-int ShadingEstimator::passes() const { return state_->textureSpace() ? 2 : 1; }
+bool ShadingEstimator::needsUv() const {
+  return state_->textureSpace();
+}
+bool ShadingEstimator::needsNormals() const {
+  return state_->method == "normals";
+}
+int ShadingEstimator::passes() const {
+  return state_->textureSpace() ? 2 : 1;
+}
 
 std::vector<int> ShadingEstimator::framesToObserve(int frameCount) const {
   const int count = state_->textureSpace() ? frameCount : std::min(frameCount, kScaleFrames);
   std::vector<int> frames;
-  for (int k = 0; k < count; ++k) frames.push_back(static_cast<int>(static_cast<long>(k) * frameCount / count));
+  for (int k = 0; k < count; ++k)
+    frames.push_back(static_cast<int>(static_cast<long>(k) * frameCount / count));
   return frames;
 }
 
 void ShadingEstimator::observe(int pass, const ShadingFrame& frame) {
   if (needsUv() && !frame.uv) throw Error("shading '" + state_->method + "' needs the UV maps");
-  if (needsNormals() && !frame.normals) throw Error("shading 'normals' needs the clip's normal maps");
-  const auto differs = [&](const Image& image) { return image.width != frame.linear.width || image.height != frame.linear.height; };
-  if (differs(frame.mask) || (frame.uv && differs(*frame.uv)) || (frame.normals && differs(*frame.normals)))
+  if (needsNormals() && !frame.normals)
+    throw Error("shading 'normals' needs the clip's normal maps");
+  const auto differs = [&](const Image& image) {
+    return image.width != frame.linear.width || image.height != frame.linear.height;
+  };
+  if (differs(frame.mask) || (frame.uv && differs(*frame.uv)) ||
+      (frame.normals && differs(*frame.normals)))
     throw Error("shading: a frame's mask, UV map or normals differ from the frame in size");
   if (state_->textureSpace()) {
-    if (pass == 0) state_->measureCharts(frame);
-    else state_->splatFrame(frame);
+    if (pass == 0)
+      state_->measureCharts(frame);
+    else
+      state_->splatFrame(frame);
     return;
   }
   const Image s = state_->unscaled(frame);
@@ -440,15 +467,18 @@ Image ShadingEstimator::shading(const ShadingFrame& frame) const {
   return s;
 }
 
-std::vector<Image> estimateShading(const std::vector<Image>& linearFrames, const std::vector<Image>& masks,
-                                   const std::vector<UvMap>& uv, const std::vector<Image>& normals,
-                                   const std::string& method, const ProgressSink& progress) {
+std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,
+                                   const std::vector<Image>& masks, const std::vector<UvMap>& uv,
+                                   const std::vector<Image>& normals, const std::string& method,
+                                   const ProgressSink& progress) {
   ShadingEstimator estimator(method);
   const size_t n = linearFrames.size();
-  if (masks.size() != n || (estimator.needsUv() && uv.size() != n) || (estimator.needsNormals() && normals.size() != n))
+  if (masks.size() != n || (estimator.needsUv() && uv.size() != n) ||
+      (estimator.needsNormals() && normals.size() != n))
     throw Error("shading: frames, masks, UV maps and normals differ in number");
   auto frame = [&](size_t t) {
-    return ShadingFrame{linearFrames[t], masks[t], uv.empty() ? nullptr : &uv[t], normals.empty() ? nullptr : &normals[t]};
+    return ShadingFrame{linearFrames[t], masks[t], uv.empty() ? nullptr : &uv[t],
+                        normals.empty() ? nullptr : &normals[t]};
   };
   const std::vector<int> observed = estimator.framesToObserve(static_cast<int>(n));
   for (int pass = 0; pass < estimator.passes(); ++pass)
@@ -467,13 +497,16 @@ double shadingError(const std::vector<Image>& estimate, const std::vector<Image>
   double st = 0, ss = 0;
   for (size_t t = 0; t < estimate.size(); ++t)
     for (size_t p = 0; p < estimate[t].pixels.size(); ++p)
-      if (masks[t].pixels[p] >= 0.5f) st += estimate[t].pixels[p] * truth[t].pixels[p], ss += estimate[t].pixels[p] * estimate[t].pixels[p];
+      if (masks[t].pixels[p] >= 0.5f)
+        st += estimate[t].pixels[p] * truth[t].pixels[p],
+            ss += estimate[t].pixels[p] * estimate[t].pixels[p];
   const double scale = ss > 0 ? st / ss : 1;
   double sum = 0;
   size_t count = 0;
   for (size_t t = 0; t < estimate.size(); ++t)
     for (size_t p = 0; p < estimate[t].pixels.size(); ++p)
-      if (masks[t].pixels[p] >= 0.5f) sum += std::abs(scale * estimate[t].pixels[p] - truth[t].pixels[p]), ++count;
+      if (masks[t].pixels[p] >= 0.5f)
+        sum += std::abs(scale * estimate[t].pixels[p] - truth[t].pixels[p]), ++count;
   return count ? sum / count : 0;
 }
 

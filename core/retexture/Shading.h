@@ -66,9 +66,10 @@ class ShadingEstimator {
 
 //! The whole estimate over frames held in memory (tests, benchmarks). `uv` and `normals` may be
 //! empty when the method does not need them.
-std::vector<Image> estimateShading(const std::vector<Image>& linearFrames, const std::vector<Image>& masks,
-                                   const std::vector<UvMap>& uv, const std::vector<Image>& normals,
-                                   const std::string& method, const ProgressSink& progress);
+std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,
+                                   const std::vector<Image>& masks, const std::vector<UvMap>& uv,
+                                   const std::vector<Image>& normals, const std::string& method,
+                                   const ProgressSink& progress);
 
 //! The mean absolute difference to the true shading over garment pixels after the one scale that
 //! fits best (least squares), the way docs/benchmarks.md reports shading error.

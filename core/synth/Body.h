@@ -13,7 +13,8 @@ struct Capsule {
   float radius = 1;
   int frontPart = 2;  //!< DensePose part index (legacy 1-24) of the side facing the camera
   int backPart = 1;   //!< ... and of the side facing away
-  bool splitLeftRight = false;  //!< the head: part by the side of the body instead (23 right, 24 left)
+  bool splitLeftRight =
+      false;            //!< the head: part by the side of the body instead (23 right, 24 left)
   Vec3 chartA, chartB;  //!< axis of the DensePose chart (the capsule's own, or its body part's)
 };
 

@@ -16,7 +16,9 @@ int Cloth::addParticle(const Vec3& position, float u, float v, int panel) {
   return static_cast<int>(position_.size()) - 1;
 }
 
-void Cloth::addTriangle(int a, int b, int c) { triangles_.push_back({a, b, c}); }
+void Cloth::addTriangle(int a, int b, int c) {
+  triangles_.push_back({a, b, c});
+}
 
 void Cloth::addSeam(int a, int b) {
   seams_.push_back({a, b, (position_[a] - position_[b]).length()});
@@ -27,7 +29,9 @@ void Cloth::pin(int particle) {
   pins_.push_back(particle);
 }
 
-void Cloth::setPinTarget(int particle, const Vec3& position) { pinTarget_[particle] = position; }
+void Cloth::setPinTarget(int particle, const Vec3& position) {
+  pinTarget_[particle] = position;
+}
 
 void Cloth::finish() {
   auto patternDistance = [&](int i, int j) {
@@ -92,7 +96,8 @@ void Cloth::step(float dt, const Body& body, const Settings& s) {
       if (len > c.rest) position_[c.i] = position_[c.j] + d * (c.rest / len);
     }
     for (size_t i = 0; i < position_.size(); ++i)
-      if (inverseMass_[i] > 0 && pushOutOfBody(body, s.collisionMargin, position_[i])) touching[i] = 1;
+      if (inverseMass_[i] > 0 && pushOutOfBody(body, s.collisionMargin, position_[i]))
+        touching[i] = 1;
   }
   for (size_t i = 0; i < position_.size(); ++i) {
     velocity_[i] = (position_[i] - start[i]) * (1.0f / dt);
@@ -104,8 +109,10 @@ double Cloth::meanStrain() const {
   double sum = 0, area = 0;
   for (const auto& t : triangles_) {
     // Pattern edge matrix D (2x2) and its inverse.
-    const float d00 = pattern_[t[1]][0] - pattern_[t[0]][0], d10 = pattern_[t[1]][1] - pattern_[t[0]][1];
-    const float d01 = pattern_[t[2]][0] - pattern_[t[0]][0], d11 = pattern_[t[2]][1] - pattern_[t[0]][1];
+    const float d00 = pattern_[t[1]][0] - pattern_[t[0]][0],
+                d10 = pattern_[t[1]][1] - pattern_[t[0]][1];
+    const float d01 = pattern_[t[2]][0] - pattern_[t[0]][0],
+                d11 = pattern_[t[2]][1] - pattern_[t[0]][1];
     const float det = d00 * d11 - d01 * d10;
     if (std::abs(det) < 1e-9f) continue;
     const float i00 = d11 / det, i01 = -d01 / det, i10 = -d10 / det, i11 = d00 / det;
@@ -114,7 +121,8 @@ double Cloth::meanStrain() const {
     const Vec3 f1 = e1 * i00 + e2 * i10, f2 = e1 * i01 + e2 * i11;
     const double a = f1.dot(f1), b = f1.dot(f2), c = f2.dot(f2);
     const double mean = 0.5 * (a + c), diff = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-    const double s1 = std::sqrt(std::max(0.0, mean + diff)), s2 = std::sqrt(std::max(0.0, mean - diff));
+    const double s1 = std::sqrt(std::max(0.0, mean + diff)),
+                 s2 = std::sqrt(std::max(0.0, mean - diff));
     const double w = 0.5 * std::abs(det);
     sum += w * 0.5 * (std::abs(s1 - 1) + std::abs(s2 - 1));
     area += w;

@@ -34,7 +34,7 @@ class Cloth {
   struct Settings {
     float gravity = 981.0f;        //!< cm/s^2
     float damping = 0.6f;          //!< per second, of the velocity
-    float bendStiffness = 0.3f;   //!< per iteration, of the bending constraints
+    float bendStiffness = 0.3f;    //!< per iteration, of the bending constraints
     float seamOpen = 0.0f;         //!< share of the sewn edges' starting gap still left open
     float friction = 0.3f;         //!< share of the velocity lost at a body contact
     float collisionMargin = 0.4f;  //!< cm between cloth and body
@@ -70,7 +70,8 @@ class Cloth {
   std::vector<Distance> stretch_;
   std::vector<Distance> bend_;
   std::vector<Distance> seams_;  // rest = starting gap
-  std::vector<Distance> tethers_;  // particle i no farther than rest from pin j (long-range attachments)
+  std::vector<Distance>
+      tethers_;  // particle i no farther than rest from pin j (long-range attachments)
   std::vector<Vec3> pinTarget_;
   std::vector<int> pins_;
 };

@@ -12,7 +12,8 @@ constexpr float kNone = -std::numeric_limits<float>::infinity();
 }  // namespace
 
 MeshRaster rasterizeMesh(const std::vector<Vec3>& positions,
-                         const std::vector<std::array<int, 3>>& triangles, const OrthoCamera& camera) {
+                         const std::vector<std::array<int, 3>>& triangles,
+                         const OrthoCamera& camera) {
   const size_t n = static_cast<size_t>(camera.width) * camera.height;
   MeshRaster raster{std::vector<int>(n, -1), std::vector<std::array<float, 3>>(n),
                     std::vector<float>(n, kNone)};
@@ -27,9 +28,11 @@ MeshRaster rasterizeMesh(const std::vector<Vec3>& positions,
     const float area = (cx[1] - cx[0]) * (cy[2] - cy[0]) - (cx[2] - cx[0]) * (cy[1] - cy[0]);
     if (std::abs(area) < 1e-9f) continue;  // seen edge-on
     const int x0 = std::max(0, static_cast<int>(std::floor(std::min({cx[0], cx[1], cx[2]}))));
-    const int x1 = std::min(camera.width - 1, static_cast<int>(std::ceil(std::max({cx[0], cx[1], cx[2]}))));
+    const int x1 =
+        std::min(camera.width - 1, static_cast<int>(std::ceil(std::max({cx[0], cx[1], cx[2]}))));
     const int y0 = std::max(0, static_cast<int>(std::floor(std::min({cy[0], cy[1], cy[2]}))));
-    const int y1 = std::min(camera.height - 1, static_cast<int>(std::ceil(std::max({cy[0], cy[1], cy[2]}))));
+    const int y1 =
+        std::min(camera.height - 1, static_cast<int>(std::ceil(std::max({cy[0], cy[1], cy[2]}))));
     for (int y = y0; y <= y1; ++y) {
       const float py = y + 0.5f;
       for (int x = x0; x <= x1; ++x) {

@@ -33,7 +33,8 @@ struct MeshRaster {
 
 //! Z-buffered rasterisation of the pixel centres of a triangle mesh.
 MeshRaster rasterizeMesh(const std::vector<Vec3>& positions,
-                         const std::vector<std::array<int, 3>>& triangles, const OrthoCamera& camera);
+                         const std::vector<std::array<int, 3>>& triangles,
+                         const OrthoCamera& camera);
 
 //! Per pixel, the nearest body surface, with DensePose's part index and chart coordinates.
 struct BodyRaster {

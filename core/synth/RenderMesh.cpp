@@ -16,7 +16,8 @@ RenderMesh::RenderMesh(const Cloth& cloth, int levels)
       const auto it = index.find(key);
       if (it != index.end()) return it->second;
       const int id = static_cast<int>(pattern_.size());
-      pattern_.push_back({0.5f * (pattern_[a][0] + pattern_[b][0]), 0.5f * (pattern_[a][1] + pattern_[b][1])});
+      pattern_.push_back(
+          {0.5f * (pattern_[a][0] + pattern_[b][0]), 0.5f * (pattern_[a][1] + pattern_[b][1])});
       panels_.push_back(panels_[a]);
       next.midpoints.push_back({a, b});
       index[key] = id;

@@ -14,7 +14,9 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kSpacing = 2.0f;  // cm between neighbouring particles of a pattern
 
-float degrees(float d) { return d * kPi / 180.0f; }
+float degrees(float d) {
+  return d * kPi / 180.0f;
+}
 
 // What a seed changes in a scene: where in its cycle the motion starts, and how large it is.
 struct Variation {
@@ -55,12 +57,13 @@ void addLimb(Body& body, const Sway& sway, const Vec3& a, const Vec3& b, float r
 Body person(const Sway& sway, float legSwing, float armRaise, float armSwing, bool walkingArms) {
   if (walkingArms) armRaise = degrees(20);  // held a little away from the garment
   Body body;
-  addLimb(body, sway, {0, 5, 0}, {0, 22, 0}, 13, 2, 1);     // torso
-  addLimb(body, sway, {-4, 0, 0}, {4, 0, 0}, 14, 2, 1);      // hips, charted with the torso
+  addLimb(body, sway, {0, 5, 0}, {0, 22, 0}, 13, 2, 1);  // torso
+  addLimb(body, sway, {-4, 0, 0}, {4, 0, 0}, 14, 2, 1);  // hips, charted with the torso
   body.back().chartA = sway.apply({0, 5, 0}), body.back().chartB = sway.apply({0, 22, 0});
-  addLimb(body, sway, {-14, 28, 0}, {14, 28, 0}, 6, 2, 1);   // shoulders
-  addLimb(body, sway, {0, 30, 0}, {0, 46, 0}, 5.5f, 2, 1);   // neck
-  body.push_back(capsule(sway.apply({0, 56, 0}), sway.apply({0, 56, 0}), 10, 23, 24, true));  // head
+  addLimb(body, sway, {-14, 28, 0}, {14, 28, 0}, 6, 2, 1);  // shoulders
+  addLimb(body, sway, {0, 30, 0}, {0, 46, 0}, 5.5f, 2, 1);  // neck
+  body.push_back(
+      capsule(sway.apply({0, 56, 0}), sway.apply({0, 56, 0}), 10, 23, 24, true));  // head
   for (int side : {-1, +1}) {  // -1: the person's right, on the image's left
     const bool right = side < 0;
     const float swing = right ? legSwing : -legSwing;
@@ -68,7 +71,7 @@ Body person(const Sway& sway, float legSwing, float armRaise, float armSwing, bo
     const Vec3 knee = hip + Vec3{0, -std::cos(swing), std::sin(swing)} * 42;
     const float bend = degrees(20) * std::max(0.0f, std::sin(swing + kPi / 2));
     const Vec3 ankle = knee + Vec3{0, -std::cos(swing - bend), std::sin(swing - bend)} * 42;
-    addLimb(body, sway, hip, knee, 7.5f, right ? 9 : 10, right ? 7 : 8);      // upper leg
+    addLimb(body, sway, hip, knee, 7.5f, right ? 9 : 10, right ? 7 : 8);       // upper leg
     addLimb(body, sway, knee, ankle, 5.5f, right ? 13 : 14, right ? 11 : 12);  // lower leg
     addLimb(body, sway, ankle, ankle + Vec3{0, -3, 6}, 4.5f, right ? 6 : 5, right ? 6 : 5);  // foot
 
@@ -78,8 +81,8 @@ Body person(const Sway& sway, float legSwing, float armRaise, float armSwing, bo
     const Vec3 dir = (out * std::cos(forward) + Vec3{0, 0, std::sin(forward)}).normalized();
     const Vec3 elbow = shoulder + dir * 28;
     const Vec3 wrist = elbow + (dir + Vec3{0, 0, 0.25f}).normalized() * 25;
-    addLimb(body, sway, shoulder, elbow, 5, right ? 16 : 15, right ? 18 : 17);  // upper arm
-    addLimb(body, sway, elbow, wrist, 4, right ? 20 : 19, right ? 22 : 21);     // lower arm
+    addLimb(body, sway, shoulder, elbow, 5, right ? 16 : 15, right ? 18 : 17);        // upper arm
+    addLimb(body, sway, elbow, wrist, 4, right ? 20 : 19, right ? 22 : 21);           // lower arm
     addLimb(body, sway, wrist, wrist + dir * 4, 4.5f, right ? 3 : 4, right ? 3 : 4);  // hand
   }
   return body;
@@ -150,7 +153,8 @@ Scene sheetScene(const Variation& var) {
   scene.recordStart = 1.7f;
   const float start = scene.motionStart, full = scene.recordStart;
   scene.body = [start, full, var](float t) {
-    const float e = var.amplitude * envelope(t, start, full), w = 2 * kPi * 0.6f * (t - start) + var.phase;
+    const float e = var.amplitude * envelope(t, start, full),
+                w = 2 * kPi * 0.6f * (t - start) + var.phase;
     const Vec3 c{12 * std::sin(w) * e, 3 * std::sin(2 * w) * e, 4 * std::sin(0.5f * w) * e};
     return Body{capsule(c, c, 16, 2, 1)};
   };
@@ -160,8 +164,10 @@ Scene sheetScene(const Variation& var) {
 
 std::function<Sway(float)> walkingSway(float start, float full, const Variation& var) {
   return [start, full, var](float t) {
-    const float e = var.amplitude * envelope(t, start, full), w = 2 * kPi * 0.45f * (t - start) + var.phase;
-    return Sway{{11 * std::sin(w) * e, 1.5f * std::sin(2 * w) * e, 0}, degrees(12) * std::sin(w) * e};
+    const float e = var.amplitude * envelope(t, start, full),
+                w = 2 * kPi * 0.45f * (t - start) + var.phase;
+    return Sway{{11 * std::sin(w) * e, 1.5f * std::sin(2 * w) * e, 0},
+                degrees(12) * std::sin(w) * e};
   };
 }
 
@@ -177,7 +183,8 @@ Scene walkingScene(bool dress, const Variation& var) {
     addConeGarment(scene, 6, 2 * kPi * 19.0f, 190, 55, sway);
   const float start = scene.motionStart, full = scene.recordStart;
   scene.body = [sway, start, full, var](float t) {
-    const float e = var.amplitude * envelope(t, start, full), w = 2 * kPi * 0.9f * (t - start) + 2 * var.phase;
+    const float e = var.amplitude * envelope(t, start, full),
+                w = 2 * kPi * 0.9f * (t - start) + 2 * var.phase;
     return person(sway(t), degrees(24) * std::sin(w) * e, 0.0f, 0.0f, true);
   };
   return scene;
@@ -191,7 +198,8 @@ Scene tshirtScene(const Variation& var) {
   Cloth& cloth = scene.cloth;
   const int xs = 46, body = 28, yBottom = -24, yTop = 40, sleeveBottom = 18;
   auto inside = [&](int x, int y) {
-    return y >= yBottom && y <= yTop && x >= -xs && x <= xs && (std::abs(x) <= body || y >= sleeveBottom);
+    return y >= yBottom && y <= yTop && x >= -xs && x <= xs &&
+           (std::abs(x) <= body || y >= sleeveBottom);
   };
   std::map<std::pair<int, int>, int> front, back;
   for (int y = yBottom; y <= yTop; y += 2)
@@ -210,7 +218,8 @@ Scene tshirtScene(const Variation& var) {
     }
   for (const auto& [xy, p] : front) {
     const auto [x, y] = xy;
-    const bool boundary = !inside(x - 2, y) || !inside(x + 2, y) || !inside(x, y - 2) || !inside(x, y + 2);
+    const bool boundary =
+        !inside(x - 2, y) || !inside(x + 2, y) || !inside(x, y - 2) || !inside(x, y + 2);
     const bool open = (y == yTop && std::abs(x) < 8) || y == yBottom || std::abs(x) == xs;
     if (boundary && !open) cloth.addSeam(p, back.at(xy));
   }
@@ -223,7 +232,8 @@ Scene tshirtScene(const Variation& var) {
     settings.gravity = 981.0f * envelope(t, 0.6f, 0.9f);
   };
   scene.body = [start, full, var](float t) {
-    const float e = var.amplitude * envelope(t, start, full), w = 2 * kPi * 0.55f * (t - start) + var.phase;
+    const float e = var.amplitude * envelope(t, start, full),
+                w = 2 * kPi * 0.55f * (t - start) + var.phase;
     const Sway sway{{10 * std::sin(w) * e, 0, 0}, degrees(15) * std::sin(0.5f * w) * e};
     const float raise = degrees(90) - e * degrees(50 + 22 * std::sin(w));
     return person(sway, 0.0f, raise, degrees(15) * std::sin(w) * e, false);

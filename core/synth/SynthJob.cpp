@@ -1,11 +1,10 @@
 #include "synth/SynthJob.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "clip/Clip.h"
@@ -48,7 +47,8 @@ struct Print {
       const float f = s - std::floor(s);
       return f < 0.5f ? a : (f < 0.62f ? c : b);
     }
-    if (kind == "checks") return (static_cast<int>(std::floor(s)) + static_cast<int>(std::floor(t))) % 2 ? a : b;
+    if (kind == "checks")
+      return (static_cast<int>(std::floor(s)) + static_cast<int>(std::floor(t))) % 2 ? a : b;
     // prints: staggered dots with a smaller dot between them
     const float row = std::floor(t);
     const float sx = s + 0.5f * (static_cast<int>(row) % 2);
@@ -94,7 +94,8 @@ struct FrameRaster {
 FrameRaster rasterize(const FrameState& state, const synth::RenderMesh& cloth,
                       const synth::OrthoCamera& camera) {
   FrameRaster r{synth::rasterizeMesh(state.cloth, cloth.triangles(), camera),
-                synth::rasterizeBody(state.body, camera), {}};
+                synth::rasterizeBody(state.body, camera),
+                {}};
   r.garment.resize(r.cloth.triangle.size());
   for (size_t i = 0; i < r.garment.size(); ++i)
     r.garment[i] = r.cloth.triangle[i] >= 0 && r.cloth.depth[i] > r.body.depth[i];
@@ -108,9 +109,9 @@ Vec3 interpolate(const std::vector<Vec3>& values, const std::array<int, 3>& tri,
 
 // Flow from `from` to the frame whose cloth is `to`, with occlusion: the surface point must be the
 // nearest surface at its new pixel (within a depth tolerance that grows with the pixel size).
-void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth, const std::vector<Vec3>& to,
-                 const FrameRaster& toRaster, const synth::OrthoCamera& camera, Image& flow,
-                 Image& occluded) {
+void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth,
+                 const std::vector<Vec3>& to, const FrameRaster& toRaster,
+                 const synth::OrthoCamera& camera, Image& flow, Image& occluded) {
   flow = Image::make(camera.width, camera.height, 2);
   occluded = Image::make(camera.width, camera.height, 1);
   occluded.storedType = PixelType::UInt8;
@@ -139,10 +140,12 @@ void validate(const SynthSettings& s) {
   if (s.frames < 1 || s.frames > 10000) throw Error("synth: --frames must be 1 to 10000");
   if (s.size < 16 || s.size > 8192) throw Error("synth: --size must be 16 to 8192 pixels");
   if (s.fps <= 0) throw Error("synth: --fps must be positive");
-  if (s.substeps < 1 || s.iterations < 1) throw Error("synth: substeps and iterations must be >= 1");
+  if (s.substeps < 1 || s.iterations < 1)
+    throw Error("synth: substeps and iterations must be >= 1");
   const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
   if (std::find(prints.begin(), prints.end(), s.texture) == prints.end())
-    throw Error("synth: texture '" + s.texture + "' is unknown (use stripes, checks, prints, plain)");
+    throw Error("synth: texture '" + s.texture +
+                "' is unknown (use stripes, checks, prints, plain)");
 }
 
 }  // namespace
@@ -179,7 +182,8 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   float x0 = std::numeric_limits<float>::max(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& f : frames)
     for (const Vec3& p : f.cloth) {
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
     }
   synth::OrthoCamera camera;
   camera.width = camera.height = settings.size;
@@ -193,8 +197,8 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   fs::create_directories(out);
   writeClipSettings(out / "clip.json", clipSettings);
 
-  const Print print = makePrint(settings.texture == "auto" ? scene.texture : settings.texture,
-                                settings.seed);
+  const Print print =
+      makePrint(settings.texture == "auto" ? scene.texture : settings.texture, settings.seed);
   const auto colors = ColorConfig::builtIn();
   const int w = camera.width, h = camera.height;
   SynthReport report;
@@ -207,12 +211,14 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     return rasters[i];
   };
   for (int f = 0; f < settings.frames; ++f) {
-    reportProgress(progress, 0.5 + 0.5 * f / settings.frames,
-                   "rendering frame " + std::to_string(f + 1) + " of " + std::to_string(settings.frames));
+    reportProgress(
+        progress, 0.5 + 0.5 * f / settings.frames,
+        "rendering frame " + std::to_string(f + 1) + " of " + std::to_string(settings.frames));
     const FrameRaster& r = rasterAt(f);
     const std::vector<Vec3> normals = synth::vertexNormals(frames[f].cloth, mesh.triangles());
 
-    Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3), shading = Image::make(w, h, 1);
+    Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3),
+          shading = Image::make(w, h, 1);
     Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3), uv = Image::make(w, h, 4);
     mask.storedType = PixelType::UInt8;
     DensePoseIuv iuv;
@@ -225,7 +231,8 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
         // Background: a soft vertical gradient.
-        std::array<float, 3> colour{0.08f + 0.06f * y / h, 0.09f + 0.05f * y / h, 0.11f + 0.03f * y / h};
+        std::array<float, 3> colour{0.08f + 0.06f * y / h, 0.09f + 0.05f * y / h,
+                                    0.11f + 0.03f * y / h};
         if (r.body.depth[i] > -1e30f) {
           iuv.part[i] = r.body.part[i];
           iuv.u[i] = std::round(r.body.u[i] * 255) / 255;

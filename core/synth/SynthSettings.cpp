@@ -5,8 +5,9 @@
 namespace weft {
 
 void to_json(nlohmann::json& j, const SynthSettings& s) {
-  j = {{"preset", s.preset}, {"frames", s.frames},   {"size", s.size},
-       {"seed", s.seed},     {"fps", s.fps},         {"texture", s.texture},
+  j = {{"preset", s.preset},     {"frames", s.frames},
+       {"size", s.size},         {"seed", s.seed},
+       {"fps", s.fps},           {"texture", s.texture},
        {"substeps", s.substeps}, {"iterations", s.iterations}};
 }
 
@@ -23,9 +24,12 @@ void from_json(const nlohmann::json& j, SynthSettings& s) {
 }
 
 void to_json(nlohmann::json& j, const SynthReport& r) {
-  j = {{"mean_strain", r.meanStrain},           {"tilted_fraction", r.tiltedFraction},
-       {"mean_flow_px", r.meanFlow},            {"occluded_fraction", r.occludedFraction},
-       {"garment_fraction", r.garmentFraction}, {"cm_per_pixel", r.cmPerPixel}};
+  j = {{"mean_strain", r.meanStrain},
+       {"tilted_fraction", r.tiltedFraction},
+       {"mean_flow_px", r.meanFlow},
+       {"occluded_fraction", r.occludedFraction},
+       {"garment_fraction", r.garmentFraction},
+       {"cm_per_pixel", r.cmPerPixel}};
 }
 
 void from_json(const nlohmann::json& j, SynthReport& r) {

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 namespace weft {
 
@@ -10,12 +9,12 @@ namespace weft {
 struct SynthSettings {
   std::string preset = "dress";  //!< sheet, skirt, dress or tshirt
   int frames = 16;
-  int size = 256;           //!< width and height of the frames in pixels
-  unsigned seed = 1;        //!< varies the print's colours and angle, and the motion's phase and size
+  int size = 256;     //!< width and height of the frames in pixels
+  unsigned seed = 1;  //!< varies the print's colours and angle, and the motion's phase and size
   double fps = 24.0;
   std::string texture = "auto";  //!< stripes, checks, prints, plain, or auto (the preset's own)
-  int substeps = 16;        //!< simulation steps per frame
-  int iterations = 10;      //!< constraint iterations per step
+  int substeps = 16;             //!< simulation steps per frame
+  int iterations = 10;           //!< constraint iterations per step
 
   bool operator==(const SynthSettings& o) const {
     return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&

@@ -14,7 +14,9 @@ struct Vec3 {
   Vec3& operator+=(const Vec3& o) { return *this = *this + o; }
   Vec3& operator-=(const Vec3& o) { return *this = *this - o; }
   float dot(const Vec3& o) const { return x * o.x + y * o.y + z * o.z; }
-  Vec3 cross(const Vec3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+  Vec3 cross(const Vec3& o) const {
+    return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x};
+  }
   float length() const { return std::sqrt(dot(*this)); }
   Vec3 normalized() const {
     const float l = length();

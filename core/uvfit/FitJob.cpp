@@ -1,9 +1,8 @@
 #include "uvfit/FitJob.h"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "clip/Clip.h"
@@ -26,23 +25,27 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
                  double minNormalZ) {
   const UvMap& uv = maps[t];
   Image quality = Image::make(uv.width, uv.height, 2);
-  const Image metric = clampedSurfaceMetric(clip.normals(t), clip.settings().normals, clip.mask(t), minNormalZ);
+  const Image metric =
+      clampedSurfaceMetric(clip.normals(t), clip.settings().normals, clip.mask(t), minNormalZ);
   const float maxStep = seamStep(uv);
   const CropTransform& crop = p.crop;
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       float J[4];
       // E >= 1 wherever the metric is defined; 0 means no usable normal here.
-      if (uv.at(x, y, 3) < 0.5f || metric.at(x, y, 0) == 0 || !uvJacobian(uv, x, y, maxStep, J)) continue;
+      if (uv.at(x, y, 3) < 0.5f || metric.at(x, y, 0) == 0 || !uvJacobian(uv, x, y, maxStep, J))
+        continue;
       const double E = metric.at(x, y, 0), F = metric.at(x, y, 1), G = metric.at(x, y, 2);
       const double r1 = J[0] * J[0] + J[2] * J[2] - E, r2 = J[1] * J[1] + J[3] * J[3] - G,
                    r3 = J[0] * J[1] + J[2] * J[3] - F;
       quality.at(x, y, 0) = static_cast<float>(std::sqrt(r1 * r1 + r2 * r2 + r3 * r3));
       // The working grid's flow, read at this pixel and brought to full resolution.
       if (t + 1 < static_cast<int>(maps.size())) {
-        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale), wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
+        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale),
+                  wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
         const PreparedFrame& f = p.frames[t];
-        if (wx < 0 || wy < 0 || wx >= crop.size || wy >= crop.size || f.flowValid.at(wx, wy) < 0.5f) continue;
+        if (wx < 0 || wy < 0 || wx >= crop.size || wy >= crop.size || f.flowValid.at(wx, wy) < 0.5f)
+          continue;
         float next[2];
         if (sampleUv(maps[t + 1], static_cast<float>(x + 0.5 + f.flow.at(wx, wy, 0) / crop.scale),
                      static_cast<float>(y + 0.5 + f.flow.at(wx, wy, 1) / crop.scale), 0, next))
@@ -59,7 +62,9 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   settings.validate();  // before the minutes of preparation
   const auto start = std::chrono::steady_clock::now();
   auto phase = [&](double from, double to) -> ProgressSink {
-    return [&, from, to](double f, const std::string& m) { return !progress || progress(from + (to - from) * f, m); };
+    return [&, from, to](double f, const std::string& m) {
+      return !progress || progress(from + (to - from) * f, m);
+    };
   };
   fs::create_directories(result);
   const fs::path checkpoint = result / "checkpoint.pt";
@@ -74,16 +79,17 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   const std::vector<UvMap> maps = trainer.uvMaps(clip);
   writeUvMaps(result / "uv", clip, maps);
   for (int t = 0; t < clip.frameCount(); ++t) {
-    writeImage(result / "quality" / frameFileName(clip.frameNumber(t), ".exr"), qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ),
-               PixelType::Half);
+    writeImage(result / "quality" / frameFileName(clip.frameNumber(t), ".exr"),
+               qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ), PixelType::Half);
   }
   std::ostringstream csv;
   csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
   for (const auto& r : trainer.trace())
-    csv << r.iteration << "," << r.total << "," << r.geo << "," << r.prox << "," << r.z << "," << r.tmp << ","
-        << r.pixelsPerSecond << "\n";
+    csv << r.iteration << "," << r.total << "," << r.geo << "," << r.prox << "," << r.z << ","
+        << r.tmp << "," << r.pixelsPerSecond << "\n";
   writeTextAtomically(result / "losses.csv", csv.str());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json report{{"garment_pixels", prep.garmentPixels},
                               {"clamped_normals", prep.clampedNormals},
                               {"facing_away", prep.facingAway},

@@ -17,6 +17,7 @@ class Clip;
 //! is written before the exception leaves. `observer` sees the losses every ten steps, `peek` the
 //! network every few seconds.
 void runFit(const Clip& clip, const FitSettings& settings, const std::filesystem::path& result,
-            bool resume, const ProgressSink& progress, const FitObserver& observer = {}, const FitPeek& peek = {});
+            bool resume, const ProgressSink& progress, const FitObserver& observer = {},
+            const FitPeek& peek = {});
 
 }  // namespace weft

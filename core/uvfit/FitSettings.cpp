@@ -1,7 +1,6 @@
 #include "uvfit/FitSettings.h"
 
 #include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 #include "common/Error.h"
@@ -56,12 +55,17 @@ bool FitSettings::operator==(const FitSettings& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
 }
 
-void to_json(nlohmann::json& j, const FitSettings& s) { fieldsToJson(j, s, Fields{}); }
+void to_json(nlohmann::json& j, const FitSettings& s) {
+  fieldsToJson(j, s, Fields{});
+}
 
-void from_json(const nlohmann::json& j, FitSettings& s) { fieldsFromJson(j, s, Fields{}); }
+void from_json(const nlohmann::json& j, FitSettings& s) {
+  fieldsFromJson(j, s, Fields{});
+}
 
 void FitSettings::validate() const {
-  auto oneOf = [](const char* key, const std::string& value, std::initializer_list<const char*> allowed) {
+  auto oneOf = [](const char* key, const std::string& value,
+                  std::initializer_list<const char*> allowed) {
     std::string list;
     for (const char* a : allowed) {
       if (value == a) return;
@@ -89,7 +93,9 @@ void FitSettings::validate() const {
   positive("checkpoint_every", checkpointEvery);
   positive("min_normal_z", minNormalZ);
   if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0)
-    throw Error("fit settings iterations, feature_channels, frame_code and prox_warmup must not be negative");
+    throw Error(
+        "fit settings iterations, feature_channels, frame_code and prox_warmup must not be "
+        "negative");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
 }

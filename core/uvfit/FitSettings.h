@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 namespace weft {
 
@@ -12,9 +11,9 @@ namespace weft {
 struct FitSettings {
   std::string preset = "default";  //!< the preset these values started from (for reports)
   // Preparation
-  int workingSize = 256;            //!< side of the square working grid (the paper's 256)
-  double cropMargin = 0.08;         //!< of the garment's union box, added on each side
-  double minNormalZ = 0.25;         //!< |n_z| is clamped to this when forming E, F, G
+  int workingSize = 256;               //!< side of the square working grid (the paper's 256)
+  double cropMargin = 0.08;            //!< of the garment's union box, added on each side
+  double minNormalZ = 0.25;            //!< |n_z| is clamped to this when forming E, F, G
   std::string flowInput = "deshaded";  //!< what DIS tracks: "deshaded" (each frame over its shading
                                        //!< by the normals, so that moving folds are not taken for
                                        //!< moving cloth) or "frame" (the frames as they are)
@@ -23,11 +22,11 @@ struct FitSettings {
   // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
   // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
   std::string solver = "field";
-  int fieldLevels = 8;              //!< field: correction grids at the working size, 1/2, 1/4, ...
-  int fieldFrames = 8;              //!< field: consecutive frames each step sees (all their pixels)
+  int fieldLevels = 8;  //!< field: correction grids at the working size, 1/2, 1/4, ...
+  int fieldFrames = 8;  //!< field: consecutive frames each step sees (all their pixels)
   // Network g(x, f)
-  int fourierFeatures = 64;         //!< frequencies; the encoding has 2x as many values
-  double fourierSigma = 1.0;        //!< std of the frequencies, cycles per half crop
+  int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
+  double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop
   int layers = 6;
   int width = 128;
   std::string activation = "silu";  //!< silu or relu
@@ -39,16 +38,16 @@ struct FitSettings {
   int frameCode = 0;                //!< size of a learned per-frame code (0: none; docs/method.md)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
-  std::string geoTerms = "all";     //!< all, distance (E and G only) or angle (F only): ablations
-  bool geoRelative = true;          //!< weigh each pixel's L_geo residual by 1/((E+G)/2)^2, so
-                                    //!< that steep pixels count by their relative stretch error
+  std::string geoTerms = "all";  //!< all, distance (E and G only) or angle (F only): ablations
+  bool geoRelative = true;       //!< weigh each pixel's L_geo residual by 1/((E+G)/2)^2, so
+                                 //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
-  double weightZ = 1.0;             //!< 0.01 (the paper's) let maps fold here: see docs/method.md
-  double weightTmp = 1000.0;        //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
-                                    //!< network preset: 100, the paper's: 0.3; it also sets
-                                    //!< proxy_along_flow's balance
-  int proxWarmup = 0;               //!< first steps on L_prox alone, so that a network that does
-                                    //!< not start at the proxy (the paper's form) starts near it
+  double weightZ = 1.0;       //!< 0.01 (the paper's) let maps fold here: see docs/method.md
+  double weightTmp = 1000.0;  //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
+                              //!< network preset: 100, the paper's: 0.3; it also sets
+                              //!< proxy_along_flow's balance
+  int proxWarmup = 0;         //!< first steps on L_prox alone, so that a network that does
+                              //!< not start at the proxy (the paper's form) starts near it
   std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
   // Optimisation
   int iterations = 0;               //!< steps; 0: automatic (stepsFor: the field solver's need
@@ -58,9 +57,9 @@ struct FitSettings {
   std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
   int checkpointEvery = 250;        //!< steps between checkpoints
   unsigned seed = 1;
-  std::string device = "cpu";       //!< cpu, cuda, cuda:N or auto
-  int threads = 1;                  //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
-                                    //!< for the network, and as fast for the field (docs/method.md)
+  std::string device = "cpu";  //!< cpu, cuda, cuda:N or auto
+  int threads = 1;             //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
+                               //!< for the network, and as fast for the field (docs/method.md)
 
   bool operator==(const FitSettings& o) const;
 

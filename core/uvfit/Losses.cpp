@@ -8,7 +8,9 @@ torch::Tensor geometricLoss(const Jacobian& J, const torch::Tensor& E, const tor
   const auto r2 = J.uy * J.uy + J.vy * J.vy - G;
   const auto r3 = J.ux * J.uy + J.vx * J.vy - F;
   const auto distance = r1 * r1 + r2 * r2, angle = r3 * r3;
-  const auto sum = terms == GeoTerms::Distance ? distance : terms == GeoTerms::Angle ? angle : distance + angle;
+  const auto sum = terms == GeoTerms::Distance ? distance
+                   : terms == GeoTerms::Angle  ? angle
+                                               : distance + angle;
   return (weight * sum).mean();
 }
 

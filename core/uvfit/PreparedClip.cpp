@@ -60,7 +60,8 @@ CropTransform cropFor(const Clip& clip, const FitSettings& s, std::vector<Image>
     const Image& m = masks.back();
     for (int y = 0; y < m.height; ++y)
       for (int x = 0; x < m.width; ++x)
-        if (m.at(x, y) >= 0.5f) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        if (m.at(x, y) >= 0.5f)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
   if (x1 < 0) throw Error(clip.folder().string() + ": the masks have no garment pixels");
   const double side = std::max(x1 - x0 + 1, y1 - y0 + 1) * (1 + 2 * s.cropMargin);
@@ -86,19 +87,21 @@ Image scaledFlow(const Image& fullFlow, const CropTransform& crop) {
 std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& normals) {
   std::vector<Image> colours, masks;
   for (const PreparedFrame& f : p.frames) colours.push_back(f.colour), masks.push_back(f.mask);
-  const std::vector<Image> shading = estimateShading(colours, masks, {}, normals, "normals", nullptr);
+  const std::vector<Image> shading =
+      estimateShading(colours, masks, {}, normals, "normals", nullptr);
   for (size_t t = 0; t < colours.size(); ++t)
     for (size_t i = 0; i < shading[t].pixels.size(); ++i) {
       const float s = shading[t].pixels[i];
       if (masks[t].pixels[i] < 0.5f || s < 0.05f) continue;
-      for (int c = 0; c < 3; ++c) colours[t].pixels[3 * i + c] = std::min(1.0f, 0.5f * colours[t].pixels[3 * i + c] / s);
+      for (int c = 0; c < 3; ++c)
+        colours[t].pixels[3 * i + c] = std::min(1.0f, 0.5f * colours[t].pixels[3 * i + c] / s);
     }
   return colours;
 }
 
 // DIS flow at the working size, forward and backward for each pair of frames, cached.
-void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& normals, bool deshaded,
-                 const fs::path& cache, const ProgressSink& progress) {
+void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& normals,
+                 bool deshaded, const fs::path& cache, const ProgressSink& progress) {
   const int n = clip.frameCount();
   const bool fromClip = n > 1 && clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
                         clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
@@ -109,29 +112,36 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
     std::error_code e;
     const auto date = fs::last_write_time(file, e).time_since_epoch().count();
     const auto size = fs::file_size(file, e);
-    pictures.push_back({file.filename().string(), static_cast<int64_t>(date), static_cast<int64_t>(size)});
+    pictures.push_back(
+        {file.filename().string(), static_cast<int64_t>(date), static_cast<int64_t>(size)});
   };
-  if (clip.isVideo()) stamp(clip.folder() / clip.settings().sourceVideo);
+  if (clip.isVideo())
+    stamp(clip.folder() / clip.settings().sourceVideo);
   else
     for (int t = 0; t < n; ++t) stamp(clip.framePath(t));
   if (deshaded)
-    for (int t = 0; t < n; ++t) stamp(clip.layerPath(ClipLayer::Normals, t));  // they shape the flow's input
-  const nlohmann::json key{{"x0", p.crop.x0},   {"y0", p.crop.y0}, {"scale", p.crop.scale},
-                           {"size", p.crop.size}, {"frames", n},     {"clip", fs::absolute(clip.folder()).string()},
-                           {"pictures", pictures}, {"deshaded", deshaded}};
+    for (int t = 0; t < n; ++t)
+      stamp(clip.layerPath(ClipLayer::Normals, t));  // they shape the flow's input
+  const nlohmann::json key{{"x0", p.crop.x0},       {"y0", p.crop.y0},
+                           {"scale", p.crop.scale}, {"size", p.crop.size},
+                           {"frames", n},           {"clip", fs::absolute(clip.folder()).string()},
+                           {"pictures", pictures},  {"deshaded", deshaded}};
   const fs::path keyFile = cache / "flow.json";
   std::error_code ec;
-  const bool cached = !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
+  const bool cached =
+      !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
   p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
   size_t garment = 0, occluded = 0;
   std::vector<Image> inputs;
   if (!fromClip && !cached) {
-    if (deshaded) inputs = flowInputs(p, normals);
+    if (deshaded)
+      inputs = flowInputs(p, normals);
     else
       for (const PreparedFrame& f : p.frames) inputs.push_back(f.colour);
   }
   for (int t = 0; t + 1 < n; ++t) {
-    reportProgress(progress, 0.5 + 0.5 * t / n, "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
+    reportProgress(progress, 0.5 + 0.5 * t / n,
+                   "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
     Image forward, backward;
     const fs::path fwdFile = cache / ("fwd-" + std::to_string(t) + ".flo");
     const fs::path bwdFile = cache / ("bwd-" + std::to_string(t + 1) + ".flo");
@@ -148,8 +158,8 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
       writeFlow(bwdFile, backward);
     }
     if (forward.width != p.crop.size || backward.width != p.crop.size)
-      throw Error(clip.folder().string() + ": the flow of frame " + std::to_string(clip.frameNumber(t)) +
-                  " does not fit the frames");
+      throw Error(clip.folder().string() + ": the flow of frame " +
+                  std::to_string(clip.frameNumber(t)) + " does not fit the frames");
     p.frames[t].flow = forward;
     p.frames[t + 1].backFlow = backward;
     p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
@@ -189,7 +199,8 @@ void identityProxy(PreparedClip& p) {
   const int w = p.crop.size;
   for (size_t t = 0; t < p.frames.size(); ++t) {
     Image proxy = Image::make(w, w, 2);
-    cv::Mat dx(w, w, CV_32F, cv::Scalar(0)), dy(w, w, CV_32F, cv::Scalar(0)), unknown(w, w, CV_8U, cv::Scalar(0));
+    cv::Mat dx(w, w, CV_32F, cv::Scalar(0)), dy(w, w, CV_32F, cv::Scalar(0)),
+        unknown(w, w, CV_8U, cv::Scalar(0));
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (p.frames[t].mask.at(x, y) < 0.5f) continue;
@@ -197,7 +208,8 @@ void identityProxy(PreparedClip& p) {
         if (t > 0) {
           // The cloth at x was at x + backward flow(x) in the previous frame.
           const Image& b = p.frames[t].backFlow;
-          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0), y + b.at(x, y, 1), uv)) {
+          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0),
+                           y + b.at(x, y, 1), uv)) {
             unknown.at<uint8_t>(y, x) = 255;
             continue;
           }
@@ -214,7 +226,8 @@ void identityProxy(PreparedClip& p) {
       // (normalised, so the edge does not pull towards zero), keeping the cloth's smooth motion.
       cv::Mat inside(w, w, CV_32F, cv::Scalar(0)), weight;
       for (int y = 0; y < w; ++y)
-        for (int x = 0; x < w; ++x) inside.at<float>(y, x) = p.frames[t].mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
+        for (int x = 0; x < w; ++x)
+          inside.at<float>(y, x) = p.frames[t].mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
       const double sigma = kCarriedSmoothingShare * w;
       cv::GaussianBlur(inside, weight, cv::Size(), sigma);
       for (cv::Mat* d : {&dx, &dy}) {
@@ -226,7 +239,8 @@ void identityProxy(PreparedClip& p) {
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x)
         if (p.frames[t].mask.at(x, y) >= 0.5f)
-          proxy.at(x, y, 0) = x + 0.5f + dx.at<float>(y, x), proxy.at(x, y, 1) = y + 0.5f + dy.at<float>(y, x);
+          proxy.at(x, y, 0) = x + 0.5f + dx.at<float>(y, x),
+                         proxy.at(x, y, 1) = y + 0.5f + dy.at<float>(y, x);
     p.frames[t].proxy = proxy;
   }
 }
@@ -418,7 +432,8 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
   const int n = clip.frameCount();
   if (clip.layerCount(ClipLayer::Normals) < n)
     throw Error(clip.folder().string() + ": fitting needs normals/ for every frame (" +
-                std::to_string(clip.layerCount(ClipLayer::Normals)) + " of " + std::to_string(n) + " have them)");
+                std::to_string(clip.layerCount(ClipLayer::Normals)) + " of " + std::to_string(n) +
+                " have them)");
   if (clip.layerCount(ClipLayer::Mask) < n)
     throw Error(clip.folder().string() + ": fitting needs masks/ for every frame");
   PreparedClip p;
@@ -428,14 +443,16 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
   fs::create_directories(cache, ec);
   std::vector<Image> normals;  // working grid, for the flow's input
   for (int t = 0; t < n; ++t) {
-    reportProgress(progress, 0.5 * t / n, "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
+    reportProgress(progress, 0.5 * t / n,
+                   "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
     PreparedFrame f;
     f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
     f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
     NormalCounts counts;
     normals.push_back(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR));
-    f.metric = clampedSurfaceMetric(normals.back(), clip.settings().normals, f.mask, s.minNormalZ, &counts);
+    f.metric = clampedSurfaceMetric(normals.back(), clip.settings().normals, f.mask, s.minNormalZ,
+                                    &counts);
     p.report.garmentPixels += counts.pixels;
     p.report.clampedNormals += counts.clamped;
     p.report.facingAway += counts.facingAway;
@@ -444,12 +461,14 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const FitSettings& s, const
   }
   if (p.report.missingNormals > 0.2 * (p.report.garmentPixels + p.report.missingNormals))
     throw Error(clip.folder().string() + ": " + std::to_string(p.report.missingNormals) +
-                " garment pixels have no normal (zero or NaN): normals/ does not cover masks/ (import the normals "
+                " garment pixels have no normal (zero or NaN): normals/ does not cover masks/ "
+                "(import the normals "
                 "again after changing the masks)");
   if (p.report.garmentPixels == 0)
     throw Error(clip.folder().string() + ": no garment pixel has a usable normal");
   if (p.report.clampedNormals > 0.9 * p.report.garmentPixels)
-    throw Error(clip.folder().string() + ": almost every normal is edge-on (n_z ~ 0); check the normal convention");
+    throw Error(clip.folder().string() +
+                ": almost every normal is edge-on (n_z ~ 0); check the normal convention");
   computeFlow(clip, p, normals, s.flowInput == "deshaded", cache, progress);
 
   if (clip.layerCount(ClipLayer::DensePose) == n) {

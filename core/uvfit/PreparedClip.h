@@ -23,27 +23,27 @@ struct CropTransform {
 
 //! One frame on the working grid.
 struct PreparedFrame {
-  Image mask;      //!< 1 channel, 1 = garment
-  Image metric;    //!< E, F, G (|n_z| clamped) and the pixel's weight in L_geo
-  Image proxy;     //!< 2 channels: the proxy UV in working pixels, at the isometry's scale
-  Image colour;    //!< 3 channels, display-encoded frame, for the feature encoder
-  Image flow;      //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
-  Image flowValid; //!< 1 channel: 1 where the forward flow passed the consistency check
-  Image backFlow;  //!< 2 channels: backward flow t -> t-1 in working pixels (empty for the first)
+  Image mask;       //!< 1 channel, 1 = garment
+  Image metric;     //!< E, F, G (|n_z| clamped) and the pixel's weight in L_geo
+  Image proxy;      //!< 2 channels: the proxy UV in working pixels, at the isometry's scale
+  Image colour;     //!< 3 channels, display-encoded frame, for the feature encoder
+  Image flow;       //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
+  Image flowValid;  //!< 1 channel: 1 where the forward flow passed the consistency check
+  Image backFlow;   //!< 2 channels: backward flow t -> t-1 in working pixels (empty for the first)
 };
 
 //! What preparation found: reported before fitting and saved with the result.
 struct PrepareReport {
-  size_t garmentPixels = 0;    //!< on the working grid, all frames
-  size_t clampedNormals = 0;   //!< garment pixels with |n_z| below the clamp
-  size_t facingAway = 0;       //!< garment pixels with n_z < 0: folds the method cannot represent
-  size_t missingNormals = 0;   //!< garment pixels whose normal is zero or NaN
-  std::string flowSource;      //!< "clip" (flow/), "DIS" or "cache"
-  std::string proxySource;     //!< "densepose" or "identity + flow"
-  double proxyScale = 1;       //!< the factor that brought the proxy to the isometry's scale
-  double proxyFlipped = 0;     //!< share of proxy pixels whose det J has the minority sign
-  double occludedFraction = 0; //!< share of garment pixels failing the flow consistency check
-  double proxyFlowShift = 0;   //!< mean distance (working px) trackProxyAlongFlow moved the proxy
+  size_t garmentPixels = 0;     //!< on the working grid, all frames
+  size_t clampedNormals = 0;    //!< garment pixels with |n_z| below the clamp
+  size_t facingAway = 0;        //!< garment pixels with n_z < 0: folds the method cannot represent
+  size_t missingNormals = 0;    //!< garment pixels whose normal is zero or NaN
+  std::string flowSource;       //!< "clip" (flow/), "DIS" or "cache"
+  std::string proxySource;      //!< "densepose" or "identity + flow"
+  double proxyScale = 1;        //!< the factor that brought the proxy to the isometry's scale
+  double proxyFlipped = 0;      //!< share of proxy pixels whose det J has the minority sign
+  double occludedFraction = 0;  //!< share of garment pixels failing the flow consistency check
+  double proxyFlowShift = 0;    //!< mean distance (working px) trackProxyAlongFlow moved the proxy
 };
 
 //! A clip made ready for the trainer (METHOD.md): cropped to the garment with one scale for all
@@ -61,7 +61,8 @@ struct PreparedClip {
   //! Throws weft::Error naming the clip and the problem (no garment pixels, no normals, normals
   //! all edge-on, flow of the wrong size) before any training starts.
   static PreparedClip prepare(const Clip& clip, const FitSettings& settings,
-                              const std::filesystem::path& cacheFolder, const ProgressSink& progress);
+                              const std::filesystem::path& cacheFolder,
+                              const ProgressSink& progress);
 };
 
 //! The proxy (DensePose) follows the body, but the cloth slides over it: turns and shifts each

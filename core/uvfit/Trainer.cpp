@@ -2,13 +2,12 @@
 
 #include <torch/torch.h>
 
-#include <opencv2/imgproc.hpp>
-
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "clip/Clip.h"
@@ -39,7 +38,8 @@ torch::Tensor tensorOf(const Image& image, const torch::Device& device) {
 // how often to checkpoint, and where and on how many threads to run.
 std::string fingerprint(const FitSettings& settings) {
   nlohmann::json j = settings;
-  for (const char* free : {"iterations", "checkpoint_every", "device", "threads", "preset"}) j.erase(free);
+  for (const char* free : {"iterations", "checkpoint_every", "device", "threads", "preset"})
+    j.erase(free);
   return j.dump();
 }
 
@@ -50,7 +50,8 @@ torch::Tensor textTensor(const std::string& text) {
 std::string tensorText(const torch::Tensor& t) {
   std::string text;
   const auto c = t.contiguous();
-  for (int64_t i = 0; i < c.numel(); ++i) text.push_back(static_cast<char>(c.data_ptr<int64_t>()[i]));
+  for (int64_t i = 0; i < c.numel(); ++i)
+    text.push_back(static_cast<char>(c.data_ptr<int64_t>()[i]));
   return text;
 }
 
@@ -63,7 +64,8 @@ Image extendPastMask(const Image& values, const Image& mask, bool linearly = fal
   cv::Mat outside(h, w, CV_8U), distance, nearest;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 0 : 255;
-  cv::distanceTransform(outside, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  cv::distanceTransform(outside, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5,
+                        cv::DIST_LABEL_PIXEL);
   std::vector<int> labelPixel(static_cast<size_t>(w) * h + 1, -1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -74,13 +76,17 @@ Image extendPastMask(const Image& values, const Image& mask, bool linearly = fal
       const int from = labelPixel[nearest.at<int>(y, x)];
       if (from < 0) continue;
       const int fx = from % w, fy = from / w;
-      auto inside = [&](int px, int py) { return px >= 0 && py >= 0 && px < w && py < h && !outside.at<uint8_t>(py, px); };
+      auto inside = [&](int px, int py) {
+        return px >= 0 && py >= 0 && px < w && py < h && !outside.at<uint8_t>(py, px);
+      };
       for (int c = 0; c < values.channels; ++c) {
-        auto at = [&](int px, int py) { return values.pixels[(static_cast<size_t>(py) * w + px) * values.channels + c]; };
+        auto at = [&](int px, int py) {
+          return values.pixels[(static_cast<size_t>(py) * w + px) * values.channels + c];
+        };
         float v = at(fx, fy);
         if (linearly && (x != fx || y != fy)) {
           auto slope = [&](int dx, int dy) {
-            return inside(fx + dx, fy + dy) ? at(fx + dx, fy + dy) - at(fx, fy)
+            return inside(fx + dx, fy + dy)   ? at(fx + dx, fy + dy) - at(fx, fy)
                    : inside(fx - dx, fy - dy) ? at(fx, fy) - at(fx - dx, fy - dy)
                                               : 0.0f;
           };
@@ -130,13 +136,13 @@ struct FrameData {
 struct FieldPixels {
   torch::Tensor xFrom, xTo, yFrom, yTo;  // (N) each pixel's horizontal and vertical neighbour pair:
                                          // forward differences, backward ones at the garment's edge
-  torch::Tensor metric;             // (N, 4) E, F, G, weight
-  torch::Tensor garment;            // (M) every garment pixel
-  torch::Tensor proxyU, proxyV;     // (M) normalised proxy there
-  torch::Tensor tmpFrom;            // (K) garment pixels with usable flow to the next frame
-  torch::Tensor tmpCorner[4];       // (K) the next frame's pixels around x + flow
-  torch::Tensor tmpWeight[4];       // (K) their bilinear weights
-  torch::Tensor tmpValid;           // (K)
+  torch::Tensor metric;                  // (N, 4) E, F, G, weight
+  torch::Tensor garment;                 // (M) every garment pixel
+  torch::Tensor proxyU, proxyV;          // (M) normalised proxy there
+  torch::Tensor tmpFrom;                 // (K) garment pixels with usable flow to the next frame
+  torch::Tensor tmpCorner[4];            // (K) the next frame's pixels around x + flow
+  torch::Tensor tmpWeight[4];            // (K) their bilinear weights
+  torch::Tensor tmpValid;                // (K)
 };
 
 // A step's losses before the optimiser sees them.
@@ -152,8 +158,8 @@ struct Trainer::State {
   torch::Device device{torch::kCPU};
   torch::Generator generator;
   std::vector<FrameData> frames;
-  uvfit::UvNetwork net{nullptr};  // the network solver's map
-  uvfit::UvField field{nullptr};  // or the field solver's
+  uvfit::UvNetwork net{nullptr};         // the network solver's map
+  uvfit::UvField field{nullptr};         // or the field solver's
   std::vector<FieldPixels> fieldPixels;  // per frame
   std::unique_ptr<torch::optim::Adam> optimizer;
   std::vector<FitStep> trace;
@@ -165,7 +171,9 @@ struct Trainer::State {
   uvfit::GeoTerms geoTerms = uvfit::GeoTerms::All;
 
   bool fieldSolver() const { return settings.solver == "field"; }
-  torch::nn::Module& model() { return fieldSolver() ? static_cast<torch::nn::Module&>(*field) : *net; }
+  torch::nn::Module& model() {
+    return fieldSolver() ? static_cast<torch::nn::Module&>(*field) : *net;
+  }
   const torch::nn::Module& model() const { return const_cast<State*>(this)->model(); }
   StepLosses networkLosses(bool warmup);
   StepLosses fieldLosses(bool warmup);
@@ -182,11 +190,15 @@ void Trainer::State::buildField() {
     return torch::from_blob(v.data(), {int64_t(v.size())}, torch::kLong).clone().to(device);
   };
   auto floats = [&](std::vector<float>& v, int64_t columns) {
-    return torch::from_blob(v.data(), {int64_t(v.size()) / columns, columns}, torch::kFloat32).clone().to(device);
+    return torch::from_blob(v.data(), {int64_t(v.size()) / columns, columns}, torch::kFloat32)
+        .clone()
+        .to(device);
   };
   for (int t = 0; t < frameCount; ++t) {
     const PreparedFrame& f = prepared.frames[t];
-    auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f; };
+    auto inside = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f;
+    };
     std::vector<int64_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners[4];
     std::vector<float> metric, proxyU, proxyV, weights[4], valid;
     for (int y = 0; y < w; ++y)
@@ -245,9 +257,10 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.settings.iterations = s.settings.stepsFor(static_cast<int>(prepared.frames.size()));
   s.prepared = std::move(prepared);
   s.device = torch::Device(resolveDevice(s.settings.device));
-  // Measured on 2 cores (200 steps of the default clip): everything on one thread (OMP_NUM_THREADS=1
-  // from the start, as preferSingleThreadedMath arranges), 14.9 s; one LibTorch thread over two OpenBLAS threads,
-  // 18.4 s; two of each, 27.8 s. The batches are too small for threads to pay for themselves.
+  // Measured on 2 cores (200 steps of the default clip): everything on one thread
+  // (OMP_NUM_THREADS=1 from the start, as preferSingleThreadedMath arranges), 14.9 s; one LibTorch
+  // thread over two OpenBLAS threads, 18.4 s; two of each, 27.8 s. The batches are too small for
+  // threads to pay for themselves.
   torch::set_num_threads(std::max(1, s.settings.threads));
   if (openblas_set_num_threads) openblas_set_num_threads(std::max(1, s.settings.threads));
   torch::manual_seed(s.settings.seed);
@@ -256,10 +269,12 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.halfSize = 0.5 * w;
   for (const PreparedFrame& f : s.prepared.frames) {
     FrameData d;
-    d.proxyMap = tensorOf(extendedProxy(f, s.prepared.proxyCentreX, s.prepared.proxyCentreY, s.halfSize), s.device)
-                     .permute({2, 0, 1})
-                     .unsqueeze(0)
-                     .contiguous();
+    d.proxyMap =
+        tensorOf(extendedProxy(f, s.prepared.proxyCentreX, s.prepared.proxyCentreY, s.halfSize),
+                 s.device)
+            .permute({2, 0, 1})
+            .unsqueeze(0)
+            .contiguous();
     if (s.fieldSolver()) {  // the field reads the proxy maps alone (buildField has its own pixels)
       s.frames.push_back(std::move(d));
       continue;
@@ -271,8 +286,10 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
         pos.push_back((x + 0.5f) / s.halfSize - 1), pos.push_back((y + 0.5f) / s.halfSize - 1);
         for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
         metric.push_back(geoWeight(f, x, y, s.settings.geoRelative));
-        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 0) - s.prepared.proxyCentreX) / s.halfSize));
-        proxy.push_back(static_cast<float>((f.proxy.at(x, y, 1) - s.prepared.proxyCentreY) / s.halfSize));
+        proxy.push_back(
+            static_cast<float>((f.proxy.at(x, y, 0) - s.prepared.proxyCentreX) / s.halfSize));
+        proxy.push_back(
+            static_cast<float>((f.proxy.at(x, y, 1) - s.prepared.proxyCentreY) / s.halfSize));
         const bool hasFlow = !f.flow.empty();
         target.push_back(hasFlow ? (x + 0.5f + f.flow.at(x, y, 0)) / s.halfSize - 1 : 0);
         target.push_back(hasFlow ? (y + 0.5f + f.flow.at(x, y, 1)) / s.halfSize - 1 : 0);
@@ -291,9 +308,14 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
     Image input = Image::make(w, w, uvfit::kEncoderInputs);
     for (int i = 0; i < w * w; ++i) {
       const float inside = f.mask.pixels[i] >= 0.5f ? 1.0f : 0.0f;
-      for (int ch = 0; ch < 3; ++ch) input.pixels[6 * i + ch] = (f.colour.pixels[3 * i + ch] - 0.5f) / 0.25f;
-      input.pixels[6 * i + 3] = inside * static_cast<float>((f.proxy.pixels[2 * i] - s.prepared.proxyCentreX) / s.halfSize);
-      input.pixels[6 * i + 4] = inside * static_cast<float>((f.proxy.pixels[2 * i + 1] - s.prepared.proxyCentreY) / s.halfSize);
+      for (int ch = 0; ch < 3; ++ch)
+        input.pixels[6 * i + ch] = (f.colour.pixels[3 * i + ch] - 0.5f) / 0.25f;
+      input.pixels[6 * i + 3] =
+          inside *
+          static_cast<float>((f.proxy.pixels[2 * i] - s.prepared.proxyCentreX) / s.halfSize);
+      input.pixels[6 * i + 4] =
+          inside *
+          static_cast<float>((f.proxy.pixels[2 * i + 1] - s.prepared.proxyCentreY) / s.halfSize);
       input.pixels[6 * i + 5] = inside;
     }
     d.colour = tensorOf(input, s.device).permute({2, 0, 1}).unsqueeze(0).contiguous();
@@ -308,25 +330,37 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
     s.net = uvfit::UvNetwork(s.settings, static_cast<int>(s.frames.size()), s.generator);
     s.net->to(s.device);
   }
-  s.optimizer = std::make_unique<torch::optim::Adam>(s.model().parameters(),
-                                                     torch::optim::AdamOptions(s.settings.learningRate));
+  s.optimizer = std::make_unique<torch::optim::Adam>(
+      s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));
 }
 
 Trainer::~Trainer() = default;
 
-int Trainer::iteration() const { return state_->iteration; }
-bool Trainer::done() const { return state_->iteration >= state_->settings.iterations; }
-const FitSettings& Trainer::settings() const { return state_->settings; }
-const PreparedClip& Trainer::prepared() const { return state_->prepared; }
-const std::vector<FitStep>& Trainer::trace() const { return state_->trace; }
+int Trainer::iteration() const {
+  return state_->iteration;
+}
+bool Trainer::done() const {
+  return state_->iteration >= state_->settings.iterations;
+}
+const FitSettings& Trainer::settings() const {
+  return state_->settings;
+}
+const PreparedClip& Trainer::prepared() const {
+  return state_->prepared;
+}
+const std::vector<FitStep>& Trainer::trace() const {
+  return state_->trace;
+}
 
 StepLosses Trainer::State::networkLosses(bool warmup) {
   const FitSettings& c = settings;
   const int frameCount = static_cast<int>(frames.size());
   const int t = static_cast<int>(torch::randint(0, frameCount, {1}, generator).item<int64_t>());
   const FrameData& f = frames[t];
-  const auto pick = torch::randint(0, f.positions.size(0), {c.batch}, generator, torch::kLong).to(device);
-  const auto positions = f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
+  const auto pick =
+      torch::randint(0, f.positions.size(0), {c.batch}, generator, torch::kLong).to(device);
+  const auto positions =
+      f.positions.index_select(0, pick).detach().requires_grad_(c.jacobian == "autograd");
   const auto metric = f.metric.index_select(0, pick);
   const uvfit::FrameMaps now = net->frameMaps(f.colour, f.proxyMap, t);
   const auto uv = net->forward(positions, now);
@@ -337,16 +371,17 @@ StepLosses Trainer::State::networkLosses(bool warmup) {
   if (warmup) return out;
   const auto J = uvfit::Jacobian::of(
       uvfit::uvJacobian(net, positions, uv, now, c.jacobian == "autograd", 1.0 / halfSize));
-  const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1), metric.select(1, 2),
-                                        metric.select(1, 3), geoTerms);
+  const auto geo = uvfit::geometricLoss(J, metric.select(1, 0), metric.select(1, 1),
+                                        metric.select(1, 2), metric.select(1, 3), geoTerms);
   const auto z = uvfit::orientationLoss(J, prepared.orientation);
   out.total = out.total + c.weightGeo * geo + c.weightZ * z;
   out.values.geo = geo.item<double>();
   out.values.z = z.item<double>();
   if (c.weightTmp > 0 && t + 1 < frameCount) {
     const auto valid = f.valid.index_select(0, pick);
-    const auto next = net->forward(f.target.index_select(0, pick),
-                                   net->frameMaps(frames[t + 1].colour, frames[t + 1].proxyMap, t + 1));
+    const auto next =
+        net->forward(f.target.index_select(0, pick),
+                     net->frameMaps(frames[t + 1].colour, frames[t + 1].proxyMap, t + 1));
     const auto tmp = uvfit::temporalLoss(uvfit::UvBatch::of(uv), uvfit::UvBatch::of(next), valid);
     out.total = out.total + c.weightTmp * tmp;
     out.values.tmp = tmp.item<double>();
@@ -356,8 +391,10 @@ StepLosses Trainer::State::networkLosses(bool warmup) {
 
 StepLosses Trainer::State::fieldLosses(bool warmup) {
   const FitSettings& c = settings;
-  // A window of consecutive frames, all of their garment pixels: L_tmp pairs each frame with the next.
-  const int64_t frameCount = field->frameCount(), count = std::min<int64_t>(frameCount, c.fieldFrames);
+  // A window of consecutive frames, all of their garment pixels: L_tmp pairs each frame with the
+  // next.
+  const int64_t frameCount = field->frameCount(),
+                count = std::min<int64_t>(frameCount, c.fieldFrames);
   const int64_t first = torch::randint(0, frameCount - count + 1, {1}, generator).item<int64_t>();
   const int64_t plane = int64_t(prepared.crop.size) * prepared.crop.size;
   // Every pixel the losses read, in one gather per coordinate: each gather's backward fills the
@@ -406,7 +443,8 @@ StepLosses Trainer::State::fieldLosses(bool warmup) {
   const uvfit::Jacobian J{(us[XTo] - us[XFrom]) * halfSize, (us[YTo] - us[YFrom]) * halfSize,
                           (vs[XTo] - vs[XFrom]) * halfSize, (vs[YTo] - vs[YFrom]) * halfSize};
   const auto m = torch::cat(metric);
-  const auto geoLoss = uvfit::geometricLoss(J, m.select(1, 0), m.select(1, 1), m.select(1, 2), m.select(1, 3), geoTerms);
+  const auto geoLoss = uvfit::geometricLoss(J, m.select(1, 0), m.select(1, 1), m.select(1, 2),
+                                            m.select(1, 3), geoTerms);
   const auto z = uvfit::orientationLoss(J, prepared.orientation);
   out.total = out.total + c.weightGeo * geoLoss + c.weightZ * z;
   out.values.geo = geoLoss.item<double>();
@@ -433,7 +471,8 @@ FitStep Trainer::step() {
   // Learning rate: constant, or a cosine down to 5% after the proxy warm-up.
   double lr = c.learningRate;
   if (c.schedule == "cosine" && s.iteration >= c.proxWarmup) {
-    const double progress = double(s.iteration - c.proxWarmup) / std::max(1, c.iterations - c.proxWarmup);
+    const double progress =
+        double(s.iteration - c.proxWarmup) / std::max(1, c.iterations - c.proxWarmup);
     lr = c.learningRate * (0.05 + 0.95 * 0.5 * (1 + std::cos(M_PI * std::min(1.0, progress))));
   }
   for (auto& group : s.optimizer->param_groups())
@@ -457,7 +496,8 @@ FitStep Trainer::step() {
   s.trace.push_back(result);
 
   if (!warmup) {
-    s.smoothedLoss = s.smoothedLoss < 0 ? result.total : 0.95 * s.smoothedLoss + 0.05 * result.total;
+    s.smoothedLoss =
+        s.smoothedLoss < 0 ? result.total : 0.95 * s.smoothedLoss + 0.05 * result.total;
     if (s.iteration % 25 == 0 && s.smoothedLoss < s.bestLoss) {
       s.bestLoss = s.smoothedLoss;
       s.best.clear();
@@ -467,8 +507,8 @@ FitStep Trainer::step() {
   return result;
 }
 
-void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, const FitObserver& observer,
-                  const FitPeek& peek) {
+void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
+                  const FitObserver& observer, const FitPeek& peek) {
   State& s = *state_;
   const int first = s.iteration;
   const double start = secondsNow();
@@ -479,14 +519,18 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress, cons
       peek.look(*this);
       lastPeek = secondsNow();
     }
-    if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty()) saveCheckpoint(checkpoint);
+    if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty())
+      saveCheckpoint(checkpoint);
     if (s.iteration % 10 == 0 || done()) {
       if (observer) observer(r);
       const double fraction = double(s.iteration) / s.settings.iterations;
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
       char line[240];
-      std::snprintf(line, sizeof line, "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
-                    s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate, r.pixelsPerSecond);
+      std::snprintf(
+          line, sizeof line,
+          "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
+          s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate,
+          r.pixelsPerSecond);
       try {
         reportProgress(progress, fraction, line);
       } catch (const Cancelled&) {
@@ -515,7 +559,9 @@ void Trainer::saveCheckpoint(const fs::path& path) const {
   archive.write("best_loss", torch::tensor(s.bestLoss, torch::kFloat64));
   archive.write("smoothed_loss", torch::tensor(s.smoothedLoss, torch::kFloat64));
   std::vector<double> trace;
-  for (const auto& r : s.trace) trace.insert(trace.end(), {double(r.iteration), r.total, r.geo, r.prox, r.z, r.tmp, r.pixelsPerSecond});
+  for (const auto& r : s.trace)
+    trace.insert(trace.end(),
+                 {double(r.iteration), r.total, r.geo, r.prox, r.z, r.tmp, r.pixelsPerSecond});
   archive.write("trace", torch::tensor(trace, torch::kFloat64));
   for (size_t i = 0; i < s.best.size(); ++i) archive.write("best_" + std::to_string(i), s.best[i]);
   archive.write("settings", textTensor(fingerprint(s.settings)));
@@ -532,7 +578,8 @@ void Trainer::loadCheckpoint(const fs::path& path) {
     torch::Tensor stamp;
     archive.read("settings", stamp);
     if (tensorText(stamp) != fingerprint(s.settings))
-      throw Error(path.string() + ": the checkpoint was made with other fit settings (only the number "
+      throw Error(path.string() +
+                  ": the checkpoint was made with other fit settings (only the number "
                   "of steps, the device and the threads may change on resuming)");
     s.model().load(archive);
     torch::serialize::InputArchive optimizer;
@@ -552,7 +599,8 @@ void Trainer::loadCheckpoint(const fs::path& path) {
     const auto values = trace.contiguous();
     const double* v = values.data_ptr<double>();
     for (int64_t k = 0; k + 6 < values.numel(); k += 7)
-      s.trace.push_back({static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
+      s.trace.push_back(
+          {static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
     s.best.clear();
     for (size_t i = 0; i < s.model().parameters().size(); ++i) {
       torch::Tensor p;
@@ -560,7 +608,8 @@ void Trainer::loadCheckpoint(const fs::path& path) {
       s.best.push_back(p);
     }
   } catch (const c10::Error& e) {
-    throw Error(path.string() + ": not a readable Weft checkpoint (" + e.what_without_backtrace() + ")");
+    throw Error(path.string() + ": not a readable Weft checkpoint (" + e.what_without_backtrace() +
+                ")");
   }
 }
 
@@ -593,26 +642,35 @@ UvMap Trainer::uvMap(const Clip& clip, int t) const {
       // The working grid's field, extended past its mask, sampled bilinearly at the pixel centres.
       const auto field = s.field->maps(t, 1)[0].permute({1, 2, 0}).to(torch::kCPU).contiguous();
       Image values = Image::make(crop.size, crop.size, 2);
-      std::memcpy(values.pixels.data(), field.data_ptr<float>(), values.pixels.size() * sizeof(float));
-      const auto extended = tensorOf(extendPastMask(values, s.prepared.frames[t].mask, true), s.device).permute({2, 0, 1});
+      std::memcpy(values.pixels.data(), field.data_ptr<float>(),
+                  values.pixels.size() * sizeof(float));
+      const auto extended =
+          tensorOf(extendPastMask(values, s.prepared.frames[t].mask, true), s.device)
+              .permute({2, 0, 1});
       namespace F = torch::nn::functional;
       uv = F::grid_sample(extended.unsqueeze(0), all.view({1, 1, n, 2}),
-                          F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(false))
+                          F::GridSampleFuncOptions()
+                              .mode(torch::kBilinear)
+                              .padding_mode(torch::kBorder)
+                              .align_corners(false))
                .view({2, n})
                .t();
     } else {
       auto& net = const_cast<uvfit::UvNetwork&>(s.net);
       const uvfit::FrameMaps frame = net->frameMaps(s.frames[t].colour, s.frames[t].proxyMap, t);
       std::vector<torch::Tensor> parts;
-      for (int64_t b = 0; b < n; b += 65536) parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
+      for (int64_t b = 0; b < n; b += 65536)
+        parts.push_back(net->forward(all.slice(0, b, std::min(n, b + 65536)), frame));
       uv = torch::cat(parts);
     }
     uv = uv.to(torch::kCPU).contiguous();
     const float* g = uv.data_ptr<float>();
     for (int64_t i = 0; i < n; ++i) {
       // Normalised -> working pixels -> full-resolution pixels of arc length.
-      map.pixels[4 * where[i]] = static_cast<float>((g[2 * i] * s.halfSize + s.prepared.proxyCentreX) / crop.scale);
-      map.pixels[4 * where[i] + 1] = static_cast<float>((g[2 * i + 1] * s.halfSize + s.prepared.proxyCentreY) / crop.scale);
+      map.pixels[4 * where[i]] =
+          static_cast<float>((g[2 * i] * s.halfSize + s.prepared.proxyCentreX) / crop.scale);
+      map.pixels[4 * where[i] + 1] =
+          static_cast<float>((g[2 * i + 1] * s.halfSize + s.prepared.proxyCentreY) / crop.scale);
       map.pixels[4 * where[i] + 3] = 1;
     }
   }

@@ -33,9 +33,10 @@ struct FitPeek {
   std::function<void(const Trainer&)> look;
 };
 
-//! The core training job: owns the map (network or field), the optimiser and the prepared clip, runs steps,
-//! reports, checkpoints and resumes. The GUI drives this same object from a worker thread; the
-//! CLI from its main thread. No LibTorch type appears here, so the UI need not include it.
+//! The core training job: owns the map (network or field), the optimiser and the prepared clip,
+//! runs steps, reports, checkpoints and resumes. The GUI drives this same object from a worker
+//! thread; the CLI from its main thread. No LibTorch type appears here, so the UI need not include
+//! it.
 class Trainer {
  public:
   //! Builds the map on the device the settings name; throws weft::Error if it is not there.
@@ -56,8 +57,8 @@ class Trainer {
   //! Runs to the end, reporting to the sink (fraction, losses, pixels/s, ETA) and writing a
   //! checkpoint every settings().checkpointEvery steps and when asked to stop (then rethrows
   //! Cancelled). The best state by the training loss is restored at the end.
-  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress, const FitObserver& observer = {},
-           const FitPeek& peek = {});
+  void run(const std::filesystem::path& checkpoint, const ProgressSink& progress,
+           const FitObserver& observer = {}, const FitPeek& peek = {});
 
   //! Writes model, optimiser, step count, random-number state and trace, atomically.
   void saveCheckpoint(const std::filesystem::path& path) const;

@@ -10,7 +10,8 @@ namespace weft::uvfit {
 
 UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Generator& generator) {
   frequencies = register_buffer(
-      "frequencies", torch::randn({2, s.fourierFeatures}, generator, torch::kFloat32) * s.fourierSigma);
+      "frequencies",
+      torch::randn({2, s.fourierFeatures}, generator, torch::kFloat32) * s.fourierSigma);
   channels = s.featureChannels;
   if (!s.backbone.empty()) {
     // A user's TorchScript feature extractor instead of the built-in encoder: (1, kEncoderInputs,
@@ -20,15 +21,17 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
       backbone->eval();
       channels = static_cast<int>(runBackbone(torch::zeros({1, kEncoderInputs, 64, 64})).size(1));
     } catch (const c10::Error& e) {
-      throw Error(s.backbone + ": not a usable TorchScript backbone (" + e.what_without_backtrace() + ")");
+      throw Error(s.backbone + ": not a usable TorchScript backbone (" +
+                  e.what_without_backtrace() + ")");
     }
   } else if (channels > 0) {
     encoder = register_module(
-        "encoder", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(kEncoderInputs, 16, 3).padding(1)),
-                                         torch::nn::SiLU(),
-                                         torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 16, 3).padding(1)),
-                                         torch::nn::SiLU(),
-                                         torch::nn::Conv2d(torch::nn::Conv2dOptions(16, channels, 3).padding(1))));
+        "encoder",
+        torch::nn::Sequential(
+            torch::nn::Conv2d(torch::nn::Conv2dOptions(kEncoderInputs, 16, 3).padding(1)),
+            torch::nn::SiLU(), torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 16, 3).padding(1)),
+            torch::nn::SiLU(),
+            torch::nn::Conv2d(torch::nn::Conv2dOptions(16, channels, 3).padding(1))));
   }
   if (s.frameCode > 0) {
     codes = register_module("codes", torch::nn::Embedding(std::max(1, frameCount), s.frameCode));
@@ -39,8 +42,10 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
   int in = 2 * s.fourierFeatures + channels + std::max(0, s.frameCode);
   for (int l = 0; l < s.layers - 1; ++l) {
     layers->push_back(torch::nn::Linear(in, s.width));
-    if (s.activation == "relu") layers->push_back(torch::nn::ReLU());
-    else layers->push_back(torch::nn::SiLU());
+    if (s.activation == "relu")
+      layers->push_back(torch::nn::ReLU());
+    else
+      layers->push_back(torch::nn::SiLU());
     in = s.width;
   }
   torch::nn::Linear last(in, 2);
@@ -71,7 +76,8 @@ torch::Tensor UvNetworkImpl::featureMaps(const torch::Tensor& colour) {
   if (backbone) return runBackbone(colour);
   if (channels == 0) return {};
   // Features vary slowly over the garment: a half-resolution map keeps the encoder cheap.
-  const auto small = torch::nn::functional::avg_pool2d(colour, torch::nn::functional::AvgPool2dFuncOptions(2));
+  const auto small =
+      torch::nn::functional::avg_pool2d(colour, torch::nn::functional::AvgPool2dFuncOptions(2));
   return encoder->forward(small);
 }
 
@@ -89,14 +95,18 @@ torch::Tensor bilinear(const torch::Tensor& map, const torch::Tensor& positions)
   auto at = [&](const torch::Tensor& x, const torch::Tensor& y) {
     return flat.index_select(0, (y * W + x).to(torch::kLong));
   };
-  return at(x0, y0) * (1 - ax) * (1 - ay) + at(x0 + 1, y0) * ax * (1 - ay) + at(x0, y0 + 1) * (1 - ax) * ay +
-         at(x0 + 1, y0 + 1) * ax * ay;
+  return at(x0, y0) * (1 - ax) * (1 - ay) + at(x0 + 1, y0) * ax * (1 - ay) +
+         at(x0, y0 + 1) * (1 - ax) * ay + at(x0 + 1, y0 + 1) * ax * ay;
 }
 }  // namespace
 
-FrameMaps UvNetworkImpl::frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy, int frame) {
+FrameMaps UvNetworkImpl::frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy,
+                                   int frame) {
   FrameMaps maps{featureMaps(encoderInput), proxy, {}};
-  if (codes) maps.code = codes->forward(torch::tensor({static_cast<int64_t>(frame)}, torch::TensorOptions(torch::kLong).device(encoderInput.device())));
+  if (codes)
+    maps.code = codes->forward(
+        torch::tensor({static_cast<int64_t>(frame)},
+                      torch::TensorOptions(torch::kLong).device(encoderInput.device())));
   return maps;
 }
 
@@ -104,8 +114,10 @@ torch::Tensor UvNetworkImpl::forward(const torch::Tensor& positions, const Frame
   const auto proxyUv = proxyResidual ? bilinear(frame.proxy, positions) : torch::Tensor();
   const auto phase = torch::matmul(proxyResidual ? proxyUv : positions, frequencies) * (2 * M_PI);
   std::vector<torch::Tensor> inputs{torch::sin(phase), torch::cos(phase)};
-  if (frame.features.defined()) inputs.push_back(bilinear(frame.features, positions));  // J includes df/dx
-  if (frame.code.defined()) inputs.push_back(frame.code.expand({positions.size(0), frame.code.size(1)}));
+  if (frame.features.defined())
+    inputs.push_back(bilinear(frame.features, positions));  // J includes df/dx
+  if (frame.code.defined())
+    inputs.push_back(frame.code.expand({positions.size(0), frame.code.size(1)}));
   const auto out = mlp->forward(torch::cat(inputs, 1));
   return proxyResidual ? proxyUv + out : out;
 }
@@ -117,7 +129,8 @@ torch::Tensor uvJacobian(UvNetwork& net, const torch::Tensor& positions, const t
     const auto dv = torch::autograd::grad({uv.select(1, 1).sum()}, {positions}, {}, true, true)[0];
     return torch::stack({du, dv}, 1);  // (B, 2 outputs, 2 inputs)
   }
-  const auto ex = torch::tensor({step, 0.0}, positions.options()), ey = torch::tensor({0.0, step}, positions.options());
+  const auto ex = torch::tensor({step, 0.0}, positions.options()),
+             ey = torch::tensor({0.0, step}, positions.options());
   const auto dx = (net->forward(positions + ex, frame) - uv) / step;
   const auto dy = (net->forward(positions + ey, frame) - uv) / step;
   return torch::stack({dx, dy}, 2);

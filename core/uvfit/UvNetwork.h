@@ -36,8 +36,8 @@ struct FrameMaps {
 //! pixel's, so the map moves with the body from the first step and the MLP (its last layer starts
 //! at zero) only learns the correction that makes it isometric.
 //! With `frame_code` > 0 the MLP also reads a learned code per frame: the encoder's features see a
-//! few pixels around each pixel, the code lets the whole frame's correction move (cloth sliding over
-//! the body) so that L_tmp can hold the map to the cloth.
+//! few pixels around each pixel, the code lets the whole frame's correction move (cloth sliding
+//! over the body) so that L_tmp can hold the map to the cloth.
 struct UvNetworkImpl : torch::nn::Module {
   UvNetworkImpl(const FitSettings& settings, int frameCount, torch::Generator& generator);
 

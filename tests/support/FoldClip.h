@@ -12,8 +12,8 @@ struct FoldClipOptions {
   int width = 64;
   int height = 48;
   int frames = 3;
-  int shiftPerFrame = 2;             //!< pixels the cloth moves right each frame
-  bool video = false;                //!< frames in clip.mp4 instead of frames/
+  int shiftPerFrame = 2;  //!< pixels the cloth moves right each frame
+  bool video = false;     //!< frames in clip.mp4 instead of frames/
   std::string frameExtension = ".png";
   bool flow = true;
 };

@@ -4,8 +4,8 @@
 
 namespace weft::test {
 
-void makeSynthClip(const std::filesystem::path& where, const std::string& preset, int frames, int size,
-                   unsigned seed) {
+void makeSynthClip(const std::filesystem::path& where, const std::string& preset, int frames,
+                   int size, unsigned seed) {
   SynthSettings s;
   s.preset = preset;
   s.frames = frames;

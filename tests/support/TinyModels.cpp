@@ -14,8 +14,9 @@ void writeTinyNormalModel(const std::filesystem::path& model) {
   )");
   net.save(model.string());
   std::filesystem::path json = model;
-  writeTextAtomically(json.replace_extension(".json"),
-                      R"({"input_size": [32, 24], "mean": [0.5, 0.5, 0.5], "std": [0.5, 0.5, 0.5], "output": {"range": "unit"}})");
+  writeTextAtomically(
+      json.replace_extension(".json"),
+      R"({"input_size": [32, 24], "mean": [0.5, 0.5, 0.5], "std": [0.5, 0.5, 0.5], "output": {"range": "unit"}})");
 }
 
 }  // namespace weft::test

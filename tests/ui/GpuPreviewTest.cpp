@@ -4,7 +4,6 @@
 // CPU's over the garment (2 px at the matte edge left out) by at most 1/255 on average and 3/255 at
 // the 99.5th percentile.
 #include <QTest>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -69,7 +68,8 @@ colorspaces:
     from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
   - !<ColorSpace>
     name: view
-    from_scene_reference: )" + viewTransform + "\n";
+    from_scene_reference: )" +
+         viewTransform + "\n";
 }
 }  // namespace
 
@@ -87,13 +87,19 @@ class GpuPreviewTest : public QObject {
     // Beside the built-in sRGB curve: a config whose view is a matrix, and one whose view goes
     // through a 1D LUT file (a gamma of 1/2.2 in 65 steps), so OCIO's GPU form brings a LUT
     // texture for the preview to upload.
-    writeTextAtomically(cache / "dim.ocio", configWithView(R"(!<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]})"));
+    writeTextAtomically(
+        cache / "dim.ocio",
+        configWithView(
+            R"(!<GroupTransform> {children: [!<MatrixTransform> {matrix: [0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 1]}, !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}]})"));
     std::string lut = "Version 1\nFrom 0.0 1.0\nLength 65\nComponents 1\n{\n";
     for (int i = 0; i < 65; ++i) lut += std::to_string(std::pow(i / 64.0, 1 / 2.2)) + "\n";
     writeTextAtomically(cache / "curve.spi1d", lut + "}\n");
-    writeTextAtomically(cache / "lut.ocio", configWithView("!<FileTransform> {src: curve.spi1d, interpolation: linear}"));
-    const std::shared_ptr<const ColorConfig> configs[] = {ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string()),
-                                                          ColorConfig::load((cache / "lut.ocio").string())};
+    writeTextAtomically(
+        cache / "lut.ocio",
+        configWithView("!<FileTransform> {src: curve.spi1d, interpolation: linear}"));
+    const std::shared_ptr<const ColorConfig> configs[] = {
+        ColorConfig::builtIn(), ColorConfig::load((cache / "dim.ocio").string()),
+        ColorConfig::load((cache / "lut.ocio").string())};
     struct Case {
       const char* texture;
       double cmPerRepeat, rotation, offset;
@@ -103,8 +109,10 @@ class GpuPreviewTest : public QObject {
                  {"stripes.png", 20, 75, 0.1, "clamp"},
                  {"stripes.png", 40, -20, 0.2, "decal"}};
     for (const auto& colors : configs) {
-      const DisplayShader display = colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay");
-      if (colors->source().find("lut.ocio") != std::string::npos) QVERIFY2(!display.luts.empty(), "the LUT view has no LUT");
+      const DisplayShader display =
+          colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay");
+      if (colors->source().find("lut.ocio") != std::string::npos)
+        QVERIFY2(!display.luts.empty(), "the LUT view has no LUT");
       gpu->setDisplay(display);
       const auto shading = clipShading(clip, *colors, uv, "auto", nullptr);
       for (int t : {0, 5}) {
@@ -126,11 +134,18 @@ class GpuPreviewTest : public QObject {
           settings.texture.wrap = c.wrap;
           const FabricTexture texture(settings.texture, *colors, cache.path());
           gpu->setTexture(texture);
-          const QImage onGpu = gpu->render(settings.featherPixels, 1.0f), cpu = onCpu(texture, settings);
+          const QImage onGpu = gpu->render(settings.featherPixels, 1.0f),
+                       cpu = onCpu(texture, settings);
           const Difference d = compare(onGpu, cpu, layers.inside);
           if (qEnvironmentVariableIsSet("WEFT_GPU_TEST_IMAGES"))  // to look at
-            onGpu.save(QString("%1/gpu-%2-%3-%4.png").arg(qgetenv("WEFT_GPU_TEST_IMAGES")).arg(t).arg(c.texture).arg(c.wrap));
-          const QString what = QString("%1, frame %2, %3 at %4 cm, %5 deg, %6: mean %7/255, 99.5th percentile %8/255 over %9 px")
+            onGpu.save(QString("%1/gpu-%2-%3-%4.png")
+                           .arg(qgetenv("WEFT_GPU_TEST_IMAGES"))
+                           .arg(t)
+                           .arg(c.texture)
+                           .arg(c.wrap));
+          const QString what = QString(
+                                   "%1, frame %2, %3 at %4 cm, %5 deg, %6: mean %7/255, 99.5th "
+                                   "percentile %8/255 over %9 px")
                                    .arg(QString::fromStdString(colors->source()))
                                    .arg(t)
                                    .arg(c.texture)
@@ -153,8 +168,9 @@ class GpuPreviewTest : public QObject {
         other.texture.rotationDegrees = 10;
         gpu->setTexture(FabricTexture(other.texture, *colors, cache.path()));
         other.texture.rotationDegrees = 0;
-        const Difference wrong =
-            compare(gpu->render(other.featherPixels, 1.0f), onCpu(FabricTexture(other.texture, *colors, cache.path()), other), layers.inside);
+        const Difference wrong = compare(
+            gpu->render(other.featherPixels, 1.0f),
+            onCpu(FabricTexture(other.texture, *colors, cache.path()), other), layers.inside);
         QVERIFY2(wrong.p995 > 20, qPrintable(QString::number(wrong.p995)));
       }
     }

@@ -1,51 +1,49 @@
+#include <QCheckBox>
 #include <QComboBox>
-#include <QMimeData>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
+#include <QLineEdit>
 #include <QListWidget>
+#include <QMimeData>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTest>
+#include <QUndoStack>
 #include <QUrl>
-
-#include <QDir>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
-#include <QFileInfo>
-#include <QProgressBar>
-#include <QPushButton>
-#include <QSpinBox>
-#include <QDoubleSpinBox>
 
 #include "ClipViewer.h"
 #include "ExportDialog.h"
-#include "ImportDialog.h"
-#include "io/ImageIO.h"
-#include <QComboBox>
-#include <QPlainTextEdit>
 #include "FitController.h"
-#include "JobRunner.h"
-#include <QCheckBox>
-#include <QLineEdit>
 #include "FitPanel.h"
-#include "clip/Clip.h"
-#include "clip/ClipSettings.h"
-#include "common/AtomicFile.h"
-#include "project/Project.h"
 #include "FoldClip.h"
 #include "ImageConversion.h"
+#include "ImportDialog.h"
+#include "JobRunner.h"
 #include "MainWindow.h"
 #include "MaskEditor.h"
-#include <QUndoStack>
+#include "Preferences.h"
+#include "TempDir.h"
+#include "TexturePanel.h"
+#include "Timeline.h"
+#include "TinyModels.h"
+#include "clip/Clip.h"
+#include "clip/ClipSettings.h"
 #include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "io/ImageIO.h"
+#include "project/Project.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Shading.h"
-#include "Preferences.h"
-#include "TempDir.h"
-#include "TinyModels.h"
-#include "TexturePanel.h"
 #include "uvfit/FitJob.h"
-#include "Timeline.h"
 
 using namespace weft;
 
@@ -82,7 +80,7 @@ class MainWindowTest : public QObject {
     const QImage plain = window.viewer()->image();
     window.setLayer("mask");
     const QImage tinted = window.viewer()->image();
-    QCOMPARE(tinted.pixel(0, 0), plain.pixel(0, 0));    // background corner
+    QCOMPARE(tinted.pixel(0, 0), plain.pixel(0, 0));       // background corner
     QVERIFY(tinted.pixel(32, 24) != plain.pixel(32, 24));  // centre of the garment
   }
 
@@ -177,7 +175,8 @@ colorspaces:
     dim.autosaveMinutes = 5;
     QCOMPARE(window.applyPreferences(dim), QString());
     QVERIFY(ui::Preferences::load() == dim);
-    QVERIFY2(std::abs(meanRed() - before / 2) < 1.5, qPrintable(QString::number(meanRed()) + " vs " + QString::number(before)));
+    QVERIFY2(std::abs(meanRed() - before / 2) < 1.5,
+             qPrintable(QString::number(meanRed()) + " vs " + QString::number(before)));
     ui::Preferences broken = dim;
     broken.ocioConfig = QString::fromStdString((dir_.path() / "missing.ocio").string());
     QVERIFY(window.applyPreferences(broken).contains("missing.ocio"));
@@ -198,7 +197,8 @@ colorspaces:
     video.video = true;
     test::writeFoldClip(dir_.path() / "videoclip", video);
     std::filesystem::create_directories(dir_.path() / "footage");
-    std::filesystem::copy_file(dir_.path() / "videoclip/clip.mp4", dir_.path() / "footage/dance.mp4");
+    std::filesystem::copy_file(dir_.path() / "videoclip/clip.mp4",
+                               dir_.path() / "footage/dance.mp4");
     std::filesystem::copy(dir_.path() / "clip/frames", dir_.path() / "footage/shot");
     ui::MainWindow window;
     auto drop = [&](const std::filesystem::path& path) {
@@ -297,7 +297,8 @@ colorspaces:
     // Cancel, unlike Pause, discards the checkpoint: there is nothing to resume.
     steps->setValue(400);
     panel->startButton()->click();
-    QTRY_VERIFY_WITH_TIMEOUT(panel->cancelButton()->isEnabled() && panel->chartedPoints() >= 8, 60000);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->cancelButton()->isEnabled() && panel->chartedPoints() >= 8,
+                             60000);
     panel->cancelButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 2, 30000);
     QVERIFY(!QFileInfo::exists(QDir(window.fitResultFolder()).filePath("checkpoint.pt")));
@@ -359,20 +360,23 @@ colorspaces:
     QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(window.viewer(), &drop);
     QCOMPARE(window.layer(), QString("retextured"));
-    QCOMPARE(window.texturePanel()->placement().file, std::string(WEFT_TEXTURE_SHELF "/checks.png"));
+    QCOMPARE(window.texturePanel()->placement().file,
+             std::string(WEFT_TEXTURE_SHELF "/checks.png"));
     const QImage textured = window.viewer()->image();
     QCOMPARE(textured.pixel(0, 0), plain.pixel(0, 0));  // background
     int changed = 0;
     for (int y = 16; y < 32; ++y)
       for (int x = 24; x < 40; ++x) changed += textured.pixel(x, y) != plain.pixel(x, y);
     QVERIFY2(changed > 200, qPrintable(QString::number(changed)));
-    // The offscreen platform has no OpenGL: the layer is the CPU render itself, and the window says so.
+    // The offscreen platform has no OpenGL: the layer is the CPU render itself, and the window says
+    // so.
     QVERIFY2(window.previewBackend().startsWith("CPU ("), qPrintable(window.previewBackend()));
     const auto colors = ColorConfig::load();
     const std::filesystem::path result = window.fitResultFolder().toStdString();
     RenderSettings settings;
     settings.texture = window.texturePanel()->placement();
-    const auto shading = clipShading(*window.clip(), *colors, result / "uv", settings.shading, nullptr);
+    const auto shading =
+        clipShading(*window.clip(), *colors, result / "uv", settings.shading, nullptr);
     const ClipFrame in(*window.clip(), *colors, result / "uv", 0, true, shading->needsNormals());
     const FabricTexture texture(settings.texture, *colors, result / "cache");
     Image cpu = retexturedFrame(*window.clip(), *colors, in, *shading, texture, settings);
@@ -389,11 +393,13 @@ colorspaces:
     const QModelIndex second = shelf->model()->index(1, 0);
     std::unique_ptr<QMimeData> data(shelf->model()->mimeData({second}));
     QVERIFY(data && data->hasUrls());
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, data.get(), Qt::LeftButton, Qt::NoModifier);
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, data.get(), Qt::LeftButton,
+                          Qt::NoModifier);
     QCoreApplication::sendEvent(window.viewer(), &enter);
     QDropEvent drop(QPointF(10, 10), Qt::CopyAction, data.get(), Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(window.viewer(), &drop);
-    QCOMPARE(QString::fromStdString(window.texturePanel()->placement().file), second.data(Qt::UserRole).toString());
+    QCOMPARE(QString::fromStdString(window.texturePanel()->placement().file),
+             second.data(Qt::UserRole).toString());
   }
 
   // The Place tool's handles: dragging inside the ring moves the pattern with the cursor, the
@@ -417,7 +423,8 @@ colorspaces:
     QVERIFY(viewer->placementHandlesVisible());
     auto widgetPoint = [&](QPointF p) {
       const QPointF origin = viewer->toImage(QPointF(0, 0));
-      return QPoint(int((p.x() - origin.x()) * viewer->zoom()), int((p.y() - origin.y()) * viewer->zoom()));
+      return QPoint(int((p.x() - origin.x()) * viewer->zoom()),
+                    int((p.y() - origin.y()) * viewer->zoom()));
     };
     QSignalSpy dragged(viewer, &ui::ClipViewer::placementDragged);
     const TexturePlacement before = window.texturePanel()->placement();
@@ -428,7 +435,8 @@ colorspaces:
     QVERIFY(r > 2);
     QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre));
     QTest::mouseMove(viewer, widgetPoint(centre + QPointF(3, 0)));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre + QPointF(3, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier,
+                        widgetPoint(centre + QPointF(3, 0)));
     QVERIFY(dragged.count() >= 1);
     QCOMPARE(dragged.first().at(0).toString(), QString("move"));
     const TexturePlacement moved = window.texturePanel()->placement();
@@ -442,13 +450,15 @@ colorspaces:
     QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(knob + QPointF(r, 0)));
     QCOMPARE(dragged.last().at(0).toString(), QString("scale"));
     const TexturePlacement scaled = window.texturePanel()->placement();
-    QVERIFY2(std::abs(scaled.cmPerRepeat / moved.cmPerRepeat - 2.0) < 0.15, qPrintable(QString::number(scaled.cmPerRepeat)));
+    QVERIFY2(std::abs(scaled.cmPerRepeat / moved.cmPerRepeat - 2.0) < 0.15,
+             qPrintable(QString::number(scaled.cmPerRepeat)));
     // The ring's bottom, dragged a quarter turn to its left: clockwise on screen.
     const QPointF bottom = centre + QPointF(0, r);
     QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(bottom));
     QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r * 0.7071, r * 0.7071)));
     QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r, 0)));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre + QPointF(-r, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier,
+                        widgetPoint(centre + QPointF(-r, 0)));
     QCOMPARE(dragged.last().at(0).toString(), QString("rotate"));
     QVERIFY2(std::abs(std::abs(window.texturePanel()->placement().rotationDegrees) - 90) < 12,
              qPrintable(QString::number(window.texturePanel()->placement().rotationDegrees)));
@@ -545,12 +555,14 @@ colorspaces:
     // Flat grey frames: the tiny model's colours-as-normals then have a length (and face away,
     // which the convention check reports).
     for (int t = 0; t < 3; ++t)
-      writeImage(folder / "frames" / (std::string("00000") + char('0' + t) + ".png"), Image::make(64, 48, 3, 0.3f), PixelType::UInt8);
+      writeImage(folder / "frames" / (std::string("00000") + char('0' + t) + ".png"),
+                 Image::make(64, 48, 3, 0.3f), PixelType::UInt8);
     test::writeTinyNormalModel(dir_.path() / "estimator.pt");
     ui::MainWindow window;
     QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
     QCOMPARE(window.clip()->layerCount(ClipLayer::Normals), 0);
-    ui::JobRunner* job = window.estimateNormals(QString::fromStdString((dir_.path() / "estimator.pt").string()));
+    ui::JobRunner* job =
+        window.estimateNormals(QString::fromStdString((dir_.path() / "estimator.pt").string()));
     QVERIFY(job);
     QSignalSpy done(job, &ui::JobRunner::finished);
     QVERIFY(done.wait(60000));
@@ -605,7 +617,8 @@ colorspaces:
     QCOMPARE(fresh.projectPath(), file);
 
     writeTextAtomically(work / "broken.weft", "{\"weft_project\": 1, \"clip\"");
-    const QString error = fresh.openProject(QString::fromStdString((work / "broken.weft").string()));
+    const QString error =
+        fresh.openProject(QString::fromStdString((work / "broken.weft").string()));
     QVERIFY2(error.contains("broken.weft"), qPrintable(error));
     QVERIFY(fresh.currentProject() == saved);  // the open project is untouched
   }
@@ -624,7 +637,7 @@ colorspaces:
     QCOMPARE(window.saveProject(file), QString());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     window.fitPanel()->findChild<QSpinBox*>()->setValue(555);  // unsaved work...
-    window.autosave();                                          // ...that the autosave holds
+    window.autosave();                                         // ...that the autosave holds
     const Project autosaved = window.currentProject();
 
     ui::MainWindow fresh;  // the next start
@@ -638,8 +651,9 @@ colorspaces:
     QSignalSpy finished(dialog->runner(), &ui::JobRunner::finished);
     dialog->exportButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
-    const std::string command = std::string(WEFT_CLI_PATH) + " render '" + file.toStdString() + "' --out '" +
-                                (work / "cli.####.png").string() + "' > /dev/null 2>&1";
+    const std::string command = std::string(WEFT_CLI_PATH) + " render '" + file.toStdString() +
+                                "' --out '" + (work / "cli.####.png").string() +
+                                "' > /dev/null 2>&1";
     QCOMPARE(std::system(command.c_str()), 0);
     for (int k = 1001; k <= 1003; ++k) {
       const std::string name = "." + std::to_string(k) + ".png";
@@ -657,7 +671,8 @@ colorspaces:
     QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
     const Clip clip = Clip::open(folder);
     test::TempDir source;
-    for (int t = 0; t < clip.frameCount(); ++t) {  // the clip's normals stored with z pointing away, in [0, 1]
+    for (int t = 0; t < clip.frameCount();
+         ++t) {  // the clip's normals stored with z pointing away, in [0, 1]
       Image n = clip.normals(t);
       for (size_t p = 0; p < n.pixels.size(); p += 3) {
         n.pixels[p + 2] = -n.pixels[p + 2];
@@ -677,7 +692,8 @@ colorspaces:
     dialog->flip(2)->setChecked(true);
     dialog->importButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, 30000);
-    QVERIFY2(!dialog->findings()->toPlainText().contains("Warning"), qPrintable(dialog->findings()->toPlainText()));
+    QVERIFY2(!dialog->findings()->toPlainText().contains("Warning"),
+             qPrintable(dialog->findings()->toPlainText()));
     // The clip now holds the normals as they were.
     const Image back = Clip::open(folder).normals(1), truth = clip.normals(1);
     QVERIFY(std::abs(back.at(20, 20, 2) - truth.at(20, 20, 2)) < 1e-3f);

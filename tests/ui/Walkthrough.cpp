@@ -11,7 +11,6 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTimer>
-
 #include <cstdio>
 #include <filesystem>
 
@@ -48,7 +47,8 @@ void shot(QWidget* widget, const fs::path& file) {
 }  // namespace
 
 // Exports through the dialog, as a user would; false when it fails.
-bool exportThroughTheDialog(weft::ui::MainWindow& window, const fs::path& output, const fs::path& screenshot) {
+bool exportThroughTheDialog(weft::ui::MainWindow& window, const fs::path& output,
+                            const fs::path& screenshot) {
   weft::ui::ExportDialog* dialog = window.openExportDialog();
   if (!dialog) return false;
   dialog->output()->setText(QString::fromStdString(output.string()));
@@ -64,7 +64,8 @@ int reopen(const fs::path& out) {
   weft::ui::MainWindow window;
   window.resize(1280, 800);
   window.show();
-  if (!window.openProject(QString::fromStdString((work / "shot.weft").string())).isEmpty()) return 1;
+  if (!window.openProject(QString::fromStdString((work / "shot.weft").string())).isEmpty())
+    return 1;
   shot(&window, out / "7-reopened.png");
   return exportThroughTheDialog(window, work / "second/frame.####.png", {}) ? 0 : 1;
 }
@@ -105,8 +106,12 @@ int main(int argc, char** argv) {
   shot(&window, out / "5-before-after.png");
   window.setLayer("retextured");
 
-  if (!exportThroughTheDialog(window, clip.parent_path() / "retextured.mp4", out / "6-exported.png")) return 1;
+  if (!exportThroughTheDialog(window, clip.parent_path() / "retextured.mp4",
+                              out / "6-exported.png"))
+    return 1;
   if (!exportThroughTheDialog(window, clip.parent_path() / "first/frame.####.png", {})) return 1;
-  if (!window.saveProject(QString::fromStdString((clip.parent_path() / "shot.weft").string())).isEmpty()) return 1;
+  if (!window.saveProject(QString::fromStdString((clip.parent_path() / "shot.weft").string()))
+           .isEmpty())
+    return 1;
   return 0;
 }

@@ -1,10 +1,9 @@
-#include "clip/ClipSettings.h"
-
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "TempDir.h"
+#include "clip/ClipSettings.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 

@@ -1,5 +1,3 @@
-#include "clip/Clip.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,7 @@
 
 #include "FoldClip.h"
 #include "TempDir.h"
+#include "clip/Clip.h"
 #include "clip/ClipReport.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
@@ -52,7 +51,8 @@ TEST(Clip, ReadsAnImageSequenceClip) {
     for (int y = 0; y < clip.height(); ++y)
       for (int x = 0; x < clip.width(); ++x)
         if (mask.at(x, y) >= 0.5f) {
-          const float len = std::hypot(normals.at(x, y, 0), normals.at(x, y, 1), normals.at(x, y, 2));
+          const float len =
+              std::hypot(normals.at(x, y, 0), normals.at(x, y, 1), normals.at(x, y, 2));
           ASSERT_NEAR(len, 1.0f, 2e-3f);  // half-float EXR
         }
     EXPECT_EQ(clip.densePose(i).part.size(), 64u * 48u);
@@ -84,7 +84,8 @@ TEST(Clip, ReadsAVideoClip) {
   const Image early2 = clip.frame(1);
   EXPECT_EQ(early.pixels, early2.pixels);
   double diff = 0;
-  for (size_t i = 0; i < late.pixels.size(); ++i) diff += std::abs(late.pixels[i] - early.pixels[i]);
+  for (size_t i = 0; i < late.pixels.size(); ++i)
+    diff += std::abs(late.pixels[i] - early.pixels[i]);
   EXPECT_GT(diff / late.pixels.size(), 0.01);
   EXPECT_TRUE(inspectClip(clip, *ColorConfig::builtIn()).ok());
 }
@@ -94,8 +95,9 @@ TEST(Clip, FramesOfDifferentSizesAreNamed) {
   test::writeFoldClip(dir.path(), {});
   writeImage(dir / "frames/000001.png", Image::make(32, 32, 3));
   const Clip clip = Clip::open(dir.path());
-  EXPECT_NE(errorOf([&] { clip.frame(1); }).find("000001.png: is 32x32, but the clip's frames are 64x48"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { clip.frame(1); }).find("000001.png: is 32x32, but the clip's frames are 64x48"),
+      std::string::npos);
   const ClipReport report = inspectClip(clip, *ColorConfig::builtIn());
   EXPECT_FALSE(report.ok());
   EXPECT_TRUE(contains(report.problems, "frames/000001.png: is 32x32"));
@@ -117,8 +119,9 @@ TEST(Clip, NanNormalsAreNamed) {
   normals.at(5, 5, 1) = std::numeric_limits<float>::quiet_NaN();
   writeImage(dir / "normals/000001.exr", normals, PixelType::Float);
   const Clip clip = Clip::open(dir.path());
-  EXPECT_NE(errorOf([&] { clip.normals(1); }).find("normals/000001.exr: 1 normal components are NaN"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { clip.normals(1); }).find("normals/000001.exr: 1 normal components are NaN"),
+      std::string::npos);
   EXPECT_TRUE(contains(inspectClip(clip, *ColorConfig::builtIn()).problems, "000001.exr"));
 }
 
@@ -133,8 +136,10 @@ TEST(Clip, MissingAndUnreadableInputsAreNamed) {
   writeTextAtomically(dir / "frames/000002.png", "garbage");
   writeImage(dir / "masks/000009.png", Image::make(64, 48, 1));
   const Clip clip = Clip::open(dir.path());
-  EXPECT_NE(errorOf([&] { clip.mask(1); }).find("frame 1 has no file in masks/"), std::string::npos);
-  EXPECT_NE(errorOf([&] { clip.frame(2); }).find("frames/000002.png: cannot read"), std::string::npos);
+  EXPECT_NE(errorOf([&] { clip.mask(1); }).find("frame 1 has no file in masks/"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { clip.frame(2); }).find("frames/000002.png: cannot read"),
+            std::string::npos);
   EXPECT_NE(errorOf([&] { clip.frame(3); }).find("out of range"), std::string::npos);
   const ClipReport report = inspectClip(clip, *ColorConfig::builtIn());
   EXPECT_TRUE(contains(report.problems, "masks/: missing for frames 1")) << report.text();

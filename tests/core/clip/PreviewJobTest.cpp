@@ -1,10 +1,9 @@
-#include "clip/PreviewJob.h"
-
 #include <gtest/gtest.h>
 
 #include "FoldClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
+#include "clip/PreviewJob.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "eval/UvMap.h"
@@ -93,7 +92,8 @@ TEST(PreviewJob, UvColoursAndFitQualityColourTheGarmentByTheirMaps) {
   Image quality = Image::make(uv.width, uv.height, 2);
   quality.at(left, y0, 0) = 2.0f;    // far from isometric: red
   quality.at(right, y0, 0) = 0.01f;  // nearly isometric: green
-  const Image shown = previewFrame(clip, *colors, 0, "fit-quality", 1.0f, PreviewMaps{nullptr, &quality});
+  const Image shown =
+      previewFrame(clip, *colors, 0, "fit-quality", 1.0f, PreviewMaps{nullptr, &quality});
   EXPECT_GT(shown.at(left, y0, 0), 0.9f);
   EXPECT_LT(shown.at(left, y0, 1), 0.1f);
   EXPECT_GT(shown.at(right, y0, 1), 0.9f);

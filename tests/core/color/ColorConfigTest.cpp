@@ -1,11 +1,10 @@
-#include "color/ColorConfig.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 
 #include "TempDir.h"
+#include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 

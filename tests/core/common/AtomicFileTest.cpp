@@ -1,9 +1,8 @@
-#include "common/AtomicFile.h"
-
 #include <gtest/gtest.h>
 
 #include "ExpectError.h"
 #include "TempDir.h"
+#include "common/AtomicFile.h"
 #include "common/Error.h"
 
 using namespace weft;

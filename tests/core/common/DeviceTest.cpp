@@ -1,10 +1,9 @@
-#include "common/Device.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "ExpectError.h"
+#include "common/Device.h"
 #include "common/Error.h"
 
 using namespace weft;

@@ -14,6 +14,7 @@ TEST(Inpaint, FillsAFloatFieldWithoutOpenCVsRoundingOffset) {
   damaged.setTo(0, holes);
   inpaintTelea(damaged, holes, out, 3);
   for (int y = 25; y < 33; ++y)
-    for (int x = 25; x < 33; ++x) EXPECT_NEAR(out.at<float>(y, x), field.at<float>(y, x), 0.03f) << x << "," << y;
+    for (int x = 25; x < 33; ++x)
+      EXPECT_NEAR(out.at<float>(y, x), field.at<float>(y, x), 0.03f) << x << "," << y;
   EXPECT_EQ(out.at<float>(5, 5), field.at<float>(5, 5));
 }

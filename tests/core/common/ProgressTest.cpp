@@ -1,6 +1,6 @@
-#include "common/Progress.h"
-
 #include <gtest/gtest.h>
+
+#include "common/Progress.h"
 
 using namespace weft;
 

@@ -1,5 +1,3 @@
-#include "eval/Evaluator.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "eval/Evaluator.h"
 #include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
 #include "prepare/SurfaceMetric.h"
@@ -33,18 +32,21 @@ class EvaluatorTest : public testing::Test {
   }
 
   // Applies q = s R p + t (R a rotation by `angle`, reflected when asked) to every map.
-  static std::vector<UvMap> transformed(std::vector<UvMap> maps, double s, double angle, bool reflect,
-                                        double tx, double ty) {
+  static std::vector<UvMap> transformed(std::vector<UvMap> maps, double s, double angle,
+                                        bool reflect, double tx, double ty) {
     for (auto& m : maps)
       for (size_t p = 0; p < static_cast<size_t>(m.width) * m.height; ++p) {
         const double u = m.pixels[4 * p], v = reflect ? -m.pixels[4 * p + 1] : m.pixels[4 * p + 1];
         m.pixels[4 * p] = static_cast<float>(s * (std::cos(angle) * u - std::sin(angle) * v) + tx);
-        m.pixels[4 * p + 1] = static_cast<float>(s * (std::sin(angle) * u + std::cos(angle) * v) + ty);
+        m.pixels[4 * p + 1] =
+            static_cast<float>(s * (std::sin(angle) * u + std::cos(angle) * v) + ty);
       }
     return maps;
   }
 
-  static EvalReport score(const std::vector<UvMap>& maps) { return evaluate(maps, *clip_, "test", nullptr); }
+  static EvalReport score(const std::vector<UvMap>& maps) {
+    return evaluate(maps, *clip_, "test", nullptr);
+  }
 
   static test::TempDir* dir_;
   static Clip* clip_;
@@ -65,7 +67,8 @@ TEST(Procrustes, RecoversASimilarityWithReflection) {
     const double s = 1.7, a = 0.6;
     for (int k = 0; k < 100; ++k) {
       const double px = d(random), py = d(random), ry = reflect ? -py : py;
-      fit.add(px, py, s * (std::cos(a) * px - std::sin(a) * ry) + 3, s * (std::sin(a) * px + std::cos(a) * ry) - 8);
+      fit.add(px, py, s * (std::cos(a) * px - std::sin(a) * ry) + 3,
+              s * (std::sin(a) * px + std::cos(a) * ry) - 8);
     }
     const Similarity t = fit.solve();
     EXPECT_NEAR(t.scale, s, 1e-9);
@@ -143,8 +146,10 @@ TEST_F(EvaluatorTest, KnownPerturbationsGiveKnownScores) {
     for (int y = 0; y < metric.height; ++y)
       for (int x = 0; x < metric.width; ++x) {
         float J[4];
-        if (metric.at(x, y, 3) == 0 || !uvJacobian((*truth_)[f], x, y, seamStep((*truth_)[f]), J)) continue;
-        const double e = J[0] * J[0] + J[2] * J[2], g = J[1] * J[1] + J[3] * J[3], fx = J[0] * J[1] + J[2] * J[3];
+        if (metric.at(x, y, 3) == 0 || !uvJacobian((*truth_)[f], x, y, seamStep((*truth_)[f]), J))
+          continue;
+        const double e = J[0] * J[0] + J[2] * J[2], g = J[1] * J[1] + J[3] * J[3],
+                     fx = J[0] * J[1] + J[2] * J[3];
         const double r1 = s * s * e - metric.at(x, y, 0), r2 = s * s * g - metric.at(x, y, 2),
                      r3 = s * s * fx - metric.at(x, y, 1);
         sum += r1 * r1 + r2 * r2 + r3 * r3;
@@ -153,7 +158,8 @@ TEST_F(EvaluatorTest, KnownPerturbationsGiveKnownScores) {
     expected += sum / k;
     ++count;
   }
-  EXPECT_NEAR(score(transformed(*truth_, s, 0, false, 0, 0)).geometric, expected / count, 1e-3 * expected / count);
+  EXPECT_NEAR(score(transformed(*truth_, s, 0, false, 0, 0)).geometric, expected / count,
+              1e-3 * expected / count);
 }
 
 TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
@@ -170,8 +176,8 @@ TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
       for (int x = 0; x + 1 < map.width; ++x) {
         if (map.at(x, y, 3) < 0.5f) continue;
         for (const auto& [nx, ny] : {std::pair{x + 1, y}, std::pair{x, y + 1}})
-          if (map.at(nx, ny, 3) > 0.5f &&
-              std::hypot(map.at(nx, ny, 0) - map.at(x, y, 0), map.at(nx, ny, 1) - map.at(x, y, 1)) > jump)
+          if (map.at(nx, ny, 3) > 0.5f && std::hypot(map.at(nx, ny, 0) - map.at(x, y, 0),
+                                                     map.at(nx, ny, 1) - map.at(x, y, 1)) > jump)
             ++jumps;
       }
     EXPECT_EQ(jumps, 0);

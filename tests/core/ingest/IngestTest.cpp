@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <torch/script.h>
 
 #include <cmath>
 #include <fstream>
@@ -9,20 +10,18 @@
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "eval/Evaluator.h"
-#include "prepare/DensePoseProxy.h"
-#include "uvfit/FitJob.h"
-#include "io/DensePose.h"
-#include "io/FrameWriter.h"
-#include "io/ImageIO.h"
-#include "io/VideoReader.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
 #include "ingest/Masks.h"
 #include "ingest/NormalModel.h"
 #include "ingest/Normals.h"
+#include "io/DensePose.h"
+#include "io/FrameWriter.h"
+#include "io/ImageIO.h"
+#include "io/VideoReader.h"
+#include "prepare/DensePoseProxy.h"
 #include "retexture/RenderJob.h"
-
-#include <torch/script.h>
+#include "uvfit/FitJob.h"
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -34,7 +33,8 @@ Image disk(int w, int h, double r) {
   Image m = Image::make(w, h, 1);
   m.storedType = PixelType::UInt8;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) m.at(x, y) = std::hypot(x + 0.5 - w / 2.0, y + 0.5 - h / 2.0) <= r ? 1.0f : 0.0f;
+    for (int x = 0; x < w; ++x)
+      m.at(x, y) = std::hypot(x + 0.5 - w / 2.0, y + 0.5 - h / 2.0) <= r ? 1.0f : 0.0f;
   return m;
 }
 
@@ -50,7 +50,8 @@ Image hemisphere(int w, int h, double r, bool flipX) {
   n.storedType = PixelType::UInt16;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const double dx = (x + 0.5 - w / 2.0) / r, dy = -(y + 0.5 - h / 2.0) / r, d2 = dx * dx + dy * dy;
+      const double dx = (x + 0.5 - w / 2.0) / r, dy = -(y + 0.5 - h / 2.0) / r,
+                   d2 = dx * dx + dy * dy;
       const double v[3] = {flipX ? -dx : dx, dy, d2 < 1 ? std::sqrt(1 - d2) : 0};
       for (int c = 0; c < 3; ++c) n.at(x, y, c) = static_cast<float>(0.5 * v[c] + 0.5);
     }
@@ -60,9 +61,13 @@ Image hemisphere(int w, int h, double r, bool flipX) {
 // A clip of `frames` flat frames of w x h, each with the disk mask.
 fs::path makeClip(const test::TempDir& dir, int frames, int w, int h) {
   const fs::path source = dir / "source";
-  for (int t = 0; t < frames; ++t) writeImage(source / ("f." + std::to_string(100 + t) + ".png"), Image::make(w, h, 3, 0.2f + 0.1f * t), PixelType::UInt8);
+  for (int t = 0; t < frames; ++t)
+    writeImage(source / ("f." + std::to_string(100 + t) + ".png"),
+               Image::make(w, h, 3, 0.2f + 0.1f * t), PixelType::UInt8);
   runImport((source / "f.###.png").string(), dir / "clip", {}, nullptr);
-  for (int t = 0; t < frames; ++t) writeImage(dir / "masks-src" / (std::to_string(t) + ".png"), disk(w, h, w / 3.0), PixelType::UInt8);
+  for (int t = 0; t < frames; ++t)
+    writeImage(dir / "masks-src" / (std::to_string(t) + ".png"), disk(w, h, w / 3.0),
+               PixelType::UInt8);
   ImportSettings masks;
   masks.layer = "masks";
   runImport(dir / "masks-src", dir / "clip", masks, nullptr);
@@ -80,7 +85,8 @@ TEST(Import, AVideoPanelEveryOtherFrameWithItsFpsAndSound) {
       Image f = Image::make(64, 48, 3, 0.1f);
       for (int y = 0; y < 24; ++y)
         for (int x = 32; x < 64; ++x)
-          for (int c = 0; c < 3; ++c) f.at(x, y, c) = 0.3f + 0.05f * t;  // grey: no YUV matrix question
+          for (int c = 0; c < 3; ++c)
+            f.at(x, y, c) = 0.3f + 0.05f * t;  // grey: no YUV matrix question
       video.write(f);
     }
     video.close();
@@ -99,16 +105,22 @@ TEST(Import, AVideoPanelEveryOtherFrameWithItsFpsAndSound) {
   EXPECT_NE(clip.settings().audioFrom.find("grid.mp4"), std::string::npos);
   EXPECT_NEAR(clip.settings().audioStartSeconds, 1 / 24.0, 1e-9);
   // Frame k is source frame 1 + 2k: its level says which (lossy codec: a few levels off).
-  for (int k = 0; k < 5; ++k) EXPECT_NEAR(clip.frame(k).at(16, 12, 1), 0.3f + 0.05f * (1 + 2 * k), 0.03f) << k;
-  test::expectError([&] { runImport(dir / "grid.mp4", dir / "clip", s, nullptr); }, "already has frames");
+  for (int k = 0; k < 5; ++k)
+    EXPECT_NEAR(clip.frame(k).at(16, 12, 1), 0.3f + 0.05f * (1 + 2 * k), 0.03f) << k;
+  test::expectError([&] { runImport(dir / "grid.mp4", dir / "clip", s, nullptr); },
+                    "already has frames");
   s.crop = {40, 0, 32, 24};
-  test::expectError([&] { runImport(dir / "grid.mp4", dir / "other", s, nullptr); }, "does not fit");
+  test::expectError([&] { runImport(dir / "grid.mp4", dir / "other", s, nullptr); },
+                    "does not fit");
 }
 
 TEST(Import, ImagesFolderAndSequenceWithMaxSize) {
   test::TempDir dir;
-  for (int t = 0; t < 3; ++t) writeImage(dir / "seq" / ("shot." + std::to_string(1001 + t) + ".png"), Image::make(80, 40, 3, 0.1f * t), PixelType::UInt8);
-  writeImage(dir / "seq" / "notes.png", Image::make(10, 10, 3), PixelType::UInt8);  // not part of the pattern
+  for (int t = 0; t < 3; ++t)
+    writeImage(dir / "seq" / ("shot." + std::to_string(1001 + t) + ".png"),
+               Image::make(80, 40, 3, 0.1f * t), PixelType::UInt8);
+  writeImage(dir / "seq" / "notes.png", Image::make(10, 10, 3),
+             PixelType::UInt8);  // not part of the pattern
   ImportSettings s;
   s.maxSize = 40;
   EXPECT_EQ(runImport((dir / "seq/shot.####.png").string(), dir / "a", s, nullptr).frames, 3);
@@ -118,7 +130,8 @@ TEST(Import, ImagesFolderAndSequenceWithMaxSize) {
   EXPECT_NEAR(a.frame(2).at(5, 5, 0), 0.2f, 0.01f);  // in number order
   // A folder with a picture of another size is refused, naming it.
   test::expectError([&] { runImport(dir / "seq", dir / "b", {}, nullptr); }, "notes.png");
-  test::expectError([&] { runImport(dir / "nothing-here.png", dir / "c", {}, nullptr); }, "nothing-here.png");
+  test::expectError([&] { runImport(dir / "nothing-here.png", dir / "c", {}, nullptr); },
+                    "nothing-here.png");
 }
 
 TEST(Import, LayersMustFitTheFrames) {
@@ -127,13 +140,15 @@ TEST(Import, LayersMustFitTheFrames) {
   ImportSettings masks;
   masks.layer = "masks";
   // Same aspect, half the size: resized, with a warning naming the file.
-  for (int t = 0; t < 2; ++t) writeImage(dir / "half" / (std::to_string(t) + ".png"), disk(32, 24, 10), PixelType::UInt8);
+  for (int t = 0; t < 2; ++t)
+    writeImage(dir / "half" / (std::to_string(t) + ".png"), disk(32, 24, 10), PixelType::UInt8);
   const ImportReport report = runImport(dir / "half", clip, masks, nullptr);
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_NE(report.warnings[0].find("resized"), std::string::npos);
   EXPECT_NEAR(double(count(Clip::open(clip).mask(0))), 3.14159 * 20 * 20, 60);
   // Another aspect ratio, or another number of frames: refused, naming the file.
-  for (int t = 0; t < 2; ++t) writeImage(dir / "square" / (std::to_string(t) + ".png"), disk(48, 48, 10), PixelType::UInt8);
+  for (int t = 0; t < 2; ++t)
+    writeImage(dir / "square" / (std::to_string(t) + ".png"), disk(48, 48, 10), PixelType::UInt8);
   test::expectError([&] { runImport(dir / "square", clip, masks, nullptr); }, "square/0.png");
   test::expectError([&] { runImport(dir / "half/0.png", clip, masks, nullptr); }, "the clip has 2");
   // An IUV with part indices above 24.
@@ -147,10 +162,12 @@ TEST(Import, LayersMustFitTheFrames) {
 }
 
 TEST(Masks, FromParsingLabelMapsByName) {
-  // Label ids 0 (background), 6 (LIP dress) and 5 (LIP upper-clothes) in palette colours and as grey.
+  // Label ids 0 (background), 6 (LIP dress) and 5 (LIP upper-clothes) in palette colours and as
+  // grey.
   Image colour = Image::make(3, 1, 3), grey = Image::make(3, 1, 1);
   const int ids[3] = {0, 6, 5};
-  const float palette[7][3] = {{0, 0, 0}, {128, 0, 0}, {0, 128, 0}, {128, 128, 0}, {0, 0, 128}, {128, 0, 128}, {0, 128, 128}};
+  const float palette[7][3] = {{0, 0, 0},   {128, 0, 0},   {0, 128, 0},  {128, 128, 0},
+                               {0, 0, 128}, {128, 0, 128}, {0, 128, 128}};
   for (int x = 0; x < 3; ++x) {
     for (int c = 0; c < 3; ++c) colour.at(x, 0, c) = palette[ids[x]][c] / 255.0f;
     grey.at(x, 0) = ids[x] / 255.0f;
@@ -203,7 +220,8 @@ TEST(Masks, CleanUpScreenKeyAndGrabCut) {
   const Image hint = disk(64, 64, 15);
   const Image cut = grabCutMask(frame, {0, 0, 64, 64}, &hint);
   size_t wrong = 0;
-  for (size_t p = 0; p < cut.pixels.size(); ++p) wrong += (cut.pixels[p] > 0.5f) != (truth.pixels[p] > 0.5f);
+  for (size_t p = 0; p < cut.pixels.size(); ++p)
+    wrong += (cut.pixels[p] > 0.5f) != (truth.pixels[p] > 0.5f);
   EXPECT_LT(wrong, 20u);
 }
 
@@ -214,7 +232,8 @@ TEST(Masks, FromDensePosePartsIntersected) {
   iuv.width = 64, iuv.height = 48;
   iuv.part.assign(64 * 48, 0), iuv.u.assign(64 * 48, 0.5f), iuv.v.assign(64 * 48, 0.5f);
   for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) iuv.part[iuv.index(x, y)] = x < 32 ? 2 : 23;  // torso left, head right
+    for (int x = 0; x < 64; ++x)
+      iuv.part[iuv.index(x, y)] = x < 32 ? 2 : 23;  // torso left, head right
   writeDensePose(clip / "densepose" / frameFileName(0, ".png"), iuv);
   MaskSettings s;
   s.parts = {"torso"};
@@ -239,7 +258,8 @@ TEST(Masks, ExcludedPartsAreNeverGarment) {
   iuv.part.assign(64 * 48, 0), iuv.u.assign(64 * 48, 0.5f), iuv.v.assign(64 * 48, 0.5f);
   for (int y = 0; y < 48; ++y)
     for (int x = 0; x < 64; ++x) {
-      const bool shirt = x >= 8 && x < 30 && y >= 8 && y < 40, arm = x >= 34 && x < 56 && y >= 8 && y < 40;
+      const bool shirt = x >= 8 && x < 30 && y >= 8 && y < 40,
+                 arm = x >= 34 && x < 56 && y >= 8 && y < 40;
       frame.at(x, y, 0) = shirt || arm ? 0.8f : 0.1f;
       frame.at(x, y, 1) = shirt || arm ? 0.3f : 0.8f;
       frame.at(x, y, 2) = 0.2f;
@@ -250,7 +270,8 @@ TEST(Masks, ExcludedPartsAreNeverGarment) {
   MaskSettings s;
   s.grabCut = {2, 2, 60, 44};
   runMaskEdit(Clip::open(clip), s, nullptr);
-  EXPECT_EQ(Clip::open(clip).mask(0).at(45, 24), 1.0f) << "without the exclusion GrabCut takes the arm";
+  EXPECT_EQ(Clip::open(clip).mask(0).at(45, 24), 1.0f)
+      << "without the exclusion GrabCut takes the arm";
   s.excludeParts = {"upper-arms"};
   runMaskEdit(Clip::open(clip), s, nullptr);
   Image m = Clip::open(clip).mask(0);
@@ -290,7 +311,8 @@ TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
   auto truth = [&](int t, double r) {
     Image m = Image::make(w, h, 1);
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) m.at(x, y) = std::hypot(x - (30 + 3 * t), y - 32.0) <= r ? 1.0f : 0.0f;
+      for (int x = 0; x < w; ++x)
+        m.at(x, y) = std::hypot(x - (30 + 3 * t), y - 32.0) <= r ? 1.0f : 0.0f;
     return m;
   };
   writeImage(dir / "clip/masks" / frameFileName(0, ".png"), truth(0, 15), PixelType::UInt8);
@@ -304,7 +326,9 @@ TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
   for (int t : {1, 3}) {
     const Image m = clip.mask(t), want = truth(t, 15);
     size_t both = 0, either = 0;
-    for (size_t p = 0; p < m.pixels.size(); ++p) both += m.pixels[p] > 0.5f && want.pixels[p] > 0.5f, either += m.pixels[p] > 0.5f || want.pixels[p] > 0.5f;
+    for (size_t p = 0; p < m.pixels.size(); ++p)
+      both += m.pixels[p] > 0.5f && want.pixels[p] > 0.5f,
+          either += m.pixels[p] > 0.5f || want.pixels[p] > 0.5f;
     EXPECT_GT(double(both) / either, 0.9) << "frame " << t;
   }
 }
@@ -317,16 +341,21 @@ TEST(Normals, ConventionsAreDecodedAndCheckedOnTheData) {
   EXPECT_TRUE(checkNormalConvention(right, mask, "n.png").empty());
   EXPECT_NEAR(right.at(32 + 12, 32, 0), 0.5f, 0.05f);  // half way to the right edge: x = 0.5
   // Stored with x pointing left: the check names the frame and the axis; --flip-x repairs it.
-  const auto flipped = checkNormalConvention(decodeNormals(hemisphere(64, 64, 24, true), {}, &mask, "n.png", warnings), mask, "n.png");
+  const auto flipped = checkNormalConvention(
+      decodeNormals(hemisphere(64, 64, 24, true), {}, &mask, "n.png", warnings), mask, "n.png");
   ASSERT_EQ(flipped.size(), 1u);
   EXPECT_NE(flipped[0].find("n.png"), std::string::npos);
   EXPECT_NE(flipped[0].find("flip-x"), std::string::npos);
   NormalEncoding flipX;
   flipX.flipX = true;
-  EXPECT_TRUE(checkNormalConvention(decodeNormals(hemisphere(64, 64, 24, true), flipX, &mask, "n.png", warnings), mask, "n.png").empty());
+  EXPECT_TRUE(checkNormalConvention(
+                  decodeNormals(hemisphere(64, 64, 24, true), flipX, &mask, "n.png", warnings),
+                  mask, "n.png")
+                  .empty());
   NormalEncoding flipZ;
   flipZ.flipZ = true;
-  const auto away = checkNormalConvention(decodeNormals(hemisphere(64, 64, 24, false), flipZ, &mask, "n.png", warnings), mask, "n.png");
+  const auto away = checkNormalConvention(
+      decodeNormals(hemisphere(64, 64, 24, false), flipZ, &mask, "n.png", warnings), mask, "n.png");
   ASSERT_FALSE(away.empty());
   EXPECT_NE(away[0].find("flip-z"), std::string::npos);
 
@@ -385,7 +414,8 @@ TEST(RealPhoto, HdnetSampleFitsWellBelowItsProxy) {
   layer.layer = "normals";
   layer.crop = {512, 0, 256, 256};
   const auto asStored = runImport(dir / "0043_results.png", clipFolder, layer, nullptr);
-  ASSERT_FALSE(asStored.warnings.empty()) << "HDNet's normal panel has x pointing left; the check should say so";
+  ASSERT_FALSE(asStored.warnings.empty())
+      << "HDNet's normal panel has x pointing left; the check should say so";
   layer.normals.flipX = true;
   EXPECT_TRUE(runImport(dir / "0043_results.png", clipFolder, layer, nullptr).warnings.empty());
 
@@ -393,7 +423,8 @@ TEST(RealPhoto, HdnetSampleFitsWellBelowItsProxy) {
   FitSettings settings = FitSettings::named("default");
   settings.iterations = 300;
   runFit(clip, settings, work / "fit", false, nullptr);
-  const EvalReport fit = evaluateAgainstInputs(readUvMaps(work / "fit/uv", clip), clip, "fit", nullptr);
+  const EvalReport fit =
+      evaluateAgainstInputs(readUvMaps(work / "fit/uv", clip), clip, "fit", nullptr);
   const EvalReport proxy = evaluateAgainstInputs(densePoseProxy(clip), clip, "proxy", nullptr);
   EXPECT_LT(fit.geometric, 0.3 * proxy.geometric) << fit.geometric << " vs " << proxy.geometric;
 }
@@ -405,7 +436,8 @@ TEST(NormalModel, RunsAUsersTorchScriptModelWithItsSettings) {
   const fs::path clip = makeClip(dir, 2, 64, 48);
   test::writeTinyNormalModel(dir / "normals.pt");
   fs::remove(dir / "normals.json");
-  test::expectError([&] { runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr); }, "normals.json");
+  test::expectError([&] { runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr); },
+                    "normals.json");
   test::writeTinyNormalModel(dir / "normals.pt");
   runNormalModel(Clip::open(clip), dir / "normals.pt", "cpu", nullptr);
   const Clip c = Clip::open(clip);
@@ -439,7 +471,8 @@ TEST(Normals, FlatNormalsFillAClipThatHasNone) {
   // They say nothing of the shading, so the render's automatic shading reads the luminance.
   EXPECT_EQ(shadingMethodFor(c, "auto"), "blurred-luminance");
   Image tilted = n;
-  for (size_t p = 0; p < tilted.pixels.size(); p += 3) tilted.pixels[p] = 0.6f, tilted.pixels[p + 2] = 0.8f;
+  for (size_t p = 0; p < tilted.pixels.size(); p += 3)
+    tilted.pixels[p] = 0.6f, tilted.pixels[p + 2] = 0.8f;
   writeImage(c.layerPath(ClipLayer::Normals, 0), tilted, PixelType::Float);
   EXPECT_EQ(shadingMethodFor(Clip::open(clip), "auto"), "normals");
 }

@@ -1,9 +1,8 @@
-#include "io/DensePose.h"
-
 #include <gtest/gtest.h>
 
 #include "TempDir.h"
 #include "common/Error.h"
+#include "io/DensePose.h"
 #include "io/ImageIO.h"
 
 using namespace weft;

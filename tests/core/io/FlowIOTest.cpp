@@ -1,10 +1,9 @@
-#include "io/FlowIO.h"
-
 #include <gtest/gtest.h>
 
 #include "TempDir.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/FlowIO.h"
 
 using namespace weft;
 

@@ -1,5 +1,3 @@
-#include "io/ImageIO.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include "TempDir.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/ImageIO.h"
 
 using namespace weft;
 
@@ -21,7 +20,7 @@ Image pattern(int channels, PixelType type) {
   const float levels = type == PixelType::UInt8 ? 255.0f : 65535.0f;
   for (size_t i = 0; i < image.pixels.size(); ++i) {
     const float v = static_cast<float>((i * 7919) % 1000) / 999.0f;
-    image.pixels[i] = type == PixelType::Float ? v * 3.0f - 1.0f
+    image.pixels[i] = type == PixelType::Float  ? v * 3.0f - 1.0f
                       : type == PixelType::Half ? std::round(v * 1024.0f) / 1024.0f
                                                 : std::round(v * levels) / levels;
   }
@@ -36,8 +35,8 @@ struct FormatCase {
 
 std::string caseName(const testing::TestParamInfo<FormatCase>& info) {
   static const char* const types[] = {"u8", "u16", "half", "float"};
-  return std::string(info.param.extension + 1) + "_" + std::to_string(info.param.channels) +
-         "ch_" + types[static_cast<int>(info.param.type)];
+  return std::string(info.param.extension + 1) + "_" + std::to_string(info.param.channels) + "ch_" +
+         types[static_cast<int>(info.param.type)];
 }
 
 class ImageRoundTrip : public testing::TestWithParam<FormatCase> {};
@@ -56,7 +55,8 @@ TEST_P(ImageRoundTrip, IsExact) {
   EXPECT_EQ(read.channels, original.channels);
   EXPECT_EQ(read.storedType, original.storedType);
   ASSERT_EQ(read.pixels.size(), original.pixels.size());
-  for (size_t i = 0; i < read.pixels.size(); ++i) ASSERT_FLOAT_EQ(read.pixels[i], original.pixels[i]) << i;
+  for (size_t i = 0; i < read.pixels.size(); ++i)
+    ASSERT_FLOAT_EQ(read.pixels[i], original.pixels[i]) << i;
   const ImageInfo info = readImageInfo(path);
   EXPECT_EQ(info.width, 13);
   EXPECT_EQ(info.channels, c.channels);
@@ -64,13 +64,14 @@ TEST_P(ImageRoundTrip, IsExact) {
 
 INSTANTIATE_TEST_SUITE_P(
     Formats, ImageRoundTrip,
-    testing::Values(FormatCase{".png", 1, PixelType::UInt8}, FormatCase{".png", 2, PixelType::UInt8},
-                    FormatCase{".png", 3, PixelType::UInt8}, FormatCase{".png", 4, PixelType::UInt8},
-                    FormatCase{".png", 1, PixelType::UInt16}, FormatCase{".png", 3, PixelType::UInt16},
-                    FormatCase{".png", 4, PixelType::UInt16}, FormatCase{".tif", 1, PixelType::UInt8},
-                    FormatCase{".tif", 3, PixelType::UInt16}, FormatCase{".tif", 4, PixelType::Float},
-                    FormatCase{".exr", 1, PixelType::Float}, FormatCase{".exr", 2, PixelType::Float},
-                    FormatCase{".exr", 3, PixelType::Half}, FormatCase{".exr", 4, PixelType::Float}),
+    testing::Values(
+        FormatCase{".png", 1, PixelType::UInt8}, FormatCase{".png", 2, PixelType::UInt8},
+        FormatCase{".png", 3, PixelType::UInt8}, FormatCase{".png", 4, PixelType::UInt8},
+        FormatCase{".png", 1, PixelType::UInt16}, FormatCase{".png", 3, PixelType::UInt16},
+        FormatCase{".png", 4, PixelType::UInt16}, FormatCase{".tif", 1, PixelType::UInt8},
+        FormatCase{".tif", 3, PixelType::UInt16}, FormatCase{".tif", 4, PixelType::Float},
+        FormatCase{".exr", 1, PixelType::Float}, FormatCase{".exr", 2, PixelType::Float},
+        FormatCase{".exr", 3, PixelType::Half}, FormatCase{".exr", 4, PixelType::Float}),
     caseName);
 
 TEST(ImageIO, JpegIsCloseAndEightBit) {
@@ -91,7 +92,8 @@ TEST(ImageIO, PngOfFloatImageBecomesSixteenBit) {
 }
 
 TEST(ImageIO, MissingFileIsNamed) {
-  test::expectError([] { readImage("/nonexistent/frame.png"); }, "/nonexistent/frame.png: file not found");
+  test::expectError([] { readImage("/nonexistent/frame.png"); },
+                    "/nonexistent/frame.png: file not found");
 }
 
 TEST(ImageIO, UnreadableFileIsNamed) {
@@ -101,7 +103,8 @@ TEST(ImageIO, UnreadableFileIsNamed) {
     readImage(dir / "junk.png");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("junk.png: cannot read the image"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("junk.png: cannot read the image"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,6 +1,6 @@
-#include "io/SequencePattern.h"
-
 #include <gtest/gtest.h>
+
+#include "io/SequencePattern.h"
 
 using namespace weft;
 

@@ -22,9 +22,13 @@ constexpr int kFrames = 24;
 
 // Each frame is one flat grey level 9 steps from its neighbours, so a lossy codec (whose 8-bit
 // path through OpenCV shifts levels by up to about 3 steps) still tells frames apart.
-float levelOf(int i) { return (20.0f + 9.0f * i) / 255.0f; }
+float levelOf(int i) {
+  return (20.0f + 9.0f * i) / 255.0f;
+}
 
-Image flatFrame(int i) { return Image::make(64, 48, 3, levelOf(i)); }
+Image flatFrame(int i) {
+  return Image::make(64, 48, 3, levelOf(i));
+}
 
 float meanOf(const Image& image) {
   double sum = 0;
@@ -35,7 +39,8 @@ float meanOf(const Image& image) {
 // ffprobe's "codec_type,codec_name,pix_fmt" line per stream of a file.
 std::string streamsOf(const std::filesystem::path& path) {
   const std::string command =
-      "ffprobe -v error -show_entries stream=codec_type,codec_name,pix_fmt -of csv=p=0 '" + path.string() + "'";
+      "ffprobe -v error -show_entries stream=codec_type,codec_name,pix_fmt -of csv=p=0 '" +
+      path.string() + "'";
   std::string out;
   if (FILE* pipe = popen(command.c_str(), "r")) {
     char buffer[256];
@@ -83,15 +88,17 @@ TEST(Video, MovIsProResFor16BitInputAndKeepsTheLevels) {
   EXPECT_NE(streams.find("prores,video,yuv422p10le"), std::string::npos) << streams;
   VideoReader reader(path);
   ASSERT_EQ(reader.frameCount(), 6);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(meanOf(reader.frame(i)), levelOf(i), 2.0f / 255.0f) << "frame " << i;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(meanOf(reader.frame(i)), levelOf(i), 2.0f / 255.0f) << "frame " << i;
 }
 
 TEST(Video, KeepsTheSourcesAudioTrackWhenItHasOne) {
   test::TempDir dir;
   // A 2 s source with a tone, made by ffmpeg itself.
-  const std::string make = "ffmpeg -v error -y -f lavfi -i sine=frequency=440:duration=2 -f lavfi -i "
-                           "color=c=gray:s=64x48:r=25:d=2 -c:v libx264 -c:a aac -shortest '" +
-                           (dir / "source.mp4").string() + "'";
+  const std::string make =
+      "ffmpeg -v error -y -f lavfi -i sine=frequency=440:duration=2 -f lavfi -i "
+      "color=c=gray:s=64x48:r=25:d=2 -c:v libx264 -c:a aac -shortest '" +
+      (dir / "source.mp4").string() + "'";
   ASSERT_EQ(std::system(make.c_str()), 0);
   ASSERT_NE(streamsOf(dir / "source.mp4").find("audio"), std::string::npos);
   VideoOptions options;
@@ -186,10 +193,14 @@ TEST(Video, OddSizesAndUnknownCodecs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "odd.mp4"));
   VideoOptions magic;
   magic.codec = "magic";
-  test::expectError([&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, magic); }, "magic");
+  test::expectError(
+      [&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, magic); },
+      "magic");
   VideoOptions prores;
   prores.codec = "prores";
-  test::expectError([&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, prores); }, ".mov");
+  test::expectError(
+      [&] { FrameWriter((dir / "a.mp4").string(), 64, 48, 25.0, 1001, std::nullopt, prores); },
+      ".mov");
 }
 
 TEST(Video, AVideoThatWillNotOpenIsNamed) {
@@ -200,7 +211,8 @@ TEST(Video, AVideoThatWillNotOpenIsNamed) {
       VideoReader reader(path);
       FAIL();
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(path.filename().string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path.filename().string()), std::string::npos)
+          << e.what();
     }
   }
 }

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -72,7 +71,8 @@ TEST(Project, CorruptOrForeignFilesSayWhatIsWrongAndChangeNothing) {
       {"{\"clip\": \"clip\"}", "not a Weft project"},
       {"{\"weft_project\": 99, \"clip\": \"clip\"}", "newer Weft"},
       {"{\"weft_project\": 1, \"clip\": \"elsewhere\"}", "clip folder"},
-      {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"iterations\": \"many\"}}", "malformed"},
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"iterations\": \"many\"}}",
+       "malformed"},
   };
   for (const auto& [text, message] : cases) {
     writeTextAtomically(dir / "bad.weft", text);
@@ -110,7 +110,8 @@ TEST(Project, AWriterKilledAtAnyMomentLeavesTheOldOrTheNewVersion) {
   const fs::path file = dir / "p.weft";
   // Two versions of the assets, told apart by frame 0's mask.
   for (const char* version : {"a", "b"}) {
-    writeImage(dir / version / "masks/000000.png", Image::make(64, 48, 1, version[0] == 'a' ? 0.0f : 1.0f), PixelType::UInt8);
+    writeImage(dir / version / "masks/000000.png",
+               Image::make(64, 48, 1, version[0] == 'a' ? 0.0f : 1.0f), PixelType::UInt8);
   }
   Project a, b;
   a.clip = b.clip = (dir / "clip").string();
@@ -119,14 +120,16 @@ TEST(Project, AWriterKilledAtAnyMomentLeavesTheOldOrTheNewVersion) {
   a.render.texture.cmPerRepeat = 20, b.render.texture.cmPerRepeat = 30;
   const auto start = std::chrono::steady_clock::now();
   saveProjectAs(file, a);
-  const auto saveMicroseconds =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
+  const auto saveMicroseconds = std::chrono::duration_cast<std::chrono::microseconds>(
+                                    std::chrono::steady_clock::now() - start)
+                                    .count();
   std::mt19937 random(7);
   // Kills land anywhere within the next few saves.
   std::uniform_int_distribution<long> delay(0, 4000 + 3 * saveMicroseconds);
   int sawA = 0, sawB = 0;
   for (int k = 0; k < 50; ++k) {
-    std::string exe = WEFT_PROJECT_WRITER, path = file.string(), clip = a.clip, assetsA = a.assets, assetsB = b.assets;
+    std::string exe = WEFT_PROJECT_WRITER, path = file.string(), clip = a.clip, assetsA = a.assets,
+                assetsB = b.assets;
     char* argv[] = {exe.data(), path.data(), clip.data(), assetsA.data(), assetsB.data(), nullptr};
     pid_t child = 0;
     fs::remove(path + ".ready");
@@ -143,7 +146,8 @@ TEST(Project, AWriterKilledAtAnyMomentLeavesTheOldOrTheNewVersion) {
     ASSERT_TRUE(warnings.empty()) << "kill " << k << ": " << warnings[0];
     const bool isA = read.fit.iterations == 100;
     const Image mask = readImage(fs::path(read.assets) / "masks/000000.png");
-    EXPECT_EQ(mask.pixels[0], isA ? 0.0f : 1.0f) << "kill " << k << ": the JSON and its assets disagree";
+    EXPECT_EQ(mask.pixels[0], isA ? 0.0f : 1.0f)
+        << "kill " << k << ": the JSON and its assets disagree";
     read.assets = (isA ? a : b).assets;
     ASSERT_TRUE(read == (isA ? a : b)) << "kill " << k << ": " << readTextFile(file);
     (isA ? sawA : sawB)++;
@@ -179,33 +183,40 @@ TEST(Project, SavingGivesTheProjectItsOwnAssetFolder) {
   EXPECT_EQ(readTextFile(resultFolder(saved) / "uv/marker.txt"), "fitted\n");
   const Clip clip = openProjectClip(saved);
   EXPECT_EQ(clip.layerDirectory(ClipLayer::Mask), dir / "shot/shot.assets/masks");
-  EXPECT_EQ(clip.layerDirectory(ClipLayer::FlowForward), original.layerDirectory(ClipLayer::FlowForward));
+  EXPECT_EQ(clip.layerDirectory(ClipLayer::FlowForward),
+            original.layerDirectory(ClipLayer::FlowForward));
   for (int i = 0; i < clip.frameCount(); ++i) {
     EXPECT_EQ(clip.mask(i).pixels, original.mask(i).pixels);
     // The same directions in the image frame, whatever convention the clip stores them in.
     const Image n = clip.normals(i), m = original.normals(i);
-    const auto s = clip.settings().normals.toImageFrame(), t = original.settings().normals.toImageFrame();
+    const auto s = clip.settings().normals.toImageFrame(),
+               t = original.settings().normals.toImageFrame();
     float worst = 0;
-    for (size_t k = 0; k < n.pixels.size(); ++k) worst = std::max(worst, std::abs(n.pixels[k] * s[k % 3] - m.pixels[k] * t[k % 3]));
+    for (size_t k = 0; k < n.pixels.size(); ++k)
+      worst = std::max(worst, std::abs(n.pixels[k] * s[k % 3] - m.pixels[k] * t[k % 3]));
     EXPECT_LT(worst, 1e-6f) << "frame " << i;
   }
   // A mask changed in the project leaves the clip's own untouched.
-  writeImage(clip.layerPath(ClipLayer::Mask, 0), Image::make(clip.width(), clip.height(), 1, 0.0f), PixelType::UInt8);
+  writeImage(clip.layerPath(ClipLayer::Mask, 0), Image::make(clip.width(), clip.height(), 1, 0.0f),
+             PixelType::UInt8);
   EXPECT_EQ(Clip::open(p.clip).mask(0).pixels, original.mask(0).pixels);
   // An import while the project is open goes into its assets too.
   for (int i = 0; i < clip.frameCount(); ++i)
-    writeImage(dir / "matte" / (std::to_string(i) + ".png"), Image::make(clip.width(), clip.height(), 1, 1.0f), PixelType::UInt8);
+    writeImage(dir / "matte" / (std::to_string(i) + ".png"),
+               Image::make(clip.width(), clip.height(), 1, 1.0f), PixelType::UInt8);
   ImportSettings matte;
   matte.layer = "masks";
   runImport(dir / "matte", saved.clip, matte, {}, saved.assets);
-  EXPECT_EQ(openProjectClip(saved).mask(1).pixels, std::vector<float>(clip.width() * clip.height(), 1.0f));
+  EXPECT_EQ(openProjectClip(saved).mask(1).pixels,
+            std::vector<float>(clip.width() * clip.height(), 1.0f));
   EXPECT_EQ(Clip::open(p.clip).mask(1).pixels, original.mask(1).pixels);
   // Saving again keeps the folder; saving as another file copies it; saving another project over
   // that file replaces its assets and removes the ones no project names any more.
   EXPECT_EQ(saveProjectAs(file, saved).assets, saved.assets);
   const Project copy = saveProjectAs(dir / "shot/take2.weft", saved);
   EXPECT_EQ(copy.assets, (dir / "shot/take2.assets").string());
-  EXPECT_EQ(readImage(fs::path(copy.assets) / "masks/000000.png").pixels, openProjectClip(saved).mask(0).pixels);
+  EXPECT_EQ(readImage(fs::path(copy.assets) / "masks/000000.png").pixels,
+            openProjectClip(saved).mask(0).pixels);
   const Project over = saveProjectAs(dir / "shot/take2.weft", p);
   EXPECT_EQ(over.assets, (dir / "shot/take2.assets-2").string());
   EXPECT_FALSE(fs::exists(dir / "shot/take2.assets"));
@@ -225,12 +236,21 @@ TEST(Project, TheCommandLineRendersAProjectLikeItsClip) {
   Project p = sample(dir);
   const std::string cli = WEFT_CLI_PATH;
   const fs::path result = resultFolder(p);
-  ASSERT_EQ(std::system((cli + " baseline '" + p.clip + "' --method identity --out '" + result.string() + "' > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((cli + " baseline '" + p.clip + "' --method identity --out '" +
+                         result.string() + "' > /dev/null")
+                            .c_str()),
+            0);
   writeProject(dir / "shot/shot.weft", p);
-  ASSERT_EQ(std::system((cli + " render '" + (dir / "shot/shot.weft").string() + "' --out '" + (dir / "a.####.png").string() +
-                         "' > /dev/null 2>&1").c_str()), 0);
-  ASSERT_EQ(std::system((cli + " render '" + p.clip + "' --uv '" + result.string() + "' --texture '" + p.render.texture.file +
-                         "' --scale 33 --rotate 15 --out '" + (dir / "b.####.png").string() + "' > /dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system((cli + " render '" + (dir / "shot/shot.weft").string() + "' --out '" +
+                         (dir / "a.####.png").string() + "' > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  ASSERT_EQ(
+      std::system((cli + " render '" + p.clip + "' --uv '" + result.string() + "' --texture '" +
+                   p.render.texture.file + "' --scale 33 --rotate 15 --out '" +
+                   (dir / "b.####.png").string() + "' > /dev/null 2>&1")
+                      .c_str()),
+      0);
   for (int k = 1001; k <= 1003; ++k) {
     const std::string name = "." + std::to_string(k) + ".png";
     ASSERT_TRUE(fs::exists(dir / ("a" + name)));

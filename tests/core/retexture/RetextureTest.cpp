@@ -101,7 +101,8 @@ TEST(FabricTexture, FineStripesDoNotAlias) {
   // where point sampling gives 0.2 or 0.8.
   test::TempDir dir;
   const auto colors = ColorConfig::builtIn();
-  const FabricTexture texture(linearPlacement(stripes(dir.path(), 256, 4), 10.0), *colors, dir / "cache");
+  const FabricTexture texture(linearPlacement(stripes(dir.path(), 256, 4), 10.0), *colors,
+                              dir / "cache");
   const float pixel = 10.0f / 256 * 4 * 2;  // cm per pixel: two stripe pairs (of 4 texels each)
   double worst = 0;
   for (int k = 0; k < 50; ++k) {
@@ -109,7 +110,9 @@ TEST(FabricTexture, FineStripesDoNotAlias) {
     texture.lookup(0.37f + k * pixel * 1.31f, 0.5f + k * 0.11f, pixel, 0, 0, pixel, rgba);
     worst = std::max(worst, std::abs(rgba[0] - 0.5));
   }
-  EXPECT_LT(worst, 0.1);  // the stated bound: within 0.1 of the box filter's 0.5 (point samples are 0.3 off)
+  EXPECT_LT(
+      worst,
+      0.1);  // the stated bound: within 0.1 of the box filter's 0.5 (point samples are 0.3 off)
 }
 
 TEST(FabricTexture, BadTexturesAreRefusedByName) {
@@ -161,8 +164,8 @@ TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x)
       if (uv.at(x, y, 3) > 0.5f && uv.at(x, y, 2) == 0)
-        u0 = std::min(u0, uv.at(x, y, 0)), v0 = std::min(v0, uv.at(x, y, 1)), u1 = std::max(u1, uv.at(x, y, 0)),
-        v1 = std::max(v1, uv.at(x, y, 1));
+        u0 = std::min(u0, uv.at(x, y, 0)), v0 = std::min(v0, uv.at(x, y, 1)),
+        u1 = std::max(u1, uv.at(x, y, 0)), v1 = std::max(v1, uv.at(x, y, 1));
   const float extent = std::max(u1 - u0, v1 - v0) + 2;
   const int texels = static_cast<int>(extent * 4);
   Image texture = Image::make(texels, texels, 3), weight = Image::make(texels, texels, 1);
@@ -170,7 +173,8 @@ TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       if (uv.at(x, y, 3) < 0.5f || uv.at(x, y, 2) != 0) continue;
-      const int i = static_cast<int>((uv.at(x, y, 0) - u0 + 1) * 4), j = static_cast<int>((uv.at(x, y, 1) - v0 + 1) * 4);
+      const int i = static_cast<int>((uv.at(x, y, 0) - u0 + 1) * 4),
+                j = static_cast<int>((uv.at(x, y, 1) - v0 + 1) * 4);
       for (int dj = -3; dj <= 3; ++dj)
         for (int di = -3; di <= 3; ++di) {
           if (i + di < 0 || j + dj < 0 || i + di >= texels || j + dj >= texels) continue;
@@ -228,14 +232,16 @@ TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
   };
   // The default (lighting fitted to the normals) beats both baselines, as the issue asks; the
   // other estimators only have to give a usable answer (docs/benchmarks.md, "shading").
-  const double fitted = error("normals"), blurred = error("blurred-luminance"), constant = error("constant");
+  const double fitted = error("normals"), blurred = error("blurred-luminance"),
+               constant = error("constant");
   EXPECT_LT(blurred, 0.8 * constant);
   EXPECT_LT(fitted, 0.5 * blurred);
   for (const char* method : {"texture-median", "bilateral"}) {
     const double e = error(method);
     EXPECT_TRUE(std::isfinite(e) && e < 1.0) << method;
   }
-  test::expectError([&] { estimateShading(linear, masks, uv, normals, "magic", nullptr); }, "magic");
+  test::expectError([&] { estimateShading(linear, masks, uv, normals, "magic", nullptr); },
+                    "magic");
   test::expectError([&] { estimateShading(linear, masks, uv, {}, "normals", nullptr); }, "normals");
 }
 
@@ -263,7 +269,8 @@ TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
     EXPECT_EQ(changedOutside, 0);
     EXPECT_GT(changedInside, 100);
   }
-  EXPECT_FALSE(fs::exists(dir / "out/frame.1000.png"));  // --frames 1-2 starts at the sequence's start
+  EXPECT_FALSE(
+      fs::exists(dir / "out/frame.1000.png"));  // --frames 1-2 starts at the sequence's start
 }
 
 TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
@@ -274,14 +281,17 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
   const int size = 64;
   Image ramp = Image::make(size, size, 3);
   for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) ramp.at(x, y, 0) = (x + 0.5f) / size, ramp.at(x, y, 1) = (y + 0.5f) / size, ramp.at(x, y, 2) = 0.5f;
+    for (int x = 0; x < size; ++x)
+      ramp.at(x, y, 0) = (x + 0.5f) / size, ramp.at(x, y, 1) = (y + 0.5f) / size,
+                    ramp.at(x, y, 2) = 0.5f;
   writeImage(dir / "ramp.exr", ramp, PixelType::Float);
   ExportSettings s;
   s.texture = linearPlacement(dir / "ramp.exr", 200.0);  // larger than the garment: no repeat
   s.texture.wrap = "clamp";
   s.passes = {"stmap", "albedo"};
   s.firstFrame = s.lastFrame = 1;
-  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache", nullptr);
+  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache",
+            nullptr);
   const Image st = readImage(dir / "passes/stmap/stmap.1001.exr");
   const Image albedo = readImage(dir / "passes/albedo/albedo.1001.exr");
   double sum = 0;
@@ -291,11 +301,13 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
       if (st.at(x, y, 3) < 0.5f || albedo.at(x, y, 3) <= 0) continue;
       // Nuke's warp: (R, G) with the origin at the bottom-left, bilinear between texel centres.
       const float px = st.at(x, y, 0) * size - 0.5f, py = (1 - st.at(x, y, 1)) * size - 0.5f;
-      const int x0 = std::clamp(static_cast<int>(std::floor(px)), 0, size - 2), y0 = std::clamp(static_cast<int>(std::floor(py)), 0, size - 2);
+      const int x0 = std::clamp(static_cast<int>(std::floor(px)), 0, size - 2),
+                y0 = std::clamp(static_cast<int>(std::floor(py)), 0, size - 2);
       const float ax = std::clamp(px - x0, 0.0f, 1.0f), ay = std::clamp(py - y0, 0.0f, 1.0f);
       for (int ch = 0; ch < 3; ++ch) {
-        const float warped = (1 - ax) * (1 - ay) * ramp.at(x0, y0, ch) + ax * (1 - ay) * ramp.at(x0 + 1, y0, ch) +
-                             (1 - ax) * ay * ramp.at(x0, y0 + 1, ch) + ax * ay * ramp.at(x0 + 1, y0 + 1, ch);
+        const float warped =
+            (1 - ax) * (1 - ay) * ramp.at(x0, y0, ch) + ax * (1 - ay) * ramp.at(x0 + 1, y0, ch) +
+            (1 - ax) * ay * ramp.at(x0, y0 + 1, ch) + ax * ay * ramp.at(x0 + 1, y0 + 1, ch);
         sum += std::abs(warped - albedo.at(x, y, ch));
         n += 1;
       }
@@ -304,8 +316,12 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
   EXPECT_LT(sum / n, 0.01);  // the stated tolerance: the pass filters, the warp does not
   EXPECT_FALSE(fs::exists(dir / "passes/grid"));
   s.passes = {"mattes"};
-  test::expectError([&] { runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "p2", dir / "cache", nullptr); },
-                    "mattes");
+  test::expectError(
+      [&] {
+        runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "p2", dir / "cache",
+                  nullptr);
+      },
+      "mattes");
 }
 
 TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
@@ -318,10 +334,10 @@ TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
       if (x >= 14) holdout.at(x, y) = 1;  // a hand over the right side
     }
   const Image weight = compositeWeight(mask, &holdout, uv, 2.0);
-  EXPECT_EQ(weight.at(1, 5), 0.0f);                 // outside
-  EXPECT_NEAR(weight.at(2, 5), 1.0f / 3, 1e-5);     // the edge pixel: 1 px from outside, feather 2
-  EXPECT_EQ(weight.at(8, 5), 1.0f);                 // deep inside
-  EXPECT_EQ(weight.at(15, 5), 0.0f);                // under the holdout
+  EXPECT_EQ(weight.at(1, 5), 0.0f);              // outside
+  EXPECT_NEAR(weight.at(2, 5), 1.0f / 3, 1e-5);  // the edge pixel: 1 px from outside, feather 2
+  EXPECT_EQ(weight.at(8, 5), 1.0f);              // deep inside
+  EXPECT_EQ(weight.at(15, 5), 0.0f);             // under the holdout
 }
 
 TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
@@ -332,7 +348,8 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
   s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
   s.passes = {"matte"};
   s.firstFrame = s.lastFrame = 0;
-  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache", nullptr);
+  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache",
+            nullptr);
   const Image matte = readImage(dir / "passes/matte/matte.1001.exr");
   const Image mask = c.mask(0);
   int opaque = 0;
@@ -342,7 +359,8 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
       if (mask.at(x, y) < 0.5f) {
         EXPECT_EQ(a, 0.0f);
       }
-      for (int ch = 0; ch < 3; ++ch) EXPECT_LE(matte.at(x, y, ch), a * 1.0001f + 1e-6f);  // premultiplied
+      for (int ch = 0; ch < 3; ++ch)
+        EXPECT_LE(matte.at(x, y, ch), a * 1.0001f + 1e-6f);  // premultiplied
       opaque += a == 1.0f;
     }
   EXPECT_GT(opaque, 200);

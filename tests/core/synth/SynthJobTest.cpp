@@ -1,5 +1,3 @@
-#include "synth/SynthJob.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +12,7 @@
 #include "eval/Evaluator.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
+#include "synth/SynthJob.h"
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -50,7 +49,8 @@ TEST_P(SynthPreset, IsNearInextensibleTiltedMovingAndOccluded) {
   EXPECT_NEAR(*clip.settings().cmPerPixel, report.cmPerPixel, 1e-6);
   const ClipReport info = inspectClip(clip, *ColorConfig::builtIn());
   EXPECT_TRUE(info.ok()) << info.text();
-  EXPECT_EQ(clip.groundTruthLayers(), (std::vector<std::string>{"uv", "albedo", "shading", "flow", "occlusion"}));
+  EXPECT_EQ(clip.groundTruthLayers(),
+            (std::vector<std::string>{"uv", "albedo", "shading", "flow", "occlusion"}));
 
   // Ground truth against itself: no UV error, the isometry equations nearly solved (far better
   // than by the identity map), flow consistent with the UV.
@@ -64,7 +64,8 @@ TEST_P(SynthPreset, IsNearInextensibleTiltedMovingAndOccluded) {
   EXPECT_LT(gt.photometric, identity.photometric);
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, SynthPreset, testing::Values("sheet", "skirt", "dress", "tshirt"));
+INSTANTIATE_TEST_SUITE_P(Presets, SynthPreset,
+                         testing::Values("sheet", "skirt", "dress", "tshirt"));
 
 TEST(Synth, IsDeterministicForASeed) {
   test::TempDir dir;
@@ -73,11 +74,13 @@ TEST(Synth, IsDeterministicForASeed) {
   runSynth(s, dir / "a", nullptr);
   runSynth(s, dir / "b", nullptr);
   // Pixels, not bytes: EXR headers carry the time they were written.
-  for (const char* file : {"frames/000001.png", "normals/000001.exr", "gt/uv/000001.exr", "densepose/000000.png"})
+  for (const char* file :
+       {"frames/000001.png", "normals/000001.exr", "gt/uv/000001.exr", "densepose/000000.png"})
     EXPECT_TRUE(readImage(dir / "a" / file).pixels == readImage(dir / "b" / file).pixels) << file;
   s.seed = 4;
   runSynth(s, dir / "c", nullptr);
-  EXPECT_FALSE(readImage(dir / "a/frames/000001.png").pixels == readImage(dir / "c/frames/000001.png").pixels);
+  EXPECT_FALSE(readImage(dir / "a/frames/000001.png").pixels ==
+               readImage(dir / "c/frames/000001.png").pixels);
 }
 
 TEST(Synth, WritesTheDocumentedLayers) {
@@ -98,14 +101,16 @@ TEST(Synth, WritesTheDocumentedLayers) {
   const Clip clip = Clip::open(dir.path());
   Image frame = clip.frame(0);
   ColorConfig::builtIn()->convert(frame, "sRGB", "Linear Rec.709");
-  const Image albedo = readImage(dir / "gt/albedo/000000.exr"), shading = readImage(dir / "gt/shading/000000.exr");
+  const Image albedo = readImage(dir / "gt/albedo/000000.exr"),
+              shading = readImage(dir / "gt/shading/000000.exr");
   const Image mask = clip.mask(0);
   double error = 0;
   int n = 0;
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x)
       if (mask.at(x, y) >= 0.5f) {
-        for (int c = 0; c < 3; ++c) error += std::abs(frame.at(x, y, c) - albedo.at(x, y, c) * shading.at(x, y));
+        for (int c = 0; c < 3; ++c)
+          error += std::abs(frame.at(x, y, c) - albedo.at(x, y, c) * shading.at(x, y));
         n += 3;
       }
   EXPECT_LT(error / n, 0.01);  // 8-bit frames, half-float layers

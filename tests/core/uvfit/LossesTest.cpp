@@ -1,11 +1,10 @@
-#include "uvfit/Losses.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "clip/ClipSettings.h"
 #include "prepare/SurfaceMetric.h"
+#include "uvfit/Losses.h"
 
 using namespace weft;
 
@@ -27,8 +26,8 @@ struct DiagonalFold {
   // J of the isometric map: d sigma / dx = d sigma / dy = sqrt(1 + h'^2) / sqrt 2; t_x = -t_y.
   void jacobian(double x, double y, float J[4]) const {
     const double h = slope(x, y), r = std::sqrt(1 + h * h) / std::sqrt(2.0), q = 1 / std::sqrt(2.0);
-    J[0] = static_cast<float>(r), J[1] = static_cast<float>(r);    // u_x, u_y
-    J[2] = static_cast<float>(-q), J[3] = static_cast<float>(q);   // v_x, v_y
+    J[0] = static_cast<float>(r), J[1] = static_cast<float>(r);   // u_x, u_y
+    J[2] = static_cast<float>(-q), J[3] = static_cast<float>(q);  // v_x, v_y
   }
 };
 
@@ -53,7 +52,9 @@ double foldGeo(const NormalConvention& convention) {
     G.push_back(metric.pixels[4 * i + 2]), w.push_back(1.0f);
   }
   const int64_t n = size * size;
-  auto t = [&](std::vector<float>& v) { return torch::from_blob(v.data(), {n}, torch::kFloat32).clone(); };
+  auto t = [&](std::vector<float>& v) {
+    return torch::from_blob(v.data(), {n}, torch::kFloat32).clone();
+  };
   const auto J = torch::from_blob(jac.data(), {n, 2, 2}, torch::kFloat32).clone();
   return uvfit::geometricLoss(uvfit::Jacobian::of(J), t(E), t(F), t(G), t(w)).item<double>();
 }

@@ -1,17 +1,14 @@
-#include "uvfit/Trainer.h"
-
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
-
 #include <torch/script.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 
 #include "ExpectError.h"
@@ -25,6 +22,7 @@
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/Trainer.h"
 #include "uvfit/UvNetwork.h"
 
 using namespace weft;
@@ -109,30 +107,30 @@ TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
 
 TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
   for (const char* solver : {"field", "network"}) {
-  SCOPED_TRACE(solver);
-  test::TempDir out;
-  FitSettings s = quick();
-  s.solver = solver;
-  Trainer full(prepared(s), s);
-  for (int k = 0; k < 30; ++k) full.step();
-  full.saveCheckpoint(out / "c.pt");
-  for (int k = 0; k < 30; ++k) full.step();
-  Trainer resumed(prepared(s), s);
-  resumed.loadCheckpoint(out / "c.pt");
-  EXPECT_EQ(resumed.iteration(), 30);
-  while (resumed.iteration() < 60) resumed.step();
-  expectSameTrace(full.trace(), resumed.trace(), 30);
+    SCOPED_TRACE(solver);
+    test::TempDir out;
+    FitSettings s = quick();
+    s.solver = solver;
+    Trainer full(prepared(s), s);
+    for (int k = 0; k < 30; ++k) full.step();
+    full.saveCheckpoint(out / "c.pt");
+    for (int k = 0; k < 30; ++k) full.step();
+    Trainer resumed(prepared(s), s);
+    resumed.loadCheckpoint(out / "c.pt");
+    EXPECT_EQ(resumed.iteration(), 30);
+    while (resumed.iteration() < 60) resumed.step();
+    expectSameTrace(full.trace(), resumed.trace(), 30);
 
-  FitSettings longer = s;  // training for longer is what --resume --iters is for
-  longer.iterations = 200;
-  Trainer extended(prepared(longer), longer);
-  EXPECT_NO_THROW(extended.loadCheckpoint(out / "c.pt"));
-  FitSettings other = s;
-  other.learningRate = 2e-3;
-  Trainer mismatched(prepared(other), other);
-  EXPECT_THROW(mismatched.loadCheckpoint(out / "c.pt"), Error);
-  writeTextAtomically(out / "junk.pt", "not a checkpoint");
-  EXPECT_THROW(resumed.loadCheckpoint(out / "junk.pt"), Error);
+    FitSettings longer = s;  // training for longer is what --resume --iters is for
+    longer.iterations = 200;
+    Trainer extended(prepared(longer), longer);
+    EXPECT_NO_THROW(extended.loadCheckpoint(out / "c.pt"));
+    FitSettings other = s;
+    other.learningRate = 2e-3;
+    Trainer mismatched(prepared(other), other);
+    EXPECT_THROW(mismatched.loadCheckpoint(out / "c.pt"), Error);
+    writeTextAtomically(out / "junk.pt", "not a checkpoint");
+    EXPECT_THROW(resumed.loadCheckpoint(out / "junk.pt"), Error);
   }
 }
 
@@ -164,7 +162,8 @@ TEST_F(TrainerTest, ThePaperPresetIsThePapersNetwork) {
   EXPECT_DOUBLE_EQ(paper.weightTmp, 0.3);
   EXPECT_EQ(paper.batch, 2048);
   FitSettings s = paper;
-  s.workingSize = 64, s.batch = 256, s.layers = 4, s.width = 32, s.iterations = 40, s.learningRate = 1e-3;
+  s.workingSize = 64, s.batch = 256, s.layers = 4, s.width = 32, s.iterations = 40,
+  s.learningRate = 1e-3;
   Trainer trainer(prepared(s), s);
   for (int k = 0; k < 40; ++k) trainer.step();
   const auto& t = trainer.trace();
@@ -184,8 +183,8 @@ TEST_F(TrainerTest, AKilledFitResumesFromItsLastCheckpoint) {
   if (child == 0) {
     const std::string clipPath = (dir_->path() / "clip").string(), resultPath = result.string(),
                       settingsPath = (out / "settings.json").string();
-    execl(WEFT_CLI_PATH, WEFT_CLI_PATH, "fit", clipPath.c_str(), "--out", resultPath.c_str(), "--settings",
-          settingsPath.c_str(), static_cast<char*>(nullptr));
+    execl(WEFT_CLI_PATH, WEFT_CLI_PATH, "fit", clipPath.c_str(), "--out", resultPath.c_str(),
+          "--settings", settingsPath.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -230,15 +229,17 @@ TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
   test::TempDir bad;
   fs::copy(dir_->path() / "clip", bad.path(), fs::copy_options::recursive);
   fs::remove_all(bad / "normals");
-  EXPECT_THROW(PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr), Error);
+  EXPECT_THROW(PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr),
+               Error);
   fs::copy(dir_->path() / "clip/normals", bad / "normals", fs::copy_options::recursive);
   for (const auto& entry : fs::directory_iterator(bad / "masks")) {
     Image empty = readImage(entry.path());
     std::fill(empty.pixels.begin(), empty.pixels.end(), 0.0f);
     writeImage(entry.path(), empty);
   }
-  test::expectError([&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
-                    "no garment pixels");
+  test::expectError(
+      [&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+      "no garment pixels");
 }
 
 TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
@@ -246,11 +247,13 @@ TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
   fs::copy(dir_->path() / "clip", bad.path(), fs::copy_options::recursive);
   for (const auto& entry : fs::directory_iterator(bad / "normals")) {
     Image n = readImage(entry.path());
-    for (size_t p = 0; p < n.pixels.size(); p += 3) n.pixels[p] = 1, n.pixels[p + 1] = 0, n.pixels[p + 2] = 0;
+    for (size_t p = 0; p < n.pixels.size(); p += 3)
+      n.pixels[p] = 1, n.pixels[p + 1] = 0, n.pixels[p + 2] = 0;
     writeImage(entry.path(), n);
   }
-  test::expectError([&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
-                    "edge-on");
+  test::expectError(
+      [&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+      "edge-on");
 }
 
 TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
@@ -294,15 +297,21 @@ TEST_F(TrainerTest, TheFlowCacheIsNotReusedForReplacedFrames) {
   test::TempDir copy;
   fs::copy(dir_->path() / "clip", copy.path(), fs::copy_options::recursive);
   const FitSettings s = quick();
-  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "DIS");
-  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "cache");
+  EXPECT_EQ(
+      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
+      "DIS");
+  EXPECT_EQ(
+      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
+      "cache");
   // The same framing, other pictures: frame 1 replaced by a darker copy of itself.
   const fs::path frame = Clip::open(copy.path()).framePath(1);
   Image darker = readImage(frame);
   for (float& v : darker.pixels) v *= 0.5f;
   fs::remove(frame);
   writeImage(frame, darker);
-  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource, "DIS");
+  EXPECT_EQ(
+      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
+      "DIS");
 }
 
 // Without DensePose the starting map is frame 0's positions carried along the flow; the flow's
@@ -334,8 +343,9 @@ TEST(PreparedClipTest, TheCarriedProxyStaysSmoothUnderNoisyFlow) {
   int n = 0;
   for (int y = 1; y + 1 < p.crop.size; ++y)
     for (int x = 1; x + 1 < p.crop.size; ++x) {
-      if (last.mask.at(x, y) < 0.5f || last.mask.at(x + 1, y) < 0.5f || last.mask.at(x - 1, y) < 0.5f ||
-          last.mask.at(x, y + 1) < 0.5f || last.mask.at(x, y - 1) < 0.5f)
+      if (last.mask.at(x, y) < 0.5f || last.mask.at(x + 1, y) < 0.5f ||
+          last.mask.at(x - 1, y) < 0.5f || last.mask.at(x, y + 1) < 0.5f ||
+          last.mask.at(x, y - 1) < 0.5f)
         continue;
       const double s0 = p.report.proxyScale;
       const double J[4] = {(last.proxy.at(x + 1, y, 0) - last.proxy.at(x - 1, y, 0)) / 2 - s0,
@@ -474,9 +484,9 @@ TEST(PreparedClipTest, AFitCanStartFromGivenMaps) {
 TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   test::TempDir out;
   writeTextAtomically(out / "settings.json", R"({"weight_prox": 0.5, "weightTmp": 7})");
-  const std::string command = std::string(WEFT_CLI_PATH) + " fit '" + (dir_->path() / "clip").string() +
-                              "' --out '" + (out / "result").string() + "' --settings '" +
-                              (out / "settings.json").string() + "' 2>&1";
+  const std::string command =
+      std::string(WEFT_CLI_PATH) + " fit '" + (dir_->path() / "clip").string() + "' --out '" +
+      (out / "result").string() + "' --settings '" + (out / "settings.json").string() + "' 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;
@@ -484,6 +494,7 @@ TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
   const int status = pclose(pipe);
   EXPECT_NE(status, 0);
-  EXPECT_NE(output.find("settings.json: unknown fit setting 'weightTmp'"), std::string::npos) << output;
+  EXPECT_NE(output.find("settings.json: unknown fit setting 'weightTmp'"), std::string::npos)
+      << output;
   EXPECT_FALSE(fs::exists(out / "result" / "uv"));
 }

@@ -1,13 +1,14 @@
-#include "uvfit/UvNetwork.h"
-
 #include <gtest/gtest.h>
+
+#include "uvfit/UvNetwork.h"
 
 using namespace weft;
 
 namespace {
 
 // Central differences of the whole map x -> g(x, f(x)) at each position.
-torch::Tensor numericJacobian(uvfit::UvNetwork& net, const torch::Tensor& x, const uvfit::FrameMaps& features) {
+torch::Tensor numericJacobian(uvfit::UvNetwork& net, const torch::Tensor& x,
+                              const uvfit::FrameMaps& features) {
   torch::NoGradGuard guard;
   const double h = 1e-3;
   std::vector<torch::Tensor> columns;
@@ -26,14 +27,16 @@ void expectTotalDerivative(bool proxyResidual) {
   FitSettings settings = FitSettings::named("preview");
   settings.featureChannels = 4;
   settings.proxyResidual = proxyResidual;
-  settings.frameCode = proxyResidual ? 4 : 0;  // a frame's code is constant over x: J must not change
+  settings.frameCode =
+      proxyResidual ? 4 : 0;  // a frame's code is constant over x: J must not change
   auto generator = at::make_generator<at::CPUGeneratorImpl>(3);
   uvfit::UvNetwork net(settings, 1, generator);
   const auto colour = torch::rand({1, uvfit::kEncoderInputs, 64, 64});
   // A smooth, non-trivial proxy: a rotation with a bend.
   const auto grid = (torch::arange(64, torch::kFloat32) + 0.5) / 32 - 1;
   const auto gy = grid.view({64, 1}).expand({64, 64}), gx = grid.view({1, 64}).expand({64, 64});
-  const auto proxy = torch::stack({0.8 * gx - 0.3 * gy, 0.3 * gx + 0.8 * gy + 0.2 * gx * gx}).unsqueeze(0);
+  const auto proxy =
+      torch::stack({0.8 * gx - 0.3 * gy, 0.3 * gx + 0.8 * gy + 0.2 * gx * gx}).unsqueeze(0);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-2));
   for (int k = 0; k < 20; ++k) {
     const auto x = torch::rand({256, 2}) * 2 - 1;
@@ -45,11 +48,14 @@ void expectTotalDerivative(bool proxyResidual) {
   uvfit::FrameMaps frame = net->frameMaps(colour, proxy, 0);
   frame.features = frame.features.detach();
   // Positions away from feature-cell edges, where the bilinear features are smooth.
-  const auto x = ((torch::randint(4, 12, {64, 2}) + 0.37) / 16.0 * 2 - 1).to(torch::kFloat32).requires_grad_(true);
+  const auto x = ((torch::randint(4, 12, {64, 2}) + 0.37) / 16.0 * 2 - 1)
+                     .to(torch::kFloat32)
+                     .requires_grad_(true);
   const auto uv = net->forward(x, frame);
   const auto J = uvfit::uvJacobian(net, x, uv, frame, true, 0);
   const auto reference = numericJacobian(net, x.detach(), frame);
-  EXPECT_LT((J - reference).abs().max().item<double>(), 2e-3 * (1 + reference.abs().max().item<double>()));
+  EXPECT_LT((J - reference).abs().max().item<double>(),
+            2e-3 * (1 + reference.abs().max().item<double>()));
   // The features are part of that derivative: a different feature map changes J.
   const uvfit::FrameMaps scaled{frame.features * 3, frame.proxy, frame.code};
   const auto other = uvfit::uvJacobian(net, x, net->forward(x, scaled), scaled, true, 0);
@@ -57,14 +63,19 @@ void expectTotalDerivative(bool proxyResidual) {
 
   // Forward differences agree to their own truncation error.
   const auto fd = uvfit::uvJacobian(net, x.detach(), uv.detach(), frame, false, 1e-3);
-  EXPECT_LT((fd - reference).abs().max().item<double>(), 2e-2 * (1 + reference.abs().max().item<double>()));
+  EXPECT_LT((fd - reference).abs().max().item<double>(),
+            2e-2 * (1 + reference.abs().max().item<double>()));
 }
 
 }  // namespace
 
-TEST(UvNetwork, AutogradJacobianIsTheTotalDerivativeThroughTheFeatures) { expectTotalDerivative(false); }
+TEST(UvNetwork, AutogradJacobianIsTheTotalDerivativeThroughTheFeatures) {
+  expectTotalDerivative(false);
+}
 
-TEST(UvNetwork, TheProxyResidualFormKeepsTheTotalDerivative) { expectTotalDerivative(true); }
+TEST(UvNetwork, TheProxyResidualFormKeepsTheTotalDerivative) {
+  expectTotalDerivative(true);
+}
 
 TEST(UvNetwork, TheProxyResidualFormStartsAtTheProxy) {
   FitSettings settings = FitSettings::named("default");
@@ -72,7 +83,9 @@ TEST(UvNetwork, TheProxyResidualFormStartsAtTheProxy) {
   uvfit::UvNetwork net(settings, 1, generator);
   const auto proxy = torch::rand({1, 2, 32, 32});
   const auto x = (torch::randint(0, 32, {50, 2}) + 0.5) / 16.0 - 1;
-  const auto uv = net->forward(x.to(torch::kFloat32), net->frameMaps(torch::rand({1, uvfit::kEncoderInputs, 32, 32}), proxy, 0));
+  const auto uv =
+      net->forward(x.to(torch::kFloat32),
+                   net->frameMaps(torch::rand({1, uvfit::kEncoderInputs, 32, 32}), proxy, 0));
   // Pixel centres: the bilinear sample is the proxy's own value there.
   const auto ix = x.select(1, 0).add(1).mul(16).sub(0.5).round().to(torch::kLong);
   const auto iy = x.select(1, 1).add(1).mul(16).sub(0.5).round().to(torch::kLong);
