@@ -1,61 +1,93 @@
-# weft_core: everything Weft computes, with no Qt in it, so that weft-cli links it alone.
-add_library(weft_core STATIC
-  common/Device.cpp
-  common/Progress.cpp
-  common/AtomicFile.cpp
-  common/Threads.cpp
-  common/Allocator.cpp
-  common/Inpaint.cpp
-  io/Image.cpp
-  io/ImageIO.cpp
-  io/FlowIO.cpp
-  io/SequencePattern.cpp
-  io/VideoReader.cpp
-  io/VideoWriter.cpp
-  io/FrameWriter.cpp
-  io/DensePose.cpp
-  color/ColorConfig.cpp
-  clip/ClipSettings.cpp
-  clip/Clip.cpp
-  clip/ClipReport.cpp
-  clip/PreviewJob.cpp
-  synth/Body.cpp
-  synth/Cloth.cpp
-  synth/Scene.cpp
-  synth/Rasterizer.cpp
-  synth/RenderMesh.cpp
-  synth/SynthSettings.cpp
-  synth/SynthJob.cpp
-  synth/ContactSheet.cpp
-  prepare/SurfaceMetric.cpp
-  prepare/OpticalFlow.cpp
-  prepare/DensePoseProxy.cpp
-  eval/UvMap.cpp
-  eval/Procrustes.cpp
-  eval/Evaluator.cpp
-  uvfit/FitSettings.cpp
-  uvfit/PreparedClip.cpp
-  uvfit/Losses.cpp
-  uvfit/UvNetwork.cpp
-  uvfit/UvField.cpp
-  uvfit/Trainer.cpp
-  uvfit/FitJob.cpp
-  retexture/FabricTexture.cpp
-  retexture/Retexture.cpp
-  retexture/Shading.cpp
-  project/Project.cpp
-  ingest/Import.cpp
-  ingest/Masks.cpp
-  ingest/MaskJob.cpp
-  ingest/Normals.cpp
-  ingest/NormalModel.cpp
-  retexture/RenderJob.cpp
-  retexture/ExportJob.cpp
-)
-target_include_directories(weft_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(weft_core SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(weft_core
-  PUBLIC nlohmann_json::nlohmann_json
+# Core: everything Weft computes, with no Qt in it, so that weft-cli links it alone. One static
+# library per folder, in the order the data flows (docs/architecture.md):
+#
+#   common <- io <- color <- clip <- prepare <- uvfit <- retexture <- project
+#                             clip <- synth        prepare <- ingest, eval
+#
+# A layer sees only its own headers and those of the layers it links: each library's include
+# root holds a link to its own folder alone, and the roots of the layers below come in through
+# target_link_libraries. An include that runs back up the chain therefore fails to compile.
+function(weft_layer folder)
+  cmake_parse_arguments(LAYER "" "" "SOURCES;LINKS;PRIVATE" ${ARGN})
+  set(target weft_${folder})
+  add_library(${target} STATIC ${LAYER_SOURCES})
+  set(root ${CMAKE_CURRENT_BINARY_DIR}/include/${folder})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+  target_link_libraries(${target} PUBLIC ${LAYER_LINKS} PRIVATE ${LAYER_PRIVATE})
+  target_compile_options(${target} PRIVATE ${WEFT_WARNINGS})
+endfunction()
+
+weft_layer(common
+  SOURCES common/AtomicFile.cpp common/LargeBuffers.cpp common/BuildInfo.cpp common/ComputeDevice.cpp
+          common/Inpaint.cpp common/Progress.cpp common/SingleThreadedMath.cpp
+  LINKS nlohmann_json::nlohmann_json
   PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
-target_compile_options(weft_core PRIVATE ${WEFT_WARNINGS})
-target_compile_definitions(weft_core PUBLIC WEFT_VERSION="${PROJECT_VERSION}")
+target_include_directories(weft_common SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_compile_definitions(weft_common PUBLIC WEFT_VERSION="${PROJECT_VERSION}")
+
+weft_layer(io
+  SOURCES io/Image.cpp io/ImageIO.cpp io/FlowIO.cpp io/SequencePattern.cpp io/VideoReader.cpp
+          io/VideoWriter.cpp io/FrameWriter.cpp io/DensePose.cpp
+  LINKS weft_common
+  PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO)
+
+weft_layer(color
+  SOURCES color/ColorConfig.cpp
+  LINKS weft_io
+  PRIVATE PkgConfig::OCIO)
+
+weft_layer(clip
+  SOURCES clip/ClipSettings.cpp clip/Clip.cpp clip/ClipReport.cpp clip/UvMap.cpp clip/LayerOverlay.cpp
+  LINKS weft_color
+  PRIVATE ${OpenCV_LIBS})
+
+# The generator of synthetic clips with ground truth: it makes clips, nothing above uses it.
+weft_layer(synth
+  SOURCES synth/Body.cpp synth/Cloth.cpp synth/Scene.cpp synth/Rasterizer.cpp synth/RenderMesh.cpp
+          synth/SynthSettings.cpp synth/SynthJob.cpp synth/ContactSheet.cpp
+  LINKS weft_clip
+  PRIVATE ${OpenCV_LIBS})
+
+weft_layer(prepare
+  SOURCES prepare/SurfaceMetric.cpp prepare/OpticalFlow.cpp prepare/DensePoseProxy.cpp
+          prepare/Shading.cpp prepare/PreparedClip.cpp
+  LINKS weft_clip
+  PRIVATE ${OpenCV_LIBS})
+
+# Layers made from the frames before a fit: import, masks, normals (learned models among them).
+weft_layer(ingest
+  SOURCES ingest/Import.cpp ingest/Masks.cpp ingest/MaskJob.cpp ingest/Normals.cpp
+          ingest/NormalModel.cpp
+  LINKS weft_prepare
+  PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(weft_ingest SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
+# Scores of a result against a clip's ground truth.
+weft_layer(eval
+  SOURCES eval/Procrustes.cpp eval/Evaluator.cpp
+  LINKS weft_prepare
+  PRIVATE ${OpenCV_LIBS})
+
+weft_layer(uvfit
+  SOURCES uvfit/FitSettings.cpp uvfit/Losses.cpp uvfit/UvNetwork.cpp uvfit/UvField.cpp
+          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/Trainer.cpp
+          uvfit/FitJob.cpp
+  LINKS weft_prepare
+  PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(weft_uvfit SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
+weft_layer(retexture
+  SOURCES retexture/ClipFrame.cpp retexture/FabricTexture.cpp retexture/Retexture.cpp retexture/RenderJob.cpp
+          retexture/ExportJob.cpp
+  LINKS weft_prepare
+  PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
+
+weft_layer(project
+  SOURCES project/Project.cpp
+  LINKS weft_uvfit weft_retexture)
+
+# All of core, for the programs and tests that use the whole of it.
+add_library(weft_core INTERFACE)
+target_link_libraries(weft_core INTERFACE weft_project weft_synth weft_ingest weft_eval)

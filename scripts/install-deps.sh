@@ -4,6 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
+  clang-format-14                            # the tests check that every C++ file is formatted
   libtorch-dev libopenblas0-pthread          # LibTorch; OpenBLAS makes its matrix products ~20x faster
   libopencv-dev ffmpeg                       # OpenCV with its FFmpeg video backend
   libopenimageio-dev openimageio-tools       # OIIO's CMake config needs the tools package

@@ -25,7 +25,7 @@ add_executable(weft_core_tests
   core/color/ColorConfigTest.cpp
   core/clip/ClipSettingsTest.cpp
   core/clip/ClipTest.cpp
-  core/clip/PreviewJobTest.cpp
+  core/clip/LayerOverlayTest.cpp
   core/synth/SynthJobTest.cpp
   core/eval/EvaluatorTest.cpp
   core/uvfit/LossesTest.cpp
@@ -49,11 +49,18 @@ if(WEFT_SANITIZE)
 endif()
 gtest_discover_tests(weft_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# Formatting as a habit: every C++ file as .clang-format says.
+add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format PROPERTIES LABELS format)
+
 # The command line, as a user runs it.
 set(CLI $<TARGET_FILE:weft-cli>)
 add_test(NAME cli.help COMMAND ${CLI} --help)
 set_tests_properties(cli.help PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "info CLIP.*preview CLIP.*colorspaces.*version")
+# The README's command reference is the command table's (scripts/cli-reference.sh rewrites it).
+add_test(NAME cli.readme_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/cli-reference.sh ${CLI} --check)
+set_tests_properties(cli.readme_reference PROPERTIES LABELS cli)
 add_test(NAME cli.unknown_command COMMAND ${CLI} frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.info_default_clip COMMAND ${CLI} info ${CMAKE_SOURCE_DIR}/resources/clips/default)
@@ -93,6 +100,8 @@ if(WEFT_BUILD_GUI)
   endfunction()
   weft_ui_test(weft_ui_tests ui/MainWindowTest.cpp)
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
+  weft_ui_test(weft_ui_project_tests ui/ProjectWindowTest.cpp)
+  add_test(NAME ui.project_window COMMAND weft_ui_project_tests)
   # The GPU preview against the CPU render, under Xvfb with Mesa's OpenGL (the offscreen platform has none).
   weft_ui_test(weft_gpu_preview_tests ui/GpuPreviewTest.cpp)
   add_test(NAME ui.gpu_preview COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:weft_gpu_preview_tests>)
@@ -107,7 +116,7 @@ if(WEFT_BUILD_GUI)
   set_tests_properties(ui.walkthrough PROPERTIES LABELS ui TIMEOUT 900
                        ENVIRONMENT "WEFT_BIN=$<TARGET_FILE_DIR:weft_walkthrough>;TMPDIR=${CMAKE_BINARY_DIR}"
                        PASS_REGULAR_EXPRESSION "exports the same [0-9]+ frames")
-  set_tests_properties(ui.main_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  set_tests_properties(ui.main_window ui.project_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 add_test(NAME cli.render_needs_a_texture COMMAND ${CLI} render ${CMAKE_SOURCE_DIR}/resources/clips/default
          --uv nowhere --out out.mp4)

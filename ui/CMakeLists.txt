@@ -12,6 +12,13 @@ add_library(weft_ui STATIC
   TexturePanel.cpp
   Preferences.cpp
   GpuPreview.cpp
+  ProjectDocument.cpp
+  ProjectSession.cpp
+  PlacementTool.cpp
+  FramePresenter.cpp
+  MaskTools.cpp
+  MainMenus.cpp
+  ClipJobs.cpp
   MainWindow.cpp)
 target_include_directories(weft_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(weft_ui PUBLIC weft_core Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent)

@@ -143,12 +143,12 @@ RenderSettings ExportDialog::renderSettings() const {
 
 ExportSettings ExportDialog::exportSettings() const {
   ExportSettings s;
-  s.texture = texture_;
+  s.render.texture = texture_;
   s.passes.clear();
   for (QCheckBox* box : passes_)
     if (box->isChecked()) s.passes.push_back(box->objectName().toStdString());
-  s.firstFrame = first_->value();
-  s.lastFrame = last_->value();
+  s.render.firstFrame = first_->value();
+  s.render.lastFrame = last_->value();
   return s;
 }
 

@@ -35,11 +35,11 @@ bool FitController::start(const QString& clipFolder, const QString& assets,
     };
     const Clip clip = Clip::open(folder, layers);
     const FitPeek peek{
-        previewSeconds_, [this, &clip](const Trainer& trainer) {
-          const int frame = std::clamp(previewFrame_.load(), 0, clip.frameCount() - 1);
+        liveMapSeconds_, [this, &clip](const Trainer& trainer) {
+          const int frame = std::clamp(liveMapFrame_.load(), 0, clip.frameCount() - 1);
           auto map = std::make_shared<const UvMap>(trainer.uvMap(clip, frame));
           QMetaObject::invokeMethod(
-              this, [this, frame, map] { emit previewed(frame, map); }, Qt::QueuedConnection);
+              this, [this, frame, map] { emit liveMapReady(frame, map); }, Qt::QueuedConnection);
         }};
     runFit(clip, settings, out, resume, sink, observer, peek);
   });

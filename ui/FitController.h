@@ -5,7 +5,7 @@
 #include <atomic>
 #include <memory>
 
-#include "eval/UvMap.h"
+#include "clip/UvMap.h"
 #include "uvfit/FitSettings.h"
 
 namespace weft::ui {
@@ -28,8 +28,8 @@ class FitController : public QObject {
   void cancel();
   bool running() const;
   //! The frame whose map the live preview shows (the viewer's), and how often it is drawn.
-  void setPreviewFrame(int frame) { previewFrame_ = frame; }
-  void setPreviewSeconds(double seconds) { previewSeconds_ = seconds; }
+  void setLiveMapFrame(int frame) { liveMapFrame_ = frame; }
+  void setLiveMapSeconds(double seconds) { liveMapSeconds_ = seconds; }
   //! Blocks until the running fit has ended (tests, closing the window).
   void wait();
 
@@ -38,7 +38,7 @@ class FitController : public QObject {
   //! Losses every ten steps.
   void stepped(int iteration, double total, double geo, double prox, double tmp);
   //! The current network's map of one frame, every few seconds while training runs.
-  void previewed(int frame, std::shared_ptr<const UvMap> map);
+  void liveMapReady(int frame, std::shared_ptr<const UvMap> map);
   //! The fit ended: finished, cancelled (with its checkpoint kept) or failed with a message.
   void finished(const QString& result);
   void cancelled(const QString& result);
@@ -47,8 +47,8 @@ class FitController : public QObject {
  private:
   JobRunner* runner_;
   QString result_;
-  std::atomic<int> previewFrame_{0};
-  double previewSeconds_ = 3;
+  std::atomic<int> liveMapFrame_{0};
+  double liveMapSeconds_ = 3;
 };
 
 }  // namespace weft::ui

@@ -33,6 +33,7 @@ const Quality kQualities[] = {
     {"Preview", "preview", "The field solver for a few seconds: a first look at the clip"},
     {"Standard", "default",
      "Weft's default field solver: about 100 s for an 82-frame clip on two CPU cores"},
+    {"Network", "network", "Weft's network solver, the comparison the benchmarks keep"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
 const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
@@ -265,7 +266,7 @@ FitSettings FitPanel::settings() const {
   const std::string preset = preset_->currentData().toString().toStdString();
   FitSettings s = base_.preset == preset ? base_ : FitSettings::named(preset);
   s.iterations = steps_->value();
-  s.solver = solver_->currentData().toString().toStdString();
+  s.solver = parseEnum<SolverKind>(solver_->currentData().toString().toStdString());
   s.fieldFrames = fieldFrames_->value();
   s.workingSize = workingSize_->value();
   s.batch = batch_->value();
@@ -281,15 +282,17 @@ FitSettings FitPanel::settings() const {
 }
 
 void FitPanel::setSettings(const FitSettings& settings) {
-  const int index = preset_->findData(QString::fromStdString(settings.preset));
-  if (index >= 0) preset_->setCurrentIndex(index);
+  // A preset the panel does not list (a project's own) is shown by its name and kept.
+  const QString preset = QString::fromStdString(settings.preset);
+  if (preset_->findData(preset) < 0) preset_->addItem(preset, preset);
+  preset_->setCurrentIndex(preset_->findData(preset));
   base_ = settings;
   steps_->setValue(settings.iterations);
   showAdvanced(settings);
 }
 
 void FitPanel::showAdvanced(const FitSettings& s) {
-  solver_->setCurrentIndex(std::max(0, solver_->findData(QString::fromStdString(s.solver))));
+  solver_->setCurrentIndex(std::max(0, solver_->findData(QString(nameOf(s.solver)))));
   fieldFrames_->setValue(s.fieldFrames);
   workingSize_->setValue(s.workingSize);
   batch_->setValue(s.batch);

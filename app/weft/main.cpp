@@ -5,11 +5,11 @@
 
 #include "MainWindow.h"
 #include "TexturePanel.h"
-#include "common/Allocator.h"
-#include "common/Threads.h"
+#include "common/LargeBuffers.h"
+#include "common/SingleThreadedMath.h"
 
 int main(int argc, char** argv) {
-  weft::preferSingleThreadedMath(argv);
+  weft::restartWithSingleThreadedMath(argv);
   weft::reuseLargeBuffers();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("Weft");

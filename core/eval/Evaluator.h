@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "clip/UvMap.h"
 #include "common/Progress.h"
-#include "eval/UvMap.h"
 
 namespace weft {
 
@@ -23,7 +23,7 @@ struct FrameScores {
 };
 
 //! How a UV result scores against a synthetic clip's ground truth, the way the paper's Table 1
-//! does (METHOD.md, "How the paper measures"); see docs/benchmarks.md for the definitions.
+//! does (docs/method.md, "How the paper measures"); see docs/benchmarks.md for the definitions.
 struct EvalReport {
   std::string method;
   int frames = 0;

@@ -9,7 +9,7 @@
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
 #include "common/AtomicFile.h"
-#include "common/Device.h"
+#include "common/ComputeDevice.h"
 #include "common/Error.h"
 #include "io/ImageIO.h"
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "eval/UvMap.h"
+#include "clip/UvMap.h"
 
 namespace weft {
 
@@ -21,7 +21,8 @@ struct ProxyReport {
 //! part's (U, V) to its pixel positions, so that neighbouring parts meet and body-attached
 //! coordinates stay fixed over time; the chart is extended over the whole mask by Telea inpainting
 //! (cv::inpaint, one channel at a time), then scaled so that sum(E + G) = s^2 sum |J|_F^2
-//! (METHOD.md). Throws weft::Error naming the clip when it has no DensePose or no part covers it.
+//! (docs/method.md). Throws weft::Error naming the clip when it has no DensePose or no part covers
+//! it.
 std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report = nullptr);
 
 }  // namespace weft

@@ -18,9 +18,9 @@ constexpr float kMinNormalZ = 0.5f;
 constexpr float kCreaseCos = 0.94f;
 
 //! The first fundamental form of the garment surface in pixel coordinates, from its unit normals
-//! (METHOD.md): E = 1 + nx^2/nz^2, F = nx ny / nz^2, G = 1 + ny^2/nz^2, with n in the image frame
-//! (x right, y down). Channels: E, F, G, weight (1 where usable, 0 where masked out, edge-on or
-//! on a crease).
+//! (docs/method.md): E = 1 + nx^2/nz^2, F = nx ny / nz^2, G = 1 + ny^2/nz^2, with n in the image
+//! frame (x right, y down). Channels: E, F, G, weight (1 where usable, 0 where masked out, edge-on
+//! or on a crease).
 Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask);
 
 //! What clampedSurfaceMetric saw among the garment's normals.

@@ -7,6 +7,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/JsonFields.h"
 #include "io/ImageIO.h"
 
 namespace fs = std::filesystem;
@@ -17,22 +18,30 @@ bool Project::operator==(const Project& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
 }
 
+namespace {
+struct Fields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("clip", s.clip);
+    f("assets", s.assets);
+    f("result", s.result);
+    f("fit", s.fit);
+    f("render", s.render);
+  }
+};
+}  // namespace
+
 void to_json(nlohmann::json& j, const Project& p) {
-  j = nlohmann::json{{"weft_project", Project::kVersion},
-                     {"clip", p.clip},
-                     {"assets", p.assets},
-                     {"result", p.result},
-                     {"fit", p.fit},
-                     {"render", p.render}};
+  fieldsToJson(j, p, Fields{});
+  j["weft_project"] = Project::kVersion;
 }
 
 void from_json(const nlohmann::json& j, Project& p) {
+  if (!j.contains("clip")) throw Error("no \"clip\" folder");
+  nlohmann::json fields = j;
+  fields.erase("weft_project");
   p = Project{};
-  p.clip = j.at("clip").get<std::string>();
-  if (j.contains("assets")) p.assets = j.at("assets").get<std::string>();
-  if (j.contains("result")) p.result = j.at("result").get<std::string>();
-  if (j.contains("fit")) p.fit = j.at("fit").get<FitSettings>();
-  if (j.contains("render")) p.render = j.at("render").get<RenderSettings>();
+  fieldsFromJson(fields, p, Fields{});
 }
 
 namespace {
@@ -79,8 +88,10 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
   Project p;
   try {
     p = j.get<Project>();
-  } catch (const std::exception& e) {
-    throw Error(file.string() + ": a setting is malformed (" + e.what() + ")");
+  } catch (const Error& e) {
+    throw Error(file.string() + ": " + e.what() + "; nothing was changed");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(file.string() + ": " + jsonMessage(e) + "; nothing was changed");
   }
   const fs::path folder = fs::absolute(file).parent_path();
   p = withPaths(p, [&](const std::string& path) {

@@ -6,18 +6,42 @@
 #include <memory>
 
 #include "clip/Clip.h"
-#include "clip/PreviewJob.h"
+#include "clip/LayerOverlay.h"
+#include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
-#include "eval/UvMap.h"
+#include "common/JsonFields.h"
 #include "io/FrameWriter.h"
+#include "prepare/Shading.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
-#include "retexture/Shading.h"
 
 namespace fs = std::filesystem;
 
 namespace weft {
+
+namespace {
+struct Fields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("render", s.render);
+    f("passes", s.passes);
+    f("grid_video", s.gridVideo);
+  }
+};
+}  // namespace
+
+bool ExportSettings::operator==(const ExportSettings& o) const {
+  return nlohmann::json(*this) == nlohmann::json(o);
+}
+
+void to_json(nlohmann::json& j, const ExportSettings& s) {
+  fieldsToJson(j, s, Fields{});
+}
+
+void from_json(const nlohmann::json& j, ExportSettings& s) {
+  fieldsFromJson(j, s, Fields{});
+}
 
 namespace {
 constexpr float kGridOpacity = 0.9f;
@@ -36,14 +60,14 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
       throw Error("export pass '" + pass +
                   "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
-  const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
+  const int last = lastFrameOf(clip, settings.render.firstFrame, settings.render.lastFrame);
   std::unique_ptr<FabricTexture> texture;
   if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
-    texture = std::make_unique<FabricTexture>(settings.texture, colors, cacheFolder);
+    texture = std::make_unique<FabricTexture>(settings.render.texture, colors, cacheFolder);
   std::unique_ptr<ShadingEstimator> shading;
   if (wants(settings, "shading") || wants(settings, "matte"))
     shading = clipShading(
-        clip, colors, uvFolder, settings.shading,
+        clip, colors, uvFolder, settings.render.shading,
         [&](double f, const std::string& m) { return !progress || progress(0.3 * f, m); });
   const bool withNormals = shading && shading->needsNormals();
   auto writer = [&](const std::string& pass, const char* extension) {
@@ -51,7 +75,8 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     const bool video = pass == "grid" && settings.gridVideo;
     const fs::path name = out / pass / (video ? pass + ".mp4" : pass + ".####." + extension);
     return std::make_unique<FrameWriter>(
-        name.string(), clip.width(), clip.height(), clip.settings().fps, settings.sequenceStart,
+        name.string(), clip.width(), clip.height(), clip.settings().fps,
+        settings.render.sequenceStart,
         std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
   };
   std::map<std::string, std::unique_ptr<FrameWriter>> writers;
@@ -59,10 +84,10 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     writers[pass] = writer(pass, pass == "grid" ? "png" : "exr");
 
   const double cmPerPixel = clothCmPerPixel(clip);
-  const bool periodic = settings.texture.wrap == "periodic";
-  const int total = last - settings.firstFrame + 1;
-  for (int t = settings.firstFrame; t <= last; ++t) {
-    const int done = t - settings.firstFrame;
+  const bool periodic = settings.render.texture.wrap == "periodic";
+  const int total = last - settings.render.firstFrame + 1;
+  for (int t = settings.render.firstFrame; t <= last; ++t) {
+    const int done = t - settings.render.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in(clip, colors, uvFolder, t, true, withNormals);
@@ -100,7 +125,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
       const Image weight =
           compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map, kMatteFeather);
       const Image garment =
-          retextureFrame(in.linear, frameShading, map, weight, *texture, cmPerPixel);
+          retexturedGarment(in.linear, frameShading, map, weight, *texture, cmPerPixel);
       Image matte = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)
         for (int x = 0; x < map.width; ++x) {
@@ -112,7 +137,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     }
     if (wants(settings, "grid"))
       writers["grid"]->write(
-          previewFrame(clip, colors, t, "uv-grid", kGridOpacity, PreviewMaps{&map}));
+          overlayFrame(clip, colors, t, "uv-grid", kGridOpacity, OverlayMaps{&map}));
   }
   for (auto& [pass, w] : writers) w->close();
   reportProgress(progress, 1.0, "wrote " + out.string());

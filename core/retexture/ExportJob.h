@@ -1,11 +1,13 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
 #include "common/Progress.h"
 #include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
 
 namespace weft {
 
@@ -25,14 +27,17 @@ class ColorConfig;
 //! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG frames, or
 //!   OUT/grid/grid.mp4 with gridVideo).
 struct ExportSettings {
-  TexturePlacement texture;      //!< for stmap and albedo
-  std::string shading = "auto";  //!< as RenderSettings::shading
+  //! The texture placement, shading and frame range, as the render has them (its output, codec,
+  //! feather and audio are the render's alone); the sequence start numbers the passes' files.
+  RenderSettings render;
   std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grid"};
-  int firstFrame = 0;
-  int lastFrame = -1;
-  int sequenceStart = 1001;
   bool gridVideo = false;  //!< the grid pass as an H.264 video instead of frames
+
+  bool operator==(const ExportSettings& o) const;
 };
+
+void to_json(nlohmann::json& j, const ExportSettings& s);
+void from_json(const nlohmann::json& j, ExportSettings& s);
 
 //! Throws weft::Error naming an unknown pass or bad input, Cancelled when the sink asks to stop.
 void runExport(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,

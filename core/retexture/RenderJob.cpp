@@ -4,13 +4,13 @@
 #include <nlohmann/json.hpp>
 
 #include "clip/Clip.h"
+#include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "common/JsonFields.h"
-#include "eval/UvMap.h"
 #include "io/FrameWriter.h"
+#include "prepare/Shading.h"
 #include "retexture/Retexture.h"
-#include "retexture/Shading.h"
 
 namespace fs = std::filesystem;
 
@@ -18,7 +18,7 @@ namespace weft {
 
 namespace {
 constexpr double kPersonHeightCm =
-    165;  // the paper's convention (METHOD.md, "How the paper measures")
+    165;  // the paper's convention (docs/method.md, "How the paper measures")
 
 struct Fields {
   template <typename S, typename F>
@@ -88,20 +88,6 @@ std::string shadingMethodFor(const Clip& clip, const std::string& method) {
   return normals ? "normals" : "blurred-luminance";
 }
 
-ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t,
-                     bool withUv, bool withNormals)
-    : stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
-  colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
-  if (clip.layerCount(ClipLayer::Holdout) >= clip.frameCount()) holdout = clip.holdout(t);
-  if (withUv) uv = readUvMap(uvFolder, clip, t);
-  if (withNormals) normals = clip.normals(t);
-}
-
-ShadingFrame ClipFrame::shadingFrame() const {
-  return ShadingFrame{linear, mask, uv.empty() ? nullptr : &uv,
-                      normals.empty() ? nullptr : &normals};
-}
-
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
                                               const fs::path& uvFolder, const std::string& method,
                                               const ProgressSink& progress) {
@@ -126,13 +112,13 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
   return estimator;
 }
 
-Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
-                      const ShadingEstimator& shading, const FabricTexture& texture,
-                      const RenderSettings& settings) {
+Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
+                  const ShadingEstimator& shading, const FabricTexture& texture,
+                  const RenderSettings& settings) {
   const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
                                        settings.featherPixels);
-  Image out = retextureFrame(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
-                             clothCmPerPixel(clip));
+  Image out = retexturedGarment(in.linear, shading.shading(in.shadingFrame()), in.uv, weight,
+                                texture, clothCmPerPixel(clip));
   colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
   // Outside the garment the input's own values, not a colour round trip of them.
   for (int y = 0; y < out.height; ++y)
@@ -183,7 +169,7 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals());
-    const Image out = retexturedFrame(clip, colors, in, *shading, texture, settings);
+    const Image out = renderFrame(clip, colors, in, *shading, texture, settings);
     writer.write(out);
   }
   writer.close();

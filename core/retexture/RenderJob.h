@@ -5,10 +5,11 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "clip/UvMap.h"
 #include "common/Progress.h"
-#include "eval/UvMap.h"
 #include "io/Image.h"
 #include "io/VideoWriter.h"
+#include "retexture/ClipFrame.h"
 #include "retexture/FabricTexture.h"
 
 namespace weft {
@@ -50,21 +51,6 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
 //! stand-in (0, 0, 1) everywhere, else "blurred-luminance".
 std::string shadingMethodFor(const Clip& clip, const std::string& method);
 
-//! One frame of a clip as the re-texturing jobs read it: the frame as stored and in linear RGB,
-//! its mask and holdout, and its UV map and normals when asked for.
-struct ClipFrame {
-  ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
-            int t, bool withUv, bool withNormals);
-  ShadingFrame shadingFrame() const;
-
-  Image stored;
-  Image linear;
-  Image mask;
-  Image holdout;  //!< empty unless every frame of the clip has one
-  UvMap uv;       //!< empty unless asked for
-  Image normals;  //!< empty unless asked for
-};
-
 //! The shading estimate over the whole clip (every frame observed, one frame in memory at a time),
 //! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method
 //! needs.
@@ -76,11 +62,11 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 //! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
 //! through its feathered mask and holdout, everything else the input's own values): what runRender
 //! writes and the GUI's preview shows.
-Image retexturedFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
-                      const ShadingEstimator& shading, const FabricTexture& texture,
-                      const RenderSettings& settings);
+Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
+                  const ShadingEstimator& shading, const FabricTexture& texture,
+                  const RenderSettings& settings);
 
-//! What retexturedFrame computes the frame from before the texture lookup, for a renderer that does
+//! What renderFrame computes the frame from before the texture lookup, for a renderer that does
 //! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
 struct RetextureLayers {
   Image linear;      //!< the frame in the config's scene-linear space, RGB

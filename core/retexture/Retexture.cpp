@@ -63,8 +63,8 @@ Image uvFootprints(const UvMap& uv) {
   return out;
 }
 
-Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv,
-                     const Image& weight, const FabricTexture& texture, double cmPerPixel) {
+Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
+                        const Image& weight, const FabricTexture& texture, double cmPerPixel) {
   if (!linear.sameSize(uv) || !shading.sameSize(uv) || !weight.sameSize(uv))
     throw Error("the frame, shading, UV map and weight to re-texture differ in size");
   Image out = linear;

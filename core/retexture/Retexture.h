@@ -1,6 +1,6 @@
 #pragma once
 
-#include "eval/UvMap.h"
+#include "clip/UvMap.h"
 #include "io/Image.h"
 
 namespace weft {
@@ -27,12 +27,12 @@ void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTex
 //! dv/dx, dv/dy, in the map's pixels of arc length; 0 where it has no neighbours). 4 channels.
 Image uvFootprints(const UvMap& uv);
 
-//! METHOD.md's re-texturing of one frame, in linear light: the new albedo T(g(x)) (looked up with
-//! the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame through
-//! `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv` its map
-//! in pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over the
-//! frame. Pixels of weight 0 are returned unchanged.
-Image retextureFrame(const Image& linear, const Image& shading, const UvMap& uv,
-                     const Image& weight, const FabricTexture& texture, double cmPerPixel);
+//! The re-texturing (docs/method.md) of one frame, in linear light: the new albedo T(g(x)) (looked
+//! up with the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame
+//! through `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv`
+//! its map in pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over
+//! the frame. Pixels of weight 0 are returned unchanged.
+Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
+                        const Image& weight, const FabricTexture& texture, double cmPerPixel);
 
 }  // namespace weft

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "clip/Clip.h"
+#include "clip/UvMap.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
-#include "eval/UvMap.h"
 #include "io/ImageIO.h"
 #include "prepare/SurfaceMetric.h"
 #include "uvfit/Trainer.h"
@@ -69,7 +69,8 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   fs::create_directories(result);
   const fs::path checkpoint = result / "checkpoint.pt";
   writeTextAtomically(result / "settings.json", nlohmann::json(settings).dump(2) + "\n");
-  PreparedClip prepared = PreparedClip::prepare(clip, settings, result / "cache", phase(0.0, 0.05));
+  PreparedClip prepared =
+      PreparedClip::prepare(clip, settings.preparation(), result / "cache", phase(0.0, 0.05));
   const PrepareReport prep = prepared.report;
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);

@@ -63,25 +63,14 @@ void from_json(const nlohmann::json& j, FitSettings& s) {
   fieldsFromJson(j, s, Fields{});
 }
 
+PrepareSettings FitSettings::preparation() const {
+  return {workingSize, cropMargin, minNormalZ, flowInput, proxyAlongFlow, weightTmp, weightProx};
+}
+
 void FitSettings::validate() const {
-  auto oneOf = [](const char* key, const std::string& value,
-                  std::initializer_list<const char*> allowed) {
-    std::string list;
-    for (const char* a : allowed) {
-      if (value == a) return;
-      list += (list.empty() ? "" : ", ") + std::string(a);
-    }
-    throw Error(std::string("fit setting ") + key + " is '" + value + "' (use " + list + ")");
-  };
   auto positive = [](const char* key, double value) {
     if (!(value > 0)) throw Error(std::string("fit setting ") + key + " must be positive");
   };
-  oneOf("solver", solver, {"field", "network"});
-  oneOf("flow_input", flowInput, {"deshaded", "frame"});
-  oneOf("activation", activation, {"silu", "relu"});
-  oneOf("schedule", schedule, {"cosine", "constant"});
-  oneOf("jacobian", jacobian, {"autograd", "finite-difference"});
-  oneOf("geo_terms", geoTerms, {"all", "distance", "angle"});
   positive("working_size", workingSize);
   positive("field_levels", fieldLevels);
   positive("field_frames", fieldFrames);
@@ -102,7 +91,7 @@ void FitSettings::validate() const {
 
 int FitSettings::stepsFor(int frames) const {
   if (iterations > 0) return iterations;
-  return solver == "field" ? std::max(300, 25 * frames) : 1500;
+  return solver == SolverKind::Field ? std::max(300, 25 * frames) : 1500;
 }
 
 FitSettings FitSettings::named(const std::string& preset) {
@@ -112,19 +101,19 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "paper") {
     // The paper: 12-layer ReLU MLP (width not given: 256), Fourier features R^2 -> R^128,
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
-    s.solver = "network";
-    s.flowInput = "frame";  // DIS on the frames, as optical flow is usually run
+    s.solver = SolverKind::Network;
+    s.flowInput = FlowInput::Frame;  // DIS on the frames, as optical flow is usually run
     s.proxyAlongFlow = false;
     s.layers = 12;
     s.width = 256;
-    s.activation = "relu";
+    s.activation = Activation::Relu;
     s.learningRate = 1e-4;
-    s.schedule = "constant";
+    s.schedule = Schedule::Constant;
     s.weightZ = 0.01;
     s.geoRelative = false;
     s.proxyResidual = false;
     s.frameCode = 0;
-    s.jacobian = "autograd";  // the paper does not say; METHOD.md's reading
+    s.jacobian = JacobianMethod::Autograd;  // the paper does not say (docs/method.md)
     s.weightTmp = 0.3;
     s.proxWarmup = 0;
     s.iterations = 3000;
@@ -132,7 +121,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   }
   if (preset == "network") {
     // Weft's network (its default before the field solver): the comparison the benchmark keeps.
-    s.solver = "network";
+    s.solver = SolverKind::Network;
     s.learningRate = 1e-3;
     s.weightTmp = 100;
     s.proxyAlongFlow = false;

@@ -3,7 +3,51 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "common/EnumNames.h"
+#include "prepare/PreparedClip.h"
+
 namespace weft {
+
+//! What represents the map: Weft's explicit UV field per frame (a multi-resolution grid;
+//! uvfit/FieldSolver.h) or the paper's MLP g(x, f) (uvfit/NetworkSolver.h).
+enum class SolverKind { Field, Network };
+//! The learning rate over the steps: a cosine down to 5% after the warm-up, or constant.
+enum class Schedule { Cosine, Constant };
+//! How the network's Jacobian is taken: finite differences of one working pixel, or autograd.
+enum class JacobianMethod { FiniteDifference, Autograd };
+enum class Activation { Silu, Relu };
+//! Which residuals of J^T J = [[E,F],[F,G]] L_geo sums (the paper's ablation): all three, the
+//! distance terms (E and G) only, or the angle term (F) only.
+enum class GeoTerms { All, Distance, Angle };
+
+inline const EnumNames<SolverKind>& enumNames(SolverKind) {
+  static const EnumNames<SolverKind> names{
+      "solver", {{SolverKind::Field, "field"}, {SolverKind::Network, "network"}}};
+  return names;
+}
+inline const EnumNames<Schedule>& enumNames(Schedule) {
+  static const EnumNames<Schedule> names{
+      "schedule", {{Schedule::Cosine, "cosine"}, {Schedule::Constant, "constant"}}};
+  return names;
+}
+inline const EnumNames<JacobianMethod>& enumNames(JacobianMethod) {
+  static const EnumNames<JacobianMethod> names{
+      "jacobian",
+      {{JacobianMethod::FiniteDifference, "finite-difference"},
+       {JacobianMethod::Autograd, "autograd"}}};
+  return names;
+}
+inline const EnumNames<Activation>& enumNames(Activation) {
+  static const EnumNames<Activation> names{
+      "activation", {{Activation::Silu, "silu"}, {Activation::Relu, "relu"}}};
+  return names;
+}
+inline const EnumNames<GeoTerms>& enumNames(GeoTerms) {
+  static const EnumNames<GeoTerms> names{
+      "geo terms",
+      {{GeoTerms::All, "all"}, {GeoTerms::Distance, "distance"}, {GeoTerms::Angle, "angle"}}};
+  return names;
+}
 
 //! Everything that decides a fit: network, encoding, losses, schedule, sampling, device. One
 //! plain value that travels from the GUI or the command line into the trainer and is saved with
@@ -11,17 +55,14 @@ namespace weft {
 struct FitSettings {
   std::string preset = "default";  //!< the preset these values started from (for reports)
   // Preparation
-  int workingSize = 256;               //!< side of the square working grid (the paper's 256)
-  double cropMargin = 0.08;            //!< of the garment's union box, added on each side
-  double minNormalZ = 0.25;            //!< |n_z| is clamped to this when forming E, F, G
-  std::string flowInput = "deshaded";  //!< what DIS tracks: "deshaded" (each frame over its shading
-                                       //!< by the normals, so that moving folds are not taken for
-                                       //!< moving cloth) or "frame" (the frames as they are)
-  bool proxyAlongFlow = true;          //!< turn and shift each frame's proxy so that it follows the
-                                       //!< flow (the cloth), not the body, over the whole clip
-  // The map: "field" (Weft's: an explicit UV field per frame, a multi-resolution grid; UvField.h)
-  // or "network" (the paper's MLP g(x, f); the settings below down to frame_code are its alone)
-  std::string solver = "field";
+  int workingSize = 256;                      //!< side of the square working grid (the paper's 256)
+  double cropMargin = 0.08;                   //!< of the garment's union box, added on each side
+  double minNormalZ = 0.25;                   //!< |n_z| is clamped to this when forming E, F, G
+  FlowInput flowInput = FlowInput::Deshaded;  //!< what DIS tracks (prepare/PreparedClip.h)
+  bool proxyAlongFlow = true;  //!< turn and shift each frame's proxy so that it follows the
+                               //!< flow (the cloth), not the body, over the whole clip
+  // The map (the network's settings, fourier_features down to frame_code, are its alone)
+  SolverKind solver = SolverKind::Field;
   int fieldLevels = 8;  //!< field: correction grids at the working size, 1/2, 1/4, ...
   int fieldFrames = 8;  //!< field: consecutive frames each step sees (all their pixels)
   // Network g(x, f)
@@ -29,18 +70,18 @@ struct FitSettings {
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop
   int layers = 6;
   int width = 128;
-  std::string activation = "silu";  //!< silu or relu
-  bool proxyResidual = true;        //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
-                                    //!< paper's MLP(Fourier(x), f): see UvNetwork.h
-  int featureChannels = 8;          //!< per-pixel video features from the conv encoder (0: none)
-  std::string backbone;             //!< a TorchScript file: (1, 6, H, W) -> (1, C, h, w) features
-                                    //!< used instead of the built-in encoder (empty: built-in)
-  int frameCode = 0;                //!< size of a learned per-frame code (0: none; docs/method.md)
+  Activation activation = Activation::Silu;
+  bool proxyResidual = true;  //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
+                              //!< paper's MLP(Fourier(x), f): see UvNetwork.h
+  int featureChannels = 8;    //!< per-pixel video features from the conv encoder (0: none)
+  std::string backbone;       //!< a TorchScript file: (1, 6, H, W) -> (1, C, h, w) features
+                              //!< used instead of the built-in encoder (empty: built-in)
+  int frameCode = 0;          //!< size of a learned per-frame code (0: none; docs/method.md)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
-  std::string geoTerms = "all";  //!< all, distance (E and G only) or angle (F only): ablations
-  bool geoRelative = true;       //!< weigh each pixel's L_geo residual by 1/((E+G)/2)^2, so
-                                 //!< that steep pixels count by their relative stretch error
+  GeoTerms geoTerms = GeoTerms::All;
+  bool geoRelative = true;  //!< weigh each pixel's L_geo residual by 1/((E+G)/2)^2, so
+                            //!< that steep pixels count by their relative stretch error
   double weightProx = 0.2;
   double weightZ = 1.0;       //!< 0.01 (the paper's) let maps fold here: see docs/method.md
   double weightTmp = 1000.0;  //!< in the normalised units, 1 px^2 is 1/(half grid)^2; the
@@ -48,20 +89,23 @@ struct FitSettings {
                               //!< proxy_along_flow's balance
   int proxWarmup = 0;         //!< first steps on L_prox alone, so that a network that does
                               //!< not start at the proxy (the paper's form) starts near it
-  std::string jacobian = "finite-difference";  //!< or autograd (measured: docs/method.md)
+  JacobianMethod jacobian = JacobianMethod::FiniteDifference;  //!< measured: docs/method.md
   // Optimisation
-  int iterations = 0;               //!< steps; 0: automatic (stepsFor: the field solver's need
-                                    //!< grows with the clip, since each step sees a window of it)
-  int batch = 2048;                 //!< pixels per step
-  double learningRate = 3e-3;       //!< the network's presets: 1e-3 (Weft's), 1e-4 (the paper's)
-  std::string schedule = "cosine";  //!< cosine (to 5% of the rate) or constant
-  int checkpointEvery = 250;        //!< steps between checkpoints
+  int iterations = 0;          //!< steps; 0: automatic (stepsFor: the field solver's need
+                               //!< grows with the clip, since each step sees a window of it)
+  int batch = 2048;            //!< pixels per step
+  double learningRate = 3e-3;  //!< the network's presets: 1e-3 (Weft's), 1e-4 (the paper's)
+  Schedule schedule = Schedule::Cosine;
+  int checkpointEvery = 250;  //!< steps between checkpoints
   unsigned seed = 1;
   std::string device = "cpu";  //!< cpu, cuda, cuda:N or auto
   int threads = 1;             //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
                                //!< for the network, and as fast for the field (docs/method.md)
 
   bool operator==(const FitSettings& o) const;
+
+  //! The part of these settings that preparation reads.
+  PrepareSettings preparation() const;
 
   //! The steps a fit of `frames` frames runs: `iterations`, or when that is 0, for the field
   //! solver 25 per frame and at least 300 (each frame then sees about 200 updates of its window),

@@ -1,15 +1,13 @@
 #pragma once
 
-// The paper's losses (METHOD.md) on batches of pixels, as LibTorch tensors. Included only by the
-// trainer's implementation and its tests: it brings in torch/torch.h.
+// The paper's losses (docs/method.md) on batches of pixels, as LibTorch tensors. Included only by
+// the trainer's implementation and its tests: it brings in torch/torch.h.
 
 #include <torch/torch.h>
 
-namespace weft::uvfit {
+#include "uvfit/FitSettings.h"
 
-//! Which residuals of J^T J = [[E,F],[F,G]] L_geo sums (the paper's ablation): all three, the
-//! distance terms r1 (E) and r2 (G) only, or the angle term r3 (F) only.
-enum class GeoTerms { All, Distance, Angle };
+namespace weft::uvfit {
 
 //! (u, v) at a batch of pixels, each (B). One tensor per coordinate rather than a (B, 2) one, so
 //! that the field solver's gathers feed the losses without stacking and selecting.

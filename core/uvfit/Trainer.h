@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
+#include "clip/UvMap.h"
 #include "common/Progress.h"
-#include "eval/UvMap.h"
+#include "prepare/PreparedClip.h"
 #include "uvfit/FitSettings.h"
-#include "uvfit/PreparedClip.h"
 
 namespace weft {
 
@@ -26,11 +26,11 @@ using FitObserver = std::function<void(const FitStep&)>;
 
 class Trainer;
 
-//! A look at the map while it trains (the GUI's live UV grid): `look` is called on the
-//! training thread between steps, at most every `seconds`.
+//! A look at the map while it trains (the GUI's live UV grid): `readMap` is called on the
+//! training thread between steps, at most every `seconds`, to read the map through the trainer.
 struct FitPeek {
   double seconds = 3;
-  std::function<void(const Trainer&)> look;
+  std::function<void(const Trainer&)> readMap;
 };
 
 //! The core training job: owns the map (network or field), the optimiser and the prepared clip,

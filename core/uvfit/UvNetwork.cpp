@@ -42,7 +42,7 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
   int in = 2 * s.fourierFeatures + channels + std::max(0, s.frameCode);
   for (int l = 0; l < s.layers - 1; ++l) {
     layers->push_back(torch::nn::Linear(in, s.width));
-    if (s.activation == "relu")
+    if (s.activation == Activation::Relu)
       layers->push_back(torch::nn::ReLU());
     else
       layers->push_back(torch::nn::SiLU());

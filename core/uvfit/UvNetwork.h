@@ -1,6 +1,6 @@
 #pragma once
 
-// The texture map g(x, f_x) of METHOD.md as a LibTorch module. Internal to core/uvfit.
+// The texture map g(x, f_x) of docs/method.md as a LibTorch module. Internal to core/uvfit.
 
 #include <torch/torch.h>
 

@@ -6,7 +6,10 @@ build=$1
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix/usr" > /dev/null
-"$prefix/usr/bin/weft-cli" --help | grep -q "render CLIP"
+# Through a file: grep -q stops reading at the first match, and the rest of the help would then
+# end weft-cli with SIGPIPE (a failure under pipefail).
+"$prefix/usr/bin/weft-cli" --help > "$prefix/help.txt"
+grep -q "render CLIP" "$prefix/help.txt"
 QT_QPA_PLATFORM=offscreen "$prefix/usr/bin/weft" --version | grep -q "Weft"
 test -f "$prefix/usr/share/weft/textures/checks.png"
 test -f "$prefix/usr/share/weft/clips/default/clip.json"

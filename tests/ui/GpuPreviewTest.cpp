@@ -15,9 +15,9 @@
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
+#include "prepare/Shading.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
-#include "retexture/Shading.h"
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -121,7 +121,7 @@ class GpuPreviewTest : public QObject {
         gpu->setFrame(layers);
         // The CPU render as the viewer shows it.
         auto onCpu = [&](const FabricTexture& texture, const RenderSettings& settings) {
-          Image cpu = retexturedFrame(clip, *colors, in, *shading, texture, settings);
+          Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings);
           colors->toDisplay(cpu, clip.settings().colorSpace);
           return ui::toQImage(cpu);
         };

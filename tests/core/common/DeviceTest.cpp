@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "ExpectError.h"
-#include "common/Device.h"
+#include "common/ComputeDevice.h"
 #include "common/Error.h"
 
 using namespace weft;

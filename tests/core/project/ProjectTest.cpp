@@ -72,7 +72,15 @@ TEST(Project, CorruptOrForeignFilesSayWhatIsWrongAndChangeNothing) {
       {"{\"weft_project\": 99, \"clip\": \"clip\"}", "newer Weft"},
       {"{\"weft_project\": 1, \"clip\": \"elsewhere\"}", "clip folder"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"iterations\": \"many\"}}",
-       "malformed"},
+       "fit: iterations: type must be number, but is string"},
+      // The strict reader: a misspelt key is refused rather than left at its default.
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"weightTmp\": 7}}",
+       "fit: unknown key 'weightTmp'"},
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"render\": {\"shadding\": \"auto\"}}",
+       "render: unknown key 'shadding'"},
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"exports\": {}}", "unknown key 'exports'"},
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"solver\": \"fields\"}}",
+       "fit: solver: solver 'fields' is unknown (use field or network)"},
   };
   for (const auto& [text, message] : cases) {
     writeTextAtomically(dir / "bad.weft", text);

@@ -9,11 +9,11 @@
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
 #include "io/ImageIO.h"
+#include "prepare/Shading.h"
 #include "retexture/ExportJob.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
-#include "retexture/Shading.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -198,7 +198,7 @@ TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
   colors->convert(linear, c.settings().colorSpace, colors->linearSpace());
   const Image mask = c.mask(0);
   const Image w = compositeWeight(mask, nullptr, uv, 0);
-  const Image out = retextureFrame(linear, shading, uv, w, fabric, cmPerPixel);
+  const Image out = retexturedGarment(linear, shading, uv, w, fabric, cmPerPixel);
   double sum = 0;
   int n = 0;
   for (int y = 0; y < uv.height; ++y)
@@ -286,10 +286,11 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
                     ramp.at(x, y, 2) = 0.5f;
   writeImage(dir / "ramp.exr", ramp, PixelType::Float);
   ExportSettings s;
-  s.texture = linearPlacement(dir / "ramp.exr", 200.0);  // larger than the garment: no repeat
-  s.texture.wrap = "clamp";
+  s.render.texture =
+      linearPlacement(dir / "ramp.exr", 200.0);  // larger than the garment: no repeat
+  s.render.texture.wrap = "clamp";
   s.passes = {"stmap", "albedo"};
-  s.firstFrame = s.lastFrame = 1;
+  s.render.firstFrame = s.render.lastFrame = 1;
   runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache",
             nullptr);
   const Image st = readImage(dir / "passes/stmap/stmap.1001.exr");
@@ -345,9 +346,9 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
   const Clip c = clip();
   resultWithTrueUv(dir);
   ExportSettings s;
-  s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
+  s.render.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
   s.passes = {"matte"};
-  s.firstFrame = s.lastFrame = 0;
+  s.render.firstFrame = s.render.lastFrame = 0;
   runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache",
             nullptr);
   const Image matte = readImage(dir / "passes/matte/matte.1001.exr");

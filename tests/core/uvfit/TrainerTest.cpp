@@ -50,7 +50,7 @@ class TrainerTest : public testing::Test {
   }
   static Clip clip() { return Clip::open(dir_->path() / "clip"); }
   static PreparedClip prepared(const FitSettings& s) {
-    return PreparedClip::prepare(clip(), s, dir_->path() / "cache", nullptr);
+    return PreparedClip::prepare(clip(), s.preparation(), dir_->path() / "cache", nullptr);
   }
   static test::TempDir* dir_;
 };
@@ -106,8 +106,8 @@ TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
 }
 
 TEST_F(TrainerTest, CheckpointsResumeTheSameRun) {
-  for (const char* solver : {"field", "network"}) {
-    SCOPED_TRACE(solver);
+  for (SolverKind solver : {SolverKind::Field, SolverKind::Network}) {
+    SCOPED_TRACE(nameOf(solver));
     test::TempDir out;
     FitSettings s = quick();
     s.solver = solver;
@@ -147,15 +147,15 @@ TEST(FitSettingsTest, AutomaticStepsFollowTheClipsLength) {
   EXPECT_EQ(fixed.stepsFor(82), 77);
 }
 
-// The paper's settings as METHOD.md reads them, on the network solver; their losses fall too.
+// The paper's settings as docs/method.md reads them, on the network solver; their losses fall too.
 TEST_F(TrainerTest, ThePaperPresetIsThePapersNetwork) {
   const FitSettings paper = FitSettings::named("paper");
-  EXPECT_EQ(paper.solver, "network");
+  EXPECT_EQ(paper.solver, SolverKind::Network);
   EXPECT_EQ(paper.layers, 12);
   EXPECT_EQ(paper.width, 256);
-  EXPECT_EQ(paper.activation, "relu");
+  EXPECT_EQ(paper.activation, Activation::Relu);
   EXPECT_FALSE(paper.proxyResidual);
-  EXPECT_EQ(paper.jacobian, "autograd");
+  EXPECT_EQ(paper.jacobian, JacobianMethod::Autograd);
   EXPECT_DOUBLE_EQ(paper.learningRate, 1e-4);
   EXPECT_DOUBLE_EQ(paper.weightProx, 0.2);
   EXPECT_DOUBLE_EQ(paper.weightZ, 0.01);
@@ -197,7 +197,7 @@ TEST_F(TrainerTest, AKilledFitResumesFromItsLastCheckpoint) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the fit ended before it could be killed";
   ASSERT_TRUE(fs::exists(result / "checkpoint.pt"));
 
-  const PreparedClip p = PreparedClip::prepare(clip(), s, result / "cache", nullptr);
+  const PreparedClip p = PreparedClip::prepare(clip(), s.preparation(), result / "cache", nullptr);
   Trainer resumed(p, s);
   resumed.loadCheckpoint(result / "checkpoint.pt");
   const int from = resumed.iteration();
@@ -229,8 +229,9 @@ TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
   test::TempDir bad;
   fs::copy(dir_->path() / "clip", bad.path(), fs::copy_options::recursive);
   fs::remove_all(bad / "normals");
-  EXPECT_THROW(PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr),
-               Error);
+  EXPECT_THROW(
+      PreparedClip::prepare(Clip::open(bad.path()), quick().preparation(), bad / "cache", nullptr),
+      Error);
   fs::copy(dir_->path() / "clip/normals", bad / "normals", fs::copy_options::recursive);
   for (const auto& entry : fs::directory_iterator(bad / "masks")) {
     Image empty = readImage(entry.path());
@@ -238,7 +239,10 @@ TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
     writeImage(entry.path(), empty);
   }
   test::expectError(
-      [&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+      [&] {
+        PreparedClip::prepare(Clip::open(bad.path()), quick().preparation(), bad / "cache",
+                              nullptr);
+      },
       "no garment pixels");
 }
 
@@ -252,17 +256,25 @@ TEST_F(TrainerTest, EdgeOnNormalsAreRefused) {
     writeImage(entry.path(), n);
   }
   test::expectError(
-      [&] { PreparedClip::prepare(Clip::open(bad.path()), quick(), bad / "cache", nullptr); },
+      [&] {
+        PreparedClip::prepare(Clip::open(bad.path()), quick().preparation(), bad / "cache",
+                              nullptr);
+      },
       "edge-on");
 }
 
 TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   FitSettings s = quick();
-  s.activation = "tanh";
-  test::expectError([&] { s.validate(); }, "activation");
-  s = quick();
-  s.geoTerms = "both";
-  test::expectError([&] { Trainer(prepared(quick()), s); }, "geo_terms");
+  nlohmann::json j = s;
+  j["activation"] = "tanh";
+  test::expectError([&] { j.get<FitSettings>(); },
+                    "activation 'tanh' is unknown (use silu or relu)");
+  j = s;
+  j["geo_terms"] = "both";
+  test::expectError([&] { j.get<FitSettings>(); }, "geo terms 'both' is unknown");
+  j = s;
+  j["solver"] = 3;
+  test::expectError([&] { j.get<FitSettings>(); }, "solver must be a name (field or network)");
   s = quick();
   s.batch = 0;
   test::expectError([&] { s.validate(); }, "batch");
@@ -281,7 +293,7 @@ TEST_F(TrainerTest, AUsersTorchScriptBackboneGivesTheFeatures) {
   )");
   backbone.save((dir / "backbone.pt").string());
   FitSettings s = quick();
-  s.solver = "network";  // the backbone feeds the network's features
+  s.solver = SolverKind::Network;  // the backbone feeds the network's features
   s.backbone = (dir / "backbone.pt").string();
   Trainer trainer(prepared(s), s);
   for (int k = 0; k < 15; ++k) trainer.step();
@@ -297,21 +309,21 @@ TEST_F(TrainerTest, TheFlowCacheIsNotReusedForReplacedFrames) {
   test::TempDir copy;
   fs::copy(dir_->path() / "clip", copy.path(), fs::copy_options::recursive);
   const FitSettings s = quick();
-  EXPECT_EQ(
-      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
-      "DIS");
-  EXPECT_EQ(
-      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
-      "cache");
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s.preparation(), copy / "cache", nullptr)
+                .report.flowSource,
+            "DIS");
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s.preparation(), copy / "cache", nullptr)
+                .report.flowSource,
+            "cache");
   // The same framing, other pictures: frame 1 replaced by a darker copy of itself.
   const fs::path frame = Clip::open(copy.path()).framePath(1);
   Image darker = readImage(frame);
   for (float& v : darker.pixels) v *= 0.5f;
   fs::remove(frame);
   writeImage(frame, darker);
-  EXPECT_EQ(
-      PreparedClip::prepare(Clip::open(copy.path()), s, copy / "cache", nullptr).report.flowSource,
-      "DIS");
+  EXPECT_EQ(PreparedClip::prepare(Clip::open(copy.path()), s.preparation(), copy / "cache", nullptr)
+                .report.flowSource,
+            "DIS");
 }
 
 // Without DensePose the starting map is frame 0's positions carried along the flow; the flow's
@@ -335,7 +347,8 @@ TEST(PreparedClipTest, TheCarriedProxyStaysSmoothUnderNoisyFlow) {
     }
   FitSettings s = FitSettings::named("preview");
   s.workingSize = 96;
-  const PreparedClip p = PreparedClip::prepare(Clip::open(dir / "clip"), s, dir / "cache", nullptr);
+  const PreparedClip p =
+      PreparedClip::prepare(Clip::open(dir / "clip"), s.preparation(), dir / "cache", nullptr);
   ASSERT_EQ(p.report.proxySource, "identity + flow");
   // The carried map's Jacobian on the last frame, against the scaled identity it started as.
   const PreparedFrame& last = p.frames.back();
@@ -494,7 +507,7 @@ TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
   const int status = pclose(pipe);
   EXPECT_NE(status, 0);
-  EXPECT_NE(output.find("settings.json: unknown fit setting 'weightTmp'"), std::string::npos)
+  EXPECT_NE(output.find("settings.json: fit settings: unknown key 'weightTmp'"), std::string::npos)
       << output;
   EXPECT_FALSE(fs::exists(out / "result" / "uv"));
 }

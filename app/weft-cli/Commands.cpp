@@ -1,0 +1,607 @@
+// weft-cli: the headless face of Weft, for batch work and render farms. Links weft_core only.
+#include "Commands.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "ProgressLine.h"
+#include "clip/Clip.h"
+#include "clip/ClipReport.h"
+#include "clip/LayerOverlay.h"
+#include "color/ColorConfig.h"
+#include "common/AtomicFile.h"
+#include "common/BuildInfo.h"
+#include "common/ComputeDevice.h"
+#include "common/Error.h"
+#include "common/JsonFields.h"
+#include "common/LargeBuffers.h"
+#include "common/SingleThreadedMath.h"
+#include "eval/Evaluator.h"
+#include "ingest/Import.h"
+#include "ingest/MaskJob.h"
+#include "ingest/NormalModel.h"
+#include "prepare/DensePoseProxy.h"
+#include "project/Project.h"
+#include "retexture/ExportJob.h"
+#include "retexture/RenderJob.h"
+#include "synth/ContactSheet.h"
+#include "synth/SynthJob.h"
+#include "uvfit/FitJob.h"
+
+namespace weft {
+
+namespace {
+
+std::string requireClip(const cli::Arguments& args, const char* command) {
+  if (args.positional().size() < 3) throw Error(std::string(command) + " needs a CLIP folder");
+  return args.positional()[2];
+}
+
+int runInfo(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "info"));
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  const ClipReport report = inspectClip(clip, *colors);
+  std::cout << clip.folder().string() << "\n" << report.text();
+  return report.ok() ? 0 : 1;
+}
+
+void texturePlacement(const cli::Arguments& args, TexturePlacement& p);
+
+// --frames A-B (or A) into first and last frame indices; left alone when not given.
+void frameRange(const cli::Arguments& args, int& first, int& last) {
+  const auto range = args.value("frames");
+  if (!range) return;
+  const size_t dash = range->find('-');
+  try {
+    first = std::stoi(range->substr(0, dash));
+    last = dash == std::string::npos ? first : std::stoi(range->substr(dash + 1));
+  } catch (const std::exception&) {
+    throw Error("--frames needs A-B, not '" + *range + "'");
+  }
+}
+
+std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
+  const auto text = args.value(name);
+  return text ? parseRectangle(*text, "--" + name) : std::array<int, 4>{0, 0, 0, 0};
+}
+
+MaskCleanup maskCleanup(const cli::Arguments& args) {
+  MaskCleanup c;
+  c.fillHoles = args.flag("fill-holes");
+  c.largestOnly = args.flag("largest");
+  c.grow = static_cast<int>(args.number("grow", 0));
+  c.shrink = static_cast<int>(args.number("shrink", 0));
+  c.feather = args.number("feather", 0);
+  return c;
+}
+
+int runImportCommand(const cli::Arguments& args) {
+  if (args.positional().size() < 3)
+    throw Error("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
+  const auto out = args.value("out");
+  if (!out) throw Error("import needs --out CLIP");
+  ImportSettings s;
+  s.layer = args.value("as", s.layer);
+  s.start = static_cast<int>(args.number("start", s.start));
+  s.end = static_cast<int>(args.number("end", s.end));
+  s.step = static_cast<int>(args.number("step", s.step));
+  s.maxSize = static_cast<int>(args.number("max-size", s.maxSize));
+  s.crop = rectangle(args, "crop");
+  s.fps = args.number("fps", s.fps);
+  s.colorSpace = args.value("color-space", s.colorSpace);
+  if (const auto labels = args.value("labels")) s.labels = splitList(*labels);
+  s.labelSet = args.value("label-set", s.labelSet);
+  s.screen = args.value("screen", s.screen);
+  s.threshold = static_cast<float>(args.number("threshold", s.threshold));
+  s.cleanup = maskCleanup(args);
+  s.normals.range = args.value("range", s.normals.range);
+  s.normals.flipX = args.flag("flip-x");
+  s.normals.flipY = args.flag("flip-y");
+  s.normals.flipZ = args.flag("flip-z");
+  ImportReport report;
+  {
+    cli::ProgressLine line;
+    report = runImport(args.positional()[2], *out, s, line.sink());
+  }
+  std::printf("%d frames of %dx%d into %s/%s\n", report.frames, report.width, report.height,
+              out->c_str(), s.layer.c_str());
+  for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return 0;
+}
+
+int runMaskCommand(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "mask"));
+  MaskSettings s;
+  if (const auto parts = args.value("parts")) s.parts = splitList(*parts);
+  if (const auto parts = args.value("exclude-parts")) s.excludeParts = splitList(*parts);
+  s.screen = args.value("screen", s.screen);
+  s.grabCut = rectangle(args, "grabcut");
+  s.intersect = args.flag("intersect");
+  s.cleanup = maskCleanup(args);
+  if (const auto keys = args.value("propagate"))
+    for (const std::string& k : splitList(*keys)) {
+      try {
+        s.propagateFrom.push_back(std::stoi(k));
+      } catch (const std::exception&) {
+        throw Error("--propagate needs frame indices such as 0,24, not '" + *keys + "'");
+      }
+    }
+  frameRange(args, s.firstFrame, s.lastFrame);
+  cli::ProgressLine line;
+  runMaskEdit(clip, s, line.sink());
+  return 0;
+}
+
+int runNormalsCommand(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "normals"));
+  if (args.flag("flat")) {
+    writeFlatNormals(clip);
+    return 0;
+  }
+  const auto model = args.value("model");
+  if (!model)
+    throw Error(
+        "normals needs --model MODEL.pt (a TorchScript normal estimator with MODEL.json beside it) "
+        "or --flat");
+  std::vector<std::string> warnings;
+  {
+    cli::ProgressLine line;
+    warnings = runNormalModel(clip, *model, args.value("device", "cpu"), line.sink());
+  }
+  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return 0;
+}
+
+int runRender(const cli::Arguments& args) {
+  if (args.positional().size() < 3) throw Error("render needs a CLIP folder or a PROJECT.weft");
+  const std::filesystem::path target = args.positional()[2];
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  // A project brings its clip, fit result and render settings; options given here override them.
+  std::optional<Project> project;
+  if (target.extension() == ".weft") {
+    std::vector<std::string> warnings;
+    project = readProject(target, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
+  const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
+  RenderSettings settings = project ? project->render : RenderSettings{};
+  settings.output = args.value("out", "");
+  if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
+  const auto result = args.value("uv");
+  const std::filesystem::path resultPath = result    ? std::filesystem::path(*result)
+                                           : project ? resultFolder(*project)
+                                                     : "";
+  if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
+  texturePlacement(args, settings.texture);
+  if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
+  settings.shading = args.value("shading", settings.shading);
+  settings.featherPixels = args.number("feather", settings.featherPixels);
+  settings.codec = args.value("codec", settings.codec);
+  if (args.flag("no-audio")) settings.keepAudio = false;
+  settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
+  frameRange(args, settings.firstFrame, settings.lastFrame);
+  cli::ProgressLine line;
+  runRender(clip, *colors, resultPath / "uv", settings, resultPath / "cache", line.sink());
+  return 0;
+}
+
+// The texture placement options shared by render and export.
+void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
+  if (const auto texture = args.value("texture")) p.file = *texture;
+  p.colorSpace = args.value("texture-space", p.colorSpace);
+  p.cmPerRepeat = args.number("scale", p.cmPerRepeat);
+  p.rotationDegrees = args.number("rotate", p.rotationDegrees);
+  if (const auto offset = args.value("offset")) {
+    if (std::sscanf(offset->c_str(), "%lf,%lf", &p.offsetU, &p.offsetV) != 2)
+      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
+  }
+  p.wrap = args.value("wrap", p.wrap);
+}
+
+int runExport(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "export"));
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  const auto out = args.value("out");
+  if (!out) throw Error("export needs --out DIR");
+  const auto result = args.value("uv");
+  if (!result) throw Error("export needs --uv RESULT (a fit result)");
+  ExportSettings settings;
+  texturePlacement(args, settings.render.texture);
+  settings.render.shading = args.value("shading", settings.render.shading);
+  if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
+  const bool needsTexture =
+      std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
+          std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
+          std::count(settings.passes.begin(), settings.passes.end(), "matte") >
+      0;
+  if (needsTexture && settings.render.texture.file.empty())
+    throw Error("the stmap, albedo and matte passes need --texture IMAGE");
+  settings.render.sequenceStart =
+      static_cast<int>(args.number("start", settings.render.sequenceStart));
+  settings.gridVideo = args.flag("grid-video");
+  frameRange(args, settings.render.firstFrame, settings.render.lastFrame);
+  cli::ProgressLine line;
+  runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
+            std::filesystem::path(*result) / "cache", line.sink());
+  return 0;
+}
+
+int runPreview(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "preview"));
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  OverlaySettings settings;
+  settings.output = args.value("out", "");
+  if (settings.output.empty()) throw Error("preview needs --out (a video or a #### pattern)");
+  settings.layer = args.value("layer", settings.layer);
+  if (const auto result = args.value("uv"))
+    settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
+  settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));
+  settings.gridSpacing = static_cast<float>(args.number("grid", settings.gridSpacing));
+  settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
+  frameRange(args, settings.firstFrame, settings.lastFrame);
+  cli::ProgressLine line;
+  runOverlay(clip, *colors, settings, line.sink());
+  return 0;
+}
+
+int runSynthCommand(const cli::Arguments& args) {
+  SynthSettings settings;
+  settings.preset = args.value("preset", settings.preset);
+  settings.frames = static_cast<int>(args.number("frames", settings.frames));
+  settings.size = static_cast<int>(args.number("size", settings.size));
+  settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
+  settings.texture = args.value("texture", settings.texture);
+  settings.fps = args.number("fps", settings.fps);
+  settings.substeps = static_cast<int>(args.number("substeps", settings.substeps));
+  settings.iterations = static_cast<int>(args.number("iterations", settings.iterations));
+  const std::string out = args.value("out", "");
+  if (out.empty()) throw Error("synth needs --out CLIP");
+  SynthReport report;
+  {
+    cli::ProgressLine line;
+    report = runSynth(settings, out, line.sink());
+  }
+  std::printf("%s: %d frames of %s at %dx%d, %.4f cm per pixel\n", out.c_str(), settings.frames,
+              settings.preset.c_str(), settings.size, settings.size, report.cmPerPixel);
+  std::printf(
+      "  mean strain |sigma - 1|   %.4f\n  tilted > 25 degrees       %.1f%%\n"
+      "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
+      report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
+      100 * report.occludedFraction);
+  if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
+  return 0;
+}
+
+int runBaseline(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "baseline"));
+  const std::string method = args.value("method", "proxy"), out = args.value("out", "");
+  if (out.empty()) throw Error("baseline needs --out RESULT");
+  std::vector<UvMap> maps;
+  if (method == "identity") {
+    maps = identityUvMaps(clip);
+  } else if (method == "proxy") {
+    ProxyReport report;
+    maps = densePoseProxy(clip, &report);
+    std::printf(
+        "proxy: %zu DensePose parts, %.1f%% of the garment covered (rest inpainted), "
+        "scale %.3f, %.2f%% of pixels with flipped det J\n",
+        report.parts.size(), 100 * report.coveredFraction, report.scale,
+        100 * report.flippedFraction);
+  } else {
+    throw Error("baseline method '" + method + "' is unknown (use identity or proxy)");
+  }
+  writeUvMaps(std::filesystem::path(out) / "uv", clip, maps);
+  return 0;
+}
+
+int runFitCommand(const cli::Arguments& args) {
+  const Clip clip = Clip::open(requireClip(args, "fit"));
+  const std::string out = args.value("out", "");
+  if (out.empty()) throw Error("fit needs --out RESULT");
+  FitSettings settings = FitSettings::named(args.value("preset", "default"));
+  if (const auto file = args.value("settings")) {
+    settings = FitSettings{};  // a settings file holds every field, as a result's settings.json
+    readSettingsFile(*file, "fit settings", settings);
+  }
+  settings.iterations = static_cast<int>(args.number("iters", settings.iterations));
+  settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
+  settings.device = args.value("device", settings.device);
+  cli::ProgressLine line;
+  try {
+    runFit(clip, settings, out, args.flag("resume"), line.sink());
+  } catch (const Cancelled&) {
+    std::fprintf(
+        stderr,
+        "\nweft-cli: stopped; the checkpoint is in %s/checkpoint.pt (continue with --resume)\n",
+        out.c_str());
+    return 130;
+  }
+  return 0;
+}
+
+int runEval(const cli::Arguments& args) {
+  if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
+  const std::filesystem::path result = args.positional()[2];
+  const auto gt = args.value("gt");
+  const auto inputs = args.value("clip");
+  if (!gt && !inputs)
+    throw Error(
+        "eval needs --gt CLIP (a synthetic clip with gt/) or --clip CLIP (any clip: geometric and "
+        "temporal scores only)");
+  const Clip clip = Clip::open(gt ? *gt : *inputs);
+  const std::vector<UvMap> maps = readUvMaps(result / "uv", clip);
+  const std::string name =
+      args.value("name", std::filesystem::absolute(result).filename().string());
+  EvalReport report;
+  {
+    cli::ProgressLine line;
+    report = gt ? evaluate(maps, clip, name, line.sink())
+                : evaluateAgainstInputs(maps, clip, name, line.sink());
+  }
+  const std::string clipName = std::filesystem::absolute(clip.folder()).filename().string();
+  std::cout << markdownHeader() << markdownRow(report, clipName);
+  if (gt) {
+    std::cout << "AP (share of pixels under 1..15 cm):";
+    for (double a : report.ap) std::printf(" %.3f", a);
+    std::cout << "\n";
+  }
+  if (const auto json = args.value("json"))
+    writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
+  if (const auto md = args.value("markdown"))
+    writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
+  if (const auto plot = args.value("plot")) {
+    if (!gt) throw Error("--plot needs --gt (the AP curve needs ground truth)");
+    writeApPlot(*plot, {report}, "AP: " + clipName);
+  }
+  return 0;
+}
+
+int runColorSpaces(const cli::Arguments& args) {
+  const auto colors = ColorConfig::load(args.value("ocio", ""));
+  std::cout << "OCIO config: " << colors->source() << "\ncolour spaces:\n";
+  for (const auto& name : colors->colorSpaces()) std::cout << "  " << name << "\n";
+  std::cout << "scene-linear working space: " << colors->linearSpace() << "\ndisplays:\n";
+  for (const auto& display : colors->displays()) {
+    std::cout << "  " << display << ":";
+    for (const auto& view : colors->views(display)) std::cout << " [" << view << "]";
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+int runVersion(const cli::Arguments&) {
+  std::cout << "weft-cli " << WEFT_VERSION << "\n";
+  for (const auto& line : libraryVersions()) std::cout << "  " << line << "\n";
+  std::cout << "devices:";
+  for (const auto& device : availableDevices()) std::cout << " " << device;
+  std::cout << "\n";
+  return 0;
+}
+
+// Options several commands share, written once.
+const cli::Option kOcio{"ocio", "FILE",
+                        "OpenColorIO config (default: $OCIO, else Weft's built-in config)"};
+const cli::Option kFrames{"frames", "A-B",
+                          "frame indices to write (default all), so a farm can split a shot"};
+const cli::Option kStart{"start", "N", "number of the first file of a sequence (default 1001)"};
+const std::vector<cli::Option> kPlacement{
+    {"texture", "IMAGE", "the new fabric (any image OpenImageIO reads)"},
+    {"texture-space", "NAME", "the texture's colour space (default sRGB)"},
+    {"scale", "CM", "cm of cloth per repeat of the texture (default 20)"},
+    {"rotate", "DEG", "turn the pattern"},
+    {"offset", "U,V", "shift the pattern, in repeats"},
+    {"wrap", "MODE",
+     "periodic (a tiling fabric), clamp (a stretched edge) or decal (one copy with its alpha)"},
+    {"shading", "METHOD",
+     "auto, normals, texture-median, blurred-luminance, bilateral or constant (default auto: "
+     "normals where the clip has them)"}};
+const std::vector<cli::Option> kCleanup{{"fill-holes", "", "clean-up: fill holes in the masks"},
+                                        {"largest", "", "clean-up: keep the largest region only"},
+                                        {"grow", "N", "clean-up: grow the masks by N pixels"},
+                                        {"shrink", "N", "clean-up: shrink the masks by N pixels"},
+                                        {"feather", "PX", "clean-up: soften the masks' edge"}};
+
+// `options` with `shared` in place of the entry named "*".
+std::vector<cli::Option> with(std::vector<cli::Option> options,
+                              const std::vector<cli::Option>& shared) {
+  const auto at = std::find_if(options.begin(), options.end(),
+                               [](const cli::Option& o) { return std::string(o.name) == "*"; });
+  options.insert(options.erase(at), shared.begin(), shared.end());
+  return options;
+}
+
+}  // namespace
+
+const std::vector<cli::Command>& commands() {
+  static const std::vector<cli::Command> table{
+      {"info",
+       {"info CLIP"},
+       "Frames, size, fps, which inputs are present, what is missing or inconsistent (exit status "
+       "1 when there are problems).",
+       {kOcio},
+       runInfo},
+      {"import",
+       {"import SOURCE --out CLIP"},
+       "A video (anything FFmpeg reads), an image, a folder of images or a #### sequence into a "
+       "clip folder (frames/, clip.json), or with --as one layer of an existing clip, cropped and "
+       "resized to its frames.",
+       with({{"out", "CLIP", "the clip folder to write"},
+             {"as", "LAYER",
+              "what SOURCE holds: frames, masks, normals, densepose or holdout (default frames)"},
+             {"start", "N", "first source frame (default 0)"},
+             {"end", "N", "last source frame (default the last)"},
+             {"step", "N", "take every Nth source frame (default 1)"},
+             {"crop", "X,Y,W,H",
+              "take this panel of each source picture (e.g. one quarter of a 2x2 grid video)"},
+             {"max-size", "PX", "frames: the longer side at most this"},
+             {"fps", "F", "frames: the clip's frame rate (default: the video's / step)"},
+             {"color-space", "NAME", "frames: the clip's colour space (default sRGB)"},
+             {"labels", "A,B",
+              "masks from a human-parsing label map: these labels (e.g. dress, upper-clothes, "
+              "skirt, "
+              "coat)"},
+             {"label-set", "SET", "the label map's set: lip or atr"},
+             {"screen", "COLOUR", "masks from a screen key (a person matte): green or blue"},
+             {"threshold", "T", "masks from alpha or grey: above T (default 0.5)"},
+             {"*", "", ""},
+             {"range", "R",
+              "normals: how they are stored, auto, unit ([0,1] as n = 2c - 1) or signed"},
+             {"flip-x", "", "normals: negate x"},
+             {"flip-y", "",
+              "normals: negate y (Weft warns, naming the frame, when a convention looks wrong)"},
+             {"flip-z", "", "normals: negate z"}},
+            kCleanup),
+       runImportCommand},
+      {"mask",
+       {"mask CLIP"},
+       "Make or clean the clip's masks/.",
+       with({{"parts", "P1,P2",
+              "from DensePose parts: torso, upper-arms, lower-arms, hands, upper-legs, lower-legs, "
+              "feet, head"},
+             {"exclude-parts", "P1,P2",
+              "these DensePose parts are never garment (GrabCut's sure background; cut from any "
+              "source's mask), e.g. bare arms"},
+             {"screen", "COLOUR", "from a screen key of the frames: green or blue"},
+             {"grabcut", "X,Y,W,H", "OpenCV GrabCut in this rectangle (from the existing mask)"},
+             {"intersect", "", "keep only what the existing masks also cover"},
+             {"propagate", "K1,K2",
+              "carry the masks of these keyframes to the other frames along optical flow, refined "
+              "by "
+              "GrabCut (the keyframes stay as they are)"},
+             {"*", "", ""},
+             {"frames", "A-B", "which frames (default all)"}},
+            kCleanup),
+       runMaskCommand},
+      {"normals",
+       {"normals CLIP --model MODEL.pt", "normals CLIP --flat"},
+       "Run a TorchScript normal estimator over the frames into normals/ (input size, "
+       "normalisation and output convention in MODEL.json; docs/ingest.md), or write flat normals "
+       "(0, 0, 1) for a clip that has none: the map then keeps to the image plane.",
+       {{"model", "MODEL.pt", "the estimator, with MODEL.json beside it"},
+        {"device", "DEVICE", "where to run it: cpu, cuda or auto (default cpu)"},
+        {"flat", "", "flat normals instead of a model"}},
+       runNormalsCommand},
+      {"preview",
+       {"preview CLIP --out OUT"},
+       "The frames with a layer blended over them, to a video (.mp4, .mkv H.264, .mov ProRes, "
+       ".avi Motion-JPEG) or an image sequence (out/frame.####.png).",
+       {{"out", "OUT",
+         "a video name or a sequence pattern such as out/frame.####.exr (any OIIO format; %04d "
+         "works too)"},
+        {"layer", "L",
+         "mask, normals, uv-grid (lines of constant u, v), uv-colours (u, v as red, green), "
+         "fit-quality (the fit's distortion, green to red) or none (default mask)"},
+        {"uv", "RESULT", "for the UV layers: a fit or baseline result (its uv/ and quality/)"},
+        {"opacity", "A", "of the layer, 0-1 (default 0.5)"},
+        {"grid", "N", "uv-grid: a line every N pixels of the map (default 10)"},
+        kFrames,
+        kStart,
+        kOcio},
+       runPreview},
+      {"synth",
+       {"synth --preset NAME --out CLIP"},
+       "Simulate a garment and write a clip with its ground truth (docs/synthetic.md).",
+       {{"preset", "NAME", "sheet, skirt, dress or tshirt (default dress)"},
+        {"out", "CLIP", "the clip folder to write"},
+        {"frames", "N", "frames to simulate (default 16)"},
+        {"size", "S", "frame side in pixels (default 256)"},
+        {"seed", "K", "the random seed (default 1)"},
+        {"texture", "PRINT",
+         "the print on the cloth: stripes, checks, prints, plain or auto (default auto)"},
+        {"fps", "F", "frame rate (default 24)"},
+        {"substeps", "N", "simulation steps per frame (default 16)"},
+        {"iterations", "N", "constraint passes per step (default 10)"},
+        {"sheet", "PNG", "also write a contact sheet of the clip"}},
+       runSynthCommand},
+      {"baseline",
+       {"baseline CLIP --method METHOD --out RESULT"},
+       "Write the UV maps of a method that needs no training to RESULT/uv/.",
+       {{"method", "METHOD",
+         "identity (the identity map) or proxy (the extrapolated-DensePose proxy; default)"},
+        {"out", "RESULT", "the result folder to write"}},
+       runBaseline},
+      {"fit",
+       {"fit CLIP --out RESULT"},
+       "Fit the garment's UV map and write RESULT/uv/ (docs/method.md). Ctrl-C writes a "
+       "checkpoint and stops; --resume continues from it.",
+       {{"out", "RESULT", "the result folder to write"},
+        {"preset", "NAME",
+         "starting settings: default (Weft's field solver), preview, network (Weft's network) or "
+         "paper (the paper's settings)"},
+        {"iters", "N", "training steps (default: automatic)"},
+        {"seed", "K", "the random seed"},
+        {"device", "DEVICE", "where to train: cpu, cuda or auto (default cpu)"},
+        {"settings", "FILE",
+         "settings as JSON (a result's settings.json) instead of a preset; a key it does not know "
+         "is refused by name"},
+        {"resume", "",
+         "continue from RESULT/checkpoint.pt (the number of steps and the device may change)"}},
+       runFitCommand},
+      {"render",
+       {"render CLIP --uv RESULT --texture IMAGE --out OUT", "render PROJECT.weft --out OUT"},
+       "Re-texture the garment: the new texture through the fitted UV map, times the frames' "
+       "shading, over the frames (video or sequence). With a project, its clip, fit and settings "
+       "(a farm renders a GUI project this way); options given here override the project's.",
+       with(
+           {{"out", "OUT", "a video name or a sequence pattern (####)"},
+            {"uv", "RESULT", "the fit result"},
+            {"*", "", ""},
+            {"feather", "PX", "soft edge inside the garment (default 1.5)"},
+            kFrames,
+            kStart,
+            {"codec", "CODEC",
+             "a video's codec: auto (.mov ProRes 422 HQ, .avi Motion-JPEG, otherwise H.264), h264, "
+             "prores or mjpeg"},
+            {"no-audio", "", "do not copy the source video's audio track"},
+            kOcio},
+           kPlacement),
+       runRender},
+      {"export",
+       {"export CLIP --uv RESULT --out DIR"},
+       "Passes for compositing, one image sequence each under DIR/PASS/: a Nuke STMap of the "
+       "placed texture (float EXR, origin bottom-left), the raw UV map, the new albedo, the "
+       "shading, the re-textured garment as a premultiplied RGBA matte, and the UV-grid overlay.",
+       with({{"out", "DIR", "the folder for the passes"},
+             {"uv", "RESULT", "the fit result"},
+             {"passes", "P1,P2", "stmap, uv, albedo, shading, matte, grid (default all)"},
+             {"grid-video", "", "the grid pass as DIR/grid/grid.mp4 instead of frames"},
+             {"*", "", ""},
+             kFrames,
+             kStart,
+             kOcio},
+            kPlacement),
+       runExport},
+      {"eval",
+       {"eval RESULT --gt CLIP", "eval RESULT --clip CLIP"},
+       "Score RESULT/uv/ against a synthetic clip's ground truth, or against any clip's own "
+       "inputs: geometric (the normals) and temporal (optical flow) errors.",
+       {{"gt", "CLIP", "a synthetic clip with gt/"},
+        {"clip", "CLIP", "any clip: geometric and temporal scores only"},
+        {"json", "F", "also write the scores as JSON"},
+        {"markdown", "F", "also write them as a markdown table row"},
+        {"plot", "PNG", "the AP curve (with --gt)"},
+        {"name", "NAME", "the method's name in reports (default: RESULT's folder name)"}},
+       runEval},
+      {"colorspaces",
+       {"colorspaces"},
+       "The colour spaces, displays and views of the OCIO config.",
+       {kOcio},
+       runColorSpaces},
+      {"version",
+       {"version"},
+       "Library versions and the compute devices this build can use.",
+       {},
+       runVersion},
+  };
+  return table;
+}
+
+}  // namespace weft

@@ -1,0 +1,203 @@
+// weft-bench-fit: fits the UV map of generated clips with the trainer exactly as `weft-cli fit`
+// does (flow by DIS: the generator's flow lies in gt/, which fitting never reads), scores every
+// result with the evaluator, and writes the table into docs/benchmarks.md: the default, the
+// network and the paper preset on the four synthetic presets, the paper's ablations on the dress,
+// and the dress with noisy normals, each with its step count and wall time.
+//
+// usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
+//                       [--commit HASH] [--make-clips | --part K/N | --collect]
+// --make-clips only generates the clips; --part K/N then runs every N-th fit (from the K-th) and
+// leaves its row in WORK/rows, so that N processes can share the cores; --collect only writes the
+// table from WORK/rows.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "BenchClips.h"
+#include "BenchReport.h"
+#include "CommandTable.h"
+#include "clip/Clip.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/LargeBuffers.h"
+#include "common/SingleThreadedMath.h"
+#include "eval/Evaluator.h"
+#include "prepare/DensePoseProxy.h"
+#include "uvfit/FitJob.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+
+struct Run {
+  std::string id, clip, method;  // method: proxy, or the preset of a fit with its change
+  FitSettings settings;
+};
+
+std::vector<Run> plannedRuns(int iters, int paperIters) {
+  std::vector<Run> runs;
+  auto fit = [&](const std::string& clip, const std::string& method, FitSettings s, int steps) {
+    s.iterations = steps;
+    runs.push_back({clip + "-" + method, clip, method, s});
+  };
+  for (const bench::Preset& p : bench::presets()) {
+    runs.push_back({std::string(p.name) + "-proxy", p.name, "proxy", {}});
+    fit(p.name, "default", FitSettings::named("default"), iters);
+    fit(p.name, "network", FitSettings::named("network"), iters);
+    fit(p.name, "paper", FitSettings::named("paper"), paperIters);
+  }
+  FitSettings s = FitSettings::named("default");
+  s.geoTerms = GeoTerms::Distance;
+  fit("dress", "default, distance terms only", s, iters);
+  s = FitSettings::named("default");
+  s.geoTerms = GeoTerms::Angle;
+  fit("dress", "default, angle term only", s, iters);
+  s = FitSettings::named("default");
+  s.weightTmp = 0;
+  fit("dress", "default, without L_tmp", s, iters);
+  s = FitSettings::named("default");
+  s.weightProx = 0;
+  fit("dress", "default, without L_prox", s, iters);
+  runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
+  fit("dress-noisy", "default", FitSettings::named("default"), iters);
+  return runs;
+}
+
+void runOne(const Run& run, const fs::path& work) {
+  const fs::path clipPath = work / "clips" / run.clip;
+  const Clip clip = Clip::open(clipPath);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<UvMap> maps;
+  if (run.method == "proxy") {
+    maps = densePoseProxy(clip);
+  } else {
+    const fs::path result = work / "results" / run.id;
+    fs::remove_all(result);
+    runFit(clip, run.settings, result, false, nullptr);
+    maps = readUvMaps(result / "uv", clip);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int steps = run.method == "proxy" ? 0 : run.settings.iterations;
+  std::string label = run.method;
+  if (steps)
+    label += " (" + std::to_string(steps) + " steps, " + std::to_string(int(std::lround(seconds))) +
+             " s)";
+  const EvalReport report = evaluate(maps, clip, label, nullptr);
+  const nlohmann::json row = {{"clip", run.clip},
+                              {"method", run.method},
+                              {"row", markdownRow(report, run.clip)},
+                              {"uv_cm", report.uvErrorCm},
+                              {"geo", report.geometric},
+                              {"seconds", seconds},
+                              {"steps", steps}};
+  fs::create_directories(work / "rows");
+  writeAtomically(work / "rows" / (run.id + ".json"),
+                  [&](const fs::path& temporary) { std::ofstream(temporary) << row.dump(1); });
+  std::fputs(row["row"].get<std::string>().c_str(), stdout);
+  std::fflush(stdout);
+}
+
+void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs,
+             const std::string& commit, int frames) {
+  std::ostringstream table, ratios;
+  table << markdownHeader();
+  ratios << "| clip | method | UV error / proxy's | L_geo / proxy's |\n|---|---|---|---|\n";
+  std::map<std::string, nlohmann::json> proxy;
+  std::vector<nlohmann::json> rows;
+  for (const Run& run : runs) {
+    std::ifstream in(work / "rows" / (run.id + ".json"));
+    if (!in)
+      throw Error((work / "rows" / (run.id + ".json")).string() + ": missing; run the fits first");
+    rows.push_back(nlohmann::json::parse(in));
+    if (run.method == "proxy") proxy[run.clip] = rows.back();
+  }
+  for (const auto& row : rows) {
+    table << row["row"].get<std::string>();
+    if (row["method"] == "proxy") continue;
+    const auto& base = proxy.at(row["clip"].get<std::string>());
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f |\n",
+                  row["clip"].get<std::string>().c_str(), row["method"].get<std::string>().c_str(),
+                  row["uv_cm"].get<double>() / base["uv_cm"].get<double>(),
+                  row["geo"].get<double>() / base["geo"].get<double>());
+    ratios << line;
+  }
+  std::ostringstream section;
+  section
+      << "## The trainer on the synthetic benchmark\n\n"
+      << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << commit << "` on "
+      << bench::machineDescription() << ". Clips: " << frames
+      << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used "
+         "seed 7). "
+         "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is "
+         "not read). "
+         "`default` is the field solver, `network` Weft's network, `paper` the paper's settings "
+         "(docs/method.md). Wall time: preparation, training and writing the result, one thread. "
+         "`dress-noisy`: the dress "
+         "with Gaussian noise of std "
+      << bench::kNormalNoise << " added to each normal component.\n\n"
+      << table.str() << "\n"
+      << ratios.str();
+  bench::writeSection(docs / "benchmarks.md", "fit", section.str());
+  std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  reuseLargeBuffers();  // as weft-cli does
+  restartWithSingleThreadedMath(argv);
+  const weft::cli::Arguments args = weft::cli::parseOrExit(
+      argc, argv,
+      {"weft-bench-fit",
+       {"weft-bench-fit [OPTIONS]"},
+       "The 8-frame synthetic benchmark: every preset on four garments, scored against the truth.",
+       {{"docs", "DIR", "where benchmarks.md is (default docs)"},
+        {"work", "DIR", "clips and results (default the temp folder)"},
+        {"frames", "N", "frames per clip (default 8)"},
+        {"iters", "N", "steps of the network presets (default 1000)"},
+        {"paper-iters", "N", "steps of the paper preset (default 600)"},
+        {"part", "K/N", "run the K-th of N parts (to run two halves side by side)"},
+        {"collect", "", "only collect the parts' rows into the table"},
+        {"make-clips", "", "only make the clips"},
+        {"commit", "ID", "the commit the table is for"}},
+       nullptr});
+  fs::path docs = args.value("docs", "docs"),
+           work = args.value("work", (fs::temp_directory_path() / "weft-bench-fit").string());
+  const int frames = static_cast<int>(args.number("frames", 8)),
+            iters =
+                static_cast<int>(args.number("iters", 1000)),  // step budgets that fit a session
+      paperIters = static_cast<int>(args.number("paper-iters", 600));
+  int part = 1, parts = 1;
+  if (const auto p = args.value("part");
+      p && std::sscanf(p->c_str(), "%d/%d", &part, &parts) != 2) {
+    std::fprintf(stderr, "weft-bench-fit: --part needs K/N, not '%s'\n", p->c_str());
+    return 2;
+  }
+  const bool collectOnly = args.flag("collect"), clipsOnly = args.flag("make-clips");
+  const std::string commit = args.value("commit", "unknown");
+  try {
+    const std::vector<Run> runs = plannedRuns(iters, paperIters);
+    if (!collectOnly) {
+      bench::makeClips(work / "clips", frames);
+      if (clipsOnly) return 0;
+      for (size_t i = 0; i < runs.size(); ++i)
+        if (static_cast<int>(i % parts) == part - 1) runOne(runs[i], work);
+    }
+    if (collectOnly || parts == 1) collect(runs, work, docs, commit, frames);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "weft-bench-fit: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,324 @@
+// weft-bench-real: the real-photo check. Imports real samples of ../shared/data/real into clips the
+// way an artist would with weft-cli (import, mask, normals with the convention the check found),
+// fits them, scores them against their own inputs (geometric error against the normals; temporal
+// error along DIS flow for the video), re-textures one frame with the bundled stripes and checks,
+// writes the stills into docs/images/ and the table into docs/benchmarks.md.
+//
+// usage: weft-bench-real [--data DIR] [--docs DIR] [--work DIR] [--iters N] [--commit HASH]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "BenchReport.h"
+#include "CommandTable.h"
+#include "clip/Clip.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "common/LargeBuffers.h"
+#include "eval/Evaluator.h"
+#include "ingest/Import.h"
+#include "ingest/MaskJob.h"
+#include "ingest/Normals.h"
+#include "io/ImageIO.h"
+#include "prepare/DensePoseProxy.h"
+#include "retexture/RenderJob.h"
+#include "uvfit/FitJob.h"
+
+namespace fs = std::filesystem;
+using namespace weft;
+
+namespace {
+
+struct Sample {
+  std::string name, proxyName, notes;
+  fs::path clip;
+  int stillFrame = 0;
+  double cmPerRepeat = 25;
+};
+
+void printWarnings(const ImportReport& r) {
+  for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+}
+
+// HDNet's TikTok photo: image, person mask, DensePose; its results figure's third panel is
+// HDNet's normal map, whose x points left (the check says so; see docs/ingest.md).
+Sample importHdnet(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "hdnet_tiktok", clip = work / "hdnet";
+  fs::remove_all(clip);
+  runImport(dir / "0043_img.png", clip, {}, nullptr);
+  ImportSettings masks;
+  masks.layer = "masks";
+  runImport(dir / "0043_mask.png", clip, masks, nullptr);
+  ImportSettings dp;
+  dp.layer = "densepose";
+  runImport(dir / "0043_dp.png", clip, dp, nullptr);
+  // The top: the person's torso and arms by DensePose, its edge refined by GrabCut.
+  MaskSettings top;
+  top.parts = {"torso", "upper-arms", "lower-arms"};
+  top.intersect = true;
+  top.cleanup.largestOnly = true;
+  runMaskEdit(Clip::open(clip), top, nullptr);
+  MaskSettings refine;
+  refine.grabCut = {0, 0, 256, 256};
+  runMaskEdit(Clip::open(clip), refine, nullptr);
+  ImportSettings normals;
+  normals.layer = "normals";
+  normals.crop = {512, 0, 256, 256};
+  std::printf("hdnet normals as stored:\n");
+  printWarnings(runImport(dir / "0043_results.png", clip, normals, nullptr));
+  normals.normals.flipX = true;
+  std::printf("hdnet normals with --flip-x:\n");
+  printWarnings(runImport(dir / "0043_results.png", clip, normals, nullptr));
+  return {
+      "hdnet_tiktok/0043 (photo, 256 px)",
+      "DensePose proxy",
+      "person mask and DensePose torso + arms, GrabCut-refined; HDNet normal panel with x flipped",
+      clip,
+      0,
+      25};
+}
+
+// DAViD's results video: a 2x2 grid per frame (RGB, foreground on green, depth, normals).
+Sample importDavid(const fs::path& data, const fs::path& work) {
+  const fs::path video = data / "david/7774623-hd_720_1280_30fps.mp4", clip = work / "david";
+  fs::remove_all(clip);
+  ImportSettings s;
+  s.start = 0, s.end = 47, s.step = 2;  // 24 frames at 15 fps
+  s.crop = {0, 0, 540, 960};
+  s.maxSize = 384;
+  runImport(video, clip, s, nullptr);
+  s.layer = "masks";
+  s.maxSize = 0;
+  s.crop = {540, 0, 540, 960};
+  s.screen = "green";
+  runImport(video, clip, s, nullptr);
+  // The T-shirt: GrabCut below the collar, cut by the person matte.
+  MaskSettings shirt;
+  shirt.grabCut = {0, 250, 216, 134};
+  shirt.intersect = true;
+  shirt.cleanup.largestOnly = true;
+  shirt.cleanup.fillHoles = true;
+  runMaskEdit(Clip::open(clip), shirt, nullptr);
+  s.layer = "normals";
+  s.screen.clear();
+  s.crop = {540, 960, 540, 960};
+  std::printf("david normals as stored:\n");
+  printWarnings(runImport(video, clip, s, nullptr));
+  return {"DAViD 7774623 (video, 24 frames, 216x384)",
+          "identity",
+          "RGB panel, matte from the green panel, GrabCut below the collar; DAViD normal panel as "
+          "stored",
+          clip,
+          10,
+          20};
+}
+
+// TemporalUV's dress photo (720x940, background removed): no normals, so flat ones (Weft's
+// fallback, docs/ingest.md). The dress: GrabCut in its box, bare skin by DensePose as sure
+// background, cut by the photo's alpha matte.
+Sample importTemporalUv(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "temporaluv/1.setup_densepose", clip = work / "temporaluv";
+  fs::remove_all(clip);
+  runImport(dir / "img.png", clip, {}, nullptr);
+  ImportSettings layer;
+  layer.layer = "masks";
+  runImport(dir / "img.png", clip, layer, nullptr);
+  layer.layer = "densepose";
+  runImport(dir / "IUV_raw.png", clip, layer, nullptr);
+  MaskSettings dress;
+  dress.grabCut = {260, 150, 215, 450};
+  dress.intersect = true;
+  dress.excludeParts = {"head", "upper-arms", "lower-arms", "hands", "lower-legs", "feet"};
+  dress.cleanup.largestOnly = true;
+  dress.cleanup.fillHoles = true;
+  runMaskEdit(Clip::open(clip), dress, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"temporaluv dress (photo, 720x940)",
+          "DensePose proxy",
+          "alpha matte, GrabCut in the dress's box with DensePose's head, arms, hands, lower legs "
+          "and feet as sure "
+          "background; flat normals",
+          clip,
+          0,
+          20};
+}
+
+// DensePose's street photo: the man in the blue shirt (140x290 px of the 1116x600 frame).
+Sample importDensePoseStreet(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "densepose", clip = work / "densepose";
+  fs::remove_all(clip);
+  ImportSettings layer;
+  layer.crop = {160, 170, 140, 290};
+  runImport(dir / "demo_im.jpg", clip, layer, nullptr);
+  layer.layer = "densepose";
+  runImport(dir / "demo_im_IUV.png", clip, layer, nullptr);
+  MaskSettings shirt;
+  shirt.parts = {"torso", "upper-arms", "lower-arms"};
+  shirt.cleanup.largestOnly = true;
+  runMaskEdit(Clip::open(clip), shirt, nullptr);
+  MaskSettings refine;
+  refine.grabCut = {0, 0, 140, 290};
+  refine.excludeParts = {"head", "hands"};
+  runMaskEdit(Clip::open(clip), refine, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"densepose street (photo, 140x290 crop)",
+          "DensePose proxy",
+          "crop around one person, DensePose torso + arms, GrabCut-refined with head and hands as "
+          "sure background; "
+          "flat normals",
+          clip,
+          0,
+          15};
+}
+
+// SCHP's photo (2000x1333, shown at 800 px): the coat from the LIP label map; no DensePose and no
+// normals, so the baseline is the identity map, which flat normals call exact.
+Sample importSchp(const fs::path& data, const fs::path& work) {
+  const fs::path dir = data / "schp", clip = work / "schp";
+  fs::remove_all(clip);
+  ImportSettings frames;
+  frames.maxSize = 800;
+  runImport(dir / "demo.jpg", clip, frames, nullptr);
+  ImportSettings coat;
+  coat.layer = "masks";
+  coat.labels = {"coat"};
+  coat.cleanup.largestOnly = true;
+  runImport(dir / "demo_lip.png", clip, coat, nullptr);
+  writeFlatNormals(Clip::open(clip));
+  return {"schp coat (photo, 800x533)", "identity", "LIP label 'coat'; flat normals", clip, 0, 30};
+}
+
+Image still(const fs::path& file) {
+  Image image = readImage(file);
+  if (image.channels > 3) {
+    Image rgb = Image::make(image.width, image.height, 3);
+    for (size_t p = 0; p < rgb.pixels.size() / 3; ++p)
+      for (int c = 0; c < 3; ++c) rgb.pixels[3 * p + c] = image.pixels[p * image.channels + c];
+    image = rgb;
+  }
+  return image;
+}
+
+// Side by side with a 4 px gap.
+Image sideBySide(const std::vector<Image>& images) {
+  int w = 0;
+  for (const Image& i : images) w += i.width + 4;
+  Image out = Image::make(w - 4, images[0].height, 3, 1.0f);
+  int x0 = 0;
+  for (const Image& i : images) {
+    for (int y = 0; y < i.height; ++y)
+      for (int x = 0; x < i.width; ++x)
+        for (int c = 0; c < 3; ++c) out.at(x0 + x, y, c) = i.at(x, y, c);
+    x0 += i.width + 4;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  reuseLargeBuffers();  // as weft-cli does
+  const weft::cli::Arguments args = weft::cli::parseOrExit(
+      argc, argv,
+      {"weft-bench-real",
+       {"weft-bench-real [OPTIONS]"},
+       "The fit on the real photos and video in the shared data, scored against their own inputs.",
+       {{"data", "DIR", "the real samples (default ../shared/data/real)"},
+        {"docs", "DIR", "where benchmarks.md is (default docs)"},
+        {"work", "DIR", "clips and results (default /tmp/weft-bench-real)"},
+        {"iters", "N", "fit steps (default 600)"},
+        {"commit", "ID", "the commit the table is for"}},
+       nullptr});
+  const fs::path data = args.value("data", "../shared/data/real"),
+                 docs = args.value("docs", "docs"),
+                 work = args.value("work", "/tmp/weft-bench-real");
+  const std::string commit = args.value("commit", "unknown");
+  const int iters = static_cast<int>(args.number("iters", 600));
+  try {
+    fs::create_directories(work);
+    const auto colors = ColorConfig::builtIn();
+    const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work),
+                                      importTemporalUv(data, work),
+                                      importDensePoseStreet(data, work), importSchp(data, work)};
+    std::ostringstream table;
+    char row[600];
+    for (const Sample& sample : samples) {
+      const Clip clip = Clip::open(sample.clip);
+      FitSettings settings = FitSettings::named("default");
+      settings.iterations = iters;
+      const fs::path result = work / (sample.clip.filename().string() + "-fit");
+      fs::remove_all(result);
+      const auto start = std::chrono::steady_clock::now();
+      runFit(clip, settings, result, false, nullptr);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const EvalReport fit =
+          evaluateAgainstInputs(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
+      const std::vector<UvMap> baseline = clip.layerCount(ClipLayer::DensePose) >= clip.frameCount()
+                                              ? densePoseProxy(clip)
+                                              : identityUvMaps(clip);
+      const EvalReport proxy = evaluateAgainstInputs(baseline, clip, sample.proxyName, nullptr);
+      // Against flat normals the identity map is exact: no ratio to speak of.
+      char ratio[32] = "n/a";
+      if (proxy.geometric > 1e-4)
+        std::snprintf(ratio, sizeof ratio, "%.2fx", fit.geometric / proxy.geometric);
+      std::snprintf(row, sizeof row, "| %s | %s | %.0f | %.4f | %.4f | %s | %.3f | %.3f |\n",
+                    sample.name.c_str(), sample.proxyName.c_str(), seconds, fit.geometric,
+                    proxy.geometric, ratio, fit.temporalPx, proxy.temporalPx);
+      table << row;
+      std::fputs(row, stdout);
+      // The still: the frame, re-textured with stripes, and with checks.
+      std::vector<Image> panels{still(clip.framePath(sample.stillFrame))};
+      for (const char* texture : {"stripes", "checks"}) {
+        RenderSettings render;
+        render.texture.file =
+            (fs::path(WEFT_RESOURCES) / "textures" / (std::string(texture) + ".png")).string();
+        render.texture.cmPerRepeat = sample.cmPerRepeat;
+        render.firstFrame = render.lastFrame = sample.stillFrame;
+        render.output =
+            (work / (sample.clip.filename().string() + "-" + texture + ".#.png")).string();
+        render.sequenceStart = 0;
+        runRender(clip, *colors, result / "uv", render, result / "cache", nullptr);
+        panels.push_back(
+            still(work / (sample.clip.filename().string() + "-" + texture + ".0.png")));
+      }
+      const fs::path image = docs / "images" / ("real-" + sample.clip.filename().string() + ".png");
+      writeImage(image, sideBySide(panels), PixelType::UInt8);
+      std::printf("wrote %s\n", image.c_str());
+    }
+    std::ostringstream section;
+    section << "## Real photos: geometric and temporal error\n\n"
+            << "Written by `weft-bench-real` (`scripts/benchmark.sh real`) at commit `" << commit
+            << "` on " << bench::machineDescription() << ", one thread, " << iters
+            << " steps of the default preset. Real samples have no true UV, so the scores are "
+               "those the inputs "
+               "allow: L_geo against the sample's own normals and the temporal error (UV pixels) "
+               "along DIS flow "
+               "with a forward-backward occlusion check; the baseline is the DensePose proxy where "
+               "the sample has "
+               "DensePose, else the identity map. How each clip was made: ";
+    for (const Sample& s : samples) section << s.name << ": " << s.notes << ". ";
+    section << "Stills (frame, stripes, checks):";
+    for (const Sample& s : samples)
+      section << " [" << s.clip.filename().string() << "](images/real-"
+              << s.clip.filename().string() << ".png)";
+    section << ". Flat normals (the fallback where a sample has none) make L_geo a check of "
+               "flatness only: "
+               "it says nothing of the cloth's folds.\n\n"
+            << "| sample | baseline | fit s | L_geo fit | L_geo baseline | ratio | temporal px fit "
+               "| temporal px baseline |\n"
+            << "|---|---|---|---|---|---|---|---|\n"
+            << table.str();
+    bench::writeSection(docs / "benchmarks.md", "real", section.str());
+    std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "weft-bench-real: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,174 @@
+#include "clip/LayerOverlay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "clip/Clip.h"
+#include "clip/UvMap.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "io/FrameWriter.h"
+#include "io/ImageIO.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+// A magenta that stands out against skin, cloth and backgrounds alike.
+constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
+constexpr float kGridColour[3] = {0.9f, 0.85f, 0.05f};
+void checkMap(const Image& map, int channels, const Image& linear, const char* what) {
+  if (map.width != linear.width || map.height != linear.height || map.channels < channels)
+    throw Error(std::string("the ") + what + " to draw is " + std::to_string(map.width) + "x" +
+                std::to_string(map.height) + " with " + std::to_string(map.channels) +
+                " channels; the frame is " + std::to_string(linear.width) + "x" +
+                std::to_string(linear.height) + " (needs " + std::to_string(channels) +
+                " channels)");
+}
+
+void drawGrid(const Image& uv, float opacity, float gridSpacing, Image& linear) {
+  checkMap(uv, 4, linear, "UV map");
+  const float stepsApart = std::max(2.0f, gridSpacing);  // lines this many typical map steps apart
+  const float spacing = stepsApart * std::max(1e-6f, typicalUvStep(uv));
+  for (int y = 0; y < linear.height; ++y)
+    for (int x = 0; x < linear.width; ++x) {
+      if (uv.at(x, y, 3) < 0.5f) continue;
+      // Distance to the nearest line in UV units, over the pixel's own UV step: one pixel wide.
+      float line = 0;
+      for (int c = 0; c < 2; ++c) {
+        const float g = uv.at(x, y, c) / spacing;
+        const float distance = std::abs(g - std::round(g)) * stepsApart;
+        line = std::max(line, std::clamp(1.0f - distance, 0.0f, 1.0f));
+      }
+      const float a = std::clamp(opacity, 0.0f, 1.0f) * line;
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kGridColour[c];
+    }
+}
+
+// u and v over the frame's range as red and green (squared, so they read linearly on screen).
+void drawUvColours(const Image& uv, float a, Image& linear) {
+  checkMap(uv, 4, linear, "UV map");
+  float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x)
+      if (uv.at(x, y, 3) > 0.5f)
+        for (int c = 0; c < 2; ++c)
+          lo[c] = std::min(lo[c], uv.at(x, y, c)), hi[c] = std::max(hi[c], uv.at(x, y, c));
+  for (int y = 0; y < uv.height; ++y)
+    for (int x = 0; x < uv.width; ++x) {
+      if (uv.at(x, y, 3) <= 0.5f) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float v = c < 2 ? (uv.at(x, y, c) - lo[c]) / std::max(1e-6f, hi[c] - lo[c]) : 0.1f;
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * v * v;
+      }
+    }
+}
+
+// Green (no distortion) through yellow to red (a residual of 1 or more).
+void drawQuality(const Image& quality, float a, Image& linear) {
+  checkMap(quality, 1, linear, "quality map");
+  for (int y = 0; y < quality.height; ++y)
+    for (int x = 0; x < quality.width; ++x) {
+      const float q = quality.at(x, y, 0);
+      if (!(q > 0)) continue;  // outside the garment
+      const float t = std::min(1.0f, q);
+      const float colour[3] = {std::min(1.0f, 2 * t), std::min(1.0f, 2 * (1 - t)), 0.05f};
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour[c] * colour[c];
+    }
+}
+
+void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity,
+                const OverlayMaps& maps, Image& linear) {
+  const float a = std::clamp(opacity, 0.0f, 1.0f);
+  if (layer == "mask") {
+    const Image mask = clip.mask(i);
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x)
+        if (mask.at(x, y) >= 0.5f)
+          for (int c = 0; c < 3; ++c)
+            linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kMaskTint[c];
+  } else if (layer == "normals") {
+    const Image normals = clip.normals(i);
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x) {
+        const float len = std::abs(normals.at(x, y, 0)) + std::abs(normals.at(x, y, 1)) +
+                          std::abs(normals.at(x, y, 2));
+        if (len == 0.0f) continue;  // no normal here (outside the garment)
+        for (int c = 0; c < 3; ++c) {
+          const float colour = 0.5f * normals.at(x, y, c) + 0.5f;
+          // Squared: roughly undoes the display curve, so the result reads as 0.5 n + 0.5.
+          linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
+        }
+      }
+  } else if (layer == "uv-grid" || layer == "uv-colours") {
+    if (!maps.uv) throw Error("the " + layer + " layer needs a UV map (a fit result's uv/ folder)");
+    if (layer == "uv-grid")
+      drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
+    else
+      drawUvColours(*maps.uv, a, linear);
+  } else if (layer == "fit-quality") {
+    if (!maps.quality)
+      throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
+    drawQuality(*maps.quality, a, linear);
+  } else if (layer != "none") {
+    throw Error("preview layer '" + layer +
+                "' is unknown (use mask, normals, uv-grid, uv-colours, fit-quality or none)");
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& overlayLayers() {
+  static const std::vector<std::string> layers{"none",    "mask",       "normals",
+                                               "uv-grid", "uv-colours", "fit-quality"};
+  return layers;
+}
+
+Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+                   float opacity, const OverlayMaps& maps) {
+  Image frame = clip.frame(i);
+  if (layer == "none") return frame;
+  const std::string space = clip.settings().colorSpace;
+  colors.convert(frame, space, colors.linearSpace());
+  blendLayer(clip, i, layer, opacity, maps, frame);
+  colors.convert(frame, colors.linearSpace(), space);
+  return frame;
+}
+
+void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettings& settings,
+                const ProgressSink& progress) {
+  const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
+  const bool needsUv = settings.layer == "uv-grid" || settings.layer == "uv-colours" ||
+                       settings.layer == "fit-quality";
+  if (needsUv && settings.uvFolder.empty())
+    throw Error("the " + settings.layer + " layer needs a fit result (--uv RESULT)");
+  const fs::path qualityFolder = fs::path(settings.uvFolder).parent_path() / "quality";
+  FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
+                     settings.sequenceStart);
+  const int total = last - settings.firstFrame + 1;
+  for (int i = settings.firstFrame; i <= last; ++i) {
+    const int done = i - settings.firstFrame;
+    reportProgress(progress, static_cast<double>(done) / total,
+                   "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
+    // One frame's maps at a time, so memory does not grow with the clip.
+    const UvMap uv = needsUv && settings.layer != "fit-quality"
+                         ? readUvMap(settings.uvFolder, clip, i)
+                         : UvMap();
+    const Image quality =
+        settings.layer == "fit-quality"
+            ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
+            : Image();
+    OverlayMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality,
+                     settings.gridSpacing};
+    writer.write(overlayFrame(clip, colors, i, settings.layer, settings.opacity, maps));
+  }
+  writer.close();
+  reportProgress(progress, 1.0, "wrote " + settings.output);
+}
+
+}  // namespace weft

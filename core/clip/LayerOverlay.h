@@ -1,0 +1,59 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/Progress.h"
+#include "io/Image.h"
+
+namespace weft {
+
+class Clip;
+class ColorConfig;
+
+//! What `weft-cli preview` writes: the clip's frames with one layer blended over them, to check
+//! that masks and normals line up with the pictures.
+struct OverlaySettings {
+  std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
+  std::string layer = "mask";  //!< one of overlayLayers()
+  std::string uvFolder;        //!< for the UV layers: a result's uv/ folder (one map per frame)
+  float opacity = 0.5f;        //!< of the layer over the frame
+  float gridSpacing = 10;      //!< uv-grid: lines every this many of the map's typical pixel steps
+  int firstFrame = 0;          //!< index of the first frame to write
+  int lastFrame = -1;          //!< index of the last frame to write (-1: the clip's last)
+  int sequenceStart = 1001;    //!< number of the first file of a sequence output
+
+  bool operator==(const OverlaySettings& o) const {
+    return output == o.output && layer == o.layer && uvFolder == o.uvFolder &&
+           opacity == o.opacity && gridSpacing == o.gridSpacing && firstFrame == o.firstFrame &&
+           lastFrame == o.lastFrame && sequenceStart == o.sequenceStart;
+  }
+};
+
+//! The layers a preview can blend over the frames: "none", "mask", "normals", "uv-grid",
+//! "uv-colours" and "fit-quality".
+const std::vector<std::string>& overlayLayers();
+
+//! What the UV layers draw from: frame i's UV map (4 channels as in clip/UvMap.h; a fit's, a
+//! baseline's or the proxy's) and the fit's quality map (RESULT/quality, channel 0 the isometry
+//! residual).
+struct OverlayMaps {
+  const Image* uv = nullptr;
+  const Image* quality = nullptr;
+  float gridSpacing = 10;
+};
+
+//! Frame i with the layer blended over it (blended in linear light), in the clip's colour space.
+//! The GUI's viewer shows exactly this. "uv-grid" draws lines of constant u and v, the way to see
+//! whether a map follows the cloth's wrinkles and motion; "uv-colours" shows u and v as red and
+//! green over the frame's range; "fit-quality" colours the residual of the isometry from green
+//! (none) through yellow to red (1 and more).
+Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+                   float opacity, const OverlayMaps& maps = {});
+
+//! Writes the preview; the blend happens in linear light and goes back to the clip's colour space.
+//! Throws weft::Error on bad input and Cancelled when the sink asks to stop.
+void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettings& settings,
+                const ProgressSink& progress);
+
+}  // namespace weft

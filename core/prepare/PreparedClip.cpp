@@ -1,0 +1,498 @@
+#include "prepare/PreparedClip.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "clip/Clip.h"
+#include "clip/UvMap.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/Inpaint.h"
+#include "io/FlowIO.h"
+#include "prepare/DensePoseProxy.h"
+#include "prepare/OpticalFlow.h"
+#include "prepare/Shading.h"
+#include "prepare/SurfaceMetric.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+cv::Mat toMat(const Image& image) {
+  cv::Mat m(image.height, image.width, CV_32FC(image.channels));
+  std::memcpy(m.data, image.pixels.data(), image.pixels.size() * sizeof(float));
+  return m;
+}
+
+Image toImage(const cv::Mat& m) {
+  Image image = Image::make(m.cols, m.rows, m.channels());
+  cv::Mat c = m.isContinuous() ? m : m.clone();
+  std::memcpy(image.pixels.data(), c.data, image.pixels.size() * sizeof(float));
+  return image;
+}
+
+// Resamples a full-resolution image onto the working grid (zero outside the frame).
+Image toWorking(const Image& full, const CropTransform& crop, int interpolation) {
+  const cv::Mat affine = (cv::Mat_<double>(2, 3) << crop.scale, 0, -crop.x0 * crop.scale, 0,
+                          crop.scale, -crop.y0 * crop.scale);
+  cv::Mat out;
+  // Area-like prefiltering when shrinking a lot keeps stripes from aliasing into the encoder.
+  cv::Mat source = toMat(full);
+  if (crop.scale < 0.5 && interpolation != cv::INTER_NEAREST) {
+    const double sigma = 0.5 / crop.scale;
+    cv::GaussianBlur(source, source, cv::Size(), sigma);
+  }
+  cv::warpAffine(source, out, affine, cv::Size(crop.size, crop.size), interpolation,
+                 cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  return toImage(out);
+}
+
+CropTransform cropFor(const Clip& clip, const PrepareSettings& s, std::vector<Image>& masks) {
+  int x0 = clip.width(), y0 = clip.height(), x1 = -1, y1 = -1;
+  for (int i = 0; i < clip.frameCount(); ++i) {
+    masks.push_back(clip.mask(i));
+    const Image& m = masks.back();
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x)
+        if (m.at(x, y) >= 0.5f)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (x1 < 0) throw Error(clip.folder().string() + ": the masks have no garment pixels");
+  const double side = std::max(x1 - x0 + 1, y1 - y0 + 1) * (1 + 2 * s.cropMargin);
+  CropTransform crop;
+  crop.size = s.workingSize;
+  crop.scale = s.workingSize / side;
+  crop.x0 = 0.5 * (x0 + x1 + 1) - 0.5 * side;
+  crop.y0 = 0.5 * (y0 + y1 + 1) - 0.5 * side;
+  return crop;
+}
+
+Image scaledFlow(const Image& fullFlow, const CropTransform& crop) {
+  Image w = toWorking(fullFlow, crop, cv::INTER_LINEAR);
+  for (float& v : w.pixels) v *= static_cast<float>(crop.scale);
+  return w;
+}
+
+// What DIS tracks: each working frame over its shading as the normals give it (inside the
+// garment). A fold's shading moves over the cloth as the cloth moves, and on a faint print it is
+// the strongest pattern there, so flow on the frame itself follows the folds rather than the cloth
+// (synthetic dress, 8 frames: 5.1 px mean end-point error against the true flow, more than no
+// flow at all; on the frames over their shading, 1.5 px).
+std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& normals) {
+  std::vector<Image> colours, masks;
+  for (const PreparedFrame& f : p.frames) colours.push_back(f.colour), masks.push_back(f.mask);
+  const std::vector<Image> shading =
+      estimateShading(colours, masks, {}, normals, "normals", nullptr);
+  for (size_t t = 0; t < colours.size(); ++t)
+    for (size_t i = 0; i < shading[t].pixels.size(); ++i) {
+      const float s = shading[t].pixels[i];
+      if (masks[t].pixels[i] < 0.5f || s < 0.05f) continue;
+      for (int c = 0; c < 3; ++c)
+        colours[t].pixels[3 * i + c] = std::min(1.0f, 0.5f * colours[t].pixels[3 * i + c] / s);
+    }
+  return colours;
+}
+
+// DIS flow at the working size, forward and backward for each pair of frames, cached.
+void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& normals,
+                 bool deshaded, const fs::path& cache, const ProgressSink& progress) {
+  const int n = clip.frameCount();
+  const bool fromClip = n > 1 && clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
+                        clip.layerCount(ClipLayer::FlowBackward) >= n - 1;
+  // The key names the pictures themselves (each file's date and size), so that frames replaced in
+  // place are not matched with the flow of the old ones.
+  nlohmann::json pictures = nlohmann::json::array();
+  auto stamp = [&](const fs::path& file) {
+    std::error_code e;
+    const auto date = fs::last_write_time(file, e).time_since_epoch().count();
+    const auto size = fs::file_size(file, e);
+    pictures.push_back(
+        {file.filename().string(), static_cast<int64_t>(date), static_cast<int64_t>(size)});
+  };
+  if (clip.isVideo())
+    stamp(clip.folder() / clip.settings().sourceVideo);
+  else
+    for (int t = 0; t < n; ++t) stamp(clip.framePath(t));
+  if (deshaded)
+    for (int t = 0; t < n; ++t)
+      stamp(clip.layerPath(ClipLayer::Normals, t));  // they shape the flow's input
+  const nlohmann::json key{{"x0", p.crop.x0},       {"y0", p.crop.y0},
+                           {"scale", p.crop.scale}, {"size", p.crop.size},
+                           {"frames", n},           {"clip", fs::absolute(clip.folder()).string()},
+                           {"pictures", pictures},  {"deshaded", deshaded}};
+  const fs::path keyFile = cache / "flow.json";
+  std::error_code ec;
+  const bool cached =
+      !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
+  p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
+  size_t garment = 0, occluded = 0;
+  std::vector<Image> inputs;
+  if (!fromClip && !cached) {
+    if (deshaded)
+      inputs = flowInputs(p, normals);
+    else
+      for (const PreparedFrame& f : p.frames) inputs.push_back(f.colour);
+  }
+  for (int t = 0; t + 1 < n; ++t) {
+    reportProgress(progress, 0.5 + 0.5 * t / n,
+                   "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
+    Image forward, backward;
+    const fs::path fwdFile = cache / ("fwd-" + std::to_string(t) + ".flo");
+    const fs::path bwdFile = cache / ("bwd-" + std::to_string(t + 1) + ".flo");
+    if (fromClip) {
+      forward = scaledFlow(clip.forwardFlow(t), p.crop);
+      backward = scaledFlow(clip.backwardFlow(t + 1), p.crop);
+    } else if (cached) {
+      forward = readFlow(fwdFile);
+      backward = readFlow(bwdFile);
+    } else {
+      forward = disFlow(inputs[t], inputs[t + 1]);
+      backward = disFlow(inputs[t + 1], inputs[t]);
+      writeFlow(fwdFile, forward);
+      writeFlow(bwdFile, backward);
+    }
+    if (forward.width != p.crop.size || backward.width != p.crop.size)
+      throw Error(clip.folder().string() + ": the flow of frame " +
+                  std::to_string(clip.frameNumber(t)) + " does not fit the frames");
+    p.frames[t].flow = forward;
+    p.frames[t + 1].backFlow = backward;
+    p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
+    for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
+      if (p.frames[t].mask.pixels[i] < 0.5f) continue;
+      ++garment;
+      occluded += p.frames[t].flowValid.pixels[i] < 0.5f;
+    }
+  }
+  if (!fromClip && !cached && n > 1) writeTextAtomically(keyFile, key.dump(2));
+  p.report.occludedFraction = garment ? static_cast<double>(occluded) / garment : 0;
+}
+
+bool sampleProxy(const Image& proxy, const Image& mask, float px, float py, float out[2]) {
+  const int x0 = static_cast<int>(std::floor(px)), y0 = static_cast<int>(std::floor(py));
+  const float ax = px - x0, ay = py - y0;
+  out[0] = out[1] = 0;
+  float total = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int x = x0 + (k & 1), y = y0 + (k >> 1);
+    if (x < 0 || y < 0 || x >= proxy.width || y >= proxy.height || mask.at(x, y) < 0.5f) continue;
+    const float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
+    out[0] += w * proxy.at(x, y, 0), out[1] += w * proxy.at(x, y, 1);
+    total += w;
+  }
+  if (total < 1e-4f) return false;
+  out[0] /= total, out[1] /= total;
+  return true;
+}
+
+// Without DensePose: frame 0's pixel positions, carried to later frames along the flow. Cloth
+// the flow cannot follow (it came into view, or the flow failed there) continues its neighbours'
+// displacement (Telea), instead of restarting at its own position, which would tear the map.
+constexpr double kCarriedSmoothingShare = 0.04;  // of the working grid, as the DensePose proxy's
+
+void identityProxy(PreparedClip& p) {
+  const int w = p.crop.size;
+  for (size_t t = 0; t < p.frames.size(); ++t) {
+    Image proxy = Image::make(w, w, 2);
+    cv::Mat dx(w, w, CV_32F, cv::Scalar(0)), dy(w, w, CV_32F, cv::Scalar(0)),
+        unknown(w, w, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (p.frames[t].mask.at(x, y) < 0.5f) continue;
+        float uv[2] = {x + 0.5f, y + 0.5f};
+        if (t > 0) {
+          // The cloth at x was at x + backward flow(x) in the previous frame.
+          const Image& b = p.frames[t].backFlow;
+          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0),
+                           y + b.at(x, y, 1), uv)) {
+            unknown.at<uint8_t>(y, x) = 255;
+            continue;
+          }
+        }
+        dx.at<float>(y, x) = uv[0] - (x + 0.5f), dy.at<float>(y, x) = uv[1] - (y + 0.5f);
+      }
+    if (cv::countNonZero(unknown) > 0) {
+      inpaintTelea(dx.clone(), unknown, dx, 5);
+      inpaintTelea(dy.clone(), unknown, dy, 5);
+    }
+    if (t > 0) {
+      // Each frame's flow error would otherwise add up into a random walk that crumples the map
+      // within tens of frames: the carried displacement is smoothed over the garment every frame
+      // (normalised, so the edge does not pull towards zero), keeping the cloth's smooth motion.
+      cv::Mat inside(w, w, CV_32F, cv::Scalar(0)), weight;
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x)
+          inside.at<float>(y, x) = p.frames[t].mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
+      const double sigma = kCarriedSmoothingShare * w;
+      cv::GaussianBlur(inside, weight, cv::Size(), sigma);
+      for (cv::Mat* d : {&dx, &dy}) {
+        cv::Mat blurred;
+        cv::GaussianBlur(d->mul(inside), blurred, cv::Size(), sigma);
+        *d = blurred / cv::max(weight, 1e-6);
+      }
+    }
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x)
+        if (p.frames[t].mask.at(x, y) >= 0.5f)
+          proxy.at(x, y, 0) = x + 0.5f + dx.at<float>(y, x),
+                         proxy.at(x, y, 1) = y + 0.5f + dy.at<float>(y, x);
+    p.frames[t].proxy = proxy;
+  }
+}
+
+// A full-resolution UV map (pixels of arc length) on the working grid, resampled with its valid
+// channel as weight so that it does not blend into the zeros outside the garment at its edge;
+// `coverage`, when given, receives that weight (0 where no pixel of the map reached).
+Image workingUv(const UvMap& full, const CropTransform& crop, Image* coverage = nullptr) {
+  Image weighted = full;
+  for (size_t i = 0; i < weighted.pixels.size(); i += 4)
+    weighted.pixels[i] *= weighted.pixels[i + 3], weighted.pixels[i + 1] *= weighted.pixels[i + 3];
+  const Image w = toWorking(weighted, crop, cv::INTER_LINEAR);
+  Image uv = Image::make(crop.size, crop.size, 2);
+  if (coverage) *coverage = Image::make(crop.size, crop.size, 1);
+  for (int i = 0; i < crop.size * crop.size; ++i) {
+    const float valid = std::max(w.pixels[4 * i + 3], 1e-6f);
+    uv.pixels[2 * i] = w.pixels[4 * i] / valid * static_cast<float>(crop.scale);
+    uv.pixels[2 * i + 1] = w.pixels[4 * i + 1] / valid * static_cast<float>(crop.scale);
+    if (coverage) coverage->pixels[i] = w.pixels[4 * i + 3];
+  }
+  return uv;
+}
+
+// Sums over the frames' interior garment pixels: the metric's and the proxy's Jacobian's (for the
+// isometry's scale), and how many pixels the proxy keeps each way round (its orientation).
+struct ProxyJacobians {
+  double metricSum = 0, jacobianSum = 0;
+  size_t positive = 0, negative = 0;
+};
+
+ProxyJacobians proxyJacobians(const PreparedClip& p) {
+  ProxyJacobians sums;
+  const int w = p.crop.size;
+  auto jacobian = [&](const PreparedFrame& f, int x, int y, double J[4]) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const int dx = axis == 0, dy = axis == 1;
+      // Interior pixels only: the scale must not come from the garment's ragged edge.
+      const bool next = x + dx < w && y + dy < w && f.mask.at(x + dx, y + dy) >= 0.5f;
+      const bool prev = x - dx >= 0 && y - dy >= 0 && f.mask.at(x - dx, y - dy) >= 0.5f;
+      if (!next || !prev) return false;
+      J[axis] = (f.proxy.at(x + dx, y + dy, 0) - f.proxy.at(x - dx, y - dy, 0)) / 2;
+      J[2 + axis] = (f.proxy.at(x + dx, y + dy, 1) - f.proxy.at(x - dx, y - dy, 1)) / 2;
+    }
+    return true;
+  };
+  for (const auto& f : p.frames)
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        double J[4];
+        const float weight = f.metric.at(x, y, 3);
+        if (weight == 0 || !jacobian(f, x, y, J)) continue;
+        sums.metricSum += weight * (f.metric.at(x, y, 0) + f.metric.at(x, y, 2));
+        sums.jacobianSum += weight * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]);
+        (J[0] * J[3] - J[1] * J[2] >= 0 ? sums.positive : sums.negative)++;
+      }
+  return sums;
+}
+
+void setOrientation(PreparedClip& p, const ProxyJacobians& sums) {
+  p.orientation = sums.positive >= sums.negative ? 1.0f : -1.0f;
+  const size_t all = sums.positive + sums.negative;
+  p.report.proxyFlipped = all ? std::min(sums.positive, sums.negative) / double(all) : 0;
+}
+
+// The trainer works in proxy units relative to frame 0's mean proxy.
+void centreOnFrameZero(PreparedClip& p) {
+  double cx = 0, cy = 0, count = 0;
+  const PreparedFrame& first = p.frames.front();
+  for (int i = 0; i < p.crop.size * p.crop.size; ++i)
+    if (first.mask.pixels[i] >= 0.5f)
+      cx += first.proxy.pixels[2 * i], cy += first.proxy.pixels[2 * i + 1], ++count;
+  p.proxyCentreX = count ? cx / count : 0;
+  p.proxyCentreY = count ? cy / count : 0;
+}
+
+}  // namespace
+
+void startFromMaps(PreparedClip& p, const std::vector<UvMap>& maps) {
+  if (maps.size() != p.frames.size())
+    throw Error("startFromMaps: " + std::to_string(maps.size()) + " maps for a clip of " +
+                std::to_string(p.frames.size()) + " frames");
+  for (size_t t = 0; t < maps.size(); ++t) {
+    Image coverage;
+    Image uv = workingUv(maps[t], p.crop, &coverage);
+    // Garment pixels the maps do not reach continue their neighbours (Telea) rather than jump to 0.
+    const int pixels = p.crop.size * p.crop.size;
+    cv::Mat holes(p.crop.size, p.crop.size, CV_8U, cv::Scalar(0));
+    for (int i = 0; i < pixels; ++i)
+      if (p.frames[t].mask.pixels[i] >= 0.5f && coverage.pixels[i] < 1e-3f) holes.data[i] = 255;
+    if (cv::countNonZero(holes) > 0)
+      for (int c = 0; c < 2; ++c) {
+        cv::Mat channel(p.crop.size, p.crop.size, CV_32F), filled;
+        for (int i = 0; i < pixels; ++i) channel.at<float>(i) = uv.pixels[2 * i + c];
+        inpaintTelea(channel, holes, filled, 3);
+        for (int i = 0; i < pixels; ++i) uv.pixels[2 * i + c] = filled.at<float>(i);
+      }
+    p.frames[t].proxy = std::move(uv);
+  }
+  setOrientation(p, proxyJacobians(p));
+  centreOnFrameZero(p);
+}
+
+// Linear in (angle, shift) for small angles; a few rounds take care of the rest.
+void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
+  const int n = static_cast<int>(p.frames.size()), w = p.crop.size;
+  if (n < 2 || weightTmp <= 0 || weightProx <= 0) return;
+  double cx = 0, cy = 0, count = 0;
+  for (const auto& f : p.frames)
+    for (int i = 0; i < w * w; ++i)
+      if (f.mask.pixels[i] >= 0.5f)
+        cx += f.proxy.pixels[2 * i], cy += f.proxy.pixels[2 * i + 1], ++count;
+  if (count == 0) return;
+  cx /= count, cy /= count;
+  std::vector<Image> before;
+  for (const auto& f : p.frames) before.push_back(f.proxy);
+  for (int round = 0; round < 3; ++round) {
+    // Normal equations of the weighted least squares in q = (angle, shift x, shift y) per frame.
+    // A frame's motion moves its proxy value u (relative to the centre) by angle * perp(u) + shift.
+    cv::Mat A(3 * n, 3 * n, CV_64F, cv::Scalar(0)), rhs(3 * n, 1, CV_64F, cv::Scalar(0));
+    struct Term {
+      int frame;
+      double u, v, sign;  // the proxy value it moves, and whether it adds or subtracts
+    };
+    // Adds weight * |r0 + sum of the terms' motions|^2.
+    auto add = [&](double weight, double r0x, double r0y, std::initializer_list<Term> terms) {
+      for (const Term& a : terms) {
+        const double ga[2][3] = {{-a.v * a.sign, a.sign, 0}, {a.u * a.sign, 0, a.sign}};
+        for (int i = 0; i < 3; ++i) {
+          rhs.at<double>(3 * a.frame + i) -= weight * (ga[0][i] * r0x + ga[1][i] * r0y);
+          for (const Term& b : terms) {
+            const double gb[2][3] = {{-b.v * b.sign, b.sign, 0}, {b.u * b.sign, 0, b.sign}};
+            for (int j = 0; j < 3; ++j)
+              A.at<double>(3 * a.frame + i, 3 * b.frame + j) +=
+                  weight * (ga[0][i] * gb[0][j] + ga[1][i] * gb[1][j]);
+          }
+        }
+      }
+    };
+    for (int t = 0; t < n; ++t) {
+      const PreparedFrame& f = p.frames[t];
+      // Pairs of this frame's proxy value and the next frame's along the flow, both centred.
+      std::vector<std::array<double, 4>> links;
+      size_t pixels = 0;
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+          if (f.mask.at(x, y) < 0.5f) continue;
+          ++pixels;
+          if (t + 1 >= n || f.flowValid.at(x, y) < 0.5f) continue;
+          float next[2];
+          const PreparedFrame& g = p.frames[t + 1];
+          if (!sampleProxy(g.proxy, g.mask, x + f.flow.at(x, y, 0), y + f.flow.at(x, y, 1), next))
+            continue;
+          links.push_back(
+              {f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, next[0] - cx, next[1] - cy});
+        }
+      for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x)
+          if (f.mask.at(x, y) >= 0.5f)
+            add(weightProx / pixels, 0, 0,
+                {{t, f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, 1}});
+      for (const auto& l : links)
+        add(weightTmp / links.size(), l[0] - l[2], l[1] - l[3],
+            {{t, l[0], l[1], 1}, {t + 1, l[2], l[3], -1}});
+    }
+    cv::Mat q;
+    if (!cv::solve(A, rhs, q, cv::DECOMP_CHOLESKY)) return;
+    for (int t = 0; t < n; ++t) {
+      const double angle = q.at<double>(3 * t), c = std::cos(angle), s = std::sin(angle);
+      const double tx = q.at<double>(3 * t + 1), ty = q.at<double>(3 * t + 2);
+      Image& proxy = p.frames[t].proxy;
+      for (int i = 0; i < w * w; ++i) {
+        const double u = proxy.pixels[2 * i] - cx, v = proxy.pixels[2 * i + 1] - cy;
+        proxy.pixels[2 * i] = static_cast<float>(cx + c * u - s * v + tx);
+        proxy.pixels[2 * i + 1] = static_cast<float>(cy + s * u + c * v + ty);
+      }
+    }
+  }
+  double moved = 0;
+  for (int t = 0; t < n; ++t)
+    for (int i = 0; i < w * w; ++i)
+      if (p.frames[t].mask.pixels[i] >= 0.5f)
+        moved += std::hypot(p.frames[t].proxy.pixels[2 * i] - before[t].pixels[2 * i],
+                            p.frames[t].proxy.pixels[2 * i + 1] - before[t].pixels[2 * i + 1]);
+  p.report.proxyFlowShift = moved / count;
+}
+
+PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
+                                   const fs::path& cache, const ProgressSink& progress) {
+  const int n = clip.frameCount();
+  if (clip.layerCount(ClipLayer::Normals) < n)
+    throw Error(clip.folder().string() + ": fitting needs normals/ for every frame (" +
+                std::to_string(clip.layerCount(ClipLayer::Normals)) + " of " + std::to_string(n) +
+                " have them)");
+  if (clip.layerCount(ClipLayer::Mask) < n)
+    throw Error(clip.folder().string() + ": fitting needs masks/ for every frame");
+  PreparedClip p;
+  std::vector<Image> masks;
+  p.crop = cropFor(clip, s, masks);
+  std::error_code ec;
+  fs::create_directories(cache, ec);
+  std::vector<Image> normals;  // working grid, for the flow's input
+  for (int t = 0; t < n; ++t) {
+    reportProgress(progress, 0.5 * t / n,
+                   "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
+    PreparedFrame f;
+    f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
+    for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
+    f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
+    NormalCounts counts;
+    normals.push_back(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR));
+    f.metric = clampedSurfaceMetric(normals.back(), clip.settings().normals, f.mask, s.minNormalZ,
+                                    &counts);
+    p.report.garmentPixels += counts.pixels;
+    p.report.clampedNormals += counts.clamped;
+    p.report.facingAway += counts.facingAway;
+    p.report.missingNormals += counts.missing;
+    p.frames.push_back(std::move(f));
+  }
+  if (p.report.missingNormals > 0.2 * (p.report.garmentPixels + p.report.missingNormals))
+    throw Error(clip.folder().string() + ": " + std::to_string(p.report.missingNormals) +
+                " garment pixels have no normal (zero or NaN): normals/ does not cover masks/ "
+                "(import the normals "
+                "again after changing the masks)");
+  if (p.report.garmentPixels == 0)
+    throw Error(clip.folder().string() + ": no garment pixel has a usable normal");
+  if (p.report.clampedNormals > 0.9 * p.report.garmentPixels)
+    throw Error(clip.folder().string() +
+                ": almost every normal is edge-on (n_z ~ 0); check the normal convention");
+  computeFlow(clip, p, normals, s.flowInput == FlowInput::Deshaded, cache, progress);
+
+  if (clip.layerCount(ClipLayer::DensePose) == n) {
+    p.report.proxySource = "densepose";
+    const std::vector<UvMap> proxy = densePoseProxy(clip);
+    for (int t = 0; t < n; ++t) p.frames[t].proxy = workingUv(proxy[t], p.crop);
+  } else {
+    p.report.proxySource = "identity + flow";
+    identityProxy(p);
+  }
+
+  // The isometry's scale: s^2 = sum w (E + G) / sum w |J|^2; and the proxy's orientation.
+  const ProxyJacobians sums = proxyJacobians(p);
+  p.report.proxyScale = sums.jacobianSum > 0 ? std::sqrt(sums.metricSum / sums.jacobianSum) : 1.0;
+  setOrientation(p, sums);
+  for (auto& f : p.frames)
+    for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
+      f.proxy.pixels[2 * i] *= static_cast<float>(p.report.proxyScale);
+      f.proxy.pixels[2 * i + 1] *= static_cast<float>(p.report.proxyScale);
+    }
+  if (s.proxyAlongFlow) trackProxyAlongFlow(p, s.weightTmp, s.weightProx);
+  centreOnFrameZero(p);
+  reportProgress(progress, 1.0, "prepared");
+  return p;
+}
+
+}  // namespace weft

@@ -1,0 +1,212 @@
+#include "ClipJobs.h"
+
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <memory>
+
+#include "ExportDialog.h"
+#include "FitPanel.h"
+#include "FramePresenter.h"
+#include "ImportDialog.h"
+#include "JobRunner.h"
+#include "MainWindow.h"
+#include "MaskEditor.h"
+#include "ProjectDocument.h"
+#include "ProjectSession.h"
+#include "TexturePanel.h"
+#include "Timeline.h"
+#include "common/Error.h"
+#include "ingest/Import.h"
+#include "ingest/MaskJob.h"
+#include "ingest/NormalModel.h"
+
+namespace weft::ui {
+
+ClipJobs::ClipJobs(MainWindow& window) : QObject(&window), window_(window) {}
+
+JobRunner* ClipJobs::footageImport() const {
+  return importRunner_.data();
+}
+
+JobRunner* ClipJobs::job(const QString& what) {
+  auto* runner = new JobRunner(this);
+  connect(
+      runner, &JobRunner::progressed, this,
+      [this, what](double f, const QString& m, const QString& eta) {
+        window_.statusMessage(tr("%1: %2% — %3 (%4 left)").arg(what).arg(int(f * 100)).arg(m, eta));
+      });
+  return runner;
+}
+
+ImportDialog* ClipJobs::openImportDialog() {
+  const Clip* clip = window_.clip();
+  if (!clip) {
+    QMessageBox::information(&window_, tr("Import"),
+                             tr("Open a clip first: layers are imported into it."));
+    return nullptr;
+  }
+  auto* dialog = new ImportDialog(QString::fromStdString(clip->folder().string()),
+                                  QString::fromStdString(clip->assetFolder().string()), &window_);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &ImportDialog::imported, this, [this] {
+    window_.session()->autosave();  // after each finished job
+    window_.presenter()->discardProxy();
+    window_.reopenClip();
+  });
+  dialog->show();
+  return dialog;
+}
+
+ExportDialog* ClipJobs::openExportDialog() {
+  QString missing;
+  const QString result = window_.document()->resultFolder();
+  if (!window_.clip())
+    missing = tr("Open a clip first.");
+  else if (!std::filesystem::exists(std::filesystem::path(result.toStdString()) / "uv"))
+    missing = tr(
+        "Fit the clip first (the Fit panel): the export draws the texture through the fitted map.");
+  else if (window_.texturePanel()->placement().file.empty())
+    missing = tr("Choose a texture first: click one on the shelf or drop an image on the viewer.");
+  if (!missing.isEmpty()) {
+    QMessageBox::information(&window_, tr("Export"), missing);
+    return nullptr;
+  }
+  auto* dialog = new ExportDialog(*window_.clip(), window_.colors(), result,
+                                  window_.texturePanel()->placement(), &window_);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog->runner(), &JobRunner::finished, window_.session(),
+          &ProjectSession::autosave);  // after each finished job
+  dialog->show();
+  return dialog;
+}
+
+JobRunner* ClipJobs::estimateNormals(const QString& model) {
+  const Clip* clip = window_.clip();
+  if (!clip) return nullptr;
+  const std::string folder = clip->folder().string(), assets = clip->assetFolder().string(),
+                    file = model.toStdString();
+  const std::string device = window_.fitPanel()->settings().device;
+  auto warnings = std::make_shared<std::vector<std::string>>();
+  JobRunner* runner = job(tr("Estimating normals"));
+  connect(runner, &JobRunner::finished, this, [this, runner, warnings] {
+    window_.setLayer("normals");
+    window_.reopenClip();
+    // The convention check's findings stay in the Clip panel, under its report, naming the frames.
+    if (!warnings->empty()) {
+      QString findings =
+          tr("\nThe estimated normals look suspicious (set the output convention in the model's "
+             "JSON, docs/ingest.md):");
+      for (const std::string& w : *warnings) findings += "\n  " + QString::fromStdString(w);
+      window_.report()->appendPlainText(findings);
+    }
+    window_.statusMessage(warnings->empty()
+                              ? tr("Normals estimated for every frame")
+                              : tr("Normals estimated; they look suspicious: see the Clip panel"));
+    window_.session()->autosave();  // after each finished job
+    runner->deleteLater();
+  });
+  connect(runner, &JobRunner::failed, this, [this, runner](const QString& m) {
+    QMessageBox::warning(&window_, tr("Cannot estimate the normals"), m);
+    runner->deleteLater();
+  });
+  runner->start([folder, assets, file, device, warnings](const ProgressSink& progress) {
+    *warnings = runNormalModel(Clip::open(folder, assets), file, device, progress);
+  });
+  return runner;
+}
+
+JobRunner* ClipJobs::propagateMasks(bool confirmed) {
+  const Clip* clip = window_.clip();
+  if (!clip) return nullptr;
+  const int current = window_.timeline()->frame();
+  std::vector<int> keys = window_.maskEditor()->editedFrames();
+  if (keys.empty() && clip->has(ClipLayer::Mask, current)) keys = {current};
+  if (keys.empty()) {
+    QMessageBox::information(
+        &window_, tr("Propagate"),
+        tr("Paint or box the garment's mask on a frame first: its mask is carried to the others."));
+    return nullptr;
+  }
+  std::sort(keys.begin(), keys.end());
+  QStringList names;
+  for (int k : keys) names << QString::number(k);
+  if (!confirmed &&
+      QMessageBox::question(
+          &window_, tr("Propagate the masks?"),
+          tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, each "
+             "refined by GrabCut? Their masks are replaced; the keyframes stay exactly as they "
+             "are.")
+              .arg(names.join(", "))
+              .arg(clip->frameCount() - int(keys.size()))) != QMessageBox::Yes)
+    return nullptr;
+  MaskSettings settings;
+  settings.propagateFrom = keys;
+  const std::string folder = clip->folder().string(), assets = clip->assetFolder().string();
+  JobRunner* runner = job(tr("Propagating"));
+  auto done = [this, runner](const QString& message) {
+    window_.presenter()->discardProxy();
+    window_.reopenClip();
+    window_.statusMessage(message);
+    runner->deleteLater();
+  };
+  connect(runner, &JobRunner::finished, this, [this, done] {
+    done(tr("Propagated the masks to every frame"));
+    window_.session()->autosave();  // after each finished job
+  });
+  connect(runner, &JobRunner::cancelled, this, [done] { done(tr("Propagation stopped")); });
+  connect(runner, &JobRunner::failed, this, [this, done](const QString& m) {
+    done(tr("Propagation failed"));
+    QMessageBox::warning(&window_, tr("Cannot propagate the masks"), m);
+  });
+  runner->start([folder, assets, settings](const ProgressSink& progress) {
+    runMaskEdit(Clip::open(folder, assets), settings, progress);
+  });
+  return runner;
+}
+
+void ClipJobs::openFootage(const QString& path) {
+  // The clip made for it sits beside it, NAME.clip, and opens as it is when dropped again.
+  const QFileInfo info(path);
+  const QString clipFolder = info.absolutePath() + "/" +
+                             (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
+  if (QFileInfo::exists(clipFolder + "/clip.json")) {
+    window_.openClipOrExplain(clipFolder);
+    return;
+  }
+  if (info.isFile()) {
+    try {
+      writeVideoClip(path.toStdString(), clipFolder.toStdString());
+    } catch (const Error& e) {
+      QMessageBox::warning(
+          &window_, tr("Cannot open the file"),
+          tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
+              .arg(QString::fromStdString(e.what())));
+      return;
+    }
+    window_.openClipOrExplain(clipFolder);
+    if (window_.clip())
+      window_.statusMessage(tr("Made the clip %1 for %2: frames are read from the video")
+                                .arg(clipFolder, info.fileName()));
+    return;
+  }
+  // A folder of images: its frames are copied into a new clip, in the background.
+  JobRunner* runner = job(tr("Importing"));
+  connect(runner, &JobRunner::finished, this, [this, runner, clipFolder] {
+    window_.openClipOrExplain(clipFolder);
+    runner->deleteLater();
+  });
+  connect(runner, &JobRunner::failed, this, [this, runner, clipFolder](const QString& m) {
+    std::error_code ignored;
+    std::filesystem::remove_all(clipFolder.toStdString(), ignored);
+    QMessageBox::warning(&window_, tr("Cannot import the image sequence"), m);
+    runner->deleteLater();
+  });
+  const std::string source = path.toStdString(), out = clipFolder.toStdString();
+  runner->start([source, out](const ProgressSink& progress) {
+    runImport(source, out, ImportSettings{}, progress);
+  });
+  importRunner_ = runner;
+}
+
+}  // namespace weft::ui

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <QObject>
+#include <QPointer>
+#include <QString>
+
+namespace weft::ui {
+
+class ExportDialog;
+class ImportDialog;
+class JobRunner;
+class MainWindow;
+
+//! The jobs the window runs on its clip in the background: importing footage and layers,
+//! estimating normals, propagating masks, exporting. Each reports progress in the status bar,
+//! reopens the clip when its files changed and autosaves the project when it ends.
+class ClipJobs : public QObject {
+  Q_OBJECT
+ public:
+  explicit ClipJobs(MainWindow& window);
+
+  //! Opens the import dialog for the open clip (nullptr without one).
+  ImportDialog* openImportDialog();
+  //! Opens the export dialog (nullptr, with a message, when there is no fit or texture yet).
+  ExportDialog* openExportDialog();
+  //! Carries the masks of the frames edited so far (else the current frame's) to the others,
+  //! after asking unless `confirmed`; returns the job (nullptr if none started).
+  JobRunner* propagateMasks(bool confirmed);
+  //! Runs a user's TorchScript normal estimator (MODEL.json beside it) over the frames; its
+  //! convention warnings are shown when it ends. Returns the job.
+  JobRunner* estimateNormals(const QString& model);
+  //! A video or a folder of images that is not a clip yet: makes NAME.clip beside it and opens
+  //! it (a folder's frames are imported in the background).
+  void openFootage(const QString& path);
+  //! The last footage import (nullptr before the first).
+  JobRunner* footageImport() const;
+
+ private:
+  //! A job of its own that reports in the status bar as "`what`: N% — step (ETA left)".
+  JobRunner* job(const QString& what);
+
+  MainWindow& window_;
+  QPointer<JobRunner> importRunner_;
+};
+
+}  // namespace weft::ui

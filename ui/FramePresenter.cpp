@@ -1,0 +1,307 @@
+#include "FramePresenter.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMessageBox>
+#include <QSlider>
+#include <QSpinBox>
+#include <QToolBar>
+
+#include "ClipViewer.h"
+#include "FitController.h"
+#include "FitPanel.h"
+#include "GpuPreview.h"
+#include "ImageConversion.h"
+#include "JobRunner.h"
+#include "MainWindow.h"
+#include "PlacementTool.h"
+#include "ProjectDocument.h"
+#include "TexturePanel.h"
+#include "Timeline.h"
+#include "clip/LayerOverlay.h"
+#include "color/ColorConfig.h"
+#include "common/Error.h"
+#include "io/ImageIO.h"
+#include "prepare/DensePoseProxy.h"
+#include "prepare/Shading.h"
+#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
+
+namespace fs = std::filesystem;
+
+namespace weft::ui {
+
+FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(window) {
+  QToolBar* bar = window.addToolBar(tr("View"));
+  bar->setObjectName("viewToolBar");
+  bar->addWidget(new QLabel(tr(" Layer: "), &window));
+  layer_ = new QComboBox(&window);
+  layer_->addItem(tr("Frame only"), "none");
+  layer_->addItem(tr("Garment mask"), "mask");
+  layer_->addItem(tr("Normals"), "normals");
+  layer_->addItem(tr("Proxy UV grid (DensePose)"), "proxy-grid");
+  layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
+  layer_->addItem(tr("UV as colours (fitted map)"), "uv-colours");
+  layer_->addItem(tr("Fit quality (distortion: green none, red large)"), "fit-quality");
+  layer_->addItem(tr("Re-textured"), "retextured");
+  layer_->addItem(tr("Before / after split"), "split");
+  layer_->setToolTip(tr("What to blend over the frame"));
+  bar->addWidget(layer_);
+  bar->addWidget(new QLabel(tr("  Opacity: "), &window));
+  opacity_ = new QSlider(Qt::Horizontal, &window);
+  opacity_->setRange(0, 100);
+  opacity_->setValue(50);
+  opacity_->setMaximumWidth(140);
+  opacity_->setToolTip(tr("Opacity of the layer over the frame"));
+  bar->addWidget(opacity_);
+  placement_ = new PlacementTool(window, bar);
+  gridSpacing_ = new QSpinBox(&window);
+  gridSpacing_->setRange(3, 200);
+  gridSpacing_->setValue(10);
+  gridSpacing_->setPrefix(tr("  Grid every "));
+  gridSpacing_->setSuffix(tr(" px"));
+  gridSpacing_->setToolTip(tr("Spacing of the UV grid's lines, in pixels of the cloth"));
+  gridAction_ = bar->addWidget(gridSpacing_);
+  auto* splitBox = new QWidget(&window);
+  auto* splitRow = new QHBoxLayout(splitBox);
+  splitRow->setContentsMargins(6, 0, 0, 0);
+  splitRow->addWidget(new QLabel(tr("Split:"), splitBox));
+  split_ = new QSlider(Qt::Horizontal, splitBox);
+  splitRow->addWidget(split_);
+  split_->setRange(0, 100);
+  split_->setValue(50);
+  split_->setMaximumWidth(140);
+  split_->setToolTip(
+      tr("Where the split falls: the frame as it is on the left, re-textured on the right"));
+  splitAction_ = bar->addWidget(splitBox);
+  auto redraw = [this] { show(window_.timeline()->frame()); };
+  connect(gridSpacing_, &QSpinBox::valueChanged, this, redraw);
+  connect(split_, &QSlider::valueChanged, this, redraw);
+  connect(layer_, &QComboBox::currentIndexChanged, this, redraw);
+  connect(opacity_, &QSlider::valueChanged, this, redraw);
+  proxyRunner_ = new JobRunner(this);
+  connect(proxyRunner_, &JobRunner::finished, this, [this, redraw] {
+    window_.statusMessage(tr("Built the DensePose proxy"));
+    redraw();
+  });
+  connect(proxyRunner_, &JobRunner::failed, this, [this](const QString& m) {
+    QMessageBox::warning(&window_, tr("Cannot build the proxy"), m);
+  });
+  QString whyNot;
+  gpu_ = GpuPreview::create(whyNot);
+  backend_ = tr("CPU (%1)").arg(whyNot);
+}
+
+FramePresenter::~FramePresenter() = default;
+
+void FramePresenter::setLayer(const QString& layer) {
+  const int index = layer_->findData(layer);
+  if (index >= 0) layer_->setCurrentIndex(index);
+}
+
+QString FramePresenter::layer() const {
+  return layer_->currentData().toString();
+}
+
+void FramePresenter::setOpacity(int percent) {
+  opacity_->setValue(percent);
+}
+
+int FramePresenter::opacity() const {
+  return opacity_->value();
+}
+
+void FramePresenter::setLiveMap(std::shared_ptr<const UvMap> map, int frame) {
+  liveMap_ = std::move(map);
+  liveFrame_ = frame;
+}
+
+void FramePresenter::resetShading() {
+  shading_.reset();
+  gpuFrame_ = -1;
+  placement_->forget();  // the handles' anchor follows the same masks and fit
+}
+
+void FramePresenter::resetTexture() {
+  texture_.reset();
+  gpuTextureStale_ = true;
+}
+
+void FramePresenter::placeTexture() {
+  const TexturePlacement p = window_.texturePanel()->placement();
+  if (texture_ && texture_->placement().file == p.file &&
+      texture_->placement().colorSpace == p.colorSpace) {
+    try {
+      texture_->place(p);
+      gpuTextureStale_ = true;  // its uniforms only: GpuPreview keeps the uploaded levels
+    } catch (const Error& e) {
+      window_.statusMessage(QString::fromStdString(e.what()));
+    }
+  } else {
+    resetTexture();
+  }
+}
+
+void FramePresenter::discardProxy() {
+  std::error_code ignored;  // the proxy follows the masks and DensePose: built when next shown
+  fs::remove_all(window_.document()->proxyFolder().toStdString(), ignored);
+}
+
+void FramePresenter::updateGpuDisplay() {
+  if (gpu_) {
+    try {
+      const ColorConfig& colors = *window_.colors();
+      const Preferences& p = window_.preferences();
+      gpu_->setDisplay(colors.displayShader(colors.linearSpace(), p.display.toStdString(),
+                                            p.view.toStdString(), "OCIODisplay"));
+      backend_ = tr("GPU: %1").arg(gpu_->renderer());
+    } catch (const Error& e) {
+      gpu_.reset();
+      backend_ =
+          tr("CPU (the GPU preview cannot be used: %1)").arg(QString::fromStdString(e.what()));
+    }
+  }
+  emit backendChanged(backend_);
+}
+
+void FramePresenter::buildProxy() {
+  if (proxyRunner_->running()) return;
+  const Clip& c = *window_.clip();
+  const std::string clip = c.folder().string(), assets = c.assetFolder().string();
+  const std::string out = window_.document()->proxyFolder().toStdString();
+  window_.statusMessage(tr("Building the DensePose proxy of the clip…"));
+  proxyRunner_->start([clip, assets, out](const ProgressSink& progress) {
+    const Clip opened = Clip::open(clip, assets);
+    reportProgress(progress, 0.0, "building the DensePose proxy");
+    writeUvMaps(fs::path(out) / "uv", opened, densePoseProxy(opened));
+  });
+}
+
+void FramePresenter::show(int index) {
+  const Clip* clip = window_.clip();
+  if (!clip || index < 0 || index >= clip->frameCount()) return;
+  std::string layer = layer_->currentData().toString().toStdString();
+  gridAction_->setVisible(layer == "uv-grid" || layer == "proxy-grid");
+  splitAction_->setVisible(layer == "split");
+  // A layer this frame lacks falls back to the bare frame, and the status bar says so.
+  if ((layer == "mask" && !clip->has(ClipLayer::Mask, index)) ||
+      (layer == "normals" && !clip->has(ClipLayer::Normals, index))) {
+    window_.statusMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
+    layer = "none";
+  }
+  const fs::path result = window_.document()->resultFolder().toStdString(),
+                 uvFolder = result / "uv";
+  const std::string frameFile = frameFileName(clip->frameNumber(index), ".exr");
+  // While a fit runs, the current map of this frame (drawn every few seconds).
+  const bool live = layer == "uv-grid" && liveMap_ && liveFrame_ == index &&
+                    window_.fitPanel()->controller()->running();
+  const bool fitted = live || fs::exists(uvFolder / frameFile);
+  if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" ||
+       layer == "retextured" || layer == "split") &&
+      !fitted) {
+    window_.statusMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
+    layer = "none";
+  }
+  if ((layer == "retextured" || layer == "split") &&
+      window_.texturePanel()->placement().file.empty()) {
+    window_.statusMessage(
+        tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
+    layer = "none";
+  }
+  const fs::path proxyUv = fs::path(window_.document()->proxyFolder().toStdString()) / "uv";
+  if (layer == "proxy-grid" && !fs::exists(proxyUv / frameFile)) {
+    if (clip->layerCount(ClipLayer::DensePose) < clip->frameCount())
+      window_.statusMessage(
+          tr("The proxy needs DensePose for every frame: import it with File ▸ Import"));
+    else
+      buildProxy();
+    layer = "none";
+  }
+  const ColorConfig& colors = *window_.colors();
+  const Preferences& prefs = window_.preferences();
+  try {
+    if (layer == "retextured") {
+      window_.viewer()->setImage(retexturedImage(index, opacity_->value() / 100.0f));
+      placement_->update(index, layer);
+      return;
+    }
+    const UvMap map = live ? *liveMap_
+                      : layer == "uv-grid" || layer == "uv-colours"
+                          ? readUvMap(uvFolder, *clip, index)
+                      : layer == "proxy-grid" ? readUvMap(proxyUv, *clip, index)
+                                              : UvMap();
+    const Image quality =
+        layer == "fit-quality" ? readImage(result / "quality" / frameFile) : Image();
+    const OverlayMaps maps{map.pixels.empty() ? nullptr : &map,
+                           quality.pixels.empty() ? nullptr : &quality,
+                           float(gridSpacing_->value())};
+    const std::string drawn = layer == "proxy-grid" ? "uv-grid" : layer == "split" ? "none" : layer;
+    Image frame = overlayFrame(*clip, colors, index, drawn, opacity_->value() / 100.0f, maps);
+    colors.toDisplay(frame, clip->settings().colorSpace, prefs.display.toStdString(),
+                     prefs.view.toStdString());
+    QImage shown = toQImage(frame);
+    if (layer == "split") {
+      // Before on the left of the line, after on its right.
+      const QImage after = retexturedImage(index, 1.0f);
+      const int at = shown.width() * split_->value() / 100;
+      for (int y = 0; y < shown.height(); ++y)
+        for (int x = at; x < shown.width(); ++x) shown.setPixel(x, y, after.pixel(x, y));
+      for (int y = 0; y < shown.height(); ++y)
+        shown.setPixel(std::min(at, shown.width() - 1), y, qRgb(255, 255, 255));
+    }
+    window_.viewer()->setImage(shown);
+    placement_->update(index, layer);
+    if (live)
+      window_.statusMessage(tr("Live UV grid of the fit as it trains (frame %1)").arg(index));
+  } catch (const Error& e) {
+    window_.timeline()->stop();
+    window_.statusMessage(QString::fromStdString(e.what()));
+  }
+}
+
+QImage FramePresenter::retexturedImage(int index, float opacity) {
+  const Clip& clip = *window_.clip();
+  const ColorConfig& colors = *window_.colors();
+  const fs::path result = window_.document()->resultFolder().toStdString();
+  // The project's render settings (shading, feather) with the Texture panel's placement.
+  RenderSettings settings = window_.document()->render();
+  settings.texture = window_.texturePanel()->placement();
+  if (!shading_) {
+    shading_ = clipShading(clip, colors, result / "uv", settings.shading, nullptr);
+    gpuFrame_ = -1;
+  }
+  if (!texture_) {
+    texture_ = std::make_unique<FabricTexture>(settings.texture, colors, result / "cache");
+    gpuTextureStale_ = true;
+  }
+  if (gpu_) {
+    try {
+      if (gpuTextureStale_) gpu_->setTexture(*texture_);
+      gpuTextureStale_ = false;
+      if (gpuFrame_ != index) {
+        const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
+        gpu_->setFrame(retextureLayers(clip, in, *shading_));
+        gpuFrame_ = index;
+      }
+      return gpu_->render(settings.featherPixels, opacity);
+    } catch (const Error& e) {
+      gpu_.reset();
+      backend_ = tr("CPU (the GPU preview failed: %1)").arg(QString::fromStdString(e.what()));
+      updateGpuDisplay();
+      window_.statusMessage(backend_);
+    }
+  }
+  const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
+  Image out = renderFrame(clip, colors, in, *shading_, *texture_, settings);
+  // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
+  for (size_t p = 0; p < out.pixels.size(); ++p)
+    out.pixels[p] = opacity * out.pixels[p] + (1 - opacity) * in.stored.pixels[p];
+  const Preferences& prefs = window_.preferences();
+  colors.toDisplay(out, clip.settings().colorSpace, prefs.display.toStdString(),
+                   prefs.view.toStdString());
+  return toQImage(out);
+}
+
+}  // namespace weft::ui

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <QImage>
+#include <QObject>
+#include <QString>
+#include <memory>
+#include <string>
+
+#include "clip/UvMap.h"
+
+class QAction;
+class QComboBox;
+class QSlider;
+class QSpinBox;
+class QToolBar;
+
+namespace weft {
+class FabricTexture;
+class ShadingEstimator;
+}  // namespace weft
+
+namespace weft::ui {
+
+class GpuPreview;
+class JobRunner;
+class MainWindow;
+class PlacementTool;
+
+//! What the viewer shows: the View toolbar (layer, opacity, grid spacing, split, placement), the
+//! frame with its layer, the live map of a running fit, and the caches behind the re-textured
+//! layer (the shading estimate, the MIP-mapped texture, the GPU preview's uploads).
+class FramePresenter : public QObject {
+  Q_OBJECT
+ public:
+  //! Builds the View toolbar into `window`.
+  explicit FramePresenter(MainWindow& window);
+  ~FramePresenter() override;
+
+  //! Draws frame `index` with the chosen layer (a layer the frame lacks falls back to the frame).
+  void show(int index);
+  //! "none", "mask", "normals", "proxy-grid", "uv-grid", "uv-colours", "fit-quality",
+  //! "retextured" or "split".
+  void setLayer(const QString& layer);
+  QString layer() const;
+  void setOpacity(int percent);
+  int opacity() const;
+  //! A running fit's map of `frame`, or none.
+  void setLiveMap(std::shared_ptr<const UvMap> map, int frame);
+  //! The masks, fit or colour config changed: the shading and handles are computed again.
+  void resetShading();
+  //! The texture image or config changed: it is read and MIP-mapped again when next shown.
+  void resetTexture();
+  //! The same image placed anew: only its placement moves.
+  void placeTexture();
+  //! Removes the proxy built from the masks and DensePose, so it is built again when next shown.
+  void discardProxy();
+  //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
+  void updateGpuDisplay();
+  QString backend() const { return backend_; }
+  PlacementTool* placement() const { return placement_; }
+
+ signals:
+  //! The backend changed: "GPU: OpenGL ..." or "CPU (why there is no GPU preview)".
+  void backendChanged(const QString& backend);
+
+ private:
+  //! The re-textured frame: drawn by the GPU preview where there is one, else by the render job's
+  //! own per-frame function.
+  QImage retexturedImage(int index, float opacity);
+  void buildProxy();
+
+  MainWindow& window_;
+  QComboBox* layer_;
+  QSlider* opacity_;
+  QSpinBox* gridSpacing_;
+  QAction* gridAction_;
+  QSlider* split_;
+  QAction* splitAction_;
+  PlacementTool* placement_;
+  JobRunner* proxyRunner_;
+  std::unique_ptr<ShadingEstimator> shading_;
+  std::unique_ptr<FabricTexture> texture_;
+  std::unique_ptr<GpuPreview> gpu_;
+  QString backend_;
+  std::shared_ptr<const UvMap> liveMap_;  // the running fit's map of liveFrame_
+  int liveFrame_ = -1;
+  int gpuFrame_ = -1;  // the frame whose layers the GPU preview holds
+  bool gpuTextureStale_ = true;
+};
+
+}  // namespace weft::ui

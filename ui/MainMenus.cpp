@@ -1,0 +1,121 @@
+#include "MainMenus.h"
+
+#include <QAction>
+#include <QDir>
+#include <QFileDialog>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QUndoStack>
+
+#include "ClipViewer.h"
+#include "MainWindow.h"
+#include "MaskEditor.h"
+#include "Timeline.h"
+
+namespace weft::ui {
+
+void addMainMenus(MainWindow& window) {
+  MainWindow* w = &window;
+  QMenu* file = window.menuBar()->addMenu(MainWindow::tr("&File"));
+  file->addAction(MainWindow::tr("&Open Clip…"), QKeySequence::Open, w, [w] {
+    const QString folder =
+        QFileDialog::getExistingDirectory(w, MainWindow::tr("Open a clip folder"));
+    if (!folder.isEmpty()) w->openClipOrExplain(folder);
+  });
+  file->addAction(MainWindow::tr("Open &Video…"), w,
+                  [w] {
+                    const QString path = QFileDialog::getOpenFileName(
+                        w, MainWindow::tr("Open a video"), QString(),
+                        MainWindow::tr(
+                            "Videos (*.mp4 *.mov *.mkv *.avi *.webm *.m4v *.mxf);;All files (*)"));
+                    if (!path.isEmpty()) w->openDropped(path);
+                  })
+      ->setToolTip(MainWindow::tr(
+          "Make a clip of a video (NAME.clip beside it; frames are read from the video)"));
+  w->session()->setRecentMenu(file->addMenu(MainWindow::tr("Open &Recent")));
+  file->addSeparator();
+  file->addAction(
+      MainWindow::tr("Open &Project…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O), w, [w] {
+        const QString path =
+            QFileDialog::getOpenFileName(w, MainWindow::tr("Open a Weft project"), QString(),
+                                         MainWindow::tr("Weft projects (*.weft)"));
+        if (path.isEmpty()) return;
+        const QString error = w->openProject(path);
+        if (!error.isEmpty())
+          QMessageBox::warning(w, MainWindow::tr("Cannot open the project"), error);
+      });
+  auto saveTo = [w](const QString& path) {
+    const QString error = w->saveProject(path);
+    if (!error.isEmpty()) QMessageBox::warning(w, MainWindow::tr("Cannot save the project"), error);
+  };
+  auto saveAs = [w, saveTo] {
+    if (!w->clip()) return;
+    const QString suggested =
+        QDir(QString::fromStdString(w->clip()->folder().parent_path().string()))
+            .filePath(QString::fromStdString(w->clip()->folder().filename().string()) + ".weft");
+    const QString path = QFileDialog::getSaveFileName(
+        w, MainWindow::tr("Save the project"), suggested, MainWindow::tr("Weft projects (*.weft)"));
+    if (!path.isEmpty()) saveTo(path);
+  };
+  file->addAction(MainWindow::tr("&Save Project"), QKeySequence::Save, w, [w, saveAs, saveTo] {
+    w->projectPath().isEmpty() ? saveAs() : saveTo(w->projectPath());
+  });
+  file->addAction(MainWindow::tr("Save Project &As…"), QKeySequence::SaveAs, w, saveAs);
+  file->addSeparator();
+  file->addAction(MainWindow::tr("&Import Masks, Normals or DensePose…"),
+                  QKeySequence(Qt::CTRL | Qt::Key_I), w, [w] { w->openImportDialog(); });
+  file->addAction(MainWindow::tr("Estimate &Normals with a Model…"), w,
+                  [w] {
+                    if (!w->clip()) return;
+                    const QString model = QFileDialog::getOpenFileName(
+                        w, MainWindow::tr("A TorchScript normal estimator (MODEL.json beside it)"),
+                        QString(), MainWindow::tr("TorchScript models (*.pt *.pth)"));
+                    if (!model.isEmpty()) w->estimateNormals(model);
+                  })
+      ->setToolTip(MainWindow::tr(
+          "Run your own TorchScript normal-estimation model over the frames (docs/ingest.md)"));
+  file->addAction(MainWindow::tr("&Export…"), QKeySequence(Qt::CTRL | Qt::Key_E), w,
+                  [w] { w->openExportDialog(); })
+      ->setToolTip(
+          MainWindow::tr("Write the re-textured video or sequence, and passes for compositing"));
+  file->addAction(MainWindow::tr("&Quit"), QKeySequence::Quit, w, &QWidget::close);
+
+  QMenu* edit = window.menuBar()->addMenu(MainWindow::tr("&Edit"));
+  QAction* undo = w->maskEditor()->undoStack()->createUndoAction(w, MainWindow::tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = w->maskEditor()->undoStack()->createRedoAction(w, MainWindow::tr("&Redo"));
+  redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction(MainWindow::tr("&Preferences…"), w,
+                  [w] {
+                    PreferencesDialog dialog(w->preferences(), w);
+                    if (dialog.exec() != QDialog::Accepted) return;
+                    const QString error = w->applyPreferences(dialog.preferences());
+                    if (!error.isEmpty())
+                      QMessageBox::warning(w, MainWindow::tr("Cannot use these preferences"),
+                                           error);
+                  })
+      ->setShortcuts({QKeySequence::Preferences, QKeySequence(Qt::CTRL | Qt::Key_Comma)});
+  QMenu* view = window.menuBar()->addMenu(MainWindow::tr("&View"));
+  view->addAction(MainWindow::tr("&Fit to Window"), Qt::Key_F, w->viewer(),
+                  &ClipViewer::fitToWindow);
+  view->addAction(MainWindow::tr("&Actual Pixels"), Qt::Key_1, w,
+                  [w] { w->viewer()->setZoom(1.0); });
+  view->addAction(MainWindow::tr("&Play / Pause"), Qt::Key_Space, w->timeline(),
+                  &Timeline::togglePlay);
+  view->addAction(MainWindow::tr("&Next Frame"), Qt::Key_Right, w,
+                  [w] { w->timeline()->setFrame(w->timeline()->frame() + 1); });
+  view->addAction(MainWindow::tr("P&revious Frame"), Qt::Key_Left, w,
+                  [w] { w->timeline()->setFrame(w->timeline()->frame() - 1); });
+
+  QMenu* help = window.menuBar()->addMenu(MainWindow::tr("&Help"));
+  help->addAction(MainWindow::tr("&About Weft"), w, [w] {
+    QMessageBox::about(w, MainWindow::tr("About Weft"),
+                       MainWindow::tr("<b>Weft %1</b><p>Geometry-aware garment re-texturing.</p>")
+                           .arg(WEFT_VERSION));
+  });
+}
+
+}  // namespace weft::ui

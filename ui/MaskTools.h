@@ -1,0 +1,33 @@
+#pragma once
+
+#include <QObject>
+#include <QString>
+
+class QAction;
+class QSpinBox;
+
+namespace weft::ui {
+
+class MainWindow;
+class MaskEditor;
+
+//! The Mask toolbar: brush, eraser and GrabCut box over the viewer, Refine and Propagate, and
+//! the brush's size and hardness, driving the window's MaskEditor.
+class MaskTools : public QObject {
+  Q_OBJECT
+ public:
+  MaskTools(MainWindow& window, MaskEditor* editor);
+  //! "none", "brush", "eraser" or "box", as the toolbar and B / E / G do.
+  void setTool(const QString& tool);
+
+ private:
+  MainWindow& window_;
+  MaskEditor* editor_;
+  QAction* brush_;
+  QAction* eraser_;
+  QAction* box_;
+  QSpinBox* size_;
+  QSpinBox* hardness_;
+};
+
+}  // namespace weft::ui

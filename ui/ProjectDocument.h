@@ -1,0 +1,53 @@
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <optional>
+
+#include "clip/Clip.h"
+#include "project/Project.h"
+
+namespace weft::ui {
+
+//! The open project: its clip, asset and result folders, fit settings and the whole of its render
+//! settings, as one value (core's Project) that the panels edit and the views read. A project
+//! opened from a file keeps every field it was saved with, including those no panel shows (the
+//! shading, feather, codec, frame range), so saving it again writes them back unchanged.
+class ProjectDocument : public QObject {
+  Q_OBJECT
+ public:
+  explicit ProjectDocument(QObject* parent = nullptr) : QObject(parent) {}
+
+  const Clip* clip() const { return clip_ ? &*clip_ : nullptr; }
+  //! A clip opened on its own: a new project around it (its fit in CLIP/results/fit).
+  void openClip(Clip clip);
+  //! A project read from `file` and its clip.
+  void openProject(Project project, Clip clip, const QString& file);
+  //! Reads the clip's folders again (a job or an edit changed its files).
+  void reopenClip();
+  //! After a save: the file, and the project as saved. Returns true when the clip's layers moved
+  //! into a new asset folder (the window then works on those).
+  bool saved(const Project& project, const QString& file);
+
+  //! The project with the clip's folders as they are now.
+  Project project() const;
+  QString file() const { return file_; }
+  void setFit(const FitSettings& fit) { project_.fit = fit; }
+  void setTexture(const TexturePlacement& texture) { project_.render.texture = texture; }
+  const RenderSettings& render() const { return project_.render; }
+  //! Where the fit result goes: the project's result folder, else ASSETS/fit or CLIP/results/fit.
+  QString resultFolder() const;
+  //! Where the proxy's UV maps go, beside the fit result (RESULT/../proxy).
+  QString proxyFolder() const;
+
+ signals:
+  //! The clip was opened or read again.
+  void clipChanged();
+
+ private:
+  std::optional<Clip> clip_;
+  Project project_;
+  QString file_;
+};
+
+}  // namespace weft::ui
