@@ -52,10 +52,10 @@ Sample importHdnet(const fs::path& data, const fs::path& work) {
   fs::remove_all(clip);
   runImport(dir / "0043_img.png", clip, {}, nullptr);
   ImportSettings masks;
-  masks.layer = "masks";
+  masks.layer = ImportLayer::Masks;
   runImport(dir / "0043_mask.png", clip, masks, nullptr);
   ImportSettings dp;
-  dp.layer = "densepose";
+  dp.layer = ImportLayer::DensePose;
   runImport(dir / "0043_dp.png", clip, dp, nullptr);
   // The top: the person's torso and arms by DensePose, its edge refined by GrabCut.
   MaskSettings top;
@@ -67,7 +67,7 @@ Sample importHdnet(const fs::path& data, const fs::path& work) {
   refine.grabCut = {0, 0, 256, 256};
   runMaskEdit(Clip::open(clip), refine, nullptr);
   ImportSettings normals;
-  normals.layer = "normals";
+  normals.layer = ImportLayer::Normals;
   normals.crop = {512, 0, 256, 256};
   std::printf("hdnet normals as stored:\n");
   printWarnings(runImport(dir / "0043_results.png", clip, normals, nullptr));
@@ -92,7 +92,7 @@ Sample importDavid(const fs::path& data, const fs::path& work) {
   s.crop = {0, 0, 540, 960};
   s.maxSize = 384;
   runImport(video, clip, s, nullptr);
-  s.layer = "masks";
+  s.layer = ImportLayer::Masks;
   s.maxSize = 0;
   s.crop = {540, 0, 540, 960};
   s.screen = "green";
@@ -104,7 +104,7 @@ Sample importDavid(const fs::path& data, const fs::path& work) {
   shirt.cleanup.largestOnly = true;
   shirt.cleanup.fillHoles = true;
   runMaskEdit(Clip::open(clip), shirt, nullptr);
-  s.layer = "normals";
+  s.layer = ImportLayer::Normals;
   s.screen.clear();
   s.crop = {540, 960, 540, 960};
   std::printf("david normals as stored:\n");
@@ -126,9 +126,9 @@ Sample importTemporalUv(const fs::path& data, const fs::path& work) {
   fs::remove_all(clip);
   runImport(dir / "img.png", clip, {}, nullptr);
   ImportSettings layer;
-  layer.layer = "masks";
+  layer.layer = ImportLayer::Masks;
   runImport(dir / "img.png", clip, layer, nullptr);
-  layer.layer = "densepose";
+  layer.layer = ImportLayer::DensePose;
   runImport(dir / "IUV_raw.png", clip, layer, nullptr);
   MaskSettings dress;
   dress.grabCut = {260, 150, 215, 450};
@@ -155,7 +155,7 @@ Sample importDensePoseStreet(const fs::path& data, const fs::path& work) {
   ImportSettings layer;
   layer.crop = {160, 170, 140, 290};
   runImport(dir / "demo_im.jpg", clip, layer, nullptr);
-  layer.layer = "densepose";
+  layer.layer = ImportLayer::DensePose;
   runImport(dir / "demo_im_IUV.png", clip, layer, nullptr);
   MaskSettings shirt;
   shirt.parts = {"torso", "upper-arms", "lower-arms"};
@@ -185,7 +185,7 @@ Sample importSchp(const fs::path& data, const fs::path& work) {
   frames.maxSize = 800;
   runImport(dir / "demo.jpg", clip, frames, nullptr);
   ImportSettings coat;
-  coat.layer = "masks";
+  coat.layer = ImportLayer::Masks;
   coat.labels = {"coat"};
   coat.cleanup.largestOnly = true;
   runImport(dir / "demo_lip.png", clip, coat, nullptr);

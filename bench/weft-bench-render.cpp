@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < frames; ++k) {
       start = std::chrono::steady_clock::now();
       const std::vector<Image> shading =
-          estimateShading(frameList, maskList, {}, normalsList, "normals", nullptr);
+          estimateShading(frameList, maskList, {}, normalsList, ShadingMethod::Normals, nullptr);
       shadingSeconds += secondsSince(start);
       start = std::chrono::steady_clock::now();
       const Image weight = compositeWeight(mask, nullptr, uv, 1.5);

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
                                                                         : normals;
         const auto start = std::chrono::steady_clock::now();
         const std::vector<Image> estimate =
-            estimateShading(linear, masks, uv, given, method, nullptr);
+            estimateShading(linear, masks, uv, given, parseEnum<ShadingMethod>(method), nullptr);
         seconds[column] +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         char cell[32];

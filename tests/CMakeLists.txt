@@ -17,6 +17,7 @@ add_executable(weft_core_tests
   core/common/DeviceTest.cpp
   core/common/ProgressTest.cpp
   core/common/InpaintTest.cpp
+  core/common/SettingsJsonTest.cpp
   core/io/ImageIOTest.cpp
   core/io/FlowIOTest.cpp
   core/io/SequencePatternTest.cpp

@@ -238,7 +238,8 @@ void FramePresenter::show(int index) {
                            quality.pixels.empty() ? nullptr : &quality,
                            float(gridSpacing_->value())};
     const std::string drawn = layer == "proxy-grid" ? "uv-grid" : layer == "split" ? "none" : layer;
-    Image frame = overlayFrame(*clip, colors, index, drawn, opacity_->value() / 100.0f, maps);
+    Image frame = overlayFrame(*clip, colors, index, parseEnum<OverlayLayer>(drawn),
+                               opacity_->value() / 100.0f, maps);
     colors.toDisplay(frame, clip->settings().colorSpace, prefs.display.toStdString(),
                      prefs.view.toStdString());
     QImage shown = toQImage(frame);

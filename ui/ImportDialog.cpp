@@ -112,7 +112,7 @@ ImportDialog::ImportDialog(const QString& clipFolder, const QString& assets, QWi
 
 ImportSettings ImportDialog::settings() const {
   ImportSettings s;
-  s.layer = layer_->currentData().toString().toStdString();
+  s.layer = parseEnum<ImportLayer>(layer_->currentData().toString().toStdString());
   const QString crop = crop_->text().trimmed();
   if (!crop.isEmpty()) s.crop = parseRectangle(crop.toStdString(), "the crop");
   s.labels = splitList(labels_->text().trimmed().toStdString());

@@ -89,7 +89,7 @@ int runImportCommand(const cli::Arguments& args) {
   const auto out = args.value("out");
   if (!out) throw Error("import needs --out CLIP");
   ImportSettings s;
-  s.layer = args.value("as", s.layer);
+  if (const auto as = args.value("as")) s.layer = parseEnum<ImportLayer>(*as);
   s.start = static_cast<int>(args.number("start", s.start));
   s.end = static_cast<int>(args.number("end", s.end));
   s.step = static_cast<int>(args.number("step", s.step));
@@ -112,7 +112,7 @@ int runImportCommand(const cli::Arguments& args) {
     report = runImport(args.positional()[2], *out, s, line.sink());
   }
   std::printf("%d frames of %dx%d into %s/%s\n", report.frames, report.width, report.height,
-              out->c_str(), s.layer.c_str());
+              out->c_str(), nameOf(s.layer));
   for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
 }
@@ -182,7 +182,8 @@ int runRender(const cli::Arguments& args) {
   if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
   texturePlacement(args, settings.texture);
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
-  settings.shading = args.value("shading", settings.shading);
+  if (const auto shading = args.value("shading"))
+    settings.shading = parseEnum<ShadingMethod>(*shading);
   settings.featherPixels = args.number("feather", settings.featherPixels);
   settings.codec = args.value("codec", settings.codec);
   if (args.flag("no-audio")) settings.keepAudio = false;
@@ -215,7 +216,8 @@ int runExport(const cli::Arguments& args) {
   if (!result) throw Error("export needs --uv RESULT (a fit result)");
   ExportSettings settings;
   texturePlacement(args, settings.render.texture);
-  settings.render.shading = args.value("shading", settings.render.shading);
+  if (const auto shading = args.value("shading"))
+    settings.render.shading = parseEnum<ShadingMethod>(*shading);
   if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
   const bool needsTexture =
       std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
@@ -240,7 +242,7 @@ int runPreview(const cli::Arguments& args) {
   OverlaySettings settings;
   settings.output = args.value("out", "");
   if (settings.output.empty()) throw Error("preview needs --out (a video or a #### pattern)");
-  settings.layer = args.value("layer", settings.layer);
+  if (const auto layer = args.value("layer")) settings.layer = parseEnum<OverlayLayer>(*layer);
   if (const auto result = args.value("uv"))
     settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
   settings.opacity = static_cast<float>(args.number("opacity", settings.opacity));

@@ -1,5 +1,6 @@
 #include "clip/ClipSettings.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
@@ -50,6 +51,13 @@ void to_json(json& j, const ClipSettings& s) {
 
 void from_json(const json& j, ClipSettings& s) {
   if (!j.is_object()) throw Error("expected a JSON object");
+  // A misspelt key would otherwise leave its setting at the default without a word.
+  for (const auto& item : j.items()) {
+    static const char* known[] = {"version",      "fps",   "color_space", "normals",
+                                  "source_video", "audio", "cm_per_pixel"};
+    if (std::find(std::begin(known), std::end(known), item.key()) == std::end(known))
+      throw Error("unknown key '" + item.key() + "'");
+  }
   const ClipSettings defaults;
   const int version = field(j, "version", kFormatVersion);
   if (version > kFormatVersion)

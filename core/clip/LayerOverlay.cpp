@@ -2,18 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "clip/Clip.h"
 #include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
+#include "common/JsonFields.h"
 #include "io/FrameWriter.h"
 #include "io/ImageIO.h"
 
 namespace fs = std::filesystem;
 
 namespace weft {
+
+namespace {
+struct OverlayFields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("output", s.output);
+    f("layer", s.layer);
+    f("uv_folder", s.uvFolder);
+    f("opacity", s.opacity);
+    f("grid_spacing", s.gridSpacing);
+    f("first_frame", s.firstFrame);
+    f("last_frame", s.lastFrame);
+    f("sequence_start", s.sequenceStart);
+  }
+};
+}  // namespace
+
+void to_json(nlohmann::json& j, const OverlaySettings& s) {
+  fieldsToJson(j, s, OverlayFields{});
+}
+void from_json(const nlohmann::json& j, OverlaySettings& s) {
+  fieldsFromJson(j, s, OverlayFields{});
+}
+bool OverlaySettings::operator==(const OverlaySettings& o) const {
+  return nlohmann::json(*this) == nlohmann::json(o);
+}
 
 namespace {
 
@@ -82,17 +110,17 @@ void drawQuality(const Image& quality, float a, Image& linear) {
     }
 }
 
-void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity,
-                const OverlayMaps& maps, Image& linear) {
+void blendLayer(const Clip& clip, int i, OverlayLayer layer, float opacity, const OverlayMaps& maps,
+                Image& linear) {
   const float a = std::clamp(opacity, 0.0f, 1.0f);
-  if (layer == "mask") {
+  if (layer == OverlayLayer::Mask) {
     const Image mask = clip.mask(i);
     for (int y = 0; y < linear.height; ++y)
       for (int x = 0; x < linear.width; ++x)
         if (mask.at(x, y) >= 0.5f)
           for (int c = 0; c < 3; ++c)
             linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kMaskTint[c];
-  } else if (layer == "normals") {
+  } else if (layer == OverlayLayer::Normals) {
     const Image normals = clip.normals(i);
     for (int y = 0; y < linear.height; ++y)
       for (int x = 0; x < linear.width; ++x) {
@@ -105,34 +133,27 @@ void blendLayer(const Clip& clip, int i, const std::string& layer, float opacity
           linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
         }
       }
-  } else if (layer == "uv-grid" || layer == "uv-colours") {
-    if (!maps.uv) throw Error("the " + layer + " layer needs a UV map (a fit result's uv/ folder)");
-    if (layer == "uv-grid")
+  } else if (layer == OverlayLayer::UvGrid || layer == OverlayLayer::UvColours) {
+    if (!maps.uv)
+      throw Error(std::string("the ") + nameOf(layer) +
+                  " layer needs a UV map (a fit result's uv/ folder)");
+    if (layer == OverlayLayer::UvGrid)
       drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
     else
       drawUvColours(*maps.uv, a, linear);
-  } else if (layer == "fit-quality") {
+  } else if (layer == OverlayLayer::FitQuality) {
     if (!maps.quality)
       throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
     drawQuality(*maps.quality, a, linear);
-  } else if (layer != "none") {
-    throw Error("preview layer '" + layer +
-                "' is unknown (use mask, normals, uv-grid, uv-colours, fit-quality or none)");
   }
 }
 
 }  // namespace
 
-const std::vector<std::string>& overlayLayers() {
-  static const std::vector<std::string> layers{"none",    "mask",       "normals",
-                                               "uv-grid", "uv-colours", "fit-quality"};
-  return layers;
-}
-
-Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, OverlayLayer layer,
                    float opacity, const OverlayMaps& maps) {
   Image frame = clip.frame(i);
-  if (layer == "none") return frame;
+  if (layer == OverlayLayer::None) return frame;
   const std::string space = clip.settings().colorSpace;
   colors.convert(frame, space, colors.linearSpace());
   blendLayer(clip, i, layer, opacity, maps, frame);
@@ -143,10 +164,12 @@ Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, const std
 void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettings& settings,
                 const ProgressSink& progress) {
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
-  const bool needsUv = settings.layer == "uv-grid" || settings.layer == "uv-colours" ||
-                       settings.layer == "fit-quality";
+  const bool needsUv = settings.layer == OverlayLayer::UvGrid ||
+                       settings.layer == OverlayLayer::UvColours ||
+                       settings.layer == OverlayLayer::FitQuality;
   if (needsUv && settings.uvFolder.empty())
-    throw Error("the " + settings.layer + " layer needs a fit result (--uv RESULT)");
+    throw Error(std::string("the ") + nameOf(settings.layer) +
+                " layer needs a fit result (--uv RESULT)");
   const fs::path qualityFolder = fs::path(settings.uvFolder).parent_path() / "quality";
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart);
@@ -156,11 +179,11 @@ void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettin
     reportProgress(progress, static_cast<double>(done) / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     // One frame's maps at a time, so memory does not grow with the clip.
-    const UvMap uv = needsUv && settings.layer != "fit-quality"
+    const UvMap uv = needsUv && settings.layer != OverlayLayer::FitQuality
                          ? readUvMap(settings.uvFolder, clip, i)
                          : UvMap();
     const Image quality =
-        settings.layer == "fit-quality"
+        settings.layer == OverlayLayer::FitQuality
             ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
             : Image();
     OverlayMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality,

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
+#include "common/EnumNames.h"
 #include "common/Progress.h"
 #include "io/Image.h"
 
@@ -11,28 +13,36 @@ namespace weft {
 class Clip;
 class ColorConfig;
 
+//! The layers an overlay blends over the frames.
+enum class OverlayLayer { None, Mask, Normals, UvGrid, UvColours, FitQuality };
+inline const EnumNames<OverlayLayer>& enumNames(OverlayLayer) {
+  static const EnumNames<OverlayLayer> names{"preview layer",
+                                             {{OverlayLayer::None, "none"},
+                                              {OverlayLayer::Mask, "mask"},
+                                              {OverlayLayer::Normals, "normals"},
+                                              {OverlayLayer::UvGrid, "uv-grid"},
+                                              {OverlayLayer::UvColours, "uv-colours"},
+                                              {OverlayLayer::FitQuality, "fit-quality"}}};
+  return names;
+}
+
 //! What `weft-cli preview` writes: the clip's frames with one layer blended over them, to check
 //! that masks and normals line up with the pictures.
 struct OverlaySettings {
-  std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
-  std::string layer = "mask";  //!< one of overlayLayers()
-  std::string uvFolder;        //!< for the UV layers: a result's uv/ folder (one map per frame)
-  float opacity = 0.5f;        //!< of the layer over the frame
-  float gridSpacing = 10;      //!< uv-grid: lines every this many of the map's typical pixel steps
-  int firstFrame = 0;          //!< index of the first frame to write
-  int lastFrame = -1;          //!< index of the last frame to write (-1: the clip's last)
-  int sequenceStart = 1001;    //!< number of the first file of a sequence output
+  std::string output;  //!< a video name (.mp4 ...) or a sequence pattern (####)
+  OverlayLayer layer = OverlayLayer::Mask;
+  std::string uvFolder;      //!< for the UV layers: a result's uv/ folder (one map per frame)
+  float opacity = 0.5f;      //!< of the layer over the frame
+  float gridSpacing = 10;    //!< uv-grid: lines every this many of the map's typical pixel steps
+  int firstFrame = 0;        //!< index of the first frame to write
+  int lastFrame = -1;        //!< index of the last frame to write (-1: the clip's last)
+  int sequenceStart = 1001;  //!< number of the first file of a sequence output
 
-  bool operator==(const OverlaySettings& o) const {
-    return output == o.output && layer == o.layer && uvFolder == o.uvFolder &&
-           opacity == o.opacity && gridSpacing == o.gridSpacing && firstFrame == o.firstFrame &&
-           lastFrame == o.lastFrame && sequenceStart == o.sequenceStart;
-  }
+  bool operator==(const OverlaySettings& o) const;
 };
 
-//! The layers a preview can blend over the frames: "none", "mask", "normals", "uv-grid",
-//! "uv-colours" and "fit-quality".
-const std::vector<std::string>& overlayLayers();
+void to_json(nlohmann::json& j, const OverlaySettings& s);
+void from_json(const nlohmann::json& j, OverlaySettings& s);
 
 //! What the UV layers draw from: frame i's UV map (4 channels as in clip/UvMap.h; a fit's, a
 //! baseline's or the proxy's) and the fit's quality map (RESULT/quality, channel 0 the isometry
@@ -48,7 +58,7 @@ struct OverlayMaps {
 //! whether a map follows the cloth's wrinkles and motion; "uv-colours" shows u and v as red and
 //! green over the frame's range; "fit-quality" colours the residual of the isometry from green
 //! (none) through yellow to red (1 and more).
-Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, const std::string& layer,
+Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, OverlayLayer layer,
                    float opacity, const OverlayMaps& maps = {});
 
 //! Writes the preview; the blend happens in linear light and goes back to the clip's colour space.

@@ -108,14 +108,6 @@ Image resized(Image image, int width, int height, bool nearest) {
   return fromMat(out.reshape(image.channels), image.storedType);
 }
 
-std::string layerFolder(const std::string& layer) {
-  if (layer == "frames" || layer == "masks" || layer == "normals" || layer == "densepose" ||
-      layer == "holdout")
-    return layer;
-  throw Error("import layer '" + layer +
-              "' is unknown (use frames, masks, normals, densepose or holdout)");
-}
-
 // Writes into a temporary folder that replaces the layer's folder only when every file is there.
 class LayerWriter {
  public:
@@ -160,7 +152,7 @@ std::vector<std::string> splitList(const std::string& text) {
 ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
                        const ImportSettings& settings, const ProgressSink& progress,
                        const fs::path& assets) {
-  const std::string folder = layerFolder(settings.layer);
+  const std::string folder = nameOf(settings.layer);
   if (settings.step < 1) throw Error("import: --step must be at least 1");
   FrameSource frames(source);
   const int last =
@@ -172,7 +164,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
   for (int i = settings.start; i <= last; i += settings.step) picked.push_back(i);
 
   ImportReport report;
-  const bool makingClip = settings.layer == "frames";
+  const bool makingClip = settings.layer == ImportLayer::Frames;
   std::unique_ptr<Clip> clip;
   if (makingClip) {
     if (fs::exists(clipFolder / "frames") && !fs::is_empty(clipFolder / "frames"))
@@ -244,17 +236,18 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
                                   std::to_string(report.width) + "x" +
                                   std::to_string(report.height));
       warnedResize = true;
-      image = resized(std::move(image), report.width, report.height, settings.layer != "normals");
+      image = resized(std::move(image), report.width, report.height,
+                      settings.layer != ImportLayer::Normals);
     }
-    const std::string file =
-        frameFileName(clip->frameNumber(int(k)), settings.layer == "normals" ? ".exr" : ".png");
-    if (settings.layer == "masks" || settings.layer == "holdout") {
+    const std::string file = frameFileName(
+        clip->frameNumber(int(k)), settings.layer == ImportLayer::Normals ? ".exr" : ".png");
+    if (settings.layer == ImportLayer::Masks || settings.layer == ImportLayer::Holdout) {
       Image mask = !labelIds.empty()          ? maskFromLabels(image, labelIds, name)
                    : !settings.screen.empty() ? maskFromScreen(image, settings.screen)
                                               : maskFromImage(image, settings.threshold);
       if (settings.cleanup.any()) mask = cleanMask(mask, settings.cleanup);
       writeImage(writer.path(file), mask, PixelType::UInt8);
-    } else if (settings.layer == "densepose") {
+    } else if (settings.layer == ImportLayer::DensePose) {
       writeDensePose(writer.path(file), densePoseFromImage(image, name));
     } else {
       const Image mask = haveMasks ? clip->mask(int(k)) : Image();
@@ -279,7 +272,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
       clipSettings.audioStartSeconds = settings.start / frames.fps();
     }
     writeClipSettings(clipFolder / "clip.json", clipSettings);
-  } else if (settings.layer == "normals" &&
+  } else if (settings.layer == ImportLayer::Normals &&
              assets.empty()) {  // an asset folder's are in this convention anyway
     ClipSettings clipSettings = clip->settings();
     clipSettings.normals = NormalConvention{};  // written in Weft's own convention

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/EnumNames.h"
 #include "common/Progress.h"
 #include "ingest/Masks.h"
 #include "ingest/Normals.h"
@@ -13,10 +14,21 @@
 namespace weft {
 
 //! What `weft-cli import` does: one plain value from the command line or the GUI to the importer.
+//! What an import's source holds: the frames (they make the clip), or a layer of an existing clip.
+//! The names are the layers' folders.
+enum class ImportLayer { Frames, Masks, Normals, DensePose, Holdout };
+inline const EnumNames<ImportLayer>& enumNames(ImportLayer) {
+  static const EnumNames<ImportLayer> names{"import layer",
+                                            {{ImportLayer::Frames, "frames"},
+                                             {ImportLayer::Masks, "masks"},
+                                             {ImportLayer::Normals, "normals"},
+                                             {ImportLayer::DensePose, "densepose"},
+                                             {ImportLayer::Holdout, "holdout"}}};
+  return names;
+}
+
 struct ImportSettings {
-  //! What the source holds: "frames" (makes the clip), or a layer of an existing clip: "masks",
-  //! "normals", "densepose", "holdout".
-  std::string layer = "frames";
+  ImportLayer layer = ImportLayer::Frames;
   int start = 0;                        //!< first source frame
   int end = -1;                         //!< last source frame (-1: the last)
   int step = 1;                         //!< every step-th source frame
@@ -33,7 +45,12 @@ struct ImportSettings {
   MaskCleanup cleanup;
 
   NormalEncoding normals;  //!< normals: how the source stores them
+
+  bool operator==(const ImportSettings& o) const;
 };
+
+void to_json(nlohmann::json& j, const ImportSettings& s);
+void from_json(const nlohmann::json& j, ImportSettings& s);
 
 //! What an import found.
 struct ImportReport {

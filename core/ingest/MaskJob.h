@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,12 @@ struct MaskSettings {
   MaskCleanup cleanup;
   int firstFrame = 0;
   int lastFrame = -1;
+
+  bool operator==(const MaskSettings& o) const;
 };
+
+void to_json(nlohmann::json& j, const MaskSettings& s);
+void from_json(const nlohmann::json& j, MaskSettings& s);
 
 //! Rewrites masks/ of frames firstFrame..lastFrame (each file atomically). GrabCut refines the
 //! frame's existing mask when there is one; with `intersect` it starts from the rectangle alone and

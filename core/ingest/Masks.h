@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,9 @@ struct MaskCleanup {
 
   bool any() const { return fillHoles || largestOnly || grow > 0 || shrink > 0 || feather > 0; }
 };
+
+void to_json(nlohmann::json& j, const MaskCleanup& s);
+void from_json(const nlohmann::json& j, MaskCleanup& s);
 Image cleanMask(const Image& mask, const MaskCleanup& cleanup);
 
 //! The product of two masks of the same size.

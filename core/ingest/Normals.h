@@ -1,5 +1,6 @@
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct NormalEncoding {
   bool flipY = false;  //!< the stored y axis points down
   bool flipZ = false;  //!< the stored z axis points away from the camera
 };
+
+void to_json(nlohmann::json& j, const NormalEncoding& s);
+void from_json(const nlohmann::json& j, NormalEncoding& s);
 
 //! Unit normals in Weft's convention (x right, y up, z towards the camera); kept off the garment
 //! too (masks may grow later), 0 where a pixel there has none. Throws weft::Error naming `name`

@@ -88,7 +88,7 @@ std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& n
   std::vector<Image> colours, masks;
   for (const PreparedFrame& f : p.frames) colours.push_back(f.colour), masks.push_back(f.mask);
   const std::vector<Image> shading =
-      estimateShading(colours, masks, {}, normals, "normals", nullptr);
+      estimateShading(colours, masks, {}, normals, ShadingMethod::Normals, nullptr);
   for (size_t t = 0; t < colours.size(); ++t)
     for (size_t i = 0; i < shading[t].pixels.size(); ++i) {
       const float s = shading[t].pixels[i];

@@ -240,7 +240,7 @@ std::vector<double> solvePoisson(const TexelGrid& grid, const std::vector<float>
 }  // namespace
 
 struct ShadingEstimator::State {
-  std::string method;
+  ShadingMethod method;
   std::vector<float> samples;  // unscaled shading of a subsample of garment pixels, all frames
   float scale = 1;
   bool finished = false;
@@ -253,13 +253,13 @@ struct ShadingEstimator::State {
   };
   std::vector<TexelSample> texelSamples;
 
-  bool textureSpace() const { return method == "texture-median"; }
+  bool textureSpace() const { return method == ShadingMethod::TextureMedian; }
 
   Image unscaled(const ShadingFrame& f) const {
-    if (method == "normals") return normalsShading(f);
-    if (method == "blurred-luminance" || method == "bilateral")
-      return smoothedLuminance(f, method == "bilateral");
-    if (method == "constant") {
+    if (method == ShadingMethod::Normals) return normalsShading(f);
+    if (method == ShadingMethod::BlurredLuminance || method == ShadingMethod::Bilateral)
+      return smoothedLuminance(f, method == ShadingMethod::Bilateral);
+    if (method == ShadingMethod::Constant) {
       Image s = Image::make(f.mask.width, f.mask.height, 1);
       for (size_t p = 0; p < s.pixels.size(); ++p)
         s.pixels[p] = f.mask.pixels[p] >= 0.5f ? 1.0f : 0.0f;
@@ -385,28 +385,26 @@ struct ShadingEstimator::State {
   }
 };
 
-ShadingEstimator::ShadingEstimator(const std::string& method) : state_(std::make_unique<State>()) {
-  const auto& known = methods();
-  if (std::find(known.begin(), known.end(), method) == known.end())
-    throw Error(
-        "shading method '" + method +
-        "' is unknown (use normals, texture-median, blurred-luminance, bilateral or constant)");
+ShadingEstimator::ShadingEstimator(ShadingMethod method) : state_(std::make_unique<State>()) {
+  if (method == ShadingMethod::Auto)
+    throw Error("shading method 'auto' must be resolved for a clip first (shadingMethodFor)");
   state_->method = method;
 }
 
 ShadingEstimator::~ShadingEstimator() = default;
 
-const std::vector<std::string>& ShadingEstimator::methods() {
-  static const std::vector<std::string> names{"normals", "texture-median", "blurred-luminance",
-                                              "bilateral", "constant"};
-  return names;
+const std::vector<ShadingMethod>& ShadingEstimator::methods() {
+  static const std::vector<ShadingMethod> all{ShadingMethod::Normals, ShadingMethod::TextureMedian,
+                                              ShadingMethod::BlurredLuminance,
+                                              ShadingMethod::Bilateral, ShadingMethod::Constant};
+  return all;
 }
 
 bool ShadingEstimator::needsUv() const {
   return state_->textureSpace();
 }
 bool ShadingEstimator::needsNormals() const {
-  return state_->method == "normals";
+  return state_->method == ShadingMethod::Normals;
 }
 int ShadingEstimator::passes() const {
   return state_->textureSpace() ? 2 : 1;
@@ -421,7 +419,8 @@ std::vector<int> ShadingEstimator::framesToObserve(int frameCount) const {
 }
 
 void ShadingEstimator::observe(int pass, const ShadingFrame& frame) {
-  if (needsUv() && !frame.uv) throw Error("shading '" + state_->method + "' needs the UV maps");
+  if (needsUv() && !frame.uv)
+    throw Error("shading '" + std::string(nameOf(state_->method)) + "' needs the UV maps");
   if (needsNormals() && !frame.normals)
     throw Error("shading 'normals' needs the clip's normal maps");
   const auto differs = [&](const Image& image) {
@@ -469,7 +468,7 @@ Image ShadingEstimator::shading(const ShadingFrame& frame) const {
 
 std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,
                                    const std::vector<Image>& masks, const std::vector<UvMap>& uv,
-                                   const std::vector<Image>& normals, const std::string& method,
+                                   const std::vector<Image>& normals, ShadingMethod method,
                                    const ProgressSink& progress) {
   ShadingEstimator estimator(method);
   const size_t n = linearFrames.size();

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "clip/UvMap.h"
+#include "common/EnumNames.h"
 #include "common/Progress.h"
 #include "io/Image.h"
 
@@ -37,15 +38,29 @@ struct ShadingFrame {
 //! The estimate streams: observe the frames framesToObserve() names in each of passes() passes (the
 //! texture-space method needs two: the UV charts' extent, then the texels), finish(), then ask for
 //! each frame's shading. Memory stays that of one frame plus the texture-space grid.
+enum class ShadingMethod { Auto, Normals, TextureMedian, BlurredLuminance, Bilateral, Constant };
+inline const EnumNames<ShadingMethod>& enumNames(ShadingMethod) {
+  static const EnumNames<ShadingMethod> names{
+      "shading method",
+      {{ShadingMethod::Auto, "auto"},
+       {ShadingMethod::Normals, "normals"},
+       {ShadingMethod::TextureMedian, "texture-median"},
+       {ShadingMethod::BlurredLuminance, "blurred-luminance"},
+       {ShadingMethod::Bilateral, "bilateral"},
+       {ShadingMethod::Constant, "constant"}}};
+  return names;
+}
+
 class ShadingEstimator {
  public:
-  //! Throws weft::Error for an unknown method.
-  explicit ShadingEstimator(const std::string& method);
+  //! Throws weft::Error for Auto, which only a clip can resolve (shadingMethodFor).
+  explicit ShadingEstimator(ShadingMethod method);
   ~ShadingEstimator();
   ShadingEstimator(const ShadingEstimator&) = delete;
   ShadingEstimator& operator=(const ShadingEstimator&) = delete;
 
-  static const std::vector<std::string>& methods();
+  //! The methods an estimator runs (all but Auto).
+  static const std::vector<ShadingMethod>& methods();
   bool needsUv() const;
   bool needsNormals() const;
   int passes() const;
@@ -68,7 +83,7 @@ class ShadingEstimator {
 //! empty when the method does not need them.
 std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,
                                    const std::vector<Image>& masks, const std::vector<UvMap>& uv,
-                                   const std::vector<Image>& normals, const std::string& method,
+                                   const std::vector<Image>& normals, ShadingMethod method,
                                    const ProgressSink& progress);
 
 //! The mean absolute difference to the true shading over garment pixels after the one scale that

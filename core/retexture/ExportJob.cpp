@@ -137,7 +137,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     }
     if (wants(settings, "grid"))
       writers["grid"]->write(
-          overlayFrame(clip, colors, t, "uv-grid", kGridOpacity, OverlayMaps{&map}));
+          overlayFrame(clip, colors, t, OverlayLayer::UvGrid, kGridOpacity, OverlayMaps{&map}));
   }
   for (auto& [pass, w] : writers) w->close();
   reportProgress(progress, 1.0, "wrote " + out.string());

@@ -81,21 +81,21 @@ bool normalsAreFlat(const Clip& clip) {
 }
 }  // namespace
 
-std::string shadingMethodFor(const Clip& clip, const std::string& method) {
-  if (method != "auto") return method;
+ShadingMethod shadingMethodFor(const Clip& clip, ShadingMethod method) {
+  if (method != ShadingMethod::Auto) return method;
   const bool normals =
       clip.layerCount(ClipLayer::Normals) >= clip.frameCount() && !normalsAreFlat(clip);
-  return normals ? "normals" : "blurred-luminance";
+  return normals ? ShadingMethod::Normals : ShadingMethod::BlurredLuminance;
 }
 
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
-                                              const fs::path& uvFolder, const std::string& method,
+                                              const fs::path& uvFolder, ShadingMethod method,
                                               const ProgressSink& progress) {
-  const std::string resolved = shadingMethodFor(clip, method);
+  const ShadingMethod resolved = shadingMethodFor(clip, method);
   auto estimator = std::make_unique<ShadingEstimator>(resolved);
   const int n = clip.frameCount();
   if (estimator->needsNormals() && clip.layerCount(ClipLayer::Normals) < n)
-    throw Error(clip.folder().string() + ": shading '" + resolved +
+    throw Error(clip.folder().string() + ": shading '" + nameOf(resolved) +
                 "' needs normals/ for every frame");
   const std::vector<int> frames = estimator->framesToObserve(n);
   const int steps = estimator->passes() * static_cast<int>(frames.size());

@@ -9,6 +9,7 @@
 #include "common/Progress.h"
 #include "io/Image.h"
 #include "io/VideoWriter.h"
+#include "prepare/Shading.h"
 #include "retexture/ClipFrame.h"
 #include "retexture/FabricTexture.h"
 
@@ -24,7 +25,7 @@ struct ShadingFrame;
 struct RenderSettings {
   TexturePlacement texture;
   //! A ShadingEstimator method, or "auto": normals where the clip has them, else blurred-luminance.
-  std::string shading = "auto";
+  ShadingMethod shading = ShadingMethod::Auto;
   double featherPixels = 1.5;  //!< the garment's edge fades in over this many pixels inside it
   std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
   std::string codec = "auto";  //!< a video's codec (VideoOptions)
@@ -49,15 +50,14 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
 
 //! The method "auto" stands for on this clip: "normals" where it has normals that are not the flat
 //! stand-in (0, 0, 1) everywhere, else "blurred-luminance".
-std::string shadingMethodFor(const Clip& clip, const std::string& method);
+ShadingMethod shadingMethodFor(const Clip& clip, ShadingMethod method);
 
 //! The shading estimate over the whole clip (every frame observed, one frame in memory at a time),
 //! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method
 //! needs.
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
                                               const std::filesystem::path& uvFolder,
-                                              const std::string& method,
-                                              const ProgressSink& progress);
+                                              ShadingMethod method, const ProgressSink& progress);
 
 //! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
 //! through its feathered mask and holdout, everything else the input's own values): what runRender

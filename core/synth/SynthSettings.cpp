@@ -2,25 +2,32 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/JsonFields.h"
+
 namespace weft {
 
+namespace {
+struct Fields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("preset", s.preset);
+    f("frames", s.frames);
+    f("size", s.size);
+    f("seed", s.seed);
+    f("fps", s.fps);
+    f("texture", s.texture);
+    f("substeps", s.substeps);
+    f("iterations", s.iterations);
+  }
+};
+}  // namespace
+
 void to_json(nlohmann::json& j, const SynthSettings& s) {
-  j = {{"preset", s.preset},     {"frames", s.frames},
-       {"size", s.size},         {"seed", s.seed},
-       {"fps", s.fps},           {"texture", s.texture},
-       {"substeps", s.substeps}, {"iterations", s.iterations}};
+  fieldsToJson(j, s, Fields{});
 }
 
 void from_json(const nlohmann::json& j, SynthSettings& s) {
-  const SynthSettings d;
-  s.preset = j.value("preset", d.preset);
-  s.frames = j.value("frames", d.frames);
-  s.size = j.value("size", d.size);
-  s.seed = j.value("seed", d.seed);
-  s.fps = j.value("fps", d.fps);
-  s.texture = j.value("texture", d.texture);
-  s.substeps = j.value("substeps", d.substeps);
-  s.iterations = j.value("iterations", d.iterations);
+  fieldsFromJson(j, s, Fields{});
 }
 
 void to_json(nlohmann::json& j, const SynthReport& r) {

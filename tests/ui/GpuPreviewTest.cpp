@@ -114,7 +114,7 @@ class GpuPreviewTest : public QObject {
       if (colors->source().find("lut.ocio") != std::string::npos)
         QVERIFY2(!display.luts.empty(), "the LUT view has no LUT");
       gpu->setDisplay(display);
-      const auto shading = clipShading(clip, *colors, uv, "auto", nullptr);
+      const auto shading = clipShading(clip, *colors, uv, ShadingMethod::Auto, nullptr);
       for (int t : {0, 5}) {
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
         const RetextureLayers layers = retextureLayers(clip, in, *shading);

@@ -125,7 +125,7 @@ class ProjectWindowTest : public QObject {
     made.render.texture.cmPerRepeat = 7.5;
     made.render.texture.rotationDegrees = 30;
     made.render.texture.wrap = "clamp";
-    made.render.shading = "bilateral";
+    made.render.shading = ShadingMethod::Bilateral;
     made.render.featherPixels = 4.25;
     made.render.output = (work / "out.mov").string();
     made.render.codec = "prores";

@@ -38,7 +38,8 @@ TEST(ClipSettings, MalformedFilesNameTheFileAndTheProblem) {
       {"{\"fps\": 25,", "malformed"},
       {"{\"normals\": {\"y\": \"sideways\"}}", "normals.y"},
       {"{\"cm_per_pixel\": -1}", "cm_per_pixel"},
-      {"{\"version\": 99}", "version 99"}};
+      {"{\"version\": 99}", "version 99"},
+      {"{\"fps\": 25, \"colour_space\": \"sRGB\"}", "unknown key 'colour_space'"}};
   for (const auto& [text, expected] : cases) {
     writeTextAtomically(dir / "clip.json", text);
     try {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "ExpectError.h"
 #include "FoldClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
@@ -46,7 +47,7 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
   test::writeFoldClip(dir / "clip", {});
   const Clip clip = Clip::open(dir / "clip");
   OverlaySettings settings;
-  settings.layer = "normals";
+  settings.layer = OverlayLayer::Normals;
   settings.output = (dir / "p.mp4").string();
   runOverlay(clip, *ColorConfig::builtIn(), settings, nullptr);
   EXPECT_EQ(VideoReader(dir / "p.mp4").frameCount(), 3);
@@ -57,10 +58,11 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
                Cancelled);
   EXPECT_FALSE(std::filesystem::exists(dir / "cancelled.mp4"));
 
-  settings.layer = "sparkles";
+  test::expectError([] { parseEnum<OverlayLayer>("sparkles"); },
+                    "preview layer 'sparkles' is unknown (use none, mask, normals, uv-grid, "
+                    "uv-colours or fit-quality)");
   settings.output = (dir / "bad.mp4").string();
-  EXPECT_THROW(runOverlay(clip, *ColorConfig::builtIn(), settings, nullptr), Error);
-  settings.layer = "mask";
+  settings.layer = OverlayLayer::Mask;
   settings.lastFrame = 7;
   EXPECT_THROW(runOverlay(clip, *ColorConfig::builtIn(), settings, nullptr), Error);
 }
@@ -74,8 +76,9 @@ TEST(PreviewJob, UvColoursAndFitQualityColourTheGarmentByTheirMaps) {
   const auto colors = ColorConfig::builtIn();
   const std::vector<UvMap> maps = identityUvMaps(clip);
   const Image& uv = maps[0];
-  const Image plain = overlayFrame(clip, *colors, 0, "none", 1.0f);
-  const Image colours = overlayFrame(clip, *colors, 0, "uv-colours", 1.0f, OverlayMaps{&uv});
+  const Image plain = overlayFrame(clip, *colors, 0, OverlayLayer::None, 1.0f);
+  const Image colours =
+      overlayFrame(clip, *colors, 0, OverlayLayer::UvColours, 1.0f, OverlayMaps{&uv});
   // The garment's widest row, its ends.
   int left = -1, right = -1, y0 = -1;
   for (int y = 0; y < uv.height; ++y) {
@@ -92,17 +95,19 @@ TEST(PreviewJob, UvColoursAndFitQualityColourTheGarmentByTheirMaps) {
   Image quality = Image::make(uv.width, uv.height, 2);
   quality.at(left, y0, 0) = 2.0f;    // far from isometric: red
   quality.at(right, y0, 0) = 0.01f;  // nearly isometric: green
-  const Image shown =
-      overlayFrame(clip, *colors, 0, "fit-quality", 1.0f, OverlayMaps{nullptr, &quality});
+  const Image shown = overlayFrame(clip, *colors, 0, OverlayLayer::FitQuality, 1.0f,
+                                   OverlayMaps{nullptr, &quality});
   EXPECT_GT(shown.at(left, y0, 0), 0.9f);
   EXPECT_LT(shown.at(left, y0, 1), 0.1f);
   EXPECT_GT(shown.at(right, y0, 1), 0.9f);
   for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(shown.at(0, 0, c), plain.at(0, 0, c));
-  EXPECT_THROW(overlayFrame(clip, *colors, 0, "fit-quality", 1.0f), Error);
+  EXPECT_THROW(overlayFrame(clip, *colors, 0, OverlayLayer::FitQuality, 1.0f), Error);
   // A wider grid draws fewer line pixels.
   int fine = 0, coarse = 0;
-  const Image a = overlayFrame(clip, *colors, 0, "uv-grid", 1.0f, OverlayMaps{&uv, nullptr, 4});
-  const Image b = overlayFrame(clip, *colors, 0, "uv-grid", 1.0f, OverlayMaps{&uv, nullptr, 16});
+  const Image a =
+      overlayFrame(clip, *colors, 0, OverlayLayer::UvGrid, 1.0f, OverlayMaps{&uv, nullptr, 4});
+  const Image b =
+      overlayFrame(clip, *colors, 0, OverlayLayer::UvGrid, 1.0f, OverlayMaps{&uv, nullptr, 16});
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
       fine += std::abs(a.at(x, y, 2) - plain.at(x, y, 2)) > 0.02f;

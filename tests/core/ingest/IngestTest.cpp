@@ -69,7 +69,7 @@ fs::path makeClip(const test::TempDir& dir, int frames, int w, int h) {
     writeImage(dir / "masks-src" / (std::to_string(t) + ".png"), disk(w, h, w / 3.0),
                PixelType::UInt8);
   ImportSettings masks;
-  masks.layer = "masks";
+  masks.layer = ImportLayer::Masks;
   runImport(dir / "masks-src", dir / "clip", masks, nullptr);
   return dir / "clip";
 }
@@ -138,7 +138,7 @@ TEST(Import, LayersMustFitTheFrames) {
   test::TempDir dir;
   const fs::path clip = makeClip(dir, 2, 64, 48);
   ImportSettings masks;
-  masks.layer = "masks";
+  masks.layer = ImportLayer::Masks;
   // Same aspect, half the size: resized, with a warning naming the file.
   for (int t = 0; t < 2; ++t)
     writeImage(dir / "half" / (std::to_string(t) + ".png"), disk(32, 24, 10), PixelType::UInt8);
@@ -157,7 +157,7 @@ TEST(Import, LayersMustFitTheFrames) {
   writeImage(dir / "iuv" / "0.png", iuv, PixelType::UInt8);
   writeImage(dir / "iuv" / "1.png", iuv, PixelType::UInt8);
   ImportSettings dp;
-  dp.layer = "densepose";
+  dp.layer = ImportLayer::DensePose;
   test::expectError([&] { runImport(dir / "iuv", clip, dp, nullptr); }, "iuv/0.png");
 }
 
@@ -403,15 +403,15 @@ TEST(RealPhoto, HdnetSampleFitsWellBelowItsProxy) {
   const fs::path clipFolder = work / "clip";
   runImport(dir / "0043_img.png", clipFolder, {}, nullptr);
   ImportSettings layer;
-  layer.layer = "masks";
+  layer.layer = ImportLayer::Masks;
   runImport(dir / "0043_mask.png", clipFolder, layer, nullptr);
-  layer.layer = "densepose";
+  layer.layer = ImportLayer::DensePose;
   runImport(dir / "0043_dp.png", clipFolder, layer, nullptr);
   MaskSettings top;
   top.parts = {"torso", "upper-arms", "lower-arms"};
   top.intersect = true;
   runMaskEdit(Clip::open(clipFolder), top, nullptr);
-  layer.layer = "normals";
+  layer.layer = ImportLayer::Normals;
   layer.crop = {512, 0, 256, 256};
   const auto asStored = runImport(dir / "0043_results.png", clipFolder, layer, nullptr);
   ASSERT_FALSE(asStored.warnings.empty())
@@ -469,10 +469,10 @@ TEST(Normals, FlatNormalsFillAClipThatHasNone) {
   EXPECT_EQ(n.at(10, 10, 1), 0.0f);
   EXPECT_EQ(n.at(10, 10, 2), 1.0f);
   // They say nothing of the shading, so the render's automatic shading reads the luminance.
-  EXPECT_EQ(shadingMethodFor(c, "auto"), "blurred-luminance");
+  EXPECT_EQ(shadingMethodFor(c, ShadingMethod::Auto), ShadingMethod::BlurredLuminance);
   Image tilted = n;
   for (size_t p = 0; p < tilted.pixels.size(); p += 3)
     tilted.pixels[p] = 0.6f, tilted.pixels[p + 2] = 0.8f;
   writeImage(c.layerPath(ClipLayer::Normals, 0), tilted, PixelType::Float);
-  EXPECT_EQ(shadingMethodFor(Clip::open(clip), "auto"), "normals");
+  EXPECT_EQ(shadingMethodFor(Clip::open(clip), ShadingMethod::Auto), ShadingMethod::Normals);
 }

@@ -213,7 +213,7 @@ TEST(Project, SavingGivesTheProjectItsOwnAssetFolder) {
     writeImage(dir / "matte" / (std::to_string(i) + ".png"),
                Image::make(clip.width(), clip.height(), 1, 1.0f), PixelType::UInt8);
   ImportSettings matte;
-  matte.layer = "masks";
+  matte.layer = ImportLayer::Masks;
   runImport(dir / "matte", saved.clip, matte, {}, saved.assets);
   EXPECT_EQ(openProjectClip(saved).mask(1).pixels,
             std::vector<float>(clip.width() * clip.height(), 1.0f));

@@ -228,7 +228,9 @@ TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
     uv.push_back(readImage(dir_->path() / "clip/gt/uv" / (frameFileName(t, "") + ".exr")));
   }
   auto error = [&](const std::string& method) {
-    return shadingError(estimateShading(linear, masks, uv, normals, method, nullptr), truth, masks);
+    return shadingError(
+        estimateShading(linear, masks, uv, normals, parseEnum<ShadingMethod>(method), nullptr),
+        truth, masks);
   };
   // The default (lighting fitted to the normals) beats both baselines, as the issue asks; the
   // other estimators only have to give a usable answer (docs/benchmarks.md, "shading").
@@ -240,9 +242,9 @@ TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
     const double e = error(method);
     EXPECT_TRUE(std::isfinite(e) && e < 1.0) << method;
   }
-  test::expectError([&] { estimateShading(linear, masks, uv, normals, "magic", nullptr); },
-                    "magic");
-  test::expectError([&] { estimateShading(linear, masks, uv, {}, "normals", nullptr); }, "normals");
+  test::expectError([&] { parseEnum<ShadingMethod>("magic"); }, "magic");
+  test::expectError(
+      [&] { estimateShading(linear, masks, uv, {}, ShadingMethod::Normals, nullptr); }, "normals");
 }
 
 TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
