@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "OptionValues.h"
 #include "ProgressLine.h"
 #include "clip/Clip.h"
 #include "clip/ClipReport.h"
@@ -40,10 +41,11 @@ namespace weft {
 
 namespace {
 
-std::string requireClip(const cli::Arguments& args, const char* command) {
-  if (args.positional().size() < 3) throw Error(std::string(command) + " needs a CLIP folder");
-  return args.positional()[2];
-}
+using cli::frameRange;
+using cli::maskCleanup;
+using cli::rectangle;
+using cli::requireClip;
+using cli::texturePlacement;
 
 int runInfo(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "info"));
@@ -51,36 +53,6 @@ int runInfo(const cli::Arguments& args) {
   const ClipReport report = inspectClip(clip, *colors);
   std::cout << clip.folder().string() << "\n" << report.text();
   return report.ok() ? 0 : 1;
-}
-
-void texturePlacement(const cli::Arguments& args, TexturePlacement& p);
-
-// --frames A-B (or A) into first and last frame indices; left alone when not given.
-void frameRange(const cli::Arguments& args, int& first, int& last) {
-  const auto range = args.value("frames");
-  if (!range) return;
-  const size_t dash = range->find('-');
-  try {
-    first = std::stoi(range->substr(0, dash));
-    last = dash == std::string::npos ? first : std::stoi(range->substr(dash + 1));
-  } catch (const std::exception&) {
-    throw Error("--frames needs A-B, not '" + *range + "'");
-  }
-}
-
-std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
-  const auto text = args.value(name);
-  return text ? parseRectangle(*text, "--" + name) : std::array<int, 4>{0, 0, 0, 0};
-}
-
-MaskCleanup maskCleanup(const cli::Arguments& args) {
-  MaskCleanup c;
-  c.fillHoles = args.flag("fill-holes");
-  c.largestOnly = args.flag("largest");
-  c.grow = static_cast<int>(args.number("grow", 0));
-  c.shrink = static_cast<int>(args.number("shrink", 0));
-  c.feather = args.number("feather", 0);
-  return c;
 }
 
 int runImportCommand(const cli::Arguments& args) {
@@ -192,19 +164,6 @@ int runRender(const cli::Arguments& args) {
   cli::ProgressLine line;
   runRender(clip, *colors, resultPath / "uv", settings, resultPath / "cache", line.sink());
   return 0;
-}
-
-// The texture placement options shared by render and export.
-void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
-  if (const auto texture = args.value("texture")) p.file = *texture;
-  p.colorSpace = args.value("texture-space", p.colorSpace);
-  p.cmPerRepeat = args.number("scale", p.cmPerRepeat);
-  p.rotationDegrees = args.number("rotate", p.rotationDegrees);
-  if (const auto offset = args.value("offset")) {
-    if (std::sscanf(offset->c_str(), "%lf,%lf", &p.offsetU, &p.offsetV) != 2)
-      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
-  }
-  p.wrap = args.value("wrap", p.wrap);
 }
 
 int runExport(const cli::Arguments& args) {

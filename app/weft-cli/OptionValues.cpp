@@ -1,0 +1,54 @@
+#include "OptionValues.h"
+
+#include <cstdio>
+
+#include "common/Error.h"
+#include "ingest/Import.h"
+
+namespace weft::cli {
+
+std::string requireClip(const cli::Arguments& args, const char* command) {
+  if (args.positional().size() < 3) throw Error(std::string(command) + " needs a CLIP folder");
+  return args.positional()[2];
+}
+
+void frameRange(const cli::Arguments& args, int& first, int& last) {
+  const auto range = args.value("frames");
+  if (!range) return;
+  const size_t dash = range->find('-');
+  try {
+    first = std::stoi(range->substr(0, dash));
+    last = dash == std::string::npos ? first : std::stoi(range->substr(dash + 1));
+  } catch (const std::exception&) {
+    throw Error("--frames needs A-B, not '" + *range + "'");
+  }
+}
+
+std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
+  const auto text = args.value(name);
+  return text ? parseRectangle(*text, "--" + name) : std::array<int, 4>{0, 0, 0, 0};
+}
+
+MaskCleanup maskCleanup(const cli::Arguments& args) {
+  MaskCleanup c;
+  c.fillHoles = args.flag("fill-holes");
+  c.largestOnly = args.flag("largest");
+  c.grow = static_cast<int>(args.number("grow", 0));
+  c.shrink = static_cast<int>(args.number("shrink", 0));
+  c.feather = args.number("feather", 0);
+  return c;
+}
+
+void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
+  if (const auto texture = args.value("texture")) p.file = *texture;
+  p.colorSpace = args.value("texture-space", p.colorSpace);
+  p.cmPerRepeat = args.number("scale", p.cmPerRepeat);
+  p.rotationDegrees = args.number("rotate", p.rotationDegrees);
+  if (const auto offset = args.value("offset")) {
+    if (std::sscanf(offset->c_str(), "%lf,%lf", &p.offsetU, &p.offsetV) != 2)
+      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
+  }
+  p.wrap = args.value("wrap", p.wrap);
+}
+
+}  // namespace weft::cli

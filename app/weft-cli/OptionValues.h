@@ -1,0 +1,24 @@
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "Arguments.h"
+#include "ingest/Masks.h"
+#include "retexture/FabricTexture.h"
+
+// Option values that several weft-cli commands read the same way.
+namespace weft::cli {
+
+//! The CLIP folder after the command's name; throws weft::Error naming the command without one.
+std::string requireClip(const Arguments& args, const char* command);
+//! --frames A-B (or A) into first and last frame indices; left alone when not given.
+void frameRange(const Arguments& args, int& first, int& last);
+//! A rectangle option X,Y,W,H, or all zeros when it is not given.
+std::array<int, 4> rectangle(const Arguments& args, const std::string& name);
+//! The mask clean-up options of import and mask.
+MaskCleanup maskCleanup(const Arguments& args);
+//! The texture placement options of render and export, over `p`.
+void texturePlacement(const Arguments& args, TexturePlacement& p);
+
+}  // namespace weft::cli
