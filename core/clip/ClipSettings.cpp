@@ -1,10 +1,10 @@
 #include "clip/ClipSettings.h"
 
-#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/JsonFields.h"
 
 using nlohmann::json;
 
@@ -35,55 +35,75 @@ bool axisValue(const json& j, const char* key, const char* positive, const char*
 }
 }  // namespace
 
+namespace {
+struct AudioFields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("file", s.file);
+    f("start_seconds", s.startSeconds);
+  }
+};
+struct ClipFields {
+  template <typename S, typename F>
+  void operator()(S& s, F&& f) const {
+    f("fps", s.fps);
+    f("color_space", s.colorSpace);
+    f("normals", s.normals);
+    f("source_video", s.sourceVideo);
+    f("cm_per_pixel", s.cmPerPixel);
+    f("audio", s.audio);
+  }
+};
+}  // namespace
+
+void to_json(json& j, const NormalConvention& s) {
+  j = {{"x", s.xRight ? "right" : "left"},
+       {"y", s.yUp ? "up" : "down"},
+       {"z", s.zTowardsCamera ? "towards-camera" : "away-from-camera"}};
+}
+
+void from_json(const json& j, NormalConvention& s) {
+  if (!j.is_object()) throw Error("must be an object such as {\"x\": \"right\", ...}");
+  for (const auto& item : j.items())
+    if (item.key() != "x" && item.key() != "y" && item.key() != "z")
+      throw Error("unknown key '" + item.key() + "'");
+  s.xRight = axisValue(j, "x", "right", "left", true);
+  s.yUp = axisValue(j, "y", "up", "down", true);
+  s.zTowardsCamera = axisValue(j, "z", "towards-camera", "away-from-camera", true);
+}
+
+void to_json(json& j, const ClipAudio& s) {
+  fieldsToJson(j, s, AudioFields{});
+}
+
+void from_json(const json& j, ClipAudio& s) {
+  fieldsFromJson(j, s, AudioFields{});
+}
+
+bool ClipSettings::operator==(const ClipSettings& o) const {
+  return json(*this) == json(o);
+}
+
 void to_json(json& j, const ClipSettings& s) {
-  j = json{{"version", kFormatVersion},
-           {"fps", s.fps},
-           {"color_space", s.colorSpace},
-           {"normals",
-            {{"x", s.normals.xRight ? "right" : "left"},
-             {"y", s.normals.yUp ? "up" : "down"},
-             {"z", s.normals.zTowardsCamera ? "towards-camera" : "away-from-camera"}}}};
-  if (!s.sourceVideo.empty()) j["source_video"] = s.sourceVideo;
-  if (s.cmPerPixel) j["cm_per_pixel"] = *s.cmPerPixel;
-  if (!s.audioFrom.empty())
-    j["audio"] = {{"file", s.audioFrom}, {"start_seconds", s.audioStartSeconds}};
+  fieldsToJson(j, s, ClipFields{});
+  j["version"] = kFormatVersion;
+  if (s.sourceVideo.empty()) j.erase("source_video");
+  if (!s.cmPerPixel) j.erase("cm_per_pixel");
+  if (s.audio.file.empty()) j.erase("audio");
 }
 
 void from_json(const json& j, ClipSettings& s) {
   if (!j.is_object()) throw Error("expected a JSON object");
-  // A misspelt key would otherwise leave its setting at the default without a word.
-  for (const auto& item : j.items()) {
-    static const char* known[] = {"version",      "fps",   "color_space", "normals",
-                                  "source_video", "audio", "cm_per_pixel"};
-    if (std::find(std::begin(known), std::end(known), item.key()) == std::end(known))
-      throw Error("unknown key '" + item.key() + "'");
-  }
-  const ClipSettings defaults;
   const int version = field(j, "version", kFormatVersion);
   if (version > kFormatVersion)
     throw Error("version " + std::to_string(version) + " is newer than this Weft reads (" +
                 std::to_string(kFormatVersion) + ")");
-  s.fps = field(j, "fps", defaults.fps);
+  json fields = j;
+  fields.erase("version");
+  s = ClipSettings{};
+  fieldsFromJson(fields, s, ClipFields{});
   if (!(s.fps > 0.0)) throw Error("fps must be positive");
-  s.colorSpace = field(j, "color_space", defaults.colorSpace);
-  if (j.contains("normals")) {
-    const json& n = j.at("normals");
-    s.normals.xRight = axisValue(n, "x", "right", "left", true);
-    s.normals.yUp = axisValue(n, "y", "up", "down", true);
-    s.normals.zTowardsCamera = axisValue(n, "z", "towards-camera", "away-from-camera", true);
-  }
-  s.sourceVideo = field(j, "source_video", std::string());
-  s.audioFrom.clear();
-  s.audioStartSeconds = 0;
-  if (j.contains("audio")) {
-    s.audioFrom = field(j.at("audio"), "file", std::string());
-    s.audioStartSeconds = field(j.at("audio"), "start_seconds", 0.0);
-  }
-  s.cmPerPixel.reset();
-  if (j.contains("cm_per_pixel")) {
-    s.cmPerPixel = field(j, "cm_per_pixel", 0.0);
-    if (!(*s.cmPerPixel > 0.0)) throw Error("cm_per_pixel must be positive");
-  }
+  if (s.cmPerPixel && !(*s.cmPerPixel > 0.0)) throw Error("cm_per_pixel must be positive");
 }
 
 ClipSettings readClipSettings(const std::filesystem::path& path) {

@@ -24,6 +24,14 @@ struct NormalConvention {
   }
 };
 
+//! Sound for rendered videos: this file's first audio track (relative to the clip or absolute),
+//! from startSeconds at frame 0. Set by an import from a video; a source_video's own sound is used
+//! otherwise.
+struct ClipAudio {
+  std::string file;
+  double startSeconds = 0;
+};
+
 //! The contents of clip.json: what the files of a clip folder cannot say themselves.
 struct ClipSettings {
   double fps = 25.0;
@@ -31,21 +39,19 @@ struct ClipSettings {
   NormalConvention normals;
   std::string sourceVideo;           //!< frames come from this video (relative to the clip) if set
   std::optional<double> cmPerPixel;  //!< physical scale at the clip's full resolution
-  //! Sound for rendered videos: this file's first audio track (relative to the clip or absolute),
-  //! from audioStartSeconds at frame 0. Set by an import from a video; a source_video's own sound
-  //! is used otherwise.
-  std::string audioFrom;
-  double audioStartSeconds = 0;
+  ClipAudio audio;
 
-  bool operator==(const ClipSettings& o) const {
-    return fps == o.fps && colorSpace == o.colorSpace && normals == o.normals &&
-           sourceVideo == o.sourceVideo && cmPerPixel == o.cmPerPixel && audioFrom == o.audioFrom &&
-           audioStartSeconds == o.audioStartSeconds;
-  }
+  bool operator==(const ClipSettings& o) const;
 };
 
+void to_json(nlohmann::json& j, const NormalConvention& s);
+void from_json(const nlohmann::json& j, NormalConvention& s);
+void to_json(nlohmann::json& j, const ClipAudio& s);
+void from_json(const nlohmann::json& j, ClipAudio& s);
+//! clip.json's keys, with `version`; keys that hold nothing (no source video, scale or sound) are
+//! left out.
 void to_json(nlohmann::json& j, const ClipSettings& s);
-//! Throws nlohmann::json exceptions on wrong types; readClipSettings turns them into weft::Error.
+//! Strict: throws weft::Error naming an unknown key or a bad value.
 void from_json(const nlohmann::json& j, ClipSettings& s);
 
 //! Reads clip.json; throws weft::Error naming the file and the key when it is malformed.

@@ -2,11 +2,28 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+
+// std::optional as JSON: null when empty (nlohmann 3.11.2 has no serializer of its own for it).
+namespace nlohmann {
+template <typename T>
+struct adl_serializer<std::optional<T>> {
+  static void to_json(json& j, const std::optional<T>& value) {
+    j = value ? json(*value) : json(nullptr);
+  }
+  static void from_json(const json& j, std::optional<T>& value) {
+    if (j.is_null())
+      value.reset();
+    else
+      value = j.get<T>();
+  }
+};
+}  // namespace nlohmann
 
 namespace weft {
 

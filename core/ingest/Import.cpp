@@ -268,8 +268,8 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
                            : (frames.isVideo() ? frames.fps() : kImageFps) / settings.step;
     clipSettings.colorSpace = settings.colorSpace;
     if (frames.isVideo()) {
-      clipSettings.audioFrom = fs::absolute(frames.videoPath()).lexically_normal().string();
-      clipSettings.audioStartSeconds = settings.start / frames.fps();
+      clipSettings.audio.file = fs::absolute(frames.videoPath()).lexically_normal().string();
+      clipSettings.audio.startSeconds = settings.start / frames.fps();
     }
     writeClipSettings(clipFolder / "clip.json", clipSettings);
   } else if (settings.layer == ImportLayer::Normals &&

@@ -59,11 +59,11 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings) {
   video.codec = settings.codec;
   if (!settings.keepAudio) return video;
   const ClipSettings& s = clip.settings();
-  const fs::path from = !s.audioFrom.empty() ? fs::path(s.audioFrom) : fs::path(s.sourceVideo);
+  const fs::path from = !s.audio.file.empty() ? fs::path(s.audio.file) : fs::path(s.sourceVideo);
   if (from.empty()) return video;
   video.audioFrom = from.is_absolute() ? from : clip.folder() / from;
   video.audioStartSeconds =
-      (s.audioFrom.empty() ? 0.0 : s.audioStartSeconds) + settings.firstFrame / s.fps;
+      (s.audio.file.empty() ? 0.0 : s.audio.startSeconds) + settings.firstFrame / s.fps;
   return video;
 }
 

@@ -102,8 +102,8 @@ TEST(Import, AVideoPanelEveryOtherFrameWithItsFpsAndSound) {
   EXPECT_EQ(clip.width(), 32);
   EXPECT_EQ(clip.height(), 24);
   EXPECT_NEAR(clip.settings().fps, 12.0, 1e-9);
-  EXPECT_NE(clip.settings().audioFrom.find("grid.mp4"), std::string::npos);
-  EXPECT_NEAR(clip.settings().audioStartSeconds, 1 / 24.0, 1e-9);
+  EXPECT_NE(clip.settings().audio.file.find("grid.mp4"), std::string::npos);
+  EXPECT_NEAR(clip.settings().audio.startSeconds, 1 / 24.0, 1e-9);
   // Frame k is source frame 1 + 2k: its level says which (lossy codec: a few levels off).
   for (int k = 0; k < 5; ++k)
     EXPECT_NEAR(clip.frame(k).at(16, 12, 1), 0.3f + 0.05f * (1 + 2 * k), 0.03f) << k;
