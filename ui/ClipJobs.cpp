@@ -73,7 +73,7 @@ ExportDialog* ClipJobs::openExportDialog() {
     return nullptr;
   }
   auto* dialog = new ExportDialog(*window_.clip(), window_.colors(), result,
-                                  window_.texturePanel()->placement(), &window_);
+                                  window_.currentProject().render, &window_);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
   connect(dialog->runner(), &JobRunner::finished, window_.session(),
           &ProjectSession::autosave);  // after each finished job

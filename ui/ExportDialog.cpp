@@ -28,13 +28,13 @@ const char* kPassTips[] = {
 }  // namespace
 
 ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors,
-                           const QString& resultFolder, const TexturePlacement& texture,
+                           const QString& resultFolder, const RenderSettings& render,
                            QWidget* parent)
     : QDialog(parent),
       clip_(clip),
       colors_(std::move(colors)),
       result_(resultFolder),
-      texture_(texture),
+      render_(render),
       runner_(new JobRunner(this)) {
   setWindowTitle(tr("Export"));
   const QDir clipDir(QString::fromStdString(clip.folder().string()));
@@ -133,8 +133,7 @@ QCheckBox* ExportDialog::pass(const QString& name) const {
 }
 
 RenderSettings ExportDialog::renderSettings() const {
-  RenderSettings s;
-  s.texture = texture_;
+  RenderSettings s = render_;
   s.output = output_->text().toStdString();
   s.firstFrame = first_->value();
   s.lastFrame = last_->value();
@@ -143,12 +142,10 @@ RenderSettings ExportDialog::renderSettings() const {
 
 ExportSettings ExportDialog::exportSettings() const {
   ExportSettings s;
-  s.render.texture = texture_;
+  s.render = renderSettings();
   s.passes.clear();
   for (QCheckBox* box : passes_)
     if (box->isChecked()) s.passes.push_back(box->objectName().toStdString());
-  s.render.firstFrame = first_->value();
-  s.render.lastFrame = last_->value();
   return s;
 }
 

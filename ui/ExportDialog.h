@@ -24,12 +24,13 @@ class JobRunner;
 
 //! Export: the re-textured frames as a video or an image sequence, and optionally the passes for
 //! compositing, over a frame range; runs in the background with progress and Cancel. The settings
-//! are core's RenderSettings and ExportSettings, unchanged.
+//! are core's RenderSettings and ExportSettings, unchanged: the project's render settings with the
+//! output and frame range chosen here.
 class ExportDialog : public QDialog {
   Q_OBJECT
  public:
   ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors,
-               const QString& resultFolder, const TexturePlacement& texture,
+               const QString& resultFolder, const RenderSettings& render,
                QWidget* parent = nullptr);
 
   QLineEdit* output() const { return output_; }
@@ -50,7 +51,7 @@ class ExportDialog : public QDialog {
   const Clip& clip_;
   std::shared_ptr<const ColorConfig> colors_;
   QString result_;
-  TexturePlacement texture_;
+  RenderSettings render_;  // the project's: texture, shading, feather, codec, audio, numbering
   QLineEdit* output_;
   QLineEdit* passesFolder_;
   std::vector<QCheckBox*> passes_;

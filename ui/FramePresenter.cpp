@@ -267,8 +267,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   const ColorConfig& colors = *window_.colors();
   const fs::path result = window_.document()->resultFolder().toStdString();
   // The project's render settings (shading, feather) with the Texture panel's placement.
-  RenderSettings settings = window_.document()->render();
-  settings.texture = window_.texturePanel()->placement();
+  const RenderSettings settings = window_.currentProject().render;
   if (!shading_) {
     shading_ = clipShading(clip, colors, result / "uv", settings.shading, nullptr);
     gpuFrame_ = -1;

@@ -140,7 +140,6 @@ void MainWindow::buildDocks() {
   dock(tr("Texture"), "textureDock", texturePanel_);
   connect(texturePanel_, &TexturePanel::clipScaleChanged, this, &MainWindow::setClipScale);
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
-    document_->setTexture(texturePanel_->placement());
     presenter_->placeTexture();  // the same image placed anew is only moved
     if (layer() != "retextured") presenter_->setOpacity(100);  // show the result itself at first
     setLayer("retextured");

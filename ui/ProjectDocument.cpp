@@ -6,20 +6,17 @@ void ProjectDocument::openClip(Clip clip) {
   clip_ = std::move(clip);
   project_ = Project{};
   file_.clear();
-  emit clipChanged();
 }
 
 void ProjectDocument::openProject(Project project, Clip clip, const QString& file) {
   clip_ = std::move(clip);
   project_ = std::move(project);
   file_ = file;
-  emit clipChanged();
 }
 
 void ProjectDocument::reopenClip() {
   if (!clip_) return;
   clip_ = Clip::open(clip_->folder(), clip_->assetFolder());
-  emit clipChanged();
 }
 
 bool ProjectDocument::saved(const Project& project, const QString& file) {
@@ -27,7 +24,6 @@ bool ProjectDocument::saved(const Project& project, const QString& file) {
   project_ = project;
   if (!clip_ || project.assets == clip_->assetFolder().string()) return false;
   clip_ = Clip::open(project.clip, project.assets);
-  emit clipChanged();
   return true;
 }
 

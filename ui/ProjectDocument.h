@@ -10,9 +10,10 @@
 namespace weft::ui {
 
 //! The open project: its clip, asset and result folders, fit settings and the whole of its render
-//! settings, as one value (core's Project) that the panels edit and the views read. A project
-//! opened from a file keeps every field it was saved with, including those no panel shows (the
-//! shading, feather, codec, frame range), so saving it again writes them back unchanged.
+//! settings, as one value (core's Project). A project opened from a file keeps every field it was
+//! saved with, including those no panel shows (the shading, feather, codec, frame range), so saving
+//! it again writes them back unchanged; the Fit and Texture panels hold the fit settings and the
+//! placement being edited, which MainWindow::currentProject puts over it.
 class ProjectDocument : public QObject {
   Q_OBJECT
  public:
@@ -32,17 +33,10 @@ class ProjectDocument : public QObject {
   //! The project with the clip's folders as they are now.
   Project project() const;
   QString file() const { return file_; }
-  void setFit(const FitSettings& fit) { project_.fit = fit; }
-  void setTexture(const TexturePlacement& texture) { project_.render.texture = texture; }
-  const RenderSettings& render() const { return project_.render; }
   //! Where the fit result goes: the project's result folder, else ASSETS/fit or CLIP/results/fit.
   QString resultFolder() const;
   //! Where the proxy's UV maps go, beside the fit result (RESULT/../proxy).
   QString proxyFolder() const;
-
- signals:
-  //! The clip was opened or read again.
-  void clipChanged();
 
  private:
   std::optional<Clip> clip_;

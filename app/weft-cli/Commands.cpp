@@ -44,8 +44,8 @@ namespace {
 using cli::frameRange;
 using cli::maskCleanup;
 using cli::rectangle;
+using cli::renderOptions;
 using cli::requireClip;
-using cli::texturePlacement;
 
 int runInfo(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "info"));
@@ -152,15 +152,11 @@ int runRender(const cli::Arguments& args) {
                                            : project ? resultFolder(*project)
                                                      : "";
   if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
-  texturePlacement(args, settings.texture);
+  renderOptions(args, settings);
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
-  if (const auto shading = args.value("shading"))
-    settings.shading = parseEnum<ShadingMethod>(*shading);
   settings.featherPixels = args.number("feather", settings.featherPixels);
   settings.codec = args.value("codec", settings.codec);
   if (args.flag("no-audio")) settings.keepAudio = false;
-  settings.sequenceStart = static_cast<int>(args.number("start", settings.sequenceStart));
-  frameRange(args, settings.firstFrame, settings.lastFrame);
   cli::ProgressLine line;
   runRender(clip, *colors, resultPath / "uv", settings, resultPath / "cache", line.sink());
   return 0;
@@ -174,9 +170,7 @@ int runExport(const cli::Arguments& args) {
   const auto result = args.value("uv");
   if (!result) throw Error("export needs --uv RESULT (a fit result)");
   ExportSettings settings;
-  texturePlacement(args, settings.render.texture);
-  if (const auto shading = args.value("shading"))
-    settings.render.shading = parseEnum<ShadingMethod>(*shading);
+  renderOptions(args, settings.render);
   if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
   const bool needsTexture =
       std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
@@ -185,10 +179,7 @@ int runExport(const cli::Arguments& args) {
       0;
   if (needsTexture && settings.render.texture.file.empty())
     throw Error("the stmap, albedo and matte passes need --texture IMAGE");
-  settings.render.sequenceStart =
-      static_cast<int>(args.number("start", settings.render.sequenceStart));
   settings.gridVideo = args.flag("grid-video");
-  frameRange(args, settings.render.firstFrame, settings.render.lastFrame);
   cli::ProgressLine line;
   runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
             std::filesystem::path(*result) / "cache", line.sink());

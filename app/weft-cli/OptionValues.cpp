@@ -39,7 +39,8 @@ MaskCleanup maskCleanup(const cli::Arguments& args) {
   return c;
 }
 
-void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
+void renderOptions(const cli::Arguments& args, RenderSettings& s) {
+  TexturePlacement& p = s.texture;
   if (const auto texture = args.value("texture")) p.file = *texture;
   p.colorSpace = args.value("texture-space", p.colorSpace);
   p.cmPerRepeat = args.number("scale", p.cmPerRepeat);
@@ -49,6 +50,9 @@ void texturePlacement(const cli::Arguments& args, TexturePlacement& p) {
       throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
   }
   p.wrap = args.value("wrap", p.wrap);
+  if (const auto shading = args.value("shading")) s.shading = parseEnum<ShadingMethod>(*shading);
+  s.sequenceStart = static_cast<int>(args.number("start", s.sequenceStart));
+  frameRange(args, s.firstFrame, s.lastFrame);
 }
 
 }  // namespace weft::cli

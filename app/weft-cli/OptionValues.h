@@ -5,7 +5,7 @@
 
 #include "Arguments.h"
 #include "ingest/Masks.h"
-#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
 
 // Option values that several weft-cli commands read the same way.
 namespace weft::cli {
@@ -18,7 +18,7 @@ void frameRange(const Arguments& args, int& first, int& last);
 std::array<int, 4> rectangle(const Arguments& args, const std::string& name);
 //! The mask clean-up options of import and mask.
 MaskCleanup maskCleanup(const Arguments& args);
-//! The texture placement options of render and export, over `p`.
-void texturePlacement(const Arguments& args, TexturePlacement& p);
+//! The options render and export share (texture placement, shading, --start, --frames), over `s`.
+void renderOptions(const Arguments& args, RenderSettings& s);
 
 }  // namespace weft::cli

@@ -147,6 +147,19 @@ class ProjectWindowTest : public QObject {
     QCOMPARE(after.assets, (work / "shot.assets").string());
     after.assets = before.assets;
     QCOMPARE(nlohmann::json(after).dump(2), nlohmann::json(before).dump(2));
+
+    // The export renders with the project's settings, not the defaults: only the output and the
+    // frame range are the dialog's own.
+    ui::ExportDialog dialog(*window.clip(), ColorConfig::builtIn(), window.fitResultFolder(),
+                            window.currentProject().render);
+    const RenderSettings render = dialog.renderSettings();
+    QVERIFY(render.shading == ShadingMethod::Bilateral);
+    QCOMPARE(render.featherPixels, 4.25);
+    QCOMPARE(render.codec, std::string("prores"));
+    QVERIFY(!render.keepAudio);
+    QCOMPARE(render.sequenceStart, 7);
+    QCOMPARE(render.texture.cmPerRepeat, 7.5);
+    QVERIFY(dialog.exportSettings().render == render);
   }
 
   // After a crash the autosave, newer than the project, is recovered on opening; the GUI's export
