@@ -1,5 +1,7 @@
 #include "BenchReport.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -36,6 +38,39 @@ void writeSection(const std::filesystem::path& markdown, const std::string& name
   else
     text += "\n" + section + "\n";
   writeTextAtomically(markdown, text);
+}
+
+}  // namespace weft::bench
+
+namespace weft::bench {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<double> lossTrace(const std::filesystem::path& result) {
+  std::ifstream in(result / "losses.csv");
+  std::vector<double> losses;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    if (comma != std::string::npos) losses.push_back(std::stod(line.substr(comma + 1)));
+  }
+  return losses;
+}
+
+double lateFall(const std::vector<double>& losses) {
+  const int n = static_cast<int>(losses.size());
+  if (n < 2) return NAN;
+  const int window = std::max(1, n / 50), mark = std::max(window, static_cast<int>(0.9 * n));
+  auto mean = [&](int end) {
+    double sum = 0;
+    for (int k = end - window; k < end; ++k) sum += losses[k];
+    return sum / window;
+  };
+  const double last = mean(n);
+  return (mean(mark) - last) / last;
 }
 
 }  // namespace weft::bench

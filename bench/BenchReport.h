@@ -1,7 +1,9 @@
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace weft::bench {
 
@@ -12,5 +14,15 @@ std::string machineDescription();
 //! (appending the section when it is not there yet), so each benchmark owns one section.
 void writeSection(const std::filesystem::path& markdown, const std::string& name,
                   const std::string& content);
+
+//! Wall seconds since `start`.
+double secondsSince(std::chrono::steady_clock::time_point start);
+
+//! The training loss of every step of a fit, from RESULT/losses.csv.
+std::vector<double> lossTrace(const std::filesystem::path& result);
+//! How far a fit was from converged when it stopped: the fall of its loss over the last 10% of
+//! its steps (the mean of the last 2% against the mean of the 2% that end at 90%), relative to
+//! the end. NaN for fewer than two steps.
+double lateFall(const std::vector<double>& losses);
 
 }  // namespace weft::bench

@@ -26,10 +26,6 @@ using namespace weft;
 
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 struct Preset {
   const char* name;
   unsigned seed;  // not used while building or tuning the generator and the methods
@@ -77,7 +73,7 @@ int main(int argc, char** argv) {
       std::snprintf(row, sizeof row,
                     "| %s | %u | %d | %.3f | %.4f | %.1f%% | %.2f | %.2f%% | %.1f |\n", p.name,
                     p.seed, frames, synth.cmPerPixel, synth.meanStrain, 100 * synth.tiltedFraction,
-                    synth.meanFlow, 100 * synth.occludedFraction, secondsSince(start));
+                    synth.meanFlow, 100 * synth.occludedFraction, bench::secondsSince(start));
       generator << row;
       std::fputs(row, stdout);
       writeContactSheet(clipPath, docs / "images" / ("synth-" + std::string(p.name) + ".png"));

@@ -5,7 +5,7 @@
 // and the dress with noisy normals, each with its step count and wall time.
 //
 // usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
-//                       [--commit HASH] [--make-clips | --part K/N | --collect]
+//                       [--commit HASH] [--only TEXT] [--make-clips | --part K/N | --collect]
 // --make-clips only generates the clips; --part K/N then runs every N-th fit (from the K-th) and
 // leaves its row in WORK/rows, so that N processes can share the cores; --collect only writes the
 // table from WORK/rows.
@@ -51,6 +51,7 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   };
   for (const bench::Preset& p : bench::presets()) {
     runs.push_back({std::string(p.name) + "-proxy", p.name, "proxy", {}});
+    fit(p.name, "local-global", FitSettings::named("local-global"), 0);
     fit(p.name, "default", FitSettings::named("default"), iters);
     fit(p.name, "network", FitSettings::named("network"), iters);
     fit(p.name, "paper", FitSettings::named("paper"), paperIters);
@@ -67,7 +68,24 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   s = FitSettings::named("default");
   s.weightProx = 0;
   fit("dress", "default, without L_prox", s, iters);
+  // The proxy's weight, measured for each solver: the paper's 0.2 against a gauge-like 0.001.
+  s = FitSettings::named("default");
+  s.weightProx = 0.001;
+  fit("dress", "default, weight_prox 0.001", s, iters);
+  fit("tshirt", "default, weight_prox 0.001", s, iters);
+  for (const double weight : {0.2, 0.01, 1e-4}) {
+    s = FitSettings::named("local-global");
+    s.weightProx = weight;
+    char name[64];
+    std::snprintf(name, sizeof name, "local-global, weight_prox %g", weight);
+    fit("dress", name, s, 0);
+    fit("tshirt", name, s, 0);
+  }
+  s = FitSettings::named("local-global");
+  s.weightTmp = 0;
+  fit("dress", "local-global, without L_tmp", s, 0);
   runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
+  fit("dress-noisy", "local-global", FitSettings::named("local-global"), 0);
   fit("dress-noisy", "default", FitSettings::named("default"), iters);
   return runs;
 }
@@ -87,11 +105,14 @@ void runOne(const Run& run, const fs::path& work) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const int steps = run.method == "proxy" ? 0 : run.settings.iterations;
+  const std::vector<double> losses =
+      run.method == "proxy" ? std::vector<double>{} : bench::lossTrace(work / "results" / run.id);
+  const int steps = static_cast<int>(losses.size());
+  const bool direct = run.settings.solver == SolverKind::LocalGlobal;
   std::string label = run.method;
   if (steps)
-    label += " (" + std::to_string(steps) + " steps, " + std::to_string(int(std::lround(seconds))) +
-             " s)";
+    label += " (" + std::to_string(steps) + (direct ? " iterations, " : " steps, ") +
+             std::to_string(int(std::lround(seconds))) + " s)";
   const EvalReport report = evaluate(maps, clip, label, nullptr);
   const nlohmann::json row = {{"clip", run.clip},
                               {"method", run.method},
@@ -99,7 +120,8 @@ void runOne(const Run& run, const fs::path& work) {
                               {"uv_cm", report.uvErrorCm},
                               {"geo", report.geometric},
                               {"seconds", seconds},
-                              {"steps", steps}};
+                              {"steps", steps},
+                              {"late_fall", bench::lateFall(losses)}};
   fs::create_directories(work / "rows");
   writeAtomically(work / "rows" / (run.id + ".json"),
                   [&](const fs::path& temporary) { std::ofstream(temporary) << row.dump(1); });
@@ -109,9 +131,11 @@ void runOne(const Run& run, const fs::path& work) {
 
 void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs,
              const std::string& commit, int frames) {
-  std::ostringstream table, ratios;
+  std::ostringstream table, ratios, convergence;
   table << markdownHeader();
   ratios << "| clip | method | UV error / proxy's | L_geo / proxy's |\n|---|---|---|---|\n";
+  convergence << "| clip | method | steps or iterations | loss fall over the last 10% |\n"
+                 "|---|---|---|---|\n";
   std::map<std::string, nlohmann::json> proxy;
   std::vector<nlohmann::json> rows;
   for (const Run& run : runs) {
@@ -131,6 +155,10 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
                   row["uv_cm"].get<double>() / base["uv_cm"].get<double>(),
                   row["geo"].get<double>() / base["geo"].get<double>());
     ratios << line;
+    std::snprintf(line, sizeof line, "| %s | %s | %d | %.2g%% |\n",
+                  row["clip"].get<std::string>().c_str(), row["method"].get<std::string>().c_str(),
+                  row["steps"].get<int>(), 100 * row["late_fall"].get<double>());
+    convergence << line;
   }
   std::ostringstream section;
   section
@@ -147,7 +175,12 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
          "with Gaussian noise of std "
       << bench::kNormalNoise << " added to each normal component.\n\n"
       << table.str() << "\n"
-      << ratios.str();
+      << ratios.str() << "\n"
+      << "How far each fit was from converged when it stopped: the fall of its training loss "
+         "over the last 10% of its steps (the mean of the last 2% of the steps against the mean "
+         "of the 2% ending at 90%), relative to where it ended. `local-global` stops by itself "
+         "when an iteration changes its loss by less than 1e-4.\n\n"
+      << convergence.str();
   bench::writeSection(docs / "benchmarks.md", "fit", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
 }
@@ -169,6 +202,7 @@ int main(int argc, char** argv) {
         {"paper-iters", "N", "steps of the paper preset (default 600)"},
         {"part", "K/N", "run the K-th of N parts (to run two halves side by side)"},
         {"collect", "", "only collect the parts' rows into the table"},
+        {"only", "TEXT", "run only the fits whose method contains TEXT (the others' rows stay)"},
         {"make-clips", "", "only make the clips"},
         {"commit", "ID", "the commit the table is for"}},
        nullptr});
@@ -191,8 +225,11 @@ int main(int argc, char** argv) {
     if (!collectOnly) {
       bench::makeClips(work / "clips", frames);
       if (clipsOnly) return 0;
+      const std::string only = args.value("only", "");
       for (size_t i = 0; i < runs.size(); ++i)
-        if (static_cast<int>(i % parts) == part - 1) runOne(runs[i], work);
+        if (static_cast<int>(i % parts) == part - 1 &&
+            runs[i].method.find(only) != std::string::npos)
+          runOne(runs[i], work);
     }
     if (collectOnly || parts == 1) collect(runs, work, docs, commit, frames);
   } catch (const Error& e) {

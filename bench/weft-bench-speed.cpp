@@ -39,10 +39,6 @@ namespace {
 
 constexpr unsigned kSeed = 103;  // the dress's benchmark seed (never used while tuning)
 
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 // Linux: writing 5 to clear_refs resets the peak resident size that VmHWM reports.
 void resetPeakMemory() {
   std::ofstream("/proc/self/clear_refs") << "5";
@@ -106,15 +102,17 @@ ProgressSink progressLine(const std::string& label) {
   };
 }
 
-Run fit(const Clip& clip, const std::string& preset, const fs::path& result) {
+Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
+        const fs::path& result) {
   fs::remove_all(result);  // a cold start: no checkpoint, no flow cache
-  const FitSettings settings = FitSettings::named(preset);
   resetPeakMemory();
   const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, progressLine(preset));
-  Run r{preset, settings.stepsFor(clip.frameCount()), secondsSince(start), peakMemoryGiB(), {}};
+  runFit(clip, settings, result, false, progressLine(name));
+  // The steps it ran (a direct solver stops when it has converged).
+  const int steps = static_cast<int>(bench::lossTrace(result).size());
+  Run r{name, steps, bench::secondsSince(start), peakMemoryGiB(), {}};
   std::fprintf(stderr, "\n");
-  r.scores = evaluate(readUvMaps(result / "uv", clip), clip, preset, nullptr);
+  r.scores = evaluate(readUvMaps(result / "uv", clip), clip, name, nullptr);
   return r;
 }
 
@@ -279,7 +277,7 @@ int main(int argc, char** argv) {
     fs::create_directories(work);
     const Clip clip = Clip::open(synthClip(work / "dress-82", 82));
     if (runPaper) {
-      const Run paper = fit(clip, "paper", work / "paper");
+      const Run paper = fit(clip, "paper", FitSettings::named("paper"), work / "paper");
       writeTextAtomically(record, toJson(paper, commit).dump(2) + "\n");
       std::printf("wrote %s\n", record.c_str());
       return 0;
@@ -288,7 +286,12 @@ int main(int argc, char** argv) {
       throw Error(record.string() + ": no paper run recorded (run with --run-paper once)");
     const nlohmann::json paperJson = nlohmann::json::parse(readTextFile(record));
     const Run paper = fromJson(paperJson);
-    const Run fast = fit(clip, "default", work / "default");
+    const Run fast = fit(clip, "default", FitSettings::named("default"), work / "default");
+    const Run direct =
+        fit(clip, "local-global", FitSettings::named("local-global"), work / "local-global");
+    FitSettings twoThreads = FitSettings::named("local-global");
+    twoThreads.threads = 2;
+    const Run directTwo = fit(clip, "local-global, 2 threads", twoThreads, work / "local-global-2");
     Run proxy{"DensePose proxy", 0, 0, 0, evaluate(densePoseProxy(clip), clip, "proxy", nullptr)};
 
     // One frame alone: when the first live map arrives and how far it is from the final one.
@@ -298,13 +301,13 @@ int main(int argc, char** argv) {
     double previewAt = -1, previewUv = 0;
     const auto start = std::chrono::steady_clock::now();
     FitPeek peek{0.1, [&](const Trainer& trainer) {
-                   const double now = secondsSince(start);
+                   const double now = bench::secondsSince(start);
                    if (now > 1.0) return;
                    previewAt = now;
                    previewUv = evaluate({trainer.uvMap(one, 0)}, one, "peek", nullptr).uvErrorCm;
                  }};
     runFit(one, FitSettings::named("default"), work / "one", false, nullptr, {}, peek);
-    const double oneSeconds = secondsSince(start);
+    const double oneSeconds = bench::secondsSince(start);
     const double oneUv = evaluate(readUvMaps(work / "one/uv", one), one, "one", nullptr).uvErrorCm;
     const double oneProxy = evaluate(densePoseProxy(one), one, "proxy", nullptr).uvErrorCm;
 
@@ -312,6 +315,10 @@ int main(int argc, char** argv) {
     char time[64];
     std::snprintf(time, sizeof time, "%.0f", fast.seconds);
     table << row(fast, time);
+    std::snprintf(time, sizeof time, "%.1f", direct.seconds);
+    table << row(direct, time);
+    std::snprintf(time, sizeof time, "%.1f", directTwo.seconds);
+    table << row(directTwo, time);
     std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds,
                   paperJson.value("commit", "?").c_str(),
                   paperJson.contains("note") ? ", see below" : "");
@@ -333,8 +340,8 @@ int main(int argc, char** argv) {
     std::ostringstream section;
     section << "## Speed: an 82-frame clip on the CPU\n\n"
             << "Written by `weft-bench-speed` (`scripts/benchmark.sh speed`) at commit `" << commit
-            << "` on " << bench::machineDescription() << ", one thread. The synthetic dress (seed "
-            << kSeed
+            << "` on " << bench::machineDescription()
+            << ", one thread unless the row says otherwise. The synthetic dress (seed " << kSeed
             << ", 82 frames, 256x256), each fit from a cold start in a fresh result folder: wall "
                "time covers "
                "preparation, DIS flow, training and writing the full-resolution UV and quality "

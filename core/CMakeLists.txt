@@ -46,7 +46,7 @@ weft_layer(clip
 # The generator of synthetic clips with ground truth: it makes clips, nothing above uses it.
 weft_layer(synth
   SOURCES synth/Body.cpp synth/Cloth.cpp synth/Scene.cpp synth/Rasterizer.cpp synth/RenderMesh.cpp
-          synth/SynthSettings.cpp synth/SynthJob.cpp synth/ContactSheet.cpp
+          synth/SynthSettings.cpp synth/SynthJob.cpp synth/ContactSheet.cpp synth/Developable.cpp
   LINKS weft_clip
   PRIVATE ${OpenCV_LIBS})
 
@@ -72,10 +72,10 @@ weft_layer(eval
 
 weft_layer(uvfit
   SOURCES uvfit/FitSettings.cpp uvfit/Losses.cpp uvfit/UvNetwork.cpp uvfit/UvField.cpp
-          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/Trainer.cpp
-          uvfit/FitJob.cpp
+          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/LocalGlobalSolver.cpp
+          uvfit/Trainer.cpp uvfit/FitJob.cpp
   LINKS weft_prepare
-  PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS})
+  PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_include_directories(weft_uvfit SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 weft_layer(retexture

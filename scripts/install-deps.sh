@@ -10,6 +10,7 @@ packages=(
   libopenimageio-dev openimageio-tools       # OIIO's CMake config needs the tools package
   libopencolorio-dev
   nlohmann-json3-dev
+  libeigen3-dev                              # sparse Cholesky of the local/global solver
   libssl-dev                                 # SHA-256 of model files
   python3-onnx                               # the tests write stand-in ONNX models with it
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev libgl-dev libegl-dev

@@ -33,6 +33,7 @@ add_executable(weft_core_tests
   core/uvfit/LossesTest.cpp
   core/uvfit/UvNetworkTest.cpp
   core/uvfit/TrainerTest.cpp
+  core/uvfit/LocalGlobalTest.cpp
   core/retexture/RetextureTest.cpp
   core/retexture/StudioConfigTest.cpp
   core/ingest/IngestTest.cpp

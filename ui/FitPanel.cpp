@@ -33,6 +33,8 @@ const Quality kQualities[] = {
     {"Preview", "preview", "The field solver for a few seconds: a first look at the clip"},
     {"Standard", "default",
      "Weft's default field solver: about 100 s for an 82-frame clip on two CPU cores"},
+    {"Converged", "local-global",
+     "The local/global solver: solves the map to the minimum of its losses and stops there"},
     {"Network", "network", "Weft's network solver, the comparison the benchmarks keep"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
@@ -53,7 +55,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   steps_->setSpecialValueText(tr("auto"));  // 0: as many as the clip's length needs
   steps_->setValue(FitSettings::named("default").iterations);
   steps_->setToolTip(
-      tr("Training steps (auto: the field solver takes 25 per frame, at least 300)"));
+      tr("Training steps (auto: the field solver takes 25 per frame, at least 300; the "
+         "local/global solver runs until it has converged, at most 200 iterations)"));
   connect(preset_, &QComboBox::currentIndexChanged, this, [this] {
     const FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
     steps_->setValue(s.iterations);
@@ -82,8 +85,10 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   solver_ = new QComboBox(advanced_);
   solver_->addItem(tr("Field"), "field");
   solver_->addItem(tr("Network"), "network");
+  solver_->addItem(tr("Local/global"), "local-global");
   solver_->setToolTip(
-      tr("Field: an explicit UV grid per frame (fast on a CPU); Network: the paper's MLP"));
+      tr("Field: an explicit UV grid per frame (fast on a CPU); Network: the paper's MLP; "
+         "Local/global: the map's pixels solved directly, to convergence"));
   solver_->setObjectName("solver");
   fieldFrames_ = spin(1, 256, 1, tr("Consecutive frames each step of the field solver fits"));
   workingSize_ =
@@ -91,11 +96,12 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   batch_ = spin(64, 65536, 256, tr("Pixels sampled per training step"));
   learningRate_ = real(1e-6, 1.0, 6, tr("Adam's learning rate"));
   learningRate_->setSingleStep(1e-4);
-  weightProx_ = real(0, 100, 3, tr("Weight of L_prox: how closely the map keeps to the proxy"));
+  weightProx_ = real(0, 100, 4, tr("Weight of L_prox: how closely the map keeps to the proxy"));
   weightTmp_ =
       real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
   batch_->setObjectName("batch");
   weightTmp_->setObjectName("weightTmp");
+  learningRate_->setObjectName("learningRate");
   proxyAlongFlow_ = new QCheckBox(tr("Follow the cloth"), advanced_);
   proxyAlongFlow_->setToolTip(
       tr("Turn and shift each frame's proxy so that it moves with the cloth along the "
@@ -122,10 +128,10 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Device:"), device_);
   // Each solver's own settings are editable only while it is chosen.
   auto enableSolverSettings = [this] {
-    const bool network = solver_->currentData().toString() == "network";
-    for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_})
-      w->setEnabled(network);
-    fieldFrames_->setEnabled(!network);
+    const QString solver = solver_->currentData().toString();
+    for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_, learningRate_})
+      w->setEnabled(solver == "network" || (w == learningRate_ && solver == "field"));
+    fieldFrames_->setEnabled(solver == "field");
   };
   connect(solver_, &QComboBox::currentIndexChanged, this, enableSolverSettings);
   enableSolverSettings();

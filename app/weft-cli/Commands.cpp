@@ -34,6 +34,7 @@
 #include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
 #include "synth/ContactSheet.h"
+#include "synth/Developable.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
 
@@ -205,6 +206,13 @@ int runSynthCommand(const cli::Arguments& args) {
   settings.iterations = args.integer("iterations", settings.iterations, 0, 1000000);
   const std::string out = args.value("out", "");
   if (out.empty()) throw Error("synth needs --out CLIP");
+  if (isDevelopablePreset(settings.preset)) {
+    writeDevelopableClip(settings.preset, settings.frames, settings.size, out);
+    std::printf("%s: %d frames of the developable surface %s at %dx%d, exact UV and flow\n",
+                out.c_str(), settings.frames, settings.preset.c_str(), settings.size,
+                settings.size);
+    return 0;
+  }
   SynthReport report;
   {
     cli::ProgressLine line;
@@ -481,7 +489,9 @@ const std::vector<cli::Command>& commands() {
       {"synth",
        {"synth --preset NAME --out CLIP"},
        "Simulate a garment and write a clip with its ground truth (docs/synthetic.md).",
-       {{"preset", "NAME", "sheet, skirt, dress or tshirt (default dress)"},
+       {{"preset", "NAME",
+         "sheet, skirt, dress or tshirt (default dress); folds, diagonal-folds or tube: an "
+         "analytic developable surface with exact UV"},
         {"out", "CLIP", "the clip folder to write"},
         {"frames", "N", "frames to simulate (default 16)"},
         {"size", "S", "frame side in pixels (default 256)"},
@@ -506,8 +516,9 @@ const std::vector<cli::Command>& commands() {
        "checkpoint and stops; --resume continues from it.",
        {{"out", "RESULT", "the result folder to write"},
         {"preset", "NAME",
-         "starting settings: default (Weft's field solver), preview, network (Weft's network) or "
-         "paper (the paper's settings)"},
+         "starting settings: default (Weft's field solver), preview, local-global (the "
+         "local/global solver, which stops when converged), network (Weft's network) or paper "
+         "(the paper's settings)"},
         {"iters", "N", "training steps (default or 0: automatic, as settings.json then records)"},
         {"seed", "K", "the random seed"},
         {"device", "DEVICE", "where to train: cpu, cuda or auto (default cpu)"},

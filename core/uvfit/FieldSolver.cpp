@@ -159,20 +159,11 @@ StepLosses FieldSolver::losses(bool warmup) {
 
 torch::Tensor FieldSolver::query(int t, const torch::Tensor& positions) {
   const PreparedClip& prepared = in_.prepared;
-  const int64_t n = positions.size(0), size = prepared.crop.size;
+  const int64_t size = prepared.crop.size;
   const auto field = field_->maps(t, 1)[0].permute({1, 2, 0}).to(torch::kCPU).contiguous();
   Image values = Image::make(size, size, 2);
   std::memcpy(values.pixels.data(), field.data_ptr<float>(), values.pixels.size() * sizeof(float));
-  const auto extended = tensorOf(extendPastMask(values, prepared.frames[t].mask, true), in_.device)
-                            .permute({2, 0, 1});
-  namespace F = torch::nn::functional;
-  return F::grid_sample(extended.unsqueeze(0), positions.view({1, 1, n, 2}),
-                        F::GridSampleFuncOptions()
-                            .mode(torch::kBilinear)
-                            .padding_mode(torch::kBorder)
-                            .align_corners(false))
-      .view({2, n})
-      .t();
+  return sampleWorkingMap(values, prepared.frames[t].mask, positions, in_.device);
 }
 
 }  // namespace weft::uvfit

@@ -22,6 +22,8 @@ struct Fields {
     f("solver", s.solver);
     f("field_levels", s.fieldLevels);
     f("field_frames", s.fieldFrames);
+    f("converge_below", s.convergeBelow);
+    f("tmp_robust_px", s.tmpRobustPx);
     f("fourier_features", s.fourierFeatures);
     f("fourier_sigma", s.fourierSigma);
     f("layers", s.layers);
@@ -81,6 +83,9 @@ void FitSettings::validate() const {
   positive("learning_rate", learningRate);
   positive("checkpoint_every", checkpointEvery);
   positive("min_normal_z", minNormalZ);
+  positive("tmp_robust_px", tmpRobustPx);
+  if (!(convergeBelow >= 0 && convergeBelow < 1))
+    throw Error("fit setting converge_below must be from 0 to below 1");
   if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0)
     throw Error(
         "fit settings iterations, feature_channels, frame_code and prox_warmup must not be "
@@ -91,7 +96,15 @@ void FitSettings::validate() const {
 
 int FitSettings::stepsFor(int frames) const {
   if (iterations > 0) return iterations;
-  return solver == SolverKind::Field ? std::max(300, 25 * frames) : 1500;
+  switch (solver) {
+    case SolverKind::Field:
+      return std::max(300, 25 * frames);
+    case SolverKind::Network:
+      return 1500;
+    case SolverKind::LocalGlobal:
+      return 200;
+  }
+  return 1500;
 }
 
 FitSettings FitSettings::named(const std::string& preset) {
@@ -127,11 +140,17 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.proxyAlongFlow = false;
     return s;
   }
+  if (preset == "local-global") {
+    s.solver = SolverKind::LocalGlobal;
+    s.weightProx = 1e-3;  // a gauge more than a pull: see docs/method.md
+    return s;
+  }
   if (preset == "preview") {
     s.iterations = 300;
     return s;
   }
-  throw Error("fit preset '" + preset + "' is unknown (use default, preview, network or paper)");
+  throw Error("fit preset '" + preset +
+              "' is unknown (use default, preview, local-global, network or paper)");
 }
 
 }  // namespace weft

@@ -8,9 +8,10 @@
 
 namespace weft {
 
-//! What represents the map: Weft's explicit UV field per frame (a multi-resolution grid;
-//! uvfit/FieldSolver.h) or the paper's MLP g(x, f) (uvfit/NetworkSolver.h).
-enum class SolverKind { Field, Network };
+//! What represents the map: Weft's explicit UV field per frame (a multi-resolution grid trained
+//! by Adam; uvfit/FieldSolver.h), the paper's MLP g(x, f) (uvfit/NetworkSolver.h), or the map's
+//! pixels solved directly by local/global iterations (uvfit/LocalGlobalSolver.h).
+enum class SolverKind { Field, Network, LocalGlobal };
 //! The learning rate over the steps: a cosine down to 5% after the warm-up, or constant.
 enum class Schedule { Cosine, Constant };
 //! How the network's Jacobian is taken: finite differences of one working pixel, or autograd.
@@ -21,8 +22,10 @@ enum class Activation { Silu, Relu };
 enum class GeoTerms { All, Distance, Angle };
 
 inline const EnumNames<SolverKind>& enumNames(SolverKind) {
-  static const EnumNames<SolverKind> names{
-      "solver", {{SolverKind::Field, "field"}, {SolverKind::Network, "network"}}};
+  static const EnumNames<SolverKind> names{"solver",
+                                           {{SolverKind::Field, "field"},
+                                            {SolverKind::Network, "network"},
+                                            {SolverKind::LocalGlobal, "local-global"}}};
   return names;
 }
 inline const EnumNames<Schedule>& enumNames(Schedule) {
@@ -63,8 +66,13 @@ struct FitSettings {
                                //!< flow (the cloth), not the body, over the whole clip
   // The map (the network's settings, fourier_features down to frame_code, are its alone)
   SolverKind solver = SolverKind::Field;
-  int fieldLevels = 8;  //!< field: correction grids at the working size, 1/2, 1/4, ...
-  int fieldFrames = 8;  //!< field: consecutive frames each step sees (all their pixels)
+  int fieldLevels = 8;          //!< field: correction grids at the working size, 1/2, 1/4, ...
+  int fieldFrames = 8;          //!< field: consecutive frames each step sees (all their pixels)
+  double convergeBelow = 1e-4;  //!< local-global: stop when an iteration changes the
+                                //!< losses by less than this share
+  double tmpRobustPx = 1.0;     //!< local-global: a flow link that misses the map by more than
+                                //!< this (working px) weighs less (Huber): a wrong flow vector
+                                //!< cannot drag the cloth
   // Network g(x, f)
   int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop
@@ -109,7 +117,8 @@ struct FitSettings {
 
   //! The steps a fit of `frames` frames runs: `iterations`, or when that is 0, for the field
   //! solver 25 per frame and at least 300 (each frame then sees about 200 updates of its window),
-  //! for the network 1500.
+  //! for the network 1500, for the local/global solver at most 200 iterations (it stops
+  //! earlier when it has converged).
   int stepsFor(int frames) const;
 
   //! Throws weft::Error naming the first field with a value the trainer cannot use.

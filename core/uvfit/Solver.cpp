@@ -1,9 +1,11 @@
 #include "uvfit/Solver.h"
 
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "common/Error.h"
 #include "uvfit/FieldSolver.h"
+#include "uvfit/LocalGlobalSolver.h"
 #include "uvfit/NetworkSolver.h"
 
 namespace weft::uvfit {
@@ -14,8 +16,18 @@ std::unique_ptr<Solver> makeSolver(const SolverInputs& inputs) {
       return std::make_unique<FieldSolver>(inputs);
     case SolverKind::Network:
       return std::make_unique<NetworkSolver>(inputs);
+    case SolverKind::LocalGlobal:
+      return std::make_unique<LocalGlobalSolver>(inputs);
   }
   throw Error("unknown solver");
+}
+
+StepLosses Solver::losses(bool) {
+  throw std::logic_error("a direct solver has no losses for an optimiser");
+}
+
+FitStep Solver::iterate() {
+  throw std::logic_error("a gradient solver is stepped by the trainer's optimiser");
 }
 
 double halfSizeOf(const PreparedClip& prepared) {
@@ -86,6 +98,20 @@ Image extendedProxy(const PreparedFrame& f, double centreX, double centreY, doub
 }
 
 }  // namespace
+
+torch::Tensor sampleWorkingMap(const Image& values, const Image& mask,
+                               const torch::Tensor& positions, const torch::Device& device) {
+  const int64_t n = positions.size(0);
+  const auto extended = tensorOf(extendPastMask(values, mask, true), device).permute({2, 0, 1});
+  namespace F = torch::nn::functional;
+  return F::grid_sample(extended.unsqueeze(0), positions.to(device).view({1, 1, n, 2}),
+                        F::GridSampleFuncOptions()
+                            .mode(torch::kBilinear)
+                            .padding_mode(torch::kBorder)
+                            .align_corners(false))
+      .view({2, n})
+      .t();
+}
 
 torch::Tensor proxyMap(const SolverInputs& in, int t) {
   const PreparedClip& p = in.prepared;

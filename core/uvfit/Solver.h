@@ -35,15 +35,26 @@ struct StepLosses {
 //! the loop, the schedule, the best state, checkpoints, progress and peeks; a solver keeps its
 //! per-frame data, its losses and its map query. A new solver is a new file pair, a value of
 //! SolverKind and a line in makeSolver.
+//!
+//! Two kinds: a gradient solver gives the trainer its losses and Adam steps its parameters; a
+//! direct solver (updatesItself) moves its map itself, one iteration at a time, and may say
+//! that it has converged.
 class Solver {
  public:
   virtual ~Solver() = default;
-  //! The parameters the optimiser trains and checkpoints save.
+  //! What checkpoints save: the parameters the optimiser trains, or a direct solver's state.
   virtual torch::nn::Module& model() = 0;
-  //! The losses of one step; during the warm-up, L_prox alone.
-  virtual StepLosses losses(bool warmup) = 0;
   //! Frame t's map at `positions` (n, 2), both in the working grid's normalised units.
   virtual torch::Tensor query(int t, const torch::Tensor& positions) = 0;
+
+  virtual bool updatesItself() const { return false; }
+  //! Gradient solvers: the losses of one step; during the warm-up, L_prox alone.
+  virtual StepLosses losses(bool warmup);
+  //! Direct solvers: one iteration, and the losses it reached.
+  virtual FitStep iterate();
+  //! Direct solvers: whether the last iteration changed the losses by less than the settings'
+  //! converge_below (relative).
+  virtual bool converged() const { return false; }
 };
 
 std::unique_ptr<Solver> makeSolver(const SolverInputs& inputs);
@@ -61,5 +72,9 @@ Image extendPastMask(const Image& values, const Image& mask, bool linearly = fal
 float geoWeight(const PreparedFrame& f, int x, int y, bool relative);
 //! Frame t's proxy in normalised units, extended past its mask, as a (1, 2, W, W) tensor.
 torch::Tensor proxyMap(const SolverInputs& inputs, int t);
+//! A working-grid map (2 channels, normalised units, valid inside `mask`) continued past the
+//! mask to first order and sampled bilinearly at `positions` (n, 2) on `device`: (n, 2).
+torch::Tensor sampleWorkingMap(const Image& values, const Image& mask,
+                               const torch::Tensor& positions, const torch::Device& device);
 
 }  // namespace weft::uvfit

@@ -85,8 +85,9 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   torch::manual_seed(s.settings.seed);
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});
-  s.optimizer = std::make_unique<torch::optim::Adam>(
-      s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));
+  if (!s.solver->updatesItself())
+    s.optimizer = std::make_unique<torch::optim::Adam>(
+        s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));
 }
 
 Trainer::~Trainer() = default;
@@ -95,7 +96,7 @@ int Trainer::iteration() const {
   return state_->iteration;
 }
 bool Trainer::done() const {
-  return state_->iteration >= state_->settings.iterations;
+  return state_->iteration >= state_->settings.iterations || state_->solver->converged();
 }
 const FitSettings& Trainer::settings() const {
   return state_->settings;
@@ -111,6 +112,16 @@ FitStep Trainer::step() {
   State& s = *state_;
   const FitSettings& c = s.settings;
   const double start = secondsNow();
+  if (s.solver->updatesItself()) {
+    FitStep result = s.solver->iterate();
+    if (!std::isfinite(result.total))
+      throw Error("the fit diverged at iteration " + std::to_string(s.iteration) +
+                  " (its loss is not a number); the clip's normals are unusable");
+    result.iteration = s.iteration++;
+    result.pixelsPerSecond = s.prepared.report.garmentPixels / std::max(1e-9, secondsNow() - start);
+    s.trace.push_back(result);
+    return result;
+  }
   // Learning rate: constant, or a cosine down to 5% after the proxy warm-up.
   double lr = c.learningRate;
   if (c.schedule == Schedule::Cosine && s.iteration >= c.proxWarmup) {
@@ -155,25 +166,57 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
   State& s = *state_;
   const int first = s.iteration;
   const double start = secondsNow();
-  double lastPeek = start;
+  // A direct solver's iteration moves the whole map, and may take a second on a long clip: its
+  // map is shown after every iteration and checkpointed every few seconds, and progress (where
+  // Cancel is heard) comes at least twice a second whichever the solver.
+  const bool direct = s.solver->updatesItself();
+  double lastPeek = start, lastReport = start, lastCheckpoint = start;
   while (!done()) {
     const FitStep r = step();
-    if (peek.readMap && secondsNow() - lastPeek >= peek.seconds) {
+    const double now = secondsNow();
+    if (peek.readMap && now - lastPeek >= (direct ? std::min(0.1, peek.seconds) : peek.seconds)) {
       peek.readMap(*this);
       lastPeek = secondsNow();
     }
-    if (s.iteration % s.settings.checkpointEvery == 0 && !checkpoint.empty())
+    const bool checkpointDue =
+        direct ? now - lastCheckpoint >= 5 : s.iteration % s.settings.checkpointEvery == 0;
+    if (checkpointDue && !checkpoint.empty()) {
       saveCheckpoint(checkpoint);
-    if (s.iteration % 10 == 0 || done()) {
+      lastCheckpoint = secondsNow();
+    }
+    if (s.iteration % 10 == 0 || done() || now - lastReport >= 0.5) {
+      lastReport = now;
       if (observer) observer(r);
-      const double fraction = double(s.iteration) / s.settings.iterations;
+      double fraction = double(s.iteration) / s.settings.iterations;
+      if (direct && s.trace.size() >= 2) {
+        // Converging geometrically: the share of the way, in decades, from the first change of
+        // the losses to converge_below.
+        const double change = std::abs(s.trace[s.trace.size() - 2].total - r.total) /
+                              std::max(1e-300, r.total),
+                     first = std::abs(s.trace[0].total - s.trace[1].total) /
+                             std::max(1e-300, s.trace[1].total),
+                     target = s.settings.convergeBelow;
+        if (change > 0 && first > target && target > 0)
+          fraction =
+              std::max(fraction, std::clamp(std::log(first / change) / std::log(first / target),
+                                            0.0, done() ? 1.0 : 0.99));
+      }
+      if (done()) fraction = 1;
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
       char line[240];
-      std::snprintf(
-          line, sizeof line,
-          "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
-          s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate,
-          r.pixelsPerSecond);
+      if (direct)
+        std::snprintf(line, sizeof line,
+                      "iteration %d (at most %d)%s  loss %.6g (geo %.3g prox %.3g tmp %.3g)  "
+                      "%.2f s per iteration",
+                      s.iteration, s.settings.iterations,
+                      s.solver->converged() ? ", converged" : "", r.total, r.geo, r.prox, r.tmp,
+                      1 / std::max(1e-9, rate));
+      else
+        std::snprintf(
+            line, sizeof line,
+            "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
+            s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate,
+            r.pixelsPerSecond);
       try {
         reportProgress(progress, fraction, line);
       } catch (const Cancelled&) {
@@ -194,9 +237,11 @@ void Trainer::saveCheckpoint(const fs::path& path) const {
   const State& s = *state_;
   torch::serialize::OutputArchive archive;
   s.model().save(archive);
-  torch::serialize::OutputArchive optimizer;
-  s.optimizer->save(optimizer);
-  archive.write("optimizer", optimizer);
+  if (s.optimizer) {
+    torch::serialize::OutputArchive optimizer;
+    s.optimizer->save(optimizer);
+    archive.write("optimizer", optimizer);
+  }
   archive.write("iteration", torch::tensor(static_cast<int64_t>(s.iteration)));
   archive.write("rng", s.generator.get_state());
   archive.write("best_loss", torch::tensor(s.bestLoss, torch::kFloat64));
@@ -225,9 +270,11 @@ void Trainer::loadCheckpoint(const fs::path& path) {
                   ": the checkpoint was made with other fit settings (only the number "
                   "of steps, the device and the threads may change on resuming)");
     s.model().load(archive);
-    torch::serialize::InputArchive optimizer;
-    archive.read("optimizer", optimizer);
-    s.optimizer->load(optimizer);
+    if (s.optimizer) {
+      torch::serialize::InputArchive optimizer;
+      archive.read("optimizer", optimizer);
+      s.optimizer->load(optimizer);
+    }
     torch::Tensor iteration, rng, best, smoothed, trace;
     archive.read("iteration", iteration);
     archive.read("rng", rng);

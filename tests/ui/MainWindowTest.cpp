@@ -340,6 +340,14 @@ colorspaces:
     solver->setCurrentIndex(solver->findData("network"));
     QVERIFY(batch->isEnabled());
     QCOMPARE(panel->settings().solver, SolverKind::Network);
+    // Converged is the local/global solver: no learning rate, no batch, its own proxy weight.
+    preset->setCurrentIndex(preset->findData("local-global"));
+    QCOMPARE(solver->currentData().toString(), QString("local-global"));
+    QVERIFY(!batch->isEnabled());
+    QVERIFY(!panel->findChild<QDoubleSpinBox*>("learningRate")->isEnabled());
+    QCOMPARE(panel->settings().solver, SolverKind::LocalGlobal);
+    QCOMPARE(panel->settings().weightProx, FitSettings::named("local-global").weightProx);
+    preset->setCurrentIndex(preset->findData("preview"));
     // The proxy follows the cloth in the preview, not in the paper's preset, and the box says so.
     auto* alongFlow = panel->findChild<QCheckBox*>("proxyAlongFlow");
     QVERIFY(alongFlow);

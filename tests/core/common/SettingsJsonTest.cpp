@@ -93,7 +93,7 @@ TEST(SettingsJson, ASettingsFileNamesTheFileAndTheKey) {
     ADD_FAILURE() << "a bad solver was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("fit.json: fit settings: solver: solver 'fields' is "
-                                         "unknown (use field or network)"),
+                                         "unknown (use field, network or local-global)"),
               std::string::npos)
         << e.what();
   }

@@ -80,7 +80,7 @@ TEST(Project, CorruptOrForeignFilesSayWhatIsWrongAndChangeNothing) {
        "render: unknown key 'shadding'"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"exports\": {}}", "unknown key 'exports'"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"solver\": \"fields\"}}",
-       "fit: solver: solver 'fields' is unknown (use field or network)"},
+       "fit: solver: solver 'fields' is unknown (use field, network or local-global)"},
   };
   for (const auto& [text, message] : cases) {
     writeTextAtomically(dir / "bad.weft", text);

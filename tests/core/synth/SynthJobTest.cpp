@@ -12,6 +12,7 @@
 #include "eval/Evaluator.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
+#include "synth/Developable.h"
 #include "synth/SynthJob.h"
 
 using namespace weft;
@@ -126,4 +127,26 @@ TEST(Synth, BadSettingsAreRefused) {
   s = small("sheet");
   s.texture = "tartan";
   EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+}
+
+// The analytic surfaces are what they claim: their UV is an isometry of the normals they come
+// with (the truth's L_geo is at the level of finite differences), it moves with the exact flow,
+// and it is far from the flat map.
+TEST(DevelopableTest, TheSurfacesUvIsExact) {
+  test::TempDir dir;
+  for (const std::string& preset : developablePresets()) {
+    writeDevelopableClip(preset, 3, 128, dir.path() / preset);
+    const Clip clip = Clip::open(dir.path() / preset);
+    EXPECT_TRUE(clip.has(ClipLayer::FlowForward, 0) && clip.has(ClipLayer::FlowBackward, 2))
+        << preset;
+    const EvalReport truth =
+        evaluate(readUvMaps(dir.path() / preset / "gt/uv", clip), clip, "truth", nullptr);
+    EXPECT_LT(truth.uvErrorCm, 1e-3) << preset;
+    EXPECT_LT(truth.geometric, 0.01) << preset;
+    EXPECT_LT(truth.temporalPx, 0.02) << preset;
+    const EvalReport flat = evaluate(identityUvMaps(clip), clip, "flat", nullptr);
+    EXPECT_GT(flat.uvErrorFrameCm, 1.0) << preset;
+    EXPECT_GT(flat.geometric, 20 * truth.geometric) << preset;
+  }
+  EXPECT_THROW(writeDevelopableClip("pleats", 1, 128, dir.path() / "x"), Error);
 }

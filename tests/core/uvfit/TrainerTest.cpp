@@ -281,7 +281,8 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   test::expectError([&] { j.get<FitSettings>(); }, "geo terms 'both' is unknown");
   j = s;
   j["solver"] = 3;
-  test::expectError([&] { j.get<FitSettings>(); }, "solver must be a name (field or network)");
+  test::expectError([&] { j.get<FitSettings>(); },
+                    "solver must be a name (field, network or local-global)");
   s = quick();
   s.batch = 0;
   test::expectError([&] { s.validate(); }, "batch");

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "eval/Evaluator.h"
+#include "synth/Developable.h"
+#include "uvfit/FitJob.h"
+#include "uvfit/LocalGlobalSolver.h"
+#include "uvfit/Trainer.h"
+
+using namespace weft;
+namespace fs = std::filesystem;
+
+namespace {
+
+double uvError(const fs::path& result, const Clip& clip) {
+  return evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr).uvErrorFrameCm;
+}
+
+FitSettings localGlobal(int workingSize) {
+  FitSettings s = FitSettings::named("local-global");
+  s.workingSize = workingSize;
+  return s;
+}
+
+}  // namespace
+
+TEST(LocalGlobalTest, TheLocalStepNeverReturnsAReflection) {
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 2000; ++k) {
+    uvfit::Matrix2 S{normal(random), normal(random), normal(random), normal(random)};
+    if (k % 2) S[1] = -S[1], S[3] = -S[3];  // half of them reflections
+    const uvfit::Matrix2 R = uvfit::closestRotation(S);
+    EXPECT_NEAR(R[0] * R[3] - R[1] * R[2], 1.0, 1e-12);
+    EXPECT_NEAR(R[0] * R[0] + R[2] * R[2], 1.0, 1e-12);
+    // No rotation does better: tr(R^T S) is the largest over a fine sweep of angles.
+    const double best = R[0] * S[0] + R[2] * S[2] + R[1] * S[1] + R[3] * S[3];
+    for (int a = 0; a < 360; a += 3) {
+      const double c = std::cos(a * M_PI / 180), s = std::sin(a * M_PI / 180);
+      EXPECT_LE(c * S[0] + s * S[2] - s * S[1] + c * S[3], best + 1e-9);
+    }
+  }
+}
+
+TEST(LocalGlobalTest, TheMetricRootSquaresToTheMetric) {
+  for (const auto& m : {std::array<double, 3>{1, 0, 1}, {2.5, 0.7, 1.3}, {9, -2.9, 1.1}}) {
+    const uvfit::Matrix2 A = uvfit::metricRoot(m[0], m[1], m[2]);
+    EXPECT_NEAR(A[1], A[2], 1e-12);
+    EXPECT_NEAR(A[0] * A[0] + A[1] * A[2], m[0], 1e-9);
+    EXPECT_NEAR(A[0] * A[1] + A[1] * A[3], m[1], 1e-9);
+    EXPECT_NEAR(A[2] * A[1] + A[3] * A[3], m[2], 1e-9);
+  }
+}
+
+// The analytic surfaces' exact UV, from the flat map (the identity) to a small fraction of a
+// pixel: the local/global solve reaches the minimum its losses have.
+TEST(LocalGlobalTest, ASingleFrameReachesTheExactMap) {
+  test::TempDir dir;
+  for (const std::string preset : {"folds", "tube"}) {
+    const fs::path clipPath = dir.path() / preset;
+    writeDevelopableClip(preset, 1, 128, clipPath);
+    const Clip clip = Clip::open(clipPath);
+    runFit(clip, localGlobal(128), dir.path() / (preset + "-fit"), false, nullptr);
+    const double flatError = evaluate(identityUvMaps(clip), clip, "flat", nullptr).uvErrorFrameCm;
+    const double fitError = uvError(dir.path() / (preset + "-fit"), clip);
+    EXPECT_GT(flatError, 1.5) << preset;  // the folds are deep enough to matter
+    EXPECT_LT(fitError, 0.02 * flatError) << preset;
+    EXPECT_LT(fitError, 0.1) << preset << " (pixels)";
+  }
+}
+
+TEST(LocalGlobalTest, TheClipIsFactoredOnceAndResumesAsIfUninterrupted) {
+  test::TempDir dir;
+  writeDevelopableClip("diagonal-folds", 4, 64, dir.path() / "clip");
+  const Clip clip = Clip::open(dir.path() / "clip");
+  FitSettings settings = localGlobal(64);
+  settings.iterations = 6;
+  settings.convergeBelow = 0;  // all six iterations
+  const PreparedClip prepared =
+      PreparedClip::prepare(clip, settings.preparation(), dir.path() / "cache", nullptr);
+
+  // Built directly, to count its factorisations: one per frame and the coarse system's, none
+  // per iteration.
+  torch::Generator generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  uvfit::LocalGlobalSolver solver({settings, prepared, torch::kCPU, generator});
+  EXPECT_EQ(solver.factorizations(), 5);
+  double last = 1e30;
+  for (int k = 0; k < 6; ++k) {
+    const FitStep step = solver.iterate();
+    EXPECT_LE(step.total, last * (1 + 1e-9)) << "iteration " << k;  // never uphill
+    last = step.total;
+  }
+  EXPECT_EQ(solver.factorizations(), 5);
+
+  Trainer whole(prepared, settings);
+  while (!whole.done()) whole.step();
+  Trainer first(prepared, settings);
+  for (int k = 0; k < 3; ++k) first.step();
+  first.saveCheckpoint(dir.path() / "checkpoint.pt");
+  Trainer resumed(prepared, settings);
+  resumed.loadCheckpoint(dir.path() / "checkpoint.pt");
+  EXPECT_EQ(resumed.iteration(), 3);
+  while (!resumed.done()) resumed.step();
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const UvMap a = whole.uvMap(clip, t), b = resumed.uvMap(clip, t);
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    for (size_t i = 0; i < a.pixels.size(); ++i) ASSERT_FLOAT_EQ(a.pixels[i], b.pixels[i]);
+  }
+  EXPECT_DOUBLE_EQ(whole.trace().back().total, resumed.trace().back().total);
+}
+
+TEST(LocalGlobalTest, ItStopsWhenConverged) {
+  test::TempDir dir;
+  writeDevelopableClip("folds", 1, 64, dir.path() / "clip");
+  const Clip clip = Clip::open(dir.path() / "clip");
+  const FitSettings settings = localGlobal(64);
+  Trainer trainer(
+      PreparedClip::prepare(clip, settings.preparation(), dir.path() / "cache", nullptr), settings);
+  trainer.run({}, nullptr);
+  const auto& trace = trainer.trace();
+  ASSERT_GE(trace.size(), 2u);
+  EXPECT_LT(static_cast<int>(trace.size()), settings.stepsFor(1));
+  const double before = trace[trace.size() - 2].total, after = trace.back().total;
+  EXPECT_LE(std::abs(before - after), settings.convergeBelow * after);
+}
