@@ -169,8 +169,9 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
          "seed 7). "
          "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is "
          "not read). "
-         "`default` is the field solver, `network` Weft's network, `paper` the paper's settings "
-         "(docs/method.md). Wall time: preparation, training and writing the result, one thread. "
+         "`default` is the field solver, `local-global` the local/global solver (run until it "
+         "converges), `network` Weft's network, `paper` the paper's settings (docs/method.md). "
+         "Wall time: preparation, training and writing the result, one thread. "
          "`dress-noisy`: the dress "
          "with Gaussian noise of std "
       << bench::kNormalNoise << " added to each normal component.\n\n"
@@ -179,7 +180,11 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
       << "How far each fit was from converged when it stopped: the fall of its training loss "
          "over the last 10% of its steps (the mean of the last 2% of the steps against the mean "
          "of the 2% ending at 90%), relative to where it ended. `local-global` stops by itself "
-         "when an iteration changes its loss by less than 1e-4.\n\n"
+         "when an iteration changes its loss by less than 1e-4. The other presets' losses are "
+         "measured on random windows or batches, so their fall is noisy (negative: it rose), and "
+         "the field solver's cosine schedule shrinks its steps towards the end, so a small fall "
+         "there does not mean converged: on the analytic surfaces ten times its steps still cut "
+         "its UV error by a factor of up to 26 (\"solver\", below).\n\n"
       << convergence.str();
   bench::writeSection(docs / "benchmarks.md", "fit", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
