@@ -56,13 +56,12 @@ struct Link {
   double prior;  // flow validity times the agreement of the flow vector with its neighbours
 };
 
-// What checkpoints save: the unknowns and the losses of the last two iterations.
+// What checkpoints save: the unknowns (the trainer's trace holds the losses).
 struct State : torch::nn::Module {
   explicit State(int64_t unknowns) {
     uv = register_buffer("uv", torch::zeros({unknowns, 2}, torch::kFloat64));
-    losses = register_buffer("losses", torch::full({2}, -1.0, torch::kFloat64));
   }
-  torch::Tensor uv, losses;
+  torch::Tensor uv;
 };
 
 double huber(double r, double sigma) {
@@ -538,12 +537,6 @@ int LocalGlobalSolver::factorizations() const {
   return system_->factorizations;
 }
 
-bool LocalGlobalSolver::converged() const {
-  const auto losses = system_->state->losses.to(torch::kCPU);
-  const double before = losses[0].item<double>(), after = losses[1].item<double>();
-  return before >= 0 && std::abs(before - after) <= system_->inputs.settings.convergeBelow * after;
-}
-
 FitStep LocalGlobalSolver::iterate() {
   System& s = *system_;
   Values x = s.current();
@@ -562,10 +555,7 @@ FitStep LocalGlobalSolver::iterate() {
   }
   if (s.coarse) s.coarseCorrection(rotation, shrunk, x);
   s.store(x);
-  FitStep step = s.losses(x, s.rotations(x));
-  const auto before = s.state->losses[1].item<double>();
-  s.state->losses.set_data(torch::tensor({before, step.total}, torch::kFloat64));
-  return step;
+  return s.losses(x, s.rotations(x));
 }
 
 torch::Tensor LocalGlobalSolver::query(int t, const torch::Tensor& positions) {

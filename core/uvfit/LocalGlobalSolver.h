@@ -31,7 +31,6 @@ class LocalGlobalSolver : public Solver {
   torch::Tensor query(int t, const torch::Tensor& positions) override;
   bool updatesItself() const override { return true; }
   FitStep iterate() override;
-  bool converged() const override;
   //! Sparse Cholesky factorisations made: one per frame and one of the coarse system (for more
   //! than one frame), all when the solver is built.
   int factorizations() const;

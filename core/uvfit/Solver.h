@@ -37,8 +37,8 @@ struct StepLosses {
 //! SolverKind and a line in makeSolver.
 //!
 //! Two kinds: a gradient solver gives the trainer its losses and Adam steps its parameters; a
-//! direct solver (updatesItself) moves its map itself, one iteration at a time, and may say
-//! that it has converged.
+//! direct solver (updatesItself) moves its map itself, one iteration at a time, until the
+//! trainer sees its losses settle (converge_below).
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -52,9 +52,6 @@ class Solver {
   virtual StepLosses losses(bool warmup);
   //! Direct solvers: one iteration, and the losses it reached.
   virtual FitStep iterate();
-  //! Direct solvers: whether the last iteration changed the losses by less than the settings'
-  //! converge_below (relative).
-  virtual bool converged() const { return false; }
 };
 
 std::unique_ptr<Solver> makeSolver(const SolverInputs& inputs);

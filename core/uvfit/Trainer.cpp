@@ -46,6 +46,14 @@ std::string tensorText(const torch::Tensor& t) {
   return text;
 }
 
+// How much the last step changed the total loss, relative to where it is now (infinite before two
+// steps).
+double lastChange(const std::vector<FitStep>& trace) {
+  if (trace.size() < 2) return INFINITY;
+  const double now = trace.back().total;
+  return std::abs(trace[trace.size() - 2].total - now) / std::max(1e-300, now);
+}
+
 double secondsNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -96,7 +104,13 @@ int Trainer::iteration() const {
   return state_->iteration;
 }
 bool Trainer::done() const {
-  return state_->iteration >= state_->settings.iterations || state_->solver->converged();
+  return state_->iteration >= state_->settings.iterations || converged();
+}
+
+bool Trainer::converged() const {
+  // Only a direct solver's losses settle: a gradient solver's come from random batches.
+  return state_->solver->updatesItself() &&
+         lastChange(state_->trace) <= state_->settings.convergeBelow;
 }
 const FitSettings& Trainer::settings() const {
   return state_->settings;
@@ -191,10 +205,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
       if (direct && s.trace.size() >= 2) {
         // Converging geometrically: the share of the way, in decades, from the first change of
         // the losses to converge_below.
-        const double change = std::abs(s.trace[s.trace.size() - 2].total - r.total) /
-                              std::max(1e-300, r.total),
-                     first = std::abs(s.trace[0].total - s.trace[1].total) /
-                             std::max(1e-300, s.trace[1].total),
+        const double change = lastChange(s.trace), first = lastChange({s.trace[0], s.trace[1]}),
                      target = s.settings.convergeBelow;
         if (change > 0 && first > target && target > 0)
           fraction =
@@ -208,9 +219,8 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
         std::snprintf(line, sizeof line,
                       "iteration %d (at most %d)%s  loss %.6g (geo %.3g prox %.3g tmp %.3g)  "
                       "%.2f s per iteration",
-                      s.iteration, s.settings.iterations,
-                      s.solver->converged() ? ", converged" : "", r.total, r.geo, r.prox, r.tmp,
-                      1 / std::max(1e-9, rate));
+                      s.iteration, s.settings.iterations, converged() ? ", converged" : "", r.total,
+                      r.geo, r.prox, r.tmp, 1 / std::max(1e-9, rate));
       else
         std::snprintf(
             line, sizeof line,

@@ -48,7 +48,11 @@ class Trainer {
   //! One optimisation step.
   FitStep step();
   int iteration() const;
+  //! Whether the steps are spent or, for a direct solver, the losses have settled.
   bool done() const;
+  //! A direct solver's last iteration changed the total loss by at most converge_below
+  //! (relative); never for a gradient solver.
+  bool converged() const;
   const FitSettings& settings() const;
   const PreparedClip& prepared() const;
   //! Every step so far (kept in checkpoints, so a resumed run continues the same trace).
