@@ -47,6 +47,7 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   std::vector<Run> runs;
   auto fit = [&](const std::string& clip, const std::string& method, FitSettings s, int steps) {
     s.iterations = steps;
+    s.threads = 1;  // every solver on one thread, as the table says
     runs.push_back({clip + "-" + method, clip, method, s});
   };
   for (const bench::Preset& p : bench::presets()) {

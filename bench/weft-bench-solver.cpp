@@ -37,6 +37,12 @@ struct Scored {
   double seconds = 0;
 };
 
+// The solvers on one thread, as the tables say (the local/global preset uses every core).
+FitSettings oneThread(FitSettings s) {
+  s.threads = 1;
+  return s;
+}
+
 Scored fitAndScore(const Clip& clip, const FitSettings& settings, const fs::path& result) {
   fs::remove_all(result);
   const auto start = std::chrono::steady_clock::now();
@@ -101,8 +107,8 @@ int main(int argc, char** argv) {
         flat.report = evaluate(identityUvMaps(clip), clip, "flat", nullptr);
         table << row(surface, count, "flat map", flat, flat.report);
         const fs::path results = work / "results" / (surface + "-" + std::to_string(count));
-        const Scored direct =
-            fitAndScore(clip, FitSettings::named("local-global"), results / "local-global");
+        const Scored direct = fitAndScore(clip, oneThread(FitSettings::named("local-global")),
+                                          results / "local-global");
         table << row(surface, count, "local-global", direct, flat.report);
         const FitSettings field = FitSettings::named("default");
         table << row(surface, count, "default (field, automatic steps)",
@@ -119,7 +125,7 @@ int main(int argc, char** argv) {
 
         // The solve alone, from the prepared frame: build (metric roots, flow links, the sparse
         // Cholesky factorisation), then the iterations to convergence.
-        const FitSettings settings = FitSettings::named("local-global");
+        const FitSettings settings = oneThread(FitSettings::named("local-global"));
         auto start = std::chrono::steady_clock::now();
         PreparedClip prepared =
             PreparedClip::prepare(clip, settings.preparation(), results / "cache", nullptr);

@@ -287,11 +287,11 @@ int main(int argc, char** argv) {
     const nlohmann::json paperJson = nlohmann::json::parse(readTextFile(record));
     const Run paper = fromJson(paperJson);
     const Run fast = fit(clip, "default", FitSettings::named("default"), work / "default");
-    const Run direct =
-        fit(clip, "local-global", FitSettings::named("local-global"), work / "local-global");
-    FitSettings twoThreads = FitSettings::named("local-global");
-    twoThreads.threads = 2;
-    const Run directTwo = fit(clip, "local-global, 2 threads", twoThreads, work / "local-global-2");
+    FitSettings oneThread = FitSettings::named("local-global");
+    oneThread.threads = 1;
+    const Run direct = fit(clip, "local-global, 1 thread", oneThread, work / "local-global-1");
+    const Run directAll = fit(clip, "local-global (every core)", FitSettings::named("local-global"),
+                              work / "local-global");
     Run proxy{"DensePose proxy", 0, 0, 0, evaluate(densePoseProxy(clip), clip, "proxy", nullptr)};
 
     // One frame alone: when the first live map arrives and how far it is from the final one.
@@ -317,8 +317,8 @@ int main(int argc, char** argv) {
     table << row(fast, time);
     std::snprintf(time, sizeof time, "%.1f", direct.seconds);
     table << row(direct, time);
-    std::snprintf(time, sizeof time, "%.1f", directTwo.seconds);
-    table << row(directTwo, time);
+    std::snprintf(time, sizeof time, "%.1f", directAll.seconds);
+    table << row(directAll, time);
     std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds,
                   paperJson.value("commit", "?").c_str(),
                   paperJson.contains("note") ? ", see below" : "");
@@ -341,7 +341,9 @@ int main(int argc, char** argv) {
     section << "## Speed: an 82-frame clip on the CPU\n\n"
             << "Written by `weft-bench-speed` (`scripts/benchmark.sh speed`) at commit `" << commit
             << "` on " << bench::machineDescription()
-            << ", one thread unless the row says otherwise. The synthetic dress (seed " << kSeed
+            << ", one thread of math unless the row says otherwise (the preparation, its flow and "
+               "the writing of the maps run on every core). The synthetic dress (seed "
+            << kSeed
             << ", 82 frames, 256x256), each fit from a cold start in a fresh result folder: wall "
                "time covers "
                "preparation, DIS flow, training and writing the full-resolution UV and quality "

@@ -21,7 +21,7 @@ endfunction()
 
 weft_layer(common
   SOURCES common/AtomicFile.cpp common/LargeBuffers.cpp common/BuildInfo.cpp common/ComputeDevice.cpp
-          common/Inpaint.cpp common/Progress.cpp common/SingleThreadedMath.cpp
+          common/Inpaint.cpp common/Parallel.cpp common/Progress.cpp common/SingleThreadedMath.cpp
   LINKS nlohmann_json::nlohmann_json
   PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
 target_include_directories(weft_common SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
@@ -72,7 +72,8 @@ weft_layer(eval
 
 weft_layer(uvfit
   SOURCES uvfit/FitSettings.cpp uvfit/Losses.cpp uvfit/UvNetwork.cpp uvfit/UvField.cpp
-          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/LocalGlobalSolver.cpp
+          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/LocalGlobalSystem.cpp
+          uvfit/LocalGlobalSolver.cpp
           uvfit/Trainer.cpp uvfit/FitJob.cpp
   LINKS weft_prepare
   PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -17,6 +17,7 @@ add_executable(weft_core_tests
   core/common/DeviceTest.cpp
   core/common/ProgressTest.cpp
   core/common/InpaintTest.cpp
+  core/common/ParallelTest.cpp
   core/common/SettingsJsonTest.cpp
   core/common/BadInputTest.cpp
   core/io/ImageIOTest.cpp
@@ -48,7 +49,7 @@ target_compile_definitions(weft_core_tests PRIVATE
   WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>"
   WEFT_PROJECT_WRITER="$<TARGET_FILE:weft_project_writer>")
 target_include_directories(weft_core_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(weft_core_tests PRIVATE ${TORCH_LIBRARIES})
+target_link_libraries(weft_core_tests PRIVATE ${TORCH_LIBRARIES} Eigen3::Eigen)
 add_dependencies(weft_core_tests weft-cli weft_project_writer)
 if(WEFT_SANITIZE)
   target_sources(weft_core_tests PRIVATE sanitizer/SanitizerDefaults.cpp)

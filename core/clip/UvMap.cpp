@@ -6,6 +6,7 @@
 
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "io/ImageIO.h"
 
 namespace fs = std::filesystem;
@@ -46,9 +47,10 @@ std::vector<UvMap> readUvMaps(const fs::path& folder, const Clip& clip) {
 }
 
 void writeUvMaps(const fs::path& folder, const Clip& clip, const std::vector<UvMap>& maps) {
-  for (int i = 0; i < clip.frameCount(); ++i)
+  parallelFor(clip.frameCount(), [&](int i) {
     writeImage(folder / frameFileName(clip.frameNumber(i), ".exr"), maps.at(i), PixelType::Float,
                ColorLabel::data());
+  });
 }
 
 std::vector<UvMap> identityUvMaps(const Clip& clip) {

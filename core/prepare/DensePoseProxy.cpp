@@ -10,6 +10,7 @@
 #include "clip/Clip.h"
 #include "common/Error.h"
 #include "common/Inpaint.h"
+#include "common/Parallel.h"
 #include "prepare/SurfaceMetric.h"
 
 namespace weft {
@@ -98,6 +99,12 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
   known.convertTo(weight, CV_32F, 1.0 / 255);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) inside.at<float>(y, x) = mask.at(x, y) >= 0.5f ? 1.0f : 0.0f;
+  cv::Mat insideBytes;
+  inside.convertTo(insideBytes, CV_8U);
+  const int margin = static_cast<int>(kInpaintRadius) + 2;
+  const cv::Rect box = (cv::boundingRect(insideBytes) + cv::Size(2 * margin, 2 * margin) -
+                        cv::Point(margin, margin)) &
+                       cv::Rect(0, 0, w, h);
   cv::Mat chartWeight, garmentWeight;
   cv::GaussianBlur(weight, chartWeight, cv::Size(), smoothing);
   cv::GaussianBlur(inside, garmentWeight, cv::Size(), extrapolation);
@@ -111,7 +118,10 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
     cv::Mat blurred;
     cv::GaussianBlur(((c == 0 ? u : v) - affine[c]).mul(weight), blurred, cv::Size(), smoothing);
     cv::divide(blurred, chartWeight + 1e-6, departure[c]);
-    inpaintTelea(departure[c].clone(), unknown, departure[c], kInpaintRadius);
+    // Only what lands in the mask is read, and the chart lies inside it: the garment's box
+    // holds every path Telea's fronts take to it (a fifth of the frame's work on a dress).
+    cv::Mat roi = departure[c](box);
+    inpaintTelea(roi.clone(), unknown(box), roi, kInpaintRadius);
     // Telea's fronts leave streaks far from the chart: smooth what it made, within the mask.
     cv::GaussianBlur(departure[c].mul(inside), blurred, cv::Size(), extrapolation);
     cv::divide(blurred, garmentWeight + 1e-6, blurred);
@@ -169,10 +179,11 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
     throw Error(clip.folder().string() + ": no DensePose part covers the garment in frame " +
                 std::to_string(clip.frameNumber(0)));
 
-  std::vector<UvMap> maps;
-  size_t covered = 0, garment = 0;
-  double metricSum = 0, jacobianSum = 0;
-  for (int f = 0; f < n; ++f) {
+  // Each frame on its own, in parallel; the sums per frame, added in order after.
+  std::vector<UvMap> maps(n);
+  std::vector<size_t> covered(n), garment(n);
+  std::vector<double> metricSum(n), jacobianSum(n);
+  parallelFor(n, [&](int f) {
     const Image mask = clip.mask(f);
     const DensePoseIuv iuv = clip.densePose(f);
     cv::Mat u(h, w, CV_32F, cv::Scalar(0)), v(h, w, CV_32F, cv::Scalar(0));
@@ -198,8 +209,8 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
         map.at(x, y, 0) = u.at<float>(y, x);
         map.at(x, y, 1) = v.at<float>(y, x);
         map.at(x, y, 3) = 1;
-        ++garment;
-        covered += unknown.at<uint8_t>(y, x) == 0;
+        ++garment[f];
+        covered[f] += unknown.at<uint8_t>(y, x) == 0;
       }
     const Image metric = surfaceMetric(clip.normals(f), clip.settings().normals, mask);
     const float maxStep = seamStep(map);
@@ -207,12 +218,18 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
       for (int x = 0; x < w; ++x) {
         float J[4];
         if (metric.at(x, y, 3) == 0 || !uvJacobian(map, x, y, maxStep, J)) continue;
-        metricSum += metric.at(x, y, 0) + metric.at(x, y, 2);
-        jacobianSum += J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
+        metricSum[f] += metric.at(x, y, 0) + metric.at(x, y, 2);
+        jacobianSum[f] += J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
       }
-    maps.push_back(std::move(map));
+    maps[f] = std::move(map);
+  });
+  double metricTotal = 0, jacobianTotal = 0;
+  size_t coveredTotal = 0, garmentTotal = 0;
+  for (int f = 0; f < n; ++f) {
+    metricTotal += metricSum[f], jacobianTotal += jacobianSum[f];
+    coveredTotal += covered[f], garmentTotal += garment[f];
   }
-  found.scale = jacobianSum > 0 ? std::sqrt(metricSum / jacobianSum) : 1.0;
+  found.scale = jacobianTotal > 0 ? std::sqrt(metricTotal / jacobianTotal) : 1.0;
   size_t positive = 0, negative = 0;
   for (auto& map : maps) {
     const float maxStep = seamStep(map) * static_cast<float>(found.scale);
@@ -227,7 +244,7 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
         (J[0] * J[3] - J[1] * J[2] >= 0 ? positive : negative)++;
       }
   }
-  found.coveredFraction = garment ? static_cast<double>(covered) / garment : 0;
+  found.coveredFraction = garmentTotal ? static_cast<double>(coveredTotal) / garmentTotal : 0;
   found.flippedFraction =
       positive + negative ? std::min(positive, negative) / double(positive + negative) : 0;
   if (report) *report = found;

@@ -12,6 +12,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/Inpaint.h"
+#include "common/Parallel.h"
 #include "io/FlowIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "prepare/OpticalFlow.h"
@@ -131,7 +132,7 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
   const bool cached =
       !fromClip && fs::exists(keyFile, ec) && nlohmann::json::parse(readTextFile(keyFile)) == key;
   p.report.flowSource = fromClip ? "clip" : cached ? "cache" : "DIS";
-  size_t garment = 0, occluded = 0;
+  std::vector<size_t> garment(std::max(0, n - 1)), occluded(std::max(0, n - 1));
   std::vector<Image> inputs;
   if (!fromClip && !cached) {
     if (deshaded)
@@ -139,9 +140,8 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
     else
       for (const PreparedFrame& f : p.frames) inputs.push_back(f.colour);
   }
-  for (int t = 0; t + 1 < n; ++t) {
-    reportProgress(progress, 0.5 + 0.5 * t / n,
-                   "optical flow " + std::to_string(t + 1) + " of " + std::to_string(n - 1));
+  // Each pair of frames on its own: the pairs in parallel.
+  auto pair = [&](int t) {
     Image forward, backward;
     const fs::path fwdFile = cache / ("fwd-" + std::to_string(t) + ".flo");
     const fs::path bwdFile = cache / ("bwd-" + std::to_string(t + 1) + ".flo");
@@ -165,12 +165,19 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
     p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
     for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
       if (p.frames[t].mask.pixels[i] < 0.5f) continue;
-      ++garment;
-      occluded += p.frames[t].flowValid.pixels[i] < 0.5f;
+      ++garment[t];
+      occluded[t] += p.frames[t].flowValid.pixels[i] < 0.5f;
     }
-  }
+  };
+  parallelFor(n - 1, pair, [&](int done) {
+    reportProgress(progress, 0.5 + 0.5 * done / n,
+                   "optical flow " + std::to_string(done) + " of " + std::to_string(n - 1));
+  });
   if (!fromClip && !cached && n > 1) writeTextAtomically(keyFile, key.dump(2));
-  p.report.occludedFraction = garment ? static_cast<double>(occluded) / garment : 0;
+  size_t garmentPixels = 0, occludedPixels = 0;
+  for (int t = 0; t + 1 < n; ++t) garmentPixels += garment[t], occludedPixels += occluded[t];
+  p.report.occludedFraction =
+      garmentPixels ? static_cast<double>(occludedPixels) / garmentPixels : 0;
 }
 
 bool sampleProxy(const Image& proxy, const Image& mask, float px, float py, float out[2]) {
@@ -441,23 +448,32 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
   p.crop = cropFor(clip, s, masks);
   std::error_code ec;
   fs::create_directories(cache, ec);
-  std::vector<Image> normals;  // working grid, for the flow's input
-  for (int t = 0; t < n; ++t) {
-    reportProgress(progress, 0.5 * t / n,
-                   "preparing frame " + std::to_string(t + 1) + " of " + std::to_string(n));
-    PreparedFrame f;
+  p.frames.resize(n);
+  std::vector<Image> normals(n);  // working grid, for the flow's input
+  std::vector<NormalCounts> counts(n);
+  auto prepareFrame = [&](int t) {
+    PreparedFrame& f = p.frames[t];
     f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
     f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
-    NormalCounts counts;
-    normals.push_back(toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR));
-    f.metric = clampedSurfaceMetric(normals.back(), clip.settings().normals, f.mask, s.minNormalZ,
-                                    &counts);
-    p.report.garmentPixels += counts.pixels;
-    p.report.clampedNormals += counts.clamped;
-    p.report.facingAway += counts.facingAway;
-    p.report.missingNormals += counts.missing;
-    p.frames.push_back(std::move(f));
+    normals[t] = toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR);
+    f.metric =
+        clampedSurfaceMetric(normals[t], clip.settings().normals, f.mask, s.minNormalZ, &counts[t]);
+  };
+  auto report = [&](int done) {
+    reportProgress(progress, 0.5 * done / n,
+                   "preparing frame " + std::to_string(done) + " of " + std::to_string(n));
+  };
+  if (clip.isVideo()) {  // one decoder, read in order
+    for (int t = 0; t < n; ++t) prepareFrame(t), report(t + 1);
+  } else {
+    parallelFor(n, prepareFrame, report);
+  }
+  for (const NormalCounts& c : counts) {
+    p.report.garmentPixels += c.pixels;
+    p.report.clampedNormals += c.clamped;
+    p.report.facingAway += c.facingAway;
+    p.report.missingNormals += c.missing;
   }
   if (p.report.missingNormals > 0.2 * (p.report.garmentPixels + p.report.missingNormals))
     throw Error(clip.folder().string() + ": " + std::to_string(p.report.missingNormals) +

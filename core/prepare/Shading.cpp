@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 
 namespace weft {
 
@@ -483,11 +484,10 @@ std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,
   for (int pass = 0; pass < estimator.passes(); ++pass)
     for (int t : observed) estimator.observe(pass, frame(t));
   estimator.finish(nullptr);
-  std::vector<Image> shading;
-  for (size_t t = 0; t < n; ++t) {
-    reportProgress(progress, double(t) / n, "shading");
-    shading.push_back(estimator.shading(frame(t)));
-  }
+  std::vector<Image> shading(n);
+  parallelFor(
+      static_cast<int>(n), [&](int t) { shading[t] = estimator.shading(frame(t)); },
+      [&](int done) { reportProgress(progress, double(done) / n, "shading"); });
   return shading;
 }
 

@@ -10,6 +10,7 @@
 #include "common/AtomicFile.h"
 #include "common/ComputeDevice.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "io/ImageIO.h"
 #include "prepare/SurfaceMetric.h"
 #include "uvfit/Trainer.h"
@@ -80,11 +81,11 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   reportProgress(progress, 0.95, "writing the UV maps");
   const std::vector<UvMap> maps = trainer.uvMaps(clip);
   writeUvMaps(result / "uv", clip, maps);
-  for (int t = 0; t < clip.frameCount(); ++t) {
+  parallelFor(clip.frameCount(), [&](int t) {
     writeImage(result / "quality" / frameFileName(clip.frameNumber(t), ".exr"),
                qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ), PixelType::Half,
                ColorLabel::data());
-  }
+  });
   std::ostringstream csv;
   csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
   for (const auto& r : trainer.trace())

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "common/Error.h"
 #include "common/JsonFields.h"
@@ -69,6 +70,11 @@ PrepareSettings FitSettings::preparation() const {
   return {workingSize, cropMargin, minNormalZ, flowInput, proxyAlongFlow, weightTmp, weightProx};
 }
 
+int FitSettings::threadCount() const {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 void FitSettings::validate() const {
   auto positive = [](const char* key, double value) {
     if (!(value > 0)) throw Error(std::string("fit setting ") + key + " must be positive");
@@ -86,10 +92,10 @@ void FitSettings::validate() const {
   positive("tmp_robust_px", tmpRobustPx);
   if (!(convergeBelow >= 0 && convergeBelow < 1))
     throw Error("fit setting converge_below must be from 0 to below 1");
-  if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0)
+  if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0 || threads < 0)
     throw Error(
-        "fit settings iterations, feature_channels, frame_code and prox_warmup must not be "
-        "negative");
+        "fit settings iterations, feature_channels, frame_code, prox_warmup and threads must not "
+        "be negative");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
 }
@@ -143,6 +149,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "local-global") {
     s.solver = SolverKind::LocalGlobal;
     s.weightProx = 1e-3;  // a gauge more than a pull: see docs/method.md
+    s.threads = 0;        // its frames in parallel, on every core
     return s;
   }
   if (preset == "preview") {

@@ -107,8 +107,9 @@ struct FitSettings {
   int checkpointEvery = 250;  //!< steps between checkpoints
   unsigned seed = 1;
   std::string device = "cpu";  //!< cpu, cuda, cuda:N or auto
-  int threads = 1;             //!< LibTorch and OpenBLAS threads: 1 ran fastest on 2 cores
-                               //!< for the network, and as fast for the field (docs/method.md)
+  int threads = 1;  //!< threads of math; 0: one per core. LibTorch and OpenBLAS ran fastest
+                    //!< on one of two cores for the network, and as fast for the field; the
+                    //!< local/global solver's frames run in parallel (docs/method.md)
 
   bool operator==(const FitSettings& o) const;
 
@@ -120,6 +121,9 @@ struct FitSettings {
   //! for the network 1500, for the local/global solver at most 200 iterations (it stops
   //! earlier when it has converged).
   int stepsFor(int frames) const;
+
+  //! `threads`, with 0 resolved to this machine's cores.
+  int threadCount() const;
 
   //! Throws weft::Error naming the first field with a value the trainer cannot use.
   void validate() const;

@@ -4,24 +4,14 @@
 // local step (per 2x2 quad of pixels, the rotation R closest to the map's Jacobian against A, the
 // symmetric square root of the metric the normals give, so that J = R A is an isometry) and a
 // global step (a sparse linear least-squares solve for u and v with R fixed, whose matrix does not
-// change between iterations, so that it is factored once). Internal to core/uvfit.
+// change between iterations, so that it is factored once), with Anderson acceleration. The energy
+// and its factors are uvfit/LocalGlobalSystem.h. Internal to core/uvfit.
 
-#include <array>
 #include <memory>
 
 #include "uvfit/Solver.h"
 
 namespace weft::uvfit {
-
-//! Row-major 2x2 matrices.
-using Matrix2 = std::array<double, 4>;
-
-//! The rotation (det +1) that maximises tr(R^T S): the closest rotation to S in the Frobenius
-//! norm, also where S is a reflection or singular.
-Matrix2 closestRotation(const Matrix2& S);
-//! The symmetric positive square root A of the metric [[E, F], [F, G]]: A^2 = the metric, so a
-//! Jacobian J is an isometry exactly when J = R A for a rotation R.
-Matrix2 metricRoot(double E, double F, double G);
 
 class LocalGlobalSolver : public Solver {
  public:
@@ -34,10 +24,12 @@ class LocalGlobalSolver : public Solver {
   //! Sparse Cholesky factorisations made: one per frame and one of the coarse system (for more
   //! than one frame), all when the solver is built.
   int factorizations() const;
+  //! Iterations that started from the accelerated point (the others from the last result).
+  int accelerated() const;
 
  private:
-  struct System;
-  std::unique_ptr<System> system_;
+  struct Iterations;
+  std::unique_ptr<Iterations> iterations_;
 };
 
 }  // namespace weft::uvfit

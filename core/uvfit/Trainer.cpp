@@ -88,8 +88,8 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   // (OMP_NUM_THREADS=1 from the start, as restartWithSingleThreadedMath arranges), 14.9 s; one
   // LibTorch thread over two OpenBLAS threads, 18.4 s; two of each, 27.8 s. The batches are too
   // small for threads to pay for themselves.
-  torch::set_num_threads(std::max(1, s.settings.threads));
-  if (openblas_set_num_threads) openblas_set_num_threads(std::max(1, s.settings.threads));
+  torch::set_num_threads(s.settings.threadCount());
+  if (openblas_set_num_threads) openblas_set_num_threads(s.settings.threadCount());
   torch::manual_seed(s.settings.seed);
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});

@@ -9,6 +9,7 @@
 #include "synth/Developable.h"
 #include "uvfit/FitJob.h"
 #include "uvfit/LocalGlobalSolver.h"
+#include "uvfit/LocalGlobalSystem.h"
 #include "uvfit/Trainer.h"
 
 using namespace weft;
@@ -73,29 +74,58 @@ TEST(LocalGlobalTest, ASingleFrameReachesTheExactMap) {
   }
 }
 
-TEST(LocalGlobalTest, TheClipIsFactoredOnceAndResumesAsIfUninterrupted) {
+TEST(LocalGlobalTest, TheClipIsFactoredOnceAndTheAccelerationNeverGoesUphill) {
   test::TempDir dir;
   writeDevelopableClip("diagonal-folds", 4, 64, dir.path() / "clip");
   const Clip clip = Clip::open(dir.path() / "clip");
-  FitSettings settings = localGlobal(64);
-  settings.iterations = 6;
-  settings.convergeBelow = 0;  // all six iterations
+  const FitSettings settings = localGlobal(64);
   const PreparedClip prepared =
       PreparedClip::prepare(clip, settings.preparation(), dir.path() / "cache", nullptr);
-
   // Built directly, to count its factorisations: one per frame and the coarse system's, none
   // per iteration.
   torch::Generator generator = at::make_generator<at::CPUGeneratorImpl>(1);
   uvfit::LocalGlobalSolver solver({settings, prepared, torch::kCPU, generator});
   EXPECT_EQ(solver.factorizations(), 5);
   double last = 1e30;
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 12; ++k) {
     const FitStep step = solver.iterate();
-    EXPECT_LE(step.total, last * (1 + 1e-9)) << "iteration " << k;  // never uphill
+    EXPECT_LE(step.total, last * (1 + 1e-12)) << "iteration " << k;
     last = step.total;
   }
   EXPECT_EQ(solver.factorizations(), 5);
+  EXPECT_GT(solver.accelerated(), 3);  // most iterations took the accelerated start
+}
 
+TEST(LocalGlobalTest, TheSameMapOnAnyNumberOfThreads) {
+  test::TempDir dir;
+  writeDevelopableClip("tube", 5, 64, dir.path() / "clip");
+  const Clip clip = Clip::open(dir.path() / "clip");
+  FitSettings one = localGlobal(64), two = localGlobal(64);
+  one.threads = 1, two.threads = 2;
+  one.iterations = two.iterations = 8;
+  one.convergeBelow = two.convergeBelow = 0;
+  const PreparedClip prepared =
+      PreparedClip::prepare(clip, one.preparation(), dir.path() / "cache", nullptr);
+  Trainer a(prepared, one), b(prepared, two);
+  while (!a.done()) a.step();
+  while (!b.done()) b.step();
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const UvMap ma = a.uvMap(clip, t), mb = b.uvMap(clip, t);
+    ASSERT_EQ(ma.pixels.size(), mb.pixels.size());
+    for (size_t i = 0; i < ma.pixels.size(); ++i) ASSERT_EQ(ma.pixels[i], mb.pixels[i]);
+  }
+}
+
+// The acceleration's memory is not checkpointed: a resumed fit rebuilds it from the saved map
+// and converges to the same floor.
+TEST(LocalGlobalTest, AResumedFitReachesTheSameMap) {
+  test::TempDir dir;
+  writeDevelopableClip("diagonal-folds", 4, 64, dir.path() / "clip");
+  const Clip clip = Clip::open(dir.path() / "clip");
+  FitSettings settings = localGlobal(64);
+  settings.convergeBelow = 1e-10;
+  const PreparedClip prepared =
+      PreparedClip::prepare(clip, settings.preparation(), dir.path() / "cache", nullptr);
   Trainer whole(prepared, settings);
   while (!whole.done()) whole.step();
   Trainer first(prepared, settings);
@@ -105,12 +135,15 @@ TEST(LocalGlobalTest, TheClipIsFactoredOnceAndResumesAsIfUninterrupted) {
   resumed.loadCheckpoint(dir.path() / "checkpoint.pt");
   EXPECT_EQ(resumed.iteration(), 3);
   while (!resumed.done()) resumed.step();
+  EXPECT_TRUE(whole.converged());
+  EXPECT_TRUE(resumed.converged());
   for (int t = 0; t < clip.frameCount(); ++t) {
     const UvMap a = whole.uvMap(clip, t), b = resumed.uvMap(clip, t);
     ASSERT_EQ(a.pixels.size(), b.pixels.size());
-    for (size_t i = 0; i < a.pixels.size(); ++i) ASSERT_FLOAT_EQ(a.pixels[i], b.pixels[i]);
+    for (size_t i = 0; i < a.pixels.size(); ++i) ASSERT_NEAR(a.pixels[i], b.pixels[i], 1e-3);
   }
-  EXPECT_DOUBLE_EQ(whole.trace().back().total, resumed.trace().back().total);
+  EXPECT_NEAR(whole.trace().back().total, resumed.trace().back().total,
+              1e-8 * whole.trace().back().total);
 }
 
 TEST(LocalGlobalTest, ItStopsWhenConverged) {
