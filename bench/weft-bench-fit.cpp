@@ -85,6 +85,12 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   s = FitSettings::named("local-global");
   s.weightTmp = 0;
   fit("dress", "local-global, without L_tmp", s, 0);
+  // The flow links' weight: the 82-frame dress's temporal error fell from 1.247 to 1.214 px at
+  // 3000 (benchmarks.md, "speed"); what it costs the garments here.
+  s = FitSettings::named("local-global");
+  s.weightTmp = 3000;
+  for (const bench::Preset& p : bench::presets())
+    fit(p.name, "local-global, weight_tmp 3000", s, 0);
   runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
   fit("dress-noisy", "local-global", FitSettings::named("local-global"), 0);
   fit("dress-noisy", "default", FitSettings::named("default"), iters);
@@ -172,7 +178,8 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
          "not read). "
          "`default` is the field solver, `local-global` the local/global solver (run until it "
          "converges), `network` Weft's network, `paper` the paper's settings (docs/method.md). "
-         "Wall time: preparation, training and writing the result, one thread. "
+         "Wall time: preparation, training and writing the result, the solvers on one thread "
+         "(the preparation and the writing on every core). "
          "`dress-noisy`: the dress "
          "with Gaussian noise of std "
       << bench::kNormalNoise << " added to each normal component.\n\n"

@@ -153,7 +153,8 @@ int main(int argc, char** argv) {
     section << "## The solvers on surfaces with exact UV\n\n"
             << "Written by `weft-bench-solver` (`scripts/benchmark.sh solver`) at commit `"
             << commit << "` on " << bench::machineDescription()
-            << ", one thread. Analytic developable surfaces (`weft-cli synth --preset folds`, "
+            << ", the solvers on one thread (the preparation and the writing of the maps on "
+               "every core). Analytic developable surfaces (`weft-cli synth --preset folds`, "
                "`diagonal-folds`, `tube`; docs/synthetic.md), 256x256 px: one frame of each, "
                "and a moving clip of "
             << frames

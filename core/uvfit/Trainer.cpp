@@ -185,6 +185,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
   // Cancel is heard) comes at least twice a second whichever the solver.
   const bool direct = s.solver->updatesItself();
   double lastPeek = start, lastReport = start, lastCheckpoint = start;
+  double shown = 0;  // the fraction last reported: progress never runs back
   while (!done()) {
     const FitStep r = step();
     const double now = secondsNow();
@@ -213,6 +214,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
                                             0.0, done() ? 1.0 : 0.99));
       }
       if (done()) fraction = 1;
+      fraction = shown = std::max(shown, fraction);
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
       char line[240];
       if (direct)
