@@ -7,6 +7,8 @@
 // bench/paper-dress-82.json, written by a run with --run-paper at the commit it names.
 //
 // usage: weft-bench-speed [--work DIR] [--docs DIR] [--record FILE] [--run-paper] [--commit HASH]
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +114,25 @@ Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
   const int steps = static_cast<int>(bench::lossTrace(result).size());
   Run r{name, steps, bench::secondsSince(start), peakMemoryGiB(), {}};
   std::fprintf(stderr, "\n");
+  r.scores = evaluate(readUvMaps(result / "uv", clip), clip, name, nullptr);
+  return r;
+}
+
+// The preset as a user runs it: `weft-cli fit` in a fresh process. The rows fitted here share
+// this process, whose later fits reuse the memory that the first one faulted in.
+Run freshProcess(const Clip& clip, const std::string& name, const std::string& preset,
+                 const fs::path& result) {
+  fs::remove_all(result);
+  const fs::path cli = fs::canonical("/proc/self/exe").parent_path() / "weft-cli";
+  const std::string command = "'" + cli.string() + "' fit '" + clip.folder().string() +
+                              "' --preset " + preset + " --out '" + result.string() +
+                              "' > /dev/null 2>&1";
+  const auto start = std::chrono::steady_clock::now();
+  if (std::system(command.c_str()) != 0) throw Error(command + ": failed");
+  Run r{name, static_cast<int>(bench::lossTrace(result).size()), bench::secondsSince(start), 0, {}};
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);  // the only child waited for
+  r.peakGiB = usage.ru_maxrss / double(1 << 20);
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, name, nullptr);
   return r;
 }
@@ -292,6 +313,8 @@ int main(int argc, char** argv) {
     const Run direct = fit(clip, "local-global, 1 thread", oneThread, work / "local-global-1");
     const Run directAll = fit(clip, "local-global (every core)", FitSettings::named("local-global"),
                               work / "local-global");
+    const Run directFresh = freshProcess(clip, "local-global (every core), a fresh weft-cli fit",
+                                         "local-global", work / "local-global-cli");
     Run proxy{"DensePose proxy", 0, 0, 0, evaluate(densePoseProxy(clip), clip, "proxy", nullptr)};
 
     // One frame alone: when the first live map arrives and how far it is from the final one.
@@ -319,6 +342,8 @@ int main(int argc, char** argv) {
     table << row(direct, time);
     std::snprintf(time, sizeof time, "%.1f", directAll.seconds);
     table << row(directAll, time);
+    std::snprintf(time, sizeof time, "%.1f", directFresh.seconds);
+    table << row(directFresh, time);
     std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds,
                   paperJson.value("commit", "?").c_str(),
                   paperJson.contains("note") ? ", see below" : "");
@@ -342,7 +367,9 @@ int main(int argc, char** argv) {
             << "Written by `weft-bench-speed` (`scripts/benchmark.sh speed`) at commit `" << commit
             << "` on " << bench::machineDescription()
             << ", one thread of math unless the row says otherwise (the preparation, its flow and "
-               "the writing of the maps run on every core). The synthetic dress (seed "
+               "the writing of the maps run on every core). The fits run one after another in "
+               "this process, except the row that says `weft-cli`: the whole command in a fresh "
+               "process, as a user runs it, start-up included. The synthetic dress (seed "
             << kSeed
             << ", 82 frames, 256x256), each fit from a cold start in a fresh result folder: wall "
                "time covers "

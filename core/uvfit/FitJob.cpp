@@ -74,6 +74,9 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   PreparedClip prepared =
       PreparedClip::prepare(clip, settings.preparation(), result / "cache", phase(0.0, 0.05));
   const PrepareReport prep = prepared.report;
+  // Building the solver can take seconds (the local/global solver factors every frame's system).
+  reportProgress(progress, 0.05,
+                 "setting up the " + std::string(nameOf(settings.solver)) + " solver");
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
   trainer.run(checkpoint, phase(0.05, 0.95), observer, peek);

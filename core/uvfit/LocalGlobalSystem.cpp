@@ -112,10 +112,10 @@ void LocalGlobalSystem::buildTerms() {
   offset_.assign(1, 0);
   for (int t = 0; t < count; ++t)
     offset_.push_back(offset_.back() + static_cast<int>(pixel_[t].size()));
-  // The factors hold the whole clip at once: about 1.1 kB per garment pixel (measured on the
-  // 82-frame dress: 1.9 GB at its peak for 1.67 million pixels), and the acceleration's history
-  // 0.2 kB more. Refuse what would not fit.
-  const double needed = 1300.0 * unknowns(),
+  // The factors hold the whole clip at once, with the acceleration's history beside them: the
+  // 82-frame dress peaked at 2.7 GiB for 1.67 million garment pixels, about 1.7 kB each (the
+  // whole process). Refuse what would not fit.
+  const double needed = 1700.0 * unknowns(),
                memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && needed > 0.7 * memory)
     throw Error("the local/global solver would need about " +
