@@ -144,13 +144,10 @@ FitStep LocalGlobalSolver::iterate() {
   system.globalStep(rotation, shrunk, x);
   s.store(x);
   s.stateRotations = system.rotations(x);
-  const SystemLosses reached = system.losses(x, s.stateRotations);
+  const FitStep reached = system.losses(x, s.stateRotations);
   s.stateEnergy = reached.total;
   s.candidate = s.accelerate(start, x);
-  FitStep step;
-  step.total = reached.total, step.geo = reached.geo, step.prox = reached.prox;
-  step.tmp = reached.tmp;
-  return step;
+  return reached;
 }
 
 torch::Tensor LocalGlobalSolver::query(int t, const torch::Tensor& positions) {

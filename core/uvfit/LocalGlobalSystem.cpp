@@ -460,8 +460,7 @@ void LocalGlobalSystem::globalStep(const std::vector<Matrix2>& rotation, const U
   if (coarse_) coarseCorrection(rotation, shrunk, x);
 }
 
-SystemLosses LocalGlobalSystem::losses(const UvValues& x,
-                                       const std::vector<Matrix2>& rotation) const {
+FitStep LocalGlobalSystem::losses(const UvValues& x, const std::vector<Matrix2>& rotation) const {
   // Per frame, then summed in frame order: the same sums on any number of threads.
   std::vector<std::array<double, 3>> sums(frames(), {0, 0, 0});
   const double sigma = settings_.tmpRobustPx;
@@ -484,7 +483,7 @@ SystemLosses LocalGlobalSystem::losses(const UvValues& x,
   for (const auto& s : sums) geo += s[0], prox += s[1], tmp += s[2];
   // Means over the clip's garment pixels; L_prox and L_tmp in normalised units, as elsewhere.
   const double n = std::max(1, unknowns()), h2 = half_ * half_;
-  SystemLosses out;
+  FitStep out;
   out.geo = geo / n;
   out.prox = prox / (n * h2);
   out.tmp = tmp / (n * h2);

@@ -14,6 +14,7 @@
 
 #include "prepare/PreparedClip.h"
 #include "uvfit/FitSettings.h"
+#include "uvfit/Trainer.h"
 
 namespace weft::uvfit {
 
@@ -29,11 +30,6 @@ Matrix2 metricRoot(double E, double F, double G);
 
 //! The unknowns' values: (u, v') per garment pixel of the clip, v' = flip * v.
 using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2>;
-
-//! The losses of a map, as the trainer records them.
-struct SystemLosses {
-  double geo = 0, prox = 0, tmp = 0, total = 0;
-};
 
 class LocalGlobalSystem {
  public:
@@ -61,7 +57,7 @@ class LocalGlobalSystem {
   //! (the even frames, then the odd ones), then the coarse correction.
   void globalStep(const std::vector<Matrix2>& rotation, const UvValues& shrunk, UvValues& x) const;
   //! The energy of x with the rotations of the local step at x (the links' Huber loss exact).
-  SystemLosses losses(const UvValues& x, const std::vector<Matrix2>& rotation) const;
+  FitStep losses(const UvValues& x, const std::vector<Matrix2>& rotation) const;
 
   //! A 2x2 block of working pixels with its metric root, and a flow link from a pixel of one
   //! frame to the next (defined in the .cpp).
