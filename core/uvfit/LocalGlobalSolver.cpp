@@ -29,7 +29,8 @@ constexpr int kHistory = 5;
 // checkpointed: a resumed fit rebuilds it from its map and reaches the same floor.
 struct LocalGlobalSolver::Iterations {
   explicit Iterations(const SolverInputs& in)
-      : inputs(in), system(in.settings, in.prepared, in.settings.threadCount()) {
+      : inputs(in),
+        system(in.settings, in.prepared, halfSizeOf(in.prepared), in.settings.threadCount()) {
     state = std::make_shared<State>(system.unknowns());
     store(system.proxy());
   }

@@ -78,9 +78,8 @@ Matrix2 metricRoot(double E, double F, double G) {
 }
 
 LocalGlobalSystem::LocalGlobalSystem(const FitSettings& settings, const PreparedClip& prepared,
-                                     int threads)
-    : settings_(settings), prepared_(prepared), threads_(std::max(1, threads)) {
-  half_ = 0.5 * prepared.crop.size;
+                                     double half, int threads)
+    : settings_(settings), prepared_(prepared), threads_(std::max(1, threads)), half_(half) {
   flip_ = prepared.orientation < 0 ? -1 : 1;
   proxWeight_ = settings.weightProx / (half_ * half_);
   tmpWeight_ = settings.weightTmp / (half_ * half_);

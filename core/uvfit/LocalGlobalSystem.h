@@ -33,9 +33,10 @@ using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
 class LocalGlobalSystem {
  public:
-  //! Builds and factors the clip's system (frames in parallel on `threads`); refuses a clip whose
-  //! factors would not fit in memory.
-  LocalGlobalSystem(const FitSettings& settings, const PreparedClip& prepared, int threads);
+  //! Builds and factors the clip's system (frames in parallel on `threads`), with `half` working
+  //! pixels per normalised unit; refuses a clip whose factors would not fit in memory.
+  LocalGlobalSystem(const FitSettings& settings, const PreparedClip& prepared, double half,
+                    int threads);
   ~LocalGlobalSystem();
 
   int frames() const { return static_cast<int>(pixel_.size()); }
@@ -86,7 +87,7 @@ class LocalGlobalSystem {
   const FitSettings& settings_;
   const PreparedClip& prepared_;
   int threads_ = 1;
-  double half_ = 128;
+  double half_;
   double flip_ = 1;
   double proxWeight_ = 0, tmpWeight_ = 0;
   std::vector<int> offset_;              // offset_.back() = all unknowns
