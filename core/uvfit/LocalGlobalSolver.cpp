@@ -41,22 +41,18 @@ struct LocalGlobalSolver::Iterations {
   std::vector<UvValues> stepChanges, resultChanges;  // oldest first, at most kHistory
   Eigen::MatrixXd products;                          // of stepChanges with each other
   UvValues lastStep, lastResult;                     // f and G(y) of the last iteration
-  UvValues candidate;                                // where the next iteration starts, if ahead
   std::vector<Matrix2> stateRotations;               // the local step at the state, if known
   double stateEnergy = 0;
   int accelerated = 0;
 
+  // The buffer and UvValues share a layout: (u, v) pairs, row by row.
   UvValues current() const {
     const torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
-    UvValues x(system.unknowns(), 2);
-    const double* p = uv.data_ptr<double>();
-    for (int i = 0; i < system.unknowns(); ++i) x(i, 0) = p[2 * i], x(i, 1) = p[2 * i + 1];
-    return x;
+    return Eigen::Map<const UvValues>(uv.data_ptr<double>(), system.unknowns(), 2);
   }
   void store(const UvValues& x) {
     torch::Tensor uv = torch::empty({system.unknowns(), 2}, torch::kFloat64);
-    double* p = uv.data_ptr<double>();
-    for (int i = 0; i < system.unknowns(); ++i) p[2 * i] = x(i, 0), p[2 * i + 1] = x(i, 1);
+    Eigen::Map<UvValues>(uv.data_ptr<double>(), system.unknowns(), 2) = x;
     state->uv.set_data(uv);
   }
   void forget() {
@@ -121,33 +117,35 @@ int LocalGlobalSolver::accelerated() const {
 FitStep LocalGlobalSolver::iterate() {
   Iterations& s = *iterations_;
   const LocalGlobalSystem& system = s.system;
-  // Local step: the closest rotations and the links' shrunk misses, at the accelerated start
-  // where that is lower than the state, else at the state.
-  UvValues x;
+  const UvValues start = s.current();
+  if (s.stateRotations.empty()) {  // the first iteration, or the first after a resume
+    s.stateRotations = system.rotations(start);
+    s.stateEnergy = system.losses(start, s.stateRotations).total;
+  }
+  // Global step from the state with its local step's rotations and the links' shrunk misses.
+  UvValues x = start;
+  system.globalStep(s.stateRotations, system.shrunkMisses(start), x);
+  // The next state: the accelerated point where its energy (after its local step) is below the
+  // state's, else the global step's result, whose energy cannot be above the state's.
+  UvValues next = s.accelerate(start, x);
   std::vector<Matrix2> rotation;
-  if (s.candidate.size()) {
-    rotation = system.rotations(s.candidate);
-    if (system.losses(s.candidate, rotation).total < s.stateEnergy) {
-      x = std::move(s.candidate);
+  FitStep reached;
+  if (next.size()) {
+    rotation = system.rotations(next);
+    reached = system.losses(next, rotation);
+    if (reached.total < s.stateEnergy)
       ++s.accelerated;
-    } else {
-      s.forget();
-    }
-    s.candidate = UvValues();
+    else
+      s.forget(), next = UvValues();
   }
-  if (!x.size()) {
-    x = s.current();
-    rotation = s.stateRotations.empty() ? system.rotations(x) : std::move(s.stateRotations);
+  if (!next.size()) {
+    next = std::move(x);
+    rotation = system.rotations(next);
+    reached = system.losses(next, rotation);
   }
-  const UvValues start = x;
-  const UvValues shrunk = system.shrunkMisses(x);
-  // Global step: the frames' blocks, then the coarse correction.
-  system.globalStep(rotation, shrunk, x);
-  s.store(x);
-  s.stateRotations = system.rotations(x);
-  const FitStep reached = system.losses(x, s.stateRotations);
+  s.store(next);
+  s.stateRotations = std::move(rotation);
   s.stateEnergy = reached.total;
-  s.candidate = s.accelerate(start, x);
   return reached;
 }
 

@@ -112,9 +112,9 @@ void LocalGlobalSystem::buildTerms() {
   for (int t = 0; t < count; ++t)
     offset_.push_back(offset_.back() + static_cast<int>(pixel_[t].size()));
   // The factors hold the whole clip at once, with the acceleration's history beside them: the
-  // 82-frame dress peaked at 2.7 GiB for 1.67 million garment pixels, about 1.7 kB each (the
+  // 82-frame dress peaked at 2.0 GiB for 1.67 million garment pixels, about 1.3 kB each (the
   // whole process). Refuse what would not fit.
-  const double needed = 1700.0 * unknowns(),
+  const double needed = 1300.0 * unknowns(),
                memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && needed > 0.7 * memory)
     throw Error("the local/global solver would need about " +
@@ -250,6 +250,12 @@ LocalGlobalSystem::SparseMatrix LocalGlobalSystem::prolongation(int t) const {
 // Each frame's block of the clip's matrix (its quads, its proxy, its links' sources and the
 // previous frame's links' targets), factored; and the coarse system P^T K P, block tridiagonal
 // since frames couple only to their neighbours, factored once.
+//
+// A link's target is a bilinear mix of four pixels, whose exact block m m^T joins them all: on
+// the 82-frame dress that took the factors from 0.43 to 0.74 million entries a frame. The block
+// holds the lumped diag(m) instead, which is larger (diag(m) - m m^T is a weighted Laplacian),
+// so each frame's solve minimises a majoriser of the energy (solveFrame): the energy still
+// falls, and the factors took half the time with the iterations as many.
 void LocalGlobalSystem::factorFrames() {
   const int count = frames();
   factors_.resize(count);
@@ -279,10 +285,8 @@ void LocalGlobalSystem::factorFrames() {
         const Link& link = links_[l];
         const double s = tmpWeight_ * link.prior;
         for (int a = 0; a < 4; ++a)
-          for (int b = 0; b < 4; ++b)
-            if (link.to[a] >= 0 && link.to[b] >= 0)
-              own.push_back(
-                  {link.to[a] - first, link.to[b] - first, s * link.mix[a] * link.mix[b]});
+          if (link.to[a] >= 0)
+            own.push_back({link.to[a] - first, link.to[a] - first, s * link.mix[a]});
       }
     SparseMatrix block(n, n);
     block.setFromTriplets(own.begin(), own.end());
@@ -415,8 +419,10 @@ UvValues LocalGlobalSystem::shrunkMisses(const UvValues& x) const {
   return shrunk;
 }
 
-// Frame t's block of the global step, solved exactly with its neighbours as they are: the
-// geometric targets R A, the proxy, and the flow links to t+1 and from t-1 with their offsets.
+// Frame t's block of the global step with its neighbours as they are: the geometric targets R A,
+// the proxy, and the flow links to t+1 and from t-1 with their offsets. The block's matrix lumps
+// the links' targets (factorFrames), so the right-hand side adds (diag(m) - m m^T) x: the solve
+// is then the exact minimum of a quadratic that touches the energy at x and lies above it.
 void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
                                    const UvValues& shrunk, UvValues& x) const {
   const int first = offset_[t], n = offset_[t + 1] - offset_[t];
@@ -440,9 +446,13 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
     for (int l = linkStart_[t - 1]; l < linkStart_[t]; ++l) {  // from frame t-1
       const Link& link = links_[l];
       const Eigen::RowVector2d source = x.row(link.from) - shrunk.row(l);
+      Eigen::RowVector2d sample(0, 0);  // where the link lands in frame t now
+      for (int j = 0; j < 4; ++j)
+        if (link.to[j] >= 0) sample += link.mix[j] * x.row(link.to[j]);
       for (int j = 0; j < 4; ++j)
         if (link.to[j] >= 0)
-          b.row(link.to[j] - first) += tmpWeight_ * link.prior * link.mix[j] * source;
+          b.row(link.to[j] - first) +=
+              tmpWeight_ * link.prior * link.mix[j] * (source + x.row(link.to[j]) - sample);
     }
   x.middleRows(first, n) = factors_[t]->solve(b);
 }

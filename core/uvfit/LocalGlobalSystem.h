@@ -28,8 +28,10 @@ Matrix2 closestRotation(const Matrix2& S);
 //! Jacobian J is an isometry exactly when J = R A for a rotation R.
 Matrix2 metricRoot(double E, double F, double G);
 
-//! The unknowns' values: (u, v') per garment pixel of the clip, v' = flip * v.
-using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+//! The unknowns' values: (u, v') per garment pixel of the clip, v' = flip * v. Row-major, so a
+//! pixel's u and v lie side by side as every term reads them (the 82-frame dress's fresh fit took
+//! about a sixth less time than with u and v in separate columns).
+using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 class LocalGlobalSystem {
  public:
@@ -54,8 +56,8 @@ class LocalGlobalSystem {
   std::vector<Matrix2> rotations(const UvValues& x) const;
   //! The local step of the flow links: each link's miss shrunk by the Huber threshold.
   UvValues shrunkMisses(const UvValues& x) const;
-  //! The global step from x: each frame's block solved exactly with its neighbours as they are
-  //! (the even frames, then the odd ones), then the coarse correction.
+  //! The global step from x: each frame's block minimised with its neighbours as they are (the
+  //! even frames, then the odd ones), then the coarse correction; the energy never rises.
   void globalStep(const std::vector<Matrix2>& rotation, const UvValues& shrunk, UvValues& x) const;
   //! The energy of x with the rotations of the local step at x (the links' Huber loss exact).
   FitStep losses(const UvValues& x, const std::vector<Matrix2>& rotation) const;
