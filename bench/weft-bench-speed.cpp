@@ -7,7 +7,10 @@
 // bench/paper-dress-82.json, written by a run with --run-paper at the commit it names.
 //
 // usage: weft-bench-speed [--work DIR] [--docs DIR] [--record FILE] [--run-paper] [--commit HASH]
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "BenchReport.h"
 #include "CommandTable.h"
@@ -40,6 +44,10 @@ using namespace weft;
 namespace {
 
 constexpr unsigned kSeed = 103;  // the dress's benchmark seed (never used while tuning)
+// glibc (2.35 and later) then asks for transparent huge pages for what malloc maps, where the
+// kernel grants them on request (its "madvise" mode, Debian's default): a fresh process faults
+// its memory in 2 MiB at a time instead of 4 KiB.
+const std::string kHugePages = "GLIBC_TUNABLES=glibc.malloc.hugetlb=1";
 
 // Linux: writing 5 to clear_refs resets the peak resident size that VmHWM reports.
 void resetPeakMemory() {
@@ -118,21 +126,42 @@ Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
   return r;
 }
 
-// The preset as a user runs it: `weft-cli fit` in a fresh process. The rows fitted here share
-// this process, whose later fits reuse the memory that the first one faulted in.
+// The preset as a user runs it: `weft-cli fit` in a fresh process, with `environment` added to
+// ours. The rows fitted here share this process, whose later fits reuse the memory that the
+// first one faulted in.
 Run freshProcess(const Clip& clip, const std::string& name, const std::string& preset,
-                 const fs::path& result) {
+                 const fs::path& result, const std::vector<std::string>& environment = {}) {
   fs::remove_all(result);
-  const fs::path cli = fs::canonical("/proc/self/exe").parent_path() / "weft-cli";
-  const std::string command = "'" + cli.string() + "' fit '" + clip.folder().string() +
-                              "' --preset " + preset + " --out '" + result.string() +
-                              "' > /dev/null 2>&1";
+  const std::string cli = (fs::canonical("/proc/self/exe").parent_path() / "weft-cli").string();
+  std::vector<std::string> args{cli,    "fit",   clip.folder().string(), "--preset",
+                                preset, "--out", result.string()};
+  std::vector<std::string> env = environment;
+  for (char** e = environ; *e; ++e) env.push_back(*e);
+  auto pointers = [](std::vector<std::string>& strings) {
+    std::vector<char*> out;
+    for (std::string& s : strings) out.push_back(s.data());
+    out.push_back(nullptr);
+    return out;
+  };
+  std::vector<char*> argv = pointers(args), envp = pointers(env);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
   const auto start = std::chrono::steady_clock::now();
-  if (std::system(command.c_str()) != 0) throw Error(command + ": failed");
-  Run r{name, static_cast<int>(bench::lossTrace(result).size()), bench::secondsSince(start), 0, {}};
-  rusage usage{};
-  getrusage(RUSAGE_CHILDREN, &usage);  // the only child waited for
-  r.peakGiB = usage.ru_maxrss / double(1 << 20);
+  pid_t child = 0;
+  const int spawned = posix_spawn(&child, cli.c_str(), &quiet, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&quiet);
+  int status = 0;
+  rusage usage{};  // this child's own, peak memory included
+  if (spawned != 0 || wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0)
+    throw Error(cli + " fit " + clip.folder().string() + ": failed");
+  Run r{name,
+        static_cast<int>(bench::lossTrace(result).size()),
+        bench::secondsSince(start),
+        usage.ru_maxrss / double(1 << 20),
+        {}};
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, name, nullptr);
   return r;
 }
@@ -315,6 +344,9 @@ int main(int argc, char** argv) {
                               work / "local-global");
     const Run directFresh = freshProcess(clip, "local-global (every core), a fresh weft-cli fit",
                                          "local-global", work / "local-global-cli");
+    const Run directHuge =
+        freshProcess(clip, "local-global (every core), a fresh weft-cli fit, huge pages",
+                     "local-global", work / "local-global-cli", {kHugePages});
     Run proxy{"DensePose proxy", 0, 0, 0, evaluate(densePoseProxy(clip), clip, "proxy", nullptr)};
 
     // One frame alone: when the first live map arrives and how far it is from the final one.
@@ -344,6 +376,8 @@ int main(int argc, char** argv) {
     table << row(directAll, time);
     std::snprintf(time, sizeof time, "%.1f", directFresh.seconds);
     table << row(directFresh, time);
+    std::snprintf(time, sizeof time, "%.1f", directHuge.seconds);
+    table << row(directHuge, time);
     std::snprintf(time, sizeof time, "%.0f (commit %s%s)", paper.seconds,
                   paperJson.value("commit", "?").c_str(),
                   paperJson.contains("note") ? ", see below" : "");
@@ -368,8 +402,13 @@ int main(int argc, char** argv) {
             << "` on " << bench::machineDescription()
             << ", one thread of math unless the row says otherwise (the preparation, its flow and "
                "the writing of the maps run on every core). The fits run one after another in "
-               "this process, except the row that says `weft-cli`: the whole command in a fresh "
-               "process, as a user runs it, start-up included. The synthetic dress (seed "
+               "this process, except the rows that say `weft-cli`: the whole command in a fresh "
+               "process, as a user runs it, start-up included; the fits here reuse memory that "
+               "the first one faulted in, where a fresh process faults in its own, 4 KiB at a "
+               "time. `huge pages`: the same command with `"
+            << kHugePages
+            << "` in its environment, so that glibc asks the kernel for 2 MiB pages "
+               "(README, Command line). The synthetic dress (seed "
             << kSeed
             << ", 82 frames, 256x256), each fit from a cold start in a fresh result folder: wall "
                "time covers "
