@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,7 +98,7 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   return runs;
 }
 
-void runOne(const Run& run, const fs::path& work) {
+void runOne(const Run& run, const fs::path& work, const std::string& commit) {
   const fs::path clipPath = work / "clips" / run.clip;
   const Clip clip = Clip::open(clipPath);
   const auto start = std::chrono::steady_clock::now();
@@ -128,7 +129,8 @@ void runOne(const Run& run, const fs::path& work) {
                               {"geo", report.geometric},
                               {"seconds", seconds},
                               {"steps", steps},
-                              {"late_fall", bench::lateFall(losses)}};
+                              {"late_fall", bench::lateFall(losses)},
+                              {"commit", commit}};
   fs::create_directories(work / "rows");
   writeAtomically(work / "rows" / (run.id + ".json"),
                   [&](const fs::path& temporary) { std::ofstream(temporary) << row.dump(1); });
@@ -152,6 +154,22 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
     rows.push_back(nlohmann::json::parse(in));
     if (run.method == "proxy") proxy[run.clip] = rows.back();
   }
+  // The rows of a partial run (--only) keep the commit they were measured at.
+  std::map<std::string, std::set<std::string>> methodsAt;
+  for (const auto& row : rows)
+    methodsAt[row.value("commit", commit)].insert(row["method"].get<std::string>());
+  std::string measuredAt = commit, others;
+  size_t most = 0;
+  for (const auto& [at, methods] : methodsAt)
+    if (methods.size() > most) measuredAt = at, most = methods.size();
+  for (const auto& [at, methods] : methodsAt) {
+    if (at == measuredAt) continue;
+    others += others.empty() ? " (except the rows of" : "; and of";
+    for (const std::string& m : methods) others += " `" + m + "`,";
+    others.back() = ' ';
+    others += "measured at `" + at + "`";
+  }
+  if (!others.empty()) others += ")";
   for (const auto& row : rows) {
     table << row["row"].get<std::string>();
     if (row["method"] == "proxy") continue;
@@ -170,8 +188,8 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
   std::ostringstream section;
   section
       << "## The trainer on the synthetic benchmark\n\n"
-      << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << commit << "` on "
-      << bench::machineDescription() << ". Clips: " << frames
+      << "Written by `weft-bench-fit` (`scripts/benchmark.sh`) at commit `" << measuredAt << "`"
+      << others << " on " << bench::machineDescription() << ". Clips: " << frames
       << " frames at 256x256 px, generator seeds 101-104 (never used while tuning; tuning used "
          "seed 7). "
          "Flow: OpenCV DIS computed by the trainer's preparation (the generator's flow, in gt/, is "
@@ -242,7 +260,7 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < runs.size(); ++i)
         if (static_cast<int>(i % parts) == part - 1 &&
             runs[i].method.find(only) != std::string::npos)
-          runOne(runs[i], work);
+          runOne(runs[i], work, commit);
     }
     if (collectOnly || parts == 1) collect(runs, work, docs, commit, frames);
   } catch (const Error& e) {
