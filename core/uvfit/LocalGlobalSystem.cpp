@@ -445,14 +445,13 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
   if (t > 0)
     for (int l = linkStart_[t - 1]; l < linkStart_[t]; ++l) {  // from frame t-1
       const Link& link = links_[l];
-      const Eigen::RowVector2d source = x.row(link.from) - shrunk.row(l);
-      Eigen::RowVector2d sample(0, 0);  // where the link lands in frame t now
-      for (int j = 0; j < 4; ++j)
-        if (link.to[j] >= 0) sample += link.mix[j] * x.row(link.to[j]);
+      // The miss (source minus where the link lands in frame t now) less its offset, plus each
+      // target's own value: the exact block's pull on it and the lumping's correction together.
+      const Eigen::RowVector2d d = miss(link, x) - shrunk.row(l);
       for (int j = 0; j < 4; ++j)
         if (link.to[j] >= 0)
           b.row(link.to[j] - first) +=
-              tmpWeight_ * link.prior * link.mix[j] * (source + x.row(link.to[j]) - sample);
+              tmpWeight_ * link.prior * link.mix[j] * (d + x.row(link.to[j]));
     }
   x.middleRows(first, n) = factors_[t]->solve(b);
 }
