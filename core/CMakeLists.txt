@@ -46,7 +46,7 @@ weft_layer(clip
 # The generator of synthetic clips with ground truth: it makes clips, nothing above uses it.
 weft_layer(synth
   SOURCES synth/Body.cpp synth/Cloth.cpp synth/Scene.cpp synth/Rasterizer.cpp synth/RenderMesh.cpp
-          synth/SynthSettings.cpp synth/SynthJob.cpp synth/ContactSheet.cpp synth/Developable.cpp
+          synth/SynthSettings.cpp synth/SynthJob.cpp synth/Occluder.cpp synth/ContactSheet.cpp synth/Developable.cpp
   LINKS weft_clip
   PRIVATE ${OpenCV_LIBS})
 

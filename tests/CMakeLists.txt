@@ -35,6 +35,7 @@ add_executable(weft_core_tests
   core/uvfit/UvNetworkTest.cpp
   core/uvfit/TrainerTest.cpp
   core/uvfit/LocalGlobalTest.cpp
+  core/uvfit/HoldoutTest.cpp
   core/retexture/RetextureTest.cpp
   core/retexture/StudioConfigTest.cpp
   core/ingest/IngestTest.cpp
@@ -77,6 +78,9 @@ set_tests_properties(cli.info_default_clip PROPERTIES LABELS cli
 add_test(NAME cli.synth COMMAND ${CLI} synth --preset sheet --frames 2 --size 64 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet)
 set_tests_properties(cli.synth PROPERTIES LABELS cli FIXTURES_SETUP cli_sheet
   PASS_REGULAR_EXPRESSION "mean strain.*tilted.*mean flow.*occluded")
+add_test(NAME cli.synth_occluder COMMAND ${CLI} synth --preset sheet --frames 2 --size 64 --occluder hand --occluder-share 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet-hand)
+set_tests_properties(cli.synth_occluder PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "hand in front +2 frames, hiding [0-9.]+% of the garment")
 add_test(NAME cli.baseline COMMAND ${CLI} baseline ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --method identity --out ${CMAKE_CURRENT_BINARY_DIR}/cli-identity)
 set_tests_properties(cli.baseline PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sheet FIXTURES_SETUP cli_identity)
 add_test(NAME cli.eval COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --json ${CMAKE_CURRENT_BINARY_DIR}/cli-identity/scores.json)

@@ -204,6 +204,8 @@ int runSynthCommand(const cli::Arguments& args) {
   settings.fps = args.number("fps", settings.fps);
   settings.substeps = args.integer("substeps", settings.substeps, 1, 10000);
   settings.iterations = args.integer("iterations", settings.iterations, 0, 1000000);
+  settings.occluder = args.value("occluder", settings.occluder);
+  settings.occluderShare = args.number("occluder-share", settings.occluderShare);
   const std::string out = args.value("out", "");
   if (out.empty()) throw Error("synth needs --out CLIP");
   if (isDevelopablePreset(settings.preset)) {
@@ -225,6 +227,10 @@ int runSynthCommand(const cli::Arguments& args) {
       "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
       report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
       100 * report.occludedFraction);
+  if (settings.occluder != "none")
+    std::printf("  %-25s %d frames, hiding %.1f%% of the garment in them\n",
+                (settings.occluder + " in front").c_str(), report.occluderFrames,
+                100 * report.occluderCover);
   if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
   return 0;
 }
@@ -501,6 +507,10 @@ const std::vector<cli::Command>& commands() {
         {"fps", "F", "frame rate (default 24)"},
         {"substeps", "N", "simulation steps per frame (default 16)"},
         {"iterations", "N", "constraint passes per step (default 10)"},
+        {"occluder", "KIND",
+         "none, arm or hand: a body part that sweeps in front of the garment (default none; its "
+         "true holdout goes to gt/holdout/)"},
+        {"occluder-share", "S", "the share of the frames it is in view (default 0.4)"},
         {"sheet", "PNG", "also write a contact sheet of the clip"}},
        runSynthCommand},
       {"baseline",

@@ -89,6 +89,13 @@ double geometricError(const UvMap& prediction, const Image& metric, const Image&
   return n ? sum / n : kNaN;
 }
 
+// The garment's pixels that show the cloth: the mask less what `holdout` puts in front of it.
+Image withoutHoldout(Image mask, const Image& holdout) {
+  for (size_t i = 0; i < mask.pixels.size(); ++i)
+    if (holdout.pixels[i * holdout.channels] >= 0.5f) mask.pixels[i] = 0;
+  return mask;
+}
+
 double temporalError(const UvMap& now, const UvMap& next, const Image& flow, const Image& occluded,
                      const Image& mask) {
   double sum = 0;
@@ -277,7 +284,10 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
     f.uvErrorFrameCm = mean(errors);
     if (!errors.empty()) frameAlignedSum += f.uvErrorFrameCm, ++frameAlignedCount;
 
-    const Image mask = clip.mask(i);
+    // Where the truth has something in front of the cloth, neither score applies.
+    const fs::path holdout = gt / "holdout" / frameFileName(clip.frameNumber(i), ".png");
+    const Image mask =
+        fs::exists(holdout) ? withoutHoldout(clip.mask(i), readImage(holdout)) : clip.mask(i);
     f.photometric = i == 0
                         ? kNaN
                         : photometricError(textures, clip.frame(i), prediction[i],
@@ -333,7 +343,9 @@ EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Cli
     reportProgress(progress, static_cast<double>(i) / n, "scoring frame " + std::to_string(i + 1));
     FrameScores& f = report.perFrame[i];
     f.uvErrorCm = f.uvErrorFrameCm = f.photometric = f.temporalPx = kNaN;
-    const Image mask = clip.mask(i);
+    const Image mask = clip.has(ClipLayer::Holdout, i)
+                           ? withoutHoldout(clip.mask(i), clip.holdout(i))
+                           : clip.mask(i);
     f.geometric = geometricError(
         prediction[i], surfaceMetric(clip.normals(i), clip.settings().normals, mask), mask);
     if (std::isfinite(f.geometric)) geoSum += f.geometric, ++geoCount;

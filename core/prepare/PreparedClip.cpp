@@ -38,6 +38,31 @@ Image toImage(const cv::Mat& m) {
   return image;
 }
 
+// The garment under a holdout shows something else (its normals, its DensePose are the hand's):
+// there `image` takes the values of the visible cloth around it (Telea), so that the map stays
+// one connected piece carried by its neighbours.
+void carryUnderHoldout(Image& image, const PreparedFrame& f) {
+  if (f.holdout.empty()) return;
+  const int w = image.width, h = image.height, pixels = w * h;
+  cv::Mat unseen(h, w, CV_8U);
+  bool any = false;
+  for (int i = 0; i < pixels; ++i) {
+    const bool visible = f.mask.pixels[i] >= 0.5f && f.holdout.pixels[i] < 0.5f;
+    unseen.data[i] = visible ? 0 : 255;
+    any |= f.mask.pixels[i] >= 0.5f && !visible;
+  }
+  if (!any || cv::countNonZero(unseen) == pixels) return;
+  for (int c = 0; c < image.channels; ++c) {
+    cv::Mat channel(h, w, CV_32F), filled;
+    for (int i = 0; i < pixels; ++i)
+      channel.at<float>(i) = image.pixels[size_t(i) * image.channels + c];
+    inpaintTelea(channel, unseen, filled, 5);
+    for (int i = 0; i < pixels; ++i)
+      if (f.mask.pixels[i] >= 0.5f && f.holdout.pixels[i] >= 0.5f)
+        image.pixels[size_t(i) * image.channels + c] = filled.at<float>(i);
+  }
+}
+
 // Resamples a full-resolution image onto the working grid (zero outside the frame).
 Image toWorking(const Image& full, const CropTransform& crop, int interpolation) {
   const cv::Mat affine = (cv::Mat_<double>(2, 3) << crop.scale, 0, -crop.x0 * crop.scale, 0,
@@ -98,6 +123,25 @@ std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& n
         colours[t].pixels[3 * i + c] = std::min(1.0f, 0.5f * colours[t].pixels[3 * i + c] / s);
     }
   return colours;
+}
+
+// Under a holdout the flow follows whatever is in front, not the cloth: a flow vector that starts
+// there, or lands there in the next frame, is marked invalid like an occlusion.
+void dropHeldOutLinks(Image& valid, const Image& flow, const Image& holdout,
+                      const Image& nextHoldout) {
+  for (int y = 0; y < valid.height; ++y)
+    for (int x = 0; x < valid.width; ++x) {
+      if (valid.at(x, y) < 0.5f) continue;
+      if (!holdout.empty() && holdout.at(x, y) >= 0.5f) {
+        valid.at(x, y) = 0;
+        continue;
+      }
+      const int tx = static_cast<int>(std::lround(x + flow.at(x, y, 0))),
+                ty = static_cast<int>(std::lround(y + flow.at(x, y, 1)));
+      if (!nextHoldout.empty() && tx >= 0 && ty >= 0 && tx < valid.width && ty < valid.height &&
+          nextHoldout.at(tx, ty) >= 0.5f)
+        valid.at(x, y) = 0;
+    }
 }
 
 // DIS flow at the working size, forward and backward for each pair of frames, cached.
@@ -163,6 +207,7 @@ void computeFlow(const Clip& clip, PreparedClip& p, const std::vector<Image>& no
     p.frames[t].flow = forward;
     p.frames[t + 1].backFlow = backward;
     p.frames[t].flowValid = flowConsistency(forward, backward, p.frames[t].mask);
+    dropHeldOutLinks(p.frames[t].flowValid, forward, p.frames[t].holdout, p.frames[t + 1].holdout);
     for (int i = 0; i < p.crop.size * p.crop.size; ++i) {
       if (p.frames[t].mask.pixels[i] < 0.5f) continue;
       ++garment[t];
@@ -214,8 +259,11 @@ void identityProxy(PreparedClip& p) {
         float uv[2] = {x + 0.5f, y + 0.5f};
         if (t > 0) {
           // The cloth at x was at x + backward flow(x) in the previous frame.
+          // Under a holdout the flow is the occluder's: the cloth there continues its neighbours.
           const Image& b = p.frames[t].backFlow;
-          if (!sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0),
+          const Image& holdout = p.frames[t].holdout;
+          if ((!holdout.empty() && holdout.at(x, y) >= 0.5f) ||
+              !sampleProxy(p.frames[t - 1].proxy, p.frames[t - 1].mask, x + b.at(x, y, 0),
                            y + b.at(x, y, 1), uv)) {
             unknown.at<uint8_t>(y, x) = 255;
             continue;
@@ -451,14 +499,23 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
   p.frames.resize(n);
   std::vector<Image> normals(n);  // working grid, for the flow's input
   std::vector<NormalCounts> counts(n);
+  std::vector<size_t> heldOut(n, 0);
   auto prepareFrame = [&](int t) {
     PreparedFrame& f = p.frames[t];
     f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
+    if (clip.has(ClipLayer::Holdout, t)) {
+      f.holdout = toWorking(clip.holdout(t), p.crop, cv::INTER_LINEAR);
+      for (size_t i = 0; i < f.mask.pixels.size(); ++i) {
+        f.holdout.pixels[i] = f.holdout.pixels[i] >= 0.5f ? 1.0f : 0.0f;
+        heldOut[t] += f.mask.pixels[i] > 0 && f.holdout.pixels[i] > 0;
+      }
+    }
     f.colour = toWorking(clip.frame(t), p.crop, cv::INTER_LINEAR);
     normals[t] = toWorking(clip.normals(t), p.crop, cv::INTER_LINEAR);
     f.metric =
         clampedSurfaceMetric(normals[t], clip.settings().normals, f.mask, s.minNormalZ, &counts[t]);
+    carryUnderHoldout(f.metric, f);
   };
   auto report = [&](int done) {
     reportProgress(progress, 0.5 * done / n,
@@ -469,6 +526,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
   } else {
     parallelFor(n, prepareFrame, report);
   }
+  for (size_t h : heldOut) p.report.heldOutPixels += h;
   for (const NormalCounts& c : counts) {
     p.report.garmentPixels += c.pixels;
     p.report.clampedNormals += c.clamped;
@@ -495,6 +553,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
     p.report.proxySource = "identity + flow";
     identityProxy(p);
   }
+  for (PreparedFrame& f : p.frames) carryUnderHoldout(f.proxy, f);
 
   // The isometry's scale: s^2 = sum w (E + G) / sum w |J|^2; and the proxy's orientation.
   const ProxyJacobians sums = proxyJacobians(p);

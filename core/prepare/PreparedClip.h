@@ -45,6 +45,9 @@ struct CropTransform {
 //! One frame on the working grid.
 struct PreparedFrame {
   Image mask;       //!< 1 channel, 1 = garment
+  Image holdout;    //!< 1 channel, 1 = something in front of the garment (empty: nothing is);
+                    //!< there the metric and the proxy are carried in from the cloth around
+                    //!< and no flow link starts or ends
   Image metric;     //!< E, F, G (|n_z| clamped) and the pixel's weight in L_geo
   Image proxy;      //!< 2 channels: the proxy UV in working pixels, at the isometry's scale
   Image colour;     //!< 3 channels, display-encoded frame, for the feature encoder
@@ -59,6 +62,7 @@ struct PrepareReport {
   size_t clampedNormals = 0;    //!< garment pixels with |n_z| below the clamp
   size_t facingAway = 0;        //!< garment pixels with n_z < 0: folds the method cannot represent
   size_t missingNormals = 0;    //!< garment pixels whose normal is zero or NaN
+  size_t heldOutPixels = 0;     //!< garment pixels under holdout/, all frames
   std::string flowSource;       //!< "clip" (flow/), "DIS" or "cache"
   std::string proxySource;      //!< "densepose" or "identity + flow"
   double proxyScale = 1;        //!< the factor that brought the proxy to the isometry's scale

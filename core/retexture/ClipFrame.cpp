@@ -12,7 +12,7 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
     : stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
   colors.requireColorSpace(clip.settings().colorSpace, clipColorSpaceOrigin(clip));
   colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
-  if (clip.layerCount(ClipLayer::Holdout) >= clip.frameCount()) holdout = clip.holdout(t);
+  if (clip.has(ClipLayer::Holdout, t)) holdout = clip.holdout(t);
   if (withUv) uv = readUvMap(uvFolder, clip, t);
   if (withNormals) normals = clip.normals(t);
 }

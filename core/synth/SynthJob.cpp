@@ -15,6 +15,7 @@
 #include "io/DensePose.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
+#include "synth/Occluder.h"
 #include "synth/Rasterizer.h"
 #include "synth/RenderMesh.h"
 #include "synth/Scene.h"
@@ -88,17 +89,24 @@ struct FrameState {
 struct FrameRaster {
   synth::MeshRaster cloth;
   synth::BodyRaster body;
-  std::vector<char> garment;  // the cloth is the nearest surface here
+  synth::BodyRaster occluder;
+  std::vector<char> garment;  // the cloth is nearer than the body: the garment's silhouette
+  std::vector<char> covered;  // the occluder is the nearest surface (over the cloth or not)
 };
 
 FrameRaster rasterize(const FrameState& state, const synth::RenderMesh& cloth,
-                      const synth::OrthoCamera& camera) {
+                      const synth::Body& occluder, const synth::OrthoCamera& camera) {
   FrameRaster r{synth::rasterizeMesh(state.cloth, cloth.triangles(), camera),
                 synth::rasterizeBody(state.body, camera),
+                synth::rasterizeBody(occluder, camera),
+                {},
                 {}};
   r.garment.resize(r.cloth.triangle.size());
-  for (size_t i = 0; i < r.garment.size(); ++i)
+  r.covered.resize(r.garment.size());
+  for (size_t i = 0; i < r.garment.size(); ++i) {
     r.garment[i] = r.cloth.triangle[i] >= 0 && r.cloth.depth[i] > r.body.depth[i];
+    r.covered[i] = r.occluder.depth[i] > std::max(r.cloth.depth[i], r.body.depth[i]);
+  }
   return r;
 }
 
@@ -108,7 +116,8 @@ Vec3 interpolate(const std::vector<Vec3>& values, const std::array<int, 3>& tri,
 }
 
 // Flow from `from` to the frame whose cloth is `to`, with occlusion: the surface point must be the
-// nearest surface at its new pixel (within a depth tolerance that grows with the pixel size).
+// nearest surface at its new pixel (within a depth tolerance that grows with the pixel size), and
+// not behind the occluder in either frame.
 void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth,
                  const std::vector<Vec3>& to, const FrameRaster& toRaster,
                  const synth::OrthoCamera& camera, Image& flow, Image& occluded) {
@@ -126,10 +135,12 @@ void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth,
       flow.at(x, y, 0) = cx - (x + 0.5f);
       flow.at(x, y, 1) = cy - (y + 0.5f);
       const int tx = static_cast<int>(std::floor(cx)), ty = static_cast<int>(std::floor(cy));
-      bool visible = tx >= 0 && ty >= 0 && tx < camera.width && ty < camera.height;
+      bool visible =
+          !from.covered[i] && tx >= 0 && ty >= 0 && tx < camera.width && ty < camera.height;
       if (visible) {
         const size_t j = static_cast<size_t>(ty) * camera.width + tx;
-        visible = toRaster.garment[j] && std::abs(toRaster.cloth.depth[j] - p.z) < tolerance;
+        visible = toRaster.garment[j] && !toRaster.covered[j] &&
+                  std::abs(toRaster.cloth.depth[j] - p.z) < tolerance;
       }
       occluded.at(x, y) = visible ? 0.0f : 1.0f;
     }
@@ -142,6 +153,7 @@ void validate(const SynthSettings& s) {
   if (s.fps <= 0) throw Error("synth: --fps must be positive");
   if (s.substeps < 1 || s.iterations < 1)
     throw Error("synth: substeps and iterations must be >= 1");
+  synth::Occluder(s.occluder, s.occluderShare, s.frames, {});  // throws for a bad kind or share
   const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
   if (std::find(prints.begin(), prints.end(), s.texture) == prints.end())
     throw Error("synth: texture '" + s.texture +
@@ -179,12 +191,14 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   for (auto& f : frames) f.cloth = mesh.positions(f.cloth);
 
   // One camera for the clip: the garment's bounds over all frames, with a margin.
-  float x0 = std::numeric_limits<float>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+  float x0 = std::numeric_limits<float>::max(), x1 = -x0, y0 = x0, y1 = -x0, z1 = -x0;
   for (const auto& f : frames)
     for (const Vec3& p : f.cloth) {
       x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
-      y1 = std::max(y1, p.y);
+      y1 = std::max(y1, p.y), z1 = std::max(z1, p.z);
     }
+  const synth::Occluder occluder(settings.occluder, settings.occluderShare, settings.frames,
+                                 {x0, x1, y0, y1, z1});
   synth::OrthoCamera camera;
   camera.width = camera.height = settings.size;
   camera.cmPerPixel = 1.15f * std::max(x1 - x0, y1 - y0) / settings.size;
@@ -204,10 +218,11 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   SynthReport report;
   report.cmPerPixel = camera.cmPerPixel;
   double garmentPixels = 0, tilted = 0, flowSum = 0, flowPixels = 0, occludedPixels = 0;
+  double coverSum = 0;
 
   std::vector<FrameRaster> rasters(frames.size());
   auto rasterAt = [&](int i) -> const FrameRaster& {
-    if (rasters[i].garment.empty()) rasters[i] = rasterize(frames[i], mesh, camera);
+    if (rasters[i].garment.empty()) rasters[i] = rasterize(frames[i], mesh, occluder.at(i), camera);
     return rasters[i];
   };
   const ColorLabel data = colors->label(color_role::kData),
@@ -222,7 +237,9 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3),
           shading = Image::make(w, h, 1);
     Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3), uv = Image::make(w, h, 4);
-    mask.storedType = PixelType::UInt8;
+    Image holdout = Image::make(w, h, 1);
+    mask.storedType = holdout.storedType = PixelType::UInt8;
+    size_t framePixels = 0, covered = 0;
     DensePoseIuv iuv;
     iuv.width = w;
     iuv.height = h;
@@ -267,8 +284,26 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
           uv.at(x, y, 1) = v / camera.cmPerPixel;
           uv.at(x, y, 2) = static_cast<float>(mesh.panels()[tri[0]]);
           uv.at(x, y, 3) = 1;
-          ++garmentPixels;
+          ++garmentPixels, ++framePixels;
           if (std::abs(n.z) < std::cos(25 * kPi / 180)) ++tilted;
+        }
+        if (r.covered[i]) {
+          // The occluder in front: what a normal estimator and DensePose would see there, while
+          // the mask keeps the garment's silhouette (no holdout was made) and gt/ knows better.
+          const Vec3& n = r.occluder.normal[i];
+          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, n.dot(kLight));
+          const std::array<float, 3> skin{0.68f, 0.47f, 0.37f};
+          for (int c = 0; c < 3; ++c) colour[c] = skin[c] * s, albedo.at(x, y, c) = skin[c];
+          shading.at(x, y) = s;
+          iuv.part[i] = r.occluder.part[i];
+          iuv.u[i] = std::round(r.occluder.u[i] * 255) / 255;
+          iuv.v[i] = std::round(r.occluder.v[i] * 255) / 255;
+          holdout.at(x, y) = 1;
+          if (r.garment[i]) {
+            normalMap.at(x, y, 0) = n.x, normalMap.at(x, y, 1) = n.y, normalMap.at(x, y, 2) = n.z;
+            for (int c = 0; c < 4; ++c) uv.at(x, y, c) = 0;  // no cloth is seen here
+            ++covered;
+          }
         }
         for (int c = 0; c < 3; ++c) frame.at(x, y, c) = colour[c];
       }
@@ -281,6 +316,8 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     writeImage(out / "gt/uv" / (name + ".exr"), uv, PixelType::Float, data);
     writeImage(out / "gt/albedo" / (name + ".exr"), albedo, PixelType::Half, linear);
     writeImage(out / "gt/shading" / (name + ".exr"), shading, PixelType::Half, linear);
+    if (settings.occluder != "none") writeImage(out / "gt/holdout" / (name + ".png"), holdout);
+    if (covered > 0) ++report.occluderFrames, coverSum += double(covered) / framePixels;
 
     Image flow, occluded;
     if (f + 1 < settings.frames) {
@@ -306,6 +343,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   report.meanFlow = flowPixels > 0 ? flowSum / flowPixels : 0;
   report.occludedFraction = flowPixels > 0 ? occludedPixels / flowPixels : 0;
   report.garmentFraction = garmentPixels / (static_cast<double>(w) * h * settings.frames);
+  report.occluderCover = report.occluderFrames ? coverSum / report.occluderFrames : 0;
   writeTextAtomically(out / "gt/synth.json",
                       nlohmann::json{{"settings", settings}, {"report", report}}.dump(2) + "\n");
   reportProgress(progress, 1.0, "wrote " + out.string());

@@ -18,6 +18,8 @@ struct Fields {
     f("texture", s.texture);
     f("substeps", s.substeps);
     f("iterations", s.iterations);
+    f("occluder", s.occluder);
+    f("occluder_share", s.occluderShare);
   }
 };
 }  // namespace
@@ -36,7 +38,9 @@ void to_json(nlohmann::json& j, const SynthReport& r) {
        {"mean_flow_px", r.meanFlow},
        {"occluded_fraction", r.occludedFraction},
        {"garment_fraction", r.garmentFraction},
-       {"cm_per_pixel", r.cmPerPixel}};
+       {"cm_per_pixel", r.cmPerPixel},
+       {"occluder_frames", r.occluderFrames},
+       {"occluder_cover", r.occluderCover}};
 }
 
 void from_json(const nlohmann::json& j, SynthReport& r) {
@@ -46,6 +50,8 @@ void from_json(const nlohmann::json& j, SynthReport& r) {
   r.occludedFraction = j.at("occluded_fraction").get<double>();
   r.garmentFraction = j.at("garment_fraction").get<double>();
   r.cmPerPixel = j.at("cm_per_pixel").get<double>();
+  r.occluderFrames = j.value("occluder_frames", 0);
+  r.occluderCover = j.value("occluder_cover", 0.0);
 }
 
 }  // namespace weft

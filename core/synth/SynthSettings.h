@@ -12,14 +12,16 @@ struct SynthSettings {
   int size = 256;     //!< width and height of the frames in pixels
   unsigned seed = 1;  //!< varies the print's colours and angle, and the motion's phase and size
   double fps = 24.0;
-  std::string texture = "auto";  //!< stripes, checks, prints, plain, or auto (the preset's own)
-  int substeps = 16;             //!< simulation steps per frame
-  int iterations = 10;           //!< constraint iterations per step
+  std::string texture = "auto";   //!< stripes, checks, prints, plain, or auto (the preset's own)
+  int substeps = 16;              //!< simulation steps per frame
+  int iterations = 10;            //!< constraint iterations per step
+  std::string occluder = "none";  //!< none, arm or hand: a body part in front of the garment
+  double occluderShare = 0.4;     //!< of the frames, the middle ones, that it is in view
 
   bool operator==(const SynthSettings& o) const {
     return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&
            fps == o.fps && texture == o.texture && substeps == o.substeps &&
-           iterations == o.iterations;
+           iterations == o.iterations && occluder == o.occluder && occluderShare == o.occluderShare;
   }
 };
 
@@ -34,6 +36,8 @@ struct SynthReport {
   double occludedFraction = 0;  //!< garment pixels whose point is hidden in the next frame
   double garmentFraction = 0;   //!< share of the frame covered by the garment
   double cmPerPixel = 0;
+  int occluderFrames = 0;    //!< frames in which the occluder hides some of the garment
+  double occluderCover = 0;  //!< share of the garment's pixels it hides, in those frames
 };
 
 void to_json(nlohmann::json& j, const SynthReport& r);

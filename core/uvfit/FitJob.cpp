@@ -104,6 +104,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
                               {"clamped_normals", prep.clampedNormals},
                               {"facing_away", prep.facingAway},
                               {"missing_normals", prep.missingNormals},
+                              {"held_out_pixels", prep.heldOutPixels},
                               {"flow", prep.flowSource},
                               {"proxy", prep.proxySource},
                               {"proxy_scale", prep.proxyScale},

@@ -117,6 +117,51 @@ TEST(Synth, WritesTheDocumentedLayers) {
   EXPECT_LT(error / n, 0.01);  // 8-bit frames, half-float layers
 }
 
+// The arm is in front of the cloth in the middle frames only: the mask keeps the garment's
+// silhouette (the user made no holdout), gt/holdout says where the arm is, and there the truth has
+// no cloth to score and no flow to follow.
+TEST(Synth, AnArmInFrontHidesTheClothWhereItsHoldoutSays) {
+  test::TempDir dir;
+  SynthSettings s = small("dress");
+  runSynth(s, dir / "clean", nullptr);
+  s.occluder = "arm";
+  s.occluderShare = 0.5;  // frames 2-5 of 8
+  const SynthReport report = runSynth(s, dir / "arm", nullptr);
+  EXPECT_EQ(report.occluderFrames, 4);
+  EXPECT_GT(report.occluderCover, 0.03);
+  EXPECT_LT(report.occluderCover, 0.5);
+  const Clip clip = Clip::open(dir / "arm"), clean = Clip::open(dir / "clean");
+  EXPECT_EQ(clip.layerCount(ClipLayer::Holdout), 0);  // the user's own layer stays empty
+  for (int t = 0; t < 8; ++t) {
+    const std::string file = frameFileName(t, ".png");
+    const Image holdout = readImage(dir / "arm/gt/holdout" / file);
+    const Image uv = readImage(dir / "arm/gt/uv" / frameFileName(t, ".exr"));
+    const Image occluded =
+        t < 7 ? readImage(dir / "arm/gt/occlusion/fwd" / file) : Image::make(256, 256, 1);
+    const Image mask = clip.mask(t);
+    EXPECT_TRUE(mask.pixels == clean.mask(t).pixels) << "frame " << t;
+    int hidden = 0;
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < 256; ++x) {
+        if (holdout.at(x, y) < 0.5f || mask.at(x, y) < 0.5f) continue;
+        ++hidden;
+        EXPECT_EQ(uv.at(x, y, 3), 0);
+        EXPECT_TRUE(t == 7 || occluded.at(x, y) == 1) << x << "," << y << " in frame " << t;
+      }
+    const bool inView = t >= 2 && t <= 5;
+    if (inView) {
+      EXPECT_GT(hidden, 200) << "frame " << t;
+    } else {
+      EXPECT_EQ(hidden, 0) << "frame " << t;
+    }
+    EXPECT_EQ(clip.frame(t).pixels == clean.frame(t).pixels, !inView) << "frame " << t;
+  }
+  // The truth against itself, with the arm's pixels left out of every score.
+  const EvalReport gt = evaluate(readUvMaps(dir / "arm/gt/uv", clip), clip, "truth", nullptr);
+  EXPECT_LT(gt.uvErrorCm, 1e-3);
+  EXPECT_LT(gt.temporalPx, 0.5);
+}
+
 TEST(Synth, BadSettingsAreRefused) {
   test::TempDir dir;
   SynthSettings s = small("cape");
@@ -126,6 +171,12 @@ TEST(Synth, BadSettingsAreRefused) {
   EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
   s = small("sheet");
   s.texture = "tartan";
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+  s = small("sheet");
+  s.occluder = "tentacle";
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+  s.occluder = "arm";
+  s.occluderShare = 1.5;
   EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
 }
 

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "eval/Evaluator.h"
+#include "io/FlowIO.h"
+#include "io/ImageIO.h"
+#include "synth/Developable.h"
+#include "uvfit/FitJob.h"
+
+using namespace weft;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kSize = 96, kFrames = 4;
+constexpr float kHandX = 44, kHandY = 50, kHandRadius = 13;
+
+bool onHand(int x, int y) {
+  return std::hypot(x + 0.5f - kHandX, y + 0.5f - kHandY) < kHandRadius;
+}
+bool handFrame(int t) {
+  return t == 1 || t == 2;
+}
+std::string name(int t, const char* extension) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%06d%s", t, extension);
+  return text;
+}
+
+// The analytic folds with a hand in front of them in frames 1 and 2, as a normal estimator and an
+// optical flow would see it: the hand's own normals (tilted 50 degrees) and its motion (6 px to
+// the right) inside the garment's mask. gt/holdout has the hand, gt/uv leaves it out, and the
+// clip's holdout/ has it when `withHoldout`.
+void writeClips(const fs::path& dir) {
+  writeDevelopableClip("folds", kFrames, kSize, dir / "clean");
+  fs::copy(dir / "clean", dir / "hand", fs::copy_options::recursive);
+  for (int t = 0; t < kFrames; ++t) {
+    Image holdout = Image::make(kSize, kSize, 1);
+    holdout.storedType = PixelType::UInt8;
+    if (handFrame(t)) {
+      Image normals = readImage(dir / "hand/normals" / name(t, ".exr"));
+      Image uv = readImage(dir / "hand/gt/uv" / name(t, ".exr"));
+      Image forward = readFlow(dir / "hand/flow/fwd" / name(t, ".flo"));
+      Image backward = readFlow(dir / "hand/flow/bwd" / name(t, ".flo"));
+      for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+          if (!onHand(x, y)) continue;
+          holdout.at(x, y) = 1;
+          normals.at(x, y, 0) = 0.766f, normals.at(x, y, 1) = 0, normals.at(x, y, 2) = 0.643f;
+          for (int c = 0; c < uv.channels; ++c) uv.at(x, y, c) = 0;
+          forward.at(x, y, 0) = 6, forward.at(x, y, 1) = 0;
+          backward.at(x, y, 0) = -6, backward.at(x, y, 1) = 0;
+        }
+      writeImage(dir / "hand/normals" / name(t, ".exr"), normals, PixelType::Float);
+      writeImage(dir / "hand/gt/uv" / name(t, ".exr"), uv, PixelType::Float);
+      writeFlow(dir / "hand/flow/fwd" / name(t, ".flo"), forward);
+      writeFlow(dir / "hand/flow/bwd" / name(t, ".flo"), backward);
+    }
+    writeImage(dir / "hand/gt/holdout" / name(t, ".png"), holdout);
+  }
+  fs::copy(dir / "hand", dir / "held", fs::copy_options::recursive);
+  fs::copy(dir / "held/gt/holdout", dir / "held/holdout", fs::copy_options::recursive);
+}
+
+FitSettings localGlobal() {
+  FitSettings s = FitSettings::named("local-global");
+  s.workingSize = kSize;
+  return s;
+}
+
+double fitError(const fs::path& clipPath, const fs::path& result) {
+  const Clip clip = Clip::open(clipPath);
+  runFit(clip, localGlobal(), result, false, nullptr);
+  return evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr).uvErrorCm;
+}
+
+}  // namespace
+
+// Under a holdout the metric is the cloth's around it, not the hand's, and no flow link starts
+// or ends there.
+TEST(HoldoutTest, PreparationCarriesTheClothUnderTheHoldout) {
+  test::TempDir dir;
+  writeClips(dir.path());
+  const PrepareSettings settings = localGlobal().preparation();
+  const PreparedClip clean =
+      PreparedClip::prepare(Clip::open(dir / "clean"), settings, dir / "cache-clean", nullptr);
+  const PreparedClip hand =
+      PreparedClip::prepare(Clip::open(dir / "hand"), settings, dir / "cache-hand", nullptr);
+  const PreparedClip held =
+      PreparedClip::prepare(Clip::open(dir / "held"), settings, dir / "cache-held", nullptr);
+  EXPECT_EQ(hand.report.heldOutPixels, 0u);
+  EXPECT_GT(held.report.heldOutPixels,
+            2 * 0.6 * M_PI * kHandRadius * kHandRadius * clean.crop.scale * clean.crop.scale);
+  // Working-grid pixels well inside the hand in frame 1.
+  const CropTransform& crop = held.crop;
+  double handMetricError = 0, heldMetricError = 0;
+  int inside = 0, landing = 0, landingValid = 0;
+  for (int y = 0; y < crop.size; ++y)
+    for (int x = 0; x < crop.size; ++x) {
+      const float fx = x / crop.scale + crop.x0, fy = y / crop.scale + crop.y0;
+      if (std::hypot(fx - kHandX, fy - kHandY) < kHandRadius - 3) {
+        ++inside;
+        EXPECT_EQ(held.frames[1].flowValid.at(x, y), 0) << x << "," << y;
+        for (int c = 0; c < 3; ++c) {
+          const float truth = clean.frames[1].metric.at(x, y, c);
+          handMetricError += std::abs(hand.frames[1].metric.at(x, y, c) - truth);
+          heldMetricError += std::abs(held.frames[1].metric.at(x, y, c) - truth);
+        }
+      }
+      // Frame 0's cloth whose flow lands on the hand in frame 1.
+      const int tx = static_cast<int>(std::lround(x + held.frames[0].flow.at(x, y, 0))),
+                ty = static_cast<int>(std::lround(y + held.frames[0].flow.at(x, y, 1)));
+      if (held.frames[0].mask.at(x, y) > 0 && tx >= 0 && ty >= 0 && tx < crop.size &&
+          ty < crop.size && held.frames[1].holdout.at(tx, ty) > 0) {
+        ++landing;
+        landingValid += held.frames[0].flowValid.at(x, y) > 0;
+      }
+    }
+  ASSERT_GT(inside, 100);
+  EXPECT_LT(heldMetricError, 0.25 * handMetricError);
+  EXPECT_GT(landing, 100);
+  EXPECT_EQ(landingValid, 0);
+}
+
+// The fit: with the holdout, the map of the cloth that shows is as good as without the hand;
+// without it, the hand's normals and motion bend the map around it.
+TEST(HoldoutTest, TheFitWithTheHoldoutIsTheFitWithoutTheHand) {
+  test::TempDir dir;
+  writeClips(dir.path());
+  const double clean = fitError(dir / "clean", dir / "fit-clean");
+  const double hand = fitError(dir / "hand", dir / "fit-hand");
+  const double held = fitError(dir / "held", dir / "fit-held");
+  EXPECT_LT(held, 1.3 * clean + 0.02) << "clean " << clean << ", hand " << hand;
+  EXPECT_GT(hand, 2 * held) << "clean " << clean << ", held " << held;
+}
