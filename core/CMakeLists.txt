@@ -58,7 +58,7 @@ weft_layer(prepare
 
 # Layers made from the frames before a fit: import, masks, normals (learned models among them).
 weft_layer(ingest
-  SOURCES ingest/IngestSettings.cpp ingest/Import.cpp ingest/Masks.cpp ingest/MaskJob.cpp ingest/Normals.cpp
+  SOURCES ingest/IngestSettings.cpp ingest/Import.cpp ingest/Masks.cpp ingest/MaskJob.cpp ingest/SnapCut.cpp ingest/Normals.cpp
           ingest/ModelRecipe.cpp ingest/LearnedModel.cpp ingest/ModelLibrary.cpp ingest/Estimate.cpp
   LINKS weft_prepare
   PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} OpenSSL::Crypto)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the benchmark programs and refreshes docs/benchmarks.md (and the pictures in docs/images).
 # The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
-# single-threaded halves side by side. Pass "baselines", "fit", "solver", "occluders", "speed", "render", "shading", "real", "normals" or
+# single-threaded halves side by side. Pass "baselines", "fit", "solver", "occluders", "masks", "speed", "render", "shading", "real", "normals" or
 # "gui" to run only that one; "paper-speed" reruns the paper preset's 82-frame fit (hours) that "speed" reads.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,9 @@ if [ "$which" = all ] || [ "$which" = solver ]; then
 fi
 if [ "$which" = all ] || [ "$which" = occluders ]; then
   build/bin/weft-bench-occluders --docs docs --commit "$commit"
+fi
+if [ "$which" = all ] || [ "$which" = masks ]; then
+  build/bin/weft-bench-masks --docs docs --commit "$commit"
 fi
 if [ "$which" = all ] || [ "$which" = speed ]; then
   build/bin/weft-bench-speed --docs docs --commit "$commit"

@@ -120,9 +120,9 @@ JobRunner* ClipJobs::propagateMasks(bool confirmed) {
   if (!confirmed &&
       QMessageBox::question(
           &window_, tr("Propagate the masks?"),
-          tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, each "
-             "refined by GrabCut? Their masks are replaced; the keyframes stay exactly as they "
-             "are.")
+          tr("Carry the masks of frame(s) %1 to the other %2 frames along the optical flow, "
+             "following the garment's edge by its colours? Their masks are replaced; the "
+             "keyframes stay exactly as they are.")
               .arg(names.join(", "))
               .arg(clip->frameCount() - int(keys.size()))) != QMessageBox::Yes)
     return nullptr;

@@ -107,6 +107,7 @@ int runMaskCommand(const cli::Arguments& args) {
   s.grabCut = rectangle(args, "grabcut");
   s.intersect = args.flag("intersect");
   s.cleanup = maskCleanup(args);
+  s.propagation = args.value("propagation", s.propagation);
   if (const auto keys = args.value("propagate"))
     for (const std::string& k : splitList(*keys)) {
       try {
@@ -206,6 +207,7 @@ int runSynthCommand(const cli::Arguments& args) {
   settings.iterations = args.integer("iterations", settings.iterations, 0, 1000000);
   settings.occluder = args.value("occluder", settings.occluder);
   settings.occluderShare = args.number("occluder-share", settings.occluderShare);
+  settings.background = args.value("background", settings.background);
   const std::string out = args.value("out", "");
   if (out.empty()) throw Error("synth needs --out CLIP");
   if (isDevelopablePreset(settings.preset)) {
@@ -431,9 +433,11 @@ const std::vector<cli::Command>& commands() {
              {"grabcut", "X,Y,W,H", "OpenCV GrabCut in this rectangle (from the existing mask)"},
              {"intersect", "", "keep only what the existing masks also cover"},
              {"propagate", "K1,K2",
-              "carry the masks of these keyframes to the other frames along optical flow, refined "
-              "by "
-              "GrabCut (the keyframes stay as they are)"},
+              "carry the masks of these keyframes to the other frames along optical flow, frame "
+              "by frame (the keyframes stay as they are)"},
+             {"propagation", "METHOD",
+              "how --propagate refines each step: snapcut (local colour and shape models along "
+              "the edge; default) or grabcut (GrabCut around the carried edge)"},
              {"*", "", ""},
              {"frames", "A-B", "which frames (default all)"}},
             kCleanup),
@@ -511,6 +515,9 @@ const std::vector<cli::Command>& commands() {
          "none, arm or hand: a body part that sweeps in front of the garment (default none; its "
          "true holdout goes to gt/holdout/)"},
         {"occluder-share", "S", "the share of the frames it is in view (default 0.4)"},
+        {"background", "KIND",
+         "plain (default) or cluttered: a patterned wall close to the garment's colour, with "
+         "posters"},
         {"sheet", "PNG", "also write a contact sheet of the clip"}},
        runSynthCommand},
       {"baseline",

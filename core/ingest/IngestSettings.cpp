@@ -55,6 +55,7 @@ struct MaskFields {
     f("grabcut", s.grabCut);
     f("intersect", s.intersect);
     f("propagate_from", s.propagateFrom);
+    f("propagation", s.propagation);
     f("cleanup", s.cleanup);
     f("first_frame", s.firstFrame);
     f("last_frame", s.lastFrame);

@@ -6,9 +6,12 @@
 
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "ingest/SnapCut.h"
 #include "io/DensePose.h"
 #include "io/ImageIO.h"
 #include "prepare/OpticalFlow.h"
+
+namespace fs = std::filesystem;
 
 namespace weft {
 
@@ -32,37 +35,75 @@ Image propagateMask(const Image& mask, const Image& from, const Image& to) {
 }
 
 namespace {
-// Carries the keyframes' masks to every other frame: each frame from its nearest keyframe, one
-// frame at a time along the flow, so that the steps stay short.
+// A mask as a signed distance to its edge (positive inside), in pixels.
+cv::Mat signedDistance(const Image& mask) {
+  cv::Mat inside(mask.height, mask.width, CV_8U), din, dout;
+  for (int i = 0; i < mask.width * mask.height; ++i)
+    inside.data[i] = mask.pixels[i] >= 0.5f ? 255 : 0;
+  cv::distanceTransform(inside, din, cv::DIST_L2, 3);
+  cv::distanceTransform(255 - inside, dout, cv::DIST_L2, 3);
+  return din - dout;
+}
+
+// Carries the keyframes' masks to every other frame, one frame at a time along the flow, so that
+// the steps stay short. Between two keyframes each frame is reached from both, and the two masks
+// are blended by their signed distances, weighted by nearness: each chain's drift is largest
+// where the other's is smallest.
 void propagate(const Clip& clip, std::vector<int> keys, int first, int last,
-               const ProgressSink& progress) {
+               const std::string& method, const ProgressSink& progress) {
+  if (method != "snapcut" && method != "grabcut")
+    throw Error("mask: propagation '" + method + "' is unknown (use snapcut or grabcut)");
   std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   for (int k : keys)
     if (k < 0 || k >= clip.frameCount())
       throw Error("mask: keyframe " + std::to_string(k) + " is not a frame of the clip");
-  auto nearest = [&](int t) {
-    return *std::min_element(keys.begin(), keys.end(),
-                             [&](int a, int b) { return std::abs(a - t) < std::abs(b - t); });
-  };
+  const fs::path folder = clip.layerDirectory(ClipLayer::Mask);
   const auto write = [&](int t, const Image& m) {
-    writeImage(clip.folder() / "masks" / frameFileName(clip.frameNumber(t), ".png"), m,
-               PixelType::UInt8);
+    writeImage(folder / frameFileName(clip.frameNumber(t), ".png"), m, PixelType::UInt8);
   };
-  int done = 0;
-  const int total = last - first + 1;
-  for (int k : keys) {
-    for (int direction : {1, -1}) {
-      Image mask = clip.mask(k), frame = clip.frame(k);
-      for (int t = k + direction; t >= first && t <= last && nearest(t) == k &&
-                                  std::find(keys.begin(), keys.end(), t) == keys.end();
-           t += direction) {
-        reportProgress(progress, double(done++) / total,
-                       "propagating masks: frame " + std::to_string(t + 1));
-        const Image next = clip.frame(t);
-        mask = propagateMask(mask, frame, next);
+  // The chains: from each keyframe towards the next keyframe (or the range's end) each way.
+  struct Chain {
+    int key, direction, end;  // end: the last frame it reaches
+  };
+  std::vector<Chain> chains;
+  for (size_t k = 0; k < keys.size(); ++k) {
+    chains.push_back({keys[k], -1, k > 0 ? keys[k - 1] + 1 : first});
+    chains.push_back({keys[k], 1, k + 1 < keys.size() ? keys[k + 1] - 1 : last});
+  }
+  int total = 0, done = 0;
+  for (const Chain& c : chains) total += std::max(0, (c.end - c.key) * c.direction);
+  // Forward chains run first, so a backward chain between two keyframes finds the other's mask.
+  std::stable_sort(chains.begin(), chains.end(),
+                   [](const Chain& a, const Chain& b) { return a.direction > b.direction; });
+  for (const Chain& c : chains) {
+    // A backward chain that ends at a keyframe whose forward chain ran through the same frames.
+    const bool between = c.direction < 0 && c.end >= first &&
+                         std::find(keys.begin(), keys.end(), c.end - 1) != keys.end();
+    Image mask = clip.mask(c.key), frame = clip.frame(c.key);
+    for (int t = c.key + c.direction; (t - c.end) * c.direction <= 0 && t >= first && t <= last;
+         t += c.direction) {
+      reportProgress(progress, double(done++) / std::max(1, total),
+                     "propagating masks: frame " + std::to_string(t + 1));
+      const Image next = clip.frame(t);
+      mask =
+          method == "snapcut" ? snapCutMask(mask, frame, next) : propagateMask(mask, frame, next);
+      frame = next;
+      if (!between) {
         write(t, mask);
-        frame = next;
+        continue;
       }
+      // The backward chain meets the forward chain of the keyframe before.
+      const int before = c.end - 1, after = c.key;
+      const double own = double(t - before) / (after - before);
+      const cv::Mat blend =
+          own * signedDistance(mask) +
+          (1 - own) *
+              signedDistance(readImage(folder / frameFileName(clip.frameNumber(t), ".png")));
+      Image both = Image::make(mask.width, mask.height, 1);
+      for (int i = 0; i < mask.width * mask.height; ++i)
+        both.pixels[i] = blend.at<float>(i) > 0 ? 1.0f : 0.0f;
+      write(t, both);
     }
   }
 }
@@ -72,7 +113,8 @@ void runMaskEdit(const Clip& clip, const MaskSettings& settings, const ProgressS
   const int n = clip.frameCount();
   if (!settings.propagateFrom.empty()) {
     propagate(clip, settings.propagateFrom, settings.firstFrame,
-              lastFrameOf(clip, settings.firstFrame, settings.lastFrame), progress);
+              lastFrameOf(clip, settings.firstFrame, settings.lastFrame), settings.propagation,
+              progress);
     reportProgress(progress, 1.0, "masks propagated");
     return;
   }

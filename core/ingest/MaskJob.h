@@ -25,8 +25,11 @@ struct MaskSettings {
                              0};  //!< from the frames: GrabCut in this x, y, w, h (w 0: none)
   bool intersect = false;         //!< keep only what the existing masks also cover
   //! Instead of a source: carry the masks of these keyframes to the other frames along optical
-  //! flow, each carried mask refined by GrabCut; the keyframes' own masks stay exactly as they are.
+  //! flow, frame by frame; the keyframes' own masks stay exactly as they are.
   std::vector<int> propagateFrom;
+  //! How each step is refined: "snapcut" (local colour and shape models along the edge,
+  //! snapCutMask) or "grabcut" (GrabCut on the whole frame around the carried edge, propagateMask).
+  std::string propagation = "snapcut";
   MaskCleanup cleanup;
   int firstFrame = 0;
   int lastFrame = -1;

@@ -78,6 +78,51 @@ Print makePrint(const std::string& kind, unsigned seed) {
   return print;
 }
 
+// What stands behind the garment. Cluttered: a wallpaper whose ground is within a few percent of
+// the print's main colour (so that colour alone cannot cut the garment out), with faint stripes,
+// and posters of other prints hung over it, some behind the garment.
+class Backdrop {
+ public:
+  Backdrop(const std::string& kind, const Print& garment, int size, unsigned seed)
+      : cluttered_(kind == "cluttered"), size_(size) {
+    if (!cluttered_) return;
+    std::mt19937 random(seed * 7919u + 13u);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (int c = 0; c < 3; ++c)
+      wall_[c] = std::clamp(garment.a[c] * (0.94f + 0.12f * unit(random)), 0.0f, 1.0f);
+    const char* kinds[] = {"checks", "stripes", "prints"};
+    for (int k = 0; k < 5; ++k) {
+      Poster p;
+      p.print = makePrint(kinds[k % 3], seed * 31u + k);
+      p.print.period = 2.5f + 2 * unit(random);
+      p.x0 = unit(random) * 0.8f, p.y0 = unit(random) * 0.8f;
+      p.x1 = p.x0 + 0.15f + 0.25f * unit(random), p.y1 = p.y0 + 0.15f + 0.3f * unit(random);
+      posters_.push_back(p);
+    }
+  }
+
+  //! Linear colour at pixel (x, y).
+  std::array<float, 3> at(int x, int y) const {
+    const float fx = (x + 0.5f) / size_, fy = (y + 0.5f) / size_;
+    if (!cluttered_) return {0.08f + 0.06f * fy, 0.09f + 0.05f * fy, 0.11f + 0.03f * fy};
+    for (auto p = posters_.rbegin(); p != posters_.rend(); ++p)
+      if (fx >= p->x0 && fx < p->x1 && fy >= p->y0 && fy < p->y1)
+        return p->print.at(64 * (fx - p->x0), 64 * (fy - p->y0));
+    const float stripe = std::fmod(64 * fx, 6.0f) < 1.5f ? 0.92f : 1.0f;
+    return {wall_[0] * stripe, wall_[1] * stripe, wall_[2] * stripe};
+  }
+
+ private:
+  struct Poster {
+    Print print;
+    float x0, y0, x1, y1;  // share of the frame
+  };
+  bool cluttered_;
+  int size_;
+  std::array<float, 3> wall_{};
+  std::vector<Poster> posters_;
+};
+
 // One frame's simulated state.
 struct FrameState {
   std::vector<Vec3> cloth;
@@ -154,6 +199,8 @@ void validate(const SynthSettings& s) {
   if (s.substeps < 1 || s.iterations < 1)
     throw Error("synth: substeps and iterations must be >= 1");
   synth::Occluder(s.occluder, s.occluderShare, s.frames, {});  // throws for a bad kind or share
+  if (s.background != "plain" && s.background != "cluttered")
+    throw Error("synth: background '" + s.background + "' is unknown (use plain or cluttered)");
   const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
   if (std::find(prints.begin(), prints.end(), s.texture) == prints.end())
     throw Error("synth: texture '" + s.texture +
@@ -213,6 +260,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
 
   const Print print =
       makePrint(settings.texture == "auto" ? scene.texture : settings.texture, settings.seed);
+  const Backdrop backdrop(settings.background, print, settings.size, settings.seed);
   const auto colors = ColorConfig::builtIn();
   const int w = camera.width, h = camera.height;
   SynthReport report;
@@ -249,9 +297,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
-        // Background: a soft vertical gradient.
-        std::array<float, 3> colour{0.08f + 0.06f * y / h, 0.09f + 0.05f * y / h,
-                                    0.11f + 0.03f * y / h};
+        std::array<float, 3> colour = backdrop.at(x, y);
         if (r.body.depth[i] > -1e30f) {
           iuv.part[i] = r.body.part[i];
           iuv.u[i] = std::round(r.body.u[i] * 255) / 255;

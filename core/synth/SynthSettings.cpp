@@ -20,6 +20,7 @@ struct Fields {
     f("iterations", s.iterations);
     f("occluder", s.occluder);
     f("occluder_share", s.occluderShare);
+    f("background", s.background);
   }
 };
 }  // namespace

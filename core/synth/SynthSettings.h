@@ -12,16 +12,19 @@ struct SynthSettings {
   int size = 256;     //!< width and height of the frames in pixels
   unsigned seed = 1;  //!< varies the print's colours and angle, and the motion's phase and size
   double fps = 24.0;
-  std::string texture = "auto";   //!< stripes, checks, prints, plain, or auto (the preset's own)
-  int substeps = 16;              //!< simulation steps per frame
-  int iterations = 10;            //!< constraint iterations per step
-  std::string occluder = "none";  //!< none, arm or hand: a body part in front of the garment
-  double occluderShare = 0.4;     //!< of the frames, the middle ones, that it is in view
+  std::string texture = "auto";      //!< stripes, checks, prints, plain, or auto (the preset's own)
+  int substeps = 16;                 //!< simulation steps per frame
+  int iterations = 10;               //!< constraint iterations per step
+  std::string occluder = "none";     //!< none, arm or hand: a body part in front of the garment
+  double occluderShare = 0.4;        //!< of the frames, the middle ones, that it is in view
+  std::string background = "plain";  //!< plain (a dark gradient) or cluttered (a patterned wall
+                                     //!< close to the garment's colour, with posters)
 
   bool operator==(const SynthSettings& o) const {
     return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&
            fps == o.fps && texture == o.texture && substeps == o.substeps &&
-           iterations == o.iterations && occluder == o.occluder && occluderShare == o.occluderShare;
+           iterations == o.iterations && occluder == o.occluder &&
+           occluderShare == o.occluderShare && background == o.background;
   }
 };
 

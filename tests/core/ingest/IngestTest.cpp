@@ -303,7 +303,7 @@ TEST(Masks, ExcludedPartsAreNeverGarment) {
 
 TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
   // A textured disk moving 3 px right per frame over a textured background; keyframe 0 is painted
-  // exactly, keyframe 7 a little too small on purpose (it must stay as painted).
+  // exactly, keyframe 7 with a notch on purpose (it must stay as painted).
   test::TempDir dir;
   const int w = 96, h = 64, frames = 8;
   for (int t = 0; t < frames; ++t) {
@@ -327,22 +327,33 @@ TEST(Masks, PropagateFromKeyframesAlongTheFlow) {
         m.at(x, y) = std::hypot(x - (30 + 3 * t), y - 32.0) <= r ? 1.0f : 0.0f;
     return m;
   };
-  writeImage(dir / "clip/masks" / frameFileName(0, ".png"), truth(0, 15), PixelType::UInt8);
-  const Image key7 = truth(7, 12);
-  writeImage(dir / "clip/masks" / frameFileName(7, ".png"), key7, PixelType::UInt8);
-  MaskSettings s;
-  s.propagateFrom = {0, 7};
-  runMaskEdit(Clip::open(dir / "clip"), s, nullptr);
-  const Clip clip = Clip::open(dir / "clip");
-  EXPECT_EQ(clip.mask(7).pixels, key7.pixels);
-  for (int t : {1, 3}) {
-    const Image m = clip.mask(t), want = truth(t, 15);
-    size_t both = 0, either = 0;
-    for (size_t p = 0; p < m.pixels.size(); ++p)
-      both += m.pixels[p] > 0.5f && want.pixels[p] > 0.5f,
-          either += m.pixels[p] > 0.5f || want.pixels[p] > 0.5f;
-    EXPECT_GT(double(both) / either, 0.9) << "frame " << t;
+  Image key7 = truth(7, 15);
+  for (int y = 30; y < 34; ++y)
+    for (int x = 37; x < 41; ++x) key7.at(x, y) = 0;
+  for (const std::string method : {"snapcut", "grabcut"}) {
+    fs::remove_all(dir / "clip/masks");
+    writeImage(dir / "clip/masks" / frameFileName(0, ".png"), truth(0, 15), PixelType::UInt8);
+    writeImage(dir / "clip/masks" / frameFileName(7, ".png"), key7, PixelType::UInt8);
+    MaskSettings s;
+    s.propagateFrom = {0, 7};
+    s.propagation = method;
+    runMaskEdit(Clip::open(dir / "clip"), s, nullptr);
+    const Clip clip = Clip::open(dir / "clip");
+    EXPECT_EQ(clip.mask(7).pixels, key7.pixels) << method;
+    for (int t : {1, 3, 5}) {
+      const Image m = clip.mask(t), want = truth(t, 15);
+      size_t both = 0, either = 0;
+      for (size_t p = 0; p < m.pixels.size(); ++p)
+        both += m.pixels[p] > 0.5f && want.pixels[p] > 0.5f,
+            either += m.pixels[p] > 0.5f || want.pixels[p] > 0.5f;
+      EXPECT_GT(double(both) / either, method == "snapcut" ? 0.95 : 0.9)
+          << method << ", frame " << t;
+    }
   }
+  MaskSettings unknown;
+  unknown.propagateFrom = {0};
+  unknown.propagation = "magic";
+  test::expectError([&] { runMaskEdit(Clip::open(dir / "clip"), unknown, nullptr); }, "magic");
 }
 
 TEST(Normals, ConventionsAreDecodedAndCheckedOnTheData) {

@@ -178,6 +178,9 @@ TEST(Synth, BadSettingsAreRefused) {
   s.occluder = "arm";
   s.occluderShare = 1.5;
   EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
+  s = small("sheet");
+  s.background = "jungle";
+  EXPECT_THROW(runSynth(s, dir.path(), nullptr), Error);
 }
 
 // The analytic surfaces are what they claim: their UV is an isometry of the normals they come

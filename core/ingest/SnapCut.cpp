@@ -1,0 +1,167 @@
+#include "ingest/SnapCut.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "prepare/OpticalFlow.h"
+
+namespace weft {
+
+namespace {
+
+constexpr int kLevels = 8;  // per colour channel in the windows' histograms
+constexpr int kBins = kLevels * kLevels * kLevels;
+
+int binOf(const Image& frame, int x, int y) {
+  int bin = 0;
+  for (int c = 0; c < 3; ++c) {
+    const int level = std::clamp(static_cast<int>(frame.at(x, y, c) * kLevels), 0, kLevels - 1);
+    bin = bin * kLevels + level;
+  }
+  return bin;
+}
+
+cv::Mat binary(const Image& mask) {
+  cv::Mat m(mask.height, mask.width, CV_8U);
+  for (int i = 0; i < mask.width * mask.height; ++i) m.data[i] = mask.pixels[i] >= 0.5f ? 255 : 0;
+  return m;
+}
+
+// Distance of every pixel to the mask's edge (to the nearest pixel on the other side).
+cv::Mat edgeDistance(const cv::Mat& inside) {
+  cv::Mat outside = 255 - inside, din, dout;
+  cv::distanceTransform(inside, din, cv::DIST_L2, 3);
+  cv::distanceTransform(outside, dout, cv::DIST_L2, 3);
+  return cv::max(din, dout);
+}
+
+// One window: its centre in each frame, its colour model and how far its shape prior reaches.
+struct Window {
+  cv::Point2f from, to;
+  std::array<float, kBins> garment{}, around{};  // smoothed colour histograms, normalised
+  float shapeSigma = 0;
+};
+
+}  // namespace
+
+Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
+  const int w = mask.width, h = mask.height;
+  const cv::Mat inside = binary(mask);
+  const int garmentPixels = cv::countNonZero(inside);
+  if (garmentPixels == 0) return Image::make(w, h, 1);
+  // Windows scale with the garment: a 256 px garment gets 25 px windows, 8 px apart.
+  const cv::Rect box = cv::boundingRect(inside);
+  const int half =
+      std::max(6, static_cast<int>(std::lround(std::max(box.width, box.height) / 20.0)));
+  const float spacing = 2.0f * half / 3;
+
+  // The shape prior: the garment's pixels moved forward along their own flow. Carrying the mask
+  // backwards instead (each pixel of `to` taking the mask where its flow says it was) lets the
+  // background the garment uncovers keep the garment's smooth flow, and the mask then drags it
+  // along frame after frame.
+  const Image forward = disFlow(from, to);
+  cv::Mat carried(h, w, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!inside.at<uint8_t>(y, x)) continue;
+      const int tx = static_cast<int>(std::lround(x + forward.at(x, y, 0))),
+                ty = static_cast<int>(std::lround(y + forward.at(x, y, 1)));
+      if (tx >= 0 && ty >= 0 && tx < w && ty < h) carried.at<uint8_t>(ty, tx) = 255;
+    }
+  // Where the cloth stretches, its pixels land apart: close the gaps (symmetrically, so that the
+  // mask does not creep a little each frame).
+  cv::morphologyEx(carried, carried, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+  const cv::Mat& carriedInside = carried;
+  const cv::Mat carriedDistance = edgeDistance(carriedInside), fromDistance = edgeDistance(inside);
+
+  // Windows along the edge of `mask`, one every `spacing` px of each contour.
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(inside.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  std::vector<Window> windows;
+  for (const auto& contour : contours) {
+    float run = spacing;
+    for (size_t k = 0; k < contour.size(); ++k, run += 1) {
+      if (run < spacing) continue;
+      run = 0;
+      Window win;
+      win.from = contour[k];
+      const float fx = forward.at(contour[k].x, contour[k].y, 0),
+                  fy = forward.at(contour[k].x, contour[k].y, 1);
+      win.to = {contour[k].x + fx, contour[k].y + fy};
+      windows.push_back(win);
+    }
+  }
+
+  // Each window's colour model from `from`, and how well it reproduces the mask it came from
+  // (SnapCut's colour confidence f_c), which decides how far its shape prior reaches.
+  for (Window& win : windows) {
+    const int cx = static_cast<int>(win.from.x), cy = static_cast<int>(win.from.y);
+    float garmentTotal = 0, aroundTotal = 0;
+    for (int y = std::max(0, cy - half); y <= std::min(h - 1, cy + half); ++y)
+      for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
+        if (fromDistance.at<float>(y, x) < 2) continue;  // the edge itself is mixed
+        const bool in = inside.at<uint8_t>(y, x) != 0;
+        (in ? win.garment : win.around)[binOf(from, x, y)] += 1;
+        (in ? garmentTotal : aroundTotal) += 1;
+      }
+    for (int b = 0; b < kBins; ++b) {  // smoothed: an unseen colour is unknown, not impossible
+      win.garment[b] = (win.garment[b] + 0.1f) / (garmentTotal + 0.1f * kBins);
+      win.around[b] = (win.around[b] + 0.1f) / (aroundTotal + 0.1f * kBins);
+    }
+    // The edge band is left out here too: a mask a pixel off there is not a colour model's fault,
+    // and counting it would shrink the colour's reach just where it should correct the mask.
+    double error = 0, weight = 0;
+    for (int y = std::max(0, cy - half); y <= std::min(h - 1, cy + half); ++y)
+      for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
+        const float d = fromDistance.at<float>(y, x);
+        if (d < 2) continue;
+        const int b = binOf(from, x, y);
+        const float pc = win.garment[b] / (win.garment[b] + win.around[b]);
+        const double wgt = std::exp(-d * d / (half * half));
+        error += wgt * std::abs((inside.at<uint8_t>(y, x) ? 1.0f : 0.0f) - pc);
+        weight += wgt;
+      }
+    const double confidence = weight > 0 ? 1 - error / weight : 0;
+    // SnapCut's rule: below a confidence of 0.85 the shape rules, above it colour takes over
+    // more of the window.
+    const double minSigma = 2, maxSigma = half, cutoff = 0.85;
+    win.shapeSigma = static_cast<float>(
+        confidence > cutoff
+            ? minSigma + (maxSigma - minSigma) * std::pow((confidence - cutoff) / (1 - cutoff), 2)
+            : minSigma);
+  }
+
+  // In `to`: each window's probability, blended by nearness to the windows' centres.
+  cv::Mat probability(h, w, CV_32F, cv::Scalar(0)), weights(h, w, CV_32F, cv::Scalar(0));
+  for (const Window& win : windows) {
+    const int cx = static_cast<int>(std::lround(win.to.x)),
+              cy = static_cast<int>(std::lround(win.to.y));
+    for (int y = std::max(0, cy - half); y <= std::min(h - 1, cy + half); ++y)
+      for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
+        const int b = binOf(to, x, y);
+        const float pc = win.garment[b] / (win.garment[b] + win.around[b]);
+        const float d = carriedDistance.at<float>(y, x);
+        const float shape = 1 - std::exp(-d * d / (win.shapeSigma * win.shapeSigma));
+        const float prior = carriedInside.at<uint8_t>(y, x) ? 1.0f : 0.0f;
+        const float p = shape * prior + (1 - shape) * pc;
+        const float wgt = 1.0f / (std::hypot(x - win.to.x, y - win.to.y) + 0.1f);
+        probability.at<float>(y, x) += wgt * p;
+        weights.at<float>(y, x) += wgt;
+      }
+  }
+  Image out = Image::make(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float wgt = weights.at<float>(y, x);
+      const float p = wgt > 0 ? probability.at<float>(y, x) / wgt
+                              : (carriedInside.at<uint8_t>(y, x) ? 1.0f : 0.0f);
+      out.at(x, y) = p >= 0.5f ? 1.0f : 0.0f;
+    }
+  return out;
+}
+
+}  // namespace weft
