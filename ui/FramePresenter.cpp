@@ -40,6 +40,7 @@ FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(w
   layer_ = new QComboBox(&window);
   layer_->addItem(tr("Frame only"), "none");
   layer_->addItem(tr("Garment mask"), "mask");
+  layer_->addItem(tr("Holdout (in front of the garment)"), "holdout");
   layer_->addItem(tr("Normals"), "normals");
   layer_->addItem(tr("Proxy UV grid (DensePose)"), "proxy-grid");
   layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
@@ -195,6 +196,7 @@ void FramePresenter::show(int index) {
   splitAction_->setVisible(layer == "split");
   // A layer this frame lacks falls back to the bare frame, and the status bar says so.
   if ((layer == "mask" && !clip->has(ClipLayer::Mask, index)) ||
+      (layer == "holdout" && !clip->has(ClipLayer::Holdout, index)) ||
       (layer == "normals" && !clip->has(ClipLayer::Normals, index))) {
     window_.statusMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
     layer = "none";

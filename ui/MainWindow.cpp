@@ -64,8 +64,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
   maskEditor_ = new MaskEditor(this);
   maskTools_ = new MaskTools(*this, maskEditor_);
   connect(maskEditor_, &MaskEditor::maskChanged, this, [this](int frame) {
-    // A frame that had no mask file has one now: the clip must list it.
-    if (clip() && !clip()->has(ClipLayer::Mask, frame)) {
+    // A frame that had no file of the painted layer has one now: the clip must list it.
+    if (clip() && !clip()->has(maskEditor_->layer(), frame)) {
       document_->reopenClip();
       maskEditor_->rebind(document_->clip());
     }

@@ -10,21 +10,24 @@
 
 namespace weft::ui {
 
-//! One finished stroke: the frame's mask before and after it.
+//! One finished stroke: the frame's matte (of one layer) before and after it.
 class MaskStroke : public QUndoCommand {
  public:
-  MaskStroke(MaskEditor* editor, const QString& what, int frame, Image before, Image after)
+  MaskStroke(MaskEditor* editor, const QString& what, int frame, ClipLayer layer, Image before,
+             Image after)
       : QUndoCommand(what),
         editor_(editor),
         frame_(frame),
+        layer_(layer),
         before_(std::move(before)),
         after_(std::move(after)) {}
-  void undo() override { editor_->store(frame_, before_); }
-  void redo() override { editor_->store(frame_, after_); }
+  void undo() override { editor_->store(frame_, layer_, before_); }
+  void redo() override { editor_->store(frame_, layer_, after_); }
 
  private:
   MaskEditor* editor_;
   int frame_;
+  ClipLayer layer_;
   Image before_, after_;
 };
 
@@ -43,12 +46,17 @@ void MaskEditor::setClip(const Clip* clip) {
 void MaskEditor::setFrame(int frame) {
   if (!clip_ || frame < 0 || frame >= clip_->frameCount()) return;
   frame_ = frame;
-  if (clip_->has(ClipLayer::Mask, frame)) {
-    mask_ = clip_->mask(frame);
+  if (clip_->has(layer_, frame)) {
+    mask_ = layer_ == ClipLayer::Holdout ? clip_->holdout(frame) : clip_->mask(frame);
   } else {
     mask_ = Image::make(clip_->width(), clip_->height(), 1);
     mask_.storedType = PixelType::UInt8;
   }
+}
+
+void MaskEditor::setLayer(ClipLayer layer) {
+  layer_ = layer;
+  setFrame(frame_);
 }
 
 void MaskEditor::beginStroke(QPointF p) {
@@ -115,9 +123,11 @@ std::vector<int> MaskEditor::editedFrames() const {
 }
 
 void MaskEditor::push(const QString& what, Image after) {
-  if (std::find(edited_.begin(), edited_.end(), frame_) == edited_.end()) edited_.push_back(frame_);
+  if (layer_ == ClipLayer::Mask &&
+      std::find(edited_.begin(), edited_.end(), frame_) == edited_.end())
+    edited_.push_back(frame_);
   after.storedType = PixelType::UInt8;
-  undo_->push(new MaskStroke(this, what, frame_, before_,
+  undo_->push(new MaskStroke(this, what, frame_, layer_, before_,
                              std::move(after)));  // push runs redo(): the file is written
 }
 
@@ -138,16 +148,15 @@ void MaskEditor::dab(QPointF centre) {
     }
 }
 
-void MaskEditor::store(int frame, const Image& mask) {
+void MaskEditor::store(int frame, ClipLayer layer, const Image& matte) {
   if (!clip_) return;
-  std::filesystem::path path = clip_->layerPath(ClipLayer::Mask, frame);
+  std::filesystem::path path = clip_->layerPath(layer, frame);
   if (path.empty()) {
-    path =
-        clip_->layerDirectory(ClipLayer::Mask) / frameFileName(clip_->frameNumber(frame), ".png");
+    path = clip_->layerDirectory(layer) / frameFileName(clip_->frameNumber(frame), ".png");
     std::filesystem::create_directories(path.parent_path());
   }
-  writeImage(path, mask, PixelType::UInt8);
-  if (frame == frame_) mask_ = mask;
+  writeImage(path, matte, PixelType::UInt8);
+  if (frame == frame_ && layer == layer_) mask_ = matte;
   emit maskChanged(frame);
 }
 

@@ -6,20 +6,17 @@
 #include <filesystem>
 #include <vector>
 
+#include "clip/Clip.h"
 #include "io/Image.h"
 
 class QUndoStack;
 
-namespace weft {
-class Clip;
-}
-
 namespace weft::ui {
 
-//! Mask editing on one frame at a time: a round brush or eraser of a size and hardness, a box that
-//! GrabCut fills with the garment, and a GrabCut refinement of the painted mask; each edit an
-//! undoable command (written to the clip's masks/ file when done or undone, atomically, so no
-//! stroke is lost).
+//! Mask editing on one frame at a time, of the garment's mask or of the holdout (what is in front
+//! of the garment): a round brush or eraser of a size and hardness, a box that GrabCut fills, and
+//! a GrabCut refinement of the painted matte; each edit an undoable command (written to the clip's
+//! masks/ or holdout/ file when done or undone, atomically, so no stroke is lost).
 class MaskEditor : public QObject {
   Q_OBJECT
  public:
@@ -32,8 +29,11 @@ class MaskEditor : public QObject {
   void setClip(const Clip* clip);
   //! The same clip, opened again (it lists a new mask file): the history stays.
   void rebind(const Clip* clip) { clip_ = clip; }
-  //! The frame strokes go to; loads its mask (an empty one where it has none).
+  //! The frame strokes go to; loads its matte (an empty one where it has none).
   void setFrame(int frame);
+  //! What strokes paint: ClipLayer::Mask (the default) or ClipLayer::Holdout; reloads the frame.
+  void setLayer(ClipLayer layer);
+  ClipLayer layer() const { return layer_; }
   void setTool(Tool tool) { tool_ = tool; }
   Tool tool() const { return tool_; }
   void setSize(double pixels) { size_ = pixels; }
@@ -49,25 +49,27 @@ class MaskEditor : public QObject {
   //! GrabCut on the frame, started from the painted mask (its edge may move, its core stays):
   //! rough strokes become the garment's outline. False (and nothing changes) without a mask.
   bool refineWithGrabCut();
-  //! Frames edited since the clip was opened: the keyframes to propagate from.
+  //! Frames whose garment mask was edited since the clip was opened: the keyframes to propagate
+  //! from.
   std::vector<int> editedFrames() const;
 
   const Image& mask() const { return mask_; }
   QUndoStack* undoStack() const { return undo_; }
 
  signals:
-  //! The mask of `frame` changed on disk (a stroke, an undo or a redo).
+  //! The mask or holdout of `frame` changed on disk (a stroke, an undo or a redo).
   void maskChanged(int frame);
 
  private:
   friend class MaskStroke;
   void dab(QPointF centre);
-  void store(int frame, const Image& mask);
+  void store(int frame, ClipLayer layer, const Image& matte);
   void push(const QString& what, Image after);
 
   const Clip* clip_ = nullptr;
   int frame_ = -1;
-  Image mask_;
+  ClipLayer layer_ = ClipLayer::Mask;
+  Image mask_;  // the matte being painted, of layer_
   Image before_;
   QPointF last_;
   QPointF boxStart_;

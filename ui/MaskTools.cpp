@@ -1,6 +1,7 @@
 #include "MaskTools.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QLabel>
 #include <QSpinBox>
 #include <QToolBar>
@@ -17,7 +18,20 @@ MaskTools::MaskTools(MainWindow& window, MaskEditor* editor)
     : QObject(&window), window_(window), editor_(editor) {
   QToolBar* bar = window.addToolBar(tr("Mask"));
   bar->setObjectName("maskToolBar");
-  bar->addWidget(new QLabel(tr(" Mask: "), &window));
+  bar->addWidget(new QLabel(tr(" Paint: "), &window));
+  layer_ = new QComboBox(&window);
+  layer_->setObjectName("maskLayer");
+  layer_->addItem(tr("Garment mask"), "mask");
+  layer_->addItem(tr("Holdout"), "holdout");
+  layer_->setToolTip(
+      tr("What the brush, eraser and box paint: the garment's mask, or the holdout (a hand, hair "
+         "in front of the garment), which the fit leaves out and the render keeps as it came"));
+  bar->addWidget(layer_);
+  connect(layer_, &QComboBox::currentIndexChanged, this, [this](int index) {
+    editor_->setLayer(index == 1 ? ClipLayer::Holdout : ClipLayer::Mask);
+    if (editor_->tool() != MaskEditor::Tool::None)
+      window_.setLayer(layer_->currentData().toString());
+  });
   auto tool = [&](const QString& name, Qt::Key key, const QString& tip, const QString& id) {
     QAction* a = bar->addAction(name);
     a->setCheckable(true);
@@ -26,8 +40,8 @@ MaskTools::MaskTools(MainWindow& window, MaskEditor* editor)
     connect(a, &QAction::triggered, this, [this, id](bool on) { setTool(on ? id : "none"); });
     return a;
   };
-  brush_ = tool(tr("Brush"), Qt::Key_B, tr("Paint the garment mask (B)"), "brush");
-  eraser_ = tool(tr("Eraser"), Qt::Key_E, tr("Erase from the garment mask (E)"), "eraser");
+  brush_ = tool(tr("Brush"), Qt::Key_B, tr("Paint the mask or the holdout (B)"), "brush");
+  eraser_ = tool(tr("Eraser"), Qt::Key_E, tr("Erase from the mask or the holdout (E)"), "eraser");
   box_ = tool(tr("Box"), Qt::Key_G,
               tr("Drag a box around the garment: GrabCut finds it inside (G)"), "box");
   QAction* refine = bar->addAction(tr("Refine"));
@@ -97,9 +111,11 @@ void MaskTools::setTool(const QString& tool) {
   box_->setChecked(t == MaskEditor::Tool::Box);
   window_.viewer()->setPainting(t != MaskEditor::Tool::None);
   if (t != MaskEditor::Tool::None) {
-    window_.setLayer("mask");
+    const bool holdout = editor_->layer() == ClipLayer::Holdout;
+    window_.setLayer(holdout ? "holdout" : "mask");
     window_.statusMessage(
-        tr("Painting the mask of frame %1: left button paints, middle button pans, Ctrl+Z undoes")
+        tr("Painting the %1 of frame %2: left button paints, middle button pans, Ctrl+Z undoes")
+            .arg(holdout ? tr("holdout") : tr("mask"))
             .arg(window_.timeline()->frame()));
   }
 }

@@ -4,6 +4,7 @@
 #include <QString>
 
 class QAction;
+class QComboBox;
 class QSpinBox;
 
 namespace weft::ui {
@@ -11,8 +12,9 @@ namespace weft::ui {
 class MainWindow;
 class MaskEditor;
 
-//! The Mask toolbar: brush, eraser and GrabCut box over the viewer, Refine and Propagate, and
-//! the brush's size and hardness, driving the window's MaskEditor.
+//! The Mask toolbar: what to paint (the garment's mask or the holdout in front of it), brush,
+//! eraser and GrabCut box over the viewer, Refine and Propagate, and the brush's size and
+//! hardness, driving the window's MaskEditor.
 class MaskTools : public QObject {
   Q_OBJECT
  public:
@@ -26,6 +28,7 @@ class MaskTools : public QObject {
   QAction* brush_;
   QAction* eraser_;
   QAction* box_;
+  QComboBox* layer_;
   QSpinBox* size_;
   QSpinBox* hardness_;
 };

@@ -487,7 +487,8 @@ const std::vector<cli::Command>& commands() {
          "a video name or a sequence pattern such as out/frame.####.exr (any OIIO format; %04d "
          "works too)"},
         {"layer", "L",
-         "mask, normals, uv-grid (lines of constant u, v), uv-colours (u, v as red, green), "
+         "mask, holdout, normals, uv-grid (lines of constant u, v), uv-colours (u, v as red, "
+         "green), "
          "fit-quality (the fit's distortion, green to red) or none (default mask)"},
         {"uv", "RESULT", "for the UV layers: a fit or baseline result (its uv/ and quality/)"},
         {"opacity", "A", "of the layer, 0-1 (default 0.5)"},

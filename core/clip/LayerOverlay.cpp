@@ -47,6 +47,7 @@ namespace {
 
 // A magenta that stands out against skin, cloth and backgrounds alike.
 constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
+constexpr float kHoldoutTint[3] = {0.05f, 0.75f, 0.85f};  // what is in front: not the mask's hue
 constexpr float kGridColour[3] = {0.9f, 0.85f, 0.05f};
 void checkMap(const Image& map, int channels, const Image& linear, const char* what) {
   if (map.width != linear.width || map.height != linear.height || map.channels < channels)
@@ -113,13 +114,15 @@ void drawQuality(const Image& quality, float a, Image& linear) {
 void blendLayer(const Clip& clip, int i, OverlayLayer layer, float opacity, const OverlayMaps& maps,
                 Image& linear) {
   const float a = std::clamp(opacity, 0.0f, 1.0f);
-  if (layer == OverlayLayer::Mask) {
-    const Image mask = clip.mask(i);
+  if (layer == OverlayLayer::Mask || layer == OverlayLayer::Holdout) {
+    const bool holdout = layer == OverlayLayer::Holdout;
+    const Image matte = holdout ? clip.holdout(i) : clip.mask(i);
+    const float* tint = holdout ? kHoldoutTint : kMaskTint;
     for (int y = 0; y < linear.height; ++y)
       for (int x = 0; x < linear.width; ++x)
-        if (mask.at(x, y) >= 0.5f)
+        if (matte.at(x, y) >= 0.5f)
           for (int c = 0; c < 3; ++c)
-            linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kMaskTint[c];
+            linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * tint[c];
   } else if (layer == OverlayLayer::Normals) {
     const Image normals = clip.normals(i);
     for (int y = 0; y < linear.height; ++y)

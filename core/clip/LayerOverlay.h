@@ -14,11 +14,12 @@ class Clip;
 class ColorConfig;
 
 //! The layers an overlay blends over the frames.
-enum class OverlayLayer { None, Mask, Normals, UvGrid, UvColours, FitQuality };
+enum class OverlayLayer { None, Mask, Holdout, Normals, UvGrid, UvColours, FitQuality };
 inline const EnumNames<OverlayLayer>& enumNames(OverlayLayer) {
   static const EnumNames<OverlayLayer> names{"preview layer",
                                              {{OverlayLayer::None, "none"},
                                               {OverlayLayer::Mask, "mask"},
+                                              {OverlayLayer::Holdout, "holdout"},
                                               {OverlayLayer::Normals, "normals"},
                                               {OverlayLayer::UvGrid, "uv-grid"},
                                               {OverlayLayer::UvColours, "uv-colours"},

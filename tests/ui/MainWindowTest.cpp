@@ -524,6 +524,38 @@ colorspaces:
     QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 0.0f);
   }
 
+  // Paint ▸ Holdout: the same brush paints holdout/ (a new layer here) and leaves the mask alone.
+  void paintingTheHoldoutLeavesTheMaskAlone() {
+    test::writeFoldClip(dir_.path() / "holdout", {});
+    const std::filesystem::path folder = dir_.path() / "holdout";
+    ui::MainWindow window;
+    window.resize(900, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    const Image mask = Clip::open(folder).mask(0);
+    auto* layer = window.findChild<QComboBox*>("maskLayer");
+    QVERIFY(layer);
+    layer->setCurrentIndex(1);
+    QTest::keyClick(&window, Qt::Key_B);
+    QCOMPARE(window.layer(), QString("holdout"));
+    ui::ClipViewer* viewer = window.viewer();
+    auto widgetPoint = [&](double x, double y) {
+      const QPointF origin = viewer->toImage(QPointF(0, 0));
+      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
+    };
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(30, 24));
+    QTest::mouseMove(viewer, widgetPoint(36, 24));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(36, 24));
+    const Clip painted = Clip::open(folder);
+    QVERIFY(painted.has(ClipLayer::Holdout, 0));
+    QCOMPARE(painted.holdout(0).at(33, 24), 1.0f);
+    QCOMPARE(painted.holdout(0).at(4, 4), 0.0f);
+    QCOMPARE(painted.mask(0).pixels, mask.pixels);
+    window.maskEditor()->undoStack()->undo();
+    QCOMPARE(Clip::open(folder).holdout(0).at(33, 24), 0.0f);
+  }
+
   // The box tool (G) lets GrabCut find the garment inside a dragged box, undoably; Propagate
   // carries the edited frame's mask to the others, leaving the keyframe as it is.
   void grabCutBoxAndPropagation() {

@@ -42,6 +42,33 @@ TEST(PreviewJob, TintsTheGarmentAndLeavesTheRestBitIdentical) {
   EXPECT_GT(changed, garment / 2);
 }
 
+// The holdout layer tints what the holdout covers (in its own hue), nothing else.
+TEST(PreviewJob, TheHoldoutLayerTintsOnlyTheHoldout) {
+  test::TempDir dir;
+  test::writeFoldClip(dir / "clip", {});
+  Image holdout = Image::make(64, 48, 1);
+  for (int y = 10; y < 20; ++y)
+    for (int x = 20; x < 30; ++x) holdout.at(x, y) = 1;
+  writeImage(dir / "clip/holdout/000000.png", holdout, PixelType::UInt8);
+  const Clip clip = Clip::open(dir / "clip");
+  OverlaySettings settings;
+  settings.output = (dir / "out/p.####.png").string();
+  settings.layer = OverlayLayer::Holdout;
+  settings.lastFrame = 0;
+  runOverlay(clip, *ColorConfig::builtIn(), settings, nullptr);
+  const Image out = readImage(dir / "out/p.1001.png"), in = clip.frame(0);
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x) {
+      const bool held = holdout.at(x, y) > 0;
+      const float change =
+          std::abs(out.at(x, y, 1) - in.at(x, y, 1)) + std::abs(out.at(x, y, 2) - in.at(x, y, 2));
+      if (held)
+        EXPECT_GT(change, 0.05f) << x << "," << y;
+      else
+        ASSERT_FLOAT_EQ(change, 0.0f) << x << "," << y;
+    }
+}
+
 TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
   test::TempDir dir;
   test::writeFoldClip(dir / "clip", {});
@@ -59,8 +86,8 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
   EXPECT_FALSE(std::filesystem::exists(dir / "cancelled.mp4"));
 
   test::expectError([] { parseEnum<OverlayLayer>("sparkles"); },
-                    "preview layer 'sparkles' is unknown (use none, mask, normals, uv-grid, "
-                    "uv-colours or fit-quality)");
+                    "preview layer 'sparkles' is unknown (use none, mask, holdout, normals, "
+                    "uv-grid, uv-colours or fit-quality)");
   settings.output = (dir / "bad.mp4").string();
   settings.layer = OverlayLayer::Mask;
   settings.lastFrame = 7;
