@@ -25,6 +25,10 @@ namespace weft {
 
 namespace {
 
+// How far around a holdout the cloth's flow is not trusted, as a share of the working grid (8 px
+// at 256): measured on the benchmark's T-shirt and dress with an arm (docs/method.md).
+constexpr double kHoldoutBand = 8.0 / 256;
+
 cv::Mat toMat(const Image& image) {
   cv::Mat m(image.height, image.width, CV_32FC(image.channels));
   std::memcpy(m.data, image.pixels.data(), image.pixels.size() * sizeof(float));
@@ -125,21 +129,36 @@ std::vector<Image> flowInputs(const PreparedClip& p, const std::vector<Image>& n
   return colours;
 }
 
-// Under a holdout the flow follows whatever is in front, not the cloth: a flow vector that starts
-// there, or lands there in the next frame, is marked invalid like an occlusion.
+// Under a holdout the flow follows whatever is in front, not the cloth, and a hand moving over
+// the cloth bends DIS's flow of the cloth around it too: a flow vector that starts on a holdout or
+// near one, or lands there in the next frame, is marked invalid like an occlusion.
+Image nearHoldout(const Image& holdout) {
+  if (holdout.empty()) return holdout;
+  const int w = holdout.width, h = holdout.height;
+  cv::Mat held(h, w, CV_8U);
+  for (int i = 0; i < w * h; ++i) held.data[i] = holdout.pixels[i] >= 0.5f ? 255 : 0;
+  const int band = std::max(1, static_cast<int>(std::lround(kHoldoutBand * w)));
+  cv::dilate(held, held,
+             cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * band + 1, 2 * band + 1)));
+  Image near = Image::make(w, h, 1);
+  for (int i = 0; i < w * h; ++i) near.pixels[i] = held.data[i] ? 1.0f : 0.0f;
+  return near;
+}
+
 void dropHeldOutLinks(Image& valid, const Image& flow, const Image& holdout,
                       const Image& nextHoldout) {
+  const Image here = nearHoldout(holdout), there = nearHoldout(nextHoldout);
   for (int y = 0; y < valid.height; ++y)
     for (int x = 0; x < valid.width; ++x) {
       if (valid.at(x, y) < 0.5f) continue;
-      if (!holdout.empty() && holdout.at(x, y) >= 0.5f) {
+      if (!here.empty() && here.at(x, y) > 0) {
         valid.at(x, y) = 0;
         continue;
       }
       const int tx = static_cast<int>(std::lround(x + flow.at(x, y, 0))),
                 ty = static_cast<int>(std::lround(y + flow.at(x, y, 1)));
-      if (!nextHoldout.empty() && tx >= 0 && ty >= 0 && tx < valid.width && ty < valid.height &&
-          nextHoldout.at(tx, ty) >= 0.5f)
+      if (!there.empty() && tx >= 0 && ty >= 0 && tx < valid.width && ty < valid.height &&
+          there.at(tx, ty) > 0)
         valid.at(x, y) = 0;
     }
 }

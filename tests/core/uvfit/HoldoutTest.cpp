@@ -81,7 +81,7 @@ double fitError(const fs::path& clipPath, const fs::path& result) {
 }  // namespace
 
 // Under a holdout the metric is the cloth's around it, not the hand's, and no flow link starts
-// or ends there.
+// or ends on it or just beside it.
 TEST(HoldoutTest, PreparationCarriesTheClothUnderTheHoldout) {
   test::TempDir dir;
   writeClips(dir.path());
@@ -98,7 +98,7 @@ TEST(HoldoutTest, PreparationCarriesTheClothUnderTheHoldout) {
   // Working-grid pixels well inside the hand in frame 1.
   const CropTransform& crop = held.crop;
   double handMetricError = 0, heldMetricError = 0;
-  int inside = 0, landing = 0, landingValid = 0;
+  int inside = 0, landing = 0, landingValid = 0, besides = 0, besideValid = 0;
   for (int y = 0; y < crop.size; ++y)
     for (int x = 0; x < crop.size; ++x) {
       const float fx = x / crop.scale + crop.x0, fy = y / crop.scale + crop.y0;
@@ -110,6 +110,13 @@ TEST(HoldoutTest, PreparationCarriesTheClothUnderTheHoldout) {
           handMetricError += std::abs(hand.frames[1].metric.at(x, y, c) - truth);
           heldMetricError += std::abs(held.frames[1].metric.at(x, y, c) - truth);
         }
+      }
+      // The cloth just beside the hand: DIS's flow there is bent by the hand's motion.
+      const float beside = std::hypot(fx - kHandX, fy - kHandY) - kHandRadius;
+      if (beside > 0.5f / crop.scale && beside < 2 / crop.scale &&
+          held.frames[1].mask.at(x, y) > 0) {
+        ++besides;
+        besideValid += held.frames[1].flowValid.at(x, y) > 0;
       }
       // Frame 0's cloth whose flow lands on the hand in frame 1.
       const int tx = static_cast<int>(std::lround(x + held.frames[0].flow.at(x, y, 0))),
@@ -124,6 +131,8 @@ TEST(HoldoutTest, PreparationCarriesTheClothUnderTheHoldout) {
   EXPECT_LT(heldMetricError, 0.25 * handMetricError);
   EXPECT_GT(landing, 100);
   EXPECT_EQ(landingValid, 0);
+  EXPECT_GT(besides, 30);
+  EXPECT_EQ(besideValid, 0);
 }
 
 // The fit: with the holdout, the map of the cloth that shows is as good as without the hand;
