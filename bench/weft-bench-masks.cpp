@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
                "of other prints). Keyframes: the true masks of the first and the last frame; "
                "`weft-cli mask --propagate 0,"
             << frames - 1
-            << "` makes the others, each from its nearer keyframe one frame at a time. Scores over "
+            << "` makes the others one frame at a time, each reached from both keyframes and the "
+               "two masks blended by their signed distances (docs/ingest.md). Scores over "
                "the frames between, against the generator's masks: intersection over union (mean "
                "and lowest), and the edge error, the mean distance from each mask's edge pixels "
                "to the other's edge, both ways. Wall time: the whole propagation (DIS flow on "
