@@ -22,14 +22,9 @@ Capsule capsule(const Vec3& a, const Vec3& b, float radius, int front, int back)
 }
 }  // namespace
 
-const std::vector<std::string>& Occluder::kinds() {
-  static const std::vector<std::string> names{"none", "arm", "hand"};
-  return names;
-}
-
 Occluder::Occluder(const std::string& kind, double share, int frames, const Bounds& garment)
     : kind_(kind), garment_(garment) {
-  if (std::find(kinds().begin(), kinds().end(), kind) == kinds().end())
+  if (kind != "none" && kind != "arm" && kind != "hand")
     throw Error("synth: occluder '" + kind + "' is unknown (use none, arm or hand)");
   if (!(share >= 0 && share <= 1)) throw Error("synth: --occluder-share must be 0 to 1");
   if (kind == "none") return;

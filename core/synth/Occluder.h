@@ -1,7 +1,6 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include "synth/Body.h"
 
@@ -24,12 +23,6 @@ class Occluder {
 
   //! The capsules in front of the garment in frame f (empty when it is out of view).
   Body at(int frame) const;
-  //! The first frame it is in view and how many.
-  int firstFrame() const { return first_; }
-  int frameCount() const { return count_; }
-
-  //! The kinds, for help texts.
-  static const std::vector<std::string>& kinds();
 
  private:
   std::string kind_;
