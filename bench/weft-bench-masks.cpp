@@ -23,18 +23,13 @@
 #include "clip/Clip.h"
 #include "common/Error.h"
 #include "ingest/MaskJob.h"
+#include "ingest/MaskMatrix.h"
 #include "synth/SynthJob.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
 
 namespace {
-
-cv::Mat binary(const Image& mask) {
-  cv::Mat m(mask.height, mask.width, CV_8U);
-  for (int i = 0; i < mask.width * mask.height; ++i) m.data[i] = mask.pixels[i] >= 0.5f ? 255 : 0;
-  return m;
-}
 
 // Mean distance from the edge pixels of `a` to the edge of `b`.
 double edgeToEdge(const cv::Mat& a, const cv::Mat& b) {
@@ -70,7 +65,7 @@ Scores propagateAndScore(const fs::path& truth, const fs::path& work, const std:
   s.seconds = bench::secondsSince(start);
   const Clip made = Clip::open(work), real = Clip::open(truth);
   for (int t = 1; t + 1 < frames; ++t) {
-    const cv::Mat a = binary(made.mask(t)), b = binary(real.mask(t));
+    const cv::Mat a = maskMatrix(made.mask(t)), b = maskMatrix(real.mask(t));
     const double iou = double(cv::countNonZero(a & b)) / std::max(1, cv::countNonZero(a | b));
     s.meanIou += iou / (frames - 2);
     s.minIou = std::min(s.minIou, iou);

@@ -6,6 +6,7 @@
 
 #include "clip/Clip.h"
 #include "common/Error.h"
+#include "ingest/MaskMatrix.h"
 #include "ingest/SnapCut.h"
 #include "io/DensePose.h"
 #include "io/ImageIO.h"
@@ -35,16 +36,6 @@ Image propagateMask(const Image& mask, const Image& from, const Image& to) {
 }
 
 namespace {
-// A mask as a signed distance to its edge (positive inside), in pixels.
-cv::Mat signedDistance(const Image& mask) {
-  cv::Mat inside(mask.height, mask.width, CV_8U), din, dout;
-  for (int i = 0; i < mask.width * mask.height; ++i)
-    inside.data[i] = mask.pixels[i] >= 0.5f ? 255 : 0;
-  cv::distanceTransform(inside, din, cv::DIST_L2, 3);
-  cv::distanceTransform(255 - inside, dout, cv::DIST_L2, 3);
-  return din - dout;
-}
-
 // Carries the keyframes' masks to every other frame, one frame at a time along the flow, so that
 // the steps stay short. Between two keyframes each frame is reached from both, and the two masks
 // are blended by their signed distances, weighted by nearness: each chain's drift is largest
@@ -96,14 +87,10 @@ void propagate(const Clip& clip, std::vector<int> keys, int first, int last,
       // The backward chain meets the forward chain of the keyframe before.
       const int before = c.end - 1, after = c.key;
       const double own = double(t - before) / (after - before);
-      const cv::Mat blend =
-          own * signedDistance(mask) +
-          (1 - own) *
-              signedDistance(readImage(folder / frameFileName(clip.frameNumber(t), ".png")));
-      Image both = Image::make(mask.width, mask.height, 1);
-      for (int i = 0; i < mask.width * mask.height; ++i)
-        both.pixels[i] = blend.at<float>(i) > 0 ? 1.0f : 0.0f;
-      write(t, both);
+      const Image other = readImage(folder / frameFileName(clip.frameNumber(t), ".png"));
+      const cv::Mat blend = own * signedEdgeDistance(maskMatrix(mask)) +
+                            (1 - own) * signedEdgeDistance(maskMatrix(other));
+      write(t, maskImage(blend > 0));
     }
   }
 }

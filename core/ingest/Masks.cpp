@@ -7,10 +7,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
+#include "ingest/MaskMatrix.h"
 
 namespace weft {
-
-namespace {}  // namespace
 
 const std::vector<std::string>& parsingLabelNames(const std::string& labelSet) {
   static const std::vector<std::string> lip{
@@ -79,21 +78,6 @@ std::array<int, 3> vocColour(int id) {
   for (int bit = 7, k = id; k > 0; --bit, k >>= 3)
     for (int ch = 0; ch < 3; ++ch) c[ch] |= ((k >> ch) & 1) << bit;
   return c;
-}
-
-cv::Mat toMat(const Image& mask) {
-  cv::Mat m(mask.height, mask.width, CV_8U);
-  for (int y = 0; y < mask.height; ++y)
-    for (int x = 0; x < mask.width; ++x) m.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 255 : 0;
-  return m;
-}
-
-Image fromMat(const cv::Mat& m) {
-  Image mask = Image::make(m.cols, m.rows, 1);
-  mask.storedType = PixelType::UInt8;
-  for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x) mask.at(x, y) = m.at<uint8_t>(y, x) / 255.0f;
-  return mask;
 }
 
 constexpr int kGrabCutBand = 12;  // pixels around a hint's edge where GrabCut may move it
@@ -228,7 +212,7 @@ Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Imag
   labels(box).setTo(cv::GC_PR_FGD);
   if (hint) {
     // Refine the hint's edge: sure inside its eroded core, sure background beyond a band around it.
-    const cv::Mat h = toMat(*hint);
+    const cv::Mat h = maskMatrix(*hint);
     cv::Mat sure, band;
     cv::erode(h, sure, disk(3));
     cv::dilate(h, band, disk(kGrabCutBand));
@@ -240,14 +224,14 @@ Image grabCutMask(const Image& frame, const std::array<int, 4>& rect, const Imag
     outside(box).setTo(0);
     labels.setTo(cv::GC_BGD, outside);
   }
-  if (sureBackground) labels.setTo(cv::GC_BGD, toMat(*sureBackground) > 0);
+  if (sureBackground) labels.setTo(cv::GC_BGD, maskMatrix(*sureBackground) > 0);
   cv::grabCut(bgr, labels, box, background, foreground, iterations, cv::GC_INIT_WITH_MASK);
   cv::Mat garment = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
-  return fromMat(garment);
+  return maskImage(garment);
 }
 
 Image cleanMask(const Image& mask, const MaskCleanup& cleanup) {
-  cv::Mat m = toMat(mask);
+  cv::Mat m = maskMatrix(mask);
   if (cleanup.fillHoles) {
     // Background reachable from the border stays; every other background pixel is a hole.
     cv::Mat padded;
@@ -267,7 +251,7 @@ Image cleanMask(const Image& mask, const MaskCleanup& cleanup) {
   }
   if (cleanup.grow > 0) cv::dilate(m, m, disk(cleanup.grow));
   if (cleanup.shrink > 0) cv::erode(m, m, disk(cleanup.shrink));
-  Image out = fromMat(m);
+  Image out = maskImage(m);
   if (cleanup.feather > 0) {
     // Soft inside the garment: the distance to the outside, ramped over `feather` pixels.
     cv::Mat distance;
@@ -285,6 +269,28 @@ Image intersectMasks(const Image& a, const Image& b) {
   Image out = a;
   for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] = a.pixels[p] * b.pixels[p];
   return out;
+}
+
+cv::Mat maskMatrix(const Image& mask) {
+  cv::Mat m(mask.height, mask.width, CV_8U);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) m.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 255 : 0;
+  return m;
+}
+
+Image maskImage(const cv::Mat& matrix) {
+  Image mask = Image::make(matrix.cols, matrix.rows, 1);
+  mask.storedType = PixelType::UInt8;
+  for (int y = 0; y < matrix.rows; ++y)
+    for (int x = 0; x < matrix.cols; ++x) mask.at(x, y) = matrix.at<uint8_t>(y, x) / 255.0f;
+  return mask;
+}
+
+cv::Mat signedEdgeDistance(const cv::Mat& inside) {
+  cv::Mat toOutside, toInside;
+  cv::distanceTransform(inside, toOutside, cv::DIST_L2, 3);
+  cv::distanceTransform(255 - inside, toInside, cv::DIST_L2, 3);
+  return toOutside - toInside;
 }
 
 }  // namespace weft

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "ingest/MaskMatrix.h"
 #include "prepare/OpticalFlow.h"
 
 namespace weft {
@@ -24,18 +25,9 @@ int binOf(const Image& frame, int x, int y) {
   return bin;
 }
 
-cv::Mat binary(const Image& mask) {
-  cv::Mat m(mask.height, mask.width, CV_8U);
-  for (int i = 0; i < mask.width * mask.height; ++i) m.data[i] = mask.pixels[i] >= 0.5f ? 255 : 0;
-  return m;
-}
-
 // Distance of every pixel to the mask's edge (to the nearest pixel on the other side).
 cv::Mat edgeDistance(const cv::Mat& inside) {
-  cv::Mat outside = 255 - inside, din, dout;
-  cv::distanceTransform(inside, din, cv::DIST_L2, 3);
-  cv::distanceTransform(outside, dout, cv::DIST_L2, 3);
-  return cv::max(din, dout);
+  return cv::abs(signedEdgeDistance(inside));
 }
 
 // One window: its centre in each frame, its colour model and how far its shape prior reaches.
@@ -49,9 +41,8 @@ struct Window {
 
 Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
   const int w = mask.width, h = mask.height;
-  const cv::Mat inside = binary(mask);
-  const int garmentPixels = cv::countNonZero(inside);
-  if (garmentPixels == 0) return Image::make(w, h, 1);
+  const cv::Mat inside = maskMatrix(mask);
+  if (cv::countNonZero(inside) == 0) return Image::make(w, h, 1);
   // Windows scale with the garment: a 256 px garment gets 25 px windows, 8 px apart.
   const cv::Rect box = cv::boundingRect(inside);
   const int half =
@@ -75,8 +66,7 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
   // mask does not creep a little each frame).
   cv::morphologyEx(carried, carried, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
-  const cv::Mat& carriedInside = carried;
-  const cv::Mat carriedDistance = edgeDistance(carriedInside), fromDistance = edgeDistance(inside);
+  const cv::Mat carriedDistance = edgeDistance(carried), fromDistance = edgeDistance(inside);
 
   // Windows along the edge of `mask`, one every `spacing` px of each contour.
   std::vector<std::vector<cv::Point>> contours;
@@ -146,7 +136,7 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
         const float pc = win.garment[b] / (win.garment[b] + win.around[b]);
         const float d = carriedDistance.at<float>(y, x);
         const float shape = 1 - std::exp(-d * d / (win.shapeSigma * win.shapeSigma));
-        const float prior = carriedInside.at<uint8_t>(y, x) ? 1.0f : 0.0f;
+        const float prior = carried.at<uint8_t>(y, x) ? 1.0f : 0.0f;
         const float p = shape * prior + (1 - shape) * pc;
         const float wgt = 1.0f / (std::hypot(x - win.to.x, y - win.to.y) + 0.1f);
         probability.at<float>(y, x) += wgt * p;
@@ -157,8 +147,8 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float wgt = weights.at<float>(y, x);
-      const float p = wgt > 0 ? probability.at<float>(y, x) / wgt
-                              : (carriedInside.at<uint8_t>(y, x) ? 1.0f : 0.0f);
+      const float p =
+          wgt > 0 ? probability.at<float>(y, x) / wgt : (carried.at<uint8_t>(y, x) ? 1.0f : 0.0f);
       out.at(x, y) = p >= 0.5f ? 1.0f : 0.0f;
     }
   return out;
