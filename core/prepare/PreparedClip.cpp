@@ -42,13 +42,28 @@ Image toImage(const cv::Mat& m) {
   return image;
 }
 
+// Every channel of `image` inpainted (Telea) where `holes` is non-zero; the rest stays exact.
+Image inpainted(const Image& image, const cv::Mat& holes, double radius) {
+  Image out = image;
+  const int pixels = image.width * image.height;
+  for (int c = 0; c < image.channels; ++c) {
+    cv::Mat channel(image.height, image.width, CV_32F), filled;
+    for (int i = 0; i < pixels; ++i)
+      channel.at<float>(i) = image.pixels[size_t(i) * image.channels + c];
+    inpaintTelea(channel, holes, filled, radius);
+    for (int i = 0; i < pixels; ++i)
+      out.pixels[size_t(i) * image.channels + c] = filled.at<float>(i);
+  }
+  return out;
+}
+
 // The garment under a holdout shows something else (its normals, its DensePose are the hand's):
 // there `image` takes the values of the visible cloth around it (Telea), so that the map stays
 // one connected piece carried by its neighbours.
 void carryUnderHoldout(Image& image, const PreparedFrame& f) {
   if (f.holdout.empty()) return;
-  const int w = image.width, h = image.height, pixels = w * h;
-  cv::Mat unseen(h, w, CV_8U);
+  const int pixels = image.width * image.height;
+  cv::Mat unseen(image.height, image.width, CV_8U);
   bool any = false;
   for (int i = 0; i < pixels; ++i) {
     const bool visible = f.mask.pixels[i] >= 0.5f && f.holdout.pixels[i] < 0.5f;
@@ -56,15 +71,12 @@ void carryUnderHoldout(Image& image, const PreparedFrame& f) {
     any |= f.mask.pixels[i] >= 0.5f && !visible;
   }
   if (!any || cv::countNonZero(unseen) == pixels) return;
-  for (int c = 0; c < image.channels; ++c) {
-    cv::Mat channel(h, w, CV_32F), filled;
-    for (int i = 0; i < pixels; ++i)
-      channel.at<float>(i) = image.pixels[size_t(i) * image.channels + c];
-    inpaintTelea(channel, unseen, filled, 5);
-    for (int i = 0; i < pixels; ++i)
-      if (f.mask.pixels[i] >= 0.5f && f.holdout.pixels[i] >= 0.5f)
-        image.pixels[size_t(i) * image.channels + c] = filled.at<float>(i);
-  }
+  const Image filled = inpainted(image, unseen, 5);
+  for (int i = 0; i < pixels; ++i)
+    if (f.mask.pixels[i] >= 0.5f && f.holdout.pixels[i] >= 0.5f)
+      for (int c = 0; c < image.channels; ++c)
+        image.pixels[size_t(i) * image.channels + c] =
+            filled.pixels[size_t(i) * image.channels + c];
 }
 
 // Resamples a full-resolution image onto the working grid (zero outside the frame).
@@ -404,14 +416,7 @@ void startFromMaps(PreparedClip& p, const std::vector<UvMap>& maps) {
     cv::Mat holes(p.crop.size, p.crop.size, CV_8U, cv::Scalar(0));
     for (int i = 0; i < pixels; ++i)
       if (p.frames[t].mask.pixels[i] >= 0.5f && coverage.pixels[i] < 1e-3f) holes.data[i] = 255;
-    if (cv::countNonZero(holes) > 0)
-      for (int c = 0; c < 2; ++c) {
-        cv::Mat channel(p.crop.size, p.crop.size, CV_32F), filled;
-        for (int i = 0; i < pixels; ++i) channel.at<float>(i) = uv.pixels[2 * i + c];
-        inpaintTelea(channel, holes, filled, 3);
-        for (int i = 0; i < pixels; ++i) uv.pixels[2 * i + c] = filled.at<float>(i);
-      }
-    p.frames[t].proxy = std::move(uv);
+    p.frames[t].proxy = cv::countNonZero(holes) > 0 ? inpainted(uv, holes, 3) : std::move(uv);
   }
   setOrientation(p, proxyJacobians(p));
   centreOnFrameZero(p);
