@@ -15,27 +15,22 @@
 #include "ModelCommands.h"
 #include "OptionValues.h"
 #include "ProgressLine.h"
+#include "SyntheticCommands.h"
 #include "clip/Clip.h"
 #include "clip/ClipReport.h"
 #include "clip/LayerOverlay.h"
 #include "color/ColorConfig.h"
-#include "common/AtomicFile.h"
 #include "common/BuildInfo.h"
 #include "common/ComputeDevice.h"
 #include "common/Error.h"
 #include "common/JsonFields.h"
 #include "common/LargeBuffers.h"
 #include "common/SingleThreadedMath.h"
-#include "eval/Evaluator.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
-#include "prepare/DensePoseProxy.h"
 #include "project/Project.h"
 #include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
-#include "synth/ContactSheet.h"
-#include "synth/Developable.h"
-#include "synth/SynthJob.h"
 #include "uvfit/FitJob.h"
 
 namespace weft {
@@ -195,70 +190,6 @@ int runPreview(const cli::Arguments& args) {
   return 0;
 }
 
-int runSynthCommand(const cli::Arguments& args) {
-  SynthSettings settings;
-  settings.preset = args.value("preset", settings.preset);
-  settings.frames = args.integer("frames", settings.frames, 1, 100000);
-  settings.size = args.integer("size", settings.size, 16, 16384);
-  settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
-  settings.texture = args.value("texture", settings.texture);
-  settings.fps = args.number("fps", settings.fps);
-  settings.substeps = args.integer("substeps", settings.substeps, 1, 10000);
-  settings.iterations = args.integer("iterations", settings.iterations, 0, 1000000);
-  settings.occluder = args.value("occluder", settings.occluder);
-  settings.occluderShare = args.number("occluder-share", settings.occluderShare);
-  settings.background = args.value("background", settings.background);
-  const std::string out = args.value("out", "");
-  if (out.empty()) throw Error("synth needs --out CLIP");
-  if (isDevelopablePreset(settings.preset)) {
-    writeDevelopableClip(settings.preset, settings.frames, settings.size, out);
-    std::printf("%s: %d frames of the developable surface %s at %dx%d, exact UV and flow\n",
-                out.c_str(), settings.frames, settings.preset.c_str(), settings.size,
-                settings.size);
-    return 0;
-  }
-  SynthReport report;
-  {
-    cli::ProgressLine line;
-    report = runSynth(settings, out, line.sink());
-  }
-  std::printf("%s: %d frames of %s at %dx%d, %.4f cm per pixel\n", out.c_str(), settings.frames,
-              settings.preset.c_str(), settings.size, settings.size, report.cmPerPixel);
-  std::printf(
-      "  mean strain |sigma - 1|   %.4f\n  tilted > 25 degrees       %.1f%%\n"
-      "  mean flow                 %.2f px/frame\n  occluded next frame       %.2f%%\n",
-      report.meanStrain, 100 * report.tiltedFraction, report.meanFlow,
-      100 * report.occludedFraction);
-  if (settings.occluder != "none")
-    std::printf("  %-25s %d frames, hiding %.1f%% of the garment in them\n",
-                (settings.occluder + " in front").c_str(), report.occluderFrames,
-                100 * report.occluderCover);
-  if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
-  return 0;
-}
-
-int runBaseline(const cli::Arguments& args) {
-  const Clip clip = Clip::open(requireClip(args, "baseline"));
-  const std::string method = args.value("method", "proxy"), out = args.value("out", "");
-  if (out.empty()) throw Error("baseline needs --out RESULT");
-  std::vector<UvMap> maps;
-  if (method == "identity") {
-    maps = identityUvMaps(clip);
-  } else if (method == "proxy") {
-    ProxyReport report;
-    maps = densePoseProxy(clip, &report);
-    std::printf(
-        "proxy: %zu DensePose parts, %.1f%% of the garment covered (rest inpainted), "
-        "scale %.3f, %.2f%% of pixels with flipped det J\n",
-        report.parts.size(), 100 * report.coveredFraction, report.scale,
-        100 * report.flippedFraction);
-  } else {
-    throw Error("baseline method '" + method + "' is unknown (use identity or proxy)");
-  }
-  writeUvMaps(std::filesystem::path(out) / "uv", clip, maps);
-  return 0;
-}
-
 int runFitCommand(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "fit"));
   const std::string out = args.value("out", "");
@@ -280,43 +211,6 @@ int runFitCommand(const cli::Arguments& args) {
         "\nweft-cli: stopped; the checkpoint is in %s/checkpoint.pt (continue with --resume)\n",
         out.c_str());
     return 130;
-  }
-  return 0;
-}
-
-int runEval(const cli::Arguments& args) {
-  if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
-  const std::filesystem::path result = args.positional()[2];
-  const auto gt = args.value("gt");
-  const auto inputs = args.value("clip");
-  if (!gt && !inputs)
-    throw Error(
-        "eval needs --gt CLIP (a synthetic clip with gt/) or --clip CLIP (any clip: geometric and "
-        "temporal scores only)");
-  const Clip clip = Clip::open(gt ? *gt : *inputs);
-  const std::vector<UvMap> maps = readUvMaps(result / "uv", clip);
-  const std::string name =
-      args.value("name", std::filesystem::absolute(result).filename().string());
-  EvalReport report;
-  {
-    cli::ProgressLine line;
-    report = gt ? evaluate(maps, clip, name, line.sink())
-                : evaluateAgainstInputs(maps, clip, name, line.sink());
-  }
-  const std::string clipName = std::filesystem::absolute(clip.folder()).filename().string();
-  std::cout << markdownHeader() << markdownRow(report, clipName);
-  if (gt) {
-    std::cout << "AP (share of pixels under 1..15 cm):";
-    for (double a : report.ap) std::printf(" %.3f", a);
-    std::cout << "\n";
-  }
-  if (const auto json = args.value("json"))
-    writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
-  if (const auto md = args.value("markdown"))
-    writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
-  if (const auto plot = args.value("plot")) {
-    if (!gt) throw Error("--plot needs --gt (the AP curve needs ground truth)");
-    writeApPlot(*plot, {report}, "AP: " + clipName);
   }
   return 0;
 }
@@ -520,14 +414,14 @@ const std::vector<cli::Command>& commands() {
          "plain (default) or cluttered: a patterned wall close to the garment's colour, with "
          "posters"},
         {"sheet", "PNG", "also write a contact sheet of the clip"}},
-       runSynthCommand},
+       cli::runSynthCommand},
       {"baseline",
        {"baseline CLIP --method METHOD --out RESULT"},
        "Write the UV maps of a method that needs no training to RESULT/uv/.",
        {{"method", "METHOD",
          "identity (the identity map) or proxy (the extrapolated-DensePose proxy; default)"},
         {"out", "RESULT", "the result folder to write"}},
-       runBaseline},
+       cli::runBaselineCommand},
       {"fit",
        {"fit CLIP --out RESULT"},
        "Fit the garment's UV map and write RESULT/uv/ (docs/method.md). Ctrl-C writes a "
@@ -590,7 +484,7 @@ const std::vector<cli::Command>& commands() {
         {"markdown", "F", "also write them as a markdown table row"},
         {"plot", "PNG", "the AP curve (with --gt)"},
         {"name", "NAME", "the method's name in reports (default: RESULT's folder name)"}},
-       runEval},
+       cli::runEvalCommand},
       {"colorspaces",
        {"colorspaces"},
        "The names the OCIO config accepts where a colour space is asked for (its spaces with their "
