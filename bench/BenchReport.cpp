@@ -6,7 +6,9 @@
 #include <sstream>
 #include <thread>
 
+#include "clip/Clip.h"
 #include "common/AtomicFile.h"
+#include "uvfit/FitJob.h"
 
 namespace weft::bench {
 
@@ -71,6 +73,18 @@ double lateFall(const std::vector<double>& losses) {
   };
   const double last = mean(n);
   return (mean(mark) - last) / last;
+}
+
+ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
+                      const std::filesystem::path& result) {
+  std::filesystem::remove_all(result);
+  const auto start = std::chrono::steady_clock::now();
+  runFit(clip, settings, result, false, nullptr);
+  ScoredFit s;
+  s.seconds = secondsSince(start);
+  s.steps = static_cast<int>(lossTrace(result).size());
+  s.report = evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
+  return s;
 }
 
 }  // namespace weft::bench

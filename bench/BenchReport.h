@@ -5,6 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "eval/Evaluator.h"
+
+namespace weft {
+class Clip;
+struct FitSettings;
+}  // namespace weft
+
 namespace weft::bench {
 
 //! "N x CPU model" of this machine, for the header of a benchmark table.
@@ -24,5 +31,14 @@ std::vector<double> lossTrace(const std::filesystem::path& result);
 //! its steps (the mean of the last 2% against the mean of the 2% that end at 90%), relative to
 //! the end. NaN for fewer than two steps.
 double lateFall(const std::vector<double>& losses);
+
+//! A fit as `weft-cli fit` runs it, into a fresh `result`, scored against the clip's truth.
+struct ScoredFit {
+  EvalReport report;
+  int steps = 0;       //!< steps or iterations it ran
+  double seconds = 0;  //!< wall time of the fit (preparation, solve, writing the result)
+};
+ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
+                      const std::filesystem::path& result);
 
 }  // namespace weft::bench

@@ -7,7 +7,6 @@
 // "occluders" section of docs/benchmarks.md.
 //
 // usage: weft-bench-occluders [--docs DIR] [--work DIR] [--frames N] [--commit HASH]
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +26,7 @@
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/SynthJob.h"
-#include "uvfit/FitJob.h"
+#include "uvfit/FitSettings.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -65,15 +64,11 @@ void makeClips(const fs::path& folder, const std::string& garment, unsigned seed
   }
 }
 
-EvalReport fitAndScore(const Clip& clip, const std::string& preset, const fs::path& result,
-                       double& seconds) {
+// A preset's fit on one thread, as the other tables have them.
+bench::ScoredFit fitOneThread(const Clip& clip, const std::string& preset, const fs::path& result) {
   FitSettings settings = FitSettings::named(preset);
-  settings.threads = 1;  // the solvers on one thread, as the other tables
-  fs::remove_all(result);
-  const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, nullptr);
-  seconds = bench::secondsSince(start);
-  return evaluate(readUvMaps(result / "uv", clip), clip, preset, nullptr);
+  settings.threads = 1;
+  return bench::fitAndScore(clip, settings, result);
 }
 
 std::string number(double v, const char* format) {
@@ -126,19 +121,20 @@ int main(int argc, char** argv) {
         for (const Variant& v : variants()) {
           if (method == "proxy" && v.name == "arm-holdout") continue;  // the proxy reads none
           const Clip clip = Clip::open(work / "clips" / (garment + "-" + v.name));
-          double seconds = NAN;
-          const EvalReport r =
-              method == "proxy"
-                  ? evaluate(densePoseProxy(clip), clip, method, nullptr)
-                  : fitAndScore(clip, method,
-                                work / "results" / (garment + "-" + v.name + "-" + method),
-                                seconds);
+          bench::ScoredFit fit;
+          fit.seconds = NAN;
+          if (method == "proxy")
+            fit.report = evaluate(densePoseProxy(clip), clip, method, nullptr);
+          else
+            fit = fitOneThread(clip, method,
+                               work / "results" / (garment + "-" + v.name + "-" + method));
+          const EvalReport& r = fit.report;
           if (v.name == "clean") cleanUv = r.uvErrorCm;
           const std::string line =
               "| " + garment + " | " + v.description + " | " + method + " | " +
               number(r.uvErrorCm, "%.2f") + " | " + number(r.uvErrorCm / cleanUv, "%.3f") + " | " +
               number(r.geometric, "%.4f") + " | " + number(r.temporalPx, "%.3f") + " | " +
-              number(seconds, "%.1f") + " |\n";
+              number(fit.seconds, "%.1f") + " |\n";
           std::fputs(line.c_str(), stdout);
           std::fflush(stdout);
           table << line;

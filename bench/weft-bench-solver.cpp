@@ -31,28 +31,14 @@ using namespace weft;
 
 namespace {
 
-struct Scored {
-  EvalReport report;
-  int steps = 0;
-  double seconds = 0;
-};
-
 // The solvers on one thread, as the tables say (the local/global preset uses every core).
 FitSettings oneThread(FitSettings s) {
   s.threads = 1;
   return s;
 }
 
-Scored fitAndScore(const Clip& clip, const FitSettings& settings, const fs::path& result) {
-  fs::remove_all(result);
-  const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, nullptr);
-  Scored s;
-  s.seconds = bench::secondsSince(start);
-  s.steps = static_cast<int>(bench::lossTrace(result).size());
-  s.report = evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
-  return s;
-}
+using bench::fitAndScore;
+using Scored = bench::ScoredFit;
 
 std::string row(const std::string& surface, int frames, const std::string& method, const Scored& s,
                 const EvalReport& flat) {
