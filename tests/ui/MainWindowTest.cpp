@@ -435,11 +435,6 @@ colorspaces:
     place->setChecked(true);
     ui::ClipViewer* viewer = window.viewer();
     QVERIFY(viewer->placementHandlesVisible());
-    auto widgetPoint = [&](QPointF p) {
-      const QPointF origin = viewer->toImage(QPointF(0, 0));
-      return QPoint(int((p.x() - origin.x()) * viewer->zoom()),
-                    int((p.y() - origin.y()) * viewer->zoom()));
-    };
     QSignalSpy dragged(viewer, &ui::ClipViewer::placementDragged);
     const TexturePlacement before = window.texturePanel()->placement();
     // The handles sit at the garment's centre; drag from there.
@@ -447,10 +442,10 @@ colorspaces:
     const QPointF centre = viewer->handleCentre();
     const double r = viewer->handleRadius();
     QVERIFY(r > 2);
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(centre));
-    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(3, 0)));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, centre));
+    QTest::mouseMove(viewer, widgetPoint(viewer, centre + QPointF(3, 0)));
     QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier,
-                        widgetPoint(centre + QPointF(3, 0)));
+                        widgetPoint(viewer, centre + QPointF(3, 0)));
     QVERIFY(dragged.count() >= 1);
     QCOMPARE(dragged.first().at(0).toString(), QString("move"));
     const TexturePlacement moved = window.texturePanel()->placement();
@@ -459,20 +454,21 @@ colorspaces:
     QVERIFY(viewer->image() != shown);
     // The square on the ring (at the rotation's angle, 0: to the right), dragged outwards.
     const QPointF knob = centre + QPointF(r, 0);
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(knob));
-    QTest::mouseMove(viewer, widgetPoint(knob + QPointF(r, 0)));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(knob + QPointF(r, 0)));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, knob));
+    QTest::mouseMove(viewer, widgetPoint(viewer, knob + QPointF(r, 0)));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier,
+                        widgetPoint(viewer, knob + QPointF(r, 0)));
     QCOMPARE(dragged.last().at(0).toString(), QString("scale"));
     const TexturePlacement scaled = window.texturePanel()->placement();
     QVERIFY2(std::abs(scaled.cmPerRepeat / moved.cmPerRepeat - 2.0) < 0.15,
              qPrintable(QString::number(scaled.cmPerRepeat)));
     // The ring's bottom, dragged a quarter turn to its left: clockwise on screen.
     const QPointF bottom = centre + QPointF(0, r);
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(bottom));
-    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r * 0.7071, r * 0.7071)));
-    QTest::mouseMove(viewer, widgetPoint(centre + QPointF(-r, 0)));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, bottom));
+    QTest::mouseMove(viewer, widgetPoint(viewer, centre + QPointF(-r * 0.7071, r * 0.7071)));
+    QTest::mouseMove(viewer, widgetPoint(viewer, centre + QPointF(-r, 0)));
     QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier,
-                        widgetPoint(centre + QPointF(-r, 0)));
+                        widgetPoint(viewer, centre + QPointF(-r, 0)));
     QCOMPARE(dragged.last().at(0).toString(), QString("rotate"));
     QVERIFY2(std::abs(std::abs(window.texturePanel()->placement().rotationDegrees) - 90) < 12,
              qPrintable(QString::number(window.texturePanel()->placement().rotationDegrees)));
@@ -493,13 +489,9 @@ colorspaces:
     QTest::keyClick(&window, Qt::Key_B);
     QCOMPARE(window.layer(), QString("mask"));
     ui::ClipViewer* viewer = window.viewer();
-    auto widgetPoint = [&](double x, double y) {
-      const QPointF origin = viewer->toImage(QPointF(0, 0));
-      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
-    };
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
-    QTest::mouseMove(viewer, widgetPoint(10, 4));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(10, 4));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 4, 4));
+    QTest::mouseMove(viewer, widgetPoint(viewer, 10, 4));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 10, 4));
     QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 1.0f);
     QCOMPARE(Clip::open(folder).mask(0).at(8, 4), 1.0f);
     QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);
@@ -519,8 +511,8 @@ colorspaces:
     }
     QCOMPARE(redoActions, 1);
     QTest::keyClick(&window, Qt::Key_E);  // the eraser takes it away again
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(4, 4));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 4, 4));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 4, 4));
     QCOMPARE(Clip::open(folder).mask(0).at(4, 4), 0.0f);
   }
 
@@ -540,13 +532,9 @@ colorspaces:
     QTest::keyClick(&window, Qt::Key_B);
     QCOMPARE(window.layer(), QString("holdout"));
     ui::ClipViewer* viewer = window.viewer();
-    auto widgetPoint = [&](double x, double y) {
-      const QPointF origin = viewer->toImage(QPointF(0, 0));
-      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
-    };
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(30, 24));
-    QTest::mouseMove(viewer, widgetPoint(36, 24));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(36, 24));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 30, 24));
+    QTest::mouseMove(viewer, widgetPoint(viewer, 36, 24));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 36, 24));
     const Clip painted = Clip::open(folder);
     QVERIFY(painted.has(ClipLayer::Holdout, 0));
     QCOMPARE(painted.holdout(0).at(33, 24), 1.0f);
@@ -569,16 +557,12 @@ colorspaces:
     QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
     window.setMaskTool("box");
     ui::ClipViewer* viewer = window.viewer();
-    auto widgetPoint = [&](double x, double y) {
-      const QPointF origin = viewer->toImage(QPointF(0, 0));
-      return QPoint(int((x - origin.x()) * viewer->zoom()), int((y - origin.y()) * viewer->zoom()));
-    };
     const QImage before = viewer->image();
     // Around the cloth (an ellipse on grey), leaving a grey border outside the box.
-    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(3, 2));
-    QTest::mouseMove(viewer, widgetPoint(40, 30));
-    QTest::mouseMove(viewer, widgetPoint(61, 46));
-    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(61, 46));
+    QTest::mousePress(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 3, 2));
+    QTest::mouseMove(viewer, widgetPoint(viewer, 40, 30));
+    QTest::mouseMove(viewer, widgetPoint(viewer, 61, 46));
+    QTest::mouseRelease(viewer, Qt::LeftButton, Qt::NoModifier, widgetPoint(viewer, 61, 46));
     const Image boxed = Clip::open(folder).mask(0);
     int inside = 0, outside = 0;
     for (int y = 0; y < boxed.height; ++y)
@@ -666,6 +650,15 @@ colorspaces:
   }
 
  private:
+  // Where a point of the picture lies in the viewer widget (ClipViewer::toImage the other way).
+  static QPoint widgetPoint(const ui::ClipViewer* viewer, QPointF p) {
+    const QPointF origin = viewer->toImage(QPointF(0, 0));
+    return QPoint(int((p.x() - origin.x()) * viewer->zoom()),
+                  int((p.y() - origin.y()) * viewer->zoom()));
+  }
+  static QPoint widgetPoint(const ui::ClipViewer* viewer, double x, double y) {
+    return widgetPoint(viewer, QPointF(x, y));
+  }
   QString clipPath() const { return QString::fromStdString((dir_.path() / "clip").string()); }
   test::TempDir dir_;
 };
