@@ -10,6 +10,7 @@ endforeach()
 target_link_libraries(weft-bench-shading PRIVATE ${OpenCV_LIBS})  # blurs the normals it degrades
 target_link_libraries(weft-bench-normals PRIVATE ${OpenCV_LIBS})  # inflates silhouettes
 target_link_libraries(weft-bench-masks PRIVATE ${OpenCV_LIBS})  # scores edges
+target_link_libraries(weft-bench-real PRIVATE ${OpenCV_LIBS})  # paints an arm over the video
 target_compile_definitions(weft-bench-real PRIVATE WEFT_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 if(WEFT_BUILD_GUI)
   add_executable(weft-bench-gui weft-bench-gui.cpp)

@@ -2,7 +2,8 @@
 // benchmark (generator seeds 104 and 103), the clip without it and the same clip with an arm
 // sweeping in front of the cloth (`weft-cli synth --occluder arm`), fitted by the local/global
 // solver and the default (field) solver, with no holdout (the arm's pixels inside the mask, as a
-// user who made none would have them) and with the generator's true holdout; scored by the
+// user who made none would have them), with the holdout found from motion in that fit and with the
+// generator's true holdout; scored by the
 // evaluator on the cloth that shows (gt/holdout is left out of every score). Writes the
 // "occluders" section of docs/benchmarks.md.
 //
@@ -24,9 +25,11 @@
 #include "common/LargeBuffers.h"
 #include "common/SingleThreadedMath.h"
 #include "eval/Evaluator.h"
+#include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitSettings.h"
+#include "uvfit/MotionHoldout.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -39,8 +42,10 @@ struct Variant {
   std::string name, description;
 };
 const std::vector<Variant>& variants() {
-  static const std::vector<Variant> list{
-      {"clean", "no arm"}, {"arm", "arm, no holdout"}, {"arm-holdout", "arm, the true holdout"}};
+  static const std::vector<Variant> list{{"clean", "no arm"},
+                                         {"arm", "arm, no holdout"},
+                                         {"arm-motion", "arm, holdout from motion"},
+                                         {"arm-holdout", "arm, the true holdout"}};
   return list;
 }
 
@@ -62,6 +67,40 @@ void makeClips(const fs::path& folder, const std::string& garment, unsigned seed
     fs::copy(arm, held, fs::copy_options::recursive);
     fs::copy(arm / "gt/holdout", held / "holdout", fs::copy_options::recursive);
   }
+}
+
+// The arm clip with the holdout `weft-cli mask --holdout-from-motion` finds from the fit of it
+// without one; its IoU against the truth over the frames the arm is in, and the pixels it holds
+// out in the others.
+struct FoundHoldout {
+  double iou = 0;
+  long falsePixels = 0;
+};
+FoundHoldout makeMotionClip(const fs::path& arm, const fs::path& fit, const fs::path& out) {
+  fs::remove_all(out);
+  fs::copy(arm, out, fs::copy_options::recursive);
+  runHoldoutFromMotion(Clip::open(out), fit, MotionHoldoutSettings{}, nullptr);
+  const Clip clip = Clip::open(out);  // as it is now, with holdout/
+  FoundHoldout found;
+  double iouSum = 0;
+  int armFrames = 0;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const Image truth = readImage(out / "gt/holdout" / frameFileName(clip.frameNumber(t), ".png"));
+    const Image holdout = clip.holdout(t), mask = clip.mask(t);
+    long both = 0, either = 0, onlyFound = 0, truthPixels = 0;
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x) {
+        if (mask.at(x, y) < 0.5f) continue;
+        const bool a = truth.at(x, y) >= 0.5f, b = holdout.at(x, y) >= 0.5f;
+        both += a && b, either += a || b, onlyFound += b && !a, truthPixels += a;
+      }
+    if (truthPixels > 0)
+      iouSum += double(both) / either, ++armFrames;
+    else
+      found.falsePixels += onlyFound;
+  }
+  found.iou = armFrames ? iouSum / armFrames : NAN;
+  return found;
 }
 
 // A preset's fit on one thread, as the other tables have them.
@@ -102,6 +141,9 @@ int main(int argc, char** argv) {
     std::ostringstream table;
     table << "| garment | arm | method | UV error cm | / no arm | L_geo | temporal px | wall s "
              "|\n|---|---|---|---|---|---|---|---|\n";
+    std::ostringstream found;
+    found << "| garment | from the fit of | IoU in the arm's frames | pixels held out in the "
+             "others |\n|---|---|---|---|\n";
     std::string armFrames;
     for (const bench::Preset& p : bench::presets()) {
       const std::string garment = p.name;
@@ -120,14 +162,24 @@ int main(int argc, char** argv) {
         double cleanUv = 0;
         for (const Variant& v : variants()) {
           if (method == "proxy" && v.name == "arm-holdout") continue;  // the proxy reads none
-          const Clip clip = Clip::open(work / "clips" / (garment + "-" + v.name));
+          if (method == "proxy" && v.name == "arm-motion") continue;
+          fs::path clipPath = work / "clips" / (garment + "-" + v.name);
+          if (v.name == "arm-motion") {
+            clipPath += "-" + method;
+            const FoundHoldout h =
+                makeMotionClip(work / "clips" / (garment + "-arm"),
+                               work / "results" / (garment + "-arm-" + method), clipPath);
+            found << "| " << garment << " | " << method << " | " << number(h.iou, "%.2f") << " | "
+                  << h.falsePixels << " |\n";
+          }
+          const Clip clip = Clip::open(clipPath);
           bench::ScoredFit fit;
           fit.seconds = NAN;
           if (method == "proxy")
             fit.report = evaluate(densePoseProxy(clip), clip, method, nullptr);
           else
             fit = fitOneThread(clip, method,
-                               work / "results" / (garment + "-" + v.name + "-" + method));
+                               work / "results" / (clipPath.filename().string() + "-" + method));
           const EvalReport& r = fit.report;
           if (v.name == "clean") cleanUv = r.uvErrorCm;
           const std::string line =
@@ -142,21 +194,28 @@ int main(int argc, char** argv) {
       }
     }
     std::ostringstream section;
-    section << "## An arm in front of the garment\n\n"
-            << "Written by `weft-bench-occluders` (`scripts/benchmark.sh occluders`) at commit `"
-            << commit << "` on " << bench::machineDescription()
-            << ". Clips: the benchmark's T-shirt and dress "
-            << "(seeds 104 and 103), " << frames
-            << " frames at 256x256 px, without and with an arm (`weft-cli synth --occluder arm "
-               "--occluder-share "
-            << kArmShare << "`; " << armFrames
-            << "). `arm, no holdout`: the clip as a user who made no holdout has it, the arm's "
-               "pixels inside the garment's mask with the arm's normals and DensePose; `arm, the "
-               "true holdout`: the generator's gt/holdout copied to the clip's holdout/. Every "
-               "score leaves out the pixels the arm hides (gt/holdout), so the rows compare the "
-               "same cloth. `/ no arm`: the UV error over the same method's on the clip without "
-               "the arm. Flow: DIS from the trainer's preparation. The solvers on one thread.\n\n"
-            << table.str();
+    section
+        << "## An arm in front of the garment\n\n"
+        << "Written by `weft-bench-occluders` (`scripts/benchmark.sh occluders`) at commit `"
+        << commit << "` on " << bench::machineDescription()
+        << ". Clips: the benchmark's T-shirt and dress "
+        << "(seeds 104 and 103), " << frames
+        << " frames at 256x256 px, without and with an arm (`weft-cli synth --occluder arm "
+           "--occluder-share "
+        << kArmShare << "`; " << armFrames
+        << "). `arm, no holdout`: the clip as a user who made no holdout has it, the arm's "
+           "pixels inside the garment's mask with the arm's normals and DensePose; `arm, the "
+           "true holdout`: the generator's gt/holdout copied to the clip's holdout/; `arm, holdout "
+           "from motion`: the holdout `weft-cli mask --holdout-from-motion` finds from the "
+           "same method's fit without one (threshold 3 px), fitted again with it. Every "
+           "score leaves out the pixels the arm hides (gt/holdout), so the rows compare the "
+           "same cloth. `/ no arm`: the UV error over the same method's on the clip without "
+           "the arm. Flow: DIS from the trainer's preparation. The solvers on one thread.\n\n"
+        << table.str()
+        << "\nThe holdout from motion against the truth (gt/holdout), within the garment's "
+           "mask: the mean intersection over union over the frames the arm is in, and the "
+           "pixels it holds out in the frames without the arm.\n\n"
+        << found.str();
     bench::writeSection(docs / "benchmarks.md", "occluders", section.str());
     std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
   } catch (const Error& e) {

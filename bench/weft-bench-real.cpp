@@ -5,11 +5,14 @@
 // writes the stills into docs/images/ and the table into docs/benchmarks.md.
 //
 // usage: weft-bench-real [--data DIR] [--docs DIR] [--work DIR] [--iters N] [--commit HASH]
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,11 +26,14 @@
 #include "eval/Evaluator.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "ingest/MaskMatrix.h"
 #include "ingest/Normals.h"
 #include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/FitSettings.h"
+#include "uvfit/MotionHoldout.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -221,6 +227,116 @@ Image sideBySide(const std::vector<Image>& images) {
   return out;
 }
 
+// Frame `frame` of the clip re-textured with a bundled texture through the fit in `result`.
+Image retexturedStill(const Clip& clip, const fs::path& result, const std::string& texture,
+                      double cmPerRepeat, int frame, const fs::path& work) {
+  RenderSettings render;
+  render.texture.file = (fs::path(WEFT_RESOURCES) / "textures" / (texture + ".png")).string();
+  render.texture.cmPerRepeat = cmPerRepeat;
+  render.firstFrame = render.lastFrame = frame;
+  const std::string stem = result.filename().string() + "-" + texture;
+  render.output = (work / (stem + ".#.png")).string();
+  render.sequenceStart = 0;
+  runRender(clip, *ColorConfig::builtIn(), result / "uv", render, result / "cache", nullptr);
+  return still(work / (stem + ".0.png"));
+}
+
+// The local/global fit of a clip, with its robust L_tmp or with plain least squares on the flow
+// links (a Huber threshold no link reaches), scored against the clip's own inputs.
+EvalReport localGlobalFit(const Clip& clip, const fs::path& result, bool robust) {
+  FitSettings settings = FitSettings::named("local-global");
+  settings.threads = 1;
+  if (!robust) settings.tmpRobustPx = 1e6;
+  fs::remove_all(result);
+  runFit(clip, settings, result, false, nullptr);
+  return evaluateAgainstInputs(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
+}
+
+// A forearm with its hand painted over the middle half of the clip's frames, raised from below the
+// frame and sweeping across the garment's middle, as a normal estimator would see it too (a
+// cylinder's normals); the arm's pixels go to gt/holdout/, the clip's own holdout stays empty.
+void paintArm(const fs::path& folder) {
+  const Clip clip = Clip::open(folder);
+  const int n = clip.frameCount(), first = n / 4, last = n - n / 4 - 1;
+  const cv::Rect box = cv::boundingRect(maskMatrix(clip.mask(n / 2)));
+  const float radius = 0.07f * box.width, handRadius = 1.4f * radius;
+  const cv::Point2f elbow(box.x + 0.35f * box.width, clip.height() + 2 * radius);
+  const std::array<float, 3> skin{0.80f, 0.62f, 0.52f}, light{-0.3f, -0.5f, 0.81f};
+  const std::array<float, 3> sign = clip.settings().normals.toImageFrame();
+  fs::create_directories(folder / "gt/holdout");
+  for (int t = 0; t < n; ++t) {
+    Image frame = clip.frame(t), normals = clip.normals(t);
+    Image holdout = Image::make(clip.width(), clip.height(), 1);
+    holdout.storedType = PixelType::UInt8;
+    if (t >= first && t <= last) {
+      const float s = last > first ? float(t - first) / (last - first) : 0.5f;
+      const cv::Point2f hand(box.x + (0.2f + 0.6f * s) * box.width, box.y + 0.5f * box.height);
+      for (int y = 0; y < clip.height(); ++y)
+        for (int x = 0; x < clip.width(); ++x) {
+          // The nearest point of the forearm's axis, or the hand's centre, and the radius there.
+          const cv::Point2f p(x + 0.5f, y + 0.5f), axis = hand - elbow;
+          const float along = std::clamp((p - elbow).dot(axis) / axis.dot(axis), 0.0f, 1.0f);
+          cv::Point2f centre = elbow + along * axis;
+          float r = radius;
+          if (cv::norm(p - hand) < handRadius) centre = hand, r = handRadius;
+          const cv::Point2f offset = (p - centre) / r;
+          const float across = offset.dot(offset);
+          if (across >= 1) continue;
+          const std::array<float, 3> normal{offset.x, offset.y, std::sqrt(1 - across)};
+          const float shade =
+              0.35f + 0.65f * std::max(0.0f, normal[0] * light[0] + normal[1] * light[1] +
+                                                 normal[2] * light[2]);
+          for (int c = 0; c < 3; ++c) {
+            frame.at(x, y, c) = skin[c] * shade;
+            normals.at(x, y, c) = normal[c] * sign[c];
+          }
+          holdout.at(x, y) = 1;
+        }
+    }
+    writeImage(clip.framePath(t), frame, PixelType::UInt8);
+    const fs::path normalFile = clip.layerPath(ClipLayer::Normals, t);
+    fs::remove(normalFile);
+    writeImage(normalFile.parent_path() / frameFileName(clip.frameNumber(t), ".exr"), normals,
+               PixelType::Float);
+    writeImage(folder / "gt/holdout" / frameFileName(clip.frameNumber(t), ".png"), holdout);
+  }
+}
+
+// The frame with the holdout from motion tinted red and the true arm's outline in blue.
+Image holdoutStill(const Clip& clip, int t) {
+  Image image = still(clip.framePath(t));
+  const Image found = clip.holdout(t);
+  const cv::Mat truth = maskMatrix(
+      readImage(clip.folder() / "gt/holdout" / frameFileName(clip.frameNumber(t), ".png")));
+  const cv::Mat edge = cv::abs(signedEdgeDistance(truth)) < 1;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      if (found.at(x, y) >= 0.5f) {
+        image.at(x, y, 0) = 0.5f + 0.5f * image.at(x, y, 0);
+        image.at(x, y, 1) *= 0.5f, image.at(x, y, 2) *= 0.5f;
+      }
+      if (edge.at<uint8_t>(y, x))
+        image.at(x, y, 0) = 0, image.at(x, y, 1) = 0.3f, image.at(x, y, 2) = 1;
+    }
+  return image;
+}
+
+// The found holdout against the truth over the frames the arm is in: mean IoU within the mask.
+double holdoutIou(const Clip& clip) {
+  double sum = 0;
+  int frames = 0;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const cv::Mat mask = maskMatrix(clip.mask(t)), found = maskMatrix(clip.holdout(t)) & mask;
+    const cv::Mat truth = maskMatrix(readImage(clip.folder() / "gt/holdout" /
+                                               frameFileName(clip.frameNumber(t), ".png"))) &
+                          mask;
+    const int either = cv::countNonZero(found | truth);
+    if (cv::countNonZero(truth) == 0) continue;
+    sum += double(cv::countNonZero(found & truth)) / either, ++frames;
+  }
+  return frames ? sum / frames : NAN;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -247,7 +363,7 @@ int main(int argc, char** argv) {
     const std::vector<Sample> samples{importHdnet(data, work), importDavid(data, work),
                                       importTemporalUv(data, work),
                                       importDensePoseStreet(data, work), importSchp(data, work)};
-    std::ostringstream table;
+    std::ostringstream table, robustTable;
     char row[600];
     for (const Sample& sample : samples) {
       const Clip clip = Clip::open(sample.clip);
@@ -276,22 +392,44 @@ int main(int argc, char** argv) {
       std::fputs(row, stdout);
       // The still: the frame, re-textured with stripes, and with checks.
       std::vector<Image> panels{still(clip.framePath(sample.stillFrame))};
-      for (const char* texture : {"stripes", "checks"}) {
-        RenderSettings render;
-        render.texture.file =
-            (fs::path(WEFT_RESOURCES) / "textures" / (std::string(texture) + ".png")).string();
-        render.texture.cmPerRepeat = sample.cmPerRepeat;
-        render.firstFrame = render.lastFrame = sample.stillFrame;
-        render.output =
-            (work / (sample.clip.filename().string() + "-" + texture + ".#.png")).string();
-        render.sequenceStart = 0;
-        runRender(clip, *colors, result / "uv", render, result / "cache", nullptr);
+      for (const char* texture : {"stripes", "checks"})
         panels.push_back(
-            still(work / (sample.clip.filename().string() + "-" + texture + ".0.png")));
-      }
+            retexturedStill(clip, result, texture, sample.cmPerRepeat, sample.stillFrame, work));
       const fs::path image = docs / "images" / ("real-" + sample.clip.filename().string() + ".png");
       writeImage(image, sideBySide(panels), PixelType::UInt8);
       std::printf("wrote %s\n", image.c_str());
+      const EvalReport robust =
+          localGlobalFit(clip, work / (sample.clip.filename().string() + "-lg"), true);
+      const EvalReport plain =
+          localGlobalFit(clip, work / (sample.clip.filename().string() + "-lg-plain"), false);
+      std::snprintf(row, sizeof row, "| %s | %.4f | %.4f | %.3f | %.3f |\n", sample.name.c_str(),
+                    robust.geometric, plain.geometric, robust.temporalPx, plain.temporalPx);
+      robustTable << row;
+      std::fputs(row, stdout);
+    }
+
+    // An arm painted over the real video: the fit without a holdout, the holdout from motion
+    // found from it, and the fit with that holdout.
+    const fs::path arm = work / "david-arm";
+    fs::remove_all(arm);
+    fs::copy(samples[1].clip, arm, fs::copy_options::recursive);
+    paintArm(arm);
+    const int armStill = Clip::open(arm).frameCount() / 2;
+    localGlobalFit(Clip::open(arm), work / "david-arm-fit", true);
+    runHoldoutFromMotion(Clip::open(arm), work / "david-arm-fit", MotionHoldoutSettings{}, nullptr);
+    const Clip armClip = Clip::open(arm);
+    localGlobalFit(armClip, work / "david-arm-motion-fit", true);
+    const double armIou = holdoutIou(armClip);
+    {
+      const std::vector<Image> panels{
+          holdoutStill(armClip, armStill),
+          retexturedStill(armClip, work / "david-arm-fit", "checks", samples[1].cmPerRepeat,
+                          armStill, work),
+          retexturedStill(armClip, work / "david-arm-motion-fit", "checks", samples[1].cmPerRepeat,
+                          armStill, work)};
+      const fs::path image = docs / "images/real-david-arm.png";
+      writeImage(image, sideBySide(panels), PixelType::UInt8);
+      std::printf("wrote %s (holdout from motion: IoU %.2f)\n", image.c_str(), armIou);
     }
     std::ostringstream section;
     section << "## Real photos: geometric and temporal error\n\n"
@@ -315,7 +453,26 @@ int main(int argc, char** argv) {
             << "| sample | baseline | fit s | L_geo fit | L_geo baseline | ratio | temporal px fit "
                "| temporal px baseline |\n"
             << "|---|---|---|---|---|---|---|---|\n"
-            << table.str();
+            << table.str()
+            << "\nThe local/global solver (`--preset local-global`, one thread) with its robust "
+               "`L_tmp` (Huber, `tmp_robust_px` "
+            << FitSettings{}.tmpRobustPx
+            << ") and with plain least squares on the flow links (`tmp_robust_px` 1e6), scored "
+               "the same way; only the video has flow links, so the photos' rows are the same "
+               "fit twice.\n\n"
+            << "| sample | L_geo robust | L_geo plain | temporal px robust | temporal px plain "
+               "|\n|---|---|---|---|---|\n"
+            << robustTable.str()
+            << "\nAn arm painted over the DAViD video (a forearm and hand with a cylinder's "
+               "normals, in "
+               "the middle half of the frames, sweeping across the shirt; its pixels in "
+               "gt/holdout/, none in the clip's holdout/): fitted by the local/global solver "
+               "without a holdout, then `weft-cli mask --holdout-from-motion` from that fit "
+               "(mean IoU with the arm within the mask over the arm's frames: "
+            << (std::isnan(armIou) ? std::string("-") : std::to_string(armIou).substr(0, 4))
+            << "), and fitted again with it. [Still](images/real-david-arm.png), frame " << armStill
+            << ": the holdout found (red) and the arm's outline (blue); checks through the fit "
+               "without a holdout; checks through the fit with the holdout from motion.\n";
     bench::writeSection(docs / "benchmarks.md", "real", section.str());
     std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
   } catch (const Error& e) {

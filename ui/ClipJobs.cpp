@@ -20,6 +20,7 @@
 #include "common/Error.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "uvfit/MotionHoldout.h"
 
 namespace weft::ui {
 
@@ -128,25 +129,62 @@ JobRunner* ClipJobs::propagateMasks(bool confirmed) {
     return nullptr;
   MaskSettings settings;
   settings.propagateFrom = keys;
+  return clipEdit(tr("Propagating"), tr("Propagated the masks to every frame"),
+                  tr("Propagation stopped"), tr("Cannot propagate the masks"),
+                  [settings](const Clip& clip, const ProgressSink& progress) {
+                    runMaskEdit(clip, settings, progress);
+                  });
+}
+
+JobRunner* ClipJobs::holdoutFromMotion(bool confirmed) {
+  const Clip* clip = window_.clip();
+  if (!clip) return nullptr;
+  const std::filesystem::path result = window_.document()->resultFolder().toStdString();
+  if (!std::filesystem::exists(result / "uv")) {
+    QMessageBox::information(&window_, tr("Holdout from motion"),
+                             tr("Fit the clip first (the Fit panel): what moves unlike the fitted "
+                                "garment is held out."));
+    return nullptr;
+  }
+  if (!confirmed &&
+      QMessageBox::question(
+          &window_, tr("Find the holdout from motion?"),
+          tr("Hold out what moves unlike the fitted garment in front of it (a hand, an arm "
+             "passing)? It is added to the holdout layer, which you can then paint and erase; fit "
+             "again afterwards so that the fit leaves it out.")) != QMessageBox::Yes)
+    return nullptr;
+  JobRunner* runner =
+      clipEdit(tr("Holdout from motion"), tr("Added the holdout found from motion"),
+               tr("Holdout from motion stopped"), tr("Cannot find the holdout from motion"),
+               [result](const Clip& clip, const ProgressSink& progress) {
+                 runHoldoutFromMotion(clip, result, MotionHoldoutSettings{}, progress);
+               });
+  connect(runner, &JobRunner::finished, this, [this] { window_.setLayer("holdout"); });
+  return runner;
+}
+
+JobRunner* ClipJobs::clipEdit(const QString& what, const QString& finished, const QString& stopped,
+                              const QString& failedTitle, ClipWork work) {
+  const Clip* clip = window_.clip();
   const std::string folder = clip->folder().string(), assets = clip->assetFolder().string();
-  JobRunner* runner = job(tr("Propagating"));
+  JobRunner* runner = job(what);
   auto done = [this, runner](const QString& message) {
     window_.presenter()->discardProxy();
     window_.reopenClip();
     window_.statusMessage(message);
     runner->deleteLater();
   };
-  connect(runner, &JobRunner::finished, this, [this, done] {
-    done(tr("Propagated the masks to every frame"));
+  connect(runner, &JobRunner::finished, this, [this, done, finished] {
+    done(finished);
     window_.session()->autosave();  // after each finished job
   });
-  connect(runner, &JobRunner::cancelled, this, [done] { done(tr("Propagation stopped")); });
-  connect(runner, &JobRunner::failed, this, [this, done](const QString& m) {
-    done(tr("Propagation failed"));
-    QMessageBox::warning(&window_, tr("Cannot propagate the masks"), m);
+  connect(runner, &JobRunner::cancelled, this, [done, stopped] { done(stopped); });
+  connect(runner, &JobRunner::failed, this, [this, done, failedTitle](const QString& m) {
+    done(failedTitle);
+    QMessageBox::warning(&window_, failedTitle, m);
   });
-  runner->start([folder, assets, settings](const ProgressSink& progress) {
-    runMaskEdit(Clip::open(folder, assets), settings, progress);
+  runner->start([folder, assets, work](const ProgressSink& progress) {
+    work(Clip::open(folder, assets), progress);
   });
   return runner;
 }

@@ -3,8 +3,15 @@
 #include <QObject>
 #include <QPointer>
 #include <QString>
+#include <functional>
 
-namespace weft::ui {
+#include "common/Progress.h"
+
+namespace weft {
+
+class Clip;
+
+namespace ui {
 
 class ExportDialog;
 class EstimateDialog;
@@ -27,6 +34,10 @@ class ClipJobs : public QObject {
   //! Carries the masks of the frames edited so far (else the current frame's) to the others,
   //! after asking unless `confirmed`; returns the job (nullptr if none started).
   JobRunner* propagateMasks(bool confirmed);
+  //! Adds what moves unlike the fitted garment to the holdout layer (runHoldoutFromMotion from
+  //! the project's fit result) and shows that layer, after asking unless `confirmed`; returns the
+  //! job (nullptr, with a message, when there is no fit yet).
+  JobRunner* holdoutFromMotion(bool confirmed);
   //! Opens Clip ▸ Estimate… for the open clip (nullptr without one).
   EstimateDialog* openEstimateDialog();
   //! A video or a folder of images that is not a clip yet: makes NAME.clip beside it and opens
@@ -38,9 +49,14 @@ class ClipJobs : public QObject {
  private:
   //! A job of its own that reports in the status bar as "`what`: N% — step (ETA left)".
   JobRunner* job(const QString& what);
+  //! A job that changes the clip's layers: it reopens the clip when it ends and says how it went.
+  using ClipWork = std::function<void(const Clip&, const ProgressSink&)>;
+  JobRunner* clipEdit(const QString& what, const QString& finished, const QString& stopped,
+                      const QString& failedTitle, ClipWork work);
 
   MainWindow& window_;
   QPointer<JobRunner> importRunner_;
 };
 
-}  // namespace weft::ui
+}  // namespace ui
+}  // namespace weft

@@ -54,6 +54,11 @@ MaskTools::MaskTools(MainWindow& window, MaskEditor* editor)
   propagate->setToolTip(
       tr("Carry the masks you edited to the other frames along the optical flow"));
   connect(propagate, &QAction::triggered, this, [this] { window_.jobs()->propagateMasks(false); });
+  QAction* fromMotion = bar->addAction(tr("Holdout from motion…"));
+  fromMotion->setToolTip(
+      tr("After a fit: hold out what moves unlike the garment in front of it (a hand, an arm)"));
+  connect(fromMotion, &QAction::triggered, this,
+          [this] { window_.jobs()->holdoutFromMotion(false); });
   bar->addWidget(new QLabel(tr("  Size: "), &window));
   size_ = new QSpinBox(&window);
   size_->setRange(1, 500);

@@ -32,6 +32,7 @@
 #include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/MotionHoldout.h"
 
 namespace weft {
 
@@ -95,6 +96,13 @@ int runImportCommand(const cli::Arguments& args) {
 
 int runMaskCommand(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "mask"));
+  if (const auto result = args.value("holdout-from-motion")) {
+    MotionHoldoutSettings motion;
+    motion.thresholdPx = args.number("motion-threshold", motion.thresholdPx);
+    cli::ProgressLine line;
+    runHoldoutFromMotion(clip, *result, motion, line.sink());
+    return 0;
+  }
   MaskSettings s;
   if (const auto parts = args.value("parts")) s.parts = splitList(*parts);
   if (const auto parts = args.value("exclude-parts")) s.excludeParts = splitList(*parts);
@@ -332,6 +340,13 @@ const std::vector<cli::Command>& commands() {
              {"propagation", "METHOD",
               "how --propagate refines each step: snapcut (local colour and shape models along "
               "the edge; default) or grabcut (GrabCut around the carried edge)"},
+             {"holdout-from-motion", "RESULT",
+              "instead of masks: holdout/ where something moves unlike the garment fitted in "
+              "RESULT (a hand, an arm passing in front), added to what holdout/ has; fit again "
+              "with it"},
+             {"motion-threshold", "PX",
+              "how far a pixel's flow may miss the fitted garment's motion (working px, default "
+              "3)"},
              {"*", "", ""},
              {"frames", "A-B", "which frames (default all)"}},
             kCleanup),

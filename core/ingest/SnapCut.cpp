@@ -68,6 +68,20 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   const cv::Mat carriedDistance = edgeDistance(carried), fromDistance = edgeDistance(inside);
 
+  // The whole frame's colour model. A window's model, learnt from a few hundred pixels, may call
+  // wallpaper like the garment garment; where it grows the mask it must agree with the frame's
+  // model, so that such a leak cannot start and then feed its own model frame after frame.
+  std::vector<float> globalGarment(kBins, 0.1f), globalAround(kBins, 0.1f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (fromDistance.at<float>(y, x) >= 2)
+        (inside.at<uint8_t>(y, x) ? globalGarment : globalAround)[binOf(from, x, y)] += 1;
+  {
+    float g = 0, a = 0;
+    for (int b = 0; b < kBins; ++b) g += globalGarment[b], a += globalAround[b];
+    for (int b = 0; b < kBins; ++b) globalGarment[b] /= g, globalAround[b] /= a;
+  }
+
   // Windows along the edge of `mask`, one every `spacing` px of each contour.
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(inside.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
@@ -133,7 +147,9 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
     for (int y = std::max(0, cy - half); y <= std::min(h - 1, cy + half); ++y)
       for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
         const int b = binOf(to, x, y);
-        const float pc = win.garment[b] / (win.garment[b] + win.around[b]);
+        float pc = win.garment[b] / (win.garment[b] + win.around[b]);
+        const float pg = globalGarment[b] / (globalGarment[b] + globalAround[b]);
+        if (!carried.at<uint8_t>(y, x)) pc = std::min(pc, pg);
         const float d = carriedDistance.at<float>(y, x);
         const float shape = 1 - std::exp(-d * d / (win.shapeSigma * win.shapeSigma));
         const float prior = carried.at<uint8_t>(y, x) ? 1.0f : 0.0f;

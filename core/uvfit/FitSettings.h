@@ -70,9 +70,9 @@ struct FitSettings {
   int fieldFrames = 8;          //!< field: consecutive frames each step sees (all their pixels)
   double convergeBelow = 1e-4;  //!< local-global: stop when an iteration changes the
                                 //!< losses by less than this share
-  double tmpRobustPx = 1.0;     //!< local-global: a flow link that misses the map by more than
-                                //!< this (working px) weighs less (Huber): a wrong flow vector
-                                //!< cannot drag the cloth
+  double tmpRobustPx = 2.0;     //!< local-global: a flow link that misses the map by more than
+                                //!< this (working px) lets go (a truncated quadratic): a hand's
+                                //!< flow cannot drag the cloth
   // Network g(x, f)
   int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop

@@ -122,9 +122,9 @@ FitStep LocalGlobalSolver::iterate() {
     s.stateRotations = system.rotations(start);
     s.stateEnergy = system.losses(start, s.stateRotations).total;
   }
-  // Global step from the state with its local step's rotations and the links' shrunk misses.
+  // Global step from the state with its local step's rotations and the links' offsets.
   UvValues x = start;
-  system.globalStep(s.stateRotations, system.shrunkMisses(start), x);
+  system.globalStep(s.stateRotations, system.linkOffsets(start), x);
   // The next state: the accelerated point where its energy (after its local step) is below the
   // state's, else the global step's result, whose energy cannot be above the state's.
   UvValues next = s.accelerate(start, x);

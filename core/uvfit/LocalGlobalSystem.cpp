@@ -53,10 +53,6 @@ Eigen::RowVector2d targetStep(const Quad& quad, const Matrix2& R, int direction)
   return {R[0] * a[0] + R[1] * a[1], R[2] * a[0] + R[3] * a[1]};
 }
 
-double huber(double r, double sigma) {
-  return r <= sigma ? r * r : 2 * sigma * r - sigma * sigma;
-}
-
 // Weight of a residual r in the iteratively reweighted least squares of the Huber loss.
 double huberWeight(double r, double sigma) {
   return r <= sigma ? 1 : sigma / r;
@@ -343,7 +339,7 @@ Eigen::RowVector2d LocalGlobalSystem::miss(const Link& link, const UvValues& x) 
 // frame by frame: each frame's rows from its quads, its proxy, its links to the next frame and
 // those from the previous one.
 UvValues LocalGlobalSystem::residual(const UvValues& x, const std::vector<Matrix2>& rotation,
-                                     const UvValues& shrunk) const {
+                                     const UvValues& offsets) const {
   UvValues r = proxWeight_ * (proxy_ - x);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < frames(); ++t) {
@@ -357,11 +353,11 @@ UvValues LocalGlobalSystem::residual(const UvValues& x, const std::vector<Matrix
       });
     }
     for (int l = linkStart_[t]; l < linkStart_[t + 1]; ++l)
-      r.row(links_[l].from) -= tmpWeight_ * links_[l].prior * (miss(links_[l], x) - shrunk.row(l));
+      r.row(links_[l].from) -= tmpWeight_ * links_[l].prior * (miss(links_[l], x) - offsets.row(l));
     if (t > 0)
       for (int l = linkStart_[t - 1]; l < linkStart_[t]; ++l) {
         const Link& link = links_[l];
-        const Eigen::RowVector2d d = tmpWeight_ * link.prior * (miss(link, x) - shrunk.row(l));
+        const Eigen::RowVector2d d = tmpWeight_ * link.prior * (miss(link, x) - offsets.row(l));
         for (int j = 0; j < 4; ++j)
           if (link.to[j] >= 0) r.row(link.to[j]) += link.mix[j] * d;
       }
@@ -370,8 +366,8 @@ UvValues LocalGlobalSystem::residual(const UvValues& x, const std::vector<Matrix
 }
 
 void LocalGlobalSystem::coarseCorrection(const std::vector<Matrix2>& rotation,
-                                         const UvValues& shrunk, UvValues& x) const {
-  const UvValues r = residual(x, rotation, shrunk);
+                                         const UvValues& offsets, UvValues& x) const {
+  const UvValues r = residual(x, rotation, offsets);
   UvValues rc(frames() * kCoarseNodes, 2);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < frames(); ++t)
@@ -401,22 +397,22 @@ std::vector<Matrix2> LocalGlobalSystem::rotations(const UvValues& x) const {
   return rotation;
 }
 
-// The Huber loss of a link's miss d is the least of |d - s|^2 + 2 sigma |s| over an offset s,
-// reached at d shrunk by sigma. With the offsets fixed the links are plain least squares, so the
-// clip's matrix never changes while a link that misses by far (a wrong flow vector) pulls with a
-// force of at most sigma.
-UvValues LocalGlobalSystem::shrunkMisses(const UvValues& x) const {
-  const double sigma = settings_.tmpRobustPx;
-  UvValues shrunk(links_.size(), 2);
+// A link's loss is the truncated quadratic min(|d|^2, tau^2) of its miss d: the least of
+// |d - s|^2 + tau^2 [s != 0] over an offset s, which is 0 while |d| <= tau and d beyond, where the
+// link lets go. With the offsets fixed the links are plain least squares, so the clip's matrix
+// never changes while a link that misses by far (a hand's flow) pulls with no force at all; a
+// Huber loss, tried first, still pulled with a force of tau and, made small enough for an arm
+// across the T-shirt, weakened every link of the clip (docs/method.md).
+UvValues LocalGlobalSystem::linkOffsets(const UvValues& x) const {
+  const double tau = settings_.tmpRobustPx;
+  UvValues offsets(links_.size(), 2);
   const int64_t count = static_cast<int64_t>(links_.size());
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int64_t l = 0; l < count; ++l) {
     const Eigen::RowVector2d d = miss(links_[l], x);
-    const double length = d.norm();
-    shrunk.row(l) =
-        length > sigma ? Eigen::RowVector2d(d * (1 - sigma / length)) : Eigen::RowVector2d::Zero();
+    offsets.row(l) = d.norm() > tau ? d : Eigen::RowVector2d::Zero();
   }
-  return shrunk;
+  return offsets;
 }
 
 // Frame t's block of the global step with its neighbours as they are: the geometric targets R A,
@@ -424,7 +420,7 @@ UvValues LocalGlobalSystem::shrunkMisses(const UvValues& x) const {
 // the links' targets (factorFrames), so the right-hand side adds (diag(m) - m m^T) x: the solve
 // is then the exact minimum of a quadratic that touches the energy at x and lies above it.
 void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
-                                   const UvValues& shrunk, UvValues& x) const {
+                                   const UvValues& offsets, UvValues& x) const {
   const int first = offset_[t], n = offset_[t + 1] - offset_[t];
   UvValues b = proxWeight_ * proxy_.middleRows(first, n);
   for (int q = quadStart_[t]; q < quadStart_[t + 1]; ++q) {
@@ -437,7 +433,7 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
   }
   for (int l = linkStart_[t]; l < linkStart_[t + 1]; ++l) {  // to frame t+1
     const Link& link = links_[l];
-    Eigen::RowVector2d target = shrunk.row(l);
+    Eigen::RowVector2d target = offsets.row(l);
     for (int j = 0; j < 4; ++j)
       if (link.to[j] >= 0) target += link.mix[j] * x.row(link.to[j]);
     b.row(link.from - first) += tmpWeight_ * link.prior * target;
@@ -447,7 +443,7 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
       const Link& link = links_[l];
       // The miss (source minus where the link lands in frame t now) less its offset, plus each
       // target's own value: the exact block's pull on it and the lumping's correction together.
-      const Eigen::RowVector2d d = miss(link, x) - shrunk.row(l);
+      const Eigen::RowVector2d d = miss(link, x) - offsets.row(l);
       for (int j = 0; j < 4; ++j)
         if (link.to[j] >= 0)
           b.row(link.to[j] - first) +=
@@ -456,22 +452,22 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
   x.middleRows(first, n) = factors_[t]->solve(b);
 }
 
-void LocalGlobalSystem::globalStep(const std::vector<Matrix2>& rotation, const UvValues& shrunk,
+void LocalGlobalSystem::globalStep(const std::vector<Matrix2>& rotation, const UvValues& offsets,
                                    UvValues& x) const {
   // Red-black block Gauss-Seidel: the same result on any number of threads; for one frame, the
   // exact solve.
   for (int colour = 0; colour < 2; ++colour) {
     const int half = (frames() - colour + 1) / 2;
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-    for (int k = 0; k < half; ++k) solveFrame(2 * k + colour, rotation, shrunk, x);
+    for (int k = 0; k < half; ++k) solveFrame(2 * k + colour, rotation, offsets, x);
   }
-  if (coarse_) coarseCorrection(rotation, shrunk, x);
+  if (coarse_) coarseCorrection(rotation, offsets, x);
 }
 
 FitStep LocalGlobalSystem::losses(const UvValues& x, const std::vector<Matrix2>& rotation) const {
   // Per frame, then summed in frame order: the same sums on any number of threads.
   std::vector<std::array<double, 3>> sums(frames(), {0, 0, 0});
-  const double sigma = settings_.tmpRobustPx;
+  const double tau = settings_.tmpRobustPx;
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < frames(); ++t) {
     double geo = 0, tmp = 0;
@@ -483,7 +479,7 @@ FitStep LocalGlobalSystem::losses(const UvValues& x, const std::vector<Matrix2>&
       });
     }
     for (int l = linkStart_[t]; l < linkStart_[t + 1]; ++l)
-      tmp += links_[l].prior * huber(miss(links_[l], x).norm(), sigma);
+      tmp += links_[l].prior * std::min(miss(links_[l], x).squaredNorm(), tau * tau);
     const int first = offset_[t], n = offset_[t + 1] - first;
     sums[t] = {geo, (x.middleRows(first, n) - proxy_.middleRows(first, n)).squaredNorm(), tmp};
   }

@@ -54,12 +54,12 @@ class LocalGlobalSystem {
 
   //! The local step: per quad, the closest rotation to the map's Jacobian against A.
   std::vector<Matrix2> rotations(const UvValues& x) const;
-  //! The local step of the flow links: each link's miss shrunk by the Huber threshold.
-  UvValues shrunkMisses(const UvValues& x) const;
+  //! The local step of the flow links: each link's offset (its miss where it lets go, else 0).
+  UvValues linkOffsets(const UvValues& x) const;
   //! The global step from x: each frame's block minimised with its neighbours as they are (the
   //! even frames, then the odd ones), then the coarse correction; the energy never rises.
-  void globalStep(const std::vector<Matrix2>& rotation, const UvValues& shrunk, UvValues& x) const;
-  //! The energy of x with the rotations of the local step at x (the links' Huber loss exact).
+  void globalStep(const std::vector<Matrix2>& rotation, const UvValues& offsets, UvValues& x) const;
+  //! The energy of x with the rotations of the local step at x (the links' truncated loss exact).
   FitStep losses(const UvValues& x, const std::vector<Matrix2>& rotation) const;
 
   //! A 2x2 block of working pixels with its metric root, and a flow link from a pixel of one
@@ -79,10 +79,10 @@ class LocalGlobalSystem {
   void factorFrames();
   SparseMatrix prolongation(int t) const;
   UvValues residual(const UvValues& x, const std::vector<Matrix2>& rotation,
-                    const UvValues& shrunk) const;
-  void coarseCorrection(const std::vector<Matrix2>& rotation, const UvValues& shrunk,
+                    const UvValues& offsets) const;
+  void coarseCorrection(const std::vector<Matrix2>& rotation, const UvValues& offsets,
                         UvValues& x) const;
-  void solveFrame(int t, const std::vector<Matrix2>& rotation, const UvValues& shrunk,
+  void solveFrame(int t, const std::vector<Matrix2>& rotation, const UvValues& offsets,
                   UvValues& x) const;
   Eigen::RowVector2d miss(const Link& link, const UvValues& x) const;
 

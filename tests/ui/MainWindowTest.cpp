@@ -13,6 +13,7 @@
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QTest>
+#include <QTimer>
 #include <QUndoStack>
 #include <QUrl>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "ClipJobs.h"
 #include "ClipViewer.h"
 #include "EstimateDialog.h"
 #include "ExportDialog.h"
@@ -587,6 +589,27 @@ colorspaces:
     int carried = 0;
     for (float m : after.mask(2).pixels) carried += m >= 0.5f;
     QVERIFY2(carried > inside / 2, qPrintable(QString::number(carried)));
+  }
+
+  // Paint ▸ Holdout from motion needs a fit; after one it fills the holdout layer of every frame in
+  // the background and shows it.
+  void theHoldoutFromMotionFollowsAFit() {
+    const std::filesystem::path folder = dir_.path() / "motion";
+    test::writeFoldClip(folder, {});
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(QString::fromStdString(folder.string())), QString());
+    QTimer::singleShot(0, [] {
+      if (QWidget* box = QApplication::activeModalWidget()) QTest::keyClick(box, Qt::Key_Enter);
+    });
+    QVERIFY(!window.jobs()->holdoutFromMotion(true));  // no fit yet: it explains instead
+    FitSettings quick = FitSettings::named("local-global");
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    ui::JobRunner* job = window.jobs()->holdoutFromMotion(true);
+    QVERIFY(job);
+    QSignalSpy done(job, &ui::JobRunner::finished);
+    QVERIFY(done.wait(60000));
+    QCOMPARE(Clip::open(folder).layerCount(ClipLayer::Holdout), 3);
+    QCOMPARE(window.layer(), QString("holdout"));
   }
 
   // A user's TorchScript normal estimator runs from Clip ▸ Estimate…, in the background, into the

@@ -5,11 +5,13 @@
 
 #include "TempDir.h"
 #include "clip/Clip.h"
+#include "common/Error.h"
 #include "eval/Evaluator.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
 #include "synth/Developable.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/MotionHoldout.h"
 
 using namespace weft;
 namespace fs = std::filesystem;
@@ -31,37 +33,43 @@ std::string name(int t, const char* extension) {
   return text;
 }
 
-// The analytic folds with a hand in front of them in frames 1 and 2, as a normal estimator and an
-// optical flow would see it: the hand's own normals (tilted 50 degrees) and its motion (6 px to
-// the right) inside the garment's mask. gt/holdout has the hand, gt/uv leaves it out, and the
-// clip's holdout/ has it when `withHoldout`.
-void writeClips(const fs::path& dir) {
-  writeDevelopableClip("folds", kFrames, kSize, dir / "clean");
-  fs::copy(dir / "clean", dir / "hand", fs::copy_options::recursive);
+// The analytic folds of `clean` with a hand in front of them in frames 1 and 2 in `out`, as an
+// optical flow would see it, its motion (6 px to the right) inside the garment's mask, and as a
+// normal estimator would (its own normals, tilted 50 degrees) when `handNormals`. gt/holdout has
+// the hand and gt/uv leaves it out.
+void paintHand(const fs::path& clean, const fs::path& out, bool handNormals) {
+  fs::copy(clean, out, fs::copy_options::recursive);
   for (int t = 0; t < kFrames; ++t) {
     Image holdout = Image::make(kSize, kSize, 1);
     holdout.storedType = PixelType::UInt8;
     if (handFrame(t)) {
-      Image normals = readImage(dir / "hand/normals" / name(t, ".exr"));
-      Image uv = readImage(dir / "hand/gt/uv" / name(t, ".exr"));
-      Image forward = readFlow(dir / "hand/flow/fwd" / name(t, ".flo"));
-      Image backward = readFlow(dir / "hand/flow/bwd" / name(t, ".flo"));
+      Image normals = readImage(out / "normals" / name(t, ".exr"));
+      Image uv = readImage(out / "gt/uv" / name(t, ".exr"));
+      Image forward = readFlow(out / "flow/fwd" / name(t, ".flo"));
+      Image backward = readFlow(out / "flow/bwd" / name(t, ".flo"));
       for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) {
           if (!onHand(x, y)) continue;
           holdout.at(x, y) = 1;
-          normals.at(x, y, 0) = 0.766f, normals.at(x, y, 1) = 0, normals.at(x, y, 2) = 0.643f;
+          if (handNormals)
+            normals.at(x, y, 0) = 0.766f, normals.at(x, y, 1) = 0, normals.at(x, y, 2) = 0.643f;
           for (int c = 0; c < uv.channels; ++c) uv.at(x, y, c) = 0;
           forward.at(x, y, 0) = 6, forward.at(x, y, 1) = 0;
           backward.at(x, y, 0) = -6, backward.at(x, y, 1) = 0;
         }
-      writeImage(dir / "hand/normals" / name(t, ".exr"), normals, PixelType::Float);
-      writeImage(dir / "hand/gt/uv" / name(t, ".exr"), uv, PixelType::Float);
-      writeFlow(dir / "hand/flow/fwd" / name(t, ".flo"), forward);
-      writeFlow(dir / "hand/flow/bwd" / name(t, ".flo"), backward);
+      writeImage(out / "normals" / name(t, ".exr"), normals, PixelType::Float);
+      writeImage(out / "gt/uv" / name(t, ".exr"), uv, PixelType::Float);
+      writeFlow(out / "flow/fwd" / name(t, ".flo"), forward);
+      writeFlow(out / "flow/bwd" / name(t, ".flo"), backward);
     }
-    writeImage(dir / "hand/gt/holdout" / name(t, ".png"), holdout);
+    writeImage(out / "gt/holdout" / name(t, ".png"), holdout);
   }
+}
+
+// clean: the folds; hand: with the hand; held: with the hand and its holdout in holdout/.
+void writeClips(const fs::path& dir) {
+  writeDevelopableClip("folds", kFrames, kSize, dir / "clean");
+  paintHand(dir / "clean", dir / "hand", true);
   fs::copy(dir / "hand", dir / "held", fs::copy_options::recursive);
   fs::copy(dir / "held/gt/holdout", dir / "held/holdout", fs::copy_options::recursive);
 }
@@ -72,9 +80,10 @@ FitSettings localGlobal() {
   return s;
 }
 
-double fitError(const fs::path& clipPath, const fs::path& result) {
+double fitError(const fs::path& clipPath, const fs::path& result,
+                const FitSettings& settings = localGlobal()) {
   const Clip clip = Clip::open(clipPath);
-  runFit(clip, localGlobal(), result, false, nullptr);
+  runFit(clip, settings, result, false, nullptr);
   return evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr).uvErrorCm;
 }
 
@@ -145,4 +154,47 @@ TEST(HoldoutTest, TheFitWithTheHoldoutIsTheFitWithoutTheHand) {
   const double held = fitError(dir / "held", dir / "fit-held");
   EXPECT_LT(held, 1.3 * clean + 0.02) << "clean " << clean << ", hand " << hand;
   EXPECT_GT(hand, 2 * held) << "clean " << clean << ", held " << held;
+}
+
+// A hand that only moves (its normals the cloth's) and has no holdout: the links on it miss the
+// cloth's map by its 6 px a frame and let go, so its flow drags the cloth far less than plain
+// least squares on every link would let it.
+TEST(HoldoutTest, LinksThatMissByFarLetGo) {
+  test::TempDir dir;
+  writeDevelopableClip("folds", kFrames, kSize, dir / "clean");
+  paintHand(dir / "clean", dir / "moving", false);
+  FitSettings plain = localGlobal();
+  plain.tmpRobustPx = 1e6;
+  const double robust = fitError(dir / "moving", dir / "fit-robust");
+  const double dragged = fitError(dir / "moving", dir / "fit-plain", plain);
+  EXPECT_LT(robust, 0.8 * dragged) << "robust " << robust << ", plain " << dragged;
+}
+
+// The hand moves unlike the fitted cloth, so the holdout from motion finds it from the fit of the
+// clip without one, and little else; a folder that is not a fit result is refused by name.
+TEST(HoldoutTest, TheHoldoutFromMotionFindsTheHand) {
+  test::TempDir dir;
+  writeClips(dir.path());
+  const Clip clip = Clip::open(dir / "hand");
+  runFit(clip, localGlobal(), dir / "fit-hand", false, nullptr);
+  runHoldoutFromMotion(clip, dir / "fit-hand", MotionHoldoutSettings{}, nullptr);
+  const Clip found = Clip::open(dir / "hand");
+  ASSERT_EQ(found.layerCount(ClipLayer::Holdout), kFrames);
+  for (int t = 0; t < kFrames; ++t) {
+    const Image holdout = found.holdout(t);
+    int both = 0, either = 0, elsewhere = 0;
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        const bool truth = handFrame(t) && onHand(x, y), held = holdout.at(x, y) >= 0.5f;
+        both += truth && held, either += truth || held, elsewhere += held && !truth;
+      }
+    if (handFrame(t)) EXPECT_GT(double(both) / either, 0.6) << "frame " << t;
+    EXPECT_LT(elsewhere, 0.1 * M_PI * kHandRadius * kHandRadius) << "frame " << t;
+  }
+  try {
+    runHoldoutFromMotion(clip, dir / "clean", MotionHoldoutSettings{}, nullptr);
+    FAIL() << "a clip folder was taken for a fit result";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a fit result"), std::string::npos) << e.what();
+  }
 }

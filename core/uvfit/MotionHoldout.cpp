@@ -1,0 +1,119 @@
+#include "uvfit/MotionHoldout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "clip/Clip.h"
+#include "clip/UvMap.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "io/ImageIO.h"
+#include "prepare/PreparedClip.h"
+#include "uvfit/FitSettings.h"
+
+namespace fs = std::filesystem;
+
+namespace weft {
+
+namespace {
+
+// The fitted map of a frame at (px, py), bilinear over its garment pixels; false off the garment.
+bool sampleMap(const PreparedFrame& f, float px, float py, float out[2]) {
+  const int x0 = static_cast<int>(std::floor(px)), y0 = static_cast<int>(std::floor(py));
+  out[0] = out[1] = 0;
+  float total = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int x = x0 + (k & 1), y = y0 + (k >> 1);
+    if (x < 0 || y < 0 || x >= f.mask.width || y >= f.mask.height || f.mask.at(x, y) < 0.5f)
+      continue;
+    const float w = ((k & 1) ? px - x0 : 1 - (px - x0)) * ((k >> 1) ? py - y0 : 1 - (py - y0));
+    out[0] += w * f.proxy.at(x, y, 0), out[1] += w * f.proxy.at(x, y, 1), total += w;
+  }
+  if (total < 1e-4f) return false;
+  out[0] /= total, out[1] /= total;
+  return true;
+}
+
+}  // namespace
+
+Image motionHoldout(const PreparedClip& p, int t, const MotionHoldoutSettings& s) {
+  const PreparedFrame& f = p.frames[t];
+  const int w = f.mask.width, h = f.mask.height, n = static_cast<int>(p.frames.size());
+  cv::Mat moving(h, w, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (f.mask.at(x, y) < 0.5f) continue;
+      // Every flow there is must miss the fitted map: one flow alone fails at the edge of view.
+      int misses = 0, checks = 0;
+      auto check = [&](const PreparedFrame& other, const Image& flow) {
+        float there[2];
+        if (!sampleMap(other, x + flow.at(x, y, 0), y + flow.at(x, y, 1), there)) return;
+        ++checks;
+        misses += std::hypot(there[0] - f.proxy.at(x, y, 0), there[1] - f.proxy.at(x, y, 1)) >
+                  s.thresholdPx;
+      };
+      if (t + 1 < n) check(p.frames[t + 1], f.flow);
+      if (t > 0) check(p.frames[t - 1], f.backFlow);
+      if (checks > 0 && misses == checks) moving.at<uint8_t>(y, x) = 255;
+    }
+  // A hand is a blob, a wrong flow vector on the cloth a speck: open, close the hand's own gaps,
+  // then keep only what is larger than a 6 px square on a 256 px grid.
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
+  cv::morphologyEx(moving, moving, cv::MORPH_OPEN, disc);
+  cv::morphologyEx(moving, moving, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(moving, labels, stats, centroids, 8);
+  const double minArea = std::pow(w / 40.0, 2);
+  Image holdout = Image::make(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int label = labels.at<int>(y, x);
+      if (label > 0 && label < count && stats.at<int>(label, cv::CC_STAT_AREA) >= minArea &&
+          f.mask.at(x, y) >= 0.5f)
+        holdout.at(x, y) = 1;
+    }
+  return holdout;
+}
+
+void runHoldoutFromMotion(const Clip& clip, const fs::path& result, const MotionHoldoutSettings& s,
+                          const ProgressSink& progress) {
+  if (!(s.thresholdPx > 0)) throw Error("mask: the motion threshold must be positive");
+  if (!fs::exists(result / "settings.json"))
+    throw Error(result.string() + ": not a fit result (it has no settings.json)");
+  const FitSettings settings = nlohmann::json::parse(readTextFile(result / "settings.json"));
+  auto part = [&](double from, double to) -> ProgressSink {
+    return [&, from, to](double f, const std::string& m) {
+      return !progress || progress(from + (to - from) * f, m);
+    };
+  };
+  // The fit's own preparation and flow (its cache), with its maps in place of the proxy.
+  PreparedClip p =
+      PreparedClip::prepare(clip, settings.preparation(), result / "cache", part(0, 0.5));
+  startFromMaps(p, readUvMaps(result / "uv", clip));
+  const CropTransform& crop = p.crop;
+  const fs::path folder = clip.layerDirectory(ClipLayer::Holdout);
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    reportProgress(part(0.5, 1), double(t) / clip.frameCount(),
+                   "holdout from motion: frame " + std::to_string(t + 1));
+    const Image working = motionHoldout(p, t, s);
+    Image holdout = clip.has(ClipLayer::Holdout, t) ? clip.holdout(t)
+                                                    : Image::make(clip.width(), clip.height(), 1);
+    const Image mask = clip.mask(t);
+    for (int y = 0; y < clip.height(); ++y)
+      for (int x = 0; x < clip.width(); ++x) {
+        // The working pixel this full-resolution pixel falls in (the grid's nearest).
+        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale),
+                  wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
+        if (wx >= 0 && wy >= 0 && wx < crop.size && wy < crop.size && mask.at(x, y) >= 0.5f &&
+            working.at(wx, wy) > 0)
+          holdout.at(x, y) = 1;
+      }
+    writeImage(folder / frameFileName(clip.frameNumber(t), ".png"), holdout, PixelType::UInt8);
+  }
+  reportProgress(progress, 1.0, "holdout from motion written");
+}
+
+}  // namespace weft
