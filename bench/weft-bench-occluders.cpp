@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
             fit.report = evaluate(densePoseProxy(clip), clip, method, nullptr);
           else
             fit = fitOneThread(clip, method,
-                               work / "results" / (clipPath.filename().string() + "-" + method));
+                               work / "results" / (garment + "-" + v.name + "-" + method));
           const EvalReport& r = fit.report;
           if (v.name == "clean") cleanUv = r.uvErrorCm;
           const std::string line =

@@ -416,15 +416,15 @@ int main(int argc, char** argv) {
     paintArm(arm);
     const int armStill = Clip::open(arm).frameCount() / 2;
     localGlobalFit(Clip::open(arm), work / "david-arm-fit", true);
+    const Image withoutHoldout = retexturedStill(Clip::open(arm), work / "david-arm-fit", "checks",
+                                                 samples[1].cmPerRepeat, armStill, work);
     runHoldoutFromMotion(Clip::open(arm), work / "david-arm-fit", MotionHoldoutSettings{}, nullptr);
     const Clip armClip = Clip::open(arm);
     localGlobalFit(armClip, work / "david-arm-motion-fit", true);
     const double armIou = holdoutIou(armClip);
     {
       const std::vector<Image> panels{
-          holdoutStill(armClip, armStill),
-          retexturedStill(armClip, work / "david-arm-fit", "checks", samples[1].cmPerRepeat,
-                          armStill, work),
+          holdoutStill(armClip, armStill), withoutHoldout,
           retexturedStill(armClip, work / "david-arm-motion-fit", "checks", samples[1].cmPerRepeat,
                           armStill, work)};
       const fs::path image = docs / "images/real-david-arm.png";

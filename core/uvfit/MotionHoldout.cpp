@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "clip/Clip.h"
 #include "clip/UvMap.h"
@@ -36,7 +37,81 @@ bool sampleMap(const PreparedFrame& f, float px, float py, float out[2]) {
   return true;
 }
 
+constexpr int kReach = 32;   // working px from what moved that the hand may reach
+constexpr double kOdds = 3;  // how much likelier a held-out colour is the hand's than the cloth's
+constexpr int kLevels = 8;   // per colour channel in the holdout's and the cloth's histograms
+
+int binOf(const Image& colour, int x, int y) {
+  int bin = 0;
+  for (int c = 0; c < 3; ++c)
+    bin =
+        bin * kLevels + std::clamp(static_cast<int>(colour.at(x, y, c) * kLevels), 0, kLevels - 1);
+  return bin;
+}
+
 }  // namespace
+
+std::vector<Image> colourRefined(const PreparedClip& p, const std::vector<Image>& found) {
+  // Pooled over the clip: what moved (mostly the hand) and the cloth well away from it.
+  const int bins = kLevels * kLevels * kLevels, w = p.crop.size;
+  const cv::Mat disc =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * kReach + 1, 2 * kReach + 1));
+  std::vector<double> moved(bins, 0.5), cloth(bins, 0.5);
+  std::vector<cv::Mat> near(found.size());
+  for (size_t t = 0; t < found.size(); ++t) {
+    const PreparedFrame& f = p.frames[t];
+    cv::Mat hit(w, w, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) hit.at<uint8_t>(y, x) = found[t].at(x, y) > 0 ? 255 : 0;
+    cv::dilate(hit, near[t], disc);
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (f.mask.at(x, y) < 0.5f) continue;
+        if (hit.at<uint8_t>(y, x))
+          moved[binOf(f.colour, x, y)] += 1;
+        else if (!near[t].at<uint8_t>(y, x))
+          cloth[binOf(f.colour, x, y)] += 1;
+      }
+  }
+  double movedTotal = 0, clothTotal = 0;
+  for (int b = 0; b < bins; ++b) movedTotal += moved[b], clothTotal += cloth[b];
+  // A pixel is held out when its colour is likelier the hand's than the cloth's and it joins what
+  // moved through such pixels, not too far from it: cloth that DIS dragged along with the hand
+  // drops out, the parts of the hand whose flow DIS got wrong join.
+  std::vector<Image> refined;
+  for (size_t t = 0; t < found.size(); ++t) {
+    const PreparedFrame& f = p.frames[t];
+    cv::Mat likely(w, w, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (f.mask.at(x, y) < 0.5f || !near[t].at<uint8_t>(y, x)) continue;
+        const int b = binOf(f.colour, x, y);
+        if (moved[b] / movedTotal > kOdds * cloth[b] / clothTotal) likely.at<uint8_t>(y, x) = 255;
+      }
+    cv::Mat labels;
+    const int count = cv::connectedComponents(likely, labels, 8);
+    std::vector<char> joins(count, 0);
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x)
+        if (found[t].at(x, y) > 0) joins[labels.at<int>(y, x)] = 1;
+    cv::Mat held(w, w, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int label = labels.at<int>(y, x);
+        if (label > 0 && joins[label]) held.at<uint8_t>(y, x) = 255;
+      }
+    // The hand's rim mixes its colour with the cloth's, and its normals are the most tilted: on
+    // the benchmark's T-shirt the true holdout less a pixel of its rim fitted worse (1.56 cm)
+    // than no holdout at all (1.18), one 2 px too wide at 1.26.
+    cv::dilate(held, held, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    Image out = Image::make(w, w, 1);
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x)
+        if (held.at<uint8_t>(y, x) && f.mask.at(x, y) >= 0.5f) out.at(x, y) = 1;
+    refined.push_back(out);
+  }
+  return refined;
+}
 
 Image motionHoldout(const PreparedClip& p, int t, const MotionHoldoutSettings& s) {
   const PreparedFrame& f = p.frames[t];
@@ -95,20 +170,24 @@ void runHoldoutFromMotion(const Clip& clip, const fs::path& result, const Motion
   startFromMaps(p, readUvMaps(result / "uv", clip));
   const CropTransform& crop = p.crop;
   const fs::path folder = clip.layerDirectory(ClipLayer::Holdout);
+  std::vector<Image> found;
   for (int t = 0; t < clip.frameCount(); ++t) {
-    reportProgress(part(0.5, 1), double(t) / clip.frameCount(),
+    reportProgress(part(0.5, 0.8), double(t) / clip.frameCount(),
                    "holdout from motion: frame " + std::to_string(t + 1));
-    const Image working = motionHoldout(p, t, s);
+    found.push_back(motionHoldout(p, t, s));
+  }
+  found = colourRefined(p, found);
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    reportProgress(part(0.8, 1), double(t) / clip.frameCount(), "writing the holdout");
+    const Image& working = found[t];
     Image holdout = clip.has(ClipLayer::Holdout, t) ? clip.holdout(t)
                                                     : Image::make(clip.width(), clip.height(), 1);
-    const Image mask = clip.mask(t);
     for (int y = 0; y < clip.height(); ++y)
       for (int x = 0; x < clip.width(); ++x) {
         // The working pixel this full-resolution pixel falls in (the grid's nearest).
         const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale),
                   wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
-        if (wx >= 0 && wy >= 0 && wx < crop.size && wy < crop.size && mask.at(x, y) >= 0.5f &&
-            working.at(wx, wy) > 0)
+        if (wx >= 0 && wy >= 0 && wx < crop.size && wy < crop.size && working.at(wx, wy) > 0)
           holdout.at(x, y) = 1;
       }
     writeImage(folder / frameFileName(clip.frameNumber(t), ".png"), holdout, PixelType::UInt8);

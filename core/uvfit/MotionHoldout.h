@@ -23,10 +23,18 @@ struct MotionHoldoutSettings {
 //! DIS follows whatever moves; specks are removed and small gaps closed.
 Image motionHoldout(const PreparedClip& fitted, int t, const MotionHoldoutSettings& settings);
 
+//! Each frame's `found` (motionHoldout) refined by colour: the garment pixels within 32 px of what
+//! was found whose colour is 3x likelier that of what was found over the clip than that of the
+//! cloth away from it, in regions that touch what was found, grown by 2 px (the hand's rim). DIS
+//! bends the flow of the cloth beside a hand and misses parts of the hand itself; the hand's
+//! colour tells them apart.
+std::vector<Image> colourRefined(const PreparedClip& fitted, const std::vector<Image>& found);
+
 //! Writes holdout/ for every frame of the clip from a fit result of it (RESULT/uv, its settings and
-//! its flow cache): motionHoldout at full resolution, joined to the holdout a frame already has, so
-//! that nothing painted is lost. Fit again with it: the held-out pixels then leave the losses.
-//! Throws weft::Error naming the result when it is not a fit of this clip.
+//! its flow cache): motionHoldout refined by colourRefined, at full resolution, joined to the
+//! holdout a frame already has, so that nothing painted is lost. Fit again with it: the held-out
+//! pixels then leave the losses. Throws weft::Error naming the result when it is not a fit of this
+//! clip.
 void runHoldoutFromMotion(const Clip& clip, const std::filesystem::path& result,
                           const MotionHoldoutSettings& settings, const ProgressSink& progress);
 

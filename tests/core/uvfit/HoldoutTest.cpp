@@ -33,16 +33,17 @@ std::string name(int t, const char* extension) {
   return text;
 }
 
-// The analytic folds of `clean` with a hand in front of them in frames 1 and 2 in `out`, as an
-// optical flow would see it, its motion (6 px to the right) inside the garment's mask, and as a
-// normal estimator would (its own normals, tilted 50 degrees) when `handNormals`. gt/holdout has
-// the hand and gt/uv leaves it out.
+// The analytic folds of `clean` with a hand in front of them in frames 1 and 2 in `out`: skin
+// coloured, with its motion (6 px to the right) in the flow inside the garment's mask, and as a
+// normal estimator would see it (its own normals, tilted 50 degrees) when `handNormals`. gt/holdout
+// has the hand and gt/uv leaves it out.
 void paintHand(const fs::path& clean, const fs::path& out, bool handNormals) {
   fs::copy(clean, out, fs::copy_options::recursive);
   for (int t = 0; t < kFrames; ++t) {
     Image holdout = Image::make(kSize, kSize, 1);
     holdout.storedType = PixelType::UInt8;
     if (handFrame(t)) {
+      Image frame = readImage(out / "frames" / name(t, ".png"));
       Image normals = readImage(out / "normals" / name(t, ".exr"));
       Image uv = readImage(out / "gt/uv" / name(t, ".exr"));
       Image forward = readFlow(out / "flow/fwd" / name(t, ".flo"));
@@ -51,12 +52,14 @@ void paintHand(const fs::path& clean, const fs::path& out, bool handNormals) {
         for (int x = 0; x < kSize; ++x) {
           if (!onHand(x, y)) continue;
           holdout.at(x, y) = 1;
+          frame.at(x, y, 0) = 0.8f, frame.at(x, y, 1) = 0.6f, frame.at(x, y, 2) = 0.5f;
           if (handNormals)
             normals.at(x, y, 0) = 0.766f, normals.at(x, y, 1) = 0, normals.at(x, y, 2) = 0.643f;
           for (int c = 0; c < uv.channels; ++c) uv.at(x, y, c) = 0;
           forward.at(x, y, 0) = 6, forward.at(x, y, 1) = 0;
           backward.at(x, y, 0) = -6, backward.at(x, y, 1) = 0;
         }
+      writeImage(out / "frames" / name(t, ".png"), frame, PixelType::UInt8);
       writeImage(out / "normals" / name(t, ".exr"), normals, PixelType::Float);
       writeImage(out / "gt/uv" / name(t, ".exr"), uv, PixelType::Float);
       writeFlow(out / "flow/fwd" / name(t, ".flo"), forward);
@@ -170,8 +173,9 @@ TEST(HoldoutTest, LinksThatMissByFarLetGo) {
   EXPECT_LT(robust, 0.8 * dragged) << "robust " << robust << ", plain " << dragged;
 }
 
-// The hand moves unlike the fitted cloth, so the holdout from motion finds it from the fit of the
-// clip without one, and little else; a folder that is not a fit result is refused by name.
+// The hand moves unlike the fitted cloth and has its own colour, so the holdout from motion finds
+// it from the fit of the clip without one, and little else; a folder that is not a fit result is
+// refused by name.
 TEST(HoldoutTest, TheHoldoutFromMotionFindsTheHand) {
   test::TempDir dir;
   writeClips(dir.path());
@@ -186,7 +190,10 @@ TEST(HoldoutTest, TheHoldoutFromMotionFindsTheHand) {
     for (int y = 0; y < kSize; ++y)
       for (int x = 0; x < kSize; ++x) {
         const bool truth = handFrame(t) && onHand(x, y), held = holdout.at(x, y) >= 0.5f;
-        both += truth && held, either += truth || held, elsewhere += held && !truth;
+        // The holdout takes in the hand's rim (2 px): farther out is a mistake.
+        const bool beyondRim =
+            !handFrame(t) || std::hypot(x + 0.5f - kHandX, y + 0.5f - kHandY) > kHandRadius + 3;
+        both += truth && held, either += truth || held, elsewhere += held && beyondRim;
       }
     if (handFrame(t)) EXPECT_GT(double(both) / either, 0.6) << "frame " << t;
     EXPECT_LT(elsewhere, 0.1 * M_PI * kHandRadius * kHandRadius) << "frame " << t;
