@@ -94,20 +94,12 @@ std::vector<Image> colourRefined(const PreparedClip& p, const std::vector<Image>
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x)
         if (found[t].at(x, y) > 0) joins[labels.at<int>(y, x)] = 1;
-    cv::Mat held(w, w, CV_8U, cv::Scalar(0));
+    Image out = Image::make(w, w, 1);
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         const int label = labels.at<int>(y, x);
-        if (label > 0 && joins[label]) held.at<uint8_t>(y, x) = 255;
+        if (label > 0 && joins[label]) out.at(x, y) = 1;
       }
-    // The hand's rim mixes its colour with the cloth's, and its normals are the most tilted: on
-    // the benchmark's T-shirt the true holdout less a pixel of its rim fitted worse (1.56 cm)
-    // than no holdout at all (1.18), one 2 px too wide at 1.26.
-    cv::dilate(held, held, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
-    Image out = Image::make(w, w, 1);
-    for (int y = 0; y < w; ++y)
-      for (int x = 0; x < w; ++x)
-        if (held.at<uint8_t>(y, x) && f.mask.at(x, y) >= 0.5f) out.at(x, y) = 1;
     refined.push_back(out);
   }
   return refined;

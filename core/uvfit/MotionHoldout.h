@@ -25,7 +25,7 @@ Image motionHoldout(const PreparedClip& fitted, int t, const MotionHoldoutSettin
 
 //! Each frame's `found` (motionHoldout) refined by colour: the garment pixels within 32 px of what
 //! was found whose colour is 3x likelier that of what was found over the clip than that of the
-//! cloth away from it, in regions that touch what was found, grown by 2 px (the hand's rim). DIS
+//! cloth away from it, in regions that touch what was found. DIS
 //! bends the flow of the cloth beside a hand and misses parts of the hand itself; the hand's
 //! colour tells them apart.
 std::vector<Image> colourRefined(const PreparedClip& fitted, const std::vector<Image>& found);

@@ -190,7 +190,7 @@ TEST(HoldoutTest, TheHoldoutFromMotionFindsTheHand) {
     for (int y = 0; y < kSize; ++y)
       for (int x = 0; x < kSize; ++x) {
         const bool truth = handFrame(t) && onHand(x, y), held = holdout.at(x, y) >= 0.5f;
-        // The holdout takes in the hand's rim (2 px): farther out is a mistake.
+        // The hand's rim mixes its colour with the cloth's: farther out is a mistake.
         const bool beyondRim =
             !handFrame(t) || std::hypot(x + 0.5f - kHandX, y + 0.5f - kHandY) > kHandRadius + 3;
         both += truth && held, either += truth || held, elsewhere += held && beyondRim;
