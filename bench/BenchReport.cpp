@@ -8,6 +8,7 @@
 
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
+#include "io/ImageIO.h"
 #include "uvfit/FitJob.h"
 
 namespace weft::bench {
@@ -85,6 +86,30 @@ ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
   s.steps = static_cast<int>(lossTrace(result).size());
   s.report = evaluate(readUvMaps(result / "uv", clip), clip, "fit", nullptr);
   return s;
+}
+
+HoldoutScore scoreHoldout(const Clip& clip) {
+  HoldoutScore score;
+  double iouSum = 0;
+  int heldFrames = 0;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    const Image truth =
+        readImage(clip.folder() / "gt/holdout" / frameFileName(clip.frameNumber(t), ".png"));
+    const Image holdout = clip.holdout(t), mask = clip.mask(t);
+    long both = 0, either = 0, onlyFound = 0, truthPixels = 0;
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x) {
+        if (mask.at(x, y) < 0.5f) continue;
+        const bool a = truth.at(x, y) >= 0.5f, b = holdout.at(x, y) >= 0.5f;
+        both += a && b, either += a || b, onlyFound += b && !a, truthPixels += a;
+      }
+    if (truthPixels > 0)
+      iouSum += double(both) / either, ++heldFrames;
+    else
+      score.falsePixels += onlyFound;
+  }
+  score.iou = heldFrames ? iouSum / heldFrames : NAN;
+  return score;
 }
 
 }  // namespace weft::bench

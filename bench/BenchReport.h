@@ -41,4 +41,13 @@ struct ScoredFit {
 ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
                       const std::filesystem::path& result);
 
+//! A clip's holdout/ (one a program found) against the generator's gt/holdout/, within the
+//! garment's mask: the mean intersection over union over the frames the truth holds something
+//! out in (NaN when there are none), and the pixels held out in the other frames.
+struct HoldoutScore {
+  double iou = 0;
+  long falsePixels = 0;
+};
+HoldoutScore scoreHoldout(const Clip& clip);
+
 }  // namespace weft::bench

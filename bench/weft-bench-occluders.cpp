@@ -25,7 +25,6 @@
 #include "common/LargeBuffers.h"
 #include "common/SingleThreadedMath.h"
 #include "eval/Evaluator.h"
-#include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "synth/SynthJob.h"
 #include "uvfit/FitSettings.h"
@@ -70,37 +69,12 @@ void makeClips(const fs::path& folder, const std::string& garment, unsigned seed
 }
 
 // The arm clip with the holdout `weft-cli mask --holdout-from-motion` finds from the fit of it
-// without one; its IoU against the truth over the frames the arm is in, and the pixels it holds
-// out in the others.
-struct FoundHoldout {
-  double iou = 0;
-  long falsePixels = 0;
-};
-FoundHoldout makeMotionClip(const fs::path& arm, const fs::path& fit, const fs::path& out) {
+// without one, scored against the truth.
+bench::HoldoutScore makeMotionClip(const fs::path& arm, const fs::path& fit, const fs::path& out) {
   fs::remove_all(out);
   fs::copy(arm, out, fs::copy_options::recursive);
   runHoldoutFromMotion(Clip::open(out), fit, MotionHoldoutSettings{}, nullptr);
-  const Clip clip = Clip::open(out);  // as it is now, with holdout/
-  FoundHoldout found;
-  double iouSum = 0;
-  int armFrames = 0;
-  for (int t = 0; t < clip.frameCount(); ++t) {
-    const Image truth = readImage(out / "gt/holdout" / frameFileName(clip.frameNumber(t), ".png"));
-    const Image holdout = clip.holdout(t), mask = clip.mask(t);
-    long both = 0, either = 0, onlyFound = 0, truthPixels = 0;
-    for (int y = 0; y < mask.height; ++y)
-      for (int x = 0; x < mask.width; ++x) {
-        if (mask.at(x, y) < 0.5f) continue;
-        const bool a = truth.at(x, y) >= 0.5f, b = holdout.at(x, y) >= 0.5f;
-        both += a && b, either += a || b, onlyFound += b && !a, truthPixels += a;
-      }
-    if (truthPixels > 0)
-      iouSum += double(both) / either, ++armFrames;
-    else
-      found.falsePixels += onlyFound;
-  }
-  found.iou = armFrames ? iouSum / armFrames : NAN;
-  return found;
+  return bench::scoreHoldout(Clip::open(out));  // as it is now, with holdout/
 }
 
 // A preset's fit on one thread, as the other tables have them.
@@ -161,12 +135,12 @@ int main(int argc, char** argv) {
       for (const std::string method : {"proxy", "local-global", "default"}) {
         double cleanUv = 0;
         for (const Variant& v : variants()) {
-          if (method == "proxy" && v.name == "arm-holdout") continue;  // the proxy reads none
-          if (method == "proxy" && v.name == "arm-motion") continue;
+          // The proxy reads no holdout: its rows are the clips without one.
+          if (method == "proxy" && v.name != "clean" && v.name != "arm") continue;
           fs::path clipPath = work / "clips" / (garment + "-" + v.name);
           if (v.name == "arm-motion") {
             clipPath += "-" + method;
-            const FoundHoldout h =
+            const bench::HoldoutScore h =
                 makeMotionClip(work / "clips" / (garment + "-arm"),
                                work / "results" / (garment + "-arm-" + method), clipPath);
             found << "| " << garment << " | " << method << " | " << number(h.iou, "%.2f") << " | "

@@ -321,22 +321,6 @@ Image holdoutStill(const Clip& clip, int t) {
   return image;
 }
 
-// The found holdout against the truth over the frames the arm is in: mean IoU within the mask.
-double holdoutIou(const Clip& clip) {
-  double sum = 0;
-  int frames = 0;
-  for (int t = 0; t < clip.frameCount(); ++t) {
-    const cv::Mat mask = maskMatrix(clip.mask(t)), found = maskMatrix(clip.holdout(t)) & mask;
-    const cv::Mat truth = maskMatrix(readImage(clip.folder() / "gt/holdout" /
-                                               frameFileName(clip.frameNumber(t), ".png"))) &
-                          mask;
-    const int either = cv::countNonZero(found | truth);
-    if (cv::countNonZero(truth) == 0) continue;
-    sum += double(cv::countNonZero(found & truth)) / either, ++frames;
-  }
-  return frames ? sum / frames : NAN;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -421,7 +405,7 @@ int main(int argc, char** argv) {
     runHoldoutFromMotion(Clip::open(arm), work / "david-arm-fit", MotionHoldoutSettings{}, nullptr);
     const Clip armClip = Clip::open(arm);
     localGlobalFit(armClip, work / "david-arm-motion-fit", true);
-    const double armIou = holdoutIou(armClip);
+    const double armIou = bench::scoreHoldout(armClip).iou;
     {
       const std::vector<Image> panels{
           holdoutStill(armClip, armStill), withoutHoldout,

@@ -17,6 +17,12 @@ void reportProgress(const ProgressSink& sink, double fraction, const std::string
   if (sink && !sink(fraction, message)) throw Cancelled{};
 }
 
+ProgressSink progressPart(const ProgressSink& sink, double from, double to) {
+  return [sink, from, to](double f, const std::string& message) {
+    return !sink || sink(from + (to - from) * f, message);
+  };
+}
+
 EtaClock::EtaClock() : start_(nowSeconds()) {}
 
 double EtaClock::elapsed() const {

@@ -15,6 +15,10 @@ struct Cancelled {};
 //! Calls the sink (if any) and throws Cancelled when it says stop.
 void reportProgress(const ProgressSink& sink, double fraction, const std::string& message);
 
+//! The sink of one part of a job that spans [from, to] of the whole: its fraction f reaches
+//! `sink` as from + (to - from) f. Without a sink, one that never asks to stop.
+ProgressSink progressPart(const ProgressSink& sink, double from, double to);
+
 //! Estimates the remaining time of a job from its start time and the fraction done.
 class EtaClock {
  public:

@@ -13,18 +13,6 @@ namespace weft {
 
 namespace {
 
-constexpr int kLevels = 8;  // per colour channel in the windows' histograms
-constexpr int kBins = kLevels * kLevels * kLevels;
-
-int binOf(const Image& frame, int x, int y) {
-  int bin = 0;
-  for (int c = 0; c < 3; ++c) {
-    const int level = std::clamp(static_cast<int>(frame.at(x, y, c) * kLevels), 0, kLevels - 1);
-    bin = bin * kLevels + level;
-  }
-  return bin;
-}
-
 // Distance of every pixel to the mask's edge (to the nearest pixel on the other side).
 cv::Mat edgeDistance(const cv::Mat& inside) {
   return cv::abs(signedEdgeDistance(inside));
@@ -33,7 +21,7 @@ cv::Mat edgeDistance(const cv::Mat& inside) {
 // One window: its centre in each frame, its colour model and how far its shape prior reaches.
 struct Window {
   cv::Point2f from, to;
-  std::array<float, kBins> garment{}, around{};  // smoothed colour histograms, normalised
+  std::array<float, kColourBins> garment{}, around{};  // smoothed colour histograms, normalised
   float shapeSigma = 0;
 };
 
@@ -71,15 +59,15 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
   // The whole frame's colour model. A window's model, learnt from a few hundred pixels, may call
   // wallpaper like the garment garment; where it grows the mask it must agree with the frame's
   // model, so that such a leak cannot start and then feed its own model frame after frame.
-  std::vector<float> globalGarment(kBins, 0.1f), globalAround(kBins, 0.1f);
+  std::vector<float> globalGarment(kColourBins, 0.1f), globalAround(kColourBins, 0.1f);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (fromDistance.at<float>(y, x) >= 2)
-        (inside.at<uint8_t>(y, x) ? globalGarment : globalAround)[binOf(from, x, y)] += 1;
+        (inside.at<uint8_t>(y, x) ? globalGarment : globalAround)[colourBin(from, x, y)] += 1;
   {
     float g = 0, a = 0;
-    for (int b = 0; b < kBins; ++b) g += globalGarment[b], a += globalAround[b];
-    for (int b = 0; b < kBins; ++b) globalGarment[b] /= g, globalAround[b] /= a;
+    for (int b = 0; b < kColourBins; ++b) g += globalGarment[b], a += globalAround[b];
+    for (int b = 0; b < kColourBins; ++b) globalGarment[b] /= g, globalAround[b] /= a;
   }
 
   // Windows along the edge of `mask`, one every `spacing` px of each contour.
@@ -109,12 +97,13 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
       for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
         if (fromDistance.at<float>(y, x) < 2) continue;  // the edge itself is mixed
         const bool in = inside.at<uint8_t>(y, x) != 0;
-        (in ? win.garment : win.around)[binOf(from, x, y)] += 1;
+        (in ? win.garment : win.around)[colourBin(from, x, y)] += 1;
         (in ? garmentTotal : aroundTotal) += 1;
       }
-    for (int b = 0; b < kBins; ++b) {  // smoothed: an unseen colour is unknown, not impossible
-      win.garment[b] = (win.garment[b] + 0.1f) / (garmentTotal + 0.1f * kBins);
-      win.around[b] = (win.around[b] + 0.1f) / (aroundTotal + 0.1f * kBins);
+    for (int b = 0; b < kColourBins;
+         ++b) {  // smoothed: an unseen colour is unknown, not impossible
+      win.garment[b] = (win.garment[b] + 0.1f) / (garmentTotal + 0.1f * kColourBins);
+      win.around[b] = (win.around[b] + 0.1f) / (aroundTotal + 0.1f * kColourBins);
     }
     // The edge band is left out here too: a mask a pixel off there is not a colour model's fault,
     // and counting it would shrink the colour's reach just where it should correct the mask.
@@ -123,7 +112,7 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
       for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
         const float d = fromDistance.at<float>(y, x);
         if (d < 2) continue;
-        const int b = binOf(from, x, y);
+        const int b = colourBin(from, x, y);
         const float pc = win.garment[b] / (win.garment[b] + win.around[b]);
         const double wgt = std::exp(-d * d / (half * half));
         error += wgt * std::abs((inside.at<uint8_t>(y, x) ? 1.0f : 0.0f) - pc);
@@ -146,7 +135,7 @@ Image snapCutMask(const Image& mask, const Image& from, const Image& to) {
               cy = static_cast<int>(std::lround(win.to.y));
     for (int y = std::max(0, cy - half); y <= std::min(h - 1, cy + half); ++y)
       for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) {
-        const int b = binOf(to, x, y);
+        const int b = colourBin(to, x, y);
         float pc = win.garment[b] / (win.garment[b] + win.around[b]);
         const float pg = globalGarment[b] / (globalGarment[b] + globalAround[b]);
         if (!carried.at<uint8_t>(y, x)) pc = std::min(pc, pg);

@@ -1,5 +1,7 @@
 #include "io/Image.h"
 
+#include <algorithm>
+
 namespace weft {
 
 Image Image::make(int width, int height, int channels, float fill) {
@@ -9,6 +11,14 @@ Image Image::make(int width, int height, int channels, float fill) {
   image.channels = channels;
   image.pixels.assign(static_cast<size_t>(width) * height * channels, fill);
   return image;
+}
+
+int colourBin(const Image& rgb, int x, int y) {
+  int bin = 0;
+  for (int c = 0; c < 3; ++c)
+    bin = bin * kColourLevels +
+          std::clamp(static_cast<int>(rgb.at(x, y, c) * kColourLevels), 0, kColourLevels - 1);
+  return bin;
 }
 
 }  // namespace weft

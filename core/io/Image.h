@@ -30,4 +30,11 @@ struct Image {
   bool sameSize(const Image& other) const { return width == other.width && height == other.height; }
 };
 
+//! The colour models of the mask tools (SnapCut's windows, the holdout from motion) are
+//! histograms of display-encoded RGB with this many levels per channel.
+constexpr int kColourLevels = 8;
+constexpr int kColourBins = kColourLevels * kColourLevels * kColourLevels;
+//! The histogram bin of pixel (x, y) of a display-encoded RGB image.
+int colourBin(const Image& rgb, int x, int y);
+
 }  // namespace weft

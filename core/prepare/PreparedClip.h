@@ -40,6 +40,13 @@ struct CropTransform {
   double x0 = 0, y0 = 0;  //!< full-resolution position of the working grid's corner
   double scale = 1;       //!< working pixels per full-resolution pixel
   int size = 256;         //!< working grid side
+
+  //! The working pixel (wx, wy) that full-resolution pixel (x, y) falls in (the grid's nearest);
+  //! false where that is off the working grid.
+  bool workingPixel(int x, int y, int& wx, int& wy) const {
+    wx = static_cast<int>((x + 0.5 - x0) * scale), wy = static_cast<int>((y + 0.5 - y0) * scale);
+    return wx >= 0 && wy >= 0 && wx < size && wy < size;
+  }
 };
 
 //! One frame on the working grid.

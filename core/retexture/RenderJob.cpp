@@ -166,9 +166,8 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   const FabricTexture texture(settings.texture, colors,
                               cacheFolder);  // fails early on a bad texture
   // Over the whole clip, so that a farm's frame ranges agree.
-  const auto shading = clipShading(
-      clip, colors, uvFolder, settings.shading,
-      [&](double f, const std::string& m) { return !progress || progress(0.3 * f, m); });
+  const auto shading =
+      clipShading(clip, colors, uvFolder, settings.shading, progressPart(progress, 0, 0.3));
 
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));

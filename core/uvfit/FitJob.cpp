@@ -43,11 +43,9 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
       quality.at(x, y, 0) = static_cast<float>(std::sqrt(r1 * r1 + r2 * r2 + r3 * r3));
       // The working grid's flow, read at this pixel and brought to full resolution.
       if (t + 1 < static_cast<int>(maps.size())) {
-        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale),
-                  wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
+        int wx, wy;
         const PreparedFrame& f = p.frames[t];
-        if (wx < 0 || wy < 0 || wx >= crop.size || wy >= crop.size || f.flowValid.at(wx, wy) < 0.5f)
-          continue;
+        if (!crop.workingPixel(x, y, wx, wy) || f.flowValid.at(wx, wy) < 0.5f) continue;
         float next[2];
         if (sampleUv(maps[t + 1], static_cast<float>(x + 0.5 + f.flow.at(wx, wy, 0) / crop.scale),
                      static_cast<float>(y + 0.5 + f.flow.at(wx, wy, 1) / crop.scale), 0, next))
@@ -64,22 +62,17 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   settings.validate();  // before the minutes of preparation
   resolveDevice(settings.device);
   const auto start = std::chrono::steady_clock::now();
-  auto phase = [&](double from, double to) -> ProgressSink {
-    return [&, from, to](double f, const std::string& m) {
-      return !progress || progress(from + (to - from) * f, m);
-    };
-  };
   fs::create_directories(result);
   const fs::path checkpoint = result / "checkpoint.pt";
-  PreparedClip prepared =
-      PreparedClip::prepare(clip, settings.preparation(), result / "cache", phase(0.0, 0.05));
+  PreparedClip prepared = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
+                                                progressPart(progress, 0.0, 0.05));
   const PrepareReport prep = prepared.report;
   // Building the solver can take seconds (the local/global solver factors every frame's system).
   reportProgress(progress, 0.05,
                  "setting up the " + std::string(nameOf(settings.solver)) + " solver");
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
-  trainer.run(checkpoint, phase(0.05, 0.95), observer, peek);
+  trainer.run(checkpoint, progressPart(progress, 0.05, 0.95), observer, peek);
 
   reportProgress(progress, 0.95, "writing the UV maps");
   const std::vector<UvMap> maps = trainer.uvMaps(clip);

@@ -1,6 +1,5 @@
 #include "uvfit/MotionHoldout.h"
 
-#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -39,24 +38,14 @@ bool sampleMap(const PreparedFrame& f, float px, float py, float out[2]) {
 
 constexpr int kReach = 32;   // working px from what moved that the hand may reach
 constexpr double kOdds = 3;  // how much likelier a held-out colour is the hand's than the cloth's
-constexpr int kLevels = 8;   // per colour channel in the holdout's and the cloth's histograms
-
-int binOf(const Image& colour, int x, int y) {
-  int bin = 0;
-  for (int c = 0; c < 3; ++c)
-    bin =
-        bin * kLevels + std::clamp(static_cast<int>(colour.at(x, y, c) * kLevels), 0, kLevels - 1);
-  return bin;
-}
-
 }  // namespace
 
 std::vector<Image> colourRefined(const PreparedClip& p, const std::vector<Image>& found) {
   // Pooled over the clip: what moved (mostly the hand) and the cloth well away from it.
-  const int bins = kLevels * kLevels * kLevels, w = p.crop.size;
+  const int w = p.crop.size;
   const cv::Mat disc =
       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * kReach + 1, 2 * kReach + 1));
-  std::vector<double> moved(bins, 0.5), cloth(bins, 0.5);
+  std::vector<double> moved(kColourBins, 0.5), cloth(kColourBins, 0.5);
   std::vector<cv::Mat> near(found.size());
   for (size_t t = 0; t < found.size(); ++t) {
     const PreparedFrame& f = p.frames[t];
@@ -68,13 +57,13 @@ std::vector<Image> colourRefined(const PreparedClip& p, const std::vector<Image>
       for (int x = 0; x < w; ++x) {
         if (f.mask.at(x, y) < 0.5f) continue;
         if (hit.at<uint8_t>(y, x))
-          moved[binOf(f.colour, x, y)] += 1;
+          moved[colourBin(f.colour, x, y)] += 1;
         else if (!near[t].at<uint8_t>(y, x))
-          cloth[binOf(f.colour, x, y)] += 1;
+          cloth[colourBin(f.colour, x, y)] += 1;
       }
   }
   double movedTotal = 0, clothTotal = 0;
-  for (int b = 0; b < bins; ++b) movedTotal += moved[b], clothTotal += cloth[b];
+  for (int b = 0; b < kColourBins; ++b) movedTotal += moved[b], clothTotal += cloth[b];
   // A pixel is held out when its colour is likelier the hand's than the cloth's and it joins what
   // moved through such pixels, not too far from it: cloth that DIS dragged along with the hand
   // drops out, the parts of the hand whose flow DIS got wrong join.
@@ -85,7 +74,7 @@ std::vector<Image> colourRefined(const PreparedClip& p, const std::vector<Image>
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (f.mask.at(x, y) < 0.5f || !near[t].at<uint8_t>(y, x)) continue;
-        const int b = binOf(f.colour, x, y);
+        const int b = colourBin(f.colour, x, y);
         if (moved[b] / movedTotal > kOdds * cloth[b] / clothTotal) likely.at<uint8_t>(y, x) = 255;
       }
     cv::Mat labels;
@@ -151,36 +140,30 @@ void runHoldoutFromMotion(const Clip& clip, const fs::path& result, const Motion
   if (!fs::exists(result / "settings.json"))
     throw Error(result.string() + ": not a fit result (it has no settings.json)");
   const FitSettings settings = nlohmann::json::parse(readTextFile(result / "settings.json"));
-  auto part = [&](double from, double to) -> ProgressSink {
-    return [&, from, to](double f, const std::string& m) {
-      return !progress || progress(from + (to - from) * f, m);
-    };
-  };
   // The fit's own preparation and flow (its cache), with its maps in place of the proxy.
-  PreparedClip p =
-      PreparedClip::prepare(clip, settings.preparation(), result / "cache", part(0, 0.5));
+  PreparedClip p = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
+                                         progressPart(progress, 0, 0.5));
   startFromMaps(p, readUvMaps(result / "uv", clip));
   const CropTransform& crop = p.crop;
   const fs::path folder = clip.layerDirectory(ClipLayer::Holdout);
   std::vector<Image> found;
+  const ProgressSink finding = progressPart(progress, 0.5, 0.8),
+                     writing = progressPart(progress, 0.8, 1);
   for (int t = 0; t < clip.frameCount(); ++t) {
-    reportProgress(part(0.5, 0.8), double(t) / clip.frameCount(),
+    reportProgress(finding, double(t) / clip.frameCount(),
                    "holdout from motion: frame " + std::to_string(t + 1));
     found.push_back(motionHoldout(p, t, s));
   }
   found = colourRefined(p, found);
   for (int t = 0; t < clip.frameCount(); ++t) {
-    reportProgress(part(0.8, 1), double(t) / clip.frameCount(), "writing the holdout");
+    reportProgress(writing, double(t) / clip.frameCount(), "writing the holdout");
     const Image& working = found[t];
     Image holdout = clip.has(ClipLayer::Holdout, t) ? clip.holdout(t)
                                                     : Image::make(clip.width(), clip.height(), 1);
     for (int y = 0; y < clip.height(); ++y)
       for (int x = 0; x < clip.width(); ++x) {
-        // The working pixel this full-resolution pixel falls in (the grid's nearest).
-        const int wx = static_cast<int>((x + 0.5 - crop.x0) * crop.scale),
-                  wy = static_cast<int>((y + 0.5 - crop.y0) * crop.scale);
-        if (wx >= 0 && wy >= 0 && wx < crop.size && wy < crop.size && working.at(wx, wy) > 0)
-          holdout.at(x, y) = 1;
+        int wx, wy;
+        if (crop.workingPixel(x, y, wx, wy) && working.at(wx, wy) > 0) holdout.at(x, y) = 1;
       }
     writeImage(folder / frameFileName(clip.frameNumber(t), ".png"), holdout, PixelType::UInt8);
   }

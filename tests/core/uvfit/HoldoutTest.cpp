@@ -195,7 +195,9 @@ TEST(HoldoutTest, TheHoldoutFromMotionFindsTheHand) {
             !handFrame(t) || std::hypot(x + 0.5f - kHandX, y + 0.5f - kHandY) > kHandRadius + 3;
         both += truth && held, either += truth || held, elsewhere += held && beyondRim;
       }
-    if (handFrame(t)) EXPECT_GT(double(both) / either, 0.6) << "frame " << t;
+    if (handFrame(t)) {
+      EXPECT_GT(double(both) / either, 0.6) << "frame " << t;
+    }
     EXPECT_LT(elsewhere, 0.1 * M_PI * kHandRadius * kHandRadius) << "frame " << t;
   }
   try {
