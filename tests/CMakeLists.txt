@@ -127,6 +127,8 @@ if(WEFT_BUILD_GUI)
   add_test(NAME ui.main_window COMMAND weft_ui_tests)
   weft_ui_test(weft_ui_project_tests ui/ProjectWindowTest.cpp)
   add_test(NAME ui.project_window COMMAND weft_ui_project_tests)
+  weft_ui_test(weft_ui_session_tests ui/SessionTest.cpp)
+  add_test(NAME ui.session COMMAND weft_ui_session_tests)
   # The GPU preview against the CPU render, under Xvfb with Mesa's OpenGL (the offscreen platform has none).
   weft_ui_test(weft_gpu_preview_tests ui/GpuPreviewTest.cpp)
   add_test(NAME ui.gpu_preview COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:weft_gpu_preview_tests>)
@@ -141,7 +143,7 @@ if(WEFT_BUILD_GUI)
   set_tests_properties(ui.walkthrough PROPERTIES LABELS ui TIMEOUT 900
                        ENVIRONMENT "WEFT_BIN=$<TARGET_FILE_DIR:weft_walkthrough>;TMPDIR=${CMAKE_BINARY_DIR}"
                        PASS_REGULAR_EXPRESSION "exports the same [0-9]+ frames")
-  set_tests_properties(ui.main_window ui.project_window PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  set_tests_properties(ui.main_window ui.project_window ui.session PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 add_test(NAME cli.render_needs_a_texture COMMAND ${CLI} render ${CMAKE_SOURCE_DIR}/resources/clips/default
          --uv nowhere --out out.mp4)

@@ -195,7 +195,7 @@ void ClipJobs::openFootage(const QString& path) {
   const QString clipFolder = info.absolutePath() + "/" +
                              (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
   if (QFileInfo::exists(clipFolder + "/clip.json")) {
-    window_.openClipOrExplain(clipFolder);
+    window_.openClipOrExplain(clipFolder, true);
     return;
   }
   if (info.isFile()) {
@@ -208,7 +208,7 @@ void ClipJobs::openFootage(const QString& path) {
               .arg(QString::fromStdString(e.what())));
       return;
     }
-    window_.openClipOrExplain(clipFolder);
+    window_.openClipOrExplain(clipFolder, true);
     if (window_.clip())
       window_.statusMessage(tr("Made the clip %1 for %2: frames are read from the video")
                                 .arg(clipFolder, info.fileName()));

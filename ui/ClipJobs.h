@@ -41,7 +41,8 @@ class ClipJobs : public QObject {
   //! Opens Clip ▸ Estimate… for the open clip (nullptr without one).
   EstimateDialog* openEstimateDialog();
   //! A video or a folder of images that is not a clip yet: makes NAME.clip beside it and opens
-  //! it (a folder's frames are imported in the background).
+  //! it (a folder's frames are imported in the background). The caller has asked
+  //! ProjectSession::mayLeave; a background import asks again when it ends.
   void openFootage(const QString& path);
   //! The last footage import (nullptr before the first).
   JobRunner* footageImport() const;

@@ -39,6 +39,8 @@ const Quality kQualities[] = {
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
 const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
+// Where a fit from scratch keeps the checkpoint it would replace, until it finishes or pauses.
+const char* kPreviousCheckpoint = "checkpoint.previous.pt";
 }  // namespace
 
 FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitController(this)) {
@@ -231,6 +233,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
             yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
           });
   connect(controller_, &FitController::finished, this, [this](const QString& result) {
+    keepPreviousCheckpoint(false);
     setRunning(false);
     progress_->setValue(1000);
     progress_->setFormat(tr("done"));
@@ -240,13 +243,16 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   });
   connect(controller_, &FitController::cancelled, this, [this] {
     if (discardOnStop_) QFile::remove(QDir(result_).filePath("checkpoint.pt"));
+    keepPreviousCheckpoint(discardOnStop_);
     setRunning(false);
     progress_->setFormat(discardOnStop_ ? tr("cancelled") : tr("paused at %p% — Resume continues"));
-    status_->setText(discardOnStop_ ? tr("Cancelled; its checkpoint was discarded.")
-                                    : tr("Paused; the checkpoint is kept."));
+    status_->setText(discardOnStop_
+                         ? tr("Cancelled; the previous result and checkpoint are as they were.")
+                         : tr("Paused; the checkpoint is kept."));
     emit statusMessage(discardOnStop_ ? tr("Fit cancelled") : tr("Fit paused"));
   });
   connect(controller_, &FitController::failed, this, [this](const QString& message) {
+    keepPreviousCheckpoint(true);
     setRunning(false);
     progress_->setFormat(tr("failed"));
     status_->setText(tr("The fit failed: %1").arg(message));
@@ -260,8 +266,18 @@ void FitPanel::setClip(const QString& clipFolder, const QString& assets,
   clip_ = clipFolder;
   assets_ = assets;
   result_ = resultFolder;
+  // Nothing of the clip before: its losses, progress and messages.
+  for (QLineSeries* s : series_) s->clear();
+  maxLoss_ = 0;
+  xAxis_->setRange(0, std::max(1, steps_->value()));
+  yAxis_->setRange(0, 1);
+  progress_->setValue(0);
+  progress_->setFormat(tr("idle"));
   setRunning(false);
-  if (clip_.isEmpty()) return;
+  if (clip_.isEmpty()) {
+    status_->setText(tr("Open a clip to fit it."));
+    return;
+  }
   // A finished fit leaves its settings beside its maps; a paused or stopped one its checkpoint.
   const QDir result(result_);
   const bool fitted = QFileInfo::exists(result.filePath("settings.json"));
@@ -331,12 +347,27 @@ void FitPanel::begin(bool resume) {
   if (!resume) {
     for (QLineSeries* s : series_) s->clear();
     maxLoss_ = 0;
+    // A fit from scratch writes its own checkpoint: the one before waits aside until it is done.
+    const QDir result(result_);
+    QFile::remove(result.filePath(kPreviousCheckpoint));
+    QFile::rename(result.filePath("checkpoint.pt"), result.filePath(kPreviousCheckpoint));
   }
   if (controller_->start(clip_, assets_, settings(), result_, resume)) {
     setRunning(true);
     emit fitStarted();
     progress_->setFormat(tr("preparing…"));
     emit statusMessage(resume ? tr("Resuming the fit") : tr("Fitting"));
+  }
+}
+
+void FitPanel::keepPreviousCheckpoint(bool restore) {
+  const QDir result(result_);
+  if (!QFileInfo::exists(result.filePath(kPreviousCheckpoint))) return;
+  if (restore) {
+    QFile::remove(result.filePath("checkpoint.pt"));
+    QFile::rename(result.filePath(kPreviousCheckpoint), result.filePath("checkpoint.pt"));
+  } else {
+    QFile::remove(result.filePath(kPreviousCheckpoint));
   }
 }
 

@@ -53,6 +53,9 @@ class FitPanel : public QWidget {
  private:
   void begin(bool resume);
   void setRunning(bool running);
+  //! After a fit from scratch: the checkpoint it set aside comes back (`restore`: it was cancelled
+  //! or failed) or goes (it finished or paused with its own).
+  void keepPreviousCheckpoint(bool restore);
   //! Shows a preset's (or a project's) advanced values.
   void showAdvanced(const FitSettings& s);
 

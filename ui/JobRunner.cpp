@@ -16,6 +16,7 @@ JobRunner::~JobRunner() {
 bool JobRunner::start(Job job) {
   if (running()) return false;
   stop_ = false;
+  active_ = true;
   watcher_.setFuture(QtConcurrent::run([this, job = std::move(job)] {
     auto eta = std::make_shared<EtaClock>();
     const ProgressSink sink = [this, eta](double fraction, const std::string& message) {
@@ -31,13 +32,28 @@ bool JobRunner::start(Job job) {
     try {
       job(sink);
       QMetaObject::invokeMethod(
-          this, [this] { emit finished(); }, Qt::QueuedConnection);
+          this,
+          [this] {
+            active_ = false;
+            emit finished();
+          },
+          Qt::QueuedConnection);
     } catch (const Cancelled&) {
       QMetaObject::invokeMethod(
-          this, [this] { emit cancelled(); }, Qt::QueuedConnection);
+          this,
+          [this] {
+            active_ = false;
+            emit cancelled();
+          },
+          Qt::QueuedConnection);
     } catch (const std::exception& e) {
       QMetaObject::invokeMethod(
-          this, [this, m = QString::fromUtf8(e.what())] { emit failed(m); }, Qt::QueuedConnection);
+          this,
+          [this, m = QString::fromUtf8(e.what())] {
+            active_ = false;
+            emit failed(m);
+          },
+          Qt::QueuedConnection);
     }
   }));
   return true;

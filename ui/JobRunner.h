@@ -23,7 +23,8 @@ class JobRunner : public QObject {
   //! False when a job is already running.
   bool start(Job job);
   void cancel() { stop_ = true; }
-  bool running() const { return watcher_.isRunning(); }
+  //! From start() until its end is signalled (finished, cancelled or failed).
+  bool running() const { return active_; }
   void wait() { watcher_.waitForFinished(); }
 
  signals:
@@ -35,6 +36,7 @@ class JobRunner : public QObject {
  private:
   QFutureWatcher<void> watcher_;
   std::atomic<bool> stop_{false};
+  bool active_ = false;  // on the GUI thread only
 };
 
 }  // namespace weft::ui

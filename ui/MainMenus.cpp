@@ -40,27 +40,15 @@ void addMainMenus(MainWindow& window) {
             QFileDialog::getOpenFileName(w, MainWindow::tr("Open a Weft project"), QString(),
                                          MainWindow::tr("Weft projects (*.weft)"));
         if (path.isEmpty()) return;
+        if (w->clip() && !w->session()->mayLeave(MainWindow::tr("open another project"))) return;
         const QString error = w->openProject(path);
         if (!error.isEmpty())
           QMessageBox::warning(w, MainWindow::tr("Cannot open the project"), error);
       });
-  auto saveTo = [w](const QString& path) {
-    const QString error = w->saveProject(path);
-    if (!error.isEmpty()) QMessageBox::warning(w, MainWindow::tr("Cannot save the project"), error);
-  };
-  auto saveAs = [w, saveTo] {
-    if (!w->clip()) return;
-    const QString suggested =
-        QDir(QString::fromStdString(w->clip()->folder().parent_path().string()))
-            .filePath(QString::fromStdString(w->clip()->folder().filename().string()) + ".weft");
-    const QString path = QFileDialog::getSaveFileName(
-        w, MainWindow::tr("Save the project"), suggested, MainWindow::tr("Weft projects (*.weft)"));
-    if (!path.isEmpty()) saveTo(path);
-  };
-  file->addAction(MainWindow::tr("&Save Project"), QKeySequence::Save, w, [w, saveAs, saveTo] {
-    w->projectPath().isEmpty() ? saveAs() : saveTo(w->projectPath());
-  });
-  file->addAction(MainWindow::tr("Save Project &As…"), QKeySequence::SaveAs, w, saveAs);
+  file->addAction(MainWindow::tr("&Save Project"), QKeySequence::Save, w,
+                  [w] { w->session()->saveInteractively(false); });
+  file->addAction(MainWindow::tr("Save Project &As…"), QKeySequence::SaveAs, w,
+                  [w] { w->session()->saveInteractively(true); });
   file->addSeparator();
   file->addAction(MainWindow::tr("&Export…"), QKeySequence(Qt::CTRL | Qt::Key_E), w,
                   [w] { w->openExportDialog(); })

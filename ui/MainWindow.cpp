@@ -1,6 +1,7 @@
 #include "MainWindow.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -95,6 +96,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
 
 MainWindow::~MainWindow() = default;
 
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (clip() && !session_->mayLeave(tr("close Weft"))) {
+    event->ignore();
+    return;
+  }
+  event->accept();
+}
+
 void MainWindow::buildDocks() {
   report_ = new QPlainTextEdit(this);
   report_->setReadOnly(true);
@@ -179,6 +188,10 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
   try {
     document_->openClip(Clip::open(folder.toStdString(), assets.toStdString()));
     showOpenedClip(folder);
+    // A new project around the clip: nothing of the one before carries over.
+    texturePanel_->setPlacement(TexturePlacement{});
+    presenter_->resetTexture();
+    document_->markClean(currentProject());
     return {};
   } catch (const Error& e) {
     return QString::fromStdString(e.what());
@@ -195,6 +208,8 @@ QString MainWindow::openProjectClip(const Project& project, const QString& file)
   showOpenedClip(QString::fromStdString(project.clip));
   fitPanel_->setSettings(project.fit);
   texturePanel_->setPlacement(project.render.texture);
+  presenter_->resetTexture();
+  document_->markClean(currentProject());
   return {};
 }
 
@@ -218,7 +233,9 @@ void MainWindow::showOpenedClip(const QString& folder) {
                     .arg(c.height()));
 }
 
-void MainWindow::openClipOrExplain(const QString& folder) {
+void MainWindow::openClipOrExplain(const QString& folder, bool asked) {
+  if (!asked && clip() && !session_->mayLeave(tr("open %1").arg(QFileInfo(folder).fileName())))
+    return;
   const QString error = openClip(folder);
   if (!error.isEmpty()) {
     QMessageBox::warning(
@@ -340,7 +357,9 @@ int MainWindow::personHeightPixels(const Clip& clip) {
 
 void MainWindow::openDropped(const QString& path) {
   QFileInfo info(path);
+  const QString next = tr("open %1").arg(info.fileName());
   if (info.suffix() == "weft") {  // a project, double-clicked (weft %f) or dropped
+    if (clip() && !session_->mayLeave(next)) return;
     const QString error = openProject(info.absoluteFilePath());
     if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot open the project"), error);
     return;
@@ -358,6 +377,7 @@ void MainWindow::openDropped(const QString& path) {
   const bool inClip =
       QFileInfo::exists(folder + "/clip.json") || QFileInfo::exists(folder + "/frames");
   if (!inClip && (info.isFile() || info.isDir())) {
+    if (clip() && !session_->mayLeave(next)) return;
     jobs_->openFootage(info.absoluteFilePath());
     return;
   }

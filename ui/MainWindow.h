@@ -45,8 +45,9 @@ class MainWindow : public QMainWindow {
 
   //! Opens a clip folder; returns an empty string on success, else the message shown to the user.
   QString openClip(const QString& folder, const QString& assets = {});
-  //! Opens a clip folder, explaining in a dialog what to do when it cannot be opened.
-  void openClipOrExplain(const QString& folder);
+  //! Opens a clip folder, explaining in a dialog what to do when it cannot be opened; first asks
+  //! about the open project's jobs and unsaved changes, unless `asked` (the caller did).
+  void openClipOrExplain(const QString& folder, bool asked = false);
   //! Opens the clip of a project read from `file` with the project's settings; returns "" or the
   //! message.
   QString openProjectClip(const Project& project, const QString& file);
@@ -106,6 +107,10 @@ class MainWindow : public QMainWindow {
   static int personHeightPixels(const Clip& clip);
   QString proxyFolder() const;
   QString fitResultFolder() const;
+
+ protected:
+  //! Closing asks about running jobs and unsaved changes first (ProjectSession::mayLeave).
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   void buildDocks();

@@ -40,6 +40,15 @@ QString ProjectDocument::resultFolder() const {
   return QString::fromStdString(weft::resultFolder(project()).string());
 }
 
+void ProjectDocument::markClean(const Project& shown) {
+  clean_ = shown;
+  recovered_ = false;
+}
+
+bool ProjectDocument::modified(const Project& shown) const {
+  return clip_ && (recovered_ || !(shown == clean_));
+}
+
 QString ProjectDocument::proxyFolder() const {
   return QString::fromStdString(
       (std::filesystem::path(resultFolder().toStdString()).parent_path() / "proxy").string());

@@ -38,10 +38,20 @@ class ProjectDocument : public QObject {
   //! Where the proxy's UV maps go, beside the fit result (RESULT/../proxy).
   QString proxyFolder() const;
 
+  //! The project as the window showed it just after it was opened or saved: unsaved changes are
+  //! what the window shows now beyond it.
+  void markClean(const Project& shown);
+  //! Opened from an autosave: unsaved until it is saved, whatever the window shows.
+  void markRecovered() { recovered_ = true; }
+  //! Whether `shown` (the window's project now) holds changes no project file has.
+  bool modified(const Project& shown) const;
+
  private:
   std::optional<Clip> clip_;
   Project project_;
   QString file_;
+  Project clean_;
+  bool recovered_ = false;
 };
 
 }  // namespace weft::ui

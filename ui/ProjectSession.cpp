@@ -1,13 +1,18 @@
 #include "ProjectSession.h"
 
+#include <QCoreApplication>
 #include <QDir>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QTimer>
+#include <optional>
 
 #include "FitPanel.h"
+#include "JobRunner.h"
 #include "MainWindow.h"
 #include "ProjectDocument.h"
 #include "TexturePanel.h"
@@ -35,6 +40,8 @@ QString ProjectSession::save(const QString& file) {
   try {
     const Project saved = saveProjectAs(file.toStdString(), window_.currentProject());
     if (window_.document()->saved(saved, file)) window_.clipFoldersMoved();
+    window_.document()->markClean(window_.currentProject());
+    QFile::remove(autosavePath());  // the project file holds it all now
     window_.statusMessage(tr("Saved %1 (its masks, normals and fit in %2)")
                               .arg(file, QString::fromStdString(saved.assets)));
     return {};
@@ -43,14 +50,81 @@ QString ProjectSession::save(const QString& file) {
   }
 }
 
+bool ProjectSession::saveInteractively(bool choose) {
+  const Clip* clip = window_.clip();
+  if (!clip) return false;
+  QString path = window_.projectPath();
+  if (choose || path.isEmpty()) {
+    const QString suggested =
+        QDir(QString::fromStdString(clip->folder().parent_path().string()))
+            .filePath(QString::fromStdString(clip->folder().filename().string()) + ".weft");
+    path = QFileDialog::getSaveFileName(&window_, tr("Save the project"), suggested,
+                                        tr("Weft projects (*.weft)"));
+    if (path.isEmpty()) return false;
+  }
+  const QString error = save(path);
+  if (!error.isEmpty()) QMessageBox::warning(&window_, tr("Cannot save the project"), error);
+  return error.isEmpty();
+}
+
+bool ProjectSession::mayLeave(const QString& next) {
+  QList<JobRunner*> running;
+  for (JobRunner* job : window_.findChildren<JobRunner*>())
+    if (job->running()) running.push_back(job);
+  if (!running.isEmpty()) {
+    QMessageBox box(QMessageBox::Question, tr("A job is still running"),
+                    tr("Weft is still working on this clip (a fit, an export or an import). "
+                       "Cancel it and %1?")
+                        .arg(next),
+                    QMessageBox::NoButton, &window_);
+    QPushButton* stop = box.addButton(tr("Cancel the Job and Go On"), QMessageBox::AcceptRole);
+    box.addButton(tr("Keep Running"), QMessageBox::RejectRole);
+    box.exec();
+    if (box.clickedButton() != static_cast<QAbstractButton*>(stop)) return false;
+    for (JobRunner* job : running) job->cancel();
+    for (JobRunner* job : running) job->wait();
+    QCoreApplication::processEvents();  // their ends, reported, before the project goes
+  }
+  if (!window_.document()->modified(window_.currentProject())) return true;
+  const QString name = window_.projectPath().isEmpty()
+                           ? QString::fromStdString(window_.clip()->folder().filename().string())
+                           : QFileInfo(window_.projectPath()).fileName();
+  const auto answer = QMessageBox::question(
+      &window_, tr("Save the changes?"),
+      tr("%1 has changes to its fit or texture settings that are not saved in a project. Save "
+         "them before you %2?")
+          .arg(name, next),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return saveInteractively(false);
+  QFile::remove(autosavePath());  // discarded: nothing to offer when the project opens again
+  return true;
+}
+
 QString ProjectSession::open(const QString& file, Recovery recovery) {
   try {
     std::vector<std::string> warnings;
     Project p = readProject(file.toStdString(), &warnings);
-    // An autosave newer than the project: the work since the last save, left by a crash.
+    // An autosave newer than the project: the work since the last save, left by a crash. Only
+    // one of this project's own clip is offered (an older Weft wrote other clips' state there).
     const QFileInfo saved(file), autosaved(file + ".autosave");
+    std::optional<Project> pending;
     if (recovery != Recovery::Ignore && autosaved.exists() &&
         autosaved.lastModified() > saved.lastModified()) {
+      std::vector<std::string> ignored;
+      try {
+        pending = readProject(autosaved.filePath().toStdString(), &ignored);
+      } catch (const Error& e) {
+        warnings.push_back("its autosave cannot be used (" + std::string(e.what()) + ")");
+      }
+      if (pending && (pending->clip != p.clip || *pending == p)) {
+        if (pending->clip != p.clip)
+          warnings.push_back("its autosave " + autosaved.filePath().toStdString() +
+                             " is of another clip (" + pending->clip + ") and was not used");
+        pending.reset();
+      }
+    }
+    if (pending) {
       const bool recover =
           recovery == Recovery::Recover ||
           QMessageBox::question(
@@ -59,13 +133,16 @@ QString ProjectSession::open(const QString& file, Recovery recovery) {
                  "unexpectedly). Open the autosaved state?")
                   .arg(file)) == QMessageBox::Yes;
       if (recover) {
-        p = readProject(autosaved.filePath().toStdString(), &warnings);
+        p = *pending;
         warnings.push_back("recovered from " + autosaved.filePath().toStdString() +
                            "; save to keep it");
+      } else {
+        pending.reset();
       }
     }
     const QString error = window_.openProjectClip(p, file);
     if (!error.isEmpty()) return error;
+    if (pending) window_.document()->markRecovered();
     QString message = tr("Opened the project %1").arg(file);
     for (const std::string& w : warnings) message += "; " + QString::fromStdString(w);
     window_.statusMessage(message);
@@ -86,6 +163,10 @@ QString ProjectSession::autosavePath() const {
 
 void ProjectSession::autosave() {
   if (!window_.clip()) return;
+  if (!window_.document()->modified(window_.currentProject())) {
+    QFile::remove(autosavePath());  // nothing unsaved: an older autosave would offer stale work
+    return;
+  }
   try {
     std::filesystem::create_directories(
         std::filesystem::path(autosavePath().toStdString()).parent_path());

@@ -23,10 +23,18 @@ class ProjectSession : public QObject {
 
   //! Saves the open project to `file` (atomically); returns "" or the message shown to the user.
   QString save(const QString& file);
+  //! Saves to the project's file, or to one the user chooses (Save As when `choose` or when
+  //! there is none yet), explaining a failure in a dialog; false when nothing was saved.
+  bool saveInteractively(bool choose);
+  //! Before the window's project goes (another clip or project opens, or the window closes):
+  //! asks whether to stop the jobs still running on it, and to save unsaved changes (Save /
+  //! Discard / Cancel). True: go on; false: the user chose to stay (or the save failed).
+  bool mayLeave(const QString& next);
   //! Opens a project: its clip, settings and texture (from its autosave when that is newer and
   //! `recovery` allows); returns "" or the message.
   QString open(const QString& file, Recovery recovery = Recovery::Ask);
-  //! Writes the autosave beside the project (or in the clip folder): PROJECT.autosave.
+  //! Writes the unsaved changes beside the project (PROJECT.weft.autosave, or
+  //! CLIP/results/autosave.weft for a clip without one); without changes, removes a stale one.
   void autosave();
   QString autosavePath() const;
   //! Autosaves every `minutes` (0: only after jobs).

@@ -29,9 +29,20 @@ double EtaClock::elapsed() const {
   return nowSeconds() - start_;
 }
 
-double EtaClock::remaining(double fraction) const {
-  if (fraction <= 0.01) return -1.0;
-  return elapsed() * (1.0 - fraction) / fraction;
+double EtaClock::remaining(double fraction) {
+  return remainingAt(fraction, elapsed());
+}
+
+double EtaClock::remainingAt(double fraction, double seconds) {
+  const double step = fraction - lastFraction_, before = lastFraction_ - fromFraction_;
+  const bool skipped =
+      step > 0.1 && before > 0.01 &&
+      step * (lastSeconds_ - fromSeconds_) > 20 * before * (seconds - lastSeconds_);
+  if (skipped) fromSeconds_ = seconds, fromFraction_ = fraction;
+  lastSeconds_ = seconds, lastFraction_ = fraction;
+  const double done = fraction - fromFraction_;
+  if (done <= 0.01) return -1.0;
+  return (seconds - fromSeconds_) * (1.0 - fraction) / done;
 }
 
 std::string EtaClock::format(double seconds) {

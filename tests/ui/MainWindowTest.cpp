@@ -1,7 +1,9 @@
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDateTime>
 #include <QDir>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileInfo>
 #include <QLineEdit>
 #include <QListWidget>
@@ -302,14 +304,34 @@ colorspaces:
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
     QCOMPARE(window.layer(), QString("uv-grid"));
     QCOMPARE(panel->progressBar()->value(), 1000);
-    // Cancel, unlike Pause, discards the checkpoint: there is nothing to resume.
+    // Cancel, unlike Pause, discards the new fit's checkpoint: a refit cancelled leaves the
+    // finished fit's result and checkpoint as they were.
+    const QString checkpoint = QDir(window.fitResultFolder()).filePath("checkpoint.pt");
+    auto contents = [](const QString& path) {
+      QFile f(path);
+      return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+    };
+    const QByteArray finishedCheckpoint = contents(checkpoint);
+    QVERIFY(!finishedCheckpoint.isEmpty());
+    const QString firstMap = QDir(window.fitResultFolder()).filePath("uv/000000.exr");
+    QVERIFY(QFileInfo::exists(firstMap));
+    const QDateTime mapTime = QFileInfo(firstMap).lastModified();
     steps->setValue(400);
     panel->startButton()->click();
     QTRY_VERIFY_WITH_TIMEOUT(panel->cancelButton()->isEnabled() && panel->chartedPoints() >= 8,
                              60000);
     panel->cancelButton()->click();
     QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 2, 30000);
-    QVERIFY(!QFileInfo::exists(QDir(window.fitResultFolder()).filePath("checkpoint.pt")));
+    QCOMPARE(contents(checkpoint), finishedCheckpoint);
+    QCOMPARE(QFileInfo(firstMap).lastModified(), mapTime);
+    // Without an earlier checkpoint, a cancelled fit leaves nothing to resume.
+    QVERIFY(QFile::remove(checkpoint));
+    panel->startButton()->click();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->cancelButton()->isEnabled() && panel->chartedPoints() >= 8,
+                             60000);
+    panel->cancelButton()->click();
+    QTRY_COMPARE_WITH_TIMEOUT(cancelled.count(), 3, 30000);
+    QVERIFY(!QFileInfo::exists(checkpoint));
     QVERIFY(!panel->resumeButton()->isEnabled());
   }
 
