@@ -8,6 +8,7 @@
 #include "EstimateDialog.h"
 #include "ExportDialog.h"
 #include "FitPanel.h"
+#include "FootageDialog.h"
 #include "FramePresenter.h"
 #include "ImportDialog.h"
 #include "JobRunner.h"
@@ -20,15 +21,12 @@
 #include "common/Error.h"
 #include "ingest/Import.h"
 #include "ingest/MaskJob.h"
+#include "ingest/Normals.h"
 #include "uvfit/MotionHoldout.h"
 
 namespace weft::ui {
 
 ClipJobs::ClipJobs(MainWindow& window) : QObject(&window), window_(window) {}
-
-JobRunner* ClipJobs::footageImport() const {
-  return importRunner_.data();
-}
 
 JobRunner* ClipJobs::job(const QString& what) {
   auto* runner = new JobRunner(this);
@@ -163,6 +161,39 @@ JobRunner* ClipJobs::holdoutFromMotion(bool confirmed) {
   return runner;
 }
 
+void ClipJobs::setClipScale(std::optional<double> cm) {
+  const Clip* clip = window_.clip();
+  if (!clip) return;
+  try {
+    // The file's own settings (in memory an asset folder's normals change the convention).
+    const std::filesystem::path file = clip->folder() / "clip.json";
+    ClipSettings settings = clip->hasSettingsFile() ? readClipSettings(file) : ClipSettings{};
+    settings.cmPerPixel = cm;
+    writeClipSettings(file, settings);
+    window_.reopenClip();
+    window_.statusMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm)
+                             : tr("Clip scale: a 165 cm person fills the frame"));
+  } catch (const Error& e) {
+    QMessageBox::warning(&window_, tr("Cannot set the clip's scale"),
+                         QString::fromStdString(e.what()));
+  }
+}
+
+JobRunner* ClipJobs::writeFlatNormals(bool confirmed) {
+  if (!window_.clip()) return nullptr;
+  if (!confirmed &&
+      QMessageBox::question(
+          &window_, tr("Write flat normals?"),
+          tr("Give every frame normals facing the camera (replacing any it has)? The fit then "
+             "follows the proxy and the flow, not the cloth's relief: good for a first look, "
+             "less for folds. Normals from a model (Estimate…) or another tool (Import…) do "
+             "better.")) != QMessageBox::Yes)
+    return nullptr;
+  return clipEdit(tr("Flat normals"), tr("Wrote flat normals"), tr("Flat normals stopped"),
+                  tr("Cannot write flat normals"),
+                  [](const Clip& clip, const ProgressSink&) { weft::writeFlatNormals(clip); });
+}
+
 JobRunner* ClipJobs::clipEdit(const QString& what, const QString& finished, const QString& stopped,
                               const QString& failedTitle, ClipWork work) {
   const Clip* clip = window_.clip();
@@ -189,48 +220,35 @@ JobRunner* ClipJobs::clipEdit(const QString& what, const QString& finished, cons
   return runner;
 }
 
-void ClipJobs::openFootage(const QString& path) {
+FootageDialog* ClipJobs::openFootage(const QString& path) {
   // The clip made for it sits beside it, NAME.clip, and opens as it is when dropped again.
   const QFileInfo info(path);
-  const QString clipFolder = info.absolutePath() + "/" +
-                             (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
-  if (QFileInfo::exists(clipFolder + "/clip.json")) {
-    window_.openClipOrExplain(clipFolder, true);
-    return;
+  const QString made = info.absolutePath() + "/" +
+                       (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip";
+  if (QFileInfo::exists(made + "/clip.json")) {
+    window_.openClipOrExplain(made, true);
+    return nullptr;
   }
-  if (info.isFile()) {
-    try {
-      writeVideoClip(path.toStdString(), clipFolder.toStdString());
-    } catch (const Error& e) {
-      QMessageBox::warning(
-          &window_, tr("Cannot open the file"),
-          tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
-              .arg(QString::fromStdString(e.what())));
-      return;
-    }
-    window_.openClipOrExplain(clipFolder, true);
-    if (window_.clip())
-      window_.statusMessage(tr("Made the clip %1 for %2: frames are read from the video")
-                                .arg(clipFolder, info.fileName()));
-    return;
+  FootageDialog* dialog = nullptr;
+  try {
+    dialog = new FootageDialog(path, window_.colors(), &window_);
+  } catch (const Error& e) {
+    QMessageBox::warning(
+        &window_, tr("Cannot open the file"),
+        tr("%1\n\nDrop a video, an image-sequence folder or a clip folder (docs/clip-format.md).")
+            .arg(QString::fromStdString(e.what())));
+    return nullptr;
   }
-  // A folder of images: its frames are copied into a new clip, in the background.
-  JobRunner* runner = job(tr("Importing"));
-  connect(runner, &JobRunner::finished, this, [this, runner, clipFolder] {
-    window_.openClipOrExplain(clipFolder);
-    runner->deleteLater();
+  // Window-modal: nothing changes in the window while the clip is made, so the answer the user
+  // gave before the dialog (ProjectSession::mayLeave) still holds when it opens.
+  dialog->setWindowModality(Qt::WindowModal);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &FootageDialog::imported, this, [this](const QString& folder) {
+    window_.openClipOrExplain(folder, true);
+    if (window_.clip()) window_.session()->autosave();
   });
-  connect(runner, &JobRunner::failed, this, [this, runner, clipFolder](const QString& m) {
-    std::error_code ignored;
-    std::filesystem::remove_all(clipFolder.toStdString(), ignored);
-    QMessageBox::warning(&window_, tr("Cannot import the image sequence"), m);
-    runner->deleteLater();
-  });
-  const std::string source = path.toStdString(), out = clipFolder.toStdString();
-  runner->start([source, out, colors = window_.colors()](const ProgressSink& progress) {
-    runImport(source, out, ImportSettings{}, *colors, progress);
-  });
-  importRunner_ = runner;
+  dialog->show();
+  return dialog;
 }
 
 }  // namespace weft::ui

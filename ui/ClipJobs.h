@@ -1,9 +1,9 @@
 #pragma once
 
 #include <QObject>
-#include <QPointer>
 #include <QString>
 #include <functional>
+#include <optional>
 
 #include "common/Progress.h"
 
@@ -14,6 +14,7 @@ class Clip;
 namespace ui {
 
 class ExportDialog;
+class FootageDialog;
 class EstimateDialog;
 class ImportDialog;
 class JobRunner;
@@ -38,14 +39,17 @@ class ClipJobs : public QObject {
   //! the project's fit result) and shows that layer, after asking unless `confirmed`; returns the
   //! job (nullptr, with a message, when there is no fit yet).
   JobRunner* holdoutFromMotion(bool confirmed);
+  //! Writes the clip's physical scale into its clip.json (none: the 165 cm convention).
+  void setClipScale(std::optional<double> cmPerPixel);
+  //! Writes normals facing the camera on every frame of the open clip (ingest's
+  //! writeFlatNormals), after asking unless `confirmed` (nullptr if no job started).
+  JobRunner* writeFlatNormals(bool confirmed = false);
   //! Opens Clip ▸ Estimate… for the open clip (nullptr without one).
   EstimateDialog* openEstimateDialog();
-  //! A video or a folder of images that is not a clip yet: makes NAME.clip beside it and opens
-  //! it (a folder's frames are imported in the background). The caller has asked
-  //! ProjectSession::mayLeave; a background import asks again when it ends.
-  void openFootage(const QString& path);
-  //! The last footage import (nullptr before the first).
-  JobRunner* footageImport() const;
+  //! A video or a folder of images: opens the NAME.clip made for it before, else the dialog that
+  //! makes one (frame range, panel, size; returned, nullptr when the clip opened at once or the
+  //! file cannot be read). The caller has asked ProjectSession::mayLeave.
+  FootageDialog* openFootage(const QString& path);
 
  private:
   //! A job of its own that reports in the status bar as "`what`: N% — step (ETA left)".
@@ -56,7 +60,6 @@ class ClipJobs : public QObject {
                       const QString& failedTitle, ClipWork work);
 
   MainWindow& window_;
-  QPointer<JobRunner> importRunner_;
 };
 
 }  // namespace ui

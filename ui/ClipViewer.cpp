@@ -152,6 +152,10 @@ void ClipViewer::mouseMoveEvent(QMouseEvent* event) {
     emit strokeMoved(toImage(event->position()));
     return;
   }
+  if (dividerDrag_ && (event->buttons() & Qt::LeftButton) && !image_.isNull()) {
+    emit dividerDragged(std::clamp(toImage(event->position()).x() / image_.width(), 0.0, 1.0));
+    return;
+  }
   if (!(event->buttons() & (Qt::LeftButton | Qt::MiddleButton))) return;
   offset_ += event->position() - dragStart_;
   dragStart_ = event->position();

@@ -19,6 +19,9 @@ class ClipViewer : public QWidget {
   double zoom() const { return zoom_; }
   //! In painting mode the left button paints (stroke signals) and the middle button pans.
   void setPainting(bool painting);
+  //! In the before/after split, a left-button drag moves the divider (dividerDragged) instead
+  //! of panning.
+  void setDividerDrag(bool on) { dividerDrag_ = on; }
   //! On-canvas placement handles about `centre` (picture pixels): drag inside the ring to move the
   //! pattern, the ring to turn it, the square on the ring to scale it. Hidden when `visible` is
   //! off.
@@ -46,6 +49,8 @@ class ClipViewer : public QWidget {
   void strokeEnded();
   //! A drag of a placement handle ("move", "rotate" or "scale") from one picture point to the next.
   void placementDragged(const QString& handle, QPointF from, QPointF to);
+  //! The split's divider dragged to this share (0-1) of the picture's width.
+  void dividerDragged(double share);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -72,6 +77,7 @@ class ClipViewer : public QWidget {
   QPointF dragStart_;
   bool fitted_ = true;  // keep fitting on resize until the user zooms or pans
   bool painting_ = false;
+  bool dividerDrag_ = false;
   bool stroking_ = false;
 };
 

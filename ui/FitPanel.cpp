@@ -1,7 +1,5 @@
 #include "FitPanel.h"
 
-#include <QChart>
-#include <QChartView>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
@@ -11,14 +9,13 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QLineSeries>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QVBoxLayout>
-#include <QValueAxis>
 
 #include "FitController.h"
+#include "LossChart.h"
 
 namespace weft::ui {
 
@@ -38,7 +35,6 @@ const Quality kQualities[] = {
     {"Network", "network", "Weft's network solver, the comparison the benchmarks keep"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
 };
-const char* kLossNames[] = {"total", "geo", "proxy", "tmp"};
 // Where a fit from scratch keeps the checkpoint it would replace, until it finishes or pauses.
 const char* kPreviousCheckpoint = "checkpoint.previous.pt";
 }  // namespace
@@ -160,34 +156,9 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   status_ = new QLabel(tr("Open a clip to fit it."), this);
   status_->setWordWrap(true);
 
-  auto* chart = new QChart();
-  chart->setTitle(tr("Losses"));
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  QFont small = chart->legend()->font();
-  small.setPointSizeF(small.pointSizeF() * 0.85);
-  chart->legend()->setFont(small);
-  chart->setMargins(QMargins(4, 4, 4, 4));
-  xAxis_ = new QValueAxis(chart);
-  xAxis_->setTitleText(tr("step"));
-  xAxis_->setLabelFormat("%d");
-  yAxis_ = new QValueAxis(chart);
-  chart->addAxis(xAxis_, Qt::AlignBottom);
-  chart->addAxis(yAxis_, Qt::AlignLeft);
-  for (int k = 0; k < 4; ++k) {
-    series_[k] = new QLineSeries(chart);
-    series_[k]->setName(tr(kLossNames[k]));
-    chart->addSeries(series_[k]);
-    series_[k]->attachAxis(xAxis_);
-    series_[k]->attachAxis(yAxis_);
-  }
-  xAxis_->setRange(0, std::max(1, steps_->value()));
-  yAxis_->setRange(0, 1);
-  connect(steps_, &QSpinBox::valueChanged, this, [this](int steps) {
-    if (chartedPoints() == 0) xAxis_->setRange(0, std::max(1, steps));
-  });
-  chart_ = new QChartView(chart, this);
-  chart_->setRenderHint(QPainter::Antialiasing);
-  chart_->setMinimumHeight(200);
+  chart_ = new LossChart(this);
+  chart_->clear(steps_->value());
+  connect(steps_, &QSpinBox::valueChanged, chart_, &LossChart::setPlannedSteps);
 
   auto* form = new QFormLayout();
   form->addRow(tr("Quality:"), preset_);
@@ -222,16 +193,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
             progress_->setFormat(tr("%1% — %2 left").arg(static_cast<int>(f * 100)).arg(eta));
             status_->setText(message);
           });
-  connect(controller_, &FitController::stepped, this,
-          [this](int step, double total, double geo, double prox, double tmp) {
-            const double values[4] = {total, geo, prox, tmp};
-            for (int k = 0; k < 4; ++k) {
-              series_[k]->append(step, values[k]);
-              maxLoss_ = std::max(maxLoss_, values[k]);
-            }
-            xAxis_->setRange(0, std::max({1, step, steps_->value()}));
-            yAxis_->setRange(0, maxLoss_ * 1.05 + 1e-9);
-          });
+  connect(controller_, &FitController::stepped, chart_, &LossChart::add);
   connect(controller_, &FitController::finished, this, [this](const QString& result) {
     keepPreviousCheckpoint(false);
     setRunning(false);
@@ -267,15 +229,21 @@ void FitPanel::setClip(const QString& clipFolder, const QString& assets,
   assets_ = assets;
   result_ = resultFolder;
   // Nothing of the clip before: its losses, progress and messages.
-  for (QLineSeries* s : series_) s->clear();
-  maxLoss_ = 0;
-  xAxis_->setRange(0, std::max(1, steps_->value()));
-  yAxis_->setRange(0, 1);
+  chart_->clear(steps_->value());
   progress_->setValue(0);
   progress_->setFormat(tr("idle"));
   setRunning(false);
   if (clip_.isEmpty()) {
     status_->setText(tr("Open a clip to fit it."));
+    return;
+  }
+  showResultState();
+}
+
+void FitPanel::showResultState() {
+  if (clip_.isEmpty()) return;
+  if (!blocker_.isEmpty()) {
+    status_->setText(tr("Cannot fit yet: %1").arg(blocker_));
     return;
   }
   // A finished fit leaves its settings beside its maps; a paused or stopped one its checkpoint.
@@ -337,16 +305,13 @@ void FitPanel::showAdvanced(const FitSettings& s) {
 }
 
 int FitPanel::chartedPoints() const {
-  int n = 0;
-  for (const QLineSeries* s : series_) n += s->count();
-  return n;
+  return chart_->points();
 }
 
 void FitPanel::begin(bool resume) {
   if (clip_.isEmpty()) return;
   if (!resume) {
-    for (QLineSeries* s : series_) s->clear();
-    maxLoss_ = 0;
+    chart_->clear(steps_->value());
     // A fit from scratch writes its own checkpoint: the one before waits aside until it is done.
     const QDir result(result_);
     QFile::remove(result.filePath(kPreviousCheckpoint));
@@ -371,10 +336,20 @@ void FitPanel::keepPreviousCheckpoint(bool restore) {
   }
 }
 
+void FitPanel::setBlocker(const QString& reason) {
+  blocker_ = reason;
+  start_->setToolTip(reason.isEmpty() ? tr("Fit the garment's UV map from scratch")
+                                      : tr("Cannot fit yet: %1").arg(reason));
+  if (!controller_->running()) {
+    setRunning(false);
+    showResultState();
+  }
+}
+
 void FitPanel::setRunning(bool running) {
   const bool haveClip = !clip_.isEmpty();
   const bool checkpoint = haveClip && QFileInfo::exists(QDir(result_).filePath("checkpoint.pt"));
-  start_->setEnabled(haveClip && !running);
+  start_->setEnabled(haveClip && !running && blocker_.isEmpty());
   resume_->setEnabled(haveClip && !running && checkpoint);
   pause_->setEnabled(running);
   cancel_->setEnabled(running);

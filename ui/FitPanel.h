@@ -11,13 +11,11 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QDoubleSpinBox;
-class QLineSeries;
-class QChartView;
-class QValueAxis;
 
 namespace weft::ui {
 
 class FitController;
+class LossChart;
 
 //! The Fit panel: a quality preset and the number of steps, advanced settings (the FitSettings
 //! an artist may want to change), Start / Pause / Resume / Cancel, a progress bar with the time
@@ -29,6 +27,8 @@ class FitPanel : public QWidget {
 
   //! The clip to fit and the folder its result goes to ("" disables the panel).
   void setClip(const QString& clipFolder, const QString& assets, const QString& resultFolder);
+  //! Why the clip cannot be fitted yet ("": it can); Start stays disabled and says why.
+  void setBlocker(const QString& reason);
   //! The settings the controls describe.
   FitSettings settings() const;
   //! Shows these settings (a project's): their quality preset and number of steps.
@@ -53,13 +53,16 @@ class FitPanel : public QWidget {
  private:
   void begin(bool resume);
   void setRunning(bool running);
+  //! The status line of a panel at rest: why the clip cannot be fitted, or what its result
+  //! folder holds.
+  void showResultState();
   //! After a fit from scratch: the checkpoint it set aside comes back (`restore`: it was cancelled
   //! or failed) or goes (it finished or paused with its own).
   void keepPreviousCheckpoint(bool restore);
   //! Shows a preset's (or a project's) advanced values.
   void showAdvanced(const FitSettings& s);
 
-  QString clip_, assets_, result_;
+  QString clip_, assets_, result_, blocker_;
   FitController* controller_;
   QComboBox* preset_;
   QSpinBox* steps_;
@@ -83,11 +86,7 @@ class FitPanel : public QWidget {
   QPushButton* resume_;
   QProgressBar* progress_;
   QLabel* status_;
-  QChartView* chart_;
-  QValueAxis* xAxis_;
-  QValueAxis* yAxis_;
-  QLineSeries* series_[4];
-  double maxLoss_ = 0;
+  LossChart* chart_;
   FitSettings base_;  // the settings the preset and steps are applied to (a project's own)
 };
 

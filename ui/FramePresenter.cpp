@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
@@ -18,6 +19,7 @@
 #include "MainWindow.h"
 #include "PlacementTool.h"
 #include "ProjectDocument.h"
+#include "TextureLoader.h"
 #include "TexturePanel.h"
 #include "Timeline.h"
 #include "clip/LayerOverlay.h"
@@ -81,6 +83,8 @@ FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(w
   auto redraw = [this] { show(window_.timeline()->frame()); };
   connect(gridSpacing_, &QSpinBox::valueChanged, this, redraw);
   connect(split_, &QSlider::valueChanged, this, redraw);
+  connect(window.viewer(), &ClipViewer::dividerDragged, split_,
+          [this](double share) { split_->setValue(int(std::lround(share * 100))); });
   connect(layer_, &QComboBox::currentIndexChanged, this, [this, redraw] {
     layerOpacity_[shownLayer_] = opacity_->value();
     shownLayer_ = layer();
@@ -90,7 +94,14 @@ FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(w
     redraw();
   });
   connect(opacity_, &QSlider::valueChanged, this, redraw);
+  textureLoader_ = new TextureLoader(this);
+  connect(textureLoader_, &TextureLoader::progressed, &window, &MainWindow::statusMessage);
+  connect(textureLoader_, &TextureLoader::loaded, this, &FramePresenter::textureLoaded);
+  connect(textureLoader_, &TextureLoader::failed, this, [this](const QString& message) {
+    window_.statusMessage(tr("Cannot use the texture: %1").arg(message));
+  });
   proxyRunner_ = new JobRunner(this);
+  proxyRunner_->setDisposable(true);
   connect(proxyRunner_, &JobRunner::finished, this, [this, redraw] {
     window_.statusMessage(tr("Built the DensePose proxy"));
     redraw();
@@ -136,6 +147,43 @@ void FramePresenter::resetShading() {
 void FramePresenter::resetTexture() {
   texture_.reset();
   gpuTextureStale_ = true;
+  textureLoader_->forget();
+}
+
+bool FramePresenter::textureLoading() const {
+  return textureLoader_->loading();
+}
+
+bool FramePresenter::textureReady() {
+  const TexturePlacement p = window_.texturePanel()->placement();
+  if (texture_ && texture_->placement().file == p.file &&
+      texture_->placement().colorSpace == p.colorSpace)
+    return true;
+  texture_.reset();
+  const fs::path cache = fs::path(window_.document()->resultFolder().toStdString()) / "cache";
+  textureLoader_->request(p, window_.colors(), cache);
+  if (!textureLoader_->failure().isEmpty())
+    window_.statusMessage(tr("Cannot use the texture: %1").arg(textureLoader_->failure()));
+  return false;
+}
+
+void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
+  const TexturePlacement p = window_.texturePanel()->placement();
+  if (texture->placement().file != p.file || texture->placement().colorSpace != p.colorSpace)
+    return;  // another image was chosen meanwhile: its own load follows
+  try {
+    texture->place(p);  // the placement may have moved while the image loaded
+  } catch (const Error& e) {
+    window_.statusMessage(QString::fromStdString(e.what()));
+    return;
+  }
+  texture_ = std::move(texture);
+  gpuTextureStale_ = true;
+  window_.statusMessage(tr("Texture %1: %2×%3")
+                            .arg(QFileInfo(QString::fromStdString(p.file)).fileName())
+                            .arg(texture_->width())
+                            .arg(texture_->height()));
+  window_.showCurrentFrame();
 }
 
 void FramePresenter::placeTexture() {
@@ -194,6 +242,7 @@ void FramePresenter::show(int index) {
   std::string layer = layer_->currentData().toString().toStdString();
   gridAction_->setVisible(layer == "uv-grid" || layer == "proxy-grid");
   splitAction_->setVisible(layer == "split");
+  window_.viewer()->setDividerDrag(layer == "split");
   // A layer this frame lacks falls back to the bare frame, and the status bar says so.
   if ((layer == "mask" && !clip->has(ClipLayer::Mask, index)) ||
       (layer == "holdout" && !clip->has(ClipLayer::Holdout, index)) ||
@@ -220,6 +269,8 @@ void FramePresenter::show(int index) {
         tr("No texture yet: pick one on the shelf or drop an image on the viewer"));
     layer = "none";
   }
+  // A texture still being read shows the bare frame; the status bar follows its progress.
+  if ((layer == "retextured" || layer == "split") && !textureReady()) layer = "none";
   const fs::path proxyUv = fs::path(window_.document()->proxyFolder().toStdString()) / "uv";
   if (layer == "proxy-grid" && !fs::exists(proxyUv / frameFile)) {
     if (clip->layerCount(ClipLayer::DensePose) < clip->frameCount())
@@ -282,13 +333,18 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     shading_ = clipShading(clip, colors, result / "uv", settings.shading, nullptr);
     gpuFrame_ = -1;
   }
-  if (!texture_) {
-    texture_ = std::make_unique<FabricTexture>(settings.texture, colors, result / "cache");
-    gpuTextureStale_ = true;
-  }
   if (gpu_) {
     try {
-      if (gpuTextureStale_) gpu_->setTexture(*texture_);
+      if (gpuTextureStale_) {
+        const int shown = gpu_->setTexture(*texture_);
+        if (shown < std::max(texture_->width(), texture_->height()))
+          window_.statusMessage(
+              tr("The texture is %1×%2, more than this GPU holds: the preview shows it at %3 px "
+                 "(the export uses the whole image)")
+                  .arg(texture_->width())
+                  .arg(texture_->height())
+                  .arg(shown));
+      }
       gpuTextureStale_ = false;
       if (gpuFrame_ != index) {
         const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());

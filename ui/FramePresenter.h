@@ -26,6 +26,7 @@ class GpuPreview;
 class JobRunner;
 class MainWindow;
 class PlacementTool;
+class TextureLoader;
 
 //! What the viewer shows: the View toolbar (layer, opacity, grid spacing, split, placement), the
 //! frame with its layer, the live map of a running fit, and the caches behind the re-textured
@@ -58,6 +59,9 @@ class FramePresenter : public QObject {
   //! Gives the GPU preview the display transform of the preferences (or drops it, saying why).
   void updateGpuDisplay();
   QString backend() const { return backend_; }
+  //! Whether a texture is being read and MIP-mapped in the background (the re-textured layer
+  //! shows the bare frame meanwhile).
+  bool textureLoading() const;
   PlacementTool* placement() const { return placement_; }
 
  signals:
@@ -69,6 +73,9 @@ class FramePresenter : public QObject {
   //! own per-frame function.
   QImage retexturedImage(int index, float opacity);
   void buildProxy();
+  //! Whether the placement's texture is read and MIP-mapped; if not, asks the loader for it.
+  bool textureReady();
+  void textureLoaded(std::shared_ptr<FabricTexture> texture);
 
   MainWindow& window_;
   QComboBox* layer_;
@@ -83,7 +90,8 @@ class FramePresenter : public QObject {
   PlacementTool* placement_;
   JobRunner* proxyRunner_;
   std::unique_ptr<ShadingEstimator> shading_;
-  std::unique_ptr<FabricTexture> texture_;
+  TextureLoader* textureLoader_;
+  std::shared_ptr<FabricTexture> texture_;
   std::unique_ptr<GpuPreview> gpu_;
   QString backend_;
   std::shared_ptr<const UvMap> liveMap_;  // the running fit's map of liveFrame_

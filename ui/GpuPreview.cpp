@@ -181,7 +181,7 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
   m.program = std::move(program);
 }
 
-void GpuPreview::setTexture(const FabricTexture& texture) {
+int GpuPreview::setTexture(const FabricTexture& texture) {
   Impl& m = *impl_;
   m.makeCurrent();
   const TexturePlacement& p = texture.placement();
@@ -189,9 +189,12 @@ void GpuPreview::setTexture(const FabricTexture& texture) {
   m.wrapMode = p.wrap == "periodic" ? 0 : p.wrap == "clamp" ? 1 : 2;
   // Not the names: the same file and colour space under another OCIO config are other texels.
   const std::string key = texture.texelsId();
-  if (key == m.atlasKey) return;
-  // The levels side by side: the finest on the left, the others stacked to its right.
-  const std::vector<Image> levels = texture.mipLevels();
+  if (key == m.atlasKey) return m.levels.empty() ? 0 : std::max(m.levels[0][2], m.levels[0][3]);
+  // The levels side by side: the finest on the left, the others stacked to its right, so the
+  // atlas is 1.5 times as wide as the finest level it holds.
+  GLint largest = 0;
+  m.gl->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
+  const std::vector<Image> levels = texture.mipLevels(largest * 2 / 3);
   if (levels.empty() || int(levels.size()) > kMaxLevels)
     throw Error("texture " + p.file + ": unexpected MIP levels");
   m.levels.clear();
@@ -203,8 +206,6 @@ void GpuPreview::setTexture(const FabricTexture& texture) {
     y += levels[i].height;
     height = std::max(height, y);
   }
-  GLint largest = 0;
-  m.gl->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
   if (width > largest || height > largest)
     throw Error("texture " + p.file + ": too large for this GPU (" + std::to_string(width) +
                 " px, at most " + std::to_string(largest) + ")");
@@ -218,6 +219,7 @@ void GpuPreview::setTexture(const FabricTexture& texture) {
   m.gl->glActiveTexture(GL_TEXTURE0 + kAtlas);
   m.atlas = m.texture2D(m.atlas, GL_RGBA32F, width, height, GL_RGBA, pixels.data());
   m.atlasKey = key;
+  return std::max(levels[0].width, levels[0].height);
 }
 
 void GpuPreview::setFrame(const RetextureLayers& layers) {

@@ -28,7 +28,9 @@ class GpuPreview {
   //! compiler's log when the driver refuses it.
   void setDisplay(const DisplayShader& display);
   //! The texture and its placement (its MIP levels are uploaded only when the image changes).
-  void setTexture(const FabricTexture& texture);
+  //! A texture larger than the GPU holds is shown from its finest level that fits. Returns the
+  //! longer side of the finest level shown.
+  int setTexture(const FabricTexture& texture);
   //! The frame to draw.
   void setFrame(const RetextureLayers& layers);
   //! Draws the frame re-textured and shown through the display transform, 8 bits per channel.

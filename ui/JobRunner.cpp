@@ -6,7 +6,9 @@
 
 namespace weft::ui {
 
-JobRunner::JobRunner(QObject* parent) : QObject(parent) {}
+JobRunner::JobRunner(QObject* parent) : QObject(parent) {
+  thread_.setMaxThreadCount(1);
+}
 
 JobRunner::~JobRunner() {
   cancel();
@@ -17,7 +19,7 @@ bool JobRunner::start(Job job) {
   if (running()) return false;
   stop_ = false;
   active_ = true;
-  watcher_.setFuture(QtConcurrent::run([this, job = std::move(job)] {
+  watcher_.setFuture(QtConcurrent::run(&thread_, [this, job = std::move(job)] {
     auto eta = std::make_shared<EtaClock>();
     const ProgressSink sink = [this, eta](double fraction, const std::string& message) {
       const QString left = QString::fromStdString(EtaClock::format(eta->remaining(fraction)));

@@ -3,6 +3,7 @@
 #include <QFutureWatcher>
 #include <QObject>
 #include <QString>
+#include <QThreadPool>
 #include <atomic>
 #include <functional>
 
@@ -25,6 +26,10 @@ class JobRunner : public QObject {
   void cancel() { stop_ = true; }
   //! From start() until its end is signalled (finished, cancelled or failed).
   bool running() const { return active_; }
+  //! A job whose work is a cache that is made again when needed (a texture's MIP levels, the
+  //! proxy): leaving the project stops it without asking.
+  void setDisposable(bool disposable) { disposable_ = disposable; }
+  bool disposable() const { return disposable_; }
   void wait() { watcher_.waitForFinished(); }
 
  signals:
@@ -34,9 +39,13 @@ class JobRunner : public QObject {
   void failed(const QString& message);
 
  private:
+  // A thread of its own: a job runs for minutes, and Qt draws scaled images on the global pool's
+  // threads (the viewer's paint waited seconds for them while two jobs held both).
+  QThreadPool thread_;
   QFutureWatcher<void> watcher_;
   std::atomic<bool> stop_{false};
   bool active_ = false;  // on the GUI thread only
+  bool disposable_ = false;
 };
 
 }  // namespace weft::ui

@@ -1,11 +1,15 @@
 #include "MainMenus.h"
 
 #include <QAction>
+#include <QDialog>
 #include <QDir>
+#include <QFile>
 #include <QFileDialog>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QTextBrowser>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include "ClipViewer.h"
 #include "MainWindow.h"
@@ -13,6 +17,21 @@
 #include "Timeline.h"
 
 namespace weft::ui {
+
+QDialog* showGettingStarted(QWidget* parent) {
+  auto* dialog = new QDialog(parent);
+  dialog->setObjectName("gettingStarted");
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->setWindowTitle(MainWindow::tr("Getting Started with Weft"));
+  auto* page = new QTextBrowser(dialog);
+  QFile file(":/help/getting-started.md");
+  if (file.open(QIODevice::ReadOnly)) page->setMarkdown(QString::fromUtf8(file.readAll()));
+  auto* layout = new QVBoxLayout(dialog);
+  layout->addWidget(page);
+  dialog->resize(720, 640);
+  dialog->show();
+  return dialog;
+}
 
 void addMainMenus(MainWindow& window) {
   MainWindow* w = &window;
@@ -31,7 +50,7 @@ void addMainMenus(MainWindow& window) {
                     if (!path.isEmpty()) w->openDropped(path);
                   })
       ->setToolTip(MainWindow::tr(
-          "Make a clip of a video (NAME.clip beside it; frames are read from the video)"));
+          "Make a clip of a video: choose its frames, a panel and a size (NAME.clip beside it)"));
   w->session()->setRecentMenu(file->addMenu(MainWindow::tr("Open &Recent")));
   file->addSeparator();
   file->addAction(
@@ -100,6 +119,8 @@ void addMainMenus(MainWindow& window) {
                   [w] { w->timeline()->setFrame(w->timeline()->frame() - 1); });
 
   QMenu* help = window.menuBar()->addMenu(MainWindow::tr("&Help"));
+  help->addAction(MainWindow::tr("&Getting Started"), QKeySequence::HelpContents, w,
+                  [w] { showGettingStarted(w); });
   help->addAction(MainWindow::tr("&About Weft"), w, [w] {
     QMessageBox::about(w, MainWindow::tr("About Weft"),
                        MainWindow::tr("<b>Weft %1</b><p>Geometry-aware garment re-texturing.</p>")

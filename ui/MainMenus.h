@@ -1,5 +1,8 @@
 #pragma once
 
+class QDialog;
+class QWidget;
+
 namespace weft::ui {
 
 class MainWindow;
@@ -7,5 +10,7 @@ class MainWindow;
 //! The window's menus (File, Edit, View, Help) and their shortcuts, each action calling the
 //! window's interface.
 void addMainMenus(MainWindow& window);
+//! Help ▸ Getting Started: docs/getting-started.md (built into the program) in a window of its own.
+QDialog* showGettingStarted(QWidget* parent);
 
 }  // namespace weft::ui

@@ -2,21 +2,24 @@
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMessageBox>
-#include <QPlainTextEdit>
+#include <QPushButton>
 #include <QStatusBar>
 #include <QVBoxLayout>
 
 #include "ClipJobs.h"
+#include "ClipPanel.h"
 #include "ClipViewer.h"
 #include "FitController.h"
 #include "FitPanel.h"
 #include "FramePresenter.h"
+#include "ImportDialog.h"
 #include "MainMenus.h"
 #include "MaskEditor.h"
 #include "MaskTools.h"
@@ -105,16 +108,23 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::buildDocks() {
-  report_ = new QPlainTextEdit(this);
-  report_->setReadOnly(true);
-  report_->setPlaceholderText(tr("Open a clip to see what it holds and what is missing."));
+  clipPanel_ = new ClipPanel(this);
   auto dock = [this](const QString& title, const char* name, QWidget* widget) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
     d->setWidget(widget);
     addDockWidget(Qt::RightDockWidgetArea, d);
   };
-  dock(tr("Clip"), "clipDock", report_);
+  dock(tr("Clip"), "clipDock", clipPanel_);
+  connect(clipPanel_, &ClipPanel::actionRequested, this, [this](const QString& action) {
+    if (action == "box") setMaskTool("box");
+    if (action == "estimate") openEstimateDialog();
+    if (action == "flat-normals") jobs_->writeFlatNormals();
+    if (action == "fit") fitPanel_->startButton()->click();
+    if (action.startsWith("import-"))
+      if (ImportDialog* d = openImportDialog())
+        d->layer()->setCurrentIndex(d->layer()->findData(action.mid(7)));
+  });
 
   fitPanel_ = new FitPanel(this);
   fitPanel_->setMinimumWidth(340);
@@ -135,6 +145,7 @@ void MainWindow::buildDocks() {
   connect(timeline_, &Timeline::frameChanged, fit, &FitController::setLiveMapFrame);
   connect(fitPanel_, &FitPanel::resultReady, this, [this] {
     presenter_->setLiveMap(nullptr, -1);
+    updateClipState(false);
     autosave();  // after each finished job
     presenter_->resetShading();
     setLayer("uv-grid");
@@ -147,8 +158,9 @@ void MainWindow::buildDocks() {
   texturePanel_->setShelf(QDir(installedShelf).exists() ? installedShelf
                                                         : QString(WEFT_TEXTURE_SHELF));
   dock(tr("Texture"), "textureDock", texturePanel_);
-  connect(texturePanel_, &TexturePanel::clipScaleChanged, this, &MainWindow::setClipScale);
+  connect(texturePanel_, &TexturePanel::clipScaleChanged, jobs_, &ClipJobs::setClipScale);
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
+    updateClipState(false);
     presenter_->placeTexture();  // the same image placed anew is only moved
     if (layer() != "retextured") presenter_->setOpacity(100);  // show the result itself at first
     setLayer("retextured");
@@ -156,20 +168,17 @@ void MainWindow::buildDocks() {
   });
 }
 
-void MainWindow::setClipScale(std::optional<double> cm) {
-  if (!clip()) return;
-  try {
-    // The file's own settings (in memory an asset folder's normals change the convention).
-    const std::filesystem::path file = clip()->folder() / "clip.json";
-    ClipSettings settings = clip()->hasSettingsFile() ? readClipSettings(file) : ClipSettings{};
-    settings.cmPerPixel = cm;
-    writeClipSettings(file, settings);
-    reopenClip();
-    statusMessage(cm ? tr("Clip scale: %1 cm per pixel").arg(*cm)
-                     : tr("Clip scale: a 165 cm person fills the frame"));
-  } catch (const Error& e) {
-    QMessageBox::warning(this, tr("Cannot set the clip's scale"), QString::fromStdString(e.what()));
-  }
+void MainWindow::updateClipState(bool inspect) {
+  const bool fitted = clip() && QFileInfo::exists(fitResultFolder() + "/settings.json");
+  clipPanel_->showClip(clip(), *colors_, fitted, !texturePanel_->placement().file.empty(), inspect);
+  const FitReadiness ready = clip() ? fitReadiness(*clip()) : FitReadiness{};
+  QStringList missing;
+  if (ready.masks < ready.frames) missing << tr("the garment mask");
+  if (ready.normals < ready.frames) missing << tr("normals");
+  fitPanel_->setBlocker(missing.isEmpty() ? QString()
+                                          : tr("%1 on every frame (the Clip panel shows how to "
+                                               "make them)")
+                                                .arg(missing.join(tr(" and "))));
 }
 
 const Clip* MainWindow::clip() const {
@@ -187,10 +196,10 @@ void MainWindow::showCurrentFrame() {
 QString MainWindow::openClip(const QString& folder, const QString& assets) {
   try {
     document_->openClip(Clip::open(folder.toStdString(), assets.toStdString()));
-    showOpenedClip(folder);
     // A new project around the clip: nothing of the one before carries over.
     texturePanel_->setPlacement(TexturePlacement{});
     presenter_->resetTexture();
+    showOpenedClip(folder);
     document_->markClean(currentProject());
     return {};
   } catch (const Error& e) {
@@ -205,24 +214,24 @@ QString MainWindow::openProjectClip(const Project& project, const QString& file)
   } catch (const Error& e) {
     return QString::fromStdString(e.what());
   }
-  showOpenedClip(QString::fromStdString(project.clip));
   fitPanel_->setSettings(project.fit);
   texturePanel_->setPlacement(project.render.texture);
   presenter_->resetTexture();
+  showOpenedClip(QString::fromStdString(project.clip));
   document_->markClean(currentProject());
   return {};
 }
 
 void MainWindow::showOpenedClip(const QString& folder) {
   const Clip& c = *clip();
-  report_->setPlainText(QString::fromStdString(inspectClip(c, *colors_).text()));
   timeline_->setClip(c.frameCount(), c.frameNumber(0), c.settings().fps);
   setWindowTitle(tr("Weft — %1").arg(QFileInfo(folder).fileName()));
   session_->rememberRecent(folder);
   fitPanel_->setClip(folder, QString::fromStdString(c.assetFolder().string()), fitResultFolder());
+  updateClipState();
   maskEditor_->setClip(&c);
   maskEditor_->setFrame(0);
-  texturePanel_->setClipScale(c.settings().cmPerPixel, personHeightPixels(c));
+  texturePanel_->setClipScale(c.settings().cmPerPixel, weft::personHeightPixels(c));
   presenter_->resetShading();
   presenter_->show(0);
   viewer_->fitToWindow();
@@ -252,7 +261,7 @@ void MainWindow::reopenClip() {
   maskEditor_->rebind(clip());
   maskEditor_->setFrame(frame);
   presenter_->resetShading();
-  report_->setPlainText(QString::fromStdString(inspectClip(*clip(), *colors_).text()));
+  updateClipState();
   presenter_->show(frame);
 }
 
@@ -274,6 +283,10 @@ Project MainWindow::currentProject() const {
   return p;
 }
 
+QPlainTextEdit* MainWindow::report() const {
+  return clipPanel_->report();
+}
+
 QString MainWindow::projectPath() const {
   return document_->file();
 }
@@ -292,10 +305,6 @@ JobRunner* MainWindow::propagateMasks(bool confirmed) {
 
 EstimateDialog* MainWindow::openEstimateDialog() {
   return jobs_->openEstimateDialog();
-}
-
-JobRunner* MainWindow::footageImport() const {
-  return jobs_->footageImport();
 }
 
 void MainWindow::setMaskTool(const QString& tool) {
@@ -342,17 +351,6 @@ QString MainWindow::applyPreferences(const Preferences& preferences) {
                          preferences_.display.isEmpty() ? tr("default") : preferences_.display,
                          preferences_.view.isEmpty() ? tr("default") : preferences_.view));
   return {};
-}
-
-int MainWindow::personHeightPixels(const Clip& clip) {
-  // DensePose's body parts on the first frame, where the clip has them; else the frame's height.
-  if (!clip.has(ClipLayer::DensePose, 0)) return clip.height();
-  const DensePoseIuv iuv = clip.densePose(0);
-  int top = iuv.height, bottom = -1;
-  for (int y = 0; y < iuv.height; ++y)
-    for (int x = 0; x < iuv.width; ++x)
-      if (iuv.part[iuv.index(x, y)] > 0) top = std::min(top, y), bottom = std::max(bottom, y);
-  return bottom >= top ? bottom - top + 1 : clip.height();
 }
 
 void MainWindow::openDropped(const QString& path) {

@@ -18,6 +18,7 @@ class ColorConfig;
 namespace weft::ui {
 
 class ClipJobs;
+class ClipPanel;
 class ClipViewer;
 class ExportDialog;
 class FitPanel;
@@ -66,7 +67,11 @@ class MainWindow : public QMainWindow {
   FitPanel* fitPanel() const { return fitPanel_; }
   TexturePanel* texturePanel() const { return texturePanel_; }
   MaskEditor* maskEditor() const { return maskEditor_; }
-  QPlainTextEdit* report() const { return report_; }
+  QPlainTextEdit* report() const;
+  ClipPanel* clipPanel() const { return clipPanel_; }
+  //! The Clip panel's checklist and the Fit panel's Start after the clip, its fit or its texture
+  //! changed (`inspect`: read the clip's files again for the report).
+  void updateClipState(bool inspect = true);
   const std::shared_ptr<const ColorConfig>& colors() const { return colors_; }
   const Preferences& preferences() const { return preferences_; }
   void statusMessage(const QString& message);
@@ -86,8 +91,6 @@ class MainWindow : public QMainWindow {
   ExportDialog* openExportDialog();
   JobRunner* propagateMasks(bool confirmed);
   EstimateDialog* openEstimateDialog();
-  //! The job importing a dropped image sequence (nullptr before the first).
-  JobRunner* footageImport() const;
   //! Picks the mask tool ("none", "brush", "eraser" or "box"), as the toolbar and B / E / G do.
   void setMaskTool(const QString& tool);
   //! Chooses the layer blended over the frame (FramePresenter::setLayer).
@@ -103,8 +106,6 @@ class MainWindow : public QMainWindow {
   //! What `weft PATH` or a drop names: a project (.weft), a clip folder, a file of a clip, a video
   //! or an image folder (made into a clip), or an image (the open clip's texture).
   void openDropped(const QString& path);
-  //! How tall the person is in pixels: DensePose's extent on frame 0, else the frame's height.
-  static int personHeightPixels(const Clip& clip);
   QString proxyFolder() const;
   QString fitResultFolder() const;
 
@@ -116,14 +117,13 @@ class MainWindow : public QMainWindow {
   void buildDocks();
   //! Points the panels and tools at the document's clip, from its first frame.
   void showOpenedClip(const QString& folder);
-  void setClipScale(std::optional<double> cmPerPixel);
 
   Preferences preferences_;
   std::shared_ptr<const ColorConfig> colors_;
   ProjectDocument* document_;
   ClipViewer* viewer_;
   Timeline* timeline_;
-  QPlainTextEdit* report_;
+  ClipPanel* clipPanel_;
   FitPanel* fitPanel_;
   TexturePanel* texturePanel_;
   MaskEditor* maskEditor_;

@@ -16,6 +16,7 @@ namespace weft::ui {
 
 MaskTools::MaskTools(MainWindow& window, MaskEditor* editor)
     : QObject(&window), window_(window), editor_(editor) {
+  window.addToolBarBreak();  // a row of its own: beside the View toolbar it hid Size at 1280 px
   QToolBar* bar = window.addToolBar(tr("Mask"));
   bar->setObjectName("maskToolBar");
   bar->addWidget(new QLabel(tr(" Paint: "), &window));
@@ -118,10 +119,23 @@ void MaskTools::setTool(const QString& tool) {
   if (t != MaskEditor::Tool::None) {
     const bool holdout = editor_->layer() == ClipLayer::Holdout;
     window_.setLayer(holdout ? "holdout" : "mask");
+    const QString what = holdout ? tr("holdout") : tr("mask");
+    const int frame = window_.timeline()->frame();
     window_.statusMessage(
-        tr("Painting the %1 of frame %2: left button paints, middle button pans, Ctrl+Z undoes")
-            .arg(holdout ? tr("holdout") : tr("mask"))
-            .arg(window_.timeline()->frame()));
+        t == MaskEditor::Tool::Box
+            ? tr("Drag a box around the garment on frame %1: GrabCut finds it inside and adds it "
+                 "to the %2; middle button pans, Ctrl+Z undoes")
+                  .arg(frame)
+                  .arg(what)
+        : t == MaskEditor::Tool::Eraser
+            ? tr("Erasing the %1 of frame %2: left button erases, middle button pans, Ctrl+Z "
+                 "undoes")
+                  .arg(what)
+                  .arg(frame)
+            : tr("Painting the %1 of frame %2: left button paints, middle button pans, Ctrl+Z "
+                 "undoes")
+                  .arg(what)
+                  .arg(frame));
   }
 }
 

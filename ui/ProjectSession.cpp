@@ -68,9 +68,11 @@ bool ProjectSession::saveInteractively(bool choose) {
 }
 
 bool ProjectSession::mayLeave(const QString& next) {
-  QList<JobRunner*> running;
+  QList<JobRunner*> running, disposable;
   for (JobRunner* job : window_.findChildren<JobRunner*>())
-    if (job->running()) running.push_back(job);
+    if (job->running()) (job->disposable() ? disposable : running).push_back(job);
+  for (JobRunner* job : disposable) job->cancel();
+  for (JobRunner* job : disposable) job->wait();
   if (!running.isEmpty()) {
     QMessageBox box(QMessageBox::Question, tr("A job is still running"),
                     tr("Weft is still working on this clip (a fit, an export or an import). "

@@ -5,12 +5,14 @@
 #include <QDoubleSpinBox>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QFutureWatcher>
 #include <QImageReader>
 #include <QListWidget>
 #include <QMimeData>
 #include <QSignalBlocker>
 #include <QUrl>
 #include <QVBoxLayout>
+#include <QtConcurrent>
 
 namespace weft::ui {
 
@@ -33,6 +35,14 @@ class ShelfList : public QListWidget {
   QStringList mimeTypes() const override { return {"text/uri-list"}; }
 };
 
+// A shelf thumbnail of an image file (64 px; the reader decodes only what it needs where it can).
+QImage thumbnail(const QString& file) {
+  QImageReader reader(file);
+  const QSize size = reader.size();
+  if (size.isValid()) reader.setScaledSize(size.scaled(64, 64, Qt::KeepAspectRatio));
+  return reader.read();
+}
+
 QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, double step,
                      const QString& suffix, const QString& tip) {
   auto* s = new QDoubleSpinBox(parent);
@@ -46,6 +56,7 @@ QDoubleSpinBox* spin(QWidget* parent, double low, double high, double value, dou
 }  // namespace
 
 TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
+  thumbnails_.setMaxThreadCount(1);
   const TexturePlacement defaults;
   shelf_ = new ShelfList(this);
   shelf_->setDragEnabled(true);
@@ -150,19 +161,41 @@ void TexturePanel::setShelf(const QString& folder) {
   shelf_->clear();
   const QFileInfoList files = QDir(folder).entryInfoList(
       {"*.png", "*.jpg", "*.jpeg", "*.tif", "*.tiff", "*.exr"}, QDir::Files, QDir::Name);
-  for (const QFileInfo& file : files) {
-    QImageReader reader(file.absoluteFilePath());
-    reader.setScaledSize(QSize(64, 64));
-    auto* item =
-        new QListWidgetItem(QIcon(QPixmap::fromImage(reader.read())), file.baseName(), shelf_);
-    item->setData(Qt::UserRole, file.absoluteFilePath());
-    item->setToolTip(file.absoluteFilePath());
+  for (const QFileInfo& file : files) addToShelf(file.absoluteFilePath(), false);
+}
+
+QListWidgetItem* TexturePanel::addToShelf(const QString& file, bool inBackground) {
+  for (int i = 0; i < shelf_->count(); ++i)
+    if (shelf_->item(i)->data(Qt::UserRole).toString() == file) return shelf_->item(i);
+  auto* item = new QListWidgetItem(QFileInfo(file).baseName());
+  item->setData(Qt::UserRole, file);
+  item->setToolTip(file);
+  if (!inBackground) {
+    item->setIcon(QIcon(QPixmap::fromImage(thumbnail(file))));
+    shelf_->addItem(item);
+    return item;
   }
+  // A dropped image can be huge: its thumbnail is decoded off the event loop.
+  shelf_->insertItem(0, item);
+  auto* watcher = new QFutureWatcher<QImage>(this);
+  connect(watcher, &QFutureWatcher<QImage>::finished, this, [this, watcher, file] {
+    for (int i = 0; i < shelf_->count(); ++i)
+      if (shelf_->item(i)->data(Qt::UserRole).toString() == file)
+        shelf_->item(i)->setIcon(QIcon(QPixmap::fromImage(watcher->result())));
+    watcher->deleteLater();
+  });
+  watcher->setFuture(QtConcurrent::run(&thumbnails_, thumbnail, file));
+  return item;
 }
 
 void TexturePanel::applyTexture(const QString& file) {
   file_ = file;
-  if (!file_.isEmpty()) emit placementChanged();
+  if (file_.isEmpty()) {
+    shelf_->clearSelection();
+    return;
+  }
+  shelf_->setCurrentItem(addToShelf(file_, true));  // a dropped image joins the shelf
+  emit placementChanged();
 }
 
 void TexturePanel::setPlacement(const TexturePlacement& p) {

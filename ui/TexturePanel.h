@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QThreadPool>
 #include <QWidget>
 #include <optional>
 
@@ -8,6 +9,7 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QListWidget;
+class QListWidgetItem;
 
 namespace weft::ui {
 
@@ -21,7 +23,8 @@ class TexturePanel : public QWidget {
 
   //! Fills the shelf with the images of `folder`.
   void setShelf(const QString& folder);
-  //! Applies an image file as the texture (from the shelf or a drop).
+  //! Applies an image file as the texture (from the shelf or a drop); an image from elsewhere
+  //! joins the shelf.
   void applyTexture(const QString& file);
   TexturePlacement placement() const;
   //! Shows a placement (a project's), applying its texture.
@@ -40,6 +43,11 @@ class TexturePanel : public QWidget {
   void clipScaleChanged(std::optional<double> cmPerPixel);
 
  private:
+  //! The shelf's item of `file`, added (first, its thumbnail made in the background when
+  //! `inBackground`) when the shelf has none.
+  QListWidgetItem* addToShelf(const QString& file, bool inBackground);
+
+  QThreadPool thumbnails_;  // not the global pool, where Qt scales the images it draws
   QString file_;
   std::string colorSpace_ = color_role::kImages;
   QListWidget* shelf_;

@@ -2,6 +2,7 @@
 
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QProxyStyle>
 #include <QSlider>
 #include <QStyle>
 #include <QTimer>
@@ -9,12 +10,27 @@
 
 namespace weft::ui {
 
+namespace {
+// A click on the scrub bar goes to that frame (a plain QSlider steps a page towards it).
+class ClickToFrameStyle : public QProxyStyle {
+ public:
+  int styleHint(StyleHint hint, const QStyleOption* option, const QWidget* widget,
+                QStyleHintReturn* returned) const override {
+    if (hint == SH_Slider_AbsoluteSetButtons) return Qt::LeftButton;
+    return QProxyStyle::styleHint(hint, option, widget, returned);
+  }
+};
+}  // namespace
+
 Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   play_ = new QToolButton(this);
   play_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
   play_->setToolTip(tr("Play / pause (Space)"));
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setToolTip(tr("Scrub through the clip"));
+  auto* style = new ClickToFrameStyle;
+  style->setParent(slider_);
+  slider_->setStyle(style);
   label_ = new QLabel(this);
   label_->setMinimumWidth(150);
   timer_ = new QTimer(this);

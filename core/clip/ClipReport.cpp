@@ -170,4 +170,37 @@ ClipReport inspectClip(const Clip& clip, const ColorConfig& colors) {
   return report;
 }
 
+FitReadiness fitReadiness(const Clip& clip) {
+  return {clip.frameCount(), clip.layerCount(ClipLayer::Mask), clip.layerCount(ClipLayer::Normals)};
+}
+
+std::string FitReadiness::problem() const {
+  auto count = [this](int have) {
+    return " (" + std::to_string(have) + " of " + std::to_string(frames) + " frames have them)";
+  };
+  std::string out;
+  if (masks < frames)
+    out = "fitting needs masks/ for every frame" + count(masks) +
+          ": import them (weft-cli import SOURCE --out CLIP --as masks), estimate them (weft-cli "
+          "estimate CLIP --parsing MODEL --garment LABELS) or carry painted keyframes to the "
+          "other frames (weft-cli mask CLIP --propagate K1,K2)";
+  if (normals < frames)
+    out += (out.empty() ? "" : "; ") + std::string("fitting needs normals/ for every frame") +
+           count(normals) +
+           ": import them (weft-cli import SOURCE --out CLIP --as normals), estimate them "
+           "(weft-cli normals CLIP --model MODEL) or write flat ones (weft-cli normals CLIP "
+           "--flat)";
+  return out;
+}
+
+int personHeightPixels(const Clip& clip) {
+  if (!clip.has(ClipLayer::DensePose, 0)) return clip.height();
+  const DensePoseIuv iuv = clip.densePose(0);
+  int top = iuv.height, bottom = -1;
+  for (int y = 0; y < iuv.height; ++y)
+    for (int x = 0; x < iuv.width; ++x)
+      if (iuv.part[iuv.index(x, y)] > 0) top = std::min(top, y), bottom = std::max(bottom, y);
+  return bottom >= top ? bottom - top + 1 : clip.height();
+}
+
 }  // namespace weft

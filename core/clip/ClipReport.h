@@ -23,4 +23,18 @@ struct ClipReport {
 //! Reads every file of the clip once (headers for frames, whole files for layers) and reports.
 ClipReport inspectClip(const Clip& clip, const ColorConfig& colors);
 
+//! Whether the clip has what a fit needs on every frame: a garment mask and normals.
+struct FitReadiness {
+  int frames = 0, masks = 0, normals = 0;
+
+  bool ready() const { return frames > 0 && masks == frames && normals == frames; }
+  //! What is missing and how to make it ("" when ready), for the command line.
+  std::string problem() const;
+};
+
+FitReadiness fitReadiness(const Clip& clip);
+
+//! How tall the person is in pixels: DensePose's extent on frame 0, else the frame's height.
+int personHeightPixels(const Clip& clip);
+
 }  // namespace weft

@@ -128,6 +128,13 @@ std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
+SourcePreview previewSource(const fs::path& source, int index) {
+  FrameSource frames(source);
+  SourcePreview preview{frames.count(), frames.fps(), {}};
+  preview.frame = frames.frame(std::clamp(index, 0, frames.count() - 1));
+  return preview;
+}
+
 ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
                        const ImportSettings& settings, const ColorConfig& colors,
                        const ProgressSink& progress, const fs::path& assets) {

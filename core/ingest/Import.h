@@ -67,6 +67,15 @@ std::array<int, 4> parseRectangle(const std::string& text, const std::string& wh
 //! "a,b,c" as its non-empty items (label names, body parts, passes).
 std::vector<std::string> splitList(const std::string& text);
 
+//! What an import would read from SOURCE (as runImport takes it): how many frames, at what rate
+//! (0: images, whose rate the import chooses), and frame `index` as stored, for a preview.
+struct SourcePreview {
+  int frames = 0;
+  double fps = 0;
+  Image frame;
+};
+SourcePreview previewSource(const std::filesystem::path& source, int index = 0);
+
 //! Imports SOURCE (a video file, an image, a folder of images or a #### / %04d sequence pattern)
 //! into the clip folder: with layer "frames" a new clip (frames/ as PNG, 16-bit PNG or half EXR as
 //! deep as the source, and clip.json with fps, colour space and the video's sound); otherwise one

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "clip/Clip.h"
+#include "clip/ClipReport.h"
 #include "clip/UvMap.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -509,12 +510,8 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
 PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
                                    const fs::path& cache, const ProgressSink& progress) {
   const int n = clip.frameCount();
-  if (clip.layerCount(ClipLayer::Normals) < n)
-    throw Error(clip.folder().string() + ": fitting needs normals/ for every frame (" +
-                std::to_string(clip.layerCount(ClipLayer::Normals)) + " of " + std::to_string(n) +
-                " have them)");
-  if (clip.layerCount(ClipLayer::Mask) < n)
-    throw Error(clip.folder().string() + ": fitting needs masks/ for every frame");
+  if (const FitReadiness ready = fitReadiness(clip); !ready.ready())
+    throw Error(clip.folder().string() + ": " + ready.problem());
   PreparedClip p;
   std::vector<Image> masks;
   p.crop = cropFor(clip, s, masks);

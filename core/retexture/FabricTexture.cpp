@@ -76,17 +76,17 @@ struct FabricTexture::Impl {
       nullptr, [](OIIO::TextureSystem* ts) { OIIO::TextureSystem::destroy(ts, true); }};
   OIIO::TextureOpt options;
   std::array<double, 6> map{};  // textureCoordinateMap(placement)
+  int width = 0, height = 0;
 };
 
-FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
-                             const fs::path& cacheFolder)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  m.placement = placement;
-  place(placement);                         // checks the placement before the image is read
-  Image image = readImage(placement.file);  // names the file on failure
-  // Always RGBA, alpha premultiplied: filtering then weighs colour by coverage, and a decal's edge
-  // blends over the cloth correctly. Grey images repeat their channel; no alpha means opaque.
+namespace {
+// The image as the lookups read it: always RGBA in the working space, alpha premultiplied
+// (filtering then weighs colour by coverage, and a decal's edge blends over the cloth correctly).
+// Grey images repeat their channel; no alpha means opaque.
+Image linearRgba(const TexturePlacement& placement, const ColorConfig& colors,
+                 const ProgressSink& progress) {
+  const Image image = readImage(placement.file);
+  reportProgress(progress, 0.3, "converting the texture into the working colour space");
   Image rgba = Image::make(image.width, image.height, 4, 1.0f);
   for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
     const float* in = &image.pixels[p * image.channels];
@@ -94,23 +94,42 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     if (image.channels == 2 || image.channels >= 4)
       rgba.pixels[4 * p + 3] = in[image.channels == 2 ? 1 : 3];
   }
-  colors.requireColorSpace(placement.colorSpace, "the colour space of texture " + placement.file);
   colors.convert(rgba, placement.colorSpace, colors.linearSpace());
   for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p)
     for (int c = 0; c < 3; ++c) rgba.pixels[4 * p + c] *= rgba.pixels[4 * p + 3];
-  image = std::move(rgba);
+  return rgba;
+}
+}  // namespace
+
+FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
+                             const fs::path& cacheFolder, const ProgressSink& progress)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.placement = placement;
+  place(placement);  // checks the placement before the image is read
+  const ImageInfo info = readImageInfo(placement.file);  // names the file and refuses a huge one
+  m.width = info.width;
+  m.height = info.height;
+  colors.requireColorSpace(placement.colorSpace, "the colour space of texture " + placement.file);
 
   // The cache key: the file, its date and size, and what the conversion into the working space
-  // does (not the names: "sRGB" or a role means another thing under another config).
+  // does (not the names: "sRGB" or a role means another thing under another config). A cached
+  // copy is used as it is: the image is not read again.
   std::error_code ec;
   const auto stamp = fs::last_write_time(placement.file, ec).time_since_epoch().count();
-  const auto size = fs::file_size(placement.file, ec);
-  const size_t key = std::hash<std::string>{}(
-      fs::absolute(placement.file).string() + "|" + std::to_string(stamp) + "|" +
-      std::to_string(size) + "|" + colors.conversionId(placement.colorSpace, colors.linearSpace()));
+  const auto bytes = fs::file_size(placement.file, ec);
+  const size_t key =
+      std::hash<std::string>{}(fs::absolute(placement.file).string() + "|" + std::to_string(stamp) +
+                               "|" + std::to_string(bytes) + "|" +
+                               colors.conversionId(placement.colorSpace, colors.linearSpace()));
   fs::create_directories(cacheFolder);
   const fs::path tx = cacheFolder / ("texture-" + std::to_string(key) + ".exr");
   if (!fs::exists(tx)) {
+    reportProgress(progress, 0.0,
+                   "reading the " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                       " texture");
+    Image image = linearRgba(placement, colors, progress);
+    reportProgress(progress, 0.4, "making the texture's MIP levels");
     OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf buffer(spec, image.pixels.data());
     OIIO::ImageSpec config;
@@ -173,7 +192,15 @@ std::string FabricTexture::texelsId() const {
   return impl_->name.string();  // the cached MIP file, named by the cache key
 }
 
-std::vector<Image> FabricTexture::mipLevels() const {
+int FabricTexture::width() const {
+  return impl_->width;
+}
+
+int FabricTexture::height() const {
+  return impl_->height;
+}
+
+std::vector<Image> FabricTexture::mipLevels(int maxSide) const {
   auto input = OIIO::ImageInput::open(impl_->name.string());
   if (!input)
     throw Error("texture " + impl_->placement.file + ": cannot read its MIP-mapped copy (" +
@@ -181,6 +208,7 @@ std::vector<Image> FabricTexture::mipLevels() const {
   std::vector<Image> levels;
   for (int level = 0; input->seek_subimage(0, level); ++level) {
     const OIIO::ImageSpec& spec = input->spec();
+    if (maxSide > 0 && std::max(spec.width, spec.height) > maxSide) continue;
     Image image = Image::make(spec.width, spec.height, 4);
     if (!input->read_image(0, level, 0, 4, OIIO::TypeDesc::FLOAT, image.pixels.data()))
       throw Error("texture " + impl_->placement.file + ": cannot read MIP level " +

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "color/ColorConfig.h"
+#include "common/Progress.h"
 #include "io/Image.h"
 
 namespace weft {
@@ -53,9 +54,10 @@ class FabricTexture {
   static constexpr float kMaxAnisotropy = 15.75f;
 
   //! Throws weft::Error naming the file when it cannot be read or converted, or when the
-  //! placement is unusable (cm per repeat not positive, unknown wrap or colour space).
+  //! placement is unusable (cm per repeat not positive, unknown wrap or colour space). Reading
+  //! and MIP-mapping a large image takes seconds: `progress` hears each stage (and may cancel).
   FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
-                const std::filesystem::path& cacheFolder);
+                const std::filesystem::path& cacheFolder, const ProgressSink& progress = {});
   ~FabricTexture();
 
   //! Linear RGBA, alpha premultiplied, at cloth position (u, v) (cm) whose pixel spans
@@ -72,8 +74,12 @@ class FabricTexture {
   //! handles); throws weft::Error for an unusable placement or one of another image.
   void place(const TexturePlacement& placement);
 
-  //! The MIP levels the lookups read, finest first: linear RGBA, alpha premultiplied.
-  std::vector<Image> mipLevels() const;
+  //! The MIP levels the lookups read, finest first: linear RGBA, alpha premultiplied; only
+  //! those at most `maxSide` pixels on their longer side (0: all).
+  std::vector<Image> mipLevels(int maxSide = 0) const;
+  //! The image's size in pixels.
+  int width() const;
+  int height() const;
   //! Names everything that decides the texels (the file, its date and size, the colour
   //! conversion): equal for two textures only when their MIP levels are the same.
   std::string texelsId() const;

@@ -30,6 +30,7 @@
 #include "FitController.h"
 #include "FitPanel.h"
 #include "FoldClip.h"
+#include "FootageDialog.h"
 #include "FramePresenter.h"
 #include "ImageConversion.h"
 #include "ImportDialog.h"
@@ -42,6 +43,7 @@
 #include "Timeline.h"
 #include "TinyModels.h"
 #include "clip/Clip.h"
+#include "clip/ClipReport.h"
 #include "clip/ClipSettings.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
@@ -121,6 +123,7 @@ class MainWindowTest : public QObject {
     quick.iterations = 30;
     runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
     window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/checks.png");
+    QTRY_VERIFY_WITH_TIMEOUT(!window.presenter()->textureLoading(), 20000);
     const QImage retextured = window.viewer()->image();
     auto garmentPixelsChanged = [&] {
       int changed = 0;
@@ -219,19 +222,43 @@ colorspaces:
       QDropEvent event(QPointF(10, 10), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
       QCoreApplication::sendEvent(window.viewer(), &event);
     };
+    // The dialog before anything is written: a whole video becomes a clip reading it in place.
+    auto footage = [&] {
+      QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);  // closed ones go
+      return window.findChild<ui::FootageDialog*>();
+    };
     drop(dir_.path() / "footage/dance.mp4");
+    QVERIFY(footage());
+    QCOMPARE(footage()->lastFrame()->value(), 2);
+    footage()->importButton()->click();
     QVERIFY2(window.clip(), qPrintable(window.statusBar()->currentMessage()));
     QCOMPARE(window.clip()->folder(), dir_.path() / "footage/dance.clip");
     QVERIFY(window.clip()->isVideo());
     QCOMPARE(window.clip()->frameCount(), 3);
     QCOMPARE(window.clip()->settings().fps, 24.0);
+    // A folder of images, every other frame: imported in the background.
     drop(dir_.path() / "footage/shot");
-    QVERIFY(window.footageImport());
-    QSignalSpy imported(window.footageImport(), &ui::JobRunner::finished);
+    QVERIFY(footage());
+    footage()->step()->setValue(2);
+    QSignalSpy imported(footage()->runner(), &ui::JobRunner::finished);
+    footage()->importButton()->click();
     QVERIFY(imported.wait(30000));
     QCOMPARE(window.clip()->folder(), dir_.path() / "footage/shot.clip");
-    QCOMPARE(window.clip()->frameCount(), 3);
+    QCOMPARE(window.clip()->frameCount(), 2);
+    // One panel of a split-screen video: its top-left quarter, previewed, then imported.
+    std::filesystem::copy_file(dir_.path() / "footage/dance.mp4", dir_.path() / "footage/grid.mp4");
+    drop(dir_.path() / "footage/grid.mp4");
+    QVERIFY(footage());
+    footage()->panel()->setCurrentIndex(footage()->panel()->findText("Top-left quarter"));
+    QCOMPARE(footage()->settings().crop, (std::array<int, 4>{0, 0, 32, 24}));
+    QSignalSpy cropped(footage()->runner(), &ui::JobRunner::finished);
+    footage()->importButton()->click();
+    QVERIFY(cropped.wait(30000));
+    QCOMPARE(window.clip()->folder(), dir_.path() / "footage/grid.clip");
+    QCOMPARE(window.clip()->width(), 32);
+    QCOMPARE(window.clip()->height(), 24);
     drop(dir_.path() / "footage/dance.mp4");  // the same clip again, with what was made for it
+    QVERIFY(!footage());
     QCOMPARE(window.clip()->folder(), dir_.path() / "footage/dance.clip");
   }
 
@@ -244,7 +271,7 @@ colorspaces:
     ui::TexturePanel* panel = window.texturePanel();
     QCOMPARE(panel->scaleMode()->currentData().toString(), QString("cm-per-pixel"));
     QCOMPARE(panel->scaleValue()->value(), 0.5);
-    const int person = ui::MainWindow::personHeightPixels(*window.clip());
+    const int person = personHeightPixels(*window.clip());
     QVERIFY(person > 20 && person < 48);  // the DensePose extent, not the frame
     panel->scaleMode()->setCurrentIndex(panel->scaleMode()->findData("person"));
     panel->scaleValue()->setValue(180);
@@ -400,6 +427,7 @@ colorspaces:
     QCOMPARE(window.layer(), QString("retextured"));
     QCOMPARE(window.texturePanel()->placement().file,
              std::string(WEFT_TEXTURE_SHELF "/checks.png"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window.presenter()->textureLoading(), 20000);
     const QImage textured = window.viewer()->image();
     QCOMPARE(textured.pixel(0, 0), plain.pixel(0, 0));  // background
     int changed = 0;
@@ -452,6 +480,7 @@ colorspaces:
     quick.iterations = 40;
     runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
     window.texturePanel()->applyTexture(WEFT_TEXTURE_SHELF "/checks.png");
+    QTRY_VERIFY_WITH_TIMEOUT(!window.presenter()->textureLoading(), 20000);
     QAction* place = nullptr;
     for (QAction* a : window.findChildren<QAction*>())
       if (a->text() == "Place") place = a;

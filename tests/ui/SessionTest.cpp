@@ -1,7 +1,10 @@
 #include <QAbstractButton>
+#include <QAction>
 #include <QApplication>
 #include <QDeadlineTimer>
 #include <QFileInfo>
+#include <QLabel>
+#include <QListWidget>
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
@@ -9,26 +12,31 @@
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QTest>
+#include <QTextBrowser>
 #include <QTimer>
 #include <chrono>
 #include <memory>
 #include <thread>
 
+#include "ClipPanel.h"
+#include "ClipViewer.h"
 #include "FitController.h"
 #include "FitPanel.h"
 #include "FoldClip.h"
 #include "MainWindow.h"
 #include "TempDir.h"
 #include "TexturePanel.h"
+#include "io/ImageIO.h"
 #include "project/Project.h"
+#include "uvfit/FitJob.h"
 
 using namespace weft;
 
 namespace {
 
 // Answers the message boxes that open next, in order, with the buttons named (a standard button
-// by its role's name: "Save", "Discard", "Cancel"; another by its text). Returns how many were
-// answered so far; it gives up after ten seconds.
+// by its role's name: "Save", "Discard", "Cancel", "Yes"; another by its text). Returns how many
+// were answered so far; it gives up after ten seconds.
 std::shared_ptr<int> answerBoxes(const QStringList& buttons) {
   auto answered = std::make_shared<int>(0);
   auto* timer = new QTimer(qApp);
@@ -40,6 +48,7 @@ std::shared_ptr<int> answerBoxes(const QStringList& buttons) {
       const QMessageBox::StandardButton standard = name == "Save"      ? QMessageBox::Save
                                                    : name == "Discard" ? QMessageBox::Discard
                                                    : name == "Cancel"  ? QMessageBox::Cancel
+                                                   : name == "Yes"     ? QMessageBox::Yes
                                                                        : QMessageBox::NoButton;
       for (QAbstractButton* b : box->buttons())
         if ((standard != QMessageBox::NoButton && box->standardButton(b) == standard) ||
@@ -165,6 +174,73 @@ class SessionTest : public QObject {
     // Resume offers the other clip's own checkpoint (the fit stopped at the close before).
     QVERIFY(QFileInfo::exists(path("other") + "/results/fit/checkpoint.pt"));
     QVERIFY(panel->resumeButton()->isEnabled());
+  }
+
+  // A real clip arrives without normals: the checklist says so and offers what makes them, Start
+  // is disabled with the reason, and Flat makes the clip ready to fit.
+  void aClipWithoutNormalsSaysWhatIsMissing() {
+    test::writeFoldClip(dir_ / "bare", {});
+    std::filesystem::remove_all(dir_ / "bare/normals");
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(path("bare")), QString());
+    ui::ClipPanel* panel = window.clipPanel();
+    QVERIFY2(panel->line("normals")->text().contains("none yet"),
+             qPrintable(panel->line("normals")->text()));
+    QVERIFY(panel->line("mask")->text().contains("every frame"));
+    QVERIFY(!panel->button("flat-normals")->isHidden());
+    QVERIFY(panel->button("box")->isHidden());  // the mask is there
+    QVERIFY(!window.fitPanel()->startButton()->isEnabled());
+    QVERIFY2(window.fitPanel()->startButton()->toolTip().contains("normals"),
+             qPrintable(window.fitPanel()->startButton()->toolTip()));
+    QVERIFY(!panel->button("fit")->isEnabled());
+
+    auto answered = answerBoxes({"Yes"});
+    panel->button("flat-normals")->click();
+    QCOMPARE(*answered, 1);
+    QTRY_VERIFY_WITH_TIMEOUT(window.clip()->layerCount(ClipLayer::Normals) == 3, 20000);
+    QTRY_VERIFY(panel->line("normals")->text().contains("every frame"));
+    QVERIFY(panel->button("flat-normals")->isHidden());
+    QVERIFY(window.fitPanel()->startButton()->isEnabled());
+    QVERIFY(panel->button("fit")->isEnabled());
+  }
+
+  // Help ▸ Getting Started shows the walk through the bundled clip and a real video.
+  void gettingStartedOpensFromTheHelpMenu() {
+    ui::MainWindow window;
+    QAction* action = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text().remove('&') == "Getting Started") action = a;
+    QVERIFY(action);
+    action->trigger();
+    auto* page = window.findChild<QTextBrowser*>();
+    QVERIFY(page);
+    QVERIFY(page->toPlainText().contains("bundled clip"));
+    QVERIFY(page->toPlainText().contains("your own video"));
+  }
+
+  // A dropped texture is read and MIP-mapped on a worker thread: the drop returns with the bare
+  // frame shown and the progress in the status bar, the image joins the shelf, and the
+  // re-textured frame appears once it is ready.
+  void aDroppedTextureLoadsInTheBackground() {
+    Image big = Image::make(2048, 2048, 3);
+    for (int y = 0; y < big.height; ++y)
+      for (int x = 0; x < big.width; ++x) big.at(x, y, (x / 64) % 3) = 1.0f;
+    writeImage(dir_ / "big.png", big, PixelType::UInt8);
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(path("clip")), QString());
+    FitSettings quick = FitSettings::named("preview");
+    quick.iterations = 40;
+    runFit(*window.clip(), quick, window.fitResultFolder().toStdString(), false, nullptr);
+    window.showCurrentFrame();
+    const QImage plain = window.viewer()->image();
+    window.openDropped(path("big.png"));
+    QCOMPARE(window.layer(), QString("retextured"));
+    QCOMPARE(window.viewer()->image(), plain);  // not read yet: the drop did not wait for it
+    QListWidget* shelf = window.texturePanel()->shelf();
+    QCOMPARE(shelf->item(0)->data(Qt::UserRole).toString(), path("big.png"));
+    QTRY_VERIFY_WITH_TIMEOUT(window.statusBar()->currentMessage().contains("2048×2048"), 60000);
+    QVERIFY(window.viewer()->image() != plain);
+    QTRY_VERIFY_WITH_TIMEOUT(!shelf->item(0)->icon().isNull(), 10000);
   }
 
  private:

@@ -1,0 +1,73 @@
+#include "TextureLoader.h"
+
+#include <QFileInfo>
+
+#include "JobRunner.h"
+#include "color/ColorConfig.h"
+
+namespace weft::ui {
+
+TextureLoader::TextureLoader(QObject* parent) : QObject(parent), runner_(new JobRunner(this)) {
+  runner_->setDisposable(true);
+  connect(runner_, &JobRunner::progressed, this,
+          [this](double f, const QString& message, const QString& eta) {
+            emit progressed(tr("Reading the texture %1: %2% — %3 (%4 left)")
+                                .arg(QFileInfo(QString::fromStdString(file_)).fileName())
+                                .arg(int(f * 100))
+                                .arg(message, eta));
+          });
+  // The newest request wins: one that arrived while an image loaded starts now.
+  auto ended = [this] {
+    if (!restart_) return false;
+    restart_ = false;
+    start();
+    return true;
+  };
+  connect(runner_, &JobRunner::finished, this, [this, ended] {
+    std::shared_ptr<FabricTexture> texture(result_->release());
+    if (!ended()) emit loaded(std::move(texture));
+  });
+  connect(runner_, &JobRunner::cancelled, this, [ended] { ended(); });
+  connect(runner_, &JobRunner::failed, this, [this, ended](const QString& message) {
+    if (ended()) return;
+    failure_ = message;
+    emit failed(message);
+  });
+}
+
+void TextureLoader::request(const TexturePlacement& placement,
+                            std::shared_ptr<const ColorConfig> colors,
+                            const std::filesystem::path& cache) {
+  const bool same =
+      placement.file == file_ && placement.colorSpace == placement_.colorSpace && colors == colors_;
+  if (same && (loading() || !failure_.isEmpty())) return;
+  placement_ = placement;
+  colors_ = std::move(colors);
+  cache_ = cache;
+  file_ = placement.file;
+  failure_.clear();
+  if (loading()) {
+    restart_ = true;
+    runner_->cancel();
+    return;
+  }
+  start();
+}
+
+bool TextureLoader::loading() const {
+  return runner_->running();
+}
+
+void TextureLoader::forget() {
+  failure_.clear();
+}
+
+void TextureLoader::start() {
+  result_ = std::make_shared<std::unique_ptr<FabricTexture>>();
+  runner_->start([result = result_, placement = placement_, colors = colors_,
+                  cache = cache_](const ProgressSink& progress) {
+    *result = std::make_unique<FabricTexture>(placement, *colors, cache, progress);
+  });
+}
+
+}  // namespace weft::ui
