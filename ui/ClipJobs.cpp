@@ -1,6 +1,7 @@
 #include "ClipJobs.h"
 
 #include <QFileInfo>
+#include <QLineEdit>
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <memory>
@@ -75,8 +76,11 @@ ExportDialog* ClipJobs::openExportDialog() {
   auto* dialog = new ExportDialog(*window_.clip(), window_.colors(), result,
                                   window_.currentProject().render, &window_);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
-  connect(dialog->runner(), &JobRunner::finished, window_.session(),
-          &ProjectSession::autosave);  // after each finished job
+  connect(dialog->runner(), &JobRunner::finished, this, [this, dialog] {
+    // The project remembers where it was exported (saved with it), for the next export.
+    window_.document()->setRenderOutput(dialog->output()->text().toStdString());
+    window_.session()->autosave();  // after each finished job
+  });
   dialog->show();
   return dialog;
 }

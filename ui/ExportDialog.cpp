@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -37,8 +38,14 @@ ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> 
       render_(render),
       runner_(new JobRunner(this)) {
   setWindowTitle(tr("Export"));
-  const QDir clipDir(QString::fromStdString(clip.folder().string()));
-  output_ = new QLineEdit(clipDir.filePath("results/retextured.mp4"), this);
+  // The project's last output, else one beside the clip folder (not inside it: the clip is the
+  // footage); the passes beside the output.
+  const QFileInfo clipFolder(QString::fromStdString(clip.folder().string()));
+  const QString output = render.output.empty() ? clipFolder.absolutePath() + "/" +
+                                                     clipFolder.fileName() + "-retextured.mp4"
+                                               : QString::fromStdString(render.output);
+  output_ = new QLineEdit(output, this);
+  output_->setMinimumWidth(420);
   output_->setToolTip(
       tr("A video (.mp4 H.264, .mov ProRes) or an image sequence such as out/frame.####.exr"));
   auto* browse = new QPushButton(tr("Browse…"), this);
@@ -48,7 +55,9 @@ ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> 
         tr("Videos (*.mp4 *.mov *.mkv);;Image sequences (*.png *.exr *.tif)"));
     if (!file.isEmpty()) output_->setText(file);
   });
-  passesFolder_ = new QLineEdit(clipDir.filePath("results/passes"), this);
+  const QFileInfo out(output);
+  passesFolder_ =
+      new QLineEdit(out.absolutePath() + "/" + out.completeBaseName() + "-passes", this);
   passesFolder_->setToolTip(tr("Where the passes go, one sequence per pass"));
   auto* passGrid = new QGridLayout();
   for (int k = 0; k < 6; ++k) {

@@ -140,6 +140,7 @@ void FramePresenter::setLiveMap(std::shared_ptr<const UvMap> map, int frame) {
 
 void FramePresenter::resetShading() {
   shading_.reset();
+  ++shadingGeneration_;  // a shading estimate under way is of what was
   gpuFrame_ = -1;
   placement_->forget();  // the handles' anchor follows the same masks and fit
 }
@@ -160,8 +161,25 @@ bool FramePresenter::textureReady() {
       texture_->placement().colorSpace == p.colorSpace)
     return true;
   texture_.reset();
-  const fs::path cache = fs::path(window_.document()->resultFolder().toStdString()) / "cache";
-  textureLoader_->request(p, window_.colors(), cache);
+  if (textureLoader_->loading() && textureLoader_->file() == p.file) return false;  // under way
+  const fs::path result = window_.document()->resultFolder().toStdString();
+  // The first frame is drawn on the worker too, with its own shading estimate: the window takes
+  // both (unless the masks or fit changed meanwhile) instead of making them on the event loop.
+  const Clip& clip = *window_.clip();
+  warmStart_ = std::make_shared<WarmStart>();
+  warmStart_->generation = shadingGeneration_;
+  warmStart_->frame = window_.timeline()->frame();
+  warmStart_->settings = window_.currentProject().render;
+  auto warmUp = [folder = clip.folder(), assets = clip.assetFolder(), colors = window_.colors(),
+                 result, start = warmStart_](const FabricTexture& texture) {
+    const Clip c = Clip::open(folder, assets);
+    auto shading = clipShading(c, *colors, result / "uv", start->settings.shading, nullptr);
+    const ClipFrame in(c, *colors, result / "uv", start->frame, true, shading->needsNormals());
+    start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings);
+    start->stored = in.stored;
+    start->shading = std::move(shading);
+  };
+  textureLoader_->request(p, window_.colors(), result / "cache", warmUp);
   if (!textureLoader_->failure().isEmpty())
     window_.statusMessage(tr("Cannot use the texture: %1").arg(textureLoader_->failure()));
   return false;
@@ -179,6 +197,10 @@ void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
   }
   texture_ = std::move(texture);
   gpuTextureStale_ = true;
+  if (!warmStart_ || !warmStart_->shading || warmStart_->generation != shadingGeneration_)
+    warmStart_.reset();
+  else if (!shading_)
+    shading_ = std::move(warmStart_->shading);
   window_.statusMessage(tr("Texture %1: %2×%3")
                             .arg(QFileInfo(QString::fromStdString(p.file)).fileName())
                             .arg(texture_->width())
@@ -351,6 +373,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
         gpu_->setFrame(retextureLayers(clip, in, *shading_));
         gpuFrame_ = index;
       }
+      warmStart_.reset();  // its shading was taken; the GPU draws the frame itself
       return gpu_->render(settings.featherPixels, opacity);
     } catch (const Error& e) {
       gpu_.reset();
@@ -359,11 +382,20 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
       window_.statusMessage(backend_);
     }
   }
-  const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
-  Image out = renderFrame(clip, colors, in, *shading_, *texture_, settings);
+  Image out, stored;
+  if (warmStart_ && warmStart_->frame == index && warmStart_->settings == settings &&
+      warmStart_->generation == shadingGeneration_) {
+    out = std::move(warmStart_->rendered);  // drawn by the texture's loader, once
+    stored = std::move(warmStart_->stored);
+  } else {
+    const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
+    out = renderFrame(clip, colors, in, *shading_, *texture_, settings);
+    stored = in.stored;
+  }
+  warmStart_.reset();
   // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
   for (size_t p = 0; p < out.pixels.size(); ++p)
-    out.pixels[p] = opacity * out.pixels[p] + (1 - opacity) * in.stored.pixels[p];
+    out.pixels[p] = opacity * out.pixels[p] + (1 - opacity) * stored.pixels[p];
   const Preferences& prefs = window_.preferences();
   colors.toDisplay(out, clip.settings().colorSpace, prefs.display.toStdString(),
                    prefs.view.toStdString());

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "clip/UvMap.h"
+#include "io/Image.h"
+#include "retexture/RenderJob.h"
 
 class QAction;
 class QComboBox;
@@ -90,6 +92,15 @@ class FramePresenter : public QObject {
   PlacementTool* placement_;
   JobRunner* proxyRunner_;
   std::unique_ptr<ShadingEstimator> shading_;
+  int shadingGeneration_ = 0;  // counts resetShading(): an estimate made before is stale
+  //! What the texture loader's worker drew with a new texture: the first frame and its shading.
+  struct WarmStart {
+    int generation = 0, frame = 0;
+    RenderSettings settings;
+    std::unique_ptr<ShadingEstimator> shading;
+    Image rendered, stored;
+  };
+  std::shared_ptr<WarmStart> warmStart_;
   TextureLoader* textureLoader_;
   std::shared_ptr<FabricTexture> texture_;
   std::unique_ptr<GpuPreview> gpu_;

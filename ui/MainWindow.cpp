@@ -162,9 +162,11 @@ void MainWindow::buildDocks() {
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
     updateClipState(false);
     presenter_->placeTexture();  // the same image placed anew is only moved
-    if (layer() != "retextured") presenter_->setOpacity(100);  // show the result itself at first
-    setLayer("retextured");
-    showCurrentFrame();
+    // One redraw: choosing the layer draws it (at its own opacity, full for the result).
+    if (layer() == "retextured")
+      showCurrentFrame();
+    else
+      setLayer("retextured");
   });
 }
 

@@ -30,6 +30,8 @@ class ProjectDocument : public QObject {
   //! into a new asset folder (the window then works on those).
   bool saved(const Project& project, const QString& file);
 
+  //! Where the project's render was last exported to (the Export dialog's default next time).
+  void setRenderOutput(const std::string& output) { project_.render.output = output; }
   //! The project with the clip's folders as they are now.
   Project project() const;
   QString file() const { return file_; }

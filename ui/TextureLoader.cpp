@@ -4,6 +4,7 @@
 
 #include "JobRunner.h"
 #include "color/ColorConfig.h"
+#include "common/Error.h"
 
 namespace weft::ui {
 
@@ -37,13 +38,14 @@ TextureLoader::TextureLoader(QObject* parent) : QObject(parent), runner_(new Job
 
 void TextureLoader::request(const TexturePlacement& placement,
                             std::shared_ptr<const ColorConfig> colors,
-                            const std::filesystem::path& cache) {
+                            const std::filesystem::path& cache, WarmUp warmUp) {
   const bool same =
       placement.file == file_ && placement.colorSpace == placement_.colorSpace && colors == colors_;
   if (same && (loading() || !failure_.isEmpty())) return;
   placement_ = placement;
   colors_ = std::move(colors);
   cache_ = cache;
+  warmUp_ = std::move(warmUp);
   file_ = placement.file;
   failure_.clear();
   if (loading()) {
@@ -64,9 +66,17 @@ void TextureLoader::forget() {
 
 void TextureLoader::start() {
   result_ = std::make_shared<std::unique_ptr<FabricTexture>>();
-  runner_->start([result = result_, placement = placement_, colors = colors_,
-                  cache = cache_](const ProgressSink& progress) {
-    *result = std::make_unique<FabricTexture>(placement, *colors, cache, progress);
+  runner_->start([result = result_, placement = placement_, colors = colors_, cache = cache_,
+                  warmUp = warmUp_](const ProgressSink& progress) {
+    auto texture = std::make_unique<FabricTexture>(placement, *colors, cache, progress);
+    reportProgress(progress, 0.95, "drawing the first frame with it");
+    try {
+      if (warmUp) warmUp(*texture);
+    } catch (const Error&) {
+      // Only a head start: the window's own drawing of the frame meets the same problem and
+      // reports it.
+    }
+    *result = std::move(texture);
   });
 }
 

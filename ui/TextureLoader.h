@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QString>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "retexture/FabricTexture.h"
@@ -23,10 +24,14 @@ class TextureLoader : public QObject {
  public:
   explicit TextureLoader(QObject* parent = nullptr);
 
+  //! What else runs on the worker with the new texture before it is handed over (the first
+  //! frame's render, so that the event loop does not wait for its tiles to be read).
+  using WarmUp = std::function<void(const FabricTexture&)>;
+
   //! Loads the placement's image into a FabricTexture (the MIP-mapped copy cached in `cache`),
   //! unless that image is loading already or failed to load before (until forget()).
   void request(const TexturePlacement& placement, std::shared_ptr<const ColorConfig> colors,
-               const std::filesystem::path& cache);
+               const std::filesystem::path& cache, WarmUp warmUp = {});
   //! The image loading or last requested ("" for none).
   const std::string& file() const { return file_; }
   bool loading() const;
@@ -49,6 +54,7 @@ class TextureLoader : public QObject {
   TexturePlacement placement_;
   std::shared_ptr<const ColorConfig> colors_;
   std::filesystem::path cache_;
+  WarmUp warmUp_;
   std::string file_;
   QString failure_;
   bool restart_ = false;  // another image was asked for while one loaded

@@ -72,8 +72,12 @@ TexturePlacement draggedBy(TexturePlacement p, double du, double dv) {
 struct FabricTexture::Impl {
   TexturePlacement placement;
   OIIO::ustring name;
-  std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> system{
-      nullptr, [](OIIO::TextureSystem* ts) { OIIO::TextureSystem::destroy(ts, true); }};
+  // The process's shared texture system, never torn down: every thread that looked a texture up
+  // keeps per-thread state in it until the thread ends, and a private system destroyed before
+  // such a thread (the GUI's texture loader draws a frame on its worker) crashed at its exit.
+  // Each MIP-mapped copy's name holds its image's date, size and conversion, so the shared cache
+  // never mixes two versions of an image.
+  OIIO::TextureSystem* system = nullptr;
   OIIO::TextureOpt options;
   std::array<double, 6> map{};  // textureCoordinateMap(placement)
   int width = 0, height = 0;
@@ -144,7 +148,7 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     });
   }
   m.name = OIIO::ustring(tx.string());
-  m.system.reset(OIIO::TextureSystem::create(false));
+  m.system = OIIO::TextureSystem::create(true);
   m.options.fill = 0;
   m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
 }
