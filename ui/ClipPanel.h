@@ -27,7 +27,6 @@ class ClipPanel : public QWidget {
   //! has a fit result and a texture. `inspect`: read the clip's files again for the report.
   void showClip(const Clip* clip, const ColorConfig& colors, bool fitted, bool textured,
                 bool inspect = true);
-  QPlainTextEdit* report() const { return report_; }
   //! The line of one item ("frames", "mask", "normals", "fit", "texture").
   QLabel* line(const QString& item) const;
   QPushButton* button(const QString& action) const;

@@ -199,7 +199,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     setRunning(false);
     progress_->setValue(1000);
     progress_->setFormat(tr("done"));
-    status_->setText(tr("Fitted: %1").arg(result));
+    showResultState();
     emit statusMessage(tr("Fit finished"));
     emit resultReady(result);
   });
@@ -250,10 +250,15 @@ void FitPanel::showResultState() {
   const QDir result(result_);
   const bool fitted = QFileInfo::exists(result.filePath("settings.json"));
   const bool paused = QFileInfo::exists(result.filePath("checkpoint.pt"));
+  // The result folder as the artist knows it: from the folder that holds the clip (NAME.clip/
+  // results/fit, NAME.assets/fit), the full path in the tooltip.
+  const QString relative = QDir(QFileInfo(clip_).absolutePath()).relativeFilePath(result_);
+  const QString shown = relative.startsWith("../..") ? result_ : relative;
+  status_->setToolTip(result_);
   status_->setText(fitted && paused
-                       ? tr("Fitted before: %1 (Start fits again, Resume continues)").arg(result_)
-                   : fitted ? tr("Fitted before: %1 (Start fits again)").arg(result_)
-                   : paused ? tr("A fit was paused: %1 (Resume continues it)").arg(result_)
+                       ? tr("Fitted: %1 (Start fits again, Resume continues)").arg(shown)
+                   : fitted ? tr("Fitted: %1 (Start fits again)").arg(shown)
+                   : paused ? tr("A fit was paused: %1 (Resume continues it)").arg(shown)
                             : tr("Ready to fit %1").arg(QFileInfo(clip_).fileName()));
 }
 

@@ -34,12 +34,8 @@ class FootageDialog : public QDialog {
   ImportSettings settings() const;
   QString clipFolder() const;
   QComboBox* panel() const { return panel_; }
-  QLineEdit* crop() const { return crop_; }
-  QSpinBox* firstFrame() const { return start_; }
   QSpinBox* lastFrame() const { return end_; }
   QSpinBox* step() const { return step_; }
-  QSpinBox* maxSize() const { return maxSize_; }
-  QLabel* preview() const { return preview_; }
   QPushButton* importButton() const { return import_; }
   JobRunner* runner() const { return runner_; }
 

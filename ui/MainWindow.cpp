@@ -285,10 +285,6 @@ Project MainWindow::currentProject() const {
   return p;
 }
 
-QPlainTextEdit* MainWindow::report() const {
-  return clipPanel_->report();
-}
-
 QString MainWindow::projectPath() const {
   return document_->file();
 }

@@ -8,7 +8,6 @@
 #include "clip/Clip.h"
 #include "project/Project.h"
 
-class QPlainTextEdit;
 class QLabel;
 
 namespace weft {
@@ -67,7 +66,6 @@ class MainWindow : public QMainWindow {
   FitPanel* fitPanel() const { return fitPanel_; }
   TexturePanel* texturePanel() const { return texturePanel_; }
   MaskEditor* maskEditor() const { return maskEditor_; }
-  QPlainTextEdit* report() const;
   ClipPanel* clipPanel() const { return clipPanel_; }
   //! The Clip panel's checklist and the Fit panel's Start after the clip, its fit or its texture
   //! changed (`inspect`: read the clip's files again for the report).

@@ -39,7 +39,6 @@ class TextureLoader : public QObject {
   const QString& failure() const { return failure_; }
   //! Clears the failure, so that the same image is tried again (the colour config changed).
   void forget();
-  JobRunner* runner() const { return runner_; }
 
  signals:
   //! "Reading the texture stripes.png: 40% — making the texture's MIP levels (1m 05s left)".
