@@ -111,11 +111,11 @@ QString ProjectSession::open(const QString& file, Recovery recovery) {
     // one of this project's own clip is offered (an older Weft wrote other clips' state there).
     const QFileInfo saved(file), autosaved(file + ".autosave");
     std::optional<Project> pending;
+    std::vector<std::string> autosaveWarnings;  // its own (a missing texture), if it is used
     if (recovery != Recovery::Ignore && autosaved.exists() &&
         autosaved.lastModified() > saved.lastModified()) {
-      std::vector<std::string> ignored;
       try {
-        pending = readProject(autosaved.filePath().toStdString(), &ignored);
+        pending = readProject(autosaved.filePath().toStdString(), &autosaveWarnings);
       } catch (const Error& e) {
         warnings.push_back("its autosave cannot be used (" + std::string(e.what()) + ")");
       }
@@ -136,6 +136,7 @@ QString ProjectSession::open(const QString& file, Recovery recovery) {
                   .arg(file)) == QMessageBox::Yes;
       if (recover) {
         p = *pending;
+        warnings.insert(warnings.end(), autosaveWarnings.begin(), autosaveWarnings.end());
         warnings.push_back("recovered from " + autosaved.filePath().toStdString() +
                            "; save to keep it");
       } else {

@@ -135,6 +135,25 @@ class SessionTest : public QObject {
     QCOMPARE(readProject(file.toStdString()).fit.iterations, 777);
   }
 
+  // A recovered autosave brings its own warnings along (here: its texture has gone).
+  void aRecoveredAutosaveSaysWhatItLacks() {
+    const QString file = path("recover.weft");
+    std::filesystem::copy_file(WEFT_TEXTURE_SHELF "/checks.png", dir_ / "gone.png");
+    ui::MainWindow window;
+    QCOMPARE(window.openClip(path("clip")), QString());
+    QCOMPARE(window.saveProject(file), QString());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    window.texturePanel()->applyTexture(path("gone.png"));
+    window.fitPanel()->stepsBox()->setValue(777);
+    window.autosave();
+    std::filesystem::remove(dir_ / "gone.png");
+    ui::MainWindow fresh;
+    QCOMPARE(fresh.openProject(file, ui::MainWindow::Recovery::Recover), QString());
+    const QString status = fresh.statusBar()->currentMessage();
+    QVERIFY2(status.contains("recovered from") && status.contains("gone.png"), qPrintable(status));
+    QCOMPARE(fresh.fitPanel()->stepsBox()->value(), 777);
+  }
+
   // Closing while a fit runs asks: Keep Running leaves the window and the fit as they are; Cancel
   // the Job stops it, and then the unsaved settings are asked about.
   void closingDuringAFitAsks() {
