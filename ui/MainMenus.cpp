@@ -59,7 +59,7 @@ void addMainMenus(MainWindow& window) {
             QFileDialog::getOpenFileName(w, MainWindow::tr("Open a Weft project"), QString(),
                                          MainWindow::tr("Weft projects (*.weft)"));
         if (path.isEmpty()) return;
-        if (w->clip() && !w->session()->mayLeave(MainWindow::tr("open another project"))) return;
+        if (!w->session()->mayLeave(MainWindow::tr("open another project"))) return;
         const QString error = w->openProject(path);
         if (!error.isEmpty())
           QMessageBox::warning(w, MainWindow::tr("Cannot open the project"), error);

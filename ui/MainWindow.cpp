@@ -100,7 +100,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), preferences_(Pref
 MainWindow::~MainWindow() = default;
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (clip() && !session_->mayLeave(tr("close Weft"))) {
+  if (!session_->mayLeave(tr("close Weft"))) {
     event->ignore();
     return;
   }
@@ -245,8 +245,7 @@ void MainWindow::showOpenedClip(const QString& folder) {
 }
 
 void MainWindow::openClipOrExplain(const QString& folder, bool asked) {
-  if (!asked && clip() && !session_->mayLeave(tr("open %1").arg(QFileInfo(folder).fileName())))
-    return;
+  if (!asked && !session_->mayLeave(tr("open %1").arg(QFileInfo(folder).fileName()))) return;
   const QString error = openClip(folder);
   if (!error.isEmpty()) {
     QMessageBox::warning(
@@ -355,7 +354,7 @@ void MainWindow::openDropped(const QString& path) {
   QFileInfo info(path);
   const QString next = tr("open %1").arg(info.fileName());
   if (info.suffix() == "weft") {  // a project, double-clicked (weft %f) or dropped
-    if (clip() && !session_->mayLeave(next)) return;
+    if (!session_->mayLeave(next)) return;
     const QString error = openProject(info.absoluteFilePath());
     if (!error.isEmpty()) QMessageBox::warning(this, tr("Cannot open the project"), error);
     return;
@@ -373,7 +372,7 @@ void MainWindow::openDropped(const QString& path) {
   const bool inClip =
       QFileInfo::exists(folder + "/clip.json") || QFileInfo::exists(folder + "/frames");
   if (!inClip && (info.isFile() || info.isDir())) {
-    if (clip() && !session_->mayLeave(next)) return;
+    if (!session_->mayLeave(next)) return;
     jobs_->openFootage(info.absoluteFilePath());
     return;
   }

@@ -68,23 +68,26 @@ bool ProjectSession::saveInteractively(bool choose) {
 }
 
 bool ProjectSession::mayLeave(const QString& next) {
+  if (!window_.clip()) return true;  // nothing open: nothing to lose
   QList<JobRunner*> running, disposable;
   for (JobRunner* job : window_.findChildren<JobRunner*>())
     if (job->running()) (job->disposable() ? disposable : running).push_back(job);
-  for (JobRunner* job : disposable) job->cancel();
-  for (JobRunner* job : disposable) job->wait();
+  auto stop = [](const QList<JobRunner*>& jobs) {
+    for (JobRunner* job : jobs) job->cancel();  // all asked first, then waited for
+    for (JobRunner* job : jobs) job->wait();
+  };
+  stop(disposable);
   if (!running.isEmpty()) {
     QMessageBox box(QMessageBox::Question, tr("A job is still running"),
                     tr("Weft is still working on this clip (a fit, an export or an import). "
                        "Cancel it and %1?")
                         .arg(next),
                     QMessageBox::NoButton, &window_);
-    QPushButton* stop = box.addButton(tr("Cancel the Job and Go On"), QMessageBox::AcceptRole);
+    QPushButton* goOn = box.addButton(tr("Cancel the Job and Go On"), QMessageBox::AcceptRole);
     box.addButton(tr("Keep Running"), QMessageBox::RejectRole);
     box.exec();
-    if (box.clickedButton() != static_cast<QAbstractButton*>(stop)) return false;
-    for (JobRunner* job : running) job->cancel();
-    for (JobRunner* job : running) job->wait();
+    if (box.clickedButton() != static_cast<QAbstractButton*>(goOn)) return false;
+    stop(running);
     QCoreApplication::processEvents();  // their ends, reported, before the project goes
   }
   if (!window_.document()->modified(window_.currentProject())) return true;

@@ -28,7 +28,8 @@ class ProjectSession : public QObject {
   bool saveInteractively(bool choose);
   //! Before the window's project goes (another clip or project opens, or the window closes):
   //! asks whether to stop the jobs still running on it, and to save unsaved changes (Save /
-  //! Discard / Cancel). True: go on; false: the user chose to stay (or the save failed).
+  //! Discard / Cancel). True: go on (at once without a clip); false: the user chose to stay (or
+  //! the save failed).
   bool mayLeave(const QString& next);
   //! Opens a project: its clip, settings and texture (from its autosave when that is newer and
   //! `recovery` allows); returns "" or the message.
