@@ -157,11 +157,10 @@ bool FramePresenter::textureLoading() const {
 
 bool FramePresenter::textureReady() {
   const TexturePlacement p = window_.texturePanel()->placement();
-  if (texture_ && texture_->placement().file == p.file &&
-      texture_->placement().colorSpace == p.colorSpace)
-    return true;
+  if (texture_ && sameImage(texture_->placement(), p)) return true;
   texture_.reset();
-  if (textureLoader_->loading() && textureLoader_->file() == p.file) return false;  // under way
+  if (textureLoader_->loading() && sameImage(textureLoader_->placement(), p))
+    return false;  // under way
   const fs::path result = window_.document()->resultFolder().toStdString();
   // The first frame is drawn on the worker too, with its own shading estimate: the window takes
   // both (unless the masks or fit changed meanwhile) instead of making them on the event loop.
@@ -187,7 +186,7 @@ bool FramePresenter::textureReady() {
 
 void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
   const TexturePlacement p = window_.texturePanel()->placement();
-  if (texture->placement().file != p.file || texture->placement().colorSpace != p.colorSpace)
+  if (!sameImage(texture->placement(), p))
     return;  // another image was chosen meanwhile: its own load follows
   try {
     texture->place(p);  // the placement may have moved while the image loaded
@@ -210,8 +209,7 @@ void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
 
 void FramePresenter::placeTexture() {
   const TexturePlacement p = window_.texturePanel()->placement();
-  if (texture_ && texture_->placement().file == p.file &&
-      texture_->placement().colorSpace == p.colorSpace) {
+  if (texture_ && sameImage(texture_->placement(), p)) {
     try {
       texture_->place(p);
       gpuTextureStale_ = true;  // its uniforms only: GpuPreview keeps the uploaded levels

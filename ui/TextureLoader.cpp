@@ -13,7 +13,7 @@ TextureLoader::TextureLoader(QObject* parent) : QObject(parent), runner_(new Job
   connect(runner_, &JobRunner::progressed, this,
           [this](double f, const QString& message, const QString& eta) {
             emit progressed(tr("Reading the texture %1: %2% — %3 (%4 left)")
-                                .arg(QFileInfo(QString::fromStdString(file_)).fileName())
+                                .arg(QFileInfo(QString::fromStdString(placement_.file)).fileName())
                                 .arg(int(f * 100))
                                 .arg(message, eta));
           });
@@ -39,14 +39,12 @@ TextureLoader::TextureLoader(QObject* parent) : QObject(parent), runner_(new Job
 void TextureLoader::request(const TexturePlacement& placement,
                             std::shared_ptr<const ColorConfig> colors,
                             const std::filesystem::path& cache, WarmUp warmUp) {
-  const bool same =
-      placement.file == file_ && placement.colorSpace == placement_.colorSpace && colors == colors_;
+  const bool same = sameImage(placement, placement_) && colors == colors_;
   if (same && (loading() || !failure_.isEmpty())) return;
   placement_ = placement;
   colors_ = std::move(colors);
   cache_ = cache;
   warmUp_ = std::move(warmUp);
-  file_ = placement.file;
   failure_.clear();
   if (loading()) {
     restart_ = true;

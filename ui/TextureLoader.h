@@ -32,8 +32,8 @@ class TextureLoader : public QObject {
   //! unless that image is loading already or failed to load before (until forget()).
   void request(const TexturePlacement& placement, std::shared_ptr<const ColorConfig> colors,
                const std::filesystem::path& cache, WarmUp warmUp = {});
-  //! The image loading or last requested ("" for none).
-  const std::string& file() const { return file_; }
+  //! The image loading or last requested (no file: none).
+  const TexturePlacement& placement() const { return placement_; }
   bool loading() const;
   //! Why the last image could not be used ("" when it could).
   const QString& failure() const { return failure_; }
@@ -54,7 +54,6 @@ class TextureLoader : public QObject {
   std::shared_ptr<const ColorConfig> colors_;
   std::filesystem::path cache_;
   WarmUp warmUp_;
-  std::string file_;
   QString failure_;
   bool restart_ = false;  // another image was asked for while one loaded
   std::shared_ptr<std::unique_ptr<FabricTexture>> result_;

@@ -83,6 +83,10 @@ struct FabricTexture::Impl {
   int width = 0, height = 0;
 };
 
+bool sameImage(const TexturePlacement& a, const TexturePlacement& b) {
+  return a.file == b.file && a.colorSpace == b.colorSpace;
+}
+
 namespace {
 // The image as the lookups read it: always RGBA in the working space, alpha premultiplied
 // (filtering then weighs colour by coverage, and a decal's edge blends over the cloth correctly).
@@ -155,7 +159,7 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
 
 void FabricTexture::place(const TexturePlacement& placement) {
   Impl& m = *impl_;
-  if (placement.file != m.placement.file || placement.colorSpace != m.placement.colorSpace)
+  if (!sameImage(placement, m.placement))
     throw Error("texture " + m.placement.file + ": another image (" + placement.file +
                 ") needs its own FabricTexture");
   if (!(placement.cmPerRepeat >= 1e-3 && placement.cmPerRepeat <= 1e6))

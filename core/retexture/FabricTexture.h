@@ -31,6 +31,10 @@ struct TexturePlacement {
 void to_json(nlohmann::json& j, const TexturePlacement& p);
 void from_json(const nlohmann::json& j, TexturePlacement& p);
 
+//! Whether two placements show the same texels: the same file read in the same colour space (one
+//! FabricTexture serves both; only the placement differs).
+bool sameImage(const TexturePlacement& a, const TexturePlacement& b);
+
 //! Where cloth position (u, v) cm falls in the texture: s = m[0] u + m[1] v + m[2],
 //! t = m[3] u + m[4] v + m[5] (0-1 across the image, before wrapping).
 std::array<double, 6> textureCoordinateMap(const TexturePlacement& p);
