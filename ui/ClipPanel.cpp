@@ -1,6 +1,5 @@
 #include "ClipPanel.h"
 
-#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPlainTextEdit>
@@ -35,8 +34,8 @@ QString mark(bool done) {
 }  // namespace
 
 ClipPanel::ClipPanel(QWidget* parent) : QWidget(parent) {
-  grid_ = new QGridLayout();
-  grid_->setVerticalSpacing(2);
+  lines_ = new QVBoxLayout();
+  lines_->setSpacing(2);
   addLine("frames", {});
   addLine("mask", {"box", "estimate", "import-masks"});
   addLine("normals", {"import-normals", "estimate", "flat-normals"});
@@ -48,20 +47,19 @@ ClipPanel::ClipPanel(QWidget* parent) : QWidget(parent) {
   report_->setPlaceholderText(tr("Open a clip to see what it holds and what is missing."));
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
-  layout->addLayout(grid_);
+  layout->addLayout(lines_);
   layout->addWidget(report_, 1);
   showChecklist(nullptr, false, false);
 }
 
-QLabel* ClipPanel::addLine(const QString& item, const QStringList& actions) {
+void ClipPanel::addLine(const QString& item, const QStringList& actions) {
   // The line across the panel, its buttons (if any) right-aligned on the row below.
-  QGridLayout* grid = grid_;
-  const int row = grid->rowCount();
   auto* label = new QLabel(this);
   label->setObjectName(item);
   label->setWordWrap(true);
   label->setTextFormat(Qt::RichText);
-  grid->addWidget(label, row, 0);
+  lines_->addWidget(label);
+  if (actions.isEmpty()) return;
   auto* buttons = new QHBoxLayout();
   buttons->setSpacing(2);
   buttons->addStretch(1);
@@ -74,8 +72,7 @@ QLabel* ClipPanel::addLine(const QString& item, const QStringList& actions) {
             [this, name = QString(a.name)] { emit actionRequested(name); });
     buttons->addWidget(b);
   }
-  if (!actions.isEmpty()) grid->addLayout(buttons, row + 1, 0);
-  return label;
+  lines_->addLayout(buttons);
 }
 
 QLabel* ClipPanel::line(const QString& item) const {

@@ -2,10 +2,10 @@
 
 #include <QWidget>
 
-class QGridLayout;
 class QLabel;
 class QPlainTextEdit;
 class QPushButton;
+class QVBoxLayout;
 
 namespace weft {
 class Clip;
@@ -38,9 +38,9 @@ class ClipPanel : public QWidget {
 
  private:
   void showChecklist(const Clip* clip, bool fitted, bool textured);
-  QLabel* addLine(const QString& item, const QStringList& actions);
+  void addLine(const QString& item, const QStringList& actions);
 
-  QGridLayout* grid_;
+  QVBoxLayout* lines_;
   QPlainTextEdit* report_;
 };
 

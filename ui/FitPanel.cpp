@@ -240,16 +240,19 @@ void FitPanel::setClip(const QString& clipFolder, const QString& assets,
   showResultState();
 }
 
+bool FitPanel::fitted() const {
+  // A finished fit leaves its settings beside its maps; a paused or stopped one its checkpoint.
+  return !clip_.isEmpty() && QFileInfo::exists(QDir(result_).filePath("settings.json"));
+}
+
 void FitPanel::showResultState() {
   if (clip_.isEmpty()) return;
   if (!blocker_.isEmpty()) {
     status_->setText(tr("Cannot fit yet: %1").arg(blocker_));
     return;
   }
-  // A finished fit leaves its settings beside its maps; a paused or stopped one its checkpoint.
-  const QDir result(result_);
-  const bool fitted = QFileInfo::exists(result.filePath("settings.json"));
-  const bool paused = QFileInfo::exists(result.filePath("checkpoint.pt"));
+  const bool fitted = this->fitted();
+  const bool paused = QFileInfo::exists(QDir(result_).filePath("checkpoint.pt"));
   // The result folder as the artist knows it: from the folder that holds the clip (NAME.clip/
   // results/fit, NAME.assets/fit), the full path in the tooltip.
   const QString relative = QDir(QFileInfo(clip_).absolutePath()).relativeFilePath(result_);

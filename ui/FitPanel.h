@@ -27,6 +27,8 @@ class FitPanel : public QWidget {
 
   //! The clip to fit and the folder its result goes to ("" disables the panel).
   void setClip(const QString& clipFolder, const QString& assets, const QString& resultFolder);
+  //! Whether the clip's result folder holds a finished fit.
+  bool fitted() const;
   //! Why the clip cannot be fitted yet ("": it can); Start stays disabled and says why.
   void setBlocker(const QString& reason);
   //! The settings the controls describe.

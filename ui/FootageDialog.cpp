@@ -46,7 +46,11 @@ FootageDialog::FootageDialog(const QString& source, std::shared_ptr<const ColorC
                              QWidget* parent)
     : QDialog(parent), source_(source), colors_(std::move(colors)), runner_(new JobRunner(this)) {
   setWindowTitle(tr("Open footage: %1").arg(QFileInfo(source).fileName()));
-  probe_ = previewSource(source.toStdString());  // throws, naming the file, before any widget
+  // Throws, naming the file, before any widget is made.
+  const SourcePreview probe = previewSource(source.toStdString());
+  sourceFrames_ = probe.frames;
+  sourceFps_ = probe.fps;
+  picture_ = toQImage(probe.frame);  // as stored: the preview needs no colour management
   const QFileInfo info(source);
   out_ = new QLineEdit(info.absolutePath() + "/" +
                            (info.isDir() ? info.fileName() : info.completeBaseName()) + ".clip",
@@ -54,8 +58,8 @@ FootageDialog::FootageDialog(const QString& source, std::shared_ptr<const ColorC
   out_->setToolTip(tr("The clip folder to make (frames/ and clip.json)"));
   start_ = new QSpinBox(this);
   end_ = new QSpinBox(this);
-  for (QSpinBox* box : {start_, end_}) box->setRange(0, std::max(0, probe_.frames - 1));
-  end_->setValue(probe_.frames - 1);
+  for (QSpinBox* box : {start_, end_}) box->setRange(0, std::max(0, sourceFrames_ - 1));
+  end_->setValue(sourceFrames_ - 1);
   step_ = new QSpinBox(this);
   step_->setRange(1, 1000);
   step_->setToolTip(tr("Take every Nth frame"));
@@ -117,7 +121,7 @@ FootageDialog::FootageDialog(const QString& source, std::shared_ptr<const ColorC
   for (QSpinBox* box : {start_, end_, step_, maxSize_})
     connect(box, &QSpinBox::valueChanged, this, &FootageDialog::showPreview);
   connect(start_, &QSpinBox::editingFinished, this, [this] {
-    probe_.frame = previewSource(source_.toStdString(), start_->value()).frame;
+    picture_ = toQImage(previewSource(source_.toStdString(), start_->value()).frame);
     showPreview();
   });
   connect(import_, &QPushButton::clicked, this, &FootageDialog::run);
@@ -160,7 +164,7 @@ ImportSettings FootageDialog::settings() const {
   s.maxSize = maxSize_->value();
   const QString crop = crop_->text().trimmed();
   const Panel& p = kPanels[panel_->currentIndex()];
-  const int w = probe_.frame.width, h = probe_.frame.height;
+  const int w = picture_.width(), h = picture_.height();
   if (!crop.isEmpty())
     s.crop = parseRectangle(crop.toStdString(), "the crop");
   else if (panel_->currentIndex() > 0 && panel_->currentIndex() != kCustom)
@@ -169,7 +173,7 @@ ImportSettings FootageDialog::settings() const {
 }
 
 void FootageDialog::showPreview() {
-  QImage shown = toQImage(probe_.frame);  // as stored: the preview needs no colour management
+  QImage shown = picture_;
   QString problem;
   ImportSettings s;
   try {
@@ -186,7 +190,7 @@ void FootageDialog::showPreview() {
     painter.setPen(QPen(QColor(255, 200, 0), std::max(2, shown.width() / 300)));
     if (w > 0) {
       painter.fillRect(QRect(0, 0, shown.width(), shown.height()), QColor(0, 0, 0, 110));
-      painter.drawImage(QPoint(x, y), toQImage(probe_.frame).copy(x, y, w, h));
+      painter.drawImage(QPoint(x, y), picture_.copy(x, y, w, h));
       painter.drawRect(QRect(x, y, w, h));
     }
   }
@@ -201,8 +205,8 @@ void FootageDialog::showPreview() {
                               .arg(frames)
                               .arg(int(cw * scale))
                               .arg(int(ch * scale))
-                              .arg(probe_.frames)
-                              .arg(probe_.fps > 0 ? tr(", %1 fps").arg(probe_.fps) : QString())
+                              .arg(sourceFrames_)
+                              .arg(sourceFps_ > 0 ? tr(", %1 fps").arg(sourceFps_) : QString())
                         : problem);
   import_->setEnabled(problem.isEmpty() && frames > 0 && !runner_->running());
 }
@@ -223,8 +227,8 @@ void FootageDialog::run() {
   const std::string source = source_.toStdString(), out = clipFolder().toStdString();
   // A whole video, every frame as it is: the clip reads its frames from the video, nothing copied.
   const bool whole =
-      s.start == 0 && s.end == probe_.frames - 1 && s.step == 1 && s.crop[2] == 0 && s.maxSize == 0;
-  if (probe_.fps > 0 && whole) {
+      s.start == 0 && s.end == sourceFrames_ - 1 && s.step == 1 && s.crop[2] == 0 && s.maxSize == 0;
+  if (sourceFps_ > 0 && whole) {
     try {
       writeVideoClip(source, out);
     } catch (const Error& e) {

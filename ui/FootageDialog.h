@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QDialog>
+#include <QImage>
 #include <memory>
 
 #include "ingest/Import.h"
@@ -49,7 +50,9 @@ class FootageDialog : public QDialog {
 
   QString source_;
   std::shared_ptr<const ColorConfig> colors_;
-  SourcePreview probe_;
+  int sourceFrames_ = 0;
+  double sourceFps_ = 0;  // 0: images
+  QImage picture_;        // the frame previewed, as stored
   QLineEdit* out_;
   QSpinBox* start_;
   QSpinBox* end_;

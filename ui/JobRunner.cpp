@@ -31,31 +31,23 @@ bool JobRunner::start(Job job) {
           Qt::QueuedConnection);
       return !stop_.load();
     };
+    // The end, signalled on the GUI thread: running() is false from there on.
+    auto end = [this](auto signal) {
+      QMetaObject::invokeMethod(
+          this,
+          [this, signal] {
+            active_ = false;
+            signal();
+          },
+          Qt::QueuedConnection);
+    };
     try {
       job(sink);
-      QMetaObject::invokeMethod(
-          this,
-          [this] {
-            active_ = false;
-            emit finished();
-          },
-          Qt::QueuedConnection);
+      end([this] { emit finished(); });
     } catch (const Cancelled&) {
-      QMetaObject::invokeMethod(
-          this,
-          [this] {
-            active_ = false;
-            emit cancelled();
-          },
-          Qt::QueuedConnection);
+      end([this] { emit cancelled(); });
     } catch (const std::exception& e) {
-      QMetaObject::invokeMethod(
-          this,
-          [this, m = QString::fromUtf8(e.what())] {
-            active_ = false;
-            emit failed(m);
-          },
-          Qt::QueuedConnection);
+      end([this, m = QString::fromUtf8(e.what())] { emit failed(m); });
     }
   }));
   return true;

@@ -171,8 +171,8 @@ void MainWindow::buildDocks() {
 }
 
 void MainWindow::updateClipState(bool inspect) {
-  const bool fitted = clip() && QFileInfo::exists(fitResultFolder() + "/settings.json");
-  clipPanel_->showClip(clip(), *colors_, fitted, !texturePanel_->placement().file.empty(), inspect);
+  clipPanel_->showClip(clip(), *colors_, fitPanel_->fitted(),
+                       !texturePanel_->placement().file.empty(), inspect);
   const FitReadiness ready = clip() ? fitReadiness(*clip()) : FitReadiness{};
   QStringList missing;
   if (ready.masks < ready.frames) missing << tr("the garment mask");

@@ -164,9 +164,14 @@ void TexturePanel::setShelf(const QString& folder) {
   for (const QFileInfo& file : files) addToShelf(file.absoluteFilePath(), false);
 }
 
-QListWidgetItem* TexturePanel::addToShelf(const QString& file, bool inBackground) {
+QListWidgetItem* TexturePanel::shelfItem(const QString& file) const {
   for (int i = 0; i < shelf_->count(); ++i)
     if (shelf_->item(i)->data(Qt::UserRole).toString() == file) return shelf_->item(i);
+  return nullptr;
+}
+
+QListWidgetItem* TexturePanel::addToShelf(const QString& file, bool inBackground) {
+  if (QListWidgetItem* item = shelfItem(file)) return item;
   auto* item = new QListWidgetItem(QFileInfo(file).baseName());
   item->setData(Qt::UserRole, file);
   item->setToolTip(file);
@@ -179,9 +184,9 @@ QListWidgetItem* TexturePanel::addToShelf(const QString& file, bool inBackground
   shelf_->insertItem(0, item);
   auto* watcher = new QFutureWatcher<QImage>(this);
   connect(watcher, &QFutureWatcher<QImage>::finished, this, [this, watcher, file] {
-    for (int i = 0; i < shelf_->count(); ++i)
-      if (shelf_->item(i)->data(Qt::UserRole).toString() == file)
-        shelf_->item(i)->setIcon(QIcon(QPixmap::fromImage(watcher->result())));
+    // Found again: the shelf may have been filled anew meanwhile.
+    if (QListWidgetItem* shown = shelfItem(file))
+      shown->setIcon(QIcon(QPixmap::fromImage(watcher->result())));
     watcher->deleteLater();
   });
   watcher->setFuture(QtConcurrent::run(&thumbnails_, thumbnail, file));

@@ -46,6 +46,8 @@ class TexturePanel : public QWidget {
   //! The shelf's item of `file`, added (first, its thumbnail made in the background when
   //! `inBackground`) when the shelf has none.
   QListWidgetItem* addToShelf(const QString& file, bool inBackground);
+  //! The shelf's item of `file` (nullptr: none).
+  QListWidgetItem* shelfItem(const QString& file) const;
 
   QThreadPool thumbnails_;  // not the global pool, where Qt scales the images it draws
   QString file_;
