@@ -40,6 +40,9 @@ if [ "$which" = paper-speed ]; then
 fi
 if [ "$which" = all ] || [ "$which" = gui ]; then
   build/bin/weft-bench-gui --docs docs --commit "$commit"
+  # Again on a display with the GPU preview (Mesa's llvmpipe under Xvfb).
+  LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s "-screen 0 1600x1000x24" \
+    build/bin/weft-bench-gui --gpu --docs docs --commit "$commit"
 fi
 if [ "$which" = all ] || [ "$which" = fit ]; then
   work=${WEFT_BENCH_WORK:-/tmp/weft-bench-fit}

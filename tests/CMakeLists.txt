@@ -133,6 +133,10 @@ if(WEFT_BUILD_GUI)
   weft_ui_test(weft_gpu_preview_tests ui/GpuPreviewTest.cpp)
   add_test(NAME ui.gpu_preview COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:weft_gpu_preview_tests>)
   set_tests_properties(ui.gpu_preview PROPERTIES LABELS ui ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+  # The shelf's drag as a real QDrag, which only a window system carries (Xvfb, the xcb platform).
+  weft_ui_test(weft_ui_shelf_drag_tests ui/ShelfDragTest.cpp)
+  add_test(NAME ui.shelf_drag COMMAND xvfb-run -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:weft_ui_shelf_drag_tests>)
+  set_tests_properties(ui.shelf_drag PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1")
   # The walkthrough (scripts/walkthrough.sh, under Xvfb): the whole job through the window, then a
   # fresh start opens the saved project and must export the same frames.
   add_executable(weft_walkthrough ui/Walkthrough.cpp)

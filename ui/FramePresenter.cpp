@@ -169,13 +169,20 @@ bool FramePresenter::textureReady() {
   warmStart_->generation = shadingGeneration_;
   warmStart_->frame = window_.timeline()->frame();
   warmStart_->settings = window_.currentProject().render;
+  // For the GPU preview, the frame's layers and the texture's packed levels instead.
+  const int atlasSide = gpu_ ? gpu_->atlasSide() : 0;
   auto warmUp = [folder = clip.folder(), assets = clip.assetFolder(), colors = window_.colors(),
-                 result, start = warmStart_](const FabricTexture& texture) {
+                 result, atlasSide, start = warmStart_](const FabricTexture& texture) {
     const Clip c = Clip::open(folder, assets);
     auto shading = clipShading(c, *colors, result / "uv", start->settings.shading, nullptr);
     const ClipFrame in(c, *colors, result / "uv", start->frame, true, shading->needsNormals());
-    start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings);
-    start->stored = in.stored;
+    if (atlasSide > 0) {
+      start->atlas = std::make_shared<TextureAtlas>(GpuPreview::packAtlas(texture, atlasSide));
+      start->layers = std::make_shared<RetextureLayers>(retextureLayers(c, in, *shading));
+    } else {
+      start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings);
+      start->stored = in.stored;
+    }
     start->shading = std::move(shading);
   };
   textureLoader_->request(p, window_.colors(), result / "cache", warmUp);
@@ -356,19 +363,24 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   if (gpu_) {
     try {
       if (gpuTextureStale_) {
-        const int shown = gpu_->setTexture(*texture_);
+        const int shown = gpu_->setTexture(*texture_, warmStart_ ? warmStart_->atlas : nullptr);
         if (shown < std::max(texture_->width(), texture_->height()))
           window_.statusMessage(
-              tr("The texture is %1×%2, more than this GPU holds: the preview shows it at %3 px "
-                 "(the export uses the whole image)")
+              tr("The texture is %1×%2: the preview shows it at %3 px (the export uses the whole "
+                 "image)")
                   .arg(texture_->width())
                   .arg(texture_->height())
                   .arg(shown));
       }
       gpuTextureStale_ = false;
       if (gpuFrame_ != index) {
-        const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
-        gpu_->setFrame(retextureLayers(clip, in, *shading_));
+        if (warmStart_ && warmStart_->layers && warmStart_->frame == index &&
+            warmStart_->generation == shadingGeneration_) {
+          gpu_->setFrame(*warmStart_->layers);
+        } else {
+          const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
+          gpu_->setFrame(retextureLayers(clip, in, *shading_));
+        }
         gpuFrame_ = index;
       }
       warmStart_.reset();  // its shading was taken; the GPU draws the frame itself

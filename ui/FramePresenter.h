@@ -25,6 +25,7 @@ class ShadingEstimator;
 namespace weft::ui {
 
 class GpuPreview;
+struct TextureAtlas;
 class JobRunner;
 class MainWindow;
 class PlacementTool;
@@ -99,6 +100,9 @@ class FramePresenter : public QObject {
     RenderSettings settings;
     std::unique_ptr<ShadingEstimator> shading;
     Image rendered, stored;
+    // For the GPU preview, where it draws: the texture's levels and the frame's layers.
+    std::shared_ptr<const TextureAtlas> atlas;
+    std::shared_ptr<const RetextureLayers> layers;
   };
   std::shared_ptr<WarmStart> warmStart_;
   TextureLoader* textureLoader_;

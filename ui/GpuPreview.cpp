@@ -181,7 +181,44 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
   m.program = std::move(program);
 }
 
-int GpuPreview::setTexture(const FabricTexture& texture) {
+TextureAtlas GpuPreview::packAtlas(const FabricTexture& texture, int maxSide) {
+  TextureAtlas atlas;
+  atlas.texelsId = texture.texelsId();
+  const std::vector<Image> levels = texture.mipLevels(maxSide);
+  if (levels.empty() || int(levels.size()) > kMaxLevels)
+    throw Error("texture " + texture.placement().file + ": unexpected MIP levels");
+  // The levels side by side: the finest on the left, the others stacked to its right, so the
+  // atlas is 1.5 times as wide as the finest level it holds.
+  int y = 0;
+  atlas.width = levels[0].width;
+  atlas.height = levels[0].height;
+  atlas.levels.push_back({0, 0, levels[0].width, levels[0].height});
+  for (size_t i = 1; i < levels.size(); ++i) {
+    atlas.levels.push_back({levels[0].width, y, levels[i].width, levels[i].height});
+    atlas.width = std::max(atlas.width, levels[0].width + levels[i].width);
+    y += levels[i].height;
+    atlas.height = std::max(atlas.height, y);
+  }
+  atlas.pixels.assign(size_t(atlas.width) * atlas.height * 4, 0.0f);
+  for (size_t i = 0; i < levels.size(); ++i) {
+    const auto& [x0, y0, w, h] = atlas.levels[i];
+    for (int row = 0; row < h; ++row)
+      std::copy_n(&levels[i].pixels[size_t(row) * w * 4], size_t(w) * 4,
+                  &atlas.pixels[(size_t(y0 + row) * atlas.width + x0) * 4]);
+  }
+  return atlas;
+}
+
+int GpuPreview::atlasSide() const {
+  GLint largest = 0;
+  impl_->makeCurrent();
+  impl_->gl->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
+  // The atlas is 1.5 times its finest level; a preview needs no more than kPreviewSide.
+  return std::min(kPreviewSide, int(largest) * 2 / 3);
+}
+
+int GpuPreview::setTexture(const FabricTexture& texture,
+                           std::shared_ptr<const TextureAtlas> packed) {
   Impl& m = *impl_;
   m.makeCurrent();
   const TexturePlacement& p = texture.placement();
@@ -190,36 +227,14 @@ int GpuPreview::setTexture(const FabricTexture& texture) {
   // Not the names: the same file and colour space under another OCIO config are other texels.
   const std::string key = texture.texelsId();
   if (key == m.atlasKey) return m.levels.empty() ? 0 : std::max(m.levels[0][2], m.levels[0][3]);
-  // The levels side by side: the finest on the left, the others stacked to its right, so the
-  // atlas is 1.5 times as wide as the finest level it holds.
-  GLint largest = 0;
-  m.gl->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
-  const std::vector<Image> levels = texture.mipLevels(largest * 2 / 3);
-  if (levels.empty() || int(levels.size()) > kMaxLevels)
-    throw Error("texture " + p.file + ": unexpected MIP levels");
-  m.levels.clear();
-  int width = levels[0].width, height = levels[0].height, y = 0;
-  m.levels.push_back({0, 0, levels[0].width, levels[0].height});
-  for (size_t i = 1; i < levels.size(); ++i) {
-    m.levels.push_back({levels[0].width, y, levels[i].width, levels[i].height});
-    width = std::max(width, levels[0].width + levels[i].width);
-    y += levels[i].height;
-    height = std::max(height, y);
-  }
-  if (width > largest || height > largest)
-    throw Error("texture " + p.file + ": too large for this GPU (" + std::to_string(width) +
-                " px, at most " + std::to_string(largest) + ")");
-  std::vector<float> pixels(size_t(width) * height * 4, 0.0f);
-  for (size_t i = 0; i < levels.size(); ++i) {
-    const auto& [x0, y0, w, h] = m.levels[i];
-    for (int row = 0; row < h; ++row)
-      std::copy_n(&levels[i].pixels[size_t(row) * w * 4], size_t(w) * 4,
-                  &pixels[(size_t(y0 + row) * width + x0) * 4]);
-  }
+  if (!packed || packed->texelsId != key)
+    packed = std::make_shared<TextureAtlas>(packAtlas(texture, atlasSide()));
   m.gl->glActiveTexture(GL_TEXTURE0 + kAtlas);
-  m.atlas = m.texture2D(m.atlas, GL_RGBA32F, width, height, GL_RGBA, pixels.data());
+  m.atlas = m.texture2D(m.atlas, GL_RGBA32F, packed->width, packed->height, GL_RGBA,
+                        packed->pixels.data());
+  m.levels = packed->levels;
   m.atlasKey = key;
-  return std::max(levels[0].width, levels[0].height);
+  return std::max(m.levels[0][2], m.levels[0][3]);
 }
 
 void GpuPreview::setFrame(const RetextureLayers& layers) {

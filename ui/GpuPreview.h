@@ -2,7 +2,10 @@
 
 #include <QImage>
 #include <QString>
+#include <array>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace weft {
 class FabricTexture;
@@ -11,6 +14,15 @@ struct RetextureLayers;
 }  // namespace weft
 
 namespace weft::ui {
+
+//! A texture's MIP levels packed side by side, as the preview draws them: made where reading the
+//! levels from disk does not hold up the window (the texture loader's worker).
+struct TextureAtlas {
+  std::string texelsId;                    // FabricTexture::texelsId() of the levels
+  int width = 0, height = 0;               // of the whole atlas
+  std::vector<std::array<int, 4>> levels;  // x, y, width, height of each level, finest first
+  std::vector<float> pixels;               // RGBA, rows top-down
+};
 
 //! The re-textured layer drawn with OpenGL (shaders/retexture.frag) into an offscreen framebuffer:
 //! the frame's layers are uploaded once, so a change of texture placement, feather or opacity only
@@ -27,10 +39,15 @@ class GpuPreview {
   //! Builds the shader program around OCIO's display transform; throws weft::Error with the
   //! compiler's log when the driver refuses it.
   void setDisplay(const DisplayShader& display);
-  //! The texture and its placement (its MIP levels are uploaded only when the image changes).
-  //! A texture larger than the GPU holds is shown from its finest level that fits. Returns the
-  //! longer side of the finest level shown.
-  int setTexture(const FabricTexture& texture);
+  //! The longest finest level the preview shows: kPreviewSide, or less where the GPU holds less.
+  static constexpr int kPreviewSide = 2048;
+  int atlasSide() const;
+  //! The levels of `texture` no longer than `maxSide` (atlasSide()), packed; reads them from disk.
+  static TextureAtlas packAtlas(const FabricTexture& texture, int maxSide);
+  //! The texture and its placement (its MIP levels are uploaded only when the image changes,
+  //! from `packed` where it holds them, else packed here). A larger texture is shown from its
+  //! finest level of at most atlasSide(). Returns the longer side of the finest level shown.
+  int setTexture(const FabricTexture& texture, std::shared_ptr<const TextureAtlas> packed = {});
   //! The frame to draw.
   void setFrame(const RetextureLayers& layers);
   //! Draws the frame re-textured and shown through the display transform, 8 bits per channel.

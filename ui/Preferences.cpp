@@ -71,6 +71,7 @@ PreferencesDialog::PreferencesDialog(const Preferences& current, QWidget* parent
          "space is asked for, as in clip.json or weft-cli's --texture-space"));
   form->addRow(tr("Colour names:"), names_);
   status_ = new QLabel(this);
+  status_->setObjectName("status");
   status_->setWordWrap(true);
   form->addRow(status_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
@@ -119,6 +120,12 @@ bool PreferencesDialog::reloadConfig(const QString& display, const QString& view
     return true;
   } catch (const Error& e) {
     status_->setText(tr("Cannot use this config: %1").arg(QString::fromStdString(e.what())));
+    // Nothing of the config before stays on offer.
+    for (QComboBox* list : {display_, view_}) {
+      const QSignalBlocker block(list);
+      list->clear();
+      list->addItem(tr("Default"), QString());
+    }
     names_->clear();
     return false;
   }

@@ -66,7 +66,8 @@ void TextureLoader::start() {
   result_ = std::make_shared<std::unique_ptr<FabricTexture>>();
   runner_->start([result = result_, placement = placement_, colors = colors_, cache = cache_,
                   warmUp = warmUp_](const ProgressSink& progress) {
-    auto texture = std::make_unique<FabricTexture>(placement, *colors, cache, progress);
+    auto texture =
+        std::make_unique<FabricTexture>(placement, *colors, cache, progressPart(progress, 0, 0.95));
     reportProgress(progress, 0.95, "drawing the first frame with it");
     try {
       if (warmUp) warmUp(*texture);

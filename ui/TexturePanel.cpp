@@ -59,10 +59,10 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   thumbnails_.setMaxThreadCount(1);
   const TexturePlacement defaults;
   shelf_ = new ShelfList(this);
-  shelf_->setDragEnabled(true);
-  shelf_->setDragDropMode(QAbstractItemView::DragOnly);
-  shelf_->setMovement(QListView::Static);
   shelf_->setViewMode(QListView::IconMode);
+  shelf_->setMovement(QListView::Static);
+  // After the two above: each of them turns dragging off for a static list.
+  shelf_->setDragDropMode(QAbstractItemView::DragOnly);
   shelf_->setIconSize(QSize(64, 64));
   shelf_->setResizeMode(QListView::Adjust);
   shelf_->setMinimumHeight(90);

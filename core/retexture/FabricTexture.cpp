@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
 #include <cmath>
@@ -107,6 +108,74 @@ Image linearRgba(const TexturePlacement& placement, const ColorConfig& colors,
     for (int c = 0; c < 3; ++c) rgba.pixels[4 * p + c] *= rgba.pixels[4 * p + 3];
   return rgba;
 }
+
+// The MIP-mapped copy the lookups read: a tiled OpenEXR file, each level a Lanczos-3 halving of
+// the one before. Written level by level, in bands, so that the work reports its progress and
+// stops when asked: OIIO's make_texture makes the same file in one call that can do neither, and
+// took minutes on a 12000 px image.
+void writeMipmapped(const Image& image, const fs::path& file, const std::string& source,
+                    const ProgressSink& progress) {
+  auto fail = [&](const std::string& why) {
+    throw Error("texture " + source + ": could not make its MIP-mapped copy (" + why + ")");
+  };
+  auto out = OIIO::ImageOutput::create(file.string());
+  if (!out || !out->supports("mipmap")) fail("no MIP-mapped writer for " + file.string());
+  // Each level's share of the work is its share of the pixels (reading the level, writing it).
+  double total = 0;
+  for (int w = image.width, h = image.height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    total += double(w) * h;
+    if (w == 1 && h == 1) break;
+  }
+  OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT);
+  spec.tile_width = spec.tile_height = 64;
+  spec.attribute("textureformat", "Plain Texture");
+  OIIO::ImageBuf level(spec, const_cast<float*>(image.pixels.data()));
+  double done = 0;
+  for (int index = 0;; ++index) {
+    const double share = double(spec.width) * spec.height / total;
+    const std::string message = "making the texture's MIP level " + std::to_string(index) + " (" +
+                                std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                ")";
+    if (!out->open(file.string(), spec,
+                   index == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendMIPLevel))
+      fail(out->geterror());
+    // The writer's callback may not throw through OIIO: it asks the writer to stop instead.
+    struct Writing {
+      const ProgressSink* sink;
+      const std::string* message;
+      double from, width;
+      bool stopped = false;
+    } writing{&progress, &message, done, share / 2};
+    auto callback = [](void* data, float fraction) {
+      auto& w = *static_cast<Writing*>(data);
+      w.stopped = *w.sink && !(*w.sink)(w.from + w.width * fraction, *w.message);
+      return w.stopped;
+    };
+    const bool written =
+        level.localpixels() &&
+        out->write_image(OIIO::TypeDesc::FLOAT, level.localpixels(), OIIO::AutoStride,
+                         OIIO::AutoStride, OIIO::AutoStride, callback, &writing);
+    if (writing.stopped) throw Cancelled{};
+    if (!written) fail(out->geterror());
+    done += share / 2;
+    if (spec.width == 1 && spec.height == 1) break;
+    OIIO::ImageSpec next = spec;
+    next.width = next.full_width = std::max(1, spec.width / 2);
+    next.height = next.full_height = std::max(1, spec.height / 2);
+    OIIO::ImageBuf smaller(next);
+    constexpr int band = 256;  // rows of the smaller level per call
+    for (int y = 0; y < next.height; y += band) {
+      reportProgress(progress, done + share / 2 * y / next.height, message);
+      const OIIO::ROI rows(0, next.width, y, std::min(next.height, y + band), 0, 1, 0, 4);
+      if (!OIIO::ImageBufAlgo::resize(smaller, level, "lanczos3", 0, rows))
+        fail(smaller.geterror());
+    }
+    done += share / 2;
+    level = std::move(smaller);
+    spec = next;
+  }
+  if (!out->close()) fail(out->geterror());
+}
 }  // namespace
 
 FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
@@ -137,18 +206,9 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
                    "reading the " + std::to_string(info.width) + "x" + std::to_string(info.height) +
                        " texture");
     Image image = linearRgba(placement, colors, progress);
-    reportProgress(progress, 0.4, "making the texture's MIP levels");
-    OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
-    OIIO::ImageBuf buffer(spec, image.pixels.data());
-    OIIO::ImageSpec config;
-    config.attribute("maketx:filtername", "lanczos3");
-    config.attribute("tile_width", 64);
-    config.attribute("tile_height", 64);
+    const ProgressSink levels = progressPart(progress, 0.4, 1.0);
     writeAtomically(tx, [&](const fs::path& temporary) {
-      if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, buffer,
-                                            temporary.string(), config))
-        throw Error("texture " + placement.file + ": could not make its MIP-mapped copy (" +
-                    OIIO::geterror() + ")");
+      writeMipmapped(image, temporary, placement.file, levels);
     });
   }
   m.name = OIIO::ustring(tx.string());

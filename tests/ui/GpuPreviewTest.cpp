@@ -175,6 +175,44 @@ class GpuPreviewTest : public QObject {
       }
     }
   }
+
+  // A texture larger than the preview's side is drawn from its finest level that fits, packed
+  // where the caller chose (the texture loader's worker), and is still the texture the CPU
+  // draws, only softer.
+  void aLargeTextureIsShownFromACoarserLevel() {
+    QString whyNot;
+    auto gpu = ui::GpuPreview::create(whyNot);
+    QVERIFY2(gpu, qPrintable("no GPU preview under Xvfb: " + whyNot));
+    QVERIFY(gpu->atlasSide() > 0 && gpu->atlasSide() <= ui::GpuPreview::kPreviewSide);
+    const auto colors = ColorConfig::builtIn();
+    const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
+    const fs::path uv = fs::path(WEFT_DEFAULT_CLIP) / "gt/uv";
+    test::TempDir cache;
+    RenderSettings settings;
+    settings.texture.file = std::string(WEFT_TEXTURE_SHELF) + "/checks.png";
+    settings.texture.cmPerRepeat = 400;  // magnified: the CPU reads the finest level
+    const FabricTexture texture(settings.texture, *colors, cache.path());
+    const int full = std::max(texture.width(), texture.height());
+    const auto packed =
+        std::make_shared<ui::TextureAtlas>(ui::GpuPreview::packAtlas(texture, full / 2));
+    QCOMPARE(packed->texelsId, texture.texelsId());
+    QCOMPARE(std::max(packed->levels[0][2], packed->levels[0][3]), full / 2);
+    QCOMPARE(packed->levels.size(), texture.mipLevels(0).size() - 1);
+    gpu->setDisplay(colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay"));
+    QCOMPARE(gpu->setTexture(texture, packed), full / 2);
+    const auto shading = clipShading(clip, *colors, uv, ShadingMethod::Auto, nullptr);
+    const ClipFrame in(clip, *colors, uv, 0, true, shading->needsNormals());
+    const RetextureLayers layers = retextureLayers(clip, in, *shading);
+    gpu->setFrame(layers);
+    Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings);
+    colors->toDisplay(cpu, clip.settings().colorSpace);
+    const Difference d =
+        compare(gpu->render(settings.featherPixels, 1.0f), ui::toQImage(cpu), layers.inside);
+    // Softer at the checks' edges (1.5/255 on average when measured), so it is the coarser
+    // level that is drawn, and near the CPU's everywhere else.
+    qInfo("coarser level: mean %.2f/255, 99.5th percentile %.1f/255", d.mean, d.p995);
+    QVERIFY2(d.mean >= 0.3 && d.mean <= 3.0, qPrintable(QString::number(d.mean)));
+  }
 };
 
 QTEST_MAIN(GpuPreviewTest)

@@ -5,6 +5,7 @@
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
+#include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMimeData>
@@ -448,6 +449,33 @@ colorspaces:
     Image cpu = renderFrame(*window.clip(), *colors, in, *shading, texture, settings);
     colors->toDisplay(cpu, window.clip()->settings().colorSpace);
     QCOMPARE(textured, ui::toQImage(cpu));
+  }
+
+  // A config that cannot be used says why in full, long path and all, inside the dialog.
+  void aRefusedConfigSaysWhyInFull() {
+    const std::filesystem::path folder =
+        dir_.path() / "a-rather-long-folder-name-for-the-studio-config";
+    std::filesystem::create_directories(folder);
+    writeTextAtomically(folder / "broken.ocio",
+                        "ocio_profile_version: 2\nroles:\n  default: nothere\n");
+    ui::Preferences broken;
+    broken.ocioConfig = QString::fromStdString((folder / "broken.ocio").string());
+    ui::PreferencesDialog dialog(ui::Preferences{});
+    dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+    auto* line = dialog.findChild<QLineEdit*>();
+    line->setText(broken.ocioConfig);
+    emit line->editingFinished();
+    const QLabel* status = dialog.findChild<QLabel*>("status");
+    QTRY_VERIFY(status->text().contains("broken.ocio"));
+    QVERIFY2(status->text().contains("'default' role"), qPrintable(status->text()));
+    // Every line of it inside the dialog, none cut off at its edge.
+    QTRY_VERIFY(status->height() >= status->heightForWidth(status->width()));
+    QVERIFY(status->geometry().bottom() < dialog.height());
+    QVERIFY(status->geometry().right() < dialog.width());
+    // And no display or view of the config before is left on offer.
+    QCOMPARE(dialog.display()->count(), 1);
+    QCOMPARE(dialog.view()->count(), 1);
   }
 
   // A thumbnail dragged from the shelf onto the viewer applies its texture.

@@ -128,6 +128,42 @@ TEST(FabricTexture, BadTexturesAreRefusedByName) {
   test::expectError([&] { FabricTexture(p, *colors, dir / "cache"); }, "wrap");
 }
 
+// The MIP-mapped copy halves each level down to 1x1 and keeps the image's mean; making it reports
+// its progress and stops when asked, leaving no copy behind, and a later try makes it whole.
+TEST(FabricTexture, MipLevelsAreMadeWithProgressAndCanBeStopped) {
+  test::TempDir dir;
+  const auto colors = ColorConfig::builtIn();
+  const TexturePlacement p = linearPlacement(stripes(dir.path(), 200, 8), 10.0);
+  std::vector<double> seen;
+  auto stopInTheLevels = [&](double f, const std::string& message) {
+    seen.push_back(f);
+    return message.find("MIP level 1") == std::string::npos;
+  };
+  EXPECT_THROW(FabricTexture(p, *colors, dir / "cache", stopInTheLevels), Cancelled);
+  EXPECT_TRUE(fs::is_empty(dir / "cache"));
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+
+  seen.clear();
+  const FabricTexture texture(p, *colors, dir / "cache", [&](double f, const std::string&) {
+    seen.push_back(f);
+    return true;
+  });
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_GT(seen.back(), 0.9);
+  const std::vector<Image> levels = texture.mipLevels(0);
+  ASSERT_EQ(levels.size(), 8u);  // 200, 100, 50, 25, 12, 6, 3, 1
+  for (size_t l = 0; l < levels.size(); ++l) {
+    EXPECT_EQ(levels[l].width, l + 1 < levels.size() ? 200 >> l : 1) << l;
+    double mean = 0;
+    for (int y = 0; y < levels[l].height; ++y)
+      for (int x = 0; x < levels[l].width; ++x) mean += levels[l].at(x, y, 0);
+    mean /= double(levels[l].width) * levels[l].height;
+    EXPECT_NEAR(mean, 0.5, 0.02) << "level " << l;
+  }
+  EXPECT_EQ(texture.mipLevels(60).front().width, 50);
+}
+
 // Placing the same image anew (the GUI's handles) looks up as a texture made with that placement.
 TEST(FabricTexture, PlacingAgainEqualsMakingAnew) {
   test::TempDir dir;
