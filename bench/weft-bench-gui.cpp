@@ -190,6 +190,7 @@ int main(int argc, char** argv) {
   closing.start();
   const bool closed = window.close();
   const double closeSeconds = closing.elapsed() / 1000.0;
+  QCoreApplication::processEvents();  // the loader's end is signalled through the event loop
   std::printf("closed while MIP-mapping in %.2f s\n", closeSeconds);
   if (!closed || window.presenter()->textureLoading()) return 1;
   char closeRow[200];

@@ -52,7 +52,7 @@ weft_layer(synth
 
 weft_layer(prepare
   SOURCES prepare/SurfaceMetric.cpp prepare/OpticalFlow.cpp prepare/DensePoseProxy.cpp
-          prepare/Shading.cpp prepare/PreparedClip.cpp
+          prepare/Shading.cpp prepare/Lighting.cpp prepare/PreparedClip.cpp
   LINKS weft_clip
   PRIVATE ${OpenCV_LIBS})
 
@@ -66,7 +66,7 @@ target_include_directories(weft_ingest SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 # Scores of a result against a clip's ground truth.
 weft_layer(eval
-  SOURCES eval/Procrustes.cpp eval/Evaluator.cpp
+  SOURCES eval/Procrustes.cpp eval/Evaluator.cpp eval/RetextureScore.cpp
   LINKS weft_prepare
   PRIVATE ${OpenCV_LIBS})
 
@@ -81,7 +81,7 @@ target_include_directories(weft_uvfit SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 weft_layer(retexture
   SOURCES retexture/ClipFrame.cpp retexture/FabricTexture.cpp retexture/Retexture.cpp retexture/RenderJob.cpp
-          retexture/ExportJob.cpp
+          retexture/ExportJob.cpp retexture/Answer.cpp
   LINKS weft_prepare
   PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the benchmark programs and refreshes docs/benchmarks.md (and the pictures in docs/images).
 # The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
-# single-threaded halves side by side. Pass "baselines", "fit", "solver", "occluders", "masks", "speed", "render", "shading", "real", "normals" or
+# single-threaded halves side by side. Pass "baselines", "fit", "solver", "occluders", "masks", "speed", "render", "retexture", "shading", "real", "normals" or
 # "gui" to run only that one; "paper-speed" reruns the paper preset's 82-frame fit (hours) that "speed" reads.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +13,9 @@ if [ "$which" = all ] || [ "$which" = baselines ]; then
 fi
 if [ "$which" = all ] || [ "$which" = render ]; then
   build/bin/weft-bench-render --docs docs --commit "$commit"
+fi
+if [ "$which" = all ] || [ "$which" = retexture ]; then
+  build/bin/weft-bench-retexture --docs docs --commit "$commit"
 fi
 if [ "$which" = all ] || [ "$which" = shading ]; then
   build/bin/weft-bench-shading --docs docs --commit "$commit" --work "${WEFT_BENCH_WORK:-/tmp/weft-bench-fit}"

@@ -5,10 +5,11 @@
 // (minor axis picks the MIP level, Gaussian-weighted bilinear probes along the major axis).
 
 uniform sampler2D frameLinear;   // RGB: the frame in the config's scene-linear space
-uniform sampler2D shadingMap;    // R: the garment's shading
+uniform sampler2D shadingMap;    // RGB: the garment's shading (the light's colour in it)
 uniform sampler2D uvMap;         // RG: cloth position (map pixels of arc length)
 uniform sampler2D footprints;    // RGBA: du/dx, du/dy, dv/dx, dv/dy (0: point sample)
 uniform sampler2D inside;        // R: distance to the garment's edge (0 outside), G: holdout
+uniform sampler2D edgeMap;       // RGB: what lies behind the cloth at its edge, A: its coverage
 uniform sampler2D fabricAtlas;   // the texture's MIP levels side by side (linear RGBA, premultiplied)
 uniform int levelCount;
 uniform ivec4 levels[24];        // per level: x, y of its corner in the atlas, width, height
@@ -119,6 +120,8 @@ void main() {
   if (edge.r > 0.0) {
     // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
     float a = featherPixels > 0.0 ? min(1.0, edge.r / (featherPixels + 1.0)) : 1.0;
+    vec4 behind = texelFetch(edgeMap, p, 0);
+    a = max(a, behind.a);
     a *= 1.0 - clamp(edge.g, 0.0, 1.0);
     if (a > 0.0) {
       vec2 uv = cmPerPixel * texelFetch(uvMap, p, 0).rg;
@@ -127,9 +130,9 @@ void main() {
       vec2 st = M * uv + vec2(coordinateMap[2], coordinateMap[5]);
       vec2 dx = M * vec2(J.x, J.z), dy = M * vec2(J.y, J.w);
       vec4 fabric = anisotropicLookup(st, dx, dy);
-      float shading = texelFetch(shadingMap, p, 0).r;
+      vec3 shading = texelFetch(shadingMap, p, 0).rgb;
       vec3 cloth = shading * fabric.rgb + (1.0 - fabric.a) * linear;  // premultiplied over the cloth
-      result = (1.0 - a) * linear + a * cloth;
+      result = (1.0 - a) * behind.rgb + a * cloth;
     }
   }
   vec3 shown = OCIODisplay(vec4(result, 1.0)).rgb;

@@ -37,6 +37,7 @@ add_executable(weft_core_tests
   core/uvfit/LocalGlobalTest.cpp
   core/uvfit/HoldoutTest.cpp
   core/retexture/RetextureTest.cpp
+  core/retexture/ColouredLightTest.cpp
   core/retexture/StudioConfigTest.cpp
   core/ingest/IngestTest.cpp
   core/ingest/ModelTest.cpp
@@ -46,6 +47,7 @@ target_compile_options(weft_core_tests PRIVATE ${WEFT_WARNINGS})
 target_compile_definitions(weft_core_tests PRIVATE
   WEFT_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
   WEFT_DEFAULT_CLIP="${CMAKE_SOURCE_DIR}/resources/clips/default"
+  WEFT_TEXTURE_SHELF="${CMAKE_SOURCE_DIR}/resources/textures"
   WEFT_TEST_SUPPORT="${CMAKE_CURRENT_SOURCE_DIR}/support"
   WEFT_CLI_PATH="$<TARGET_FILE:weft-cli>"
   WEFT_PROJECT_WRITER="$<TARGET_FILE:weft_project_writer>")
@@ -86,6 +88,14 @@ set_tests_properties(cli.baseline PROPERTIES LABELS cli FIXTURES_REQUIRED cli_sh
 add_test(NAME cli.eval COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --json ${CMAKE_CURRENT_BINARY_DIR}/cli-identity/scores.json)
 set_tests_properties(cli.eval PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_sheet;cli_identity"
   PASS_REGULAR_EXPRESSION "cli-sheet . cli-identity . [0-9.]+ [+]- [0-9.]+.*AP")
+# The re-texture's answer under a coloured light, and its own score against itself.
+add_test(NAME cli.synth_answer COMMAND ${CLI} synth --preset sheet --frames 2 --size 64 --light coloured
+  --answer-texture ${CMAKE_SOURCE_DIR}/resources/textures/checks.png --out ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet-pink)
+set_tests_properties(cli.synth_answer PROPERTIES LABELS cli FIXTURES_SETUP cli_sheet_pink)
+add_test(NAME cli.eval_retextured COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity
+  --gt ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet-pink --retextured ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet-pink/gt/answer)
+set_tests_properties(cli.eval_retextured PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_sheet_pink;cli_identity"
+  PASS_REGULAR_EXPRESSION "re-texture against gt/answer: mean error 0.0000 .*SSIM 1.0000")
 add_test(NAME cli.eval_without_truth COMMAND ${CLI} eval ${CMAKE_CURRENT_BINARY_DIR}/cli-identity --gt ${CMAKE_SOURCE_DIR}/tests)
 set_tests_properties(cli.eval_without_truth PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.fit COMMAND ${CLI} fit ${CMAKE_CURRENT_BINARY_DIR}/cli-sheet --preset preview --iters 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-fit)

@@ -174,11 +174,12 @@ bool FramePresenter::textureReady() {
   auto warmUp = [folder = clip.folder(), assets = clip.assetFolder(), colors = window_.colors(),
                  result, atlasSide, start = warmStart_](const FabricTexture& texture) {
     const Clip c = Clip::open(folder, assets);
-    auto shading = clipShading(c, *colors, result / "uv", start->settings.shading, nullptr);
+    auto shading = clipShading(c, *colors, result / "uv", start->settings, nullptr);
     const ClipFrame in(c, *colors, result / "uv", start->frame, true, shading->needsNormals());
     if (atlasSide > 0) {
       start->atlas = std::make_shared<TextureAtlas>(GpuPreview::packAtlas(texture, atlasSide));
-      start->layers = std::make_shared<RetextureLayers>(retextureLayers(c, in, *shading));
+      start->layers =
+          std::make_shared<RetextureLayers>(retextureLayers(c, in, *shading, start->settings));
     } else {
       start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings);
       start->stored = in.stored;
@@ -357,7 +358,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   // The project's render settings (shading, feather) with the Texture panel's placement.
   const RenderSettings settings = window_.currentProject().render;
   if (!shading_) {
-    shading_ = clipShading(clip, colors, result / "uv", settings.shading, nullptr);
+    shading_ = clipShading(clip, colors, result / "uv", settings, nullptr);
     gpuFrame_ = -1;
   }
   if (gpu_) {
@@ -379,7 +380,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
           gpu_->setFrame(*warmStart_->layers);
         } else {
           const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
-          gpu_->setFrame(retextureLayers(clip, in, *shading_));
+          gpu_->setFrame(retextureLayers(clip, in, *shading_, settings));
         }
         gpuFrame_ = index;
       }

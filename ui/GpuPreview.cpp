@@ -19,7 +19,7 @@ namespace weft::ui {
 
 namespace {
 constexpr int kMaxLevels = 24;  // shaders/retexture.frag's levels[]
-enum Unit { kFrame, kShading, kUv, kFootprints, kInside, kAtlas, kFirstLut };
+enum Unit { kFrame, kShading, kUv, kFootprints, kInside, kEdge, kAtlas, kFirstLut };
 
 QString resourceText(const QString& name) {
   QFile file(name);
@@ -40,7 +40,7 @@ struct GpuPreview::Impl {
   std::unique_ptr<QOpenGLShaderProgram> program;
   std::unique_ptr<QOpenGLFramebufferObject> target;
   QOpenGLVertexArrayObject vertexArray;
-  GLuint frameTextures[5] = {0, 0, 0, 0, 0};
+  GLuint frameTextures[6] = {0, 0, 0, 0, 0, 0};
   GLuint atlas = 0;
   std::vector<GLuint> luts;
   std::vector<GLenum> lutTargets;
@@ -102,7 +102,7 @@ GpuPreview::GpuPreview(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GpuPreview::~GpuPreview() {
   Impl& m = *impl_;
   if (!m.context.makeCurrent(&m.surface)) return;
-  m.gl->glDeleteTextures(5, m.frameTextures);
+  m.gl->glDeleteTextures(6, m.frameTextures);
   if (m.atlas) m.gl->glDeleteTextures(1, &m.atlas);
   if (!m.luts.empty()) m.gl->glDeleteTextures(GLsizei(m.luts.size()), m.luts.data());
   m.target.reset();
@@ -174,8 +174,8 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
     else
       program->setUniformValue(u.name.c_str(), u.values.at(0));
   }
-  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap",
-                            "footprints",  "inside",     "fabricAtlas"};
+  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap",      "footprints",
+                            "inside",      "edgeMap",    "fabricAtlas"};
   for (int unit = 0; unit <= kAtlas; ++unit) program->setUniformValue(samplers[unit], unit);
   program->setUniformValue("maxAnisotropy", FabricTexture::kMaxAnisotropy);
   m.program = std::move(program);
@@ -246,12 +246,10 @@ void GpuPreview::setFrame(const RetextureLayers& layers) {
   struct Upload {
     const Image* image;
     GLenum internal, format;
-  } uploads[] = {{&layers.linear, GL_RGB32F, GL_RGB},
-                 {&layers.shading, GL_R32F, GL_RED},
-                 {&layers.uv, GL_RGBA32F, GL_RGBA},
-                 {&layers.footprints, GL_RGBA32F, GL_RGBA},
-                 {&layers.inside, GL_RG32F, GL_RG}};
-  for (int i = 0; i < 5; ++i) {
+  } uploads[] = {{&layers.linear, GL_RGB32F, GL_RGB}, {&layers.shading, GL_RGB32F, GL_RGB},
+                 {&layers.uv, GL_RGBA32F, GL_RGBA},   {&layers.footprints, GL_RGBA32F, GL_RGBA},
+                 {&layers.inside, GL_RG32F, GL_RG},   {&layers.edge, GL_RGBA32F, GL_RGBA}};
+  for (int i = 0; i < 6; ++i) {
     const Image& image = *uploads[i].image;
     if (image.width != m.width || image.height != m.height)
       throw Error("the preview's layers of a frame differ in size");
@@ -272,7 +270,7 @@ QImage GpuPreview::render(double featherPixels, float opacity) {
   m.target->bind();
   m.gl->glViewport(0, 0, m.width, m.height);
   m.program->bind();
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 6; ++i) {
     m.gl->glActiveTexture(GL_TEXTURE0 + kFrame + i);
     m.gl->glBindTexture(GL_TEXTURE_2D, m.frameTextures[i]);
   }

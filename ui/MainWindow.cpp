@@ -159,6 +159,16 @@ void MainWindow::buildDocks() {
                                                         : QString(WEFT_TEXTURE_SHELF));
   dock(tr("Texture"), "textureDock", texturePanel_);
   connect(texturePanel_, &TexturePanel::clipScaleChanged, jobs_, &ClipJobs::setClipScale);
+  texturePanel_->setColorConversion([this](const QColor& c) {
+    Image pixel = Image::make(1, 1, 3);
+    pixel.pixels = {float(c.redF()), float(c.greenF()), float(c.blueF())};
+    colors_->convert(pixel, color_role::kImages, colors_->linearSpace());
+    return std::array<double, 3>{pixel.pixels[0], pixel.pixels[1], pixel.pixels[2]};
+  });
+  connect(texturePanel_, &TexturePanel::shadingColorChanged, this, [this] {
+    presenter_->resetShading();
+    if (layer() == "retextured") showCurrentFrame();
+  });
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
     updateClipState(false);
     presenter_->placeTexture();  // the same image placed anew is only moved
@@ -200,6 +210,8 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
     document_->openClip(Clip::open(folder.toStdString(), assets.toStdString()));
     // A new project around the clip: nothing of the one before carries over.
     texturePanel_->setPlacement(TexturePlacement{});
+    const RenderSettings defaults;
+    texturePanel_->setShadingColor(defaults.shadingColor, defaults.garmentColor);
     presenter_->resetTexture();
     showOpenedClip(folder);
     document_->markClean(currentProject());
@@ -218,6 +230,7 @@ QString MainWindow::openProjectClip(const Project& project, const QString& file)
   }
   fitPanel_->setSettings(project.fit);
   texturePanel_->setPlacement(project.render.texture);
+  texturePanel_->setShadingColor(project.render.shadingColor, project.render.garmentColor);
   presenter_->resetTexture();
   showOpenedClip(QString::fromStdString(project.clip));
   document_->markClean(currentProject());
@@ -281,6 +294,8 @@ Project MainWindow::currentProject() const {
   if (!clip()) return p;
   p.fit = fitPanel_->settings();
   p.render.texture = texturePanel_->placement();
+  p.render.shadingColor = texturePanel_->shadingColor();
+  p.render.garmentColor = texturePanel_->garmentColor();
   return p;
 }
 

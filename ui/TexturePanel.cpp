@@ -1,5 +1,6 @@
 #include "TexturePanel.h"
 
+#include <QColorDialog>
 #include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -9,6 +10,7 @@
 #include <QImageReader>
 #include <QListWidget>
 #include <QMimeData>
+#include <QPushButton>
 #include <QSignalBlocker>
 #include <QUrl>
 #include <QVBoxLayout>
@@ -96,6 +98,19 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   scaleValue_ = spin(this, 0.001, 1000, 170, 1, "",
                      tr("The person's height in cm, or cm per pixel of the frame"));
   scaleValue_->setDecimals(3);
+  // The light's colour on the new fabric (docs/retexture.md, "Coloured light").
+  lightColor_ = new QComboBox(this);
+  lightColor_->addItem(tr("Grey (white light)"), "grey");
+  lightColor_->addItem(tr("From the plate around the garment"), "plate");
+  lightColor_->addItem(tr("From the garment's own colour"), "garment");
+  lightColor_->setToolTip(
+      tr("Whether the new fabric takes the colour of the light on the old garment: grey takes the "
+         "light as white; the plate takes its colour from the frame around the garment (as an "
+         "automatic white balance would); the garment's own colour measures it against the "
+         "colour you pick"));
+  garmentButton_ = new QPushButton(this);
+  garmentButton_->setToolTip(tr("The old garment's own colour, as it would look in white light"));
+  showGarmentColor();
   auto* form = new QFormLayout();
   form->addRow(tr("Clip scale:"), scaleMode_);
   form->addRow(QString(), scaleValue_);
@@ -104,10 +119,26 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Offset across:"), offsetU_);
   form->addRow(tr("Offset along:"), offsetV_);
   form->addRow(tr("Wrap:"), wrap_);
+  form->addRow(tr("Light colour:"), lightColor_);
+  form->addRow(QString(), garmentButton_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(shelf_, 1);
   layout->addLayout(form);
 
+  connect(lightColor_, &QComboBox::currentIndexChanged, this, [this] {
+    showGarmentColor();
+    emit shadingColorChanged();
+  });
+  connect(garmentButton_, &QPushButton::clicked, this, [this] {
+    const QColor picked = QColorDialog::getColor(Qt::white, this, tr("The garment's own colour"));
+    if (!picked.isValid() || !toLinear_) return;
+    garmentColor_ = toLinear_(picked);
+    for (double& v : garmentColor_) v = std::max(v, 1e-3);  // a black pick measures nothing
+    const QSignalBlocker block(lightColor_);
+    lightColor_->setCurrentIndex(lightColor_->findData("garment"));
+    showGarmentColor();
+    emit shadingColorChanged();
+  });
   connect(shelf_, &QListWidget::itemClicked, this,
           [this](QListWidgetItem* item) { applyTexture(item->data(Qt::UserRole).toString()); });
   for (QDoubleSpinBox* s : {scale_, rotation_, offsetU_, offsetV_})
@@ -214,6 +245,25 @@ void TexturePanel::setPlacement(const TexturePlacement& p) {
   wrap_->setCurrentIndex(std::max(0, wrap_->findData(QString::fromStdString(p.wrap))));
   colorSpace_ = p.colorSpace;
   applyTexture(QString::fromStdString(p.file));
+}
+
+ShadingColor TexturePanel::shadingColor() const {
+  return parseEnum<ShadingColor>(lightColor_->currentData().toString().toStdString());
+}
+
+void TexturePanel::setShadingColor(ShadingColor color, const std::array<double, 3>& garment) {
+  const QSignalBlocker block(lightColor_);
+  lightColor_->setCurrentIndex(std::max(0, lightColor_->findData(QString(nameOf(color)))));
+  garmentColor_ = garment;
+  showGarmentColor();
+}
+
+// Picking a colour also chooses "garment": the button is always there to be clicked.
+void TexturePanel::showGarmentColor() {
+  garmentButton_->setText(tr("Garment colour: %1, %2, %3 (linear)…")
+                              .arg(garmentColor_[0], 0, 'f', 2)
+                              .arg(garmentColor_[1], 0, 'f', 2)
+                              .arg(garmentColor_[2], 0, 'f', 2));
 }
 
 TexturePlacement TexturePanel::placement() const {

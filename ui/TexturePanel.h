@@ -1,12 +1,17 @@
 #pragma once
 
+#include <QColor>
 #include <QThreadPool>
 #include <QWidget>
+#include <array>
+#include <functional>
 #include <optional>
 
+#include "prepare/Shading.h"
 #include "retexture/FabricTexture.h"
 
 class QComboBox;
+class QPushButton;
 class QDoubleSpinBox;
 class QListWidget;
 class QListWidgetItem;
@@ -37,8 +42,21 @@ class TexturePanel : public QWidget {
   QComboBox* scaleMode() const { return scaleMode_; }
   QDoubleSpinBox* scaleValue() const { return scaleValue_; }
 
+  //! Whether the shading takes the light's colour, and the garment's own colour (linear) that
+  //! "garment" measures it against: core's RenderSettings fields, unchanged.
+  ShadingColor shadingColor() const;
+  const std::array<double, 3>& garmentColor() const { return garmentColor_; }
+  void setShadingColor(ShadingColor color, const std::array<double, 3>& garment);
+  //! How a colour picked on the screen becomes linear (the window's OCIO config).
+  void setColorConversion(std::function<std::array<double, 3>(const QColor&)> toLinear) {
+    toLinear_ = std::move(toLinear);
+  }
+  QComboBox* lightColor() const { return lightColor_; }
+
  signals:
   void placementChanged();
+  //! The shading's colour or the garment's colour changed.
+  void shadingColorChanged();
   //! The artist set the clip's scale: cm per pixel, or none for the 165 cm convention.
   void clipScaleChanged(std::optional<double> cmPerPixel);
 
@@ -60,6 +78,11 @@ class TexturePanel : public QWidget {
   QComboBox* wrap_;
   QComboBox* scaleMode_;
   QDoubleSpinBox* scaleValue_;
+  QComboBox* lightColor_;
+  QPushButton* garmentButton_;
+  std::array<double, 3> garmentColor_{1, 1, 1};
+  std::function<std::array<double, 3>(const QColor&)> toLinear_;
+  void showGarmentColor();
   std::optional<double> cmPerPixel_;
   int personPixels_ = 0;
   void showClipScale();

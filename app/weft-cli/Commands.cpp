@@ -149,6 +149,7 @@ int runRender(const cli::Arguments& args) {
                 project ? "project " + target.string() : "the default --texture-space");
   if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
   settings.featherPixels = args.number("feather", settings.featherPixels);
+  settings.edge = args.value("edge", settings.edge);
   settings.codec = args.value("codec", settings.codec);
   if (args.flag("no-audio")) settings.keepAudio = false;
   cli::ProgressLine line;
@@ -261,7 +262,13 @@ const std::vector<cli::Option> kPlacement{
      "periodic (a tiling fabric), clamp (a stretched edge) or decal (one copy with its alpha)"},
     {"shading", "METHOD",
      "auto, normals, texture-median, blurred-luminance, bilateral or constant (default auto: "
-     "normals where the clip has them)"}};
+     "normals where the clip has them)"},
+    {"shading-color", "MODE",
+     "grey (the light taken as white), plate (the light's colour from the whole frame) or "
+     "garment (from the garment against --garment-color) (default grey)"},
+    {"garment-color", "R,G,B",
+     "the old garment's own colour, linear, that the light's colour is measured against "
+     "(implies --shading-color garment)"}};
 const std::vector<cli::Option> kCleanup{{"fill-holes", "", "clean-up: fill holes in the masks"},
                                         {"largest", "", "clean-up: keep the largest region only"},
                                         {"grow", "N", "clean-up: grow the masks by N pixels"},
@@ -428,6 +435,13 @@ const std::vector<cli::Command>& commands() {
         {"background", "KIND",
          "plain (default) or cluttered: a patterned wall close to the garment's colour, with "
          "posters"},
+        {"light", "KIND",
+         "white (default), coloured (pink) or mixed (a warm key and a cool fill): the true "
+         "shading in gt/shading/ is RGB for the last two"},
+        {"answer-texture", "IMAGE",
+         "also write the re-texture's answer to gt/answer/: the clip re-textured with IMAGE "
+         "through its true UV and shading"},
+        {"answer-scale", "CM", "cm of cloth per repeat of the answer's texture (default 20)"},
         {"sheet", "PNG", "also write a contact sheet of the clip"}},
        cli::runSynthCommand},
       {"baseline",
@@ -465,6 +479,9 @@ const std::vector<cli::Command>& commands() {
             {"uv", "RESULT", "the fit result"},
             {"*", "", ""},
             {"feather", "PX", "soft edge inside the garment (default 1.5)"},
+            {"edge", "MODE",
+             "what the soft edge blends the new cloth with: background (what lies behind the "
+             "old cloth there, the default) or frame (the frame itself, its old cloth too)"},
             kFrames,
             kStart,
             {"codec", "CODEC",
@@ -498,6 +515,9 @@ const std::vector<cli::Command>& commands() {
         {"json", "F", "also write the scores as JSON"},
         {"markdown", "F", "also write them as a markdown table row"},
         {"plot", "PNG", "the AP curve (with --gt)"},
+        {"retextured", "DIR",
+         "also score the re-textured frames in DIR (weft-cli render's) against the clip's "
+         "gt/answer/ (with --gt; make it with synth --answer-texture)"},
         {"name", "NAME", "the method's name in reports (default: RESULT's folder name)"}},
        cli::runEvalCommand},
       {"colorspaces",

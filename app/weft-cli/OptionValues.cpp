@@ -60,6 +60,14 @@ void renderOptions(const cli::Arguments& args, const ColorConfig& colors, Render
   }
   p.wrap = args.value("wrap", p.wrap);
   if (const auto shading = args.value("shading")) s.shading = parseEnum<ShadingMethod>(*shading);
+  if (const auto color = args.value("shading-color"))
+    s.shadingColor = parseEnum<ShadingColor>(*color);
+  if (const auto garment = args.value("garment-color")) {
+    auto& g = s.garmentColor;
+    if (std::sscanf(garment->c_str(), "%lf,%lf,%lf", &g[0], &g[1], &g[2]) != 3)
+      throw Error("--garment-color needs R,G,B (linear), not '" + *garment + "'");
+    if (!args.value("shading-color")) s.shadingColor = ShadingColor::Garment;
+  }
   s.sequenceStart = args.integer("start", s.sequenceStart, 0, 99999999);
   frameRange(args, s.firstFrame, s.lastFrame);
   colors.requireColorSpace(p.colorSpace,

@@ -8,10 +8,13 @@
 #include "OptionValues.h"
 #include "ProgressLine.h"
 #include "clip/Clip.h"
+#include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "eval/Evaluator.h"
+#include "eval/RetextureScore.h"
 #include "prepare/DensePoseProxy.h"
+#include "retexture/Answer.h"
 #include "synth/ContactSheet.h"
 #include "synth/Developable.h"
 #include "synth/SynthJob.h"
@@ -31,6 +34,7 @@ int runSynthCommand(const Arguments& args) {
   settings.occluder = args.value("occluder", settings.occluder);
   settings.occluderShare = args.number("occluder-share", settings.occluderShare);
   settings.background = args.value("background", settings.background);
+  settings.light = args.value("light", settings.light);
   const std::string out = args.value("out", "");
   if (out.empty()) throw Error("synth needs --out CLIP");
   if (isDevelopablePreset(settings.preset)) {
@@ -56,6 +60,15 @@ int runSynthCommand(const Arguments& args) {
     std::printf("  %-25s %d frames, hiding %.1f%% of the garment in them\n",
                 (settings.occluder + " in front").c_str(), report.occluderFrames,
                 100 * report.occluderCover);
+  if (const auto answer = args.value("answer-texture")) {
+    TexturePlacement placement;
+    placement.file = std::filesystem::absolute(*answer).string();
+    placement.cmPerRepeat = args.number("answer-scale", placement.cmPerRepeat);
+    const auto colors = ColorConfig::builtIn();
+    ProgressLine line;
+    writeRetextureAnswer(Clip::open(out), *colors, placement,
+                         std::filesystem::path(out) / "gt/cache", line.sink());
+  }
   if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
   return 0;
 }
@@ -108,8 +121,19 @@ int runEvalCommand(const Arguments& args) {
     for (double a : report.ap) std::printf(" %.3f", a);
     std::cout << "\n";
   }
-  if (const auto json = args.value("json"))
-    writeTextAtomically(*json, nlohmann::json(report).dump(2) + "\n");
+  nlohmann::json scores = report;
+  if (const auto retextured = args.value("retextured")) {
+    if (!gt) throw Error("--retextured needs --gt (the answer is the synthetic clip's)");
+    const RetextureScore r = scoreRetexture(*retextured, clip, *ColorConfig::builtIn());
+    std::printf(
+        "re-texture against gt/answer: mean error %.4f (linear RGB), outer 2 px %.4f, SSIM "
+        "%.4f\n",
+        r.error, r.rimError, r.ssim);
+    const nlohmann::json part = r;
+    for (const char* key : {"retexture_error", "retexture_rim_error", "retexture_ssim"})
+      scores[key] = part.at(key);
+  }
+  if (const auto json = args.value("json")) writeTextAtomically(*json, scores.dump(2) + "\n");
   if (const auto md = args.value("markdown"))
     writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
   if (const auto plot = args.value("plot")) {

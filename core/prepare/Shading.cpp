@@ -9,6 +9,7 @@
 
 #include "common/Error.h"
 #include "common/Parallel.h"
+#include "prepare/Lighting.h"
 
 namespace weft {
 
@@ -19,27 +20,13 @@ constexpr int kMaxTexels = 384;     // the texture-space grid's longer side
 constexpr int kPoissonIterations = 800;
 constexpr double kBrightShare = 0.05;   // the brightest 5% of shading is scaled to 1
 constexpr size_t kScaleSamples = 4096;  // garment pixels per frame kept for the clip-wide scale
-constexpr size_t kFitSamples = 40000;   // garment pixels per frame the lighting fit reads at most
 constexpr int kScaleFrames = 16;  // frames a single-frame method takes the clip-wide scale from
 
-float luminance(const Image& linear, int x, int y) {
-  return 0.2126f * linear.at(x, y, 0) + 0.7152f * linear.at(x, y, 1) + 0.0722f * linear.at(x, y, 2);
-}
-
+using lighting::garmentPixels;
+using lighting::luminance;
+using lighting::median;
 bool inside(const Image& mask, int x, int y) {
-  return mask.at(x, y) >= 0.5f;
-}
-
-size_t garmentPixels(const Image& mask) {
-  size_t n = 0;
-  for (float v : mask.pixels) n += v >= 0.5f;
-  return n;
-}
-
-float median(std::vector<float>& values) {
-  const size_t k = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[k];
+  return lighting::inGarment(mask, x, y);
 }
 
 // ---- single-frame estimates -------------------------------------------------------------------
@@ -77,81 +64,6 @@ Image smoothedLuminance(const ShadingFrame& f, bool bilateral) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (inside(f.mask, x, y)) s.at(x, y) = smooth.at<float>(y, x);
-  return s;
-}
-
-// The nine real spherical harmonics up to order 2 (constants folded into the fitted weights), of
-// the side of the surface the camera sees.
-bool harmonics(const Image& normals, int x, int y, std::array<double, 9>& b) {
-  double nx = normals.at(x, y, 0), ny = normals.at(x, y, 1), nz = normals.at(x, y, 2);
-  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-  if (!(len > 1e-3)) return false;  // zero or NaN: no normal here
-  nx /= len, ny /= len, nz /= len;
-  if (nz < 0) nx = -nx, ny = -ny, nz = -nz;
-  b = {1, nx, ny, nz, nx * ny, nx * nz, ny * nz, nx * nx - ny * ny, 3 * nz * nz - 1};
-  return true;
-}
-
-// Lighting as a function of the normal, fitted to the luminance. The print multiplies the
-// shading, so it acts as noise around the fit; Cauchy-weighted least squares keeps strong print
-// contrasts (dark stripes) from pulling the lighting.
-Image normalsShading(const ShadingFrame& f) {
-  const int w = f.linear.width, h = f.linear.height;
-  const size_t stride = std::max<size_t>(1, garmentPixels(f.mask) / kFitSamples);
-  std::vector<std::array<double, 9>> basis;
-  std::vector<double> target;
-  size_t k = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!inside(f.mask, x, y) || k++ % stride) continue;
-      std::array<double, 9> b;
-      if (!harmonics(*f.normals, x, y, b)) continue;
-      basis.push_back(b);
-      target.push_back(luminance(f.linear, x, y));
-    }
-  Image s = Image::make(w, h, 1);
-  if (basis.size() < 9) return s;
-  std::vector<double> weights(basis.size(), 1.0);
-  cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
-  for (int iteration = 0; iteration < 5; ++iteration) {
-    cv::Mat normal = cv::Mat::zeros(9, 9, CV_64F), rhs = cv::Mat::zeros(9, 1, CV_64F);
-    for (size_t i = 0; i < basis.size(); ++i)
-      for (int a = 0; a < 9; ++a) {
-        rhs.at<double>(a) += weights[i] * basis[i][a] * target[i];
-        for (int c = 0; c < 9; ++c)
-          normal.at<double>(a, c) += weights[i] * basis[i][a] * basis[i][c];
-      }
-    cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
-    std::vector<float> residuals(basis.size());
-    for (size_t i = 0; i < basis.size(); ++i) {
-      double fit = 0;
-      for (int a = 0; a < 9; ++a) fit += coefficients.at<double>(a) * basis[i][a];
-      residuals[i] = static_cast<float>(std::abs(target[i] - fit));
-    }
-    std::vector<float> sorted = residuals;
-    const double spread = std::max(1e-6, 1.4826 * median(sorted));
-    for (size_t i = 0; i < basis.size(); ++i)
-      weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
-  }
-  double sum = 0;
-  size_t count = 0;
-  std::vector<size_t> withoutNormal;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!inside(f.mask, x, y)) continue;
-      std::array<double, 9> b;
-      if (!harmonics(*f.normals, x, y, b)) {
-        withoutNormal.push_back(static_cast<size_t>(y) * w + x);
-        continue;
-      }
-      double v = 0;
-      for (int a = 0; a < 9; ++a) v += coefficients.at<double>(a) * b[a];
-      s.at(x, y) = static_cast<float>(std::max(0.0, v));
-      sum += s.at(x, y), ++count;
-    }
-  // Garment pixels without a usable normal get the frame's mean shading rather than black.
-  const float mean = count ? static_cast<float>(sum / count) : 0;
-  for (size_t p : withoutNormal) s.pixels[p] = mean;
   return s;
 }
 
@@ -242,6 +154,7 @@ std::vector<double> solvePoisson(const TexelGrid& grid, const std::vector<float>
 
 struct ShadingEstimator::State {
   ShadingMethod method;
+  std::unique_ptr<lighting::LightColor> light;
   std::vector<float> samples;  // unscaled shading of a subsample of garment pixels, all frames
   float scale = 1;
   bool finished = false;
@@ -257,7 +170,7 @@ struct ShadingEstimator::State {
   bool textureSpace() const { return method == ShadingMethod::TextureMedian; }
 
   Image unscaled(const ShadingFrame& f) const {
-    if (method == ShadingMethod::Normals) return normalsShading(f);
+    if (method == ShadingMethod::Normals) return lighting::fitLighting(f, -1);
     if (method == ShadingMethod::BlurredLuminance || method == ShadingMethod::Bilateral)
       return smoothedLuminance(f, method == ShadingMethod::Bilateral);
     if (method == ShadingMethod::Constant) {
@@ -386,10 +299,13 @@ struct ShadingEstimator::State {
   }
 };
 
-ShadingEstimator::ShadingEstimator(ShadingMethod method) : state_(std::make_unique<State>()) {
+ShadingEstimator::ShadingEstimator(ShadingMethod method, ShadingColor color,
+                                   const std::array<double, 3>& garmentColor)
+    : state_(std::make_unique<State>()) {
   if (method == ShadingMethod::Auto)
     throw Error("shading method 'auto' must be resolved for a clip first (shadingMethodFor)");
   state_->method = method;
+  state_->light = std::make_unique<lighting::LightColor>(color, garmentColor);
 }
 
 ShadingEstimator::~ShadingEstimator() = default;
@@ -430,6 +346,7 @@ void ShadingEstimator::observe(int pass, const ShadingFrame& frame) {
   if (differs(frame.mask) || (frame.uv && differs(*frame.uv)) ||
       (frame.normals && differs(*frame.normals)))
     throw Error("shading: a frame's mask, UV map or normals differ from the frame in size");
+  if (pass == 0) state_->light->observe(frame);
   if (state_->textureSpace()) {
     if (pass == 0)
       state_->measureCharts(frame);
@@ -456,6 +373,7 @@ void ShadingEstimator::finish(const ProgressSink& progress) {
     state_->scale = values[k] > 0 ? 1.0f / values[k] : 1.0f;
   }
   values.clear();
+  state_->light->finish();
   state_->finished = true;
   reportProgress(progress, 1.0, "shading ready");
 }
@@ -464,7 +382,11 @@ Image ShadingEstimator::shading(const ShadingFrame& frame) const {
   if (!state_->finished) throw Error("shading: finish() must come before shading()");
   Image s = state_->unscaled(frame);
   for (float& v : s.pixels) v *= state_->scale;
-  return s;
+  return state_->light->apply(s, frame);
+}
+
+const std::array<double, 3>& ShadingEstimator::lightColor() const {
+  return state_->light->mean();
 }
 
 std::vector<Image> estimateShading(const std::vector<Image>& linearFrames,

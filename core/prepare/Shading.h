@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,10 +52,27 @@ inline const EnumNames<ShadingMethod>& enumNames(ShadingMethod) {
   return names;
 }
 
+//! Whether the shading takes the light's colour (docs/method.md, "Coloured light"):
+//! - "grey": one channel, the luminance's shading, as if the light were white;
+//! - "plate": RGB, the light's mean colour from the plate around the garment (the scene is taken
+//!   to average grey, as a camera's automatic white balance does);
+//! - "garment": RGB, the light's mean colour from the garment against its known colour.
+//! With normals, both RGB forms follow the light's colour as it varies over the garment.
+enum class ShadingColor { Grey, Plate, Garment };
+inline const EnumNames<ShadingColor>& enumNames(ShadingColor) {
+  static const EnumNames<ShadingColor> names{"shading colour",
+                                             {{ShadingColor::Grey, "grey"},
+                                              {ShadingColor::Plate, "plate"},
+                                              {ShadingColor::Garment, "garment"}}};
+  return names;
+}
+
 class ShadingEstimator {
  public:
-  //! Throws weft::Error for Auto, which only a clip can resolve (shadingMethodFor).
-  explicit ShadingEstimator(ShadingMethod method);
+  //! Throws weft::Error for Auto, which only a clip can resolve (shadingMethodFor), and for a
+  //! garment colour that is not three positive linear values.
+  explicit ShadingEstimator(ShadingMethod method, ShadingColor color = ShadingColor::Grey,
+                            const std::array<double, 3>& garmentColor = {1, 1, 1});
   ~ShadingEstimator();
   ShadingEstimator(const ShadingEstimator&) = delete;
   ShadingEstimator& operator=(const ShadingEstimator&) = delete;
@@ -72,7 +90,10 @@ class ShadingEstimator {
   //! Throws weft::Error naming what is missing when the frame lacks what the method needs.
   void observe(int pass, const ShadingFrame& frame);
   void finish(const ProgressSink& progress);
+  //! 1 channel for ShadingColor::Grey, else 3 (RGB).
   Image shading(const ShadingFrame& frame) const;
+  //! The light's mean colour found by finish(), of luminance 1.
+  const std::array<double, 3>& lightColor() const;
 
  private:
   struct State;

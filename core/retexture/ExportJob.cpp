@@ -67,8 +67,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     texture = std::make_unique<FabricTexture>(settings.render.texture, colors, cacheFolder);
   std::unique_ptr<ShadingEstimator> shading;
   if (wants(settings, "shading") || wants(settings, "matte"))
-    shading = clipShading(clip, colors, uvFolder, settings.render.shading,
-                          progressPart(progress, 0, 0.3));
+    shading = clipShading(clip, colors, uvFolder, settings.render, progressPart(progress, 0, 0.3));
   const bool withNormals = shading && shading->needsNormals();
   auto writer = [&](const std::string& pass, const char* extension) {
     fs::create_directories(out / pass);

@@ -25,7 +25,10 @@ struct Fields {
   void operator()(S& s, F&& f) const {
     f("texture", s.texture);
     f("shading", s.shading);
+    f("shading_color", s.shadingColor);
+    f("garment_color", s.garmentColor);
     f("feather_pixels", s.featherPixels);
+    f("edge", s.edge);
     f("output", s.output);
     f("codec", s.codec);
     f("keep_audio", s.keepAudio);
@@ -89,10 +92,12 @@ ShadingMethod shadingMethodFor(const Clip& clip, ShadingMethod method) {
 }
 
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
-                                              const fs::path& uvFolder, ShadingMethod method,
+                                              const fs::path& uvFolder,
+                                              const RenderSettings& settings,
                                               const ProgressSink& progress) {
-  const ShadingMethod resolved = shadingMethodFor(clip, method);
-  auto estimator = std::make_unique<ShadingEstimator>(resolved);
+  const ShadingMethod resolved = shadingMethodFor(clip, settings.shading);
+  auto estimator =
+      std::make_unique<ShadingEstimator>(resolved, settings.shadingColor, settings.garmentColor);
   const int n = clip.frameCount();
   if (estimator->needsNormals() && clip.layerCount(ClipLayer::Normals) < n)
     throw Error(clip.folder().string() + ": shading '" + nameOf(resolved) +
@@ -115,10 +120,13 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
                   const RenderSettings& settings) {
+  const Image edge =
+      settings.edge == "background" ? garmentEdge(in.linear, in.stored, in.mask, in.uv) : Image();
+  const Image* behind = edge.empty() ? nullptr : &edge;
   const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
-                                       settings.featherPixels);
+                                       settings.featherPixels, behind);
   Image out = retexturedGarment(in.linear, shading.shading(in.shadingFrame()), in.uv, weight,
-                                texture, clothCmPerPixel(clip));
+                                texture, clothCmPerPixel(clip), behind);
   colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
   // Outside the garment the input's own values, not a colour round trip of them.
   for (int y = 0; y < out.height; ++y)
@@ -129,10 +137,14 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
 }
 
 RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
-                                const ShadingEstimator& shading) {
+                                const ShadingEstimator& shading, const RenderSettings& settings) {
   RetextureLayers layers;
   layers.linear = in.linear;
-  layers.shading = shading.shading(in.shadingFrame());
+  const Image s = shading.shading(in.shadingFrame());
+  layers.shading = Image::make(s.width, s.height, 3);
+  for (size_t p = 0; p < size_t(s.width) * s.height; ++p)
+    for (int c = 0; c < 3; ++c)
+      layers.shading.pixels[3 * p + c] = s.pixels[p * s.channels + (s.channels == 3 ? c : 0)];
   layers.uv = in.uv;
   layers.footprints = uvFootprints(in.uv);
   const Image distance = insideDistance(in.mask, in.uv);
@@ -142,6 +154,13 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
       layers.inside.at(x, y, 0) = distance.at(x, y);
       layers.inside.at(x, y, 1) = in.holdout.empty() ? 0.0f : in.holdout.at(x, y);
     }
+  if (settings.edge == "background") {
+    layers.edge = garmentEdge(in.linear, in.stored, in.mask, in.uv);
+  } else {
+    layers.edge = Image::make(in.linear.width, in.linear.height, 4);
+    for (size_t p = 0; p < size_t(in.linear.width) * in.linear.height; ++p)
+      for (int c = 0; c < 3; ++c) layers.edge.pixels[4 * p + c] = in.linear.pixels[3 * p + c];
+  }
   layers.cmPerPixel = clothCmPerPixel(clip);
   return layers;
 }
@@ -149,6 +168,8 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
 void checkRenderSettings(const RenderSettings& s) {
   if (!(s.featherPixels >= 0 && s.featherPixels <= 256))
     throw Error("the edge feather must be 0-256 pixels, not " + std::to_string(s.featherPixels));
+  if (s.edge != "background" && s.edge != "frame")
+    throw Error("the edge '" + s.edge + "' is unknown (use background or frame)");
   if (s.sequenceStart < 0 || s.sequenceStart > 99999999)
     throw Error("a sequence's first number must be 0-99999999, not " +
                 std::to_string(s.sequenceStart));
@@ -167,7 +188,7 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
                               cacheFolder);  // fails early on a bad texture
   // Over the whole clip, so that a farm's frame ranges agree.
   const auto shading =
-      clipShading(clip, colors, uvFolder, settings.shading, progressPart(progress, 0, 0.3));
+      clipShading(clip, colors, uvFolder, settings, progressPart(progress, 0, 0.3));
 
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));

@@ -26,7 +26,14 @@ struct RenderSettings {
   TexturePlacement texture;
   //! A ShadingEstimator method, or "auto": normals where the clip has them, else blurred-luminance.
   ShadingMethod shading = ShadingMethod::Auto;
+  //! Whether the shading takes the light's colour (ShadingColor), and the garment's own colour
+  //! (linear RGB) that "garment" measures the light against.
+  ShadingColor shadingColor = ShadingColor::Grey;
+  std::array<double, 3> garmentColor{1, 1, 1};
   double featherPixels = 1.5;  //!< the garment's edge fades in over this many pixels inside it
+  //! What the feather blends the new cloth with: "background", what lies behind the old cloth
+  //! at the edge (garmentEdge), or "frame", the frame itself (its old cloth too).
+  std::string edge = "background";
   std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
   std::string codec = "auto";  //!< a video's codec (VideoOptions)
   bool keepAudio = true;       //!< a video keeps the audio of the clip's source video
@@ -56,12 +63,13 @@ VideoOptions videoOptionsFor(const Clip& clip, const RenderSettings& settings);
 //! stand-in (0, 0, 1) everywhere, else "blurred-luminance".
 ShadingMethod shadingMethodFor(const Clip& clip, ShadingMethod method);
 
-//! The shading estimate over the whole clip (every frame observed, one frame in memory at a time),
-//! ready to give each frame's shading. Throws weft::Error when the clip lacks what the method
-//! needs.
+//! The shading estimate of `settings` (its method and colour) over the whole clip (every frame
+//! observed, one frame in memory at a time), ready to give each frame's shading. Throws
+//! weft::Error when the clip lacks what the method needs.
 std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfig& colors,
                                               const std::filesystem::path& uvFolder,
-                                              ShadingMethod method, const ProgressSink& progress);
+                                              const RenderSettings& settings,
+                                              const ProgressSink& progress);
 
 //! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
 //! through its feathered mask and holdout, everything else the input's own values): what runRender
@@ -74,14 +82,15 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
 //! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
 struct RetextureLayers {
   Image linear;      //!< the frame in the config's scene-linear space, RGB
-  Image shading;     //!< 1 channel
+  Image shading;     //!< RGB (a grey shading repeated)
   UvMap uv;          //!< cloth positions (pixels of arc length) and validity
   Image footprints;  //!< uvFootprints
   Image inside;      //!< insideDistance and the holdout (0 without one): 2 channels
+  Image edge;        //!< garmentEdge (RGBA), or the frame and 0 coverage for edge "frame"
   double cmPerPixel = 1;
 };
 RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
-                                const ShadingEstimator& shading);
+                                const ShadingEstimator& shading, const RenderSettings& settings);
 
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges

@@ -11,11 +11,25 @@ class FabricTexture;
 //! 0 outside), what the composite's feather is measured in. 1 channel.
 Image insideDistance(const Image& mask, const UvMap& uv);
 
+//! How wide the band inside the garment's edge is that garmentEdge describes.
+constexpr int kEdgePixels = 3;
+
+//! The garment's edge as the composite blends it (docs/retexture.md, "The edge"), so that the
+//! feather does not keep the old cloth's colour: for each garment pixel within kEdgePixels of the
+//! edge, what lies behind the cloth there (the nearest background pixel at least 2 px outside the
+//! garment) and how much of the pixel the cloth covers, from where its colour lies between that
+//! background and the nearest cloth at least kEdgePixels inside (0 where the two are too alike to
+//! tell). The coverage is measured on the frame as stored (`stored`, the file's own values), so
+//! that it is the same under any OCIO config. RGBA: the background's linear RGB (from `linear`)
+//! and the coverage; elsewhere the frame and 0.
+Image garmentEdge(const Image& linear, const Image& stored, const Image& mask, const UvMap& uv);
+
 //! The garment's weight in the composite: the mask feathered inside the garment over
-//! `featherPixels` (distance to the nearest non-garment pixel), times 1 - holdout where an
-//! occluder mask is given, and 0 wherever the UV map is not valid. 1 channel.
+//! `featherPixels` (distance to the nearest non-garment pixel), raised to the cloth's coverage
+//! where `edge` (garmentEdge) is given, times 1 - holdout where an occluder mask is given, and 0
+//! wherever the UV map is not valid. 1 channel.
 Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv,
-                      double featherPixels);
+                      double featherPixels, const Image* edge = nullptr);
 
 //! The placed texture (linear RGBA, premultiplied) at pixel (x, y) of `uv`, filtered over the
 //! pixel's footprint on the cloth (the map's Jacobian by central differences, `maxStep` as
@@ -29,10 +43,13 @@ Image uvFootprints(const UvMap& uv);
 
 //! The re-texturing (docs/method.md) of one frame, in linear light: the new albedo T(g(x)) (looked
 //! up with the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame
-//! through `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel), `uv`
+//! through `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel, or 3
+//! for a coloured light), `uv`
 //! its map in pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over
-//! the frame. Pixels of weight 0 are returned unchanged.
+//! the frame. Pixels of weight 0 are returned unchanged. With `edge` (garmentEdge), the new cloth
+//! is blended at the edge with the background behind the old cloth rather than with the old cloth.
 Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
-                        const Image& weight, const FabricTexture& texture, double cmPerPixel);
+                        const Image& weight, const FabricTexture& texture, double cmPerPixel,
+                        const Image* edge = nullptr);
 
 }  // namespace weft

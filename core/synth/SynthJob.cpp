@@ -33,6 +33,55 @@ constexpr float kAmbient = 0.3f;
 constexpr int kRenderSubdivisions = 1;
 const Vec3 kLight = Vec3{-0.4f, 0.6f, 0.7f}.normalized();  // from the upper left, in front
 
+// The scene's light (SynthSettings::light), linear RGB as a function of the normal: an ambient
+// term and a key from the upper left, white or pink; "mixed" has a warm key, a cool fill from the
+// right and a bluish ambient. White is exactly the generator's light before it had colours.
+struct Light {
+  std::array<float, 3> ambient{kAmbient, kAmbient, kAmbient};
+  std::array<float, 3> key{1 - kAmbient, 1 - kAmbient, 1 - kAmbient}, fill{0, 0, 0};
+  Vec3 fillDirection = Vec3{0.75f, 0.1f, 0.65f}.normalized();
+  bool white = true;
+
+  explicit Light(const std::string& kind) {
+    if (kind == "white") return;
+    white = false;
+    // Colours of luminance 1, so that the light is as bright as the white one.
+    auto ofLuminanceOne = [](std::array<float, 3> c) {
+      const float y = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+      for (float& v : c) v /= y;
+      return c;
+    };
+    auto scaled = [](std::array<float, 3> c, float k) {
+      for (float& v : c) v *= k;
+      return c;
+    };
+    if (kind == "coloured") {
+      const auto pink = ofLuminanceOne({1.0f, 0.55f, 0.72f});
+      ambient = scaled(pink, kAmbient);
+      key = scaled(pink, 1 - kAmbient);
+    } else if (kind == "mixed") {
+      ambient = scaled(ofLuminanceOne({0.85f, 0.9f, 1.0f}), 0.25f);
+      key = scaled(ofLuminanceOne({1.0f, 0.74f, 0.5f}), 0.55f);
+      fill = scaled(ofLuminanceOne({0.5f, 0.7f, 1.0f}), 0.4f);
+    } else {
+      throw Error("synth: light '" + kind + "' is unknown (use white, coloured or mixed)");
+    }
+  }
+  std::array<float, 3> at(const Vec3& n) const {
+    const float k = std::max(0.0f, n.dot(kLight)), f = std::max(0.0f, n.dot(fillDirection));
+    return {ambient[0] + key[0] * k + fill[0] * f, ambient[1] + key[1] * k + fill[1] * f,
+            ambient[2] + key[2] * k + fill[2] * f};
+  }
+  // What a wall facing the camera gets, of luminance 1: the tint of the whole scene.
+  std::array<float, 3> wallTint() const {
+    if (white) return {1, 1, 1};
+    auto c = at(Vec3{0, 0, 1});
+    const float y = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+    for (float& v : c) v /= y;
+    return c;
+  }
+};
+
 // The garment's print, as a function of the pattern coordinates in cm.
 struct Print {
   std::string kind;
@@ -199,6 +248,7 @@ void validate(const SynthSettings& s) {
   if (s.substeps < 1 || s.iterations < 1)
     throw Error("synth: substeps and iterations must be >= 1");
   synth::Occluder(s.occluder, s.occluderShare, s.frames, {});  // throws for a bad kind or share
+  Light{s.light};                                              // throws for an unknown light
   if (s.background != "plain" && s.background != "cluttered")
     throw Error("synth: background '" + s.background + "' is unknown (use plain or cluttered)");
   const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
@@ -261,6 +311,8 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   const Print print =
       makePrint(settings.texture == "auto" ? scene.texture : settings.texture, settings.seed);
   const Backdrop backdrop(settings.background, print, settings.size, settings.seed);
+  const Light light(settings.light);
+  const std::array<float, 3> tint = light.wallTint();
   const auto colors = ColorConfig::builtIn();
   const int w = camera.width, h = camera.height;
   SynthReport report;
@@ -283,7 +335,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     const std::vector<Vec3> normals = synth::vertexNormals(frames[f].cloth, mesh.triangles());
 
     Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3),
-          shading = Image::make(w, h, 1);
+          shading = Image::make(w, h, light.white ? 1 : 3);
     Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3), uv = Image::make(w, h, 4);
     Image holdout = Image::make(w, h, 1);
     mask.storedType = holdout.storedType = PixelType::UInt8;
@@ -298,19 +350,23 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
         std::array<float, 3> colour = backdrop.at(x, y);
+        for (int c = 0; c < 3; ++c) colour[c] *= tint[c];
         if (r.body.depth[i] > -1e30f) {
           iuv.part[i] = r.body.part[i];
           iuv.u[i] = std::round(r.body.u[i] * 255) / 255;
           iuv.v[i] = std::round(r.body.v[i] * 255) / 255;
-          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, r.body.normal[i].dot(kLight));
-          colour = {0.62f * s, 0.42f * s, 0.33f * s};
+          const auto s = light.at(r.body.normal[i]);
+          colour = {0.62f * s[0], 0.42f * s[1], 0.33f * s[2]};
         }
+        auto setShading = [&](const std::array<float, 3>& s) {
+          for (int c = 0; c < shading.channels; ++c) shading.at(x, y, c) = s[c];
+        };
         if (r.garment[i]) {
           const auto& tri = mesh.triangles()[r.cloth.triangle[i]];
           const auto& wt = r.cloth.weights[i];
           const Vec3 n = interpolate(normals, tri, wt).normalized();
           const Vec3 facing = n.z >= 0 ? n : n * -1.0f;  // the side the camera sees
-          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, facing.dot(kLight));
+          const auto s = light.at(facing);
           float u = 0, v = 0;
           for (int k = 0; k < 3; ++k) {
             u += wt[k] * mesh.pattern()[tri[k]][0];
@@ -318,10 +374,10 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
           }
           const auto a = print.at(u, v);
           for (int c = 0; c < 3; ++c) {
-            colour[c] = a[c] * s;
+            colour[c] = a[c] * s[c];
             albedo.at(x, y, c) = a[c];
           }
-          shading.at(x, y) = s;
+          setShading(s);
           mask.at(x, y) = 1;
           normalMap.at(x, y, 0) = n.x;  // camera space: x right, y up, z towards the camera
           normalMap.at(x, y, 1) = n.y;
@@ -337,10 +393,10 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
           // The occluder in front: what a normal estimator and DensePose would see there, while
           // the mask keeps the garment's silhouette (no holdout was made) and gt/ knows better.
           const Vec3& n = r.occluder.normal[i];
-          const float s = kAmbient + (1 - kAmbient) * std::max(0.0f, n.dot(kLight));
+          const auto s = light.at(n);
           const std::array<float, 3> skin{0.68f, 0.47f, 0.37f};
-          for (int c = 0; c < 3; ++c) colour[c] = skin[c] * s, albedo.at(x, y, c) = skin[c];
-          shading.at(x, y) = s;
+          for (int c = 0; c < 3; ++c) colour[c] = skin[c] * s[c], albedo.at(x, y, c) = skin[c];
+          setShading(s);
           iuv.part[i] = r.occluder.part[i];
           iuv.u[i] = std::round(r.occluder.u[i] * 255) / 255;
           iuv.v[i] = std::round(r.occluder.v[i] * 255) / 255;

@@ -21,6 +21,7 @@ struct Fields {
     f("occluder", s.occluder);
     f("occluder_share", s.occluderShare);
     f("background", s.background);
+    f("light", s.light);
   }
 };
 }  // namespace

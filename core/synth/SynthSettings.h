@@ -19,12 +19,13 @@ struct SynthSettings {
   double occluderShare = 0.4;        //!< of the frames, the middle ones, that it is in view
   std::string background = "plain";  //!< plain (a dark gradient) or cluttered (a patterned wall
                                      //!< close to the garment's colour, with posters)
+  std::string light = "white";       //!< white, coloured (pink) or mixed (a warm key, a cool fill)
 
   bool operator==(const SynthSettings& o) const {
     return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&
            fps == o.fps && texture == o.texture && substeps == o.substeps &&
            iterations == o.iterations && occluder == o.occluder &&
-           occluderShare == o.occluderShare && background == o.background;
+           occluderShare == o.occluderShare && background == o.background && light == o.light;
   }
 };
 

@@ -114,10 +114,10 @@ class GpuPreviewTest : public QObject {
       if (colors->source().find("lut.ocio") != std::string::npos)
         QVERIFY2(!display.luts.empty(), "the LUT view has no LUT");
       gpu->setDisplay(display);
-      const auto shading = clipShading(clip, *colors, uv, ShadingMethod::Auto, nullptr);
+      const auto shading = clipShading(clip, *colors, uv, RenderSettings{}, nullptr);
       for (int t : {0, 5}) {
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
-        const RetextureLayers layers = retextureLayers(clip, in, *shading);
+        const RetextureLayers layers = retextureLayers(clip, in, *shading, RenderSettings{});
         gpu->setFrame(layers);
         // The CPU render as the viewer shows it.
         auto onCpu = [&](const FabricTexture& texture, const RenderSettings& settings) {
@@ -200,9 +200,9 @@ class GpuPreviewTest : public QObject {
     QCOMPARE(packed->levels.size(), texture.mipLevels(0).size() - 1);
     gpu->setDisplay(colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay"));
     QCOMPARE(gpu->setTexture(texture, packed), full / 2);
-    const auto shading = clipShading(clip, *colors, uv, ShadingMethod::Auto, nullptr);
+    const auto shading = clipShading(clip, *colors, uv, settings, nullptr);
     const ClipFrame in(clip, *colors, uv, 0, true, shading->needsNormals());
-    const RetextureLayers layers = retextureLayers(clip, in, *shading);
+    const RetextureLayers layers = retextureLayers(clip, in, *shading, settings);
     gpu->setFrame(layers);
     Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings);
     colors->toDisplay(cpu, clip.settings().colorSpace);

@@ -442,13 +442,26 @@ colorspaces:
     const std::filesystem::path result = window.fitResultFolder().toStdString();
     RenderSettings settings;
     settings.texture = window.texturePanel()->placement();
-    const auto shading =
-        clipShading(*window.clip(), *colors, result / "uv", settings.shading, nullptr);
+    const auto shading = clipShading(*window.clip(), *colors, result / "uv", settings, nullptr);
     const ClipFrame in(*window.clip(), *colors, result / "uv", 0, true, shading->needsNormals());
     const FabricTexture texture(settings.texture, *colors, result / "cache");
     Image cpu = renderFrame(*window.clip(), *colors, in, *shading, texture, settings);
     colors->toDisplay(cpu, window.clip()->settings().colorSpace);
     QCOMPARE(textured, ui::toQImage(cpu));
+
+    // The light's colour from the plate: the project says so and the layer is that render.
+    QComboBox* light = window.texturePanel()->lightColor();
+    light->setCurrentIndex(light->findData("plate"));
+    QCOMPARE(window.currentProject().render.shadingColor, ShadingColor::Plate);
+    settings.shadingColor = ShadingColor::Plate;
+    const auto tinted = clipShading(*window.clip(), *colors, result / "uv", settings, nullptr);
+    Image plate = renderFrame(*window.clip(), *colors, in, *tinted, texture, settings);
+    colors->toDisplay(plate, window.clip()->settings().colorSpace);
+    QVERIFY(ui::toQImage(plate) != textured);
+    QTRY_COMPARE(window.viewer()->image(), ui::toQImage(plate));
+    // A new clip starts grey again.
+    QCOMPARE(window.openClip(clipPath()), QString());
+    QCOMPARE(window.currentProject().render.shadingColor, ShadingColor::Grey);
   }
 
   // A config that cannot be used says why in full, long path and all, inside the dialog.

@@ -52,6 +52,8 @@ TEST(SettingsJson, EverySettingsStructRoundTripsAndIsReadStrictly) {
   render.shading = ShadingMethod::TextureMedian;
   render.texture.cmPerRepeat = 3;
   render.codec = "prores";
+  render.shadingColor = ShadingColor::Garment;
+  render.garmentColor = {0.5, 0.25, 0.125};
   expectStrictRoundTrip(render, "feather_pixels");
 
   ExportSettings exported;
@@ -81,6 +83,7 @@ TEST(SettingsJson, EverySettingsStructRoundTripsAndIsReadStrictly) {
   SynthSettings synth;
   synth.preset = "sheet";
   synth.frames = 3;
+  synth.light = "mixed";
   expectStrictRoundTrip(synth, "frames");
 }
 

@@ -363,6 +363,39 @@ TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
       "mattes");
 }
 
+// At the garment's edge the cloth's coverage comes from the pixel's colour between the cloth
+// inside and the background outside, and what lies behind it is that background: a hard edge is
+// all cloth (the feather leaves no rim of the old colour), a half-covered pixel half.
+TEST(Composite, TheEdgeTellsClothFromWhatLiesBehindIt) {
+  const float cloth[3] = {0.7f, 0.2f, 0.2f}, wall[3] = {0.1f, 0.1f, 0.4f};
+  Image linear = Image::make(24, 8, 3), mask = Image::make(24, 8, 1);
+  UvMap uv = Image::make(24, 8, 4);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 24; ++x) {
+      const bool in = x >= 6;
+      // Column 6 is half cloth, half wall (a soft edge the mask takes as cloth).
+      const float share = x == 6 ? 0.5f : in ? 1.0f : 0.0f;
+      for (int c = 0; c < 3; ++c) linear.at(x, y, c) = share * cloth[c] + (1 - share) * wall[c];
+      mask.at(x, y) = in;
+      uv.at(x, y, 3) = in;
+    }
+  const Image edge = garmentEdge(linear, linear, mask, uv);
+  EXPECT_NEAR(edge.at(6, 4, 3), 0.5f, 0.02);  // the soft edge pixel
+  EXPECT_NEAR(edge.at(7, 4, 3), 1.0f, 0.02);  // a hard one, inside
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(edge.at(6, 4, c), wall[c], 1e-6);
+  EXPECT_EQ(edge.at(12, 4, 3), 0.0f);  // beyond the band: no say
+  const Image feathered = compositeWeight(mask, nullptr, uv, 1.5);
+  const Image weight = compositeWeight(mask, nullptr, uv, 1.5, &edge);
+  EXPECT_LT(feathered.at(7, 4), 0.9f);  // the plain feather keeps old cloth there
+  EXPECT_NEAR(weight.at(7, 4), 1.0f, 0.02);
+  // Where cloth and background look alike, the colour says nothing and the feather stays.
+  Image alike = linear;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 6; ++x)
+      for (int c = 0; c < 3; ++c) alike.at(x, y, c) = cloth[c];
+  EXPECT_EQ(garmentEdge(alike, alike, mask, uv).at(7, 4, 3), 0.0f);
+}
+
 TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
   Image mask = Image::make(20, 10, 1), holdout = Image::make(20, 10, 1);
   UvMap uv = Image::make(20, 10, 4);

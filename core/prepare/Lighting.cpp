@@ -1,0 +1,173 @@
+#include "prepare/Lighting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core.hpp>
+
+#include "common/Error.h"
+
+namespace weft::lighting {
+
+namespace {
+constexpr size_t kFitSamples = 40000;  // garment pixels per frame the lighting fit reads at most
+
+// The nine real spherical harmonics up to order 2 (constants folded into the fitted weights), of
+// the side of the surface the camera sees.
+bool harmonics(const Image& normals, int x, int y, std::array<double, 9>& b) {
+  double nx = normals.at(x, y, 0), ny = normals.at(x, y, 1), nz = normals.at(x, y, 2);
+  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  if (!(len > 1e-3)) return false;  // zero or NaN: no normal here
+  nx /= len, ny /= len, nz /= len;
+  if (nz < 0) nx = -nx, ny = -ny, nz = -nz;
+  b = {1, nx, ny, nz, nx * ny, nx * nz, ny * nz, nx * nx - ny * ny, 3 * nz * nz - 1};
+  return true;
+}
+
+}  // namespace
+
+Image fitLighting(const ShadingFrame& f, int channel) {
+  const int w = f.linear.width, h = f.linear.height;
+  const size_t stride = std::max<size_t>(1, garmentPixels(f.mask) / kFitSamples);
+  std::vector<std::array<double, 9>> basis;
+  std::vector<double> target;
+  size_t k = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!inGarment(f.mask, x, y) || k++ % stride) continue;
+      std::array<double, 9> b;
+      if (!harmonics(*f.normals, x, y, b)) continue;
+      basis.push_back(b);
+      target.push_back(channel < 0 ? luminance(f.linear, x, y) : f.linear.at(x, y, channel));
+    }
+  Image s = Image::make(w, h, 1);
+  if (basis.size() < 9) return s;
+  std::vector<double> weights(basis.size(), 1.0);
+  cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    cv::Mat normal = cv::Mat::zeros(9, 9, CV_64F), rhs = cv::Mat::zeros(9, 1, CV_64F);
+    for (size_t i = 0; i < basis.size(); ++i)
+      for (int a = 0; a < 9; ++a) {
+        rhs.at<double>(a) += weights[i] * basis[i][a] * target[i];
+        for (int c = 0; c < 9; ++c)
+          normal.at<double>(a, c) += weights[i] * basis[i][a] * basis[i][c];
+      }
+    cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
+    std::vector<float> residuals(basis.size());
+    for (size_t i = 0; i < basis.size(); ++i) {
+      double fit = 0;
+      for (int a = 0; a < 9; ++a) fit += coefficients.at<double>(a) * basis[i][a];
+      residuals[i] = static_cast<float>(std::abs(target[i] - fit));
+    }
+    std::vector<float> sorted = residuals;
+    const double spread = std::max(1e-6, 1.4826 * median(sorted));
+    for (size_t i = 0; i < basis.size(); ++i)
+      weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
+  }
+  double sum = 0;
+  size_t count = 0;
+  std::vector<size_t> withoutNormal;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!inGarment(f.mask, x, y)) continue;
+      std::array<double, 9> b;
+      if (!harmonics(*f.normals, x, y, b)) {
+        withoutNormal.push_back(static_cast<size_t>(y) * w + x);
+        continue;
+      }
+      double v = 0;
+      for (int a = 0; a < 9; ++a) v += coefficients.at<double>(a) * b[a];
+      s.at(x, y) = static_cast<float>(std::max(0.0, v));
+      sum += s.at(x, y), ++count;
+    }
+  // Garment pixels without a usable normal get the frame's mean shading rather than black.
+  const float mean = count ? static_cast<float>(sum / count) : 0;
+  for (size_t p : withoutNormal) s.pixels[p] = mean;
+  return s;
+}
+
+size_t garmentPixels(const Image& mask) {
+  size_t n = 0;
+  for (float v : mask.pixels) n += v >= 0.5f;
+  return n;
+}
+
+float median(std::vector<float>& values) {
+  const size_t k = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
+}
+
+LightColor::LightColor(ShadingColor mode, const std::array<double, 3>& garment)
+    : mode_(mode), garment_(garment) {
+  for (double v : garment)
+    if (!(v > 0 && v <= 1e3))
+      throw Error("the garment's colour must be three positive linear values, not " +
+                  std::to_string(garment[0]) + ", " + std::to_string(garment[1]) + ", " +
+                  std::to_string(garment[2]));
+}
+
+void LightColor::observe(const ShadingFrame& f) {
+  if (mode_ == ShadingColor::Grey) return;
+  // The rest of the plate without the garment, whose own colour is what is not known.
+  std::array<double, 3> plate{}, cloth{};
+  size_t clothPixels = 0;
+  for (int y = 0; y < f.linear.height; ++y)
+    for (int x = 0; x < f.linear.width; ++x) {
+      const bool in = inGarment(f.mask, x, y);
+      clothPixels += in;
+      for (int c = 0; c < 3; ++c) (in ? cloth : plate)[c] += f.linear.at(x, y, c);
+    }
+  // Each frame counts once, whatever its garment's size.
+  const size_t platePixels = size_t(f.linear.width) * f.linear.height - clothPixels;
+  for (int c = 0; c < 3; ++c) {
+    if (platePixels) plateSum_[c] += plate[c] / platePixels;
+    if (clothPixels) garmentSum_[c] += cloth[c] / clothPixels;
+  }
+}
+
+void LightColor::finish() {
+  if (mode_ == ShadingColor::Grey) return;
+  std::array<double, 3> colour{};
+  for (int c = 0; c < 3; ++c)
+    colour[c] = mode_ == ShadingColor::Plate ? plateSum_[c] : garmentSum_[c] / garment_[c];
+  const double y = 0.2126 * colour[0] + 0.7152 * colour[1] + 0.0722 * colour[2];
+  if (!(y > 1e-9)) return;  // a black plate says nothing of the light: grey
+  for (int c = 0; c < 3; ++c) mean_[c] = std::max(0.0, colour[c] / y);
+}
+
+Image LightColor::apply(const Image& grey, const ShadingFrame& f) const {
+  if (mode_ == ShadingColor::Grey) return grey;
+  const int w = grey.width, h = grey.height;
+  Image out = Image::make(w, h, 3);
+  // Where the light's colour varies over the garment: each channel's lighting against the
+  // luminance's, its mean over the garment taken out (that part is the garment's own colour).
+  std::array<Image, 3> share;
+  std::array<double, 3> shareMean{1, 1, 1};
+  if (f.normals) {
+    std::array<Image, 3> fits;
+    for (int c = 0; c < 3; ++c) fits[c] = fitLighting(f, c);
+    for (int c = 0; c < 3; ++c) share[c] = Image::make(w, h, 1);
+    std::array<double, 3> sum{};
+    size_t n = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double l =
+            0.2126 * fits[0].at(x, y) + 0.7152 * fits[1].at(x, y) + 0.0722 * fits[2].at(x, y);
+        if (!inGarment(f.mask, x, y) || !(l > 1e-6)) continue;
+        for (int c = 0; c < 3; ++c) sum[c] += share[c].at(x, y) = float(fits[c].at(x, y) / l);
+        ++n;
+      }
+    for (int c = 0; c < 3; ++c) shareMean[c] = n && sum[c] > 0 ? sum[c] / n : 0;
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double chroma = mean_[c];
+        if (f.normals && shareMean[c] > 0 && share[c].at(x, y) > 0)
+          chroma *= share[c].at(x, y) / shareMean[c];
+        out.at(x, y, c) = float(grey.at(x, y) * chroma);
+      }
+  return out;
+}
+
+}  // namespace weft::lighting
