@@ -144,11 +144,15 @@ int main(int argc, char** argv) {
   std::fputs(fitRow.c_str(), stdout);
 
   // The texture dropped onto the viewer: read, converted and MIP-mapped on a worker thread while
-  // the viewer shows the bare frame; done when the re-textured frame is drawn.
+  // the viewer shows the bare frame; done half a second after it is loaded (the re-textured frame
+  // drawn).
   QTimer poll;
   poll.setInterval(20);
+  // Loaded: measured on for half a second more, so that the drawing it set off counts too.
   QObject::connect(&poll, &QTimer::timeout, [&] {
-    if (!window.presenter()->textureLoading()) app.exit(0);
+    if (window.presenter()->textureLoading()) return;
+    poll.stop();
+    QTimer::singleShot(500, &app, [&] { app.exit(0); });
   });
   QTimer::singleShot(0, [&] {
     probe.start();

@@ -8,6 +8,7 @@
 #include <QMessageBox>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTimer>
 #include <QToolBar>
 
 #include "ClipViewer.h"
@@ -212,7 +213,30 @@ void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
                             .arg(QFileInfo(QString::fromStdString(p.file)).fileName())
                             .arg(texture_->width())
                             .arg(texture_->height()));
-  window_.showCurrentFrame();
+  if (!gpu_) {
+    window_.showCurrentFrame();
+    return;
+  }
+  // The upload and the first draw in turns of their own: together they held a 12000 px
+  // texture's window 130 ms on llvmpipe.
+  try {
+    uploadTexture();
+  } catch (const Error&) {
+    // The redraw meets it again and falls back to the CPU, saying why.
+  }
+  QTimer::singleShot(0, this, [this] { window_.showCurrentFrame(); });
+}
+
+void FramePresenter::uploadTexture() {
+  if (!gpuTextureStale_) return;
+  const int shown = gpu_->setTexture(*texture_, warmStart_ ? warmStart_->atlas : nullptr);
+  gpuTextureStale_ = false;
+  if (shown < std::max(texture_->width(), texture_->height()))
+    window_.statusMessage(
+        tr("The texture is %1×%2: the preview shows it at %3 px (the export uses the whole image)")
+            .arg(texture_->width())
+            .arg(texture_->height())
+            .arg(shown));
 }
 
 void FramePresenter::placeTexture() {
@@ -363,17 +387,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   }
   if (gpu_) {
     try {
-      if (gpuTextureStale_) {
-        const int shown = gpu_->setTexture(*texture_, warmStart_ ? warmStart_->atlas : nullptr);
-        if (shown < std::max(texture_->width(), texture_->height()))
-          window_.statusMessage(
-              tr("The texture is %1×%2: the preview shows it at %3 px (the export uses the whole "
-                 "image)")
-                  .arg(texture_->width())
-                  .arg(texture_->height())
-                  .arg(shown));
-      }
-      gpuTextureStale_ = false;
+      uploadTexture();
       if (gpuFrame_ != index) {
         if (warmStart_ && warmStart_->layers && warmStart_->frame == index &&
             warmStart_->generation == shadingGeneration_) {

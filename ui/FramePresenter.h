@@ -75,6 +75,8 @@ class FramePresenter : public QObject {
   //! The re-textured frame: drawn by the GPU preview where there is one, else by the render job's
   //! own per-frame function.
   QImage retexturedImage(int index, float opacity);
+  //! Gives the GPU preview the texture's levels where it lacks them; throws weft::Error.
+  void uploadTexture();
   void buildProxy();
   //! Whether the placement's texture is read and MIP-mapped; if not, asks the loader for it.
   bool textureReady();
