@@ -127,10 +127,15 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();
     if (wants(settings, "shading")) writers["shading"]->write(frameShading);
     if (wants(settings, "matte")) {
-      const Image weight =
-          compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map, kMatteFeather);
+      // The weight as the render's (its edge raised to the cloth's coverage), and the new cloth
+      // itself under it, not already blended with the frame: over the plate it gives the render.
+      const Image edge = garmentEdge(in.linear, in.stored, mask, map);
+      const Image weight = compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map,
+                                           kMatteFeather, &edge);
+      Image whole = weight;
+      for (float& v : whole.pixels) v = v > 0 ? 1.0f : 0.0f;
       const Image garment =
-          retexturedGarment(in.linear, frameShading, map, weight, *texture, cmPerPixel);
+          retexturedGarment(in.linear, frameShading, map, whole, *texture, cmPerPixel);
       Image matte = Image::make(map.width, map.height, 4);
       for (int y = 0; y < map.height; ++y)
         for (int x = 0; x < map.width; ++x) {

@@ -438,6 +438,37 @@ TEST_F(RetextureTest, TheMattePassIsThePremultipliedGarment) {
   EXPECT_GT(opaque, 200);
 }
 
+// Unpremultiplied, the matte is the new cloth alone, at the feathered edge too (not the cloth
+// already blended with the frame, which the comp would then blend again): a flat fabric under
+// constant shading comes out flat wherever the matte has any weight.
+TEST_F(RetextureTest, TheMattesColourIsTheNewClothAlone) {
+  test::TempDir dir;
+  const Clip c = clip();
+  resultWithTrueUv(dir);
+  Image flat = Image::make(16, 16, 3, 0.6f);
+  writeImage(dir / "flat.exr", flat, PixelType::Float);
+  ExportSettings s;
+  s.render.texture = linearPlacement(dir / "flat.exr", 10.0);
+  s.render.shading = ShadingMethod::Constant;
+  s.passes = {"matte"};
+  s.render.firstFrame = s.render.lastFrame = 0;
+  runExport(c, *ColorConfig::builtIn(), dir / "result/uv", s, dir / "passes", dir / "cache",
+            nullptr);
+  const Image matte = readImage(dir / "passes/matte/matte.1001.exr");
+  int soft = 0;
+  double worst = 0;
+  for (int y = 0; y < matte.height; ++y)
+    for (int x = 0; x < matte.width; ++x) {
+      const float a = matte.at(x, y, 3);
+      if (a <= 0) continue;
+      soft += a < 1;
+      for (int ch = 0; ch < 3; ++ch)
+        worst = std::max(worst, std::abs(double(matte.at(x, y, ch)) / a - 0.6));
+    }
+  EXPECT_GT(soft, 20);             // the edge is feathered
+  EXPECT_LT(worst, 2e-3) << soft;  // half-float output
+}
+
 // The viewer's handles: a rotation or rescale about a point keeps the pattern there; a drag moves
 // the pattern's point with it.
 TEST(TexturePlacement, HandlesKeepTheirPointAndDragsMoveThePattern) {
