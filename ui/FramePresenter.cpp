@@ -227,6 +227,11 @@ void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
   QTimer::singleShot(0, this, [this] { window_.showCurrentFrame(); });
 }
 
+bool FramePresenter::warmStartFits(int index, const RenderSettings& settings) const {
+  return warmStart_ && warmStart_->frame == index && warmStart_->settings == settings &&
+         warmStart_->generation == shadingGeneration_;
+}
+
 void FramePresenter::uploadTexture() {
   if (!gpuTextureStale_) return;
   const int shown = gpu_->setTexture(*texture_, warmStart_ ? warmStart_->atlas : nullptr);
@@ -389,8 +394,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     try {
       uploadTexture();
       if (gpuFrame_ != index) {
-        if (warmStart_ && warmStart_->layers && warmStart_->frame == index &&
-            warmStart_->generation == shadingGeneration_) {
+        if (warmStartFits(index, settings) && warmStart_->layers) {
           gpu_->setFrame(*warmStart_->layers);
         } else {
           const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
@@ -408,8 +412,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     }
   }
   Image out, stored;
-  if (warmStart_ && warmStart_->frame == index && warmStart_->settings == settings &&
-      warmStart_->generation == shadingGeneration_) {
+  if (warmStartFits(index, settings)) {
     out = std::move(warmStart_->rendered);  // drawn by the texture's loader, once
     stored = std::move(warmStart_->stored);
   } else {

@@ -77,6 +77,9 @@ class FramePresenter : public QObject {
   QImage retexturedImage(int index, float opacity);
   //! Gives the GPU preview the texture's levels where it lacks them; throws weft::Error.
   void uploadTexture();
+  //! Whether what the texture loader's worker made is of frame `index` with these settings and
+  //! the shading as it is now.
+  bool warmStartFits(int index, const RenderSettings& settings) const;
   void buildProxy();
   //! Whether the placement's texture is read and MIP-mapped; if not, asks the loader for it.
   bool textureReady();

@@ -25,7 +25,8 @@ class TextureLoader : public QObject {
   explicit TextureLoader(QObject* parent = nullptr);
 
   //! What else runs on the worker with the new texture before it is handed over (the first
-  //! frame's render, so that the event loop does not wait for its tiles to be read).
+  //! frame's render, or the GPU preview's packed levels and layers, so that the event loop does
+  //! not wait for them to be read).
   using WarmUp = std::function<void(const FabricTexture&)>;
 
   //! Loads the placement's image into a FabricTexture (the MIP-mapped copy cached in `cache`),

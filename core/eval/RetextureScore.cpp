@@ -31,8 +31,8 @@ cv::Mat luma(const Image& encoded) {
   cv::Mat y(encoded.height, encoded.width, CV_32F);
   for (int r = 0; r < encoded.height; ++r)
     for (int c = 0; c < encoded.width; ++c)
-      y.at<float>(r, c) = 0.2126f * encoded.at(c, r, 0) + 0.7152f * encoded.at(c, r, 1) +
-                          0.0722f * encoded.at(c, r, 2);
+      y.at<float>(r, c) =
+          rec709Luminance(encoded.at(c, r, 0), encoded.at(c, r, 1), encoded.at(c, r, 2));
   return y;
 }
 

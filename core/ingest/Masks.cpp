@@ -140,7 +140,7 @@ Image maskFromImage(const Image& image, float threshold) {
     if (image.channels == 2 || image.channels == 4)
       value = v[image.channels - 1];
     else if (image.channels == 3)
-      value = 0.2126f * v[0] + 0.7152f * v[1] + 0.0722f * v[2];
+      value = rec709Luminance(v[0], v[1], v[2]);
     mask.pixels[p] = value;
     largest = std::max(largest, value);
   }

@@ -30,6 +30,12 @@ struct Image {
   bool sameSize(const Image& other) const { return width == other.width && height == other.height; }
 };
 
+//! Rec. 709's luminance of linear RGB (the same weights give the luma of encoded values).
+template <typename T>
+T rec709Luminance(T r, T g, T b) {
+  return T(0.2126) * r + T(0.7152) * g + T(0.0722) * b;
+}
+
 //! The colour models of the mask tools (SnapCut's windows, the holdout from motion) are
 //! histograms of display-encoded RGB with this many levels per channel.
 constexpr int kColourLevels = 8;

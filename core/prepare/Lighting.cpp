@@ -130,7 +130,7 @@ void LightColor::finish() {
   std::array<double, 3> colour{};
   for (int c = 0; c < 3; ++c)
     colour[c] = mode_ == ShadingColor::Plate ? plateSum_[c] : garmentSum_[c] / garment_[c];
-  const double y = 0.2126 * colour[0] + 0.7152 * colour[1] + 0.0722 * colour[2];
+  const double y = rec709Luminance(colour[0], colour[1], colour[2]);
   if (!(y > 1e-9)) return;  // a black plate says nothing of the light: grey
   for (int c = 0; c < 3; ++c) mean_[c] = std::max(0.0, colour[c] / y);
 }
@@ -152,7 +152,7 @@ Image LightColor::apply(const Image& grey, const ShadingFrame& f) const {
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const double l =
-            0.2126 * fits[0].at(x, y) + 0.7152 * fits[1].at(x, y) + 0.0722 * fits[2].at(x, y);
+            rec709Luminance<double>(fits[0].at(x, y), fits[1].at(x, y), fits[2].at(x, y));
         if (!inGarment(f.mask, x, y) || !(l > 1e-6)) continue;
         for (int c = 0; c < 3; ++c) sum[c] += share[c].at(x, y) = float(fits[c].at(x, y) / l);
         ++n;

@@ -9,7 +9,7 @@
 namespace weft::lighting {
 
 inline float luminance(const Image& linear, int x, int y) {
-  return 0.2126f * linear.at(x, y, 0) + 0.7152f * linear.at(x, y, 1) + 0.0722f * linear.at(x, y, 2);
+  return rec709Luminance(linear.at(x, y, 0), linear.at(x, y, 1), linear.at(x, y, 2));
 }
 inline bool inGarment(const Image& mask, int x, int y) {
   return mask.at(x, y) >= 0.5f;

@@ -23,11 +23,9 @@ constexpr size_t kScaleSamples = 4096;  // garment pixels per frame kept for the
 constexpr int kScaleFrames = 16;  // frames a single-frame method takes the clip-wide scale from
 
 using lighting::garmentPixels;
+using lighting::inGarment;
 using lighting::luminance;
 using lighting::median;
-bool inside(const Image& mask, int x, int y) {
-  return lighting::inGarment(mask, x, y);
-}
 
 // ---- single-frame estimates -------------------------------------------------------------------
 
@@ -37,7 +35,7 @@ Image smoothedLuminance(const ShadingFrame& f, bool bilateral) {
   cv::Mat lum(h, w, CV_32F), weight(h, w, CV_32F), smooth;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const bool in = inside(f.mask, x, y);
+      const bool in = inGarment(f.mask, x, y);
       lum.at<float>(y, x) = in ? luminance(f.linear, x, y) : 0;
       weight.at<float>(y, x) = in ? 1 : 0;
     }
@@ -63,7 +61,7 @@ Image smoothedLuminance(const ShadingFrame& f, bool bilateral) {
   Image s = Image::make(w, h, 1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (inside(f.mask, x, y)) s.at(x, y) = smooth.at<float>(y, x);
+      if (inGarment(f.mask, x, y)) s.at(x, y) = smooth.at<float>(y, x);
   return s;
 }
 
@@ -100,7 +98,7 @@ struct Chart {
 };
 
 int chartAt(const ShadingFrame& f, int x, int y) {
-  if (!inside(f.mask, x, y) || f.uv->at(x, y, 3) < 0.5f) return -1;
+  if (!inGarment(f.mask, x, y) || f.uv->at(x, y, 3) < 0.5f) return -1;
   return static_cast<int>(f.uv->at(x, y, 2));
 }
 

@@ -129,7 +129,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     if (wants(settings, "matte")) {
       // The weight as the render's (its edge raised to the cloth's coverage), and the new cloth
       // itself under it, not already blended with the frame: over the plate it gives the render.
-      const Image edge = garmentEdge(in.linear, in.stored, mask, map);
+      const Image edge = garmentEdge(in.linear, in.stored, insideDistance(mask, map));
       const Image weight = compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map,
                                            kMatteFeather, &edge);
       Image whole = weight;

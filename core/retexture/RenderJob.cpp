@@ -120,8 +120,9 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
                   const RenderSettings& settings) {
-  const Image edge =
-      settings.edge == "background" ? garmentEdge(in.linear, in.stored, in.mask, in.uv) : Image();
+  const Image edge = settings.edge == "background"
+                         ? garmentEdge(in.linear, in.stored, insideDistance(in.mask, in.uv))
+                         : Image();
   const Image* behind = edge.empty() ? nullptr : &edge;
   const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
                                        settings.featherPixels, behind);
@@ -155,7 +156,7 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
       layers.inside.at(x, y, 1) = in.holdout.empty() ? 0.0f : in.holdout.at(x, y);
     }
   if (settings.edge == "background") {
-    layers.edge = garmentEdge(in.linear, in.stored, in.mask, in.uv);
+    layers.edge = garmentEdge(in.linear, in.stored, distance);
   } else {
     layers.edge = Image::make(in.linear.width, in.linear.height, 4);
     for (size_t p = 0; p < size_t(in.linear.width) * in.linear.height; ++p)

@@ -46,11 +46,10 @@ std::vector<int> nearestOf(const cv::Mat& set) {
 }
 }  // namespace
 
-Image garmentEdge(const Image& linear, const Image& stored, const Image& mask, const UvMap& uv) {
-  const int w = mask.width, h = mask.height;
-  if (!linear.sameSize(mask) || !stored.sameSize(mask) || stored.channels < 3)
+Image garmentEdge(const Image& linear, const Image& stored, const Image& inside) {
+  const int w = inside.width, h = inside.height;
+  if (!linear.sameSize(inside) || !stored.sameSize(inside) || stored.channels < 3)
     throw Error("the frame and mask of a frame differ in size");
-  const Image inside = insideDistance(mask, uv);
   cv::Mat outside(h, w, CV_8U), outsideDistance;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = inside.at(x, y) > 0 ? 0 : 255;

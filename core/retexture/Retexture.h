@@ -19,10 +19,10 @@ constexpr int kEdgePixels = 3;
 //! edge, what lies behind the cloth there (the nearest background pixel at least 2 px outside the
 //! garment) and how much of the pixel the cloth covers, from where its colour lies between that
 //! background and the nearest cloth at least kEdgePixels inside (0 where the two are too alike to
-//! tell). The coverage is measured on the frame as stored (`stored`, the file's own values), so
-//! that it is the same under any OCIO config. RGBA: the background's linear RGB (from `linear`)
-//! and the coverage; elsewhere the frame and 0.
-Image garmentEdge(const Image& linear, const Image& stored, const Image& mask, const UvMap& uv);
+//! tell). `inside` is the frame's insideDistance. The coverage is measured on the frame as stored
+//! (`stored`, the file's own values), so that it is the same under any OCIO config. RGBA: the
+//! background's linear RGB (from `linear`) and the coverage; elsewhere the frame and 0.
+Image garmentEdge(const Image& linear, const Image& stored, const Image& inside);
 
 //! The garment's weight in the composite: the mask feathered inside the garment over
 //! `featherPixels` (distance to the nearest non-garment pixel), raised to the cloth's coverage

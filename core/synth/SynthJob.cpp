@@ -47,7 +47,7 @@ struct Light {
     white = false;
     // Colours of luminance 1, so that the light is as bright as the white one.
     auto ofLuminanceOne = [](std::array<float, 3> c) {
-      const float y = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+      const float y = rec709Luminance(c[0], c[1], c[2]);
       for (float& v : c) v /= y;
       return c;
     };
@@ -76,7 +76,7 @@ struct Light {
   std::array<float, 3> wallTint() const {
     if (white) return {1, 1, 1};
     auto c = at(Vec3{0, 0, 1});
-    const float y = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+    const float y = rec709Luminance(c[0], c[1], c[2]);
     for (float& v : c) v /= y;
     return c;
   }

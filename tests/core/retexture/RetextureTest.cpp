@@ -379,7 +379,7 @@ TEST(Composite, TheEdgeTellsClothFromWhatLiesBehindIt) {
       mask.at(x, y) = in;
       uv.at(x, y, 3) = in;
     }
-  const Image edge = garmentEdge(linear, linear, mask, uv);
+  const Image edge = garmentEdge(linear, linear, insideDistance(mask, uv));
   EXPECT_NEAR(edge.at(6, 4, 3), 0.5f, 0.02);  // the soft edge pixel
   EXPECT_NEAR(edge.at(7, 4, 3), 1.0f, 0.02);  // a hard one, inside
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(edge.at(6, 4, c), wall[c], 1e-6);
@@ -393,7 +393,7 @@ TEST(Composite, TheEdgeTellsClothFromWhatLiesBehindIt) {
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 6; ++x)
       for (int c = 0; c < 3; ++c) alike.at(x, y, c) = cloth[c];
-  EXPECT_EQ(garmentEdge(alike, alike, mask, uv).at(7, 4, 3), 0.0f);
+  EXPECT_EQ(garmentEdge(alike, alike, insideDistance(mask, uv)).at(7, 4, 3), 0.0f);
 }
 
 TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
