@@ -26,6 +26,7 @@
 #include "common/LargeBuffers.h"
 #include "io/ImageIO.h"
 #include "prepare/Shading.h"
+#include "synth/SynthJob.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -63,9 +64,43 @@ std::vector<Image> blurred(std::vector<Image> normals) {
   return normals;
 }
 
-struct Score {
-  double error = 0, seconds = 0;
-};
+// One row of the table: every column's estimate of the clip at `path` against its true shading.
+std::string scoreRow(const fs::path& path, const bench::Preset& preset,
+                     const std::vector<std::string>& columns,
+                     std::map<std::string, double>& seconds, int& framesScored) {
+  const auto colors = ColorConfig::builtIn();
+  std::ostringstream table;
+  const Clip clip = Clip::open(path);
+  std::vector<Image> linear, masks, truth, normals;
+  std::vector<UvMap> uv;
+  for (int t = 0; t < clip.frameCount(); ++t) {
+    Image f = clip.frame(t);
+    colors->convert(f, clip.settings().colorSpace, colors->linearSpace());
+    linear.push_back(std::move(f));
+    masks.push_back(clip.mask(t));
+    normals.push_back(clip.normals(t));
+    truth.push_back(readImage(path / "gt/shading" / (frameFileName(t, "") + ".exr")));
+    uv.push_back(readImage(path / "gt/uv" / (frameFileName(t, "") + ".exr")));
+  }
+  framesScored += clip.frameCount();
+  table << "| " << preset.name;
+  for (const std::string& column : columns) {
+    const std::string method = column.rfind("normals", 0) == 0 ? "normals" : column;
+    const std::vector<Image> given = column == "normals, noisy"     ? noisy(normals, preset.seed)
+                                     : column == "normals, blurred" ? blurred(normals)
+                                                                    : normals;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Image> estimate =
+        estimateShading(linear, masks, uv, given, parseEnum<ShadingMethod>(method), nullptr);
+    seconds[column] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char cell[32];
+    std::snprintf(cell, sizeof cell, " | %.3f", shadingError(estimate, truth, masks));
+    table << cell;
+  }
+  table << " |\n";
+  return table.str();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,36 +129,7 @@ int main(int argc, char** argv) {
     std::map<std::string, double> seconds;
     int framesScored = 0;
     for (const bench::Preset& preset : bench::presets()) {
-      const fs::path path = work / "clips" / preset.name;
-      const Clip clip = Clip::open(path);
-      std::vector<Image> linear, masks, truth, normals;
-      std::vector<UvMap> uv;
-      for (int t = 0; t < clip.frameCount(); ++t) {
-        Image f = clip.frame(t);
-        colors->convert(f, clip.settings().colorSpace, colors->linearSpace());
-        linear.push_back(std::move(f));
-        masks.push_back(clip.mask(t));
-        normals.push_back(clip.normals(t));
-        truth.push_back(readImage(path / "gt/shading" / (frameFileName(t, "") + ".exr")));
-        uv.push_back(readImage(path / "gt/uv" / (frameFileName(t, "") + ".exr")));
-      }
-      framesScored += clip.frameCount();
-      table << "| " << preset.name;
-      for (const std::string& column : columns) {
-        const std::string method = column.rfind("normals", 0) == 0 ? "normals" : column;
-        const std::vector<Image> given = column == "normals, noisy" ? noisy(normals, preset.seed)
-                                         : column == "normals, blurred" ? blurred(normals)
-                                                                        : normals;
-        const auto start = std::chrono::steady_clock::now();
-        const std::vector<Image> estimate =
-            estimateShading(linear, masks, uv, given, parseEnum<ShadingMethod>(method), nullptr);
-        seconds[column] +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        char cell[32];
-        std::snprintf(cell, sizeof cell, " | %.3f", shadingError(estimate, truth, masks));
-        table << cell;
-      }
-      table << " |\n";
+      table << scoreRow(work / "clips" / preset.name, preset, columns, seconds, framesScored);
       std::printf("%s done\n", preset.name);
     }
     table << "| ms per frame";
@@ -157,6 +163,40 @@ int main(int argc, char** argv) {
     section << "\n" << table.str();
     std::fputs(table.str().c_str(), stdout);
     bench::writeSection(docs / "benchmarks.md", "shading", section.str());
+
+    // Weiss's method needs the light to move over the cloth: the same clips under a moving key.
+    std::ostringstream moving;
+    std::map<std::string, double> movingSeconds;
+    int movingFrames = 0;
+    for (const bench::Preset& preset : bench::presets()) {
+      const fs::path path = work / "moving-light" / preset.name;
+      if (!fs::exists(path / "clip.json")) {
+        SynthSettings s;
+        s.preset = preset.name;
+        s.seed = preset.seed;
+        s.frames = frames;
+        s.size = 256;
+        s.light = "moving";
+        runSynth(s, path, nullptr);
+      }
+      moving << scoreRow(path, preset, columns, movingSeconds, movingFrames);
+      std::printf("%s under a moving light done\n", preset.name);
+    }
+    std::ostringstream movingSection;
+    movingSection << "## Shading estimates under a moving light\n\n"
+                  << "Written by `weft-bench-shading` at commit `" << commit
+                  << "`, as the table above, on the same clips made with `weft-cli synth --light "
+                     "moving`: a white key that sweeps from 60 degrees left of the view at the "
+                     "first frame to 60 degrees right at the last, the ambient as before. Weiss's "
+                     "method (texture-median) gets what it needs here: the shading moves over "
+                     "each point of the cloth while its albedo stays.\n\n"
+                  << "| clip |";
+    for (const std::string& column : columns) movingSection << " " << column << " |";
+    movingSection << "\n|---|";
+    for (size_t i = 0; i < columns.size(); ++i) movingSection << "---|";
+    movingSection << "\n" << moving.str();
+    std::fputs(moving.str().c_str(), stdout);
+    bench::writeSection(docs / "benchmarks.md", "shading-moving", movingSection.str());
     std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
   } catch (const Error& e) {
     std::fprintf(stderr, "weft-bench-shading: %s\n", e.what());

@@ -1,6 +1,8 @@
 #version 400 core
-// The live re-texturing preview: retexturedFrame (core/retexture/RenderJob.cpp) on the GPU, then
-// the viewer's OCIO display transform. The texture lookup follows FabricTexture::lookup exactly:
+// The live re-texturing preview: renderFrame (core/retexture/RenderJob.cpp) on the GPU, then the
+// viewer's OCIO display transform: the new cloth (newCloth), its motion blur (motionBlurred) and
+// grain (grainNoise), which the preview adds in display values where the render adds it in the
+// clip's (the same where both are sRGB). The texture lookup follows FabricTexture::lookup exactly:
 // the footprint's anisotropy limited like kMaxAnisotropy, then OpenImageIO's elliptical filter
 // (minor axis picks the MIP level, Gaussian-weighted bilinear probes along the major axis).
 
@@ -10,6 +12,7 @@ uniform sampler2D uvMap;         // RG: cloth position (map pixels of arc length
 uniform sampler2D footprints;    // RGBA: du/dx, du/dy, dv/dx, dv/dy (0: point sample)
 uniform sampler2D inside;        // R: distance to the garment's edge (0 outside), G: holdout
 uniform sampler2D edgeMap;       // RGB: what lies behind the cloth at its edge, A: its coverage
+uniform sampler2D motionMap;     // RG: the garment's motion in pixels per frame (with a shutter)
 uniform sampler2D fabricAtlas;   // the texture's MIP levels side by side (linear RGBA, premultiplied)
 uniform int levelCount;
 uniform ivec4 levels[24];        // per level: x, y of its corner in the atlas, width, height
@@ -20,6 +23,10 @@ uniform float featherPixels;
 uniform float maxAnisotropy;
 uniform float opacity;           // of the result over the frame, in display space
 uniform int imageHeight;
+uniform int imageWidth;
+uniform float shutter;           // the share of the frame interval it is open (0: no blur)
+uniform vec3 grainSigma;         // grain per channel, added in display values (0: none)
+uniform int frameIndex;          // seeds the grain
 
 out vec4 fragColor;
 
@@ -112,30 +119,66 @@ vec4 anisotropicLookup(vec2 st, vec2 dx, vec2 dy) {
   return sum / total;
 }
 
+// The new cloth at pixel p, premultiplied by its weight (compositeWeight), and the weight.
+vec4 clothAt(ivec2 p) {
+  vec2 edge = texelFetch(inside, p, 0).rg;
+  if (edge.r <= 0.0) return vec4(0.0);
+  // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
+  float a = featherPixels > 0.0 ? min(1.0, edge.r / (featherPixels + 1.0)) : 1.0;
+  a = max(a, texelFetch(edgeMap, p, 0).a);
+  a *= 1.0 - clamp(edge.g, 0.0, 1.0);
+  if (a <= 0.0) return vec4(0.0);
+  vec2 uv = cmPerPixel * texelFetch(uvMap, p, 0).rg;
+  vec4 J = cmPerPixel * texelFetch(footprints, p, 0);  // du/dx, du/dy, dv/dx, dv/dy
+  mat2 M = mat2(coordinateMap[0], coordinateMap[3], coordinateMap[1], coordinateMap[4]);
+  vec2 st = M * uv + vec2(coordinateMap[2], coordinateMap[5]);
+  vec2 dx = M * vec2(J.x, J.z), dy = M * vec2(J.y, J.w);
+  vec4 fabric = anisotropicLookup(st, dx, dy);
+  vec3 shading = texelFetch(shadingMap, p, 0).rgb;
+  vec3 linear = texelFetch(frameLinear, p, 0).rgb;
+  return vec4(a * (shading * fabric.rgb + (1.0 - fabric.a) * linear), a);  // a decal over the cloth
+}
+
+// grainNoise of core/prepare/Grain.cpp, bit for bit in its hash.
+uint pcgHash(uint v) {
+  uint state = v * 747796405u + 2891336453u;
+  uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+  return (word >> 22u) ^ word;
+}
+
+float grainNoise(uint frame, uint x, uint y, uint channel) {
+  uint h1 = pcgHash(x + pcgHash(y + pcgHash(frame * 4u + channel)));
+  uint h2 = pcgHash(h1);
+  float u1 = (float(h1 >> 8u) + 1.0) / 16777216.0, u2 = float(h2 >> 8u) / 16777216.0;
+  return sqrt(-2.0 * log(u1)) * cos(6.2831853 * u2);
+}
+
 void main() {
   ivec2 p = ivec2(int(gl_FragCoord.x), imageHeight - 1 - int(gl_FragCoord.y));
   vec3 linear = texelFetch(frameLinear, p, 0).rgb;
-  vec3 result = linear;
-  vec2 edge = texelFetch(inside, p, 0).rg;
-  if (edge.r > 0.0) {
-    // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
-    float a = featherPixels > 0.0 ? min(1.0, edge.r / (featherPixels + 1.0)) : 1.0;
-    vec4 behind = texelFetch(edgeMap, p, 0);
-    a = max(a, behind.a);
-    a *= 1.0 - clamp(edge.g, 0.0, 1.0);
-    if (a > 0.0) {
-      vec2 uv = cmPerPixel * texelFetch(uvMap, p, 0).rg;
-      vec4 J = cmPerPixel * texelFetch(footprints, p, 0);  // du/dx, du/dy, dv/dx, dv/dy
-      mat2 M = mat2(coordinateMap[0], coordinateMap[3], coordinateMap[1], coordinateMap[4]);
-      vec2 st = M * uv + vec2(coordinateMap[2], coordinateMap[5]);
-      vec2 dx = M * vec2(J.x, J.z), dy = M * vec2(J.y, J.w);
-      vec4 fabric = anisotropicLookup(st, dx, dy);
-      vec3 shading = texelFetch(shadingMap, p, 0).rgb;
-      vec3 cloth = shading * fabric.rgb + (1.0 - fabric.a) * linear;  // premultiplied over the cloth
-      result = (1.0 - a) * behind.rgb + a * cloth;
+  vec4 cloth = clothAt(p);
+  if (shutter > 0.0) {
+    // motionBlurred: the points that pass over p while the shutter is open, one pixel apart.
+    vec2 v = texelFetch(motionMap, p, 0).rg;
+    float len = shutter * length(v);
+    if (len >= 1.0) {
+      int taps = min(33, int(ceil(len)) + 1);
+      cloth = vec4(0.0);
+      for (int k = 0; k < taps; ++k) {
+        float tau = shutter * (float(k) / float(taps - 1) - 0.5);
+        ivec2 q = clamp(ivec2(round(vec2(p) - tau * v)), ivec2(0), ivec2(imageWidth, imageHeight) - 1);
+        cloth += clothAt(q) / float(taps);
+      }
     }
   }
+  vec3 result = cloth.a > 0.0 ? cloth.rgb + (1.0 - cloth.a) * texelFetch(edgeMap, p, 0).rgb : linear;
   vec3 shown = OCIODisplay(vec4(result, 1.0)).rgb;
+  if (cloth.a > 0.0 && any(greaterThan(grainSigma, vec3(0.0)))) {
+    uvec2 u = uvec2(p);
+    uint f = uint(frameIndex);
+    shown += cloth.a * grainSigma *
+             vec3(grainNoise(f, u.x, u.y, 0u), grainNoise(f, u.x, u.y, 1u), grainNoise(f, u.x, u.y, 2u));
+  }
   vec3 frame = OCIODisplay(vec4(linear, 1.0)).rgb;
   fragColor = vec4(clamp(mix(frame, shown, opacity), 0.0, 1.0), 1.0);
 }

@@ -38,6 +38,7 @@ add_executable(weft_core_tests
   core/uvfit/HoldoutTest.cpp
   core/retexture/RetextureTest.cpp
   core/retexture/ColouredLightTest.cpp
+  core/retexture/PlateMatchTest.cpp
   core/retexture/StudioConfigTest.cpp
   core/ingest/IngestTest.cpp
   core/ingest/ModelTest.cpp

@@ -21,11 +21,16 @@
 namespace weft::ui {
 
 namespace {
-const char* kPassNames[] = {"stmap", "uv", "albedo", "shading", "matte", "grid"};
+const char* kPassNames[] = {"stmap", "uv", "albedo", "shading", "matte", "grain", "motion", "grid"};
 const char* kPassTips[] = {
-    "Nuke STMap of the placed texture (float EXR)",      "The raw UV map (float EXR)",
-    "The new albedo on the garment (linear EXR)",        "The garment's shading (linear EXR)",
-    "The re-textured garment alone, premultiplied RGBA", "The UV grid over the frames (PNG)"};
+    "Nuke STMap of the placed texture (float EXR)",
+    "The raw UV map (float EXR)",
+    "The new albedo on the garment (linear EXR)",
+    "The garment's shading (linear EXR)",
+    "The re-textured garment alone, premultiplied RGBA",
+    "The grain the render adds to the new cloth, in the clip's values (EXR)",
+    "The garment's motion vectors, Nuke's convention (EXR; computes the flow)",
+    "The UV grid over the frames (PNG)"};
 }  // namespace
 
 ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> colors,
@@ -60,12 +65,12 @@ ExportDialog::ExportDialog(const Clip& clip, std::shared_ptr<const ColorConfig> 
       new QLineEdit(out.absolutePath() + "/" + out.completeBaseName() + "-passes", this);
   passesFolder_->setToolTip(tr("Where the passes go, one sequence per pass"));
   auto* passGrid = new QGridLayout();
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < int(std::size(kPassNames)); ++k) {
     auto* box = new QCheckBox(kPassNames[k], this);
     box->setToolTip(tr(kPassTips[k]));
     box->setObjectName(kPassNames[k]);
     passes_.push_back(box);
-    passGrid->addWidget(box, k / 3, k % 3);
+    passGrid->addWidget(box, k / 4, k % 4);
   }
   first_ = new QSpinBox(this);
   last_ = new QSpinBox(this);

@@ -28,6 +28,7 @@
 #include "common/Error.h"
 #include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
+#include "prepare/Grain.h"
 #include "prepare/Shading.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
@@ -141,6 +142,7 @@ void FramePresenter::setLiveMap(std::shared_ptr<const UvMap> map, int frame) {
 
 void FramePresenter::resetShading() {
   shading_.reset();
+  plateGrain_.reset();
   ++shadingGeneration_;  // a shading estimate under way is of what was
   gpuFrame_ = -1;
   placement_->forget();  // the handles' anchor follows the same masks and fit
@@ -176,13 +178,16 @@ bool FramePresenter::textureReady() {
                  result, atlasSide, start = warmStart_](const FabricTexture& texture) {
     const Clip c = Clip::open(folder, assets);
     auto shading = clipShading(c, *colors, result / "uv", start->settings, nullptr);
-    const ClipFrame in(c, *colors, result / "uv", start->frame, true, shading->needsNormals());
+    start->plateGrain = clipGrain(c);
+    const auto grain = start->settings.grain ? start->plateGrain : std::array<double, 3>{};
+    const ClipFrame in(c, *colors, result / "uv", start->frame, true, shading->needsNormals(),
+                       start->settings.shutterAngle > 0);
     if (atlasSide > 0) {
       start->atlas = std::make_shared<TextureAtlas>(GpuPreview::packAtlas(texture, atlasSide));
-      start->layers =
-          std::make_shared<RetextureLayers>(retextureLayers(c, in, *shading, start->settings));
+      start->layers = std::make_shared<RetextureLayers>(
+          retextureLayers(c, in, *shading, start->settings, grain));
     } else {
-      start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings);
+      start->rendered = renderFrame(c, *colors, in, *shading, texture, start->settings, grain);
       start->stored = in.stored;
     }
     start->shading = std::move(shading);
@@ -207,8 +212,11 @@ void FramePresenter::textureLoaded(std::shared_ptr<FabricTexture> texture) {
   gpuTextureStale_ = true;
   if (!warmStart_ || !warmStart_->shading || warmStart_->generation != shadingGeneration_)
     warmStart_.reset();
-  else if (!shading_)
+  else if (!shading_) {
     shading_ = std::move(warmStart_->shading);
+    shadingSettings_ = warmStart_->settings;
+    plateGrain_ = warmStart_->plateGrain;
+  }
   window_.statusMessage(tr("Texture %1: %2×%3")
                             .arg(QFileInfo(QString::fromStdString(p.file)).fileName())
                             .arg(texture_->width())
@@ -386,21 +394,28 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   const fs::path result = window_.document()->resultFolder().toStdString();
   // The project's render settings (shading, feather) with the Texture panel's placement.
   const RenderSettings settings = window_.currentProject().render;
+  if (shading_ && !sameShading(shadingSettings_, settings)) shading_.reset();
   if (!shading_) {
     shading_ = clipShading(clip, colors, result / "uv", settings, nullptr);
+    shadingSettings_ = settings;
     gpuFrame_ = -1;
   }
+  if (!plateGrain_) plateGrain_ = clipGrain(clip);
+  const auto grain = settings.grain ? *plateGrain_ : std::array<double, 3>{};
+  const bool motion = settings.shutterAngle > 0;
   if (gpu_) {
     try {
       uploadTexture();
-      if (gpuFrame_ != index) {
+      if (gpuFrame_ != index || !sameLayers(gpuSettings_, settings)) {
         if (warmStartFits(index, settings) && warmStart_->layers) {
           gpu_->setFrame(*warmStart_->layers);
         } else {
-          const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
-          gpu_->setFrame(retextureLayers(clip, in, *shading_, settings));
+          const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals(),
+                             motion);
+          gpu_->setFrame(retextureLayers(clip, in, *shading_, settings, grain));
         }
         gpuFrame_ = index;
+        gpuSettings_ = settings;
       }
       warmStart_.reset();  // its shading was taken; the GPU draws the frame itself
       return gpu_->render(settings.featherPixels, opacity);
@@ -416,8 +431,8 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     out = std::move(warmStart_->rendered);  // drawn by the texture's loader, once
     stored = std::move(warmStart_->stored);
   } else {
-    const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals());
-    out = renderFrame(clip, colors, in, *shading_, *texture_, settings);
+    const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals(), motion);
+    out = renderFrame(clip, colors, in, *shading_, *texture_, settings, grain);
     stored = in.stored;
   }
   warmStart_.reset();

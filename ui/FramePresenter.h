@@ -98,12 +98,15 @@ class FramePresenter : public QObject {
   PlacementTool* placement_;
   JobRunner* proxyRunner_;
   std::unique_ptr<ShadingEstimator> shading_;
+  RenderSettings shadingSettings_;                   // what shading_ was estimated under
+  std::optional<std::array<double, 3>> plateGrain_;  // clipGrain, measured once per clip
   int shadingGeneration_ = 0;  // counts resetShading(): an estimate made before is stale
   //! What the texture loader's worker drew with a new texture: the first frame and its shading.
   struct WarmStart {
     int generation = 0, frame = 0;
     RenderSettings settings;
     std::unique_ptr<ShadingEstimator> shading;
+    std::array<double, 3> plateGrain{};
     Image rendered, stored;
     // For the GPU preview, where it draws: the texture's levels and the frame's layers.
     std::shared_ptr<const TextureAtlas> atlas;
@@ -116,7 +119,8 @@ class FramePresenter : public QObject {
   QString backend_;
   std::shared_ptr<const UvMap> liveMap_;  // the running fit's map of liveFrame_
   int liveFrame_ = -1;
-  int gpuFrame_ = -1;  // the frame whose layers the GPU preview holds
+  int gpuFrame_ = -1;  // the frame whose layers the GPU preview holds, and under what
+  RenderSettings gpuSettings_;
   bool gpuTextureStale_ = true;
 };
 

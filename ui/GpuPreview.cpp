@@ -19,7 +19,8 @@ namespace weft::ui {
 
 namespace {
 constexpr int kMaxLevels = 24;  // shaders/retexture.frag's levels[]
-enum Unit { kFrame, kShading, kUv, kFootprints, kInside, kEdge, kAtlas, kFirstLut };
+enum Unit { kFrame, kShading, kUv, kFootprints, kInside, kEdge, kMotion, kAtlas, kFirstLut };
+constexpr int kFrameLayers = kAtlas - kFrame;
 
 QString resourceText(const QString& name) {
   QFile file(name);
@@ -40,7 +41,7 @@ struct GpuPreview::Impl {
   std::unique_ptr<QOpenGLShaderProgram> program;
   std::unique_ptr<QOpenGLFramebufferObject> target;
   QOpenGLVertexArrayObject vertexArray;
-  GLuint frameTextures[6] = {0, 0, 0, 0, 0, 0};
+  GLuint frameTextures[kFrameLayers] = {};
   GLuint atlas = 0;
   std::vector<GLuint> luts;
   std::vector<GLenum> lutTargets;
@@ -50,6 +51,9 @@ struct GpuPreview::Impl {
   std::array<double, 6> coordinateMap{};
   int wrapMode = 0;
   double cmPerPixel = 1;
+  double shutter = 0;
+  std::array<double, 3> grain{};
+  int frame = 0;
 
   void makeCurrent() {
     if (!context.makeCurrent(&surface)) throw Error("the GPU preview lost its OpenGL context");
@@ -102,7 +106,7 @@ GpuPreview::GpuPreview(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GpuPreview::~GpuPreview() {
   Impl& m = *impl_;
   if (!m.context.makeCurrent(&m.surface)) return;
-  m.gl->glDeleteTextures(6, m.frameTextures);
+  m.gl->glDeleteTextures(kFrameLayers, m.frameTextures);
   if (m.atlas) m.gl->glDeleteTextures(1, &m.atlas);
   if (!m.luts.empty()) m.gl->glDeleteTextures(GLsizei(m.luts.size()), m.luts.data());
   m.target.reset();
@@ -174,8 +178,8 @@ void GpuPreview::setDisplay(const DisplayShader& display) {
     else
       program->setUniformValue(u.name.c_str(), u.values.at(0));
   }
-  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap",      "footprints",
-                            "inside",      "edgeMap",    "fabricAtlas"};
+  const char* samplers[] = {"frameLinear", "shadingMap", "uvMap",     "footprints",
+                            "inside",      "edgeMap",    "motionMap", "fabricAtlas"};
   for (int unit = 0; unit <= kAtlas; ++unit) program->setUniformValue(samplers[unit], unit);
   program->setUniformValue("maxAnisotropy", FabricTexture::kMaxAnisotropy);
   m.program = std::move(program);
@@ -243,19 +247,27 @@ void GpuPreview::setFrame(const RetextureLayers& layers) {
   m.width = layers.linear.width;
   m.height = layers.linear.height;
   m.cmPerPixel = layers.cmPerPixel;
+  m.shutter = layers.motion.empty() ? 0.0 : layers.shutter;
+  m.grain = layers.grain;
+  m.frame = layers.frame;
+  const Image still = Image::make(1, 1, 2);  // no motion: the shader does not read it
   struct Upload {
     const Image* image;
     GLenum internal, format;
-  } uploads[] = {{&layers.linear, GL_RGB32F, GL_RGB}, {&layers.shading, GL_RGB32F, GL_RGB},
-                 {&layers.uv, GL_RGBA32F, GL_RGBA},   {&layers.footprints, GL_RGBA32F, GL_RGBA},
-                 {&layers.inside, GL_RG32F, GL_RG},   {&layers.edge, GL_RGBA32F, GL_RGBA}};
-  for (int i = 0; i < 6; ++i) {
+  } uploads[] = {{&layers.linear, GL_RGB32F, GL_RGB},
+                 {&layers.shading, GL_RGB32F, GL_RGB},
+                 {&layers.uv, GL_RGBA32F, GL_RGBA},
+                 {&layers.footprints, GL_RGBA32F, GL_RGBA},
+                 {&layers.inside, GL_RG32F, GL_RG},
+                 {&layers.edge, GL_RGBA32F, GL_RGBA},
+                 {layers.motion.empty() ? &still : &layers.motion, GL_RG32F, GL_RG}};
+  for (int i = 0; i < kFrameLayers; ++i) {
     const Image& image = *uploads[i].image;
-    if (image.width != m.width || image.height != m.height)
+    if (&image != &still && (image.width != m.width || image.height != m.height))
       throw Error("the preview's layers of a frame differ in size");
     m.gl->glActiveTexture(GL_TEXTURE0 + kFrame + i);
-    m.frameTextures[i] = m.texture2D(m.frameTextures[i], uploads[i].internal, m.width, m.height,
-                                     uploads[i].format, image.pixels.data());
+    m.frameTextures[i] = m.texture2D(m.frameTextures[i], uploads[i].internal, image.width,
+                                     image.height, uploads[i].format, image.pixels.data());
   }
   if (!m.target || m.target->width() != m.width || m.target->height() != m.height)
     m.target = std::make_unique<QOpenGLFramebufferObject>(
@@ -270,7 +282,7 @@ QImage GpuPreview::render(double featherPixels, float opacity) {
   m.target->bind();
   m.gl->glViewport(0, 0, m.width, m.height);
   m.program->bind();
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < kFrameLayers; ++i) {
     m.gl->glActiveTexture(GL_TEXTURE0 + kFrame + i);
     m.gl->glBindTexture(GL_TEXTURE_2D, m.frameTextures[i]);
   }
@@ -294,6 +306,10 @@ QImage GpuPreview::render(double featherPixels, float opacity) {
   p.setUniformValue("featherPixels", GLfloat(featherPixels));
   p.setUniformValue("opacity", opacity);
   p.setUniformValue("imageHeight", m.height);
+  p.setUniformValue("imageWidth", m.width);
+  p.setUniformValue("shutter", GLfloat(m.shutter));
+  p.setUniformValue("grainSigma", GLfloat(m.grain[0]), GLfloat(m.grain[1]), GLfloat(m.grain[2]));
+  p.setUniformValue("frameIndex", m.frame);
   m.vertexArray.bind();
   m.gl->glDrawArrays(GL_TRIANGLES, 0, 3);
   m.vertexArray.release();

@@ -165,9 +165,8 @@ void MainWindow::buildDocks() {
     colors_->convert(pixel, color_role::kImages, colors_->linearSpace());
     return std::array<double, 3>{pixel.pixels[0], pixel.pixels[1], pixel.pixels[2]};
   });
-  connect(texturePanel_, &TexturePanel::shadingColorChanged, this, [this] {
-    presenter_->resetShading();
-    if (layer() == "retextured") showCurrentFrame();
+  connect(texturePanel_, &TexturePanel::plateMatchChanged, this, [this] {
+    if (layer() == "retextured") showCurrentFrame();  // the shading follows (sameShading)
   });
   connect(texturePanel_, &TexturePanel::placementChanged, this, [this] {
     updateClipState(false);
@@ -210,8 +209,7 @@ QString MainWindow::openClip(const QString& folder, const QString& assets) {
     document_->openClip(Clip::open(folder.toStdString(), assets.toStdString()));
     // A new project around the clip: nothing of the one before carries over.
     texturePanel_->setPlacement(TexturePlacement{});
-    const RenderSettings defaults;
-    texturePanel_->setShadingColor(defaults.shadingColor, defaults.garmentColor);
+    texturePanel_->setPlateMatch(RenderSettings{});
     presenter_->resetTexture();
     showOpenedClip(folder);
     document_->markClean(currentProject());
@@ -230,7 +228,7 @@ QString MainWindow::openProjectClip(const Project& project, const QString& file)
   }
   fitPanel_->setSettings(project.fit);
   texturePanel_->setPlacement(project.render.texture);
-  texturePanel_->setShadingColor(project.render.shadingColor, project.render.garmentColor);
+  texturePanel_->setPlateMatch(project.render);
   presenter_->resetTexture();
   showOpenedClip(QString::fromStdString(project.clip));
   document_->markClean(currentProject());
@@ -294,8 +292,7 @@ Project MainWindow::currentProject() const {
   if (!clip()) return p;
   p.fit = fitPanel_->settings();
   p.render.texture = texturePanel_->placement();
-  p.render.shadingColor = texturePanel_->shadingColor();
-  p.render.garmentColor = texturePanel_->garmentColor();
+  texturePanel_->plateMatchInto(p.render);
   return p;
 }
 

@@ -1,5 +1,6 @@
 #include "TexturePanel.h"
 
+#include <QCheckBox>
 #include <QColorDialog>
 #include <QComboBox>
 #include <QDir>
@@ -111,6 +112,15 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   garmentButton_ = new QPushButton(this);
   garmentButton_->setToolTip(tr("The old garment's own colour, as it would look in white light"));
   showGarmentColor();
+  // The plate's grain and motion blur on the new cloth (docs/retexture.md).
+  grain_ = new QCheckBox(tr("Match the plate's grain"), this);
+  grain_->setToolTip(
+      tr("Add as much grain to the new fabric as the frames have (none when they "
+         "are clean)"));
+  shutter_ = spin(this, 0, 360, 0, 45, tr("°"),
+                  tr("Motion-blur the new fabric along the garment's motion, for a shutter open "
+                     "this many degrees (180 is film's; 0: none)"));
+  shutter_->setSpecialValueText(tr("none"));
   auto* form = new QFormLayout();
   form->addRow(tr("Clip scale:"), scaleMode_);
   form->addRow(QString(), scaleValue_);
@@ -121,14 +131,18 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Wrap:"), wrap_);
   form->addRow(tr("Light colour:"), lightColor_);
   form->addRow(QString(), garmentButton_);
+  form->addRow(QString(), grain_);
+  form->addRow(tr("Motion blur:"), shutter_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(shelf_, 1);
   layout->addLayout(form);
 
   connect(lightColor_, &QComboBox::currentIndexChanged, this, [this] {
     showGarmentColor();
-    emit shadingColorChanged();
+    emit plateMatchChanged();
   });
+  connect(grain_, &QCheckBox::toggled, this, &TexturePanel::plateMatchChanged);
+  connect(shutter_, &QDoubleSpinBox::valueChanged, this, &TexturePanel::plateMatchChanged);
   connect(garmentButton_, &QPushButton::clicked, this, [this] {
     const QColor picked = QColorDialog::getColor(Qt::white, this, tr("The garment's own colour"));
     if (!picked.isValid() || !toLinear_) return;
@@ -137,7 +151,7 @@ TexturePanel::TexturePanel(QWidget* parent) : QWidget(parent) {
     const QSignalBlocker block(lightColor_);
     lightColor_->setCurrentIndex(lightColor_->findData("garment"));
     showGarmentColor();
-    emit shadingColorChanged();
+    emit plateMatchChanged();
   });
   connect(shelf_, &QListWidget::itemClicked, this,
           [this](QListWidgetItem* item) { applyTexture(item->data(Qt::UserRole).toString()); });
@@ -247,15 +261,22 @@ void TexturePanel::setPlacement(const TexturePlacement& p) {
   applyTexture(QString::fromStdString(p.file));
 }
 
-ShadingColor TexturePanel::shadingColor() const {
-  return parseEnum<ShadingColor>(lightColor_->currentData().toString().toStdString());
+void TexturePanel::setPlateMatch(const RenderSettings& settings) {
+  const QSignalBlocker blockLight(lightColor_), blockGrain(grain_), blockShutter(shutter_);
+  lightColor_->setCurrentIndex(
+      std::max(0, lightColor_->findData(QString(nameOf(settings.shadingColor)))));
+  garmentColor_ = settings.garmentColor;
+  grain_->setChecked(settings.grain);
+  shutter_->setValue(settings.shutterAngle);
+  showGarmentColor();
 }
 
-void TexturePanel::setShadingColor(ShadingColor color, const std::array<double, 3>& garment) {
-  const QSignalBlocker block(lightColor_);
-  lightColor_->setCurrentIndex(std::max(0, lightColor_->findData(QString(nameOf(color)))));
-  garmentColor_ = garment;
-  showGarmentColor();
+void TexturePanel::plateMatchInto(RenderSettings& settings) const {
+  settings.shadingColor =
+      parseEnum<ShadingColor>(lightColor_->currentData().toString().toStdString());
+  settings.garmentColor = garmentColor_;
+  settings.grain = grain_->isChecked();
+  settings.shutterAngle = shutter_->value();
 }
 
 // Picking a colour also chooses "garment": the button is always there to be clicked.

@@ -8,8 +8,9 @@
 #include <optional>
 
 #include "prepare/Shading.h"
-#include "retexture/FabricTexture.h"
+#include "retexture/RenderJob.h"
 
+class QCheckBox;
 class QComboBox;
 class QPushButton;
 class QDoubleSpinBox;
@@ -42,21 +43,23 @@ class TexturePanel : public QWidget {
   QComboBox* scaleMode() const { return scaleMode_; }
   QDoubleSpinBox* scaleValue() const { return scaleValue_; }
 
-  //! Whether the shading takes the light's colour, and the garment's own colour (linear) that
-  //! "garment" measures it against: core's RenderSettings fields, unchanged.
-  ShadingColor shadingColor() const;
-  const std::array<double, 3>& garmentColor() const { return garmentColor_; }
-  void setShadingColor(ShadingColor color, const std::array<double, 3>& garment);
+  //! How the new cloth sits in the plate, core's RenderSettings fields unchanged: whether the
+  //! shading takes the light's colour, the garment's own colour (linear) that "garment" measures
+  //! it against, the plate's grain and the motion blur's shutter angle.
+  void setPlateMatch(const RenderSettings& settings);
+  void plateMatchInto(RenderSettings& settings) const;
   //! How a colour picked on the screen becomes linear (the window's OCIO config).
   void setColorConversion(std::function<std::array<double, 3>(const QColor&)> toLinear) {
     toLinear_ = std::move(toLinear);
   }
   QComboBox* lightColor() const { return lightColor_; }
+  QCheckBox* grain() const { return grain_; }
+  QDoubleSpinBox* shutter() const { return shutter_; }
 
  signals:
   void placementChanged();
-  //! The shading's colour or the garment's colour changed.
-  void shadingColorChanged();
+  //! The light's colour, the garment's colour, the grain or the motion blur changed.
+  void plateMatchChanged();
   //! The artist set the clip's scale: cm per pixel, or none for the 165 cm convention.
   void clipScaleChanged(std::optional<double> cmPerPixel);
 
@@ -79,6 +82,8 @@ class TexturePanel : public QWidget {
   QComboBox* scaleMode_;
   QDoubleSpinBox* scaleValue_;
   QComboBox* lightColor_;
+  QCheckBox* grain_;
+  QDoubleSpinBox* shutter_;
   QPushButton* garmentButton_;
   std::array<double, 3> garmentColor_{1, 1, 1};
   std::function<std::array<double, 3>(const QColor&)> toLinear_;

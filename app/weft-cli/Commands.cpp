@@ -170,10 +170,11 @@ int runExport(const cli::Arguments& args) {
   const bool needsTexture =
       std::count(settings.passes.begin(), settings.passes.end(), "stmap") +
           std::count(settings.passes.begin(), settings.passes.end(), "albedo") +
-          std::count(settings.passes.begin(), settings.passes.end(), "matte") >
+          std::count(settings.passes.begin(), settings.passes.end(), "matte") +
+          std::count(settings.passes.begin(), settings.passes.end(), "grain") >
       0;
   if (needsTexture && settings.render.texture.file.empty())
-    throw Error("the stmap, albedo and matte passes need --texture IMAGE");
+    throw Error("the stmap, albedo, matte and grain passes need --texture IMAGE");
   settings.gridVideo = args.flag("grid-video");
   cli::ProgressLine line;
   runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
@@ -268,7 +269,13 @@ const std::vector<cli::Option> kPlacement{
      "garment (from the garment against --garment-color) (default grey)"},
     {"garment-color", "R,G,B",
      "the old garment's own colour, linear, that the light's colour is measured against "
-     "(implies --shading-color garment)"}};
+     "(implies --shading-color garment)"},
+    {"no-grain", "",
+     "add no grain to the new cloth (by default it gets as much as the plate's grain measures, "
+     "none on a clean plate)"},
+    {"shutter", "DEG",
+     "motion-blur the new cloth along the garment's motion for a shutter open DEG degrees "
+     "(180 is film's; default 0, none)"}};
 const std::vector<cli::Option> kCleanup{{"fill-holes", "", "clean-up: fill holes in the masks"},
                                         {"largest", "", "clean-up: keep the largest region only"},
                                         {"grow", "N", "clean-up: grow the masks by N pixels"},
@@ -436,11 +443,17 @@ const std::vector<cli::Command>& commands() {
          "plain (default) or cluttered: a patterned wall close to the garment's colour, with "
          "posters"},
         {"light", "KIND",
-         "white (default), coloured (pink) or mixed (a warm key and a cool fill): the true "
-         "shading in gt/shading/ is RGB for the last two"},
+         "white (default), coloured (pink), mixed (a warm key and a cool fill; the true shading "
+         "in gt/shading/ is RGB for these two) or moving (a white key that sweeps from left to "
+         "right over the clip)"},
+        {"grain", "SIGMA",
+         "the camera's grain: noise of spread SIGMA in the frames' values, 0-1 (default 0)"},
+        {"shutter", "DEG",
+         "motion blur: the shutter open DEG degrees of the frame interval, centred on the frame "
+         "(default 0, an instant)"},
         {"answer-texture", "IMAGE",
          "also write the re-texture's answer to gt/answer/: the clip re-textured with IMAGE "
-         "through its true UV and shading"},
+         "through its true UV and shading, through the same shutter and grain"},
         {"answer-scale", "CM", "cm of cloth per repeat of the answer's texture (default 20)"},
         {"sheet", "PNG", "also write a contact sheet of the clip"}},
        cli::runSynthCommand},
@@ -495,10 +508,12 @@ const std::vector<cli::Command>& commands() {
        {"export CLIP --uv RESULT --out DIR"},
        "Passes for compositing, one image sequence each under DIR/PASS/: a Nuke STMap of the "
        "placed texture (float EXR, origin bottom-left), the raw UV map, the new albedo, the "
-       "shading, the re-textured garment as a premultiplied RGBA matte, and the UV-grid overlay.",
+       "shading, the re-textured garment as a premultiplied RGBA matte, the grain the render adds "
+       "to it, the garment's motion vectors (Nuke's convention) and the UV-grid overlay.",
        with({{"out", "DIR", "the folder for the passes"},
              {"uv", "RESULT", "the fit result"},
-             {"passes", "P1,P2", "stmap, uv, albedo, shading, matte, grid (default all)"},
+             {"passes", "P1,P2",
+              "stmap, uv, albedo, shading, matte, grain, motion, grid (default all but motion)"},
              {"grid-video", "", "the grid pass as DIR/grid/grid.mp4 instead of frames"},
              {"*", "", ""},
              kFrames,

@@ -68,6 +68,8 @@ void renderOptions(const cli::Arguments& args, const ColorConfig& colors, Render
       throw Error("--garment-color needs R,G,B (linear), not '" + *garment + "'");
     if (!args.value("shading-color")) s.shadingColor = ShadingColor::Garment;
   }
+  if (args.flag("no-grain")) s.grain = false;
+  s.shutterAngle = args.number("shutter", s.shutterAngle);
   s.sequenceStart = args.integer("start", s.sequenceStart, 0, 99999999);
   frameRange(args, s.firstFrame, s.lastFrame);
   colors.requireColorSpace(p.colorSpace,

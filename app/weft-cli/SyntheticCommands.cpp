@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "OptionValues.h"
@@ -35,6 +36,8 @@ int runSynthCommand(const Arguments& args) {
   settings.occluderShare = args.number("occluder-share", settings.occluderShare);
   settings.background = args.value("background", settings.background);
   settings.light = args.value("light", settings.light);
+  settings.grain = args.number("grain", settings.grain);
+  settings.shutterAngle = args.number("shutter", settings.shutterAngle);
   const std::string out = args.value("out", "");
   if (out.empty()) throw Error("synth needs --out CLIP");
   if (isDevelopablePreset(settings.preset)) {
@@ -44,11 +47,24 @@ int runSynthCommand(const Arguments& args) {
                 settings.size);
     return 0;
   }
+  // The answer's texture is laid by Weft's own filter, through the generator's shutter and grain.
+  const auto colors = ColorConfig::builtIn();
+  std::unique_ptr<FabricTexture> answerTexture;
+  AnswerRenderer answer;
+  TexturePlacement placement;
+  if (const auto file = args.value("answer-texture")) {
+    placement.file = std::filesystem::absolute(*file).string();
+    placement.cmPerRepeat = args.number("answer-scale", placement.cmPerRepeat);
+    answerTexture = std::make_unique<FabricTexture>(placement, *colors,
+                                                    std::filesystem::path(out) / "gt/cache");
+    answer = answerRenderer(*answerTexture);
+  }
   SynthReport report;
   {
     ProgressLine line;
-    report = runSynth(settings, out, line.sink());
+    report = runSynth(settings, out, line.sink(), answer);
   }
+  if (answerTexture) writeAnswerPlacement(out, placement);
   std::printf("%s: %d frames of %s at %dx%d, %.4f cm per pixel\n", out.c_str(), settings.frames,
               settings.preset.c_str(), settings.size, settings.size, report.cmPerPixel);
   std::printf(
@@ -60,15 +76,6 @@ int runSynthCommand(const Arguments& args) {
     std::printf("  %-25s %d frames, hiding %.1f%% of the garment in them\n",
                 (settings.occluder + " in front").c_str(), report.occluderFrames,
                 100 * report.occluderCover);
-  if (const auto answer = args.value("answer-texture")) {
-    TexturePlacement placement;
-    placement.file = std::filesystem::absolute(*answer).string();
-    placement.cmPerRepeat = args.number("answer-scale", placement.cmPerRepeat);
-    const auto colors = ColorConfig::builtIn();
-    ProgressLine line;
-    writeRetextureAnswer(Clip::open(out), *colors, placement,
-                         std::filesystem::path(out) / "gt/cache", line.sink());
-  }
   if (const auto sheet = args.value("sheet")) writeContactSheet(out, *sheet);
   return 0;
 }
@@ -127,10 +134,11 @@ int runEvalCommand(const Arguments& args) {
     const RetextureScore r = scoreRetexture(*retextured, clip, *ColorConfig::builtIn());
     std::printf(
         "re-texture against gt/answer: mean error %.4f (linear RGB), outer 2 px %.4f, SSIM "
-        "%.4f\n",
-        r.error, r.rimError, r.ssim);
+        "%.4f, grain %.4f (the answer's %.4f)\n",
+        r.error, r.rimError, r.ssim, r.grain, r.answerGrain);
     const nlohmann::json part = r;
-    for (const char* key : {"retexture_error", "retexture_rim_error", "retexture_ssim"})
+    for (const char* key : {"retexture_error", "retexture_rim_error", "retexture_ssim",
+                            "retexture_grain", "answer_grain"})
       scores[key] = part.at(key);
   }
   if (const auto json = args.value("json")) writeTextAtomically(*json, scores.dump(2) + "\n");

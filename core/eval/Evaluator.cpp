@@ -243,6 +243,32 @@ void to_json(nlohmann::json& j, const EvalReport& r) {
        {"per_frame", frames}};
 }
 
+std::vector<UvMap> alignedToTruth(const std::vector<UvMap>& prediction, const Clip& clip) {
+  const int n = clip.frameCount();
+  if (static_cast<int>(prediction.size()) != n)
+    throw Error("alignment: the result has " + std::to_string(prediction.size()) +
+                " UV maps, the clip " + std::to_string(n) + " frames");
+  const std::vector<UvMap> truth = readUvMaps(clip.folder() / "gt/uv", clip);
+  std::map<int, ProcrustesFit> fits;
+  for (int i = 0; i < n; ++i) addPairs(truth[i], prediction[i], fits);
+  if (fits.empty()) throw Error(clip.folder().string() + ": the result and gt/uv do not overlap");
+  const auto align = solveAll(fits);
+  std::vector<UvMap> aligned = prediction;
+  for (int i = 0; i < n; ++i)
+    for (int y = 0; y < truth[i].height; ++y)
+      for (int x = 0; x < truth[i].width; ++x) {
+        if (prediction[i].at(x, y, 3) <= 0.5f) continue;
+        const auto panel =
+            truth[i].at(x, y, 3) > 0.5f ? align.find(chartOf(truth[i], x, y)) : align.begin();
+        const Similarity& s = panel == align.end() ? align.begin()->second : panel->second;
+        double qx, qy;
+        s.apply(prediction[i].at(x, y, 0), prediction[i].at(x, y, 1), qx, qy);
+        aligned[i].at(x, y, 0) = static_cast<float>(qx);
+        aligned[i].at(x, y, 1) = static_cast<float>(qy);
+      }
+  return aligned;
+}
+
 EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
                     const std::string& method, const ProgressSink& progress) {
   const int n = clip.frameCount();

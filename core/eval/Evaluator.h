@@ -41,6 +41,12 @@ struct EvalReport {
 
 void to_json(nlohmann::json& j, const EvalReport& r);
 
+//! `prediction` (one map per frame) placed as the truth's: each map's UV under the clip's
+//! per-panel similarity to gt/uv (the alignment the UV error is measured after; pixels the truth
+//! does not cover take the first panel's), so that a texture laid through it lands where the
+//! truth lays it (the re-texture's answer). Throws weft::Error naming what is missing.
+std::vector<UvMap> alignedToTruth(const std::vector<UvMap>& prediction, const Clip& truth);
+
 //! Scores `prediction` (one map per frame of the clip) against the clip's gt/ folder: gt/uv for
 //! the UV error, gt/flow and gt/occlusion for the temporal error, normals/ for the geometric
 //! error, frames/ for the photometric error. Throws weft::Error naming what is missing.

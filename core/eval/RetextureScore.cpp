@@ -9,6 +9,7 @@
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "io/ImageIO.h"
+#include "prepare/Grain.h"
 
 namespace fs = std::filesystem;
 
@@ -56,11 +57,10 @@ cv::Mat ssimMap(const cv::Mat& a, const cv::Mat& b) {
 }  // namespace
 
 void to_json(nlohmann::json& j, const RetextureScore& s) {
-  j = {{"frames", s.frames},
-       {"pixels", s.pixels},
-       {"retexture_error", s.error},
-       {"retexture_rim_error", s.rimError},
-       {"retexture_ssim", s.ssim}};
+  j = {{"frames", s.frames},           {"pixels", s.pixels},
+       {"retexture_error", s.error},   {"retexture_rim_error", s.rimError},
+       {"retexture_ssim", s.ssim},     {"retexture_grain", s.grain},
+       {"answer_grain", s.answerGrain}};
 }
 
 RetextureScore scoreRetexture(const fs::path& folder, const Clip& truth,
@@ -94,6 +94,14 @@ RetextureScore scoreRetexture(const fs::path& folder, const Clip& truth,
             mask.at(x, y) >= 0.5f && (holdout.empty() || holdout.at(x, y) < 0.5f) ? 255 : 0;
     cv::distanceTransform(garment, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     const cv::Mat ssim = ssimMap(luma(mine), luma(answer));
+    Image within = Image::make(mask.width, mask.height, 1);
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x)
+        within.at(x, y) = distance.at<float>(y, x) > kRimPixels + 1 ? 1.0f : 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      score.grain += measureGrain(mine, &within)[c] / (3.0 * truth.frameCount());
+      score.answerGrain += measureGrain(answer, &within)[c] / (3.0 * truth.frameCount());
+    }
     Image a = answer, b = mine;
     colors.convert(a, truth.settings().colorSpace, colors.linearSpace());
     colors.convert(b, truth.settings().colorSpace, colors.linearSpace());

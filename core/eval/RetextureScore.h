@@ -16,6 +16,9 @@ struct RetextureScore {
   double error = 0;     //!< mean |difference| in linear RGB
   double rimError = 0;  //!< the same over the garment's outer 2 px
   double ssim = 0;      //!< SSIM of the display-encoded luma, mean over the garment
+  //! The grain measureGrain finds on the garment (over 3 px inside its edge) in the stored
+  //! values, the channels' and frames' mean: of the re-texture and of the answer.
+  double grain = 0, answerGrain = 0;
 };
 
 void to_json(nlohmann::json& j, const RetextureScore& s);

@@ -1,24 +1,30 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 
-#include "common/Progress.h"
+#include "io/Image.h"
 #include "retexture/FabricTexture.h"
 
 namespace weft {
 
 class Clip;
-class ColorConfig;
 
-//! The end-to-end truth of a synthetic clip (docs/synthetic.md, "The re-texture's answer"): each
-//! frame re-textured with `placement` through the clip's true UV maps (gt/uv) and true shading
-//! (gt/shading, grey or RGB), the same texture filter as Weft's render and no feather; the frame
-//! itself where there is no garment or an occluder hides it (gt/holdout). Written to gt/answer/ in
-//! the frames' own encoding, with the placement in gt/answer/answer.json. Throws weft::Error
-//! naming what is missing for a clip without that truth.
-void writeRetextureAnswer(const Clip& clip, const ColorConfig& colors,
-                          const TexturePlacement& placement,
-                          const std::filesystem::path& cacheFolder, const ProgressSink& progress);
+//! One instant of a synthetic clip's end-to-end truth (docs/synthetic.md, "The re-texture's
+//! answer"), what weft-cli synth --answer-texture hands the generator: the frame `linear` with
+//! `texture` laid in the true UV map `uv` (pixels of arc length, validity in its 4th channel)
+//! under the true `shading` (grey or RGB) wherever the garment is `seen`, with the same texture
+//! filter as Weft's render and no feather. Linear RGB.
+Image answerFrame(const FabricTexture& texture, const Image& linear, const Image& uv,
+                  const Image& shading, const Image& seen, double cmPerPixel);
+
+//! answerFrame with `texture` (which must outlive it), as the generator's AnswerRenderer takes it.
+std::function<Image(const Image&, const Image&, const Image&, const Image&, double)> answerRenderer(
+    const FabricTexture& texture);
+
+//! Writes the answer's placement to CLIP/gt/answer/answer.json, atomically.
+void writeAnswerPlacement(const std::filesystem::path& clipFolder,
+                          const TexturePlacement& placement);
 
 //! The placement gt/answer/answer.json holds.
 TexturePlacement answerPlacement(const Clip& clip);

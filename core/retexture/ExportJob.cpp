@@ -46,7 +46,8 @@ void from_json(const nlohmann::json& j, ExportSettings& s) {
 namespace {
 constexpr float kGridOpacity = 0.9f;
 constexpr double kMatteFeather = 1.5;  // as render's default edge
-const char* const kPasses[] = {"stmap", "uv", "albedo", "shading", "matte", "grid"};
+const char* const kPasses[] = {"stmap", "uv",    "albedo", "shading",
+                               "matte", "grain", "motion", "grid"};
 
 bool wants(const ExportSettings& s, const std::string& pass) {
   return std::find(s.passes.begin(), s.passes.end(), pass) != s.passes.end();
@@ -59,16 +60,24 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   for (const std::string& pass : settings.passes)
     if (std::find(std::begin(kPasses), std::end(kPasses), pass) == std::end(kPasses))
       throw Error("export pass '" + pass +
-                  "' is unknown (use stmap, uv, albedo, shading, matte, grid)");
+                  "' is unknown (use stmap, uv, albedo, shading, matte, grain, motion, grid)");
   checkRenderSettings(settings.render);
   const int last = lastFrameOf(clip, settings.render.firstFrame, settings.render.lastFrame);
+  const bool cloth = wants(settings, "matte") || wants(settings, "grain");
   std::unique_ptr<FabricTexture> texture;
-  if (wants(settings, "stmap") || wants(settings, "albedo") || wants(settings, "matte"))
+  if (wants(settings, "stmap") || wants(settings, "albedo") || cloth)
     texture = std::make_unique<FabricTexture>(settings.render.texture, colors, cacheFolder);
   std::unique_ptr<ShadingEstimator> shading;
-  if (wants(settings, "shading") || wants(settings, "matte"))
+  if (wants(settings, "shading") || cloth)
     shading = clipShading(clip, colors, uvFolder, settings.render, progressPart(progress, 0, 0.3));
   const bool withNormals = shading && shading->needsNormals();
+  const bool withMotion = wants(settings, "motion") || (cloth && settings.render.shutterAngle > 0);
+  const std::array<double, 3> grain =
+      wants(settings, "grain") ? renderGrain(clip, settings.render) : std::array<double, 3>{};
+  // The matte's cloth is the render's, with the export's own feather and the edge behind it.
+  RenderSettings matteSettings = settings.render;
+  matteSettings.featherPixels = kMatteFeather;
+  matteSettings.edge = "background";
   auto writer = [&](const std::string& pass, const char* extension) {
     fs::create_directories(out / pass);
     const bool video = pass == "grid" && settings.gridVideo;
@@ -78,14 +87,17 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
         settings.render.sequenceStart,
         std::string(extension) == "exr" ? std::optional(PixelType::Float) : std::nullopt);
   };
-  // UV and STMap are data; the linear passes are in the scene-linear space (a coloured shading
-  // ratio too: it scales light in those primaries); the grid is drawn over the frames.
+  // UV, STMap and motion are data; the linear passes are in the scene-linear space (a coloured
+  // shading ratio too: it scales light in those primaries); the grain is added in the clip's own
+  // values, and the grid is drawn over the frames.
   std::map<std::string, std::unique_ptr<FrameWriter>> writers;
   for (const std::string& pass : settings.passes) {
     writers[pass] = writer(pass, pass == "grid" ? "png" : "exr");
-    writers[pass]->setColorLabel(colors.label(pass == "stmap" || pass == "uv" ? color_role::kData
-                                              : pass == "grid" ? clip.settings().colorSpace
-                                                               : colors.linearSpace()));
+    const bool data = pass == "stmap" || pass == "uv" || pass == "motion";
+    writers[pass]->setColorLabel(colors.label(data ? std::string(color_role::kData)
+                                              : pass == "grid" || pass == "grain"
+                                                  ? clip.settings().colorSpace
+                                                  : colors.linearSpace()));
   }
 
   const double cmPerPixel = clothCmPerPixel(clip);
@@ -95,7 +107,7 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     const int done = t - settings.render.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const ClipFrame in(clip, colors, uvFolder, t, true, withNormals);
+    const ClipFrame in(clip, colors, uvFolder, t, true, withNormals, withMotion);
     const UvMap& map = in.uv;
     const Image& mask = in.mask;
     if (wants(settings, "stmap")) {
@@ -126,24 +138,23 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     }
     const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();
     if (wants(settings, "shading")) writers["shading"]->write(frameShading);
-    if (wants(settings, "matte")) {
-      // The weight as the render's (its edge raised to the cloth's coverage), and the new cloth
-      // itself under it, not already blended with the frame: over the plate it gives the render.
-      const Image edge = garmentEdge(in.linear, in.stored, insideDistance(mask, map));
-      const Image weight = compositeWeight(mask, in.holdout.empty() ? nullptr : &in.holdout, map,
-                                           kMatteFeather, &edge);
-      Image whole = weight;
-      for (float& v : whole.pixels) v = v > 0 ? 1.0f : 0.0f;
-      const Image garment =
-          retexturedGarment(in.linear, frameShading, map, whole, *texture, cmPerPixel);
-      Image matte = Image::make(map.width, map.height, 4);
-      for (int y = 0; y < map.height; ++y)
-        for (int x = 0; x < map.width; ++x) {
-          const float a = weight.at(x, y);
-          for (int c = 0; c < 3; ++c) matte.at(x, y, c) = a * garment.at(x, y, c);
-          matte.at(x, y, 3) = a;
-        }
-      writers["matte"]->write(matte);
+    if (cloth) {
+      // Over the plate, the matte gives the render; the grain pass is what the render then adds.
+      Image edge;
+      const Image matte = renderCloth(clip, in, *shading, *texture, matteSettings, edge);
+      if (wants(settings, "matte")) writers["matte"]->write(matte);
+      if (wants(settings, "grain")) writers["grain"]->write(grainLayer(in, matte, grain));
+    }
+    if (wants(settings, "motion")) {
+      // Nuke's motion layer: forward vectors in R, G and backward in B, A, with y up.
+      const Image v = garmentMotion(in.motion, insideDistance(mask, map));
+      Image motion = Image::make(map.width, map.height, 4);
+      for (size_t p = 0; p < size_t(map.width) * map.height; ++p) {
+        const float vx = v.pixels[2 * p], vy = v.pixels[2 * p + 1];
+        motion.pixels[4 * p] = vx, motion.pixels[4 * p + 1] = -vy;
+        motion.pixels[4 * p + 2] = -vx, motion.pixels[4 * p + 3] = vy;
+      }
+      writers["motion"]->write(motion);
     }
     if (wants(settings, "grid"))
       writers["grid"]->write(

@@ -23,14 +23,20 @@ class ColorConfig;
 //! weight);
 //! - shading: the garment's estimated shading, linear, one channel;
 //! - matte: the re-textured garment alone, linear RGBA premultiplied by its feathered weight
-//!   (holdouts cut out), to composite over the plate in another package;
+//!   (holdouts cut out, motion-blurred as the render's), to composite over the plate in another
+//!   package;
+//! - grain: the grain the render adds to the new cloth (RenderSettings::grain), signed RGB in the
+//!   clip's own values, to add after the matte is comped and converted to them;
+//! - motion: the garment's motion (garmentMotion) as Nuke's motion vectors, pixels per frame with
+//!   y up: forward in R, G, backward in B, A (for a blur of the compositor's own);
 //! - grid: the fitted map's UV grid over the frame, in the clip's colour space (PNG frames, or
 //!   OUT/grid/grid.mp4 with gridVideo).
 struct ExportSettings {
   //! The texture placement, shading and frame range, as the render has them (its output, codec,
   //! feather and audio are the render's alone); the sequence start numbers the passes' files.
   RenderSettings render;
-  std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grid"};
+  //! All but motion, which computes the flow.
+  std::vector<std::string> passes{"stmap", "uv", "albedo", "shading", "matte", "grain", "grid"};
   bool gridVideo = false;  //!< the grid pass as an H.264 video instead of frames
 
   bool operator==(const ExportSettings& o) const;

@@ -1,6 +1,7 @@
 #include "retexture/RenderJob.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "clip/Clip.h"
@@ -9,6 +10,7 @@
 #include "common/Error.h"
 #include "common/JsonFields.h"
 #include "io/FrameWriter.h"
+#include "prepare/Grain.h"
 #include "prepare/Shading.h"
 #include "retexture/Retexture.h"
 
@@ -29,6 +31,8 @@ struct Fields {
     f("garment_color", s.garmentColor);
     f("feather_pixels", s.featherPixels);
     f("edge", s.edge);
+    f("grain", s.grain);
+    f("shutter_angle", s.shutterAngle);
     f("output", s.output);
     f("codec", s.codec);
     f("keep_audio", s.keepAudio);
@@ -41,6 +45,15 @@ struct Fields {
 
 bool RenderSettings::operator==(const RenderSettings& o) const {
   return nlohmann::json(*this) == nlohmann::json(o);
+}
+
+bool sameShading(const RenderSettings& a, const RenderSettings& b) {
+  return a.shading == b.shading && a.shadingColor == b.shadingColor &&
+         a.garmentColor == b.garmentColor;
+}
+
+bool sameLayers(const RenderSettings& a, const RenderSettings& b) {
+  return a.edge == b.edge && a.grain == b.grain && a.shutterAngle == b.shutterAngle;
 }
 
 void to_json(nlohmann::json& j, const RenderSettings& s) {
@@ -117,28 +130,56 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
   return estimator;
 }
 
+std::array<double, 3> renderGrain(const Clip& clip, const RenderSettings& settings) {
+  return settings.grain ? clipGrain(clip) : std::array<double, 3>{0, 0, 0};
+}
+
+Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
+                  const FabricTexture& texture, const RenderSettings& settings, Image& edge) {
+  const Image inside = insideDistance(in.mask, in.uv);
+  edge = settings.edge == "background" ? garmentEdge(in.linear, in.stored, inside) : Image();
+  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
+                                       settings.featherPixels, edge.empty() ? nullptr : &edge);
+  Image cloth = newCloth(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
+                         clothCmPerPixel(clip));
+  if (settings.shutterAngle <= 0) return cloth;
+  if (in.motion.empty()) throw Error("motion blur needs the frame's motion (ClipFrame)");
+  return motionBlurred(cloth, garmentMotion(in.motion, inside), settings.shutterAngle / 360);
+}
+
+Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<double, 3>& grain) {
+  Image out = Image::make(cloth.width, cloth.height, 3);
+  if (grain == std::array<double, 3>{0, 0, 0}) return out;
+  for (int y = 0; y < cloth.height; ++y)
+    for (int x = 0; x < cloth.width; ++x) {
+      const float a = cloth.at(x, y, 3);
+      if (a <= 0) continue;
+      for (int c = 0; c < 3; ++c)
+        out.at(x, y, c) = a * float(grain[c]) * grainNoise(uint32_t(in.index), x, y, c);
+    }
+  return out;
+}
+
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
-                  const RenderSettings& settings) {
-  const Image edge = settings.edge == "background"
-                         ? garmentEdge(in.linear, in.stored, insideDistance(in.mask, in.uv))
-                         : Image();
-  const Image* behind = edge.empty() ? nullptr : &edge;
-  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
-                                       settings.featherPixels, behind);
-  Image out = retexturedGarment(in.linear, shading.shading(in.shadingFrame()), in.uv, weight,
-                                texture, clothCmPerPixel(clip), behind);
+                  const RenderSettings& settings, const std::array<double, 3>& grain) {
+  Image edge;
+  const Image cloth = renderCloth(clip, in, shading, texture, settings, edge);
+  Image out = clothOver(cloth, in.linear, edge.empty() ? nullptr : &edge);
   colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
-  // Outside the garment the input's own values, not a colour round trip of them.
+  const Image added = grainLayer(in, cloth, grain);
+  // Outside the new cloth the input's own values, not a colour round trip of them.
   for (int y = 0; y < out.height; ++y)
     for (int x = 0; x < out.width; ++x)
-      if (weight.at(x, y) <= 0)
-        for (int c = 0; c < out.channels; ++c) out.at(x, y, c) = in.stored.at(x, y, c);
+      for (int c = 0; c < out.channels; ++c)
+        out.at(x, y, c) = cloth.at(x, y, 3) <= 0 ? in.stored.at(x, y, c)
+                                                 : out.at(x, y, c) + added.at(x, y, std::min(c, 2));
   return out;
 }
 
 RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
-                                const ShadingEstimator& shading, const RenderSettings& settings) {
+                                const ShadingEstimator& shading, const RenderSettings& settings,
+                                const std::array<double, 3>& grain) {
   RetextureLayers layers;
   layers.linear = in.linear;
   const Image s = shading.shading(in.shadingFrame());
@@ -162,13 +203,22 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
     for (size_t p = 0; p < size_t(in.linear.width) * in.linear.height; ++p)
       for (int c = 0; c < 3; ++c) layers.edge.pixels[4 * p + c] = in.linear.pixels[3 * p + c];
   }
+  if (settings.shutterAngle > 0) {
+    if (in.motion.empty()) throw Error("motion blur needs the frame's motion (ClipFrame)");
+    layers.motion = garmentMotion(in.motion, distance);
+    layers.shutter = settings.shutterAngle / 360;
+  }
   layers.cmPerPixel = clothCmPerPixel(clip);
+  layers.grain = grain;
+  layers.frame = in.index;
   return layers;
 }
 
 void checkRenderSettings(const RenderSettings& s) {
   if (!(s.featherPixels >= 0 && s.featherPixels <= 256))
     throw Error("the edge feather must be 0-256 pixels, not " + std::to_string(s.featherPixels));
+  if (!(s.shutterAngle >= 0 && s.shutterAngle <= 360))
+    throw Error("the shutter angle must be 0-360 degrees, not " + std::to_string(s.shutterAngle));
   if (s.edge != "background" && s.edge != "frame")
     throw Error("the edge '" + s.edge + "' is unknown (use background or frame)");
   if (s.sequenceStart < 0 || s.sequenceStart > 99999999)
@@ -191,6 +241,15 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   const auto shading =
       clipShading(clip, colors, uvFolder, settings, progressPart(progress, 0, 0.3));
 
+  const std::array<double, 3> grain = renderGrain(clip, settings);
+  if (settings.grain) {
+    char said[160];
+    std::snprintf(said, sizeof said, "the plate's grain: %.4f %.4f %.4f (stored values)%s",
+                  grain[0], grain[1], grain[2],
+                  grain == std::array<double, 3>{0, 0, 0} ? ", none to add" : "");
+    reportProgress(progress, 0.3, said);
+  }
+
   FrameWriter writer(settings.output, clip.width(), clip.height(), clip.settings().fps,
                      settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));
   writer.setColorLabel(colors.label(clip.settings().colorSpace));
@@ -199,8 +258,9 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     const int done = t - settings.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals());
-    const Image out = renderFrame(clip, colors, in, *shading, texture, settings);
+    const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals(),
+                       settings.shutterAngle > 0);
+    const Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain);
     writer.write(out);
   }
   writer.close();

@@ -34,6 +34,11 @@ struct RenderSettings {
   //! What the feather blends the new cloth with: "background", what lies behind the old cloth
   //! at the edge (garmentEdge), or "frame", the frame itself (its old cloth too).
   std::string edge = "background";
+  //! Grain on the new cloth to match the plate's (clipGrain; nothing on a clean plate).
+  bool grain = true;
+  //! Motion blur of the new cloth along the cloth's motion (clothMotion), for a shutter open
+  //! this many degrees of the frame interval, centred on the frame; 0: none.
+  double shutterAngle = 0;
   std::string output;          //!< a video name (.mp4 ...) or a sequence pattern (####)
   std::string codec = "auto";  //!< a video's codec (VideoOptions)
   bool keepAudio = true;       //!< a video keeps the audio of the clip's source video
@@ -43,6 +48,12 @@ struct RenderSettings {
 
   bool operator==(const RenderSettings& o) const;
 };
+
+//! Whether clipShading estimates the same shading under both settings (method and colour).
+bool sameShading(const RenderSettings& a, const RenderSettings& b);
+//! Whether retextureLayers gives the same layers under both, their shading aside (the edge, the
+//! grain and the shutter).
+bool sameLayers(const RenderSettings& a, const RenderSettings& b);
 
 void to_json(nlohmann::json& j, const RenderSettings& s);
 void from_json(const nlohmann::json& j, RenderSettings& s);
@@ -71,12 +82,26 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
                                               const RenderSettings& settings,
                                               const ProgressSink& progress);
 
+//! The grain renderFrame adds, per channel in the clip's stored values: clipGrain when the
+//! settings ask for grain, else none.
+std::array<double, 3> renderGrain(const Clip& clip, const RenderSettings& settings);
+
+//! The new cloth of frame `in` as the render composites it (newCloth through the feathered mask,
+//! its edge and holdout, motion-blurred when the settings ask), linear premultiplied RGBA; `edge`
+//! gets the garmentEdge it was composited with (empty for edge "frame").
+Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
+                  const FabricTexture& texture, const RenderSettings& settings, Image& edge);
+
+//! The grain renderFrame adds to frame `in` where the new cloth covers it: `grain` (renderGrain)
+//! times grainNoise times the cloth's alpha, in the clip's stored values. RGB.
+Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<double, 3>& grain);
+
 //! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
-//! through its feathered mask and holdout, everything else the input's own values): what runRender
-//! writes and the GUI's preview shows.
+//! through its feathered mask and holdout, with `grain` (renderGrain) added to the new cloth,
+//! everything else the input's own values): what runRender writes and the GUI's preview shows.
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
-                  const RenderSettings& settings);
+                  const RenderSettings& settings, const std::array<double, 3>& grain);
 
 //! What renderFrame computes the frame from before the texture lookup, for a renderer that does
 //! the rest elsewhere (the GUI's GPU preview, shaders/retexture.frag).
@@ -87,10 +112,15 @@ struct RetextureLayers {
   Image footprints;  //!< uvFootprints
   Image inside;      //!< insideDistance and the holdout (0 without one): 2 channels
   Image edge;        //!< garmentEdge (RGBA), or the frame and 0 coverage for edge "frame"
+  Image motion;      //!< garmentMotion (2 channels), empty without motion blur
   double cmPerPixel = 1;
+  double shutter = 0;                    //!< the share of the frame interval the shutter is open
+  std::array<double, 3> grain{0, 0, 0};  //!< renderGrain
+  int frame = 0;                         //!< the frame's index, which seeds the grain
 };
 RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
-                                const ShadingEstimator& shading, const RenderSettings& settings);
+                                const ShadingEstimator& shading, const RenderSettings& settings,
+                                const std::array<double, 3>& grain);
 
 //! Re-textures the clip with the UV maps of `uvFolder` (a result's uv/): linearises each frame
 //! with OCIO, estimates the garment's shading (over the whole clip, so that a farm's frame ranges

@@ -1,6 +1,7 @@
 #include "retexture/Retexture.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
@@ -125,15 +126,13 @@ Image uvFootprints(const UvMap& uv) {
   return out;
 }
 
-Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
-                        const Image& weight, const FabricTexture& texture, double cmPerPixel,
-                        const Image* edge) {
+Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
+               const FabricTexture& texture, double cmPerPixel) {
   if (!linear.sameSize(uv) || !shading.sameSize(uv) || !weight.sameSize(uv))
     throw Error("the frame, shading, UV map and weight to re-texture differ in size");
-  if (edge && !edge->sameSize(uv)) throw Error("the edge to re-texture with differs in size");
   if (shading.channels != 1 && shading.channels != 3)
     throw Error("the shading to re-texture with must have 1 or 3 channels");
-  Image out = linear;
+  Image out = Image::make(uv.width, uv.height, 4);
   const float maxStep = seamStep(uv);
   for (int y = 0; y < uv.height; ++y)
     for (int x = 0; x < uv.width; ++x) {
@@ -143,11 +142,133 @@ Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& 
       placedTexture(uv, x, y, maxStep, texture, cmPerPixel, rgba);
       for (int c = 0; c < 3; ++c) {
         const float s = shading.at(x, y, shading.channels == 3 ? c : 0);
-        const float original = linear.at(x, y, c);
-        const float fabric =
-            s * rgba[c] + (1 - rgba[3]) * original;  // premultiplied over the cloth
-        const float behind = edge ? edge->at(x, y, c) : original;
-        out.at(x, y, c) = (1 - a) * behind + a * fabric;
+        // The texture is premultiplied: a decal's alpha lets the old cloth through.
+        out.at(x, y, c) = a * (s * rgba[c] + (1 - rgba[3]) * linear.at(x, y, c));
+      }
+      out.at(x, y, 3) = a;
+    }
+  return out;
+}
+
+Image clothOver(const Image& cloth, const Image& linear, const Image* edge) {
+  if (!cloth.sameSize(linear) || (edge && !edge->sameSize(linear)))
+    throw Error("the cloth, frame and edge to composite differ in size");
+  Image out = linear;
+  for (int y = 0; y < linear.height; ++y)
+    for (int x = 0; x < linear.width; ++x) {
+      const float a = cloth.at(x, y, 3);
+      if (a <= 0) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float behind = edge ? edge->at(x, y, c) : linear.at(x, y, c);
+        out.at(x, y, c) = cloth.at(x, y, c) + (1 - a) * behind;
+      }
+    }
+  return out;
+}
+
+Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
+                        const Image& weight, const FabricTexture& texture, double cmPerPixel,
+                        const Image* edge) {
+  return clothOver(newCloth(linear, shading, uv, weight, texture, cmPerPixel), linear, edge);
+}
+
+namespace {
+// Where the cloth at pixel (x, y) of `at` lies in `other`: false where no point of the same UV
+// and chart is found within kMaxMotion px.
+constexpr float kMaxMotion = 64;
+bool samePointIn(const UvMap& at, const UvMap& other, float maxStep, int x, int y, float& px,
+                 float& py) {
+  const float u = at.at(x, y, 0), v = at.at(x, y, 1), chart = at.at(x, y, 2);
+  px = float(x), py = float(y);
+  for (int step = 0; step < 8; ++step) {
+    const int qx = int(std::lround(px)), qy = int(std::lround(py));
+    if (qx < 0 || qy < 0 || qx >= other.width || qy >= other.height) return false;
+    if (other.at(qx, qy, 3) <= 0.5f || other.at(qx, qy, 2) != chart) return false;
+    float J[4];
+    if (!uvJacobian(other, qx, qy, maxStep, J)) return false;
+    const float det = J[0] * J[3] - J[1] * J[2];
+    if (std::abs(det) < 1e-6f) return false;
+    const float ru = u - other.at(qx, qy, 0), rv = v - other.at(qx, qy, 1);
+    const float dx = (J[3] * ru - J[1] * rv) / det, dy = (-J[2] * ru + J[0] * rv) / det;
+    px = float(qx) + dx, py = float(qy) + dy;
+    if (std::hypot(px - float(x), py - float(y)) > kMaxMotion) return false;
+    if (std::abs(dx) <= 0.5f && std::abs(dy) <= 0.5f) return true;  // inside the pixel it began at
+  }
+  return false;
+}
+}  // namespace
+
+Image clothMotion(const UvMap* previous, const UvMap& at, const UvMap* next) {
+  if ((previous && !previous->sameSize(at)) || (next && !next->sameSize(at)))
+    throw Error("the UV maps of neighbouring frames differ in size");
+  const float maxStep = seamStep(at);
+  Image out = Image::make(at.width, at.height, 3);
+  for (int y = 0; y < at.height; ++y)
+    for (int x = 0; x < at.width; ++x) {
+      if (at.at(x, y, 3) <= 0.5f) continue;
+      float fx, fy, bx, by;
+      const bool forward = next && samePointIn(at, *next, maxStep, x, y, fx, fy);
+      const bool backward = previous && samePointIn(at, *previous, maxStep, x, y, bx, by);
+      if (forward && backward) {
+        out.at(x, y, 0) = 0.5f * (fx - bx), out.at(x, y, 1) = 0.5f * (fy - by);
+      } else if (forward) {
+        out.at(x, y, 0) = fx - float(x), out.at(x, y, 1) = fy - float(y);
+      } else if (backward) {
+        out.at(x, y, 0) = float(x) - bx, out.at(x, y, 1) = float(y) - by;
+      }
+      out.at(x, y, 2) = forward || backward ? 1.0f : 0.0f;
+    }
+  return out;
+}
+
+Image garmentMotion(const Image& motion, const Image& inside) {
+  const int w = inside.width, h = inside.height;
+  if (!motion.sameSize(inside) || motion.channels != 3)
+    throw Error("the motion and mask of a frame differ in size");
+  // A normalised convolution: the garment's motion alone, where it was found, is averaged.
+  cv::Mat weighted(h, w, CV_32FC3, cv::Scalar::all(0)), garment(h, w, CV_8U);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool in = inside.at(x, y) > 0;
+      garment.at<uint8_t>(y, x) = in ? 255 : 0;
+      if (in && motion.at(x, y, 2) > 0)
+        weighted.at<cv::Vec3f>(y, x) = {motion.at(x, y, 0), motion.at(x, y, 1), 1.0f};
+    }
+  cv::GaussianBlur(weighted, weighted, cv::Size(0, 0), 3.0);
+  const std::vector<int> nearest = nearestOf(garment);
+  Image out = Image::make(w, h, 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int i = nearest[size_t(y) * w + x];
+      if (i < 0) continue;
+      const cv::Vec3f v = weighted.at<cv::Vec3f>(i / w, i % w);
+      if (v[2] <= 0) continue;
+      out.at(x, y, 0) = v[0] / v[2];
+      out.at(x, y, 1) = v[1] / v[2];
+    }
+  return out;
+}
+
+Image motionBlurred(const Image& layer, const Image& motion, double shutter) {
+  if (!layer.sameSize(motion) || motion.channels != 2)
+    throw Error("the layer to blur and its motion differ in size");
+  if (shutter <= 0) return layer;
+  const int w = layer.width, h = layer.height, n = layer.channels;
+  Image out = layer;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float vx = motion.at(x, y, 0), vy = motion.at(x, y, 1);
+      const float length = float(shutter) * std::hypot(vx, vy);
+      if (length < 1) continue;
+      const int taps = std::min(33, int(std::ceil(length)) + 1);
+      float* o = &out.at(x, y, 0);
+      std::fill(o, o + n, 0.0f);
+      for (int k = 0; k < taps; ++k) {
+        // The point at x at time tau was at x - tau v when the frame was taken.
+        const float tau = float(shutter) * (float(k) / float(taps - 1) - 0.5f);
+        const int qx = std::clamp(int(std::lround(x - tau * vx)), 0, w - 1),
+                  qy = std::clamp(int(std::lround(y - tau * vy)), 0, h - 1);
+        for (int c = 0; c < n; ++c) o[c] += layer.at(qx, qy, c) / float(taps);
       }
     }
   return out;

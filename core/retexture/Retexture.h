@@ -41,15 +41,43 @@ void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTex
 //! dv/dx, dv/dy, in the map's pixels of arc length; 0 where it has no neighbours). 4 channels.
 Image uvFootprints(const UvMap& uv);
 
-//! The re-texturing (docs/method.md) of one frame, in linear light: the new albedo T(g(x)) (looked
-//! up with the pixel's footprint from the map's Jacobian) times the frame's shading, over the frame
-//! through `weight`. `linear` is the frame (RGB, linear), `shading` its shading (1 channel, or 3
-//! for a coloured light), `uv`
-//! its map in pixels of arc length, `cmPerPixel` the cloth's scale. A decal's alpha blends it over
-//! the frame. Pixels of weight 0 are returned unchanged. With `edge` (garmentEdge), the new cloth
-//! is blended at the edge with the background behind the old cloth rather than with the old cloth.
+//! The new cloth of one frame as a layer to composite (docs/method.md, "Re-texturing"): the new
+//! albedo T(g(x)) (looked up with the pixel's footprint from the map's Jacobian) times the frame's
+//! shading, a decal's alpha blending it over the old cloth, premultiplied by `weight`; linear RGBA
+//! with A = weight. `linear` is the frame (RGB, linear), `shading` its shading (1 channel, or 3
+//! for a coloured light), `uv` its map in pixels of arc length, `cmPerPixel` the cloth's scale.
+Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
+               const FabricTexture& texture, double cmPerPixel);
+
+//! `cloth` (newCloth, premultiplied RGBA) over the frame: RGB + (1 - A) times what lies behind,
+//! the frame `linear` or, with `edge` (garmentEdge), the background behind the old cloth at its
+//! edge. Pixels where A is 0 are the frame's, unchanged. RGB.
+Image clothOver(const Image& cloth, const Image& linear, const Image* edge = nullptr);
+
+//! newCloth over the frame (clothOver): one frame re-textured, in linear light.
 Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
                         const Image& weight, const FabricTexture& texture, double cmPerPixel,
                         const Image* edge = nullptr);
+
+//! How the cloth moves at each pixel of frame t, from the fitted maps themselves: the new texture
+//! moves with them, so their motion is the one its blur follows. Where the cloth at a pixel of
+//! `at` is in `next` (the map of t + 1) and came from in `previous` (t - 1): the point of the
+//! same UV and chart, found by Newton steps on that map's Jacobian from the pixel itself. Half the
+//! difference of the two, or the one found; either may be null (the clip's ends). 3 channels:
+//! pixels per frame, and 1 where it was found.
+Image clothMotion(const UvMap* previous, const UvMap& at, const UvMap* next);
+
+//! The garment's motion as the blur takes it: `motion` (clothMotion) averaged over the garment
+//! where it was found, with a Gaussian of 3 px, and carried from the nearest garment pixel to the
+//! pixels outside it, which the moving cloth sweeps. `inside` is the frame's insideDistance. 2
+//! channels, pixels per frame.
+Image garmentMotion(const Image& motion, const Image& inside);
+
+//! `layer` (premultiplied RGBA) as a shutter open for `shutter` of the frame interval, centred on
+//! the frame, records it: at each pixel the mean of the layer at the points that pass over it
+//! while the shutter is open, along the pixel's own `motion` (pixels per frame), in nearest-pixel
+//! taps about one pixel apart (at most 33). `layer` itself where the path is shorter than a
+//! pixel. The GPU preview blurs the same way.
+Image motionBlurred(const Image& layer, const Image& motion, double shutter);
 
 }  // namespace weft

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <set>
 
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
@@ -35,15 +38,22 @@ const Vec3 kLight = Vec3{-0.4f, 0.6f, 0.7f}.normalized();  // from the upper lef
 
 // The scene's light (SynthSettings::light), linear RGB as a function of the normal: an ambient
 // term and a key from the upper left, white or pink; "mixed" has a warm key, a cool fill from the
-// right and a bluish ambient. White is exactly the generator's light before it had colours.
+// right and a bluish ambient; "moving" is white with a key that sweeps from the upper left to the
+// upper right over the clip (forFrame). White is exactly the generator's light before it had
+// colours.
 struct Light {
   std::array<float, 3> ambient{kAmbient, kAmbient, kAmbient};
   std::array<float, 3> key{1 - kAmbient, 1 - kAmbient, 1 - kAmbient}, fill{0, 0, 0};
+  Vec3 keyDirection = kLight;
   Vec3 fillDirection = Vec3{0.75f, 0.1f, 0.65f}.normalized();
-  bool white = true;
+  bool white = true, moving = false;
 
   explicit Light(const std::string& kind) {
     if (kind == "white") return;
+    if (kind == "moving") {
+      moving = true;
+      return;
+    }
     white = false;
     // Colours of luminance 1, so that the light is as bright as the white one.
     auto ofLuminanceOne = [](std::array<float, 3> c) {
@@ -64,11 +74,20 @@ struct Light {
       key = scaled(ofLuminanceOne({1.0f, 0.74f, 0.5f}), 0.55f);
       fill = scaled(ofLuminanceOne({0.5f, 0.7f, 1.0f}), 0.4f);
     } else {
-      throw Error("synth: light '" + kind + "' is unknown (use white, coloured or mixed)");
+      throw Error("synth: light '" + kind + "' is unknown (use white, coloured, mixed or moving)");
     }
   }
+  // The light of frame f of `frames`: the moving key at its place, 60 degrees left of the view
+  // at the first frame to 60 degrees right at the last.
+  Light forFrame(int f, int frames) const {
+    Light l = *this;
+    if (!moving) return l;
+    const float phi = (kPi / 3) * (frames > 1 ? 2.0f * f / (frames - 1) - 1 : 0.0f);
+    l.keyDirection = Vec3{0.8f * std::sin(phi), 0.5f, 0.3f + 0.5f * std::cos(phi)}.normalized();
+    return l;
+  }
   std::array<float, 3> at(const Vec3& n) const {
-    const float k = std::max(0.0f, n.dot(kLight)), f = std::max(0.0f, n.dot(fillDirection));
+    const float k = std::max(0.0f, n.dot(keyDirection)), f = std::max(0.0f, n.dot(fillDirection));
     return {ambient[0] + key[0] * k + fill[0] * f, ambient[1] + key[1] * k + fill[1] * f,
             ambient[2] + key[2] * k + fill[2] * f};
   }
@@ -240,6 +259,93 @@ void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth,
     }
 }
 
+// One instant of the clip as the camera sees it: the frame's linear colour, and the truth behind
+// it (the albedo and shading of what is seen, the cloth's UV where the garment is seen).
+struct Exposure {
+  Image colour, albedo, shading, uv, seen;
+};
+
+Exposure expose(const FrameRaster& r, const std::vector<Vec3>& cloth, const synth::RenderMesh& mesh,
+                const Print& print, const Backdrop& backdrop, const Light& light,
+                const synth::OrthoCamera& camera) {
+  const int w = camera.width, h = camera.height;
+  const std::vector<Vec3> normals = synth::vertexNormals(cloth, mesh.triangles());
+  const std::array<float, 3> tint = light.wallTint();
+  Exposure e{Image::make(w, h, 3), Image::make(w, h, 3), Image::make(w, h, light.white ? 1 : 3),
+             Image::make(w, h, 4), Image::make(w, h, 1)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      std::array<float, 3> colour = backdrop.at(x, y);
+      for (int c = 0; c < 3; ++c) colour[c] *= tint[c];
+      if (r.body.depth[i] > -1e30f) {
+        const auto s = light.at(r.body.normal[i]);
+        colour = {0.62f * s[0], 0.42f * s[1], 0.33f * s[2]};
+      }
+      auto setShading = [&](const std::array<float, 3>& s) {
+        for (int c = 0; c < e.shading.channels; ++c) e.shading.at(x, y, c) = s[c];
+      };
+      if (r.garment[i]) {
+        const auto& tri = mesh.triangles()[r.cloth.triangle[i]];
+        const auto& wt = r.cloth.weights[i];
+        const Vec3 n = interpolate(normals, tri, wt).normalized();
+        const Vec3 facing = n.z >= 0 ? n : n * -1.0f;  // the side the camera sees
+        const auto s = light.at(facing);
+        float u = 0, v = 0;
+        for (int k = 0; k < 3; ++k) {
+          u += wt[k] * mesh.pattern()[tri[k]][0];
+          v += wt[k] * mesh.pattern()[tri[k]][1];
+        }
+        const auto a = print.at(u, v);
+        for (int c = 0; c < 3; ++c) {
+          colour[c] = a[c] * s[c];
+          e.albedo.at(x, y, c) = a[c];
+        }
+        setShading(s);
+        e.uv.at(x, y, 0) = u / camera.cmPerPixel;  // pixels of arc length
+        e.uv.at(x, y, 1) = v / camera.cmPerPixel;
+        e.uv.at(x, y, 2) = static_cast<float>(mesh.panels()[tri[0]]);
+        e.uv.at(x, y, 3) = 1;
+        e.seen.at(x, y) = 1;
+      }
+      if (r.covered[i]) {
+        // The occluder in front: gt/ knows the skin's albedo and light, and no cloth is seen.
+        const auto s = light.at(r.occluder.normal[i]);
+        const std::array<float, 3> skin{0.68f, 0.47f, 0.37f};
+        for (int c = 0; c < 3; ++c) colour[c] = skin[c] * s[c], e.albedo.at(x, y, c) = skin[c];
+        setShading(s);
+        for (int c = 0; c < 4; ++c) e.uv.at(x, y, c) = 0;
+        e.seen.at(x, y) = 0;
+      }
+      for (int c = 0; c < 3; ++c) e.colour.at(x, y, c) = colour[c];
+    }
+  return e;
+}
+
+// The offsets, in simulation steps, of the instants a shutter of `angle` degrees averages for one
+// frame (centred on it; one instant, 0, for no blur).
+std::vector<int> shutterSteps(double angle, int substeps) {
+  if (angle <= 0) return {0};
+  constexpr int kInstants = 5;
+  std::vector<int> steps;
+  for (int k = 0; k < kInstants; ++k) {
+    const int step = static_cast<int>(
+        std::lround((double(k) / (kInstants - 1) - 0.5) * angle / 360.0 * substeps));
+    if (steps.empty() || steps.back() != step) steps.push_back(step);
+  }
+  return steps;
+}
+
+// The camera's grain on a frame in its stored values (the same for the frame and its answer).
+Image grainOf(const SynthSettings& s, int frame) {
+  Image noise = Image::make(s.size, s.size, 3);
+  if (s.grain <= 0) return noise;
+  std::mt19937 random(s.seed * 1000003u + static_cast<unsigned>(frame));
+  std::normal_distribution<float> normal(0.0f, static_cast<float>(s.grain));
+  for (float& v : noise.pixels) v = normal(random);
+  return noise;
+}
+
 void validate(const SynthSettings& s) {
   synth::makeScene(s.preset, s.seed);  // throws for an unknown preset
   if (s.frames < 1 || s.frames > 10000) throw Error("synth: --frames must be 1 to 10000");
@@ -249,6 +355,9 @@ void validate(const SynthSettings& s) {
     throw Error("synth: substeps and iterations must be >= 1");
   synth::Occluder(s.occluder, s.occluderShare, s.frames, {});  // throws for a bad kind or share
   Light{s.light};                                              // throws for an unknown light
+  if (!(s.grain >= 0 && s.grain <= 0.5)) throw Error("synth: --grain must be 0 to 0.5");
+  if (!(s.shutterAngle >= 0 && s.shutterAngle <= 360))
+    throw Error("synth: --shutter must be 0 to 360 degrees");
   if (s.background != "plain" && s.background != "cluttered")
     throw Error("synth: background '" + s.background + "' is unknown (use plain or cluttered)");
   const std::vector<std::string> prints{"auto", "stripes", "checks", "prints", "plain"};
@@ -260,7 +369,7 @@ void validate(const SynthSettings& s) {
 }  // namespace
 
 SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
-                     const ProgressSink& progress) {
+                     const ProgressSink& progress, const AnswerRenderer& answer) {
   validate(settings);
   synth::Scene scene = synth::makeScene(settings.preset, settings.seed);
   synth::Cloth& cloth = scene.cloth;
@@ -268,17 +377,25 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   // Simulate first (the camera frames the garment over the whole clip), recording each frame.
   const float dt = static_cast<float>(1.0 / (settings.fps * settings.substeps));
   const int settleSteps = static_cast<int>(std::ceil(scene.recordStart / dt));
-  const int totalSteps = settleSteps + (settings.frames - 1) * settings.substeps;
+  const std::vector<int> shutter = shutterSteps(settings.shutterAngle, settings.substeps);
+  const int totalSteps = settleSteps + (settings.frames - 1) * settings.substeps + shutter.back();
   synth::Cloth::Settings physics;
   physics.iterations = settings.iterations;
   std::vector<FrameState> frames;
+  std::map<int, FrameState> instants;  // by step: what the open shutter sees besides the frames
+  std::set<int> instantSteps;
+  for (int f = 0; f < settings.frames; ++f)
+    for (int offset : shutter)
+      if (offset != 0) instantSteps.insert(settleSteps + f * settings.substeps + offset);
   for (int step = 0; step <= totalSteps; ++step) {
     const float t = step * dt;
     scene.animate(cloth, physics, t);
     const synth::Body body = scene.body(t);
     if (step > 0) cloth.step(dt, body, physics);
-    if (step >= settleSteps && (step - settleSteps) % settings.substeps == 0)
+    if (step >= settleSteps && (step - settleSteps) % settings.substeps == 0 &&
+        int(frames.size()) < settings.frames)
       frames.push_back({cloth.positions(), body, cloth.meanStrain()});
+    if (instantSteps.count(step)) instants[step] = {cloth.positions(), body, 0};
     if (step % 64 == 0)
       reportProgress(progress, 0.5 * step / totalSteps, "simulating " + settings.preset);
   }
@@ -286,6 +403,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   // Render a smoother mesh than the one simulated (see RenderMesh).
   const synth::RenderMesh mesh(cloth, kRenderSubdivisions);
   for (auto& f : frames) f.cloth = mesh.positions(f.cloth);
+  for (auto& [step, f] : instants) f.cloth = mesh.positions(f.cloth);
 
   // One camera for the clip: the garment's bounds over all frames, with a margin.
   float x0 = std::numeric_limits<float>::max(), x1 = -x0, y0 = x0, y1 = -x0, z1 = -x0;
@@ -311,8 +429,7 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
   const Print print =
       makePrint(settings.texture == "auto" ? scene.texture : settings.texture, settings.seed);
   const Backdrop backdrop(settings.background, print, settings.size, settings.seed);
-  const Light light(settings.light);
-  const std::array<float, 3> tint = light.wallTint();
+  const Light sceneLight(settings.light);
   const auto colors = ColorConfig::builtIn();
   const int w = camera.width, h = camera.height;
   SynthReport report;
@@ -332,11 +449,35 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
         progress, 0.5 + 0.5 * f / settings.frames,
         "rendering frame " + std::to_string(f + 1) + " of " + std::to_string(settings.frames));
     const FrameRaster& r = rasterAt(f);
+    const Light light = sceneLight.forFrame(f, settings.frames);
     const std::vector<Vec3> normals = synth::vertexNormals(frames[f].cloth, mesh.triangles());
+    const Exposure truth = expose(r, frames[f].cloth, mesh, print, backdrop, light, camera);
 
-    Image frame = Image::make(w, h, 3), albedo = Image::make(w, h, 3),
-          shading = Image::make(w, h, light.white ? 1 : 3);
-    Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3), uv = Image::make(w, h, 4);
+    // The frame (and its answer) through the open shutter: the mean of its instants.
+    Image frame = Image::make(w, h, 3), answered = Image::make(w, h, 3);
+    for (int offset : shutter) {
+      const int step = settleSteps + f * settings.substeps + offset;
+      std::optional<Exposure> instant;
+      if (offset != 0)
+        instant = expose(rasterize(instants.at(step), mesh, occluder.at(f), camera),
+                         instants.at(step).cloth, mesh, print, backdrop, light, camera);
+      const Exposure& e = instant ? *instant : truth;
+      for (size_t i = 0; i < frame.pixels.size(); ++i)
+        frame.pixels[i] += e.colour.pixels[i] / shutter.size();
+      if (answer) {
+        const Image a = answer(e.colour, e.uv, e.shading, e.seen, camera.cmPerPixel);
+        for (size_t i = 0; i < answered.pixels.size(); ++i)
+          answered.pixels[i] += a.pixels[i] / shutter.size();
+      }
+    }
+    const Image grain = grainOf(settings, f);
+    auto encode = [&](Image& im) {
+      colors->convert(im, colors->linearSpace(), color_role::kImages);
+      for (size_t i = 0; i < im.pixels.size(); ++i)
+        im.pixels[i] = std::clamp(im.pixels[i] + grain.pixels[i], 0.0f, 1.0f);
+    };
+
+    Image mask = Image::make(w, h, 1), normalMap = Image::make(w, h, 3);
     Image holdout = Image::make(w, h, 1);
     mask.storedType = holdout.storedType = PixelType::UInt8;
     size_t framePixels = 0, covered = 0;
@@ -349,75 +490,49 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
-        std::array<float, 3> colour = backdrop.at(x, y);
-        for (int c = 0; c < 3; ++c) colour[c] *= tint[c];
         if (r.body.depth[i] > -1e30f) {
           iuv.part[i] = r.body.part[i];
           iuv.u[i] = std::round(r.body.u[i] * 255) / 255;
           iuv.v[i] = std::round(r.body.v[i] * 255) / 255;
-          const auto s = light.at(r.body.normal[i]);
-          colour = {0.62f * s[0], 0.42f * s[1], 0.33f * s[2]};
         }
-        auto setShading = [&](const std::array<float, 3>& s) {
-          for (int c = 0; c < shading.channels; ++c) shading.at(x, y, c) = s[c];
-        };
         if (r.garment[i]) {
-          const auto& tri = mesh.triangles()[r.cloth.triangle[i]];
-          const auto& wt = r.cloth.weights[i];
-          const Vec3 n = interpolate(normals, tri, wt).normalized();
-          const Vec3 facing = n.z >= 0 ? n : n * -1.0f;  // the side the camera sees
-          const auto s = light.at(facing);
-          float u = 0, v = 0;
-          for (int k = 0; k < 3; ++k) {
-            u += wt[k] * mesh.pattern()[tri[k]][0];
-            v += wt[k] * mesh.pattern()[tri[k]][1];
-          }
-          const auto a = print.at(u, v);
-          for (int c = 0; c < 3; ++c) {
-            colour[c] = a[c] * s[c];
-            albedo.at(x, y, c) = a[c];
-          }
-          setShading(s);
+          const Vec3 n =
+              interpolate(normals, mesh.triangles()[r.cloth.triangle[i]], r.cloth.weights[i])
+                  .normalized();
           mask.at(x, y) = 1;
           normalMap.at(x, y, 0) = n.x;  // camera space: x right, y up, z towards the camera
           normalMap.at(x, y, 1) = n.y;
           normalMap.at(x, y, 2) = n.z;
-          uv.at(x, y, 0) = u / camera.cmPerPixel;  // pixels of arc length
-          uv.at(x, y, 1) = v / camera.cmPerPixel;
-          uv.at(x, y, 2) = static_cast<float>(mesh.panels()[tri[0]]);
-          uv.at(x, y, 3) = 1;
           ++garmentPixels, ++framePixels;
           if (std::abs(n.z) < std::cos(25 * kPi / 180)) ++tilted;
         }
         if (r.covered[i]) {
-          // The occluder in front: what a normal estimator and DensePose would see there, while
-          // the mask keeps the garment's silhouette (no holdout was made) and gt/ knows better.
+          // What a normal estimator and DensePose would see of the occluder, while the mask keeps
+          // the garment's silhouette (no holdout was made) and gt/ knows better.
           const Vec3& n = r.occluder.normal[i];
-          const auto s = light.at(n);
-          const std::array<float, 3> skin{0.68f, 0.47f, 0.37f};
-          for (int c = 0; c < 3; ++c) colour[c] = skin[c] * s[c], albedo.at(x, y, c) = skin[c];
-          setShading(s);
           iuv.part[i] = r.occluder.part[i];
           iuv.u[i] = std::round(r.occluder.u[i] * 255) / 255;
           iuv.v[i] = std::round(r.occluder.v[i] * 255) / 255;
           holdout.at(x, y) = 1;
           if (r.garment[i]) {
             normalMap.at(x, y, 0) = n.x, normalMap.at(x, y, 1) = n.y, normalMap.at(x, y, 2) = n.z;
-            for (int c = 0; c < 4; ++c) uv.at(x, y, c) = 0;  // no cloth is seen here
             ++covered;
           }
         }
-        for (int c = 0; c < 3; ++c) frame.at(x, y, c) = colour[c];
       }
-    colors->convert(frame, colors->linearSpace(), color_role::kImages);
+    encode(frame);
     const std::string name = frameFileName(f, "");
     writeImage(out / "frames" / (name + ".png"), frame, PixelType::UInt8);
+    if (answer) {
+      encode(answered);
+      writeImage(out / "gt/answer" / (name + ".png"), answered, PixelType::UInt8);
+    }
     writeImage(out / "masks" / (name + ".png"), mask);
     writeImage(out / "normals" / (name + ".exr"), normalMap, PixelType::Float, data);
     writeDensePose(out / "densepose" / (name + ".png"), iuv);
-    writeImage(out / "gt/uv" / (name + ".exr"), uv, PixelType::Float, data);
-    writeImage(out / "gt/albedo" / (name + ".exr"), albedo, PixelType::Half, linear);
-    writeImage(out / "gt/shading" / (name + ".exr"), shading, PixelType::Half, linear);
+    writeImage(out / "gt/uv" / (name + ".exr"), truth.uv, PixelType::Float, data);
+    writeImage(out / "gt/albedo" / (name + ".exr"), truth.albedo, PixelType::Half, linear);
+    writeImage(out / "gt/shading" / (name + ".exr"), truth.shading, PixelType::Half, linear);
     if (settings.occluder != "none") writeImage(out / "gt/holdout" / (name + ".png"), holdout);
     if (covered > 0) ++report.occluderFrames, coverSum += double(covered) / framePixels;
 

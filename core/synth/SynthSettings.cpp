@@ -22,6 +22,8 @@ struct Fields {
     f("occluder_share", s.occluderShare);
     f("background", s.background);
     f("light", s.light);
+    f("grain", s.grain);
+    f("shutter_angle", s.shutterAngle);
   }
 };
 }  // namespace

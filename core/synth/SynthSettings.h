@@ -20,12 +20,17 @@ struct SynthSettings {
   std::string background = "plain";  //!< plain (a dark gradient) or cluttered (a patterned wall
                                      //!< close to the garment's colour, with posters)
   std::string light = "white";       //!< white, coloured (pink) or mixed (a warm key, a cool fill)
+  double grain = 0;  //!< the camera's grain: noise of this spread in the frames' values (0-1)
+  //! Motion blur: the shutter is open this many degrees of the frame interval, centred on the
+  //! frame's time (0: an instant).
+  double shutterAngle = 0;
 
   bool operator==(const SynthSettings& o) const {
     return preset == o.preset && frames == o.frames && size == o.size && seed == o.seed &&
            fps == o.fps && texture == o.texture && substeps == o.substeps &&
            iterations == o.iterations && occluder == o.occluder &&
-           occluderShare == o.occluderShare && background == o.background && light == o.light;
+           occluderShare == o.occluderShare && background == o.background && light == o.light &&
+           grain == o.grain && shutterAngle == o.shutterAngle;
   }
 };
 

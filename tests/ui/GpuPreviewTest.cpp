@@ -117,11 +117,11 @@ class GpuPreviewTest : public QObject {
       const auto shading = clipShading(clip, *colors, uv, RenderSettings{}, nullptr);
       for (int t : {0, 5}) {
         const ClipFrame in(clip, *colors, uv, t, true, shading->needsNormals());
-        const RetextureLayers layers = retextureLayers(clip, in, *shading, RenderSettings{});
+        const RetextureLayers layers = retextureLayers(clip, in, *shading, RenderSettings{}, {});
         gpu->setFrame(layers);
         // The CPU render as the viewer shows it.
         auto onCpu = [&](const FabricTexture& texture, const RenderSettings& settings) {
-          Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings);
+          Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings, {});
           colors->toDisplay(cpu, clip.settings().colorSpace);
           return ui::toQImage(cpu);
         };
@@ -176,6 +176,49 @@ class GpuPreviewTest : public QObject {
     }
   }
 
+  // The motion blur and the grain are the render's too: the same taps along the cloth's motion,
+  // the same grain field (added in display values, which for the sRGB clip on the sRGB display
+  // are its own), within the same tolerance; and far from the frame without them.
+  void motionBlurAndGrainAreTheRenders() {
+    QString whyNot;
+    auto gpu = ui::GpuPreview::create(whyNot);
+    QVERIFY2(gpu, qPrintable("no GPU preview under Xvfb: " + whyNot));
+    const auto colors = ColorConfig::builtIn();
+    const Clip clip = Clip::open(WEFT_DEFAULT_CLIP);
+    const fs::path uv = fs::path(WEFT_DEFAULT_CLIP) / "gt/uv";
+    test::TempDir cache;
+    RenderSettings settings;
+    settings.texture.file = std::string(WEFT_TEXTURE_SHELF) + "/checks.png";
+    settings.texture.cmPerRepeat = 12;
+    settings.shutterAngle = 360;
+    const std::array<double, 3> grain{0.03, 0.02, 0.01};
+    const FabricTexture texture(settings.texture, *colors, cache.path());
+    gpu->setDisplay(colors->displayShader(colors->linearSpace(), "", "", "OCIODisplay"));
+    gpu->setTexture(texture);
+    const auto shading = clipShading(clip, *colors, uv, settings, nullptr);
+    const ClipFrame in(clip, *colors, uv, 3, true, shading->needsNormals(), true);
+    const RetextureLayers layers = retextureLayers(clip, in, *shading, settings, grain);
+    gpu->setFrame(layers);
+    auto onCpu = [&](const RenderSettings& s, const std::array<double, 3>& g) {
+      Image cpu = renderFrame(clip, *colors, in, *shading, texture, s, g);
+      colors->toDisplay(cpu, clip.settings().colorSpace);
+      return ui::toQImage(cpu);
+    };
+    const QImage onGpu = gpu->render(settings.featherPixels, 1.0f);
+    const Difference d = compare(onGpu, onCpu(settings, grain), layers.inside);
+    const QString what = QString("blurred and grainy: mean %1/255, 99.5th percentile %2/255")
+                             .arg(d.mean, 0, 'f', 3)
+                             .arg(d.p995);
+    qInfo("%s", qPrintable(what));
+    QVERIFY2(d.pixels > 5000 && d.mean <= 1.0 && d.p995 <= 3.0, qPrintable(what));
+    RenderSettings still = settings;
+    still.shutterAngle = 0;
+    const Difference sharp = compare(onGpu, onCpu(still, {}), layers.inside);
+    QVERIFY2(sharp.mean > 4 * d.mean + 1, qPrintable(QString::number(sharp.mean)));
+    const Difference clean = compare(onGpu, onCpu(settings, {}), layers.inside);
+    QVERIFY2(clean.mean > 2 * d.mean + 1, qPrintable(QString::number(clean.mean)));
+  }
+
   // A texture larger than the preview's side is drawn from its finest level that fits, packed
   // where the caller chose (the texture loader's worker), and is still the texture the CPU
   // draws, only softer.
@@ -202,9 +245,9 @@ class GpuPreviewTest : public QObject {
     QCOMPARE(gpu->setTexture(texture, packed), full / 2);
     const auto shading = clipShading(clip, *colors, uv, settings, nullptr);
     const ClipFrame in(clip, *colors, uv, 0, true, shading->needsNormals());
-    const RetextureLayers layers = retextureLayers(clip, in, *shading, settings);
+    const RetextureLayers layers = retextureLayers(clip, in, *shading, settings, {});
     gpu->setFrame(layers);
-    Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings);
+    Image cpu = renderFrame(clip, *colors, in, *shading, texture, settings, {});
     colors->toDisplay(cpu, clip.settings().colorSpace);
     const Difference d =
         compare(gpu->render(settings.featherPixels, 1.0f), ui::toQImage(cpu), layers.inside);

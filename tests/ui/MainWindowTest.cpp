@@ -445,7 +445,8 @@ colorspaces:
     const auto shading = clipShading(*window.clip(), *colors, result / "uv", settings, nullptr);
     const ClipFrame in(*window.clip(), *colors, result / "uv", 0, true, shading->needsNormals());
     const FabricTexture texture(settings.texture, *colors, result / "cache");
-    Image cpu = renderFrame(*window.clip(), *colors, in, *shading, texture, settings);
+    Image cpu = renderFrame(*window.clip(), *colors, in, *shading, texture, settings,
+                            renderGrain(*window.clip(), settings));
     colors->toDisplay(cpu, window.clip()->settings().colorSpace);
     QCOMPARE(textured, ui::toQImage(cpu));
 
@@ -455,13 +456,29 @@ colorspaces:
     QCOMPARE(window.currentProject().render.shadingColor, ShadingColor::Plate);
     settings.shadingColor = ShadingColor::Plate;
     const auto tinted = clipShading(*window.clip(), *colors, result / "uv", settings, nullptr);
-    Image plate = renderFrame(*window.clip(), *colors, in, *tinted, texture, settings);
+    Image plate = renderFrame(*window.clip(), *colors, in, *tinted, texture, settings,
+                              renderGrain(*window.clip(), settings));
     colors->toDisplay(plate, window.clip()->settings().colorSpace);
     QVERIFY(ui::toQImage(plate) != textured);
     QTRY_COMPARE(window.viewer()->image(), ui::toQImage(plate));
-    // A new clip starts grey again.
+    // Motion blur and no grain: the project says so and the layer is that render.
+    window.texturePanel()->grain()->setChecked(false);
+    window.texturePanel()->shutter()->setValue(360);
+    QCOMPARE(window.currentProject().render.shutterAngle, 360.0);
+    QVERIFY(!window.currentProject().render.grain);
+    settings.grain = false;
+    settings.shutterAngle = 360;
+    const ClipFrame moving(*window.clip(), *colors, result / "uv", 0, true, tinted->needsNormals(),
+                           true);
+    Image blurred = renderFrame(*window.clip(), *colors, moving, *tinted, texture, settings, {});
+    colors->toDisplay(blurred, window.clip()->settings().colorSpace);
+    QVERIFY(ui::toQImage(blurred) != ui::toQImage(plate));
+    QTRY_COMPARE(window.viewer()->image(), ui::toQImage(blurred));
+    // A new clip starts grey, grained and sharp again.
     QCOMPARE(window.openClip(clipPath()), QString());
     QCOMPARE(window.currentProject().render.shadingColor, ShadingColor::Grey);
+    QCOMPARE(window.currentProject().render.shutterAngle, 0.0);
+    QVERIFY(window.currentProject().render.grain);
   }
 
   // A config that cannot be used says why in full, long path and all, inside the dialog.

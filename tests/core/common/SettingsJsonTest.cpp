@@ -54,6 +54,8 @@ TEST(SettingsJson, EverySettingsStructRoundTripsAndIsReadStrictly) {
   render.codec = "prores";
   render.shadingColor = ShadingColor::Garment;
   render.garmentColor = {0.5, 0.25, 0.125};
+  render.grain = false;
+  render.shutterAngle = 172.8;
   expectStrictRoundTrip(render, "feather_pixels");
 
   ExportSettings exported;
@@ -84,6 +86,8 @@ TEST(SettingsJson, EverySettingsStructRoundTripsAndIsReadStrictly) {
   synth.preset = "sheet";
   synth.frames = 3;
   synth.light = "mixed";
+  synth.grain = 0.015;
+  synth.shutterAngle = 270;
   expectStrictRoundTrip(synth, "frames");
 }
 

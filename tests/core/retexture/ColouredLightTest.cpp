@@ -110,10 +110,10 @@ class ColouredLightClip : public ::testing::Test {
     s.size = 96;
     s.seed = 3;
     s.light = "coloured";
-    runSynth(s, dir_->path() / "clip", nullptr);
     placement_.file = (fs::path(WEFT_TEXTURE_SHELF) / "checks.png").string();
-    writeRetextureAnswer(clip(), *ColorConfig::builtIn(), placement_, dir_->path() / "cache",
-                         nullptr);
+    const FabricTexture answer(placement_, *ColorConfig::builtIn(), dir_->path() / "cache");
+    runSynth(s, dir_->path() / "clip", nullptr, answerRenderer(answer));
+    writeAnswerPlacement(dir_->path() / "clip", placement_);
     fs::create_directories(dir_->path() / "true");
     fs::copy(dir_->path() / "clip/gt/uv", dir_->path() / "true/uv", fs::copy_options::recursive);
   }
