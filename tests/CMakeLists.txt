@@ -20,6 +20,7 @@ add_executable(weft_core_tests
   core/common/ParallelTest.cpp
   core/common/SettingsJsonTest.cpp
   core/common/BadInputTest.cpp
+  core/common/FaultTest.cpp
   core/io/ImageIOTest.cpp
   core/io/FlowIOTest.cpp
   core/io/SequencePatternTest.cpp
@@ -74,6 +75,12 @@ add_test(NAME cli.readme_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/cli-refer
 set_tests_properties(cli.readme_reference PROPERTIES LABELS cli)
 add_test(NAME cli.unknown_command COMMAND ${CLI} frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES LABELS cli WILL_FAIL TRUE)
+# Usage mistakes (a missing argument, an option's bad value) end with status 2, errors in the input
+# with 1, as the help says.
+add_test(NAME cli.usage_mistakes_exit_2 COMMAND sh -c
+  "\"$0\" fit; [ $? -eq 2 ] || exit 1; \"$0\" fit \"$1\" --iters 1.5 --out o; [ $? -eq 2 ] || exit 1; \"$0\" render \"$1\" --out o.mp4; [ $? -eq 2 ] || exit 1; \"$0\" info /nonexistent-clip; [ $? -eq 1 ]"
+  ${CLI} ${CMAKE_SOURCE_DIR}/resources/clips/default)
+set_tests_properties(cli.usage_mistakes_exit_2 PROPERTIES LABELS cli)
 add_test(NAME cli.info_default_clip COMMAND ${CLI} info ${CMAKE_SOURCE_DIR}/resources/clips/default)
 set_tests_properties(cli.info_default_clip PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "frames: 8 at 256x256.*masks/: 8 of 8.*no problems found")

@@ -21,7 +21,7 @@ Arguments::Arguments(int argc, char** argv, const std::vector<std::string>& flag
     } else if (std::find(flags.begin(), flags.end(), name) != flags.end()) {
       options_[name] = "";
     } else {
-      if (i + 1 >= argc) throw Error("option --" + name + " needs a value");
+      if (i + 1 >= argc) throw UsageError("option --" + name + " needs a value");
       options_[name] = argv[++i];
     }
   }
@@ -46,22 +46,22 @@ double Arguments::number(const std::string& name, double fallback) const {
     if (used == text->size() && std::isfinite(result)) return result;
   } catch (const std::exception&) {
   }
-  throw Error("option --" + name + " needs a finite number, not '" + *text + "'");
+  throw UsageError("option --" + name + " needs a finite number, not '" + *text + "'");
 }
 
 int Arguments::integer(const std::string& name, int fallback, int min, int max) const {
   if (!value(name)) return fallback;
   const double result = number(name, fallback);
   if (result != std::floor(result) || result < min || result > max)
-    throw Error("option --" + name + " needs a whole number from " + std::to_string(min) + " to " +
-                std::to_string(max) + ", not '" + *value(name) + "'");
+    throw UsageError("option --" + name + " needs a whole number from " + std::to_string(min) +
+                     " to " + std::to_string(max) + ", not '" + *value(name) + "'");
   return int(result);
 }
 
 void Arguments::requireKnown(const std::vector<std::string>& known) const {
   for (const auto& [name, value] : options_) {
     if (std::find(known.begin(), known.end(), name) == known.end())
-      throw Error("unknown option --" + name + " (see weft-cli --help)");
+      throw UsageError("unknown option --" + name + " (see weft-cli --help)");
   }
 }
 

@@ -5,12 +5,20 @@
 #include <string>
 #include <vector>
 
+#include "common/Error.h"
+
 namespace weft::cli {
+
+//! A mistake in how a command was called (a missing argument, an option's bad value), which the
+//! programs answer with exit status 2 rather than 1 (an error in the input itself).
+struct UsageError : Error {
+  using Error::Error;
+};
 
 //! A command line split into positional words and --options (with a value unless listed as a flag).
 class Arguments {
  public:
-  //! Throws weft::Error when an option that takes a value has none.
+  //! Throws UsageError when an option that takes a value has none.
   Arguments(int argc, char** argv, const std::vector<std::string>& flags);
 
   const std::vector<std::string>& positional() const { return positional_; }

@@ -48,6 +48,7 @@ using cli::requireClip;
 using cli::runEstimateCommand;
 using cli::runModelsCommand;
 using cli::runNormalsCommand;
+using cli::UsageError;
 
 int runInfo(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "info"));
@@ -59,9 +60,9 @@ int runInfo(const cli::Arguments& args) {
 
 int runImportCommand(const cli::Arguments& args) {
   if (args.positional().size() < 3)
-    throw Error("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
+    throw UsageError("import needs a SOURCE (a video, an image, a folder or a #### pattern)");
   const auto out = args.value("out");
-  if (!out) throw Error("import needs --out CLIP");
+  if (!out) throw UsageError("import needs --out CLIP");
   ImportSettings s;
   if (const auto as = args.value("as")) s.layer = parseEnum<ImportLayer>(*as);
   s.start = args.integer("start", s.start, 0, kMaxFrames);
@@ -116,7 +117,7 @@ int runMaskCommand(const cli::Arguments& args) {
       try {
         s.propagateFrom.push_back(std::stoi(k));
       } catch (const std::exception&) {
-        throw Error("--propagate needs frame indices such as 0,24, not '" + *keys + "'");
+        throw UsageError("--propagate needs frame indices such as 0,24, not '" + *keys + "'");
       }
     }
   frameRange(args, s.firstFrame, s.lastFrame);
@@ -126,7 +127,8 @@ int runMaskCommand(const cli::Arguments& args) {
 }
 
 int runRender(const cli::Arguments& args) {
-  if (args.positional().size() < 3) throw Error("render needs a CLIP folder or a PROJECT.weft");
+  if (args.positional().size() < 3)
+    throw UsageError("render needs a CLIP folder or a PROJECT.weft");
   const std::filesystem::path target = args.positional()[2];
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   // A project brings its clip, fit result and render settings; options given here override them.
@@ -139,15 +141,15 @@ int runRender(const cli::Arguments& args) {
   const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
   RenderSettings settings = project ? project->render : RenderSettings{};
   settings.output = args.value("out", "");
-  if (settings.output.empty()) throw Error("render needs --out (a video or a #### pattern)");
+  if (settings.output.empty()) throw UsageError("render needs --out (a video or a #### pattern)");
   const auto result = args.value("uv");
   const std::filesystem::path resultPath = result    ? std::filesystem::path(*result)
                                            : project ? resultFolder(*project)
                                                      : "";
-  if (resultPath.empty()) throw Error("render needs --uv RESULT (a fit result)");
+  if (resultPath.empty()) throw UsageError("render needs --uv RESULT (a fit result)");
   renderOptions(args, *colors, settings,
                 project ? "project " + target.string() : "the default --texture-space");
-  if (settings.texture.file.empty()) throw Error("render needs --texture IMAGE");
+  if (settings.texture.file.empty()) throw UsageError("render needs --texture IMAGE");
   settings.featherPixels = args.number("feather", settings.featherPixels);
   settings.edge = args.value("edge", settings.edge);
   settings.codec = args.value("codec", settings.codec);
@@ -161,9 +163,9 @@ int runExport(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "export"));
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   const auto out = args.value("out");
-  if (!out) throw Error("export needs --out DIR");
+  if (!out) throw UsageError("export needs --out DIR");
   const auto result = args.value("uv");
-  if (!result) throw Error("export needs --uv RESULT (a fit result)");
+  if (!result) throw UsageError("export needs --uv RESULT (a fit result)");
   ExportSettings settings;
   renderOptions(args, *colors, settings.render);
   if (const auto passes = args.value("passes")) settings.passes = splitList(*passes);
@@ -174,7 +176,7 @@ int runExport(const cli::Arguments& args) {
           std::count(settings.passes.begin(), settings.passes.end(), "grain") >
       0;
   if (needsTexture && settings.render.texture.file.empty())
-    throw Error("the stmap, albedo, matte and grain passes need --texture IMAGE");
+    throw UsageError("the stmap, albedo, matte and grain passes need --texture IMAGE");
   settings.gridVideo = args.flag("grid-video");
   cli::ProgressLine line;
   runExport(clip, *colors, std::filesystem::path(*result) / "uv", settings, *out,
@@ -187,7 +189,7 @@ int runPreview(const cli::Arguments& args) {
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   OverlaySettings settings;
   settings.output = args.value("out", "");
-  if (settings.output.empty()) throw Error("preview needs --out (a video or a #### pattern)");
+  if (settings.output.empty()) throw UsageError("preview needs --out (a video or a #### pattern)");
   if (const auto layer = args.value("layer")) settings.layer = parseEnum<OverlayLayer>(*layer);
   if (const auto result = args.value("uv"))
     settings.uvFolder = (std::filesystem::path(*result) / "uv").string();
@@ -203,7 +205,7 @@ int runPreview(const cli::Arguments& args) {
 int runFitCommand(const cli::Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "fit"));
   const std::string out = args.value("out", "");
-  if (out.empty()) throw Error("fit needs --out RESULT");
+  if (out.empty()) throw UsageError("fit needs --out RESULT");
   FitSettings settings = FitSettings::named(args.value("preset", "default"));
   if (const auto file = args.value("settings")) {
     settings = FitSettings{};  // a settings file holds every field, as a result's settings.json

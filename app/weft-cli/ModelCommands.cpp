@@ -55,7 +55,7 @@ int runNormalsCommand(const Arguments& args) {
   EstimateSettings s;
   s.normals = args.value("model", "");
   if (s.normals.empty())
-    throw Error("normals needs --model MODEL (an installed model or a model file) or --flat");
+    throw UsageError("normals needs --model MODEL (an installed model or a model file) or --flat");
   s.device = args.value("device", s.device);
   return estimate(clip, s);
 }
@@ -96,9 +96,9 @@ int runModelsCommand(const Arguments& args) {
     return 0;
   }
   if (verb == "add") {
-    if (args.positional().size() < 4) throw Error("models add needs a model FILE");
+    if (args.positional().size() < 4) throw UsageError("models add needs a model FILE");
     const auto name = args.value("as");
-    if (!name) throw Error("models add needs --as NAME");
+    if (!name) throw UsageError("models add needs --as NAME");
     const fs::path file = args.positional()[3];
     const ModelCheck check = addModel(file, *name, args.value("recipe", ""));
     std::cout << file.string() << ": sha256 " << check.sha256 << " (" << check.verdict
@@ -106,7 +106,7 @@ int runModelsCommand(const Arguments& args) {
               << modelFolder().string() << "\n";
     return 0;
   }
-  throw Error("models needs list or add (weft-cli help models)");
+  throw UsageError("models needs list or add (weft-cli help models)");
 }
 
 }  // namespace weft::cli

@@ -8,7 +8,7 @@
 namespace weft::cli {
 
 std::string requireClip(const cli::Arguments& args, const char* command) {
-  if (args.positional().size() < 3) throw Error(std::string(command) + " needs a CLIP folder");
+  if (args.positional().size() < 3) throw UsageError(std::string(command) + " needs a CLIP folder");
   return args.positional()[2];
 }
 
@@ -26,10 +26,10 @@ void frameRange(const cli::Arguments& args, int& first, int& last) {
     first = index(range->substr(0, dash));
     last = dash == std::string::npos ? first : index(range->substr(dash + 1));
   } catch (const std::exception&) {
-    throw Error("--frames needs A-B (frame indices from 0), not '" + *range + "'");
+    throw UsageError("--frames needs A-B (frame indices from 0), not '" + *range + "'");
   }
   if (last < first)
-    throw Error("--frames " + *range + " is reversed (write the first frame first)");
+    throw UsageError("--frames " + *range + " is reversed (write the first frame first)");
 }
 
 std::array<int, 4> rectangle(const cli::Arguments& args, const std::string& name) {
@@ -56,7 +56,7 @@ void renderOptions(const cli::Arguments& args, const ColorConfig& colors, Render
   p.rotationDegrees = args.number("rotate", p.rotationDegrees);
   if (const auto offset = args.value("offset")) {
     if (std::sscanf(offset->c_str(), "%lf,%lf", &p.offsetU, &p.offsetV) != 2)
-      throw Error("--offset needs U,V (in repeats), not '" + *offset + "'");
+      throw UsageError("--offset needs U,V (in repeats), not '" + *offset + "'");
   }
   p.wrap = args.value("wrap", p.wrap);
   if (const auto shading = args.value("shading")) s.shading = parseEnum<ShadingMethod>(*shading);
@@ -65,7 +65,7 @@ void renderOptions(const cli::Arguments& args, const ColorConfig& colors, Render
   if (const auto garment = args.value("garment-color")) {
     auto& g = s.garmentColor;
     if (std::sscanf(garment->c_str(), "%lf,%lf,%lf", &g[0], &g[1], &g[2]) != 3)
-      throw Error("--garment-color needs R,G,B (linear), not '" + *garment + "'");
+      throw UsageError("--garment-color needs R,G,B (linear), not '" + *garment + "'");
     if (!args.value("shading-color")) s.shadingColor = ShadingColor::Garment;
   }
   if (args.flag("no-grain")) s.grain = false;

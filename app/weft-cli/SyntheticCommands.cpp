@@ -39,7 +39,7 @@ int runSynthCommand(const Arguments& args) {
   settings.grain = args.number("grain", settings.grain);
   settings.shutterAngle = args.number("shutter", settings.shutterAngle);
   const std::string out = args.value("out", "");
-  if (out.empty()) throw Error("synth needs --out CLIP");
+  if (out.empty()) throw UsageError("synth needs --out CLIP");
   if (isDevelopablePreset(settings.preset)) {
     writeDevelopableClip(settings.preset, settings.frames, settings.size, out);
     std::printf("%s: %d frames of the developable surface %s at %dx%d, exact UV and flow\n",
@@ -83,7 +83,7 @@ int runSynthCommand(const Arguments& args) {
 int runBaselineCommand(const Arguments& args) {
   const Clip clip = Clip::open(requireClip(args, "baseline"));
   const std::string method = args.value("method", "proxy"), out = args.value("out", "");
-  if (out.empty()) throw Error("baseline needs --out RESULT");
+  if (out.empty()) throw UsageError("baseline needs --out RESULT");
   std::vector<UvMap> maps;
   if (method == "identity") {
     maps = identityUvMaps(clip);
@@ -103,7 +103,7 @@ int runBaselineCommand(const Arguments& args) {
 }
 
 int runEvalCommand(const Arguments& args) {
-  if (args.positional().size() < 3) throw Error("eval needs a RESULT folder");
+  if (args.positional().size() < 3) throw UsageError("eval needs a RESULT folder");
   const std::filesystem::path result = args.positional()[2];
   const auto gt = args.value("gt");
   const auto inputs = args.value("clip");
@@ -130,7 +130,7 @@ int runEvalCommand(const Arguments& args) {
   }
   nlohmann::json scores = report;
   if (const auto retextured = args.value("retextured")) {
-    if (!gt) throw Error("--retextured needs --gt (the answer is the synthetic clip's)");
+    if (!gt) throw UsageError("--retextured needs --gt (the answer is the synthetic clip's)");
     const RetextureScore r = scoreRetexture(*retextured, clip, *ColorConfig::builtIn());
     std::printf(
         "re-texture against gt/answer: mean error %.4f (linear RGB), outer 2 px %.4f, SSIM "
@@ -145,7 +145,7 @@ int runEvalCommand(const Arguments& args) {
   if (const auto md = args.value("markdown"))
     writeTextAtomically(*md, markdownHeader() + markdownRow(report, clipName));
   if (const auto plot = args.value("plot")) {
-    if (!gt) throw Error("--plot needs --gt (the AP curve needs ground truth)");
+    if (!gt) throw UsageError("--plot needs --gt (the AP curve needs ground truth)");
     writeApPlot(*plot, {report}, "AP: " + clipName);
   }
   return 0;

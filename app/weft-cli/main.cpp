@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   }
   try {
     return command->run(args);
+  } catch (const cli::UsageError& e) {
+    return usage(e.what());
   } catch (const Cancelled&) {
     std::fprintf(stderr, "\nweft-cli: stopped at your request; finished files were kept\n");
     return 130;

@@ -1,10 +1,16 @@
 #include "common/AtomicFile.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "common/Error.h"
@@ -29,12 +35,78 @@ fs::path temporaryName(const fs::path& target) {
 }
 }  // namespace
 
+std::string diskProblem(const fs::path& path) {
+  fs::path folder = path.empty() ? fs::path(".") : path;
+  std::error_code ec;
+  while (!fs::is_directory(folder, ec) && folder.has_parent_path() &&
+         folder != folder.parent_path())
+    folder = folder.parent_path();
+  struct statvfs disk;
+  if (::statvfs(folder.c_str(), &disk) != 0) return "";
+  if (disk.f_flag & ST_RDONLY) return "read-only file system";
+  // Pseudo file systems (/proc) have no blocks at all: they are not full.
+  if (disk.f_blocks > 0 && double(disk.f_bavail) * double(disk.f_frsize) < 1024.0 * 1024.0)
+    return "no space left on device";
+  return "";
+}
+
+void removeStaleTemporaries(const fs::path& folder) {
+  static const std::regex temporary(R"(\..+\.tmp([0-9]+)(-[0-9]+)?(\.[A-Za-z0-9]+)?)");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    std::smatch match;
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file(ec) || !std::regex_match(name, match, temporary)) continue;
+    if (match[1].length() > 9) continue;  // no such process number
+    const long pid = std::stol(match[1].str());
+    // ESRCH: no such process. A process of another user (EPERM) is alive.
+    if (pid > 0 && pid != ::getpid() && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
+      fs::remove(entry.path(), ec);
+  }
+}
+
+FolderLock::FolderLock(const fs::path& folder, const std::string& job) {
+  fs::create_directories(folder);
+  const fs::path file = folder / ".weft-lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw Error(withDiskProblem(
+        folder.string() + ": cannot lock the folder (" + std::strerror(errno) + ")", folder));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char holder[256] = {0};
+    const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(folder.string() + ": another job is writing it (" +
+                (n > 0 ? std::string(holder, size_t(n)) : std::string("unknown")) +
+                "); wait for it to finish or choose another folder");
+  }
+  const std::string who = job + ", process " + std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, who.data(), who.size(), 0) < 0) {
+    // Only the message of a second job would lack it.
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing lets go of the flock
+}
+
+std::string withDiskProblem(const std::string& message, const fs::path& path) {
+  const std::string problem = diskProblem(path);
+  return problem.empty() ? message : message + "; " + problem;
+}
+
 void writeAtomically(const fs::path& target, const std::function<void(const fs::path&)>& write) {
   std::error_code ec;
   if (!target.parent_path().empty()) fs::create_directories(target.parent_path(), ec);
   const fs::path temporary = temporaryName(target);
   try {
     write(temporary);
+  } catch (const Error& e) {
+    // Asked before the partial file goes, which would free the space it filled.
+    const std::string message = withDiskProblem(e.what(), target);
+    fs::remove(temporary, ec);
+    throw Error(message);
   } catch (...) {
     fs::remove(temporary, ec);
     throw;

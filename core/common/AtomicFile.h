@@ -8,9 +8,40 @@ namespace weft {
 
 //! Writes `target` without ever leaving a half-written file behind: `write` fills a temporary file
 //! in the same folder (its name keeps the extension, so format-by-extension writers work), which is
-//! flushed to disk and renamed over the target only when `write` returned normally.
+//! flushed to disk and renamed over the target only when `write` returned normally. A weft::Error
+//! from `write` comes back with the disk's problem (diskProblem) added where there is one.
 void writeAtomically(const std::filesystem::path& target,
                      const std::function<void(const std::filesystem::path& temporary)>& write);
+
+//! Why the disk that holds `path` (a file to write, or a folder; the nearest existing folder above
+//! it is asked) may be refusing writes: "no space left on device" when its file system has less
+//! than 1 MiB free, "read-only file system" when it is mounted read-only, else empty. Libraries
+//! that fail a write seldom say which (OpenEXR: "File output failed", ffmpeg: nothing at all).
+std::string diskProblem(const std::filesystem::path& path);
+
+//! `message`, with "; " and diskProblem(path) after it when there is one.
+std::string withDiskProblem(const std::string& message, const std::filesystem::path& path);
+
+//! Removes the temporaries that writeAtomically and the video writer leave in `folder` when their
+//! process is killed (".NAME.tmpPID-N.EXT", ".NAME.tmpPID.EXT"), those of processes that are gone
+//! only; a folder that does not exist is left alone. Jobs call it on their output folders before
+//! they write, so that a killed run's leftovers go with the next run of the same output.
+void removeStaleTemporaries(const std::filesystem::path& folder);
+
+//! An exclusive lock on a folder for as long as it lives, so that two jobs never write one result
+//! at once: flock on FOLDER/.weft-lock, which the system lets go when the process ends, however
+//! it ends (no stale lock after a kill -9). A second lock on the folder, from any process, is
+//! refused with a weft::Error naming the folder and what holds it (`job`, its process).
+class FolderLock {
+ public:
+  FolderLock(const std::filesystem::path& folder, const std::string& job);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 //! Writes a text file atomically.
 void writeTextAtomically(const std::filesystem::path& target, const std::string& text);

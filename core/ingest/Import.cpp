@@ -9,6 +9,7 @@
 
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
+#include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "ingest/LayerWriter.h"
 #include "io/DensePose.h"
@@ -172,6 +173,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
   const bool haveMasks = clip && clip->layerCount(ClipLayer::Mask) >= clip->frameCount();
 
   const fs::path layerRoot = makingClip || assets.empty() ? clipFolder : assets;
+  removeStaleTemporaries(layerRoot / folder);
   LayerWriter writer(layerRoot / folder);
   bool warnedResize = false;
   bool anyGarment = false;

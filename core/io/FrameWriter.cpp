@@ -1,5 +1,6 @@
 #include "io/FrameWriter.h"
 
+#include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "io/ImageIO.h"
 
@@ -8,6 +9,8 @@ namespace weft {
 FrameWriter::FrameWriter(const std::string& output, int width, int height, double fps,
                          int startFrame, std::optional<PixelType> type, const VideoOptions& video)
     : output_(output), startFrame_(startFrame), type_(type) {
+  const std::filesystem::path folder = std::filesystem::path(output).parent_path();
+  removeStaleTemporaries(folder.empty() ? "." : folder);
   if (VideoWriter::isVideoFile(output)) {
     video_ = std::make_unique<VideoWriter>(output, width, height, fps, video);
     return;

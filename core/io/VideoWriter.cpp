@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -15,7 +16,9 @@
 #include <sstream>
 #include <vector>
 
+#include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/VideoReader.h"
 
 extern char** environ;
 
@@ -70,7 +73,10 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
   if (!path.parent_path().empty()) fs::create_directories(path.parent_path(), ec);
   const std::string stem = "." + path.stem().string() + ".tmp" + std::to_string(::getpid());
   temporary_ = path.parent_path() / (stem + path.extension().string());
-  log_ = path.parent_path() / (stem + ".log");
+  // The encoder's messages go where a full or read-only output disk cannot swallow them.
+  static std::atomic<unsigned> logs{0};
+  log_ = fs::temp_directory_path() /
+         ("weft-ffmpeg-" + std::to_string(::getpid()) + "-" + std::to_string(logs++) + ".log");
 
   std::ostringstream size, rate;
   size << width << "x" << height;
@@ -80,6 +86,7 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
       "ffmpeg",   "-hide_banner", "-nostdin", "-loglevel", "error", "-y",       "-f", "rawvideo",
       "-pix_fmt", "rgb48le",      "-s",       size.str(),  "-r",    rate.str(), "-i", "pipe:0"};
   const bool audio = !options.audioFrom.empty() && fs::exists(options.audioFrom);
+  audio_ = audio;
   if (audio) {
     args.insert(args.end(), {"-ss", std::to_string(options.audioStartSeconds), "-i",
                              options.audioFrom.string()});
@@ -158,9 +165,12 @@ int VideoWriter::finishEncoder() {
 
 void VideoWriter::fail(const std::string& what) {
   if (encoder_ > 0) finishEncoder();
+  // Asked before the partial file goes, which would free the space it filled.
+  const std::string message =
+      withDiskProblem(path_.string() + ": " + what + " (ffmpeg: " + tailOf(log_) + ")", path_);
   std::error_code ec;
   fs::remove(temporary_, ec);
-  throw Error(path_.string() + ": " + what + " (ffmpeg: " + tailOf(log_) + ")");
+  throw Error(message);
 }
 
 void VideoWriter::write(const Image& frame) {
@@ -186,11 +196,22 @@ void VideoWriter::write(const Image& frame) {
     if (sent <= 0) fail("the encoder stopped");
     data += sent, left -= static_cast<size_t>(sent);
   }
+  ++written_;
 }
 
 void VideoWriter::close() {
   if (encoder_ < 0) return;
   if (finishEncoder() != 0) fail("encoding failed");
+  // ffmpeg has been seen to end well with a truncated file on a full disk: the file must play.
+  try {
+    const VideoReader check(temporary_, 1);
+    if (check.frameCount() < (audio_ ? 1 : written_))
+      fail("the video holds " + std::to_string(check.frameCount()) + " of the " +
+           std::to_string(written_) + " frames written");
+  } catch (const Error& e) {
+    if (fs::exists(temporary_)) fail("the finished video does not play");
+    throw;
+  }
   std::error_code ec;
   fs::rename(temporary_, path_, ec);
   if (ec) throw Error(path_.string() + ": cannot finish the video (" + ec.message() + ")");

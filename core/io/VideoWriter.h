@@ -50,7 +50,9 @@ class VideoWriter {
   std::filesystem::path log_;
   int width_;
   int height_;
-  int input_ = -1;  // our end of the socket that is ffmpeg's stdin
+  int written_ = 0;     // frames sent
+  bool audio_ = false;  // -shortest may end the video with a shorter audio track
+  int input_ = -1;      // our end of the socket that is ffmpeg's stdin
   pid_t encoder_ = -1;
 };
 

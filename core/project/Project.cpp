@@ -138,6 +138,7 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
 
 void writeProject(const fs::path& file, const Project& project) {
   const fs::path folder = fs::absolute(file).parent_path();
+  removeStaleTemporaries(folder);
   const Project relative = withPaths(project, [&](const std::string& path) {
     if (path.empty()) return path;
     const fs::path r = fs::absolute(path).lexically_normal().lexically_relative(folder);

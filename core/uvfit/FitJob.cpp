@@ -62,7 +62,8 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   settings.validate();  // before the minutes of preparation
   resolveDevice(settings.device);
   const auto start = std::chrono::steady_clock::now();
-  fs::create_directories(result);
+  const FolderLock lock(result, "a fit");
+  for (const char* folder : {"", "uv", "cache", "quality"}) removeStaleTemporaries(result / folder);
   const fs::path checkpoint = result / "checkpoint.pt";
   PreparedClip prepared = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
                                                 progressPart(progress, 0.0, 0.05));

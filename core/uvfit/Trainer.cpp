@@ -265,7 +265,14 @@ void Trainer::saveCheckpoint(const fs::path& path) const {
   archive.write("trace", torch::tensor(trace, torch::kFloat64));
   for (size_t i = 0; i < s.best.size(); ++i) archive.write("best_" + std::to_string(i), s.best[i]);
   archive.write("settings", textTensor(fingerprint(s.settings)));
-  writeAtomically(path, [&](const fs::path& temporary) { archive.save_to(temporary.string()); });
+  writeAtomically(path, [&](const fs::path& temporary) {
+    try {
+      archive.save_to(temporary.string());
+    } catch (const c10::Error& e) {
+      throw Error(path.string() + ": cannot write the checkpoint (" + e.what_without_backtrace() +
+                  ")");
+    }
+  });
 }
 
 void Trainer::loadCheckpoint(const fs::path& path) {
