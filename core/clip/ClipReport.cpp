@@ -20,6 +20,18 @@ std::string frameList(const std::vector<int>& numbers) {
   return out.str();
 }
 
+}  // namespace
+
+std::string numberingGap(const Clip& clip) {
+  if (clip.isVideo()) return "";
+  std::vector<int> gaps;
+  for (int i = 1; i < clip.frameCount(); ++i)
+    if (clip.frameNumber(i) != clip.frameNumber(i - 1) + 1) gaps.push_back(clip.frameNumber(i));
+  return gaps.empty() ? "" : "frames/: numbering jumps before frame " + frameList(gaps);
+}
+
+namespace {
+
 // Reads one layer file the way the stages will, so that the report finds what they would trip on.
 void checkLayerFile(const Clip& clip, ClipLayer layer, int i, ClipReport& report) {
   switch (layer) {
@@ -104,12 +116,8 @@ ClipReport inspectClip(const Clip& clip, const ColorConfig& colors) {
     scale << "scale: unknown (no cm_per_pixel in clip.json)";
   report.facts.push_back(scale.str());
 
+  if (const std::string gap = numberingGap(clip); !gap.empty()) report.problems.push_back(gap);
   if (!clip.isVideo()) {
-    std::vector<int> gaps;
-    for (int i = 1; i < n; ++i)
-      if (clip.frameNumber(i) != clip.frameNumber(i - 1) + 1) gaps.push_back(clip.frameNumber(i));
-    if (!gaps.empty())
-      report.problems.push_back("frames/: numbering jumps before frame " + frameList(gaps));
     for (int i = 0; i < n; ++i) {
       try {
         // Decoded, not only its header: a truncated frame must show here, not in the middle of

@@ -20,6 +20,11 @@ struct ClipReport {
   std::string text() const;
 };
 
+//! Where an image sequence's numbering jumps ("frames/: numbering jumps before frame 5"), or empty
+//! when every frame follows the one before (a video always does). The flow would tie frames that
+//! are not neighbours across a jump, so a fit refuses it and info reports it.
+std::string numberingGap(const Clip& clip);
+
 //! Reads every file of the clip once (headers for frames, whole files for layers) and reports.
 ClipReport inspectClip(const Clip& clip, const ColorConfig& colors);
 

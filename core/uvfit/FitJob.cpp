@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "clip/Clip.h"
+#include "clip/ClipReport.h"
 #include "clip/UvMap.h"
 #include "common/AtomicFile.h"
 #include "common/ComputeDevice.h"
@@ -61,6 +62,10 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
             const ProgressSink& progress, const FitObserver& observer, const FitPeek& peek) {
   settings.validate();  // before the minutes of preparation
   resolveDevice(settings.device);
+  if (const std::string gap = numberingGap(clip); !gap.empty())
+    throw Error(clip.folder().string() + ": " + gap +
+                ": the flow would tie frames that are not neighbours (renumber the frames, or fit "
+                "each unbroken run as a clip of its own)");
   const auto start = std::chrono::steady_clock::now();
   const FolderLock lock(result, "a fit");
   for (const char* folder : {"", "uv", "cache", "quality"}) removeStaleTemporaries(result / folder);

@@ -22,6 +22,8 @@
 #include "io/ImageIO.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
+#include "uvfit/FitJob.h"
+#include "uvfit/FitSettings.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -159,4 +161,24 @@ TEST(BadInput, InfoFindsATruncatedFrameAndNormalsThatAreAllZero) {
   for (const std::string& p : report.problems) problems += p + "\n";
   EXPECT_NE(problems.find(frame.filename().string()), std::string::npos) << problems;
   EXPECT_NE(problems.find("every normal is zero"), std::string::npos) << problems;
+}
+
+// A gap in a sequence's numbering is a problem to info and a refusal to fit, which would tie the
+// frames on either side of it with the flow as if they were neighbours.
+TEST(BadInput, AFitRefusesASequenceWhoseNumberingJumps) {
+  test::TempDir dir;
+  test::makeSynthClip(dir / "clip", "sheet", 3, 32, 1);
+  for (const char* folder : {"frames", "masks"}) {
+    const fs::path from = dir / "clip" / folder / "000002.png";
+    fs::rename(from, dir / "clip" / folder / "000005.png");
+  }
+  fs::remove_all(dir / "clip/normals");
+  fs::remove_all(dir / "clip/densepose");
+  const Clip clip = Clip::open(dir / "clip");
+  EXPECT_EQ(numberingGap(clip), "frames/: numbering jumps before frame 5");
+  FitSettings quick = FitSettings::named("preview");
+  quick.iterations = 1;
+  test::expectError([&] { runFit(clip, quick, dir / "fit", false, nullptr); },
+                    "numbering jumps before frame 5: the flow would tie");
+  EXPECT_FALSE(fs::exists(dir / "fit/settings.json"));
 }
