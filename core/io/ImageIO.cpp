@@ -158,6 +158,15 @@ void writeImage(const fs::path& path, const Image& image, std::optional<PixelTyp
         !output->write_image(TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
       throw Error(path.string() + ": cannot write the image (" + output->geterror() + ")");
     }
+    // OIIO's PNG writer reports success when the disk fills under it, leaving a truncated file:
+    // on a disk that is now full or nearly, the file must read back whole.
+    if (!diskProblem(temporary).empty()) {
+      try {
+        readImage(temporary);
+      } catch (const Error&) {
+        throw Error(path.string() + ": cannot write the image (it came out incomplete)");
+      }
+    }
   });
 }
 

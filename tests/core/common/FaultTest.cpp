@@ -16,6 +16,8 @@
 #include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
+#include "ingest/Import.h"
+#include "io/ImageIO.h"
 #include "project/Project.h"
 #include "retexture/ExportJob.h"
 #include "retexture/RenderJob.h"
@@ -184,4 +186,38 @@ TEST_F(Faults, AResultFolderBeingWrittenIsRefusedToASecondJob) {
     EXPECT_FALSE(fs::exists(result / "settings.json"));
   }
   const FolderLock again(result, "a fit");  // let go with the first
+}
+
+// An import of frames onto a full disk names the cause; importing masks over a clip's good ones
+// onto a full disk leaves the clip's masks as they were.
+TEST_F(Faults, AFullDiskEndsAnImportAndKeepsTheClipsMasks) {
+  SmallDisk disk(dir_->path() / "full-import", 768);
+  if (!disk.mounted()) GTEST_SKIP() << "no tmpfs mount here (needs root)";
+  const fs::path root = dir_->path() / "full-import";
+  test::makeSynthClip(root / "small", "sheet", 3, 48, 1);
+  const Image before = Clip::open(root / "small").mask(1);
+  disk.fill(4);
+  ImportSettings frames;
+  test::expectError(
+      [&] {
+        runImport(dir_->path() / "clip/frames", root / "copy", frames, *ColorConfig::builtIn(),
+                  nullptr);
+      },
+      "no space left on device");
+  // The clip's own masks (a copy off the disk), brought in again over them.
+  fs::remove_all(dir_->path() / "small-masks");
+  fs::copy(root / "small/masks", dir_->path() / "small-masks");
+  ImportSettings masks;
+  masks.layer = ImportLayer::Masks;
+  std::error_code ec;
+  fs::remove(root / "filler", ec);
+  disk.fill(1);
+  test::expectError(
+      [&] {
+        runImport(dir_->path() / "small-masks", root / "small", masks, *ColorConfig::builtIn(),
+                  nullptr);
+      },
+      "no space left on device");
+  EXPECT_EQ(Clip::open(root / "small").mask(1).pixels, before.pixels);
+  EXPECT_TRUE(disk.hidden().empty()) << disk.hidden().front();
 }
