@@ -16,6 +16,15 @@ const std::vector<Preset>& presets() {
   return list;
 }
 
+SynthSettings synthSettings(const Preset& preset, int frames, int size) {
+  SynthSettings s;
+  s.preset = preset.name;
+  s.seed = preset.seed;
+  s.frames = frames;
+  s.size = size;
+  return s;
+}
+
 void writeNoisyCopy(const fs::path& from, const fs::path& to, unsigned seed) {
   fs::remove_all(to);
   fs::copy(from, to, fs::copy_options::recursive);
@@ -39,12 +48,7 @@ void makeClips(const fs::path& folder, int frames) {
   for (const Preset& p : presets()) {
     const fs::path path = folder / p.name;
     if (fs::exists(path / "clip.json")) continue;
-    SynthSettings s;
-    s.preset = p.name;
-    s.seed = p.seed;
-    s.frames = frames;
-    s.size = 256;
-    runSynth(s, path, nullptr);
+    runSynth(synthSettings(p, frames, 256), path, nullptr);
   }
   if (!fs::exists(folder / "dress-noisy/clip.json"))
     writeNoisyCopy(folder / "dress", folder / "dress-noisy", 17);

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "synth/SynthSettings.h"
+
 namespace weft::bench {
 
 //! One synthetic preset of the benchmark set, with its seed (never used while tuning, which used
@@ -12,6 +14,8 @@ struct Preset {
   unsigned seed;
 };
 const std::vector<Preset>& presets();
+//! The generator's settings for `preset` with its seed, `frames` frames of `size` px.
+SynthSettings synthSettings(const Preset& preset, int frames, int size);
 
 //! The std of the Gaussian noise added to each normal component of the noisy-normals copies.
 constexpr double kNormalNoise = 0.1;

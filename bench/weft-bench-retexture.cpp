@@ -87,11 +87,7 @@ std::string plateMatchSection(const fs::path& work, int frames, int size,
     std::map<std::string, RetextureScore> scores;
     for (const std::string answerName : {"flat", "checks"}) {
       const fs::path clipFolder = work / (std::string(preset.name) + "-plate-" + answerName);
-      SynthSettings s;
-      s.preset = preset.name;
-      s.seed = preset.seed;
-      s.frames = frames;
-      s.size = size;
+      SynthSettings s = bench::synthSettings(preset, frames, size);
       s.fps = 12;
       s.light = "coloured";
       s.grain = 0.02;
@@ -198,11 +194,7 @@ std::string shareSection(const fs::path& work, int frames, int size, const std::
       TexturePlacement answer;
       answer.file = fs::absolute(fs::path(WEFT_TEXTURE_SHELF) / "checks.png").string();
       answer.cmPerRepeat = cmPerRepeat;
-      SynthSettings s;
-      s.preset = preset.name;
-      s.seed = preset.seed;
-      s.frames = frames;
-      s.size = size;
+      SynthSettings s = bench::synthSettings(preset, frames, size);
       s.light = "coloured";
       const Clip clip = clipWithAnswer(s, answer, clipFolder, *colors);
       if (clipFolder == base) {
@@ -315,11 +307,7 @@ int main(int argc, char** argv) {
     for (const char* light : {"coloured", "mixed", "white"})
       for (const bench::Preset& preset : bench::presets()) {
         const fs::path clipFolder = work / (std::string(preset.name) + "-" + light);
-        SynthSettings s;
-        s.preset = preset.name;
-        s.seed = preset.seed;
-        s.frames = frames;
-        s.size = size;
+        SynthSettings s = bench::synthSettings(preset, frames, size);
         s.light = light;
         // The true UV maps as the fit's result: what is scored is the shading and the edge.
         const Clip clip = clipWithAnswer(s, answer, clipFolder, *colors);

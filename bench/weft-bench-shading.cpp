@@ -171,11 +171,7 @@ int main(int argc, char** argv) {
     for (const bench::Preset& preset : bench::presets()) {
       const fs::path path = work / "moving-light" / preset.name;
       if (!fs::exists(path / "clip.json")) {
-        SynthSettings s;
-        s.preset = preset.name;
-        s.seed = preset.seed;
-        s.frames = frames;
-        s.size = 256;
+        SynthSettings s = bench::synthSettings(preset, frames, 256);
         s.light = "moving";
         runSynth(s, path, nullptr);
       }

@@ -134,6 +134,14 @@ std::array<double, 3> renderGrain(const Clip& clip, const RenderSettings& settin
   return settings.grain ? clipGrain(clip) : std::array<double, 3>{0, 0, 0};
 }
 
+namespace {
+// The motion the blur follows (garmentMotion), from the frame's clothMotion.
+Image blurMotion(const ClipFrame& in, const Image& inside) {
+  if (in.motion.empty()) throw Error("motion blur needs the frame's motion (ClipFrame)");
+  return garmentMotion(in.motion, inside);
+}
+}  // namespace
+
 Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
                   const FabricTexture& texture, const RenderSettings& settings, Image& edge) {
   const Image inside = insideDistance(in.mask, in.uv);
@@ -143,8 +151,7 @@ Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator&
   Image cloth = newCloth(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
                          clothCmPerPixel(clip));
   if (settings.shutterAngle <= 0) return cloth;
-  if (in.motion.empty()) throw Error("motion blur needs the frame's motion (ClipFrame)");
-  return motionBlurred(cloth, garmentMotion(in.motion, inside), settings.shutterAngle / 360);
+  return motionBlurred(cloth, blurMotion(in, inside), settings.shutterAngle / 360);
 }
 
 Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<double, 3>& grain) {
@@ -204,8 +211,7 @@ RetextureLayers retextureLayers(const Clip& clip, const ClipFrame& in,
       for (int c = 0; c < 3; ++c) layers.edge.pixels[4 * p + c] = in.linear.pixels[3 * p + c];
   }
   if (settings.shutterAngle > 0) {
-    if (in.motion.empty()) throw Error("motion blur needs the frame's motion (ClipFrame)");
-    layers.motion = garmentMotion(in.motion, distance);
+    layers.motion = blurMotion(in, distance);
     layers.shutter = settings.shutterAngle / 360;
   }
   layers.cmPerPixel = clothCmPerPixel(clip);

@@ -260,9 +260,10 @@ void flowBetween(const FrameRaster& from, const synth::RenderMesh& cloth,
 }
 
 // One instant of the clip as the camera sees it: the frame's linear colour, and the truth behind
-// it (the albedo and shading of what is seen, the cloth's UV where the garment is seen).
+// it (the albedo and shading of what is seen, the cloth's UV where the garment is seen, the
+// cloth's normal wherever the garment is, seen or behind the occluder).
 struct Exposure {
-  Image colour, albedo, shading, uv, seen;
+  Image colour, albedo, shading, uv, seen, normal;
 };
 
 Exposure expose(const FrameRaster& r, const std::vector<Vec3>& cloth, const synth::RenderMesh& mesh,
@@ -272,7 +273,7 @@ Exposure expose(const FrameRaster& r, const std::vector<Vec3>& cloth, const synt
   const std::vector<Vec3> normals = synth::vertexNormals(cloth, mesh.triangles());
   const std::array<float, 3> tint = light.wallTint();
   Exposure e{Image::make(w, h, 3), Image::make(w, h, 3), Image::make(w, h, light.white ? 1 : 3),
-             Image::make(w, h, 4), Image::make(w, h, 1)};
+             Image::make(w, h, 4), Image::make(w, h, 1), Image::make(w, h, 3)};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
@@ -289,6 +290,7 @@ Exposure expose(const FrameRaster& r, const std::vector<Vec3>& cloth, const synt
         const auto& tri = mesh.triangles()[r.cloth.triangle[i]];
         const auto& wt = r.cloth.weights[i];
         const Vec3 n = interpolate(normals, tri, wt).normalized();
+        e.normal.at(x, y, 0) = n.x, e.normal.at(x, y, 1) = n.y, e.normal.at(x, y, 2) = n.z;
         const Vec3 facing = n.z >= 0 ? n : n * -1.0f;  // the side the camera sees
         const auto s = light.at(facing);
         float u = 0, v = 0;
@@ -450,7 +452,6 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
         "rendering frame " + std::to_string(f + 1) + " of " + std::to_string(settings.frames));
     const FrameRaster& r = rasterAt(f);
     const Light light = sceneLight.forFrame(f, settings.frames);
-    const std::vector<Vec3> normals = synth::vertexNormals(frames[f].cloth, mesh.triangles());
     const Exposure truth = expose(r, frames[f].cloth, mesh, print, backdrop, light, camera);
 
     // The frame (and its answer) through the open shutter: the mean of its instants.
@@ -496,15 +497,11 @@ SynthReport runSynth(const SynthSettings& settings, const fs::path& out,
           iuv.v[i] = std::round(r.body.v[i] * 255) / 255;
         }
         if (r.garment[i]) {
-          const Vec3 n =
-              interpolate(normals, mesh.triangles()[r.cloth.triangle[i]], r.cloth.weights[i])
-                  .normalized();
           mask.at(x, y) = 1;
-          normalMap.at(x, y, 0) = n.x;  // camera space: x right, y up, z towards the camera
-          normalMap.at(x, y, 1) = n.y;
-          normalMap.at(x, y, 2) = n.z;
+          // Camera space: x right, y up, z towards the camera.
+          for (int c = 0; c < 3; ++c) normalMap.at(x, y, c) = truth.normal.at(x, y, c);
           ++garmentPixels, ++framePixels;
-          if (std::abs(n.z) < std::cos(25 * kPi / 180)) ++tilted;
+          if (std::abs(truth.normal.at(x, y, 2)) < std::cos(25 * kPi / 180)) ++tilted;
         }
         if (r.covered[i]) {
           // What a normal estimator and DensePose would see of the occluder, while the mask keeps
