@@ -14,12 +14,21 @@ option(WEFT_BUILD_TESTS "Build the GoogleTest and QtTest suites" ON)
 option(WEFT_BUILD_GUI "Build the Qt user interface (weft_ui and weft)" ON)
 option(WEFT_BUILD_BENCH "Build the benchmark programs in bench/" ON)
 option(WEFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WEFT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies WEFT_SANITIZE)" OFF)
 # A CUDA-enabled LibTorch is picked up through CMAKE_PREFIX_PATH; nothing here assumes the CPU:
 # the device is chosen at run time from the settings.
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+if(WEFT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WEFT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(WEFT_SANITIZE ON)
+  # Coverage for the fuzzer in all of Weft's code; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(WEFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

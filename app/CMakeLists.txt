@@ -6,7 +6,7 @@ target_link_libraries(weft_cli PUBLIC weft_common)
 target_compile_options(weft_cli PRIVATE ${WEFT_WARNINGS})
 
 add_executable(weft-cli weft-cli/main.cpp weft-cli/Commands.cpp weft-cli/ModelCommands.cpp
-               weft-cli/SyntheticCommands.cpp
+               weft-cli/SyntheticCommands.cpp weft-cli/FarmCommands.cpp
                weft-cli/OptionValues.cpp)
 target_link_libraries(weft-cli PRIVATE weft_core weft_cli)
 target_compile_options(weft-cli PRIVATE ${WEFT_WARNINGS})

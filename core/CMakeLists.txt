@@ -20,7 +20,7 @@ function(weft_layer folder)
 endfunction()
 
 weft_layer(common
-  SOURCES common/AtomicFile.cpp common/LargeBuffers.cpp common/BuildInfo.cpp common/ComputeDevice.cpp
+  SOURCES common/AtomicFile.cpp common/LargeBuffers.cpp common/BuildInfo.cpp common/ComputeDevice.cpp common/Process.cpp
           common/Inpaint.cpp common/Parallel.cpp common/Progress.cpp common/SingleThreadedMath.cpp
   LINKS nlohmann_json::nlohmann_json
   PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
@@ -86,7 +86,7 @@ weft_layer(retexture
   PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)
 
 weft_layer(project
-  SOURCES project/Project.cpp
+  SOURCES project/Project.cpp project/Farm.cpp
   LINKS weft_uvfit weft_retexture)
 
 # All of core, for the programs and tests that use the whole of it.

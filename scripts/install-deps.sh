@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   clang-format-14                            # the tests check that every C++ file is formatted
+  clang-14 libclang-rt-14-dev llvm-14        # the sanitizer job: libFuzzer, ASan, UBSan, symbolizer
   libtorch-dev libopenblas0-pthread          # LibTorch; OpenBLAS makes its matrix products ~20x faster
   libopencv-dev ffmpeg                       # OpenCV with its FFmpeg video backend
   libopenimageio-dev openimageio-tools       # OIIO's CMake config needs the tools package
@@ -17,6 +18,7 @@ packages=(
   libgtest-dev libgmock-dev
   xvfb xauth libgl1-mesa-dri imagemagick     # GUI checks and screenshots under a virtual display
   appstream                                  # validates the AppStream metainfo the install carries
+  munge slurmctld slurmd slurm-client        # the farm test starts a one-node Slurm
 )
 
 missing=()

@@ -21,6 +21,7 @@ add_executable(weft_core_tests
   core/common/SettingsJsonTest.cpp
   core/common/BadInputTest.cpp
   core/common/FaultTest.cpp
+  core/common/KillTest.cpp
   core/io/ImageIOTest.cpp
   core/io/FlowIOTest.cpp
   core/io/SequencePatternTest.cpp
@@ -60,6 +61,9 @@ if(WEFT_SANITIZE)
   target_sources(weft_core_tests PRIVATE sanitizer/SanitizerDefaults.cpp)
 endif()
 gtest_discover_tests(weft_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+if(WEFT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Formatting as a habit: every C++ file as .clang-format says.
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
@@ -173,6 +177,11 @@ set_tests_properties(cli.render_needs_a_texture PROPERTIES LABELS cli PASS_REGUL
 add_test(NAME cli.preview_uv_grid_needs_a_result COMMAND ${CLI} preview ${CMAKE_SOURCE_DIR}/resources/clips/default
          --layer uv-grid --out grid.mp4)
 set_tests_properties(cli.preview_uv_grid_needs_a_result PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "needs a fit result")
+
+# A real one-node Slurm started by the test: the farm's chunked render is the one-machine render.
+add_test(NAME farm.slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_render.sh ${CLI}
+         ${CMAKE_SOURCE_DIR}/resources/clips/default ${CMAKE_SOURCE_DIR}/resources/textures/checks.png)
+set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # The install and the .deb (cmake --install into a temporary prefix, cpack -G DEB, dpkg-deb --info).
 if(WEFT_BUILD_GUI)

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "FarmCommands.h"
 #include "ModelCommands.h"
 #include "OptionValues.h"
 #include "ProgressLine.h"
@@ -46,6 +47,7 @@ using cli::rectangle;
 using cli::renderOptions;
 using cli::requireClip;
 using cli::runEstimateCommand;
+using cli::runFarmCommand;
 using cli::runModelsCommand;
 using cli::runNormalsCommand;
 using cli::UsageError;
@@ -203,10 +205,16 @@ int runPreview(const cli::Arguments& args) {
 }
 
 int runFitCommand(const cli::Arguments& args) {
-  const Clip clip = Clip::open(requireClip(args, "fit"));
-  const std::string out = args.value("out", "");
+  // A project brings its clip (with its layers), result folder and fit settings.
+  const std::filesystem::path target = requireClip(args, "fit");
+  std::optional<Project> project;
+  if (target.extension() == ".weft") project = readProject(target);
+  const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
+  const std::string out = args.value("out", project ? resultFolder(*project).string() : "");
   if (out.empty()) throw UsageError("fit needs --out RESULT");
-  FitSettings settings = FitSettings::named(args.value("preset", "default"));
+  FitSettings settings = project && !args.value("preset")
+                             ? project->fit
+                             : FitSettings::named(args.value("preset", "default"));
   if (const auto file = args.value("settings")) {
     settings = FitSettings{};  // a settings file holds every field, as a result's settings.json
     readSettingsFile(*file, "fit settings", settings);
@@ -467,9 +475,10 @@ const std::vector<cli::Command>& commands() {
         {"out", "RESULT", "the result folder to write"}},
        cli::runBaselineCommand},
       {"fit",
-       {"fit CLIP --out RESULT"},
+       {"fit CLIP --out RESULT", "fit PROJECT.weft"},
        "Fit the garment's UV map and write RESULT/uv/ (docs/method.md). Ctrl-C writes a "
-       "checkpoint and stops; --resume continues from it.",
+       "checkpoint and stops; --resume continues from it. With a project, its clip and layers, "
+       "its fit settings and its result folder (options given here override them).",
        {{"out", "RESULT", "the result folder to write"},
         {"preset", "NAME",
          "starting settings: default (Weft's field solver), preview, local-global (the "
@@ -484,6 +493,19 @@ const std::vector<cli::Command>& commands() {
         {"resume", "",
          "continue from RESULT/checkpoint.pt (the number of steps and the device may change)"}},
        runFitCommand},
+      {"farm",
+       {"farm submit PROJECT.weft --out SEQUENCE [--chunk N]", "farm status PROJECT.weft"},
+       "Send a project to a render farm's engine (Slurm): its fit as one job, its render as an "
+       "array job of frame chunks that starts when the fit succeeded, each running this weft-cli "
+       "on "
+       "the project (a shared disk); `status` reports the jobs (exit status 0 when done, 3 while "
+       "running, 1 when one failed). docs/farm.md maps the jobs onto OpenCue and Deadline.",
+       {{"out", "SEQUENCE", "the render's image sequence (a #### pattern)"},
+        {"chunk", "N", "frames per render task (default 10)"},
+        {"engine", "ENGINE", "the farm's engine: slurm (default)"},
+        {"partition", "NAME", "the engine's queue (default its own)"},
+        {"no-fit", "", "render only: the project's fit result is there"}},
+       runFarmCommand},
       {"render",
        {"render CLIP --uv RESULT --texture IMAGE --out OUT", "render PROJECT.weft --out OUT"},
        "Re-texture the garment: the new texture through the fitted UV map, times the frames' "

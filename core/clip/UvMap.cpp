@@ -34,9 +34,15 @@ UvMap readUvMap(const fs::path& folder, const Clip& clip, int i) {
       full.pixels[4 * p + 1] = map.pixels[p * map.channels + 1];
       full.pixels[4 * p + 3] = 1;
     }
-    return full;
+    map = full;
   }
   if (map.channels != 4) throw Error(path.string() + ": a UV map needs R = u, G = v and A = valid");
+  // A NaN coordinate or chart would reach the texture lookup's float-to-integer conversions.
+  for (size_t p = 0; p < static_cast<size_t>(map.width) * map.height; ++p) {
+    const float* uvc = &map.pixels[4 * p];
+    if (uvc[3] > 0.5f && !(std::isfinite(uvc[0]) && std::isfinite(uvc[1]) && std::isfinite(uvc[2])))
+      throw Error(path.string() + ": holds NaN or infinite UV coordinates or charts");
+  }
   return map;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <stdio.h>  // renameat2
 #include <sys/file.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -35,6 +36,33 @@ fs::path temporaryName(const fs::path& target) {
 }
 }  // namespace
 
+StagedFolder::StagedFolder(const fs::path& target)
+    : target_(target), staging_(temporaryName(target)) {
+  fs::create_directories(staging_);
+}
+
+StagedFolder::~StagedFolder() {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);  // the old version after a commit, else the unfinished new one
+}
+
+void StagedFolder::commit() {
+  // Each file in it was synced as it was written (writeAtomically); the folder's entries now.
+  syncFile(staging_);
+  std::error_code ec;
+  const bool replacing = fs::exists(target_, ec);
+  const int done = replacing ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(),
+                                           RENAME_EXCHANGE)
+                             : ::rename(staging_.c_str(), target_.c_str());
+  if (done != 0) {
+    const int error = errno;
+    throw Error(withDiskProblem(
+        target_.string() + ": cannot put the new version in place (" + std::strerror(error) + ")",
+        target_));
+  }
+  syncFile(target_.parent_path());
+}
+
 std::string diskProblem(const fs::path& path) {
   fs::path folder = path.empty() ? fs::path(".") : path;
   std::error_code ec;
@@ -56,12 +84,14 @@ void removeStaleTemporaries(const fs::path& folder) {
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     std::smatch match;
     const std::string name = entry.path().filename().string();
-    if (!entry.is_regular_file(ec) || !std::regex_match(name, match, temporary)) continue;
+    if (!(entry.is_regular_file(ec) || entry.is_directory(ec)) ||
+        !std::regex_match(name, match, temporary))
+      continue;
     if (match[1].length() > 9) continue;  // no such process number
     const long pid = std::stol(match[1].str());
     // ESRCH: no such process. A process of another user (EPERM) is alive.
     if (pid > 0 && pid != ::getpid() && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
-      fs::remove(entry.path(), ec);
+      fs::remove_all(entry.path(), ec);
   }
 }
 

@@ -13,6 +13,27 @@ namespace weft {
 void writeAtomically(const std::filesystem::path& target,
                      const std::function<void(const std::filesystem::path& temporary)>& write);
 
+//! A new version of the folder `target`, written into a staging folder beside it
+//! (".NAME.tmpPID-N") that takes the target's place in one atomic exchange on commit(): a kill at
+//! any moment leaves the old folder or the new one under the name (and perhaps the staging
+//! folder, which removeStaleTemporaries removes). Without a commit (an error, a cancel) the
+//! staging folder goes with this object and the target stays as it was.
+class StagedFolder {
+ public:
+  explicit StagedFolder(const std::filesystem::path& target);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  //! The staging folder, to write the new version into.
+  const std::filesystem::path& path() const { return staging_; }
+  //! The new version in the target's place; the old one is removed.
+  void commit();
+
+ private:
+  std::filesystem::path target_, staging_;
+};
+
 //! Why the disk that holds `path` (a file to write, or a folder; the nearest existing folder above
 //! it is asked) may be refusing writes: "no space left on device" when its file system has less
 //! than 1 MiB free, "read-only file system" when it is mounted read-only, else empty. Libraries
@@ -22,8 +43,9 @@ std::string diskProblem(const std::filesystem::path& path);
 //! `message`, with "; " and diskProblem(path) after it when there is one.
 std::string withDiskProblem(const std::string& message, const std::filesystem::path& path);
 
-//! Removes the temporaries that writeAtomically and the video writer leave in `folder` when their
-//! process is killed (".NAME.tmpPID-N.EXT", ".NAME.tmpPID.EXT"), those of processes that are gone
+//! Removes the temporaries that writeAtomically, StagedFolder and the video writer leave
+//! in `folder` when their process is killed (".NAME.tmpPID-N.EXT", ".NAME.tmpPID.EXT", staging
+//! folders ".NAME.tmpPID-N"), those of processes that are gone
 //! only; a folder that does not exist is left alone. Jobs call it on their output folders before
 //! they write, so that a killed run's leftovers go with the next run of the same output.
 void removeStaleTemporaries(const std::filesystem::path& folder);

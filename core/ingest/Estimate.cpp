@@ -5,8 +5,8 @@
 
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
+#include "common/AtomicFile.h"
 #include "common/Error.h"
-#include "ingest/LayerWriter.h"
 #include "ingest/LearnedModel.h"
 #include "ingest/ModelLibrary.h"
 #include "ingest/Normals.h"
@@ -62,8 +62,9 @@ EstimateReport runEstimate(const Clip& clip, const EstimateSettings& s,
     if (!s.holdout.empty()) holdoutIds = selectLabels(names, s.holdout, what);
   }
   const bool makesMasks = !garmentIds.empty() || matte;
-  std::optional<LayerWriter> normalsOut, masksOut, holdoutOut;
+  std::optional<StagedFolder> normalsOut, masksOut, holdoutOut;
   EstimateReport report;
+  removeStaleTemporaries(clip.layerDirectory(ClipLayer::Mask).parent_path());
   if (normals) normalsOut.emplace(clip.layerDirectory(ClipLayer::Normals));
   if (makesMasks) masksOut.emplace(clip.layerDirectory(ClipLayer::Mask));
   if (!holdoutIds.empty()) holdoutOut.emplace(clip.layerDirectory(ClipLayer::Holdout));
@@ -80,7 +81,7 @@ EstimateReport runEstimate(const Clip& clip, const EstimateSettings& s,
       const Image labels = labelsFromScores(parser->rawOutput(frame));
       if (!garmentIds.empty()) mask = maskOfLabels(labels, garmentIds);
       if (holdoutOut)
-        writeImage(holdoutOut->path(file), maskOfLabels(labels, holdoutIds), PixelType::UInt8);
+        writeImage(holdoutOut->path() / file, maskOfLabels(labels, holdoutIds), PixelType::UInt8);
     }
     if (matte) {
       const Image person = maskFromImage(matte->rawOutput(frame), 0.5f);
@@ -88,7 +89,7 @@ EstimateReport runEstimate(const Clip& clip, const EstimateSettings& s,
     }
     if (!mask.empty()) {
       if (s.cleanup.any()) mask = cleanMask(mask, s.cleanup);
-      writeImage(masksOut->path(file), mask, PixelType::UInt8);
+      writeImage(masksOut->path() / file, mask, PixelType::UInt8);
     } else if (clipMasks) {
       mask = clip.mask(t);
     }
@@ -100,11 +101,11 @@ EstimateReport runEstimate(const Clip& clip, const EstimateSettings& s,
       if (!mask.empty())
         for (const std::string& w : checkNormalConvention(decoded, mask, name))
           report.warnings.push_back(w);
-      writeImage(normalsOut->path(frameFileName(clip.frameNumber(t), ".exr")), decoded,
+      writeImage(normalsOut->path() / frameFileName(clip.frameNumber(t), ".exr"), decoded,
                  PixelType::Float, ColorLabel::data());
     }
   }
-  const std::pair<std::optional<LayerWriter>*, ClipLayer> outputs[] = {
+  const std::pair<std::optional<StagedFolder>*, ClipLayer> outputs[] = {
       {&normalsOut, ClipLayer::Normals},
       {&masksOut, ClipLayer::Mask},
       {&holdoutOut, ClipLayer::Holdout}};

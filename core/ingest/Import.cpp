@@ -11,7 +11,6 @@
 #include "clip/ClipSettings.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
-#include "ingest/LayerWriter.h"
 #include "io/DensePose.h"
 #include "io/ImageIO.h"
 #include "io/SequencePattern.h"
@@ -173,8 +172,8 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
   const bool haveMasks = clip && clip->layerCount(ClipLayer::Mask) >= clip->frameCount();
 
   const fs::path layerRoot = makingClip || assets.empty() ? clipFolder : assets;
-  removeStaleTemporaries(layerRoot / folder);
-  LayerWriter writer(layerRoot / folder);
+  removeStaleTemporaries((layerRoot / folder).parent_path());
+  StagedFolder writer(layerRoot / folder);
   bool warnedResize = false;
   bool anyGarment = false;
   cv::Size firstSize;
@@ -209,7 +208,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
         rgb.storedType = image.storedType;
         image = std::move(rgb);
       }
-      writeImage(writer.path(frameFileName(int(k), deep ? ".exr" : ".png")), image,
+      writeImage(writer.path() / frameFileName(int(k), deep ? ".exr" : ".png"), image,
                  deep ? PixelType::Half : image.storedType, colors.label(settings.colorSpace));
       continue;
     }
@@ -239,9 +238,9 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
                                               : maskFromImage(image, settings.threshold);
       if (settings.cleanup.any()) mask = cleanMask(mask, settings.cleanup);
       for (float m : mask.pixels) anyGarment = anyGarment || m >= 0.5f;
-      writeImage(writer.path(file), mask, PixelType::UInt8);
+      writeImage(writer.path() / file, mask, PixelType::UInt8);
     } else if (settings.layer == ImportLayer::DensePose) {
-      writeDensePose(writer.path(file), densePoseFromImage(image, name));
+      writeDensePose(writer.path() / file, densePoseFromImage(image, name));
     } else {
       const Image mask = haveMasks ? clip->mask(int(k)) : Image();
       Image n = decodeNormals(image, settings.normals, haveMasks ? &mask : nullptr, name,
@@ -249,7 +248,7 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
       if (haveMasks)
         for (const std::string& w : checkNormalConvention(n, mask, name))
           report.warnings.push_back(w);
-      writeImage(writer.path(file), n, PixelType::Float, ColorLabel::data());
+      writeImage(writer.path() / file, n, PixelType::Float, ColorLabel::data());
     }
   }
   // Empty masks on every frame are a reading gone wrong, not a garment: the clip keeps its own.
@@ -257,8 +256,8 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
     throw Error(source.string() +
                 ": every imported mask is empty (nothing above the threshold, the labels or the "
                 "key); the clip's masks were left as they were");
-  writer.commit();
-
+  // A clip's settings before its frames: a kill between the two leaves a folder that the next
+  // import of frames takes (it has no frames), never frames without their settings.
   if (makingClip) {
     ClipSettings clipSettings;
     clipSettings.fps = settings.fps > 0
@@ -270,8 +269,10 @@ ImportReport runImport(const fs::path& source, const fs::path& clipFolder,
       clipSettings.audio.startSeconds = settings.start / frames.fps();
     }
     writeClipSettings(clipFolder / "clip.json", clipSettings);
-  } else if (settings.layer == ImportLayer::Normals &&
-             assets.empty()) {  // an asset folder's are in this convention anyway
+  }
+  writer.commit();
+  if (settings.layer == ImportLayer::Normals &&
+      assets.empty()) {  // an asset folder's are in this convention anyway
     ClipSettings clipSettings = clip->settings();
     clipSettings.normals = NormalConvention{};  // written in Weft's own convention
     writeClipSettings(clipFolder / "clip.json", clipSettings);

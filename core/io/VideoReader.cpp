@@ -1,11 +1,7 @@
 #include "io/VideoReader.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -14,8 +10,7 @@
 #include <vector>
 
 #include "common/Error.h"
-
-extern char** environ;
+#include "common/Process.h"
 
 namespace fs = std::filesystem;
 
@@ -30,36 +25,11 @@ namespace {
 // Decoding on a little is cheaper than a seek back to the previous key frame.
 constexpr int kMaxForwardDecode = 12;
 
-// ffprobe's "pix_fmt,color_space" of the first video stream; empty when it cannot run.
+// ffprobe's "pix_fmt,color_space" line of the first video stream; empty when it cannot run.
 std::string probeStream(const fs::path& path) {
-  int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) return {};
-  std::string file = path.string();
-  // clang-format off
-  std::string args[] = {"ffprobe", "-v", "error", "-select_streams", "v:0", "-show_entries",
-                        "stream=pix_fmt,color_space", "-of", "csv=p=0", file};
-  // clang-format on
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t child = -1;
-  const int spawned = ::posix_spawnp(&child, "ffprobe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(out[1]);
-  std::string text;
-  if (spawned == 0) {
-    char buffer[256];
-    for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;)
-      text.append(buffer, size_t(n));
-    int status = 0;
-    ::waitpid(child, &status, 0);
-  }
-  ::close(out[0]);
-  return text.substr(0, text.find('\n'));
+  return runProgram({"ffprobe", "-v", "error", "-select_streams", "v:0", "-show_entries",
+                     "stream=pix_fmt,color_space", "-of", "csv=p=0", path.string()})
+      .output;
 }
 
 // RGB -> Y'CbCr for the luma weights kr, kb.
@@ -72,16 +42,17 @@ cv::Matx33d yuvFromRgb(double kr, double kb) {
   // clang-format on
 }
 
+}  // namespace
+
 // OpenCV's FFmpeg backend turns every Y'CbCr stream into RGB with BT.601's matrix (swscale's
 // default), whatever matrix the stream was coded with: a BT.709 file (HD video, and Weft's own
-// exports) comes back with green 30 levels too bright. The matrix that undoes that for the
-// stream's own coefficients, from its tag, or for an untagged stream by its height (BT.709 from
-// 720 lines up, as players assume); none for RGB streams or BT.601 ones.
-std::optional<cv::Matx33f> matrixCorrection(const fs::path& path, int height) {
-  const std::string probed = probeStream(path);
-  const size_t comma = std::min(probed.find(','), probed.size());
-  const std::string format = probed.substr(0, comma),
-                    space = probed.substr(std::min(comma + 1, probed.size()));
+// exports) comes back with green 30 levels too bright. For an untagged stream the matrix follows
+// its height (BT.709 from 720 lines up, as players assume).
+std::optional<std::array<float, 9>> decoderMatrixCorrection(const std::string& probed, int height) {
+  const std::string line = probed.substr(0, probed.find('\n'));
+  const size_t comma = std::min(line.find(','), line.size());
+  const std::string format = line.substr(0, comma),
+                    space = line.substr(std::min(comma + 1, line.size()));
   const bool yuv = format.rfind("yuv", 0) == 0 || format.rfind("nv", 0) == 0;
   if (!format.empty() && !yuv) return std::nullopt;
   double kr = 0.299, kb = 0.114;  // BT.601
@@ -91,9 +62,11 @@ std::optional<cv::Matx33f> matrixCorrection(const fs::path& path, int height) {
     kr = 0.2627, kb = 0.0593;
   else
     return std::nullopt;
-  return cv::Matx33f(yuvFromRgb(kr, kb).inv() * yuvFromRgb(0.299, 0.114));
+  const cv::Matx33d m = yuvFromRgb(kr, kb).inv() * yuvFromRgb(0.299, 0.114);
+  std::array<float, 9> correction;
+  for (int i = 0; i < 9; ++i) correction[size_t(i)] = float(m.val[i]);
+  return correction;
 }
-}  // namespace
 
 VideoReader::VideoReader(const fs::path& path, size_t cacheFrames)
     : path_(path), capture_(std::make_unique<Capture>()), cacheFrames_(cacheFrames) {
@@ -107,7 +80,8 @@ VideoReader::VideoReader(const fs::path& path, size_t cacheFrames)
   fps_ = capture_->capture.get(cv::CAP_PROP_FPS);
   if (frameCount_ <= 0 || width_ <= 0 || height_ <= 0)
     throw Error(path.string() + ": the video has no decodable frames");
-  capture_->correction = matrixCorrection(path, height_);
+  if (const auto m = decoderMatrixCorrection(probeStream(path), height_))
+    capture_->correction = cv::Matx33f(m->data());
 }
 
 VideoReader::~VideoReader() = default;

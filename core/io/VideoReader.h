@@ -1,8 +1,11 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <list>
 #include <memory>
+#include <optional>
+#include <string>
 #include <utility>
 
 #include "io/Image.h"
@@ -44,5 +47,10 @@ class VideoReader {
   size_t cacheFrames_;
   std::list<std::pair<int, Image>> cache_;  // most recently used first
 };
+
+//! The row-major matrix that turns the RGB of OpenCV's decoder (which assumes BT.601) into the RGB
+//! of a Y'CbCr stream coded with another matrix, from ffprobe's "pix_fmt,color_space" line of the
+//! stream and its height; none for RGB and BT.601 streams.
+std::optional<std::array<float, 9>> decoderMatrixCorrection(const std::string& probed, int height);
 
 }  // namespace weft

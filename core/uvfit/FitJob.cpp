@@ -82,12 +82,16 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
 
   reportProgress(progress, 0.95, "writing the UV maps");
   const std::vector<UvMap> maps = trainer.uvMaps(clip);
-  writeUvMaps(result / "uv", clip, maps);
+  // Each folder whole, the old or the new: a render never reads maps of two fits.
+  StagedFolder uv(result / "uv"), quality(result / "quality");
+  writeUvMaps(uv.path(), clip, maps);
   parallelFor(clip.frameCount(), [&](int t) {
-    writeImage(result / "quality" / frameFileName(clip.frameNumber(t), ".exr"),
+    writeImage(quality.path() / frameFileName(clip.frameNumber(t), ".exr"),
                qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ), PixelType::Half,
                ColorLabel::data());
   });
+  uv.commit();
+  quality.commit();
   std::ostringstream csv;
   csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
   for (const auto& r : trainer.trace())

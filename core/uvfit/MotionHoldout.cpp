@@ -1,7 +1,6 @@
 #include "uvfit/MotionHoldout.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -9,6 +8,7 @@
 #include "clip/UvMap.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/JsonFields.h"
 #include "io/ImageIO.h"
 #include "prepare/PreparedClip.h"
 #include "uvfit/FitSettings.h"
@@ -139,7 +139,8 @@ void runHoldoutFromMotion(const Clip& clip, const fs::path& result, const Motion
   if (!(s.thresholdPx > 0)) throw Error("mask: the motion threshold must be positive");
   if (!fs::exists(result / "settings.json"))
     throw Error(result.string() + ": not a fit result (it has no settings.json)");
-  const FitSettings settings = nlohmann::json::parse(readTextFile(result / "settings.json"));
+  FitSettings settings;
+  readSettingsFile(result / "settings.json", "fit settings", settings);
   // The fit's own preparation and flow (its cache), with its maps in place of the proxy.
   PreparedClip p = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
                                          progressPart(progress, 0, 0.5));

@@ -15,6 +15,7 @@
 #include "clip/Clip.h"
 #include "clip/ClipReport.h"
 #include "clip/ClipSettings.h"
+#include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
 #include "ingest/Import.h"
@@ -24,6 +25,7 @@
 #include "retexture/RenderJob.h"
 #include "uvfit/FitJob.h"
 #include "uvfit/FitSettings.h"
+#include "uvfit/MotionHoldout.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -181,4 +183,24 @@ TEST(BadInput, AFitRefusesASequenceWhoseNumberingJumps) {
   test::expectError([&] { runFit(clip, quick, dir / "fit", false, nullptr); },
                     "numbering jumps before frame 5: the flow would tie");
   EXPECT_FALSE(fs::exists(dir / "fit/settings.json"));
+}
+
+// Found while writing the fuzz targets: a fit result's settings.json that is not JSON reached the
+// holdout-from-motion job as nlohmann's bare message, naming no file; and a UV map holding NaN
+// coordinates was read, for the texture lookup to turn NaN into an integer.
+TEST(BadInput, AResultsDamagedSettingsOrNonFiniteMapsAreRefusedNamingTheFile) {
+  test::TempDir dir;
+  test::makeSynthClip(dir / "clip", "sheet", 2, 32, 1);
+  const Clip clip = Clip::open(dir / "clip");
+  writeTextAtomically(dir / "fit/settings.json", "{\"iterations\": 3");
+  test::expectError(
+      [&] { runHoldoutFromMotion(clip, dir / "fit", MotionHoldoutSettings{}, nullptr); },
+      (dir / "fit/settings.json").string() + ": malformed fit settings");
+  std::vector<UvMap> maps = identityUvMaps(clip);
+  maps[1].at(5, 7, 0) = std::numeric_limits<float>::quiet_NaN();
+  maps[1].at(5, 7, 3) = 1;
+  writeUvMaps(dir / "fit/uv", clip, maps);
+  EXPECT_NO_THROW(readUvMap(dir / "fit/uv", clip, 0));
+  test::expectError([&] { readUvMap(dir / "fit/uv", clip, 1); },
+                    "000001.exr: holds NaN or infinite UV coordinates");
 }

@@ -203,6 +203,23 @@ TEST(Video, OddSizesAndUnknownCodecs) {
       ".mov");
 }
 
+// ffprobe's line about the stream picks the matrix that undoes the decoder's BT.601; whatever the
+// line holds (fuzz_video_probe), the answer is a matrix or none.
+TEST(Video, TheProbedMatrixPicksTheDecodersCorrection) {
+  EXPECT_FALSE(decoderMatrixCorrection("rgb24,gbr\n", 1080));      // RGB: nothing to undo
+  EXPECT_FALSE(decoderMatrixCorrection("yuv420p,bt470bg", 1080));  // BT.601 already
+  EXPECT_FALSE(decoderMatrixCorrection("yuv420p,unknown", 480));   // untagged SD: BT.601
+  const auto hd = decoderMatrixCorrection("yuv420p,unknown\n", 720);
+  const auto tagged = decoderMatrixCorrection("yuv420p,bt709", 480);
+  ASSERT_TRUE(hd && tagged);
+  EXPECT_EQ(*hd, *tagged);  // untagged HD is BT.709
+  // Grey stays grey under any correction: each row sums to one.
+  for (int r = 0; r < 3; ++r)
+    EXPECT_NEAR((*hd)[3 * r] + (*hd)[3 * r + 1] + (*hd)[3 * r + 2], 1.0f, 1e-5f);
+  EXPECT_NE(decoderMatrixCorrection("nv12,bt2020nc", 2160), hd);
+  EXPECT_FALSE(decoderMatrixCorrection("", 480));
+}
+
 TEST(Video, AVideoThatWillNotOpenIsNamed) {
   test::TempDir dir;
   writeTextAtomically(dir / "broken.mp4", "no video in here");
