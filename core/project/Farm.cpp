@@ -77,8 +77,8 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
 
   const fs::path folder = farmFolder(fs::absolute(projectFile));
   fs::create_directories(folder);
-  const std::string project_ = quoted(fs::absolute(projectFile).string());
-  const std::string weft = quoted(fs::absolute(cli).string());
+  const std::string projectArg = quoted(fs::absolute(projectFile).string());
+  const std::string weftArg = quoted(fs::absolute(cli).string());
   const std::string name = projectFile.stem().string();
 
   std::vector<FarmJob> jobs;
@@ -86,7 +86,7 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
     const fs::path script = folder / "fit.sh";
     writeScript(script, "#!/bin/bash\n#SBATCH --job-name=weft-fit-" + name +
                             "\n#SBATCH --output=" + (folder / "fit-%j.log").string() + "\nexec " +
-                            weft + " fit " + project_ + "\n");
+                            weftArg + " fit " + projectArg + "\n");
     jobs.push_back({"fit", script, "", {}});
   }
   // Task k renders frames first + k * chunk on, numbered as a single render numbers them.
@@ -96,7 +96,7 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
          << "from=$((" << first << " + SLURM_ARRAY_TASK_ID * " << s.chunk << "))\n"
          << "to=$((from + " << s.chunk - 1 << "))\n"
          << "if [ $to -gt " << last << " ]; then to=" << last << "; fi\n"
-         << "exec " << weft << " render " << project_ << " --out "
+         << "exec " << weftArg << " render " << projectArg << " --out "
          << quoted(fs::absolute(s.output).string()) << " --frames $from-$to --start $(("
          << project.render.sequenceStart - first << " + from))\n";
   writeScript(folder / "render.sh", render.str());
