@@ -43,6 +43,7 @@ constexpr int kMaxFrames = 10000000;  // frame indices and steps of an import
 
 using cli::frameRange;
 using cli::maskCleanup;
+using cli::projectArgument;
 using cli::rectangle;
 using cli::renderOptions;
 using cli::requireClip;
@@ -134,12 +135,7 @@ int runRender(const cli::Arguments& args) {
   const std::filesystem::path target = args.positional()[2];
   const auto colors = ColorConfig::load(args.value("ocio", ""));
   // A project brings its clip, fit result and render settings; options given here override them.
-  std::optional<Project> project;
-  if (target.extension() == ".weft") {
-    std::vector<std::string> warnings;
-    project = readProject(target, &warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  const std::optional<Project> project = projectArgument(target);
   const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
   RenderSettings settings = project ? project->render : RenderSettings{};
   settings.output = args.value("out", "");
@@ -207,8 +203,7 @@ int runPreview(const cli::Arguments& args) {
 int runFitCommand(const cli::Arguments& args) {
   // A project brings its clip (with its layers), result folder and fit settings.
   const std::filesystem::path target = requireClip(args, "fit");
-  std::optional<Project> project;
-  if (target.extension() == ".weft") project = readProject(target);
+  const std::optional<Project> project = projectArgument(target);
   const Clip clip = project ? openProjectClip(*project) : Clip::open(target);
   const std::string out = args.value("out", project ? resultFolder(*project).string() : "");
   if (out.empty()) throw UsageError("fit needs --out RESULT");
@@ -497,8 +492,8 @@ const std::vector<cli::Command>& commands() {
        {"farm submit PROJECT.weft --out SEQUENCE [--chunk N]", "farm status PROJECT.weft"},
        "Send a project to a render farm's engine (Slurm): its fit as one job, its render as an "
        "array job of frame chunks that starts when the fit succeeded, each running this weft-cli "
-       "on "
-       "the project (a shared disk); `status` reports the jobs (exit status 0 when done, 3 while "
+       "on the project (a shared disk); `status` reports the jobs (exit status 0 when done, 3 "
+       "while "
        "running, 1 when one failed). docs/farm.md maps the jobs onto OpenCue and Deadline.",
        {{"out", "SEQUENCE", "the render's image sequence (a #### pattern)"},
         {"chunk", "N", "frames per render task (default 10)"},

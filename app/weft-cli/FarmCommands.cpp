@@ -35,8 +35,8 @@ int runFarmCommand(const Arguments& args) {
     std::cout << job.name << ": job " << job.id << " " << job.state;
     if (job.total > 1) std::cout << " (" << job.done << " of " << job.total << " tasks done)";
     std::cout << "\n";
-    failed += job.state != "COMPLETED" && job.state != "PENDING" && job.state != "RUNNING";
-    unfinished += job.state == "PENDING" || job.state == "RUNNING";
+    failed += !job.completed() && !job.inProgress();
+    unfinished += job.inProgress();
   }
   return failed ? 1 : unfinished ? 3 : 0;
 }

@@ -24,11 +24,8 @@ namespace {
 // A clip folder, or a project whose clip's layers go into its assets.
 Clip clipOrProject(const Arguments& args, const char* command) {
   const fs::path target = requireClip(args, command);
-  if (target.extension() != ".weft") return Clip::open(target);
-  std::vector<std::string> warnings;
-  const Project project = readProject(target, &warnings);
-  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return openProjectClip(project);
+  const std::optional<Project> project = projectArgument(target);
+  return project ? openProjectClip(*project) : Clip::open(target);
 }
 
 int estimate(const Clip& clip, const EstimateSettings& settings) {

@@ -1,6 +1,7 @@
 #include "OptionValues.h"
 
 #include <cstdio>
+#include <vector>
 
 #include "common/Error.h"
 #include "ingest/Import.h"
@@ -10,6 +11,14 @@ namespace weft::cli {
 std::string requireClip(const cli::Arguments& args, const char* command) {
   if (args.positional().size() < 3) throw UsageError(std::string(command) + " needs a CLIP folder");
   return args.positional()[2];
+}
+
+std::optional<Project> projectArgument(const std::filesystem::path& target) {
+  if (target.extension() != ".weft") return std::nullopt;
+  std::vector<std::string> warnings;
+  Project project = readProject(target, &warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return project;
 }
 
 void frameRange(const cli::Arguments& args, int& first, int& last) {

@@ -1,10 +1,13 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "Arguments.h"
 #include "ingest/Masks.h"
+#include "project/Project.h"
 #include "retexture/RenderJob.h"
 
 // Option values that several weft-cli commands read the same way.
@@ -12,6 +15,8 @@ namespace weft::cli {
 
 //! The CLIP folder after the command's name; throws weft::Error naming the command without one.
 std::string requireClip(const Arguments& args, const char* command);
+//! The project when `target` is a PROJECT.weft (its warnings printed), else none.
+std::optional<Project> projectArgument(const std::filesystem::path& target);
 //! --frames A-B (or A) into first and last frame indices; left alone when not given.
 void frameRange(const Arguments& args, int& first, int& last);
 //! A rectangle option X,Y,W,H, or all zeros when it is not given.

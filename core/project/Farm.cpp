@@ -2,7 +2,6 @@
 
 #include <sys/stat.h>
 
-#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -62,8 +61,7 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
                                   const fs::path& cli) {
   if (s.engine != "slurm")
     throw Error("farm: unknown engine '" + s.engine +
-                "' (slurm; docs/farm.md maps the jobs "
-                "onto OpenCue and Deadline)");
+                "' (slurm; docs/farm.md maps the jobs onto OpenCue and Deadline)");
   if (s.chunk < 1) throw Error("farm: --chunk must be at least 1 frame");
   if (!SequencePattern::parse(s.output))
     throw Error(
@@ -72,7 +70,7 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
   const Project project = readProject(projectFile);
   const Clip clip = openProjectClip(project);
   const int first = project.render.firstFrame,
-            last = lastFrameOf(clip, project.render.firstFrame, project.render.lastFrame);
+            last = lastFrameOf(clip, first, project.render.lastFrame);
   const int tasks = (last - first + s.chunk) / s.chunk;
 
   const fs::path folder = farmFolder(fs::absolute(projectFile));
@@ -87,7 +85,7 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
     writeScript(script, "#!/bin/bash\n#SBATCH --job-name=weft-fit-" + name +
                             "\n#SBATCH --output=" + (folder / "fit-%j.log").string() + "\nexec " +
                             weftArg + " fit " + projectArg + "\n");
-    jobs.push_back({"fit", script, "", {}});
+    jobs.push_back({"fit", script, ""});
   }
   // Task k renders frames first + k * chunk on, numbered as a single render numbers them.
   std::ostringstream render;
@@ -100,14 +98,14 @@ std::vector<FarmJob> submitToFarm(const fs::path& projectFile, const FarmSetting
          << quoted(fs::absolute(s.output).string()) << " --frames $from-$to --start $(("
          << project.render.sequenceStart - first << " + from))\n";
   writeScript(folder / "render.sh", render.str());
-  jobs.push_back({"render", folder / "render.sh", "", {}});
+  jobs.push_back({"render", folder / "render.sh", ""});
 
   for (FarmJob& job : jobs) {
-    job.command = {"sbatch", "--parsable"};
-    if (!s.partition.empty()) job.command.push_back("--partition=" + s.partition);
-    if (job.name == "render" && s.fit) job.command.push_back("--dependency=afterok:" + jobs[0].id);
-    job.command.push_back(job.script.string());
-    job.id = jobId(run(job.command));
+    std::vector<std::string> sbatch{"sbatch", "--parsable"};
+    if (!s.partition.empty()) sbatch.push_back("--partition=" + s.partition);
+    if (job.name == "render" && s.fit) sbatch.push_back("--dependency=afterok:" + jobs[0].id);
+    sbatch.push_back(job.script.string());
+    job.id = jobId(run(sbatch));
   }
   nlohmann::json record = nlohmann::json::array();
   for (const FarmJob& job : jobs)
@@ -133,20 +131,20 @@ std::vector<FarmJobState> farmStatus(const fs::path& projectFile) {
     // finished job after MinJobAge (300 s by default); accounting (sacct) keeps it longer.
     const ProgramRun shown = runProgram({"scontrol", "show", "job", "-o", state.id}, true);
     std::istringstream lines(shown.output);
-    std::string pending;
+    std::string unfinished, outcome;  // a task still waiting or running; one that ended otherwise
     for (std::string line; std::getline(lines, line);) {
       const size_t at = line.find("JobState=");
       if (at == std::string::npos) continue;
-      const std::string task = line.substr(at + 9, line.find(' ', at) - at - 9);
+      FarmJobState task{"", "", line.substr(at + 9, line.find(' ', at) - at - 9)};
       ++state.total;
-      if (task == "COMPLETED")
+      if (task.completed())
         ++state.done;
-      else if (state.state.empty() && (task == "PENDING" || task == "RUNNING"))
-        pending = task;
-      else if (task != "PENDING" && task != "RUNNING")
-        state.state = task;  // FAILED, CANCELLED, TIMEOUT, ...: the job's outcome
+      else if (task.inProgress())
+        unfinished = task.state;
+      else
+        outcome = task.state;  // FAILED, CANCELLED, TIMEOUT, ...
     }
-    if (state.state.empty()) state.state = state.done == state.total ? "COMPLETED" : pending;
+    state.state = !outcome.empty() ? outcome : !unfinished.empty() ? unfinished : "COMPLETED";
     if (state.total == 0) {
       const ProgramRun acct =
           runProgram({"sacct", "-n", "-P", "-X", "-j", state.id, "-o", "State"});

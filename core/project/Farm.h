@@ -18,12 +18,11 @@ struct FarmSettings {
   bool fit = true;               //!< false: the project's fit result is there; render only
 };
 
-//! One job of a submission, with the id the engine gave it ("" before submitting).
+//! One job of a submission, with the id the engine gave it.
 struct FarmJob {
-  std::string name;                  //!< "fit" or "render"
-  std::filesystem::path script;      //!< the batch script written for it
-  std::string id;                    //!< the engine's job id
-  std::vector<std::string> command;  //!< the submission command
+  std::string name;              //!< "fit" or "render"
+  std::filesystem::path script;  //!< the batch script written for it
+  std::string id;                //!< the engine's job id
 };
 
 //! The folder of a project's submissions: NAME.farm beside NAME.weft.
@@ -36,12 +35,16 @@ std::filesystem::path farmFolder(const std::filesystem::path& projectFile);
 std::vector<FarmJob> submitToFarm(const std::filesystem::path& projectFile, const FarmSettings& s,
                                   const std::filesystem::path& cli);
 
-//! The state of each job of the project's last submission as the engine reports it (Slurm:
-//! PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, ...), as "name id state" lines.
+//! A job of the project's last submission as the engine reports it.
 struct FarmJobState {
-  std::string name, id, state;
+  std::string name, id;
+  std::string state;        //!< Slurm's: PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, ...
   int done = 0, total = 0;  //!< an array job's finished tasks of all
+
+  bool completed() const { return state == "COMPLETED"; }
+  bool inProgress() const { return state == "PENDING" || state == "RUNNING"; }
 };
+//! Each job of the project's last submission (FOLDER/jobs.json), asked of the engine.
 std::vector<FarmJobState> farmStatus(const std::filesystem::path& projectFile);
 
 }  // namespace weft

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace weft::test {
 
@@ -17,5 +19,9 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+//! What killed or failed jobs left under `folder`: hidden files and folders (their temporaries),
+//! the result lock apart (the system lets go of it with the process).
+std::vector<std::string> leftovers(const std::filesystem::path& folder);
 
 }  // namespace weft::test

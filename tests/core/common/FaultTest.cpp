@@ -49,15 +49,8 @@ class SmallDisk {
     for (std::streamsize done = 0; done + 4096 <= size; done += 4096)
       filler.write(block.data(), 4096);
   }
-  // The hidden files on the disk: temporaries a job left (a result's lock file is not one).
-  std::vector<std::string> hidden() const {
-    std::vector<std::string> found;
-    for (const auto& entry : fs::recursive_directory_iterator(where_)) {
-      const std::string name = entry.path().filename().string();
-      if (name.front() == '.' && name != ".weft-lock") found.push_back(entry.path().string());
-    }
-    return found;
-  }
+  // The temporaries jobs left on the disk.
+  std::vector<std::string> hidden() const { return test::leftovers(where_); }
 
  private:
   fs::path where_;

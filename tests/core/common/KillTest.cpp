@@ -77,17 +77,6 @@ Snapshot under(const Snapshot& files, const std::string& prefix) {
   return part;
 }
 
-// What a killed job left that is not under a final name: hidden files and folders, the result
-// lock apart (the system lets go of it with the process).
-std::vector<std::string> leftovers(const fs::path& folder) {
-  std::vector<std::string> found;
-  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (name.front() == '.' && name != ".weft-lock") found.push_back(entry.path().string());
-  }
-  return found;
-}
-
 // Runs weft-cli with `args`, killed with SIGKILL `killAfter` seconds in (never when negative) or
 // as soon as `killWhen` says so; returns the seconds it ran, and whether it was killed.
 struct JobRun {
@@ -122,8 +111,9 @@ JobRun runCli(const std::vector<std::string>& args, double killAfter = -1,
     }
     ::usleep(killWhen ? 200 : 2000);
   }
-  if (!run.killed)
+  if (!run.killed) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << args[0] << " failed";
+  }
   return run;
 }
 
@@ -168,7 +158,7 @@ class KilledJobs : public ::testing::Test {
     }
     EXPECT_GT(killed, 0) << "every run ended before its kill";
     runCli(job);
-    EXPECT_TRUE(leftovers(out).empty()) << leftovers(out).front();
+    EXPECT_TRUE(test::leftovers(out).empty()) << test::leftovers(out).front();
     check(snapshot(out), fresh);
   }
 
@@ -281,7 +271,7 @@ TEST_F(KilledJobs, AnImportLeavesTheOldFramesOrMasksOrTheNewOnes) {
         << "frames/ holds part of an import";
     if (frames.empty()) runCli(importFrames(out));
     EXPECT_EQ(differences(snapshot(out), fresh), "");
-    EXPECT_TRUE(leftovers(out).empty()) << leftovers(out).front();
+    EXPECT_TRUE(test::leftovers(out).empty()) << test::leftovers(out).front();
   }
 
   // Masks, the user's work: brought in again (grown) over the clip's own, the old set or the new.
