@@ -118,15 +118,16 @@ std::vector<FarmJobState> farmStatus(const fs::path& projectFile) {
   const fs::path record = farmFolder(projectFile) / "jobs.json";
   if (!fs::exists(record))
     throw Error(projectFile.string() + ": nothing submitted (no " + record.string() + ")");
-  nlohmann::json jobs;
+  // The record's jobs, each an object of strings (what submitToFarm writes).
+  std::vector<FarmJobState> states;
   try {
-    jobs = nlohmann::json::parse(readTextFile(record));
+    for (const auto& job : nlohmann::json::parse(readTextFile(record)))
+      states.push_back(
+          {job.at("name").get<std::string>(), job.at("id").get<std::string>(), "", 0, 0});
   } catch (const nlohmann::json::exception&) {
     throw Error(record.string() + ": not a record of farm jobs");
   }
-  std::vector<FarmJobState> states;
-  for (const auto& job : jobs) {
-    FarmJobState state{job.value("name", ""), job.value("id", ""), "", 0, 0};
+  for (FarmJobState& state : states) {
     // One line a job (each task of an array): "... JobState=COMPLETED ...". Slurm forgets a
     // finished job after MinJobAge (300 s by default); accounting (sacct) keeps it longer.
     const ProgramRun shown = runProgram({"scontrol", "show", "job", "-o", state.id}, true);
@@ -152,7 +153,6 @@ std::vector<FarmJobState> farmStatus(const fs::path& projectFile) {
                         ? acct.output.substr(0, acct.output.find('\n'))
                         : "UNKNOWN (the engine no longer lists it)";
     }
-    states.push_back(state);
   }
   return states;
 }
