@@ -2,7 +2,8 @@
 # The sanitizer job (part of scripts/test.sh, so of CI): Weft built with clang under AddressSanitizer
 # and UndefinedBehaviorSanitizer in build-sanitize/, then
 #   1. core's tests under the sanitizers (but for the slowest, which the normal build runs),
-#   2. every loader's libFuzzer target on the inputs that once crashed it (tests/fuzz/regressions/),
+#   2. every loader's libFuzzer target once over its seeds and the inputs that once crashed it
+#      (tests/fuzz/corpus/, tests/fuzz/regressions/: the ctests fuzz.NAME),
 #   3. every fuzz target for WEFT_FUZZ_SECONDS (default 45) from its seeds (tests/fuzz/corpus/),
 #      two at a time, then the corpus it grew once more with leak checking.
 # A crash leaves its input in build-sanitize/fuzz/crashes/ and fails the job.

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per loader (WEFT_FUZZ=ON, clang). scripts/sanitize.sh runs each for a
-# fixed time from its seeds in corpus/NAME/, and each on the inputs that once crashed it, kept in
-# regressions/NAME/ (the ctest fuzz.NAME).
+# fixed time from its seeds in corpus/NAME/; the ctest fuzz.NAME runs each once over its seeds and
+# the inputs that once crashed it, kept in regressions/NAME/.
 add_library(weft_fuzz_input STATIC FuzzInput.cpp)
 target_link_libraries(weft_fuzz_input PUBLIC weft_common)
 
@@ -12,11 +12,12 @@ function(weft_fuzz_target name source)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_compile_options(fuzz_${name} PRIVATE ${WEFT_WARNINGS})
   add_dependencies(fuzz_targets fuzz_${name})
-  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
-  if(EXISTS ${regressions})
-    add_test(NAME fuzz.${name} COMMAND fuzz_${name} -runs=0 ${regressions})
-    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz)
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
+  add_test(NAME fuzz.${name} COMMAND fuzz_${name} -runs=0 ${inputs})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz)
 endfunction()
 
 foreach(format png exr tiff)
