@@ -1,7 +1,8 @@
-// weft-bench-render: times the CPU re-texturing of one 1080p frame (texture lookup with the pixel
-// footprint, re-shading, composite) on a generated frame whose garment covers about a third of
-// it; then renders a whole generated 1080p clip with `weft-cli render`'s job to an H.264 video and
-// reports its time per frame and the process's peak memory; writes both into docs/benchmarks.md.
+// weft-bench-render: times the CPU re-texturing of 1080p frames (read, texture lookup with the
+// pixel footprint, re-shading, composite: the GUI's CPU preview) on a generated clip whose
+// garment covers about 40% of each frame; then renders the clip with `weft-cli render`'s job to
+// an H.264 video and reports its time per frame and the process's peak memory; writes both into
+// docs/benchmarks.md.
 //
 // usage: weft-bench-render [--docs DIR] [--commit HASH] [--frames N] [--clip-frames N]
 #include <sys/resource.h>
@@ -24,6 +25,7 @@
 #include "common/LargeBuffers.h"
 #include "io/ImageIO.h"
 #include "prepare/Shading.h"
+#include "retexture/ClipFrame.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
 #include "retexture/Retexture.h"
@@ -51,13 +53,13 @@ int main(int argc, char** argv) {
        {"weft-bench-render [OPTIONS]"},
        "The re-texture's speed at 1080p: one frame, and a clip through to a video.",
        {{"docs", "DIR", "where benchmarks.md is (default docs)"},
-        {"frames", "N", "frames timed one by one (default 3)"},
+        {"frames", "N", "frames timed one by one (default 8)"},
         {"clip-frames", "N", "frames of the clip rendered to a video (default 48)"},
         {"commit", "ID", "the commit the table is for"}},
        nullptr});
   const fs::path docs = args.value("docs", "docs");
   const std::string commit = args.value("commit", "unknown");
-  const int frames = static_cast<int>(args.number("frames", 3)),
+  const int frames = static_cast<int>(args.number("frames", 8)),
             clipFrames = static_cast<int>(args.number("clip-frames", 48));
   try {
     const int w = 1920, h = 1080;
@@ -98,24 +100,8 @@ int main(int argc, char** argv) {
     TexturePlacement placement;
     placement.file = (work / "texture.png").string();
     placement.cmPerRepeat = 30;
-    auto start = std::chrono::steady_clock::now();
-    const FabricTexture fabric(placement, *colors, work / "cache");
-    const double prepare = secondsSince(start);
-    double shadingSeconds = 0, weightSeconds = 0, renderSeconds = 0;
-    const std::vector<Image> frameList{frame}, maskList{mask}, normalsList{normals};
-    for (int k = 0; k < frames; ++k) {
-      start = std::chrono::steady_clock::now();
-      const std::vector<Image> shading =
-          estimateShading(frameList, maskList, {}, normalsList, ShadingMethod::Normals, nullptr);
-      shadingSeconds += secondsSince(start);
-      start = std::chrono::steady_clock::now();
-      const Image weight = compositeWeight(mask, nullptr, uv, 1.5);
-      weightSeconds += secondsSince(start);
-      start = std::chrono::steady_clock::now();
-      const Image out = retexturedGarment(frame, shading[0], uv, weight, fabric, 0.15);
-      renderSeconds += secondsSince(start);
-    }
-    // A whole clip of such frames through the render job (PNG frames in, H.264 out), streamed.
+    // The clip of such frames on disk, as a fit leaves it: PNG frames and masks, half-float
+    // normals and float UV EXRs.
     const fs::path clipFolder = work / "clip", uvFolder = work / "result/uv";
     fs::remove_all(clipFolder), fs::remove_all(uvFolder);
     fs::create_directories(uvFolder);
@@ -130,45 +116,80 @@ int main(int argc, char** argv) {
       writeImage(clipFolder / "normals" / frameFileName(t, ".exr"), normals, PixelType::Half);
       writeImage(uvFolder / frameFileName(t, ".exr"), uv, PixelType::Float);
     }
-    const double memoryBefore = peakMemoryGiB();
+    const Clip clip = Clip::open(clipFolder);
     RenderSettings render;
     render.texture = placement;
+    fs::remove_all(work / "cache");
+    auto start = std::chrono::steady_clock::now();
+    const FabricTexture fabric(placement, *colors, work / "cache");
+    const double prepare = secondsSince(start);
+    const auto shading = clipShading(clip, *colors, uvFolder, render, nullptr);
+    const auto grain = renderGrain(clip, render);
+    // One frame as the GUI's CPU preview makes it (read, then renderFrame), and, timed apart,
+    // the stages renderFrame is made of.
+    double readSeconds = 0, edgeSeconds = 0, shadingSeconds = 0, lookupSeconds = 0,
+           frameSeconds = 0;
+    for (int k = 0; k < frames; ++k) {
+      start = std::chrono::steady_clock::now();
+      const ClipFrame in(clip, *colors, uvFolder, k % clipFrames, true, shading->needsNormals());
+      readSeconds += secondsSince(start);
+      start = std::chrono::steady_clock::now();
+      const Image out = renderFrame(clip, *colors, in, *shading, fabric, render, grain);
+      frameSeconds += secondsSince(start);
+
+      start = std::chrono::steady_clock::now();
+      const Image inside = insideDistance(in.mask, in.uv);
+      const Image edge = garmentEdge(in.linear, in.stored, inside);
+      const Image weight = compositeWeight(inside, nullptr, render.featherPixels, &edge);
+      edgeSeconds += secondsSince(start);
+      start = std::chrono::steady_clock::now();
+      const Image frameShading = shading->shading(in.shadingFrame());
+      shadingSeconds += secondsSince(start);
+      start = std::chrono::steady_clock::now();
+      const Image cloth =
+          newCloth(in.linear, frameShading, in.uv, weight, fabric, clothCmPerPixel(clip));
+      lookupSeconds += secondsSince(start);
+    }
+    // The whole clip through the render job to H.264, streamed.
+    const double memoryBefore = peakMemoryGiB();
     render.output = (work / "render.mp4").string();
     start = std::chrono::steady_clock::now();
-    runRender(Clip::open(clipFolder), *colors, uvFolder, render, work / "cache", nullptr);
+    runRender(clip, *colors, uvFolder, render, work / "cache", nullptr);
     const double clipSeconds = secondsSince(start);
     const double memoryAfter = peakMemoryGiB();
 
     std::ostringstream section;
     char row[400], clipRow[400];
-    std::snprintf(clipRow, sizeof clipRow, "| %d | %.1f | %.2f | %.2f | %.2f |\n", clipFrames,
-                  clipSeconds, clipSeconds / clipFrames, memoryBefore, memoryAfter);
-    std::snprintf(row, sizeof row, "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f |\n", w, h,
-                  100.0 * garment / (w * h), prepare, shadingSeconds / frames,
-                  weightSeconds / frames, renderSeconds / frames,
-                  (shadingSeconds + weightSeconds + renderSeconds) / frames);
-    section << "## Re-texturing one frame on the CPU\n\n"
+    const double perFrame = (readSeconds + frameSeconds) / frames;
+    std::snprintf(row, sizeof row,
+                  "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", w,
+                  h, 100.0 * garment / (w * h), prepare, readSeconds / frames, edgeSeconds / frames,
+                  shadingSeconds / frames, lookupSeconds / frames, frameSeconds / frames, perFrame,
+                  1 / perFrame);
+    std::snprintf(clipRow, sizeof clipRow, "| %d | %.1f | %.3f | %.1f | %.2f | %.2f |\n",
+                  clipFrames, clipSeconds, clipSeconds / clipFrames, clipFrames / clipSeconds,
+                  memoryBefore, memoryAfter);
+    section << "## Re-texturing 1080p frames on the CPU\n\n"
             << "Written by `weft-bench-render` (`scripts/benchmark.sh render`) at commit `"
-            << commit << "` on " << bench::machineDescription() << ", one thread, mean of "
-            << frames
-            << " frames. A generated 1080p frame with an elliptical garment and a bent UV map, a "
-               "1024 px "
-               "texture (MIP-mapping it, once per texture, is the first column), shading from the "
-               "normals.\n\n"
-            << "| frame | garment | make texture s | shading s | weight s | lookup + composite s | "
-               "total per frame s |\n"
-            << "|---|---|---|---|---|---|---|\n"
+            << commit << "` on " << bench::machineDescription() << ", all cores, mean of " << frames
+            << " frames. A generated 1080p clip (PNG frames and masks, half-float normals, float "
+               "UV EXRs) whose garment is an ellipse with a bent UV map and rippled normals, a "
+               "1024 px texture (MIP-mapping it, once per texture, is the first column), shading "
+               "from the normals, the default render settings. *read*: the frame's files "
+               "(ClipFrame); *render*: renderFrame, all that the GUI's CPU preview does to a "
+               "frame read; the three columns before it are stages of it, timed apart; *frame*: "
+               "read + render.\n\n"
+            << "| frame | garment | make texture s | read s | edge + weight s | shading s | "
+               "lookup s | render s | frame s | fps |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|\n"
             << row
-            << "\nThe render job over a whole 1080p clip of such frames (PNG frames, masks, "
-               "half-float normals and "
-               "float UV EXRs in; H.264 out through ffmpeg): every frame is read twice (the "
-               "shading's pass over "
-               "the clip, then the render), one at a time, so memory does not grow with the clip. "
-               "Peak memory "
-               "is the process's resident peak before the render (the benchmark's own frames) and "
-               "after it.\n\n"
-            << "| frames | wall s | s per frame | peak GiB before | peak GiB after "
-               "|\n|---|---|---|---|---|\n"
+            << "\nThe render job over the whole clip to an H.264 video through ffmpeg "
+               "(`weft-cli render`'s job: the shading's pass over a few frames, then each frame "
+               "read once, re-textured and encoded): one frame in memory at a time, so memory "
+               "does not grow with the clip. Peak memory is the process's resident peak before "
+               "the render (the benchmark's own frames) and after it.\n\n"
+            << "| frames | wall s | s per frame | fps | peak GiB before | peak GiB after "
+               "|\n|---|---|---|---|---|---|\n"
             << clipRow;
     std::fputs(row, stdout);
     std::fputs(clipRow, stdout);

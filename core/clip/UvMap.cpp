@@ -92,9 +92,15 @@ float typicalUvStep(const UvMap& uv) {
 bool uvJacobian(const UvMap& uv, int x, int y, float maxStep, float J[4]) {
   const float chart = uv.at(x, y, 2);
   if (!usable(uv, x, y, chart)) return false;
+  const double limit = double(maxStep) * maxStep;
   auto near = [&](int nx, int ny) {
-    return usable(uv, nx, ny, chart) && std::hypot(uv.at(nx, ny, 0) - uv.at(x, y, 0),
-                                                   uv.at(nx, ny, 1) - uv.at(x, y, 1)) <= maxStep;
+    if (!usable(uv, nx, ny, chart)) return false;
+    const float du = uv.at(nx, ny, 0) - uv.at(x, y, 0), dv = uv.at(nx, ny, 1) - uv.at(x, y, 1);
+    // The square settles all but a hair's breadth of cases, hypot (slow) those: the same answer.
+    const double square = double(du) * du + double(dv) * dv;
+    if (square <= limit * (1 - 1e-5)) return true;
+    if (square >= limit * (1 + 1e-5)) return false;
+    return std::hypot(du, dv) <= maxStep;
   };
   for (int axis = 0; axis < 2; ++axis) {
     const int dx = axis == 0 ? 1 : 0, dy = 1 - dx;

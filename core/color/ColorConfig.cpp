@@ -3,14 +3,18 @@
 #include <OpenColorIO/OpenColorIO.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <tuple>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
+#include "io/ImageIO.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -103,12 +107,24 @@ OCIO::ConstConfigRcPtr makeBuiltInConfig() {
   return config;
 }
 
-void apply(const OCIO::ConstProcessorRcPtr& processor, Image& image, const std::string& what) {
+// `processor` on the rows [firstRow, lastRow) of `image`.
+void apply(const OCIO::ConstProcessorRcPtr& processor, Image& image, const std::string& what,
+           int firstRow, int lastRow) {
   if (image.channels != 3 && image.channels != 4)
     throw Error(what + ": colour conversion needs an RGB or RGBA image, not " +
                 std::to_string(image.channels) + " channels");
-  OCIO::PackedImageDesc desc(image.pixels.data(), image.width, image.height, image.channels);
-  processor->getDefaultCPUProcessor()->apply(desc);
+  const OCIO::ConstCPUProcessorRcPtr cpu = processor->getDefaultCPUProcessor();
+  // Each pixel on its own, so bands of rows convert on every core, to the same values.
+  const size_t rowSamples = size_t(image.width) * image.channels;
+  parallelRows(lastRow - firstRow, [&](int first, int last) {
+    OCIO::PackedImageDesc band(image.pixels.data() + (firstRow + first) * rowSamples, image.width,
+                               last - first, image.channels);
+    cpu->apply(band);
+  });
+}
+
+void apply(const OCIO::ConstProcessorRcPtr& processor, Image& image, const std::string& what) {
+  apply(processor, image, what, 0, image.height);
 }
 
 }  // namespace
@@ -339,14 +355,62 @@ ColorLabel ColorConfig::label(const std::string& name) const {
 }
 
 void ColorConfig::convert(Image& image, const std::string& from, const std::string& to) const {
+  convert(image, from, to, 0, image.height);
+}
+
+void ColorConfig::convert(Image& image, const std::string& from, const std::string& to,
+                          int firstRow, int lastRow) const {
   const std::string source = spaceOf(from), target = spaceOf(to);
   if (source == target) return;
+  firstRow = std::clamp(firstRow, 0, image.height),
+  lastRow = std::clamp(lastRow, firstRow, image.height);
   try {
-    apply(impl_->config->getProcessor(source.c_str(), target.c_str()), image, from + " -> " + to);
+    apply(impl_->config->getProcessor(source.c_str(), target.c_str()), image, from + " -> " + to,
+          firstRow, lastRow);
   } catch (const OCIO::Exception& e) {
     throw Error("cannot convert '" + from + "' to '" + to + "' with the OCIO config (" + source_ +
                 "): " + e.what());
   }
+}
+
+void ColorConfig::convertEightBit(Image& image, const std::string& from,
+                                  const std::string& to) const {
+  const std::string source = spaceOf(from), target = spaceOf(to);
+  if (source == target) return;
+  OCIO::ConstProcessorRcPtr processor;
+  try {
+    processor = impl_->config->getProcessor(source.c_str(), target.c_str());
+  } catch (const OCIO::Exception& e) {
+    throw Error("cannot convert '" + from + "' to '" + to + "' with the OCIO config (" + source_ +
+                "): " + e.what());
+  }
+  if (processor->hasChannelCrosstalk() || (image.channels != 3 && image.channels != 4))
+    return convert(image, from, to);
+  // The 256 levels as an image of grey pixels, converted as the frame's pixels would be.
+  Image table = Image::make(256, 1, 3);
+  for (int k = 0; k < 256; ++k)
+    for (int c = 0; c < 3; ++c) table.at(k, 0, c) = eightBitLevel(k);
+  const int n = image.channels;
+  std::vector<uint8_t> codes(size_t(image.width) * image.height * 3);
+  std::atomic<bool> levels{true};
+  parallelRows(image.height, [&](int first, int last) {
+    for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
+      for (int c = 0; c < 3; ++c) {
+        const float v = image.pixels[p * n + c];
+        const long k = std::lround(v * 255.0f);
+        if (k < 0 || k > 255 || table.at(int(k), 0, c) != v) {
+          levels = false;
+          return;
+        }
+        codes[3 * p + c] = uint8_t(k);
+      }
+  });
+  if (!levels) return convert(image, from, to);
+  apply(processor, table, from + " -> " + to);
+  parallelRows(image.height, [&](int first, int last) {
+    for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
+      for (int c = 0; c < 3; ++c) image.pixels[p * n + c] = table.at(codes[3 * p + c], 0, c);
+  });
 }
 
 namespace {

@@ -95,6 +95,24 @@ void removeStaleTemporaries(const fs::path& folder) {
   }
 }
 
+void copySharingFiles(const fs::path& from, const fs::path& to) {
+  fs::create_directory(to);
+  for (const auto& entry : fs::directory_iterator(from)) {
+    const fs::path target = to / entry.path().filename();
+    // A lock or a temporary belongs to the job that made it, not to a copy.
+    if (entry.path().filename().string().rfind('.', 0) == 0) continue;
+    if (entry.is_symlink()) {
+      fs::copy(entry.path(), target, fs::copy_options::recursive);  // what it points at
+    } else if (entry.is_directory()) {
+      copySharingFiles(entry.path(), target);
+    } else if (entry.is_regular_file()) {
+      std::error_code ec;
+      fs::create_hard_link(entry.path(), target, ec);
+      if (ec) fs::copy_file(entry.path(), target);  // another disk, or links refused
+    }
+  }
+}
+
 FolderLock::FolderLock(const fs::path& folder, const std::string& job) {
   fs::create_directories(folder);
   const fs::path file = folder / ".weft-lock";

@@ -43,6 +43,13 @@ std::string diskProblem(const std::filesystem::path& path);
 //! `message`, with "; " and diskProblem(path) after it when there is one.
 std::string withDiskProblem(const std::string& message, const std::filesystem::path& path);
 
+//! Copies the folder `from` to `to` (which must not exist) sharing its files: each is a hard link
+//! to the original where the file system allows (the same disk), a copy where it does not. The
+//! two stay apart because Weft never writes into a file of its folders but replaces it
+//! (writeAtomically, StagedFolder): they share a file until one of them gets a new version.
+//! Lock files (FolderLock's, written in place) and hidden temporaries are left out.
+void copySharingFiles(const std::filesystem::path& from, const std::filesystem::path& to);
+
 //! Removes the temporaries that writeAtomically, StagedFolder and the video writer leave
 //! in `folder` when their process is killed (".NAME.tmpPID-N.EXT", ".NAME.tmpPID.EXT", staging
 //! folders ".NAME.tmpPID-N"), those of processes that are gone

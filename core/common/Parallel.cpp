@@ -1,6 +1,7 @@
 #include "common/Parallel.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <exception>
 #include <opencv2/core/utility.hpp>
 #include <vector>
@@ -26,6 +27,31 @@ void parallelFor(int count, const std::function<void(int)>& work,
       if (e) std::rethrow_exception(e);
     if (between) between(last);
   }
+}
+
+void parallelRows(int rows, const std::function<void(int first, int last)>& work) {
+  const int bands = std::min(rows, 8 * cv::getNumThreads());
+  if (bands <= 1) {
+    if (rows > 0) work(0, rows);
+    return;
+  }
+  // All bands in one call, for the threads to share out as they finish (the garment's rows
+  // differ in their work); no reports between them.
+  std::vector<std::exception_ptr> errors(bands);
+  cv::parallel_for_(
+      cv::Range(0, bands),
+      [&](const cv::Range& range) {
+        for (int b = range.start; b < range.end; ++b) try {
+            const int first = int(int64_t(rows) * b / bands),
+                      last = int(int64_t(rows) * (b + 1) / bands);
+            if (last > first) work(first, last);
+          } catch (...) {
+            errors[b] = std::current_exception();
+          }
+      },
+      bands);
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace weft

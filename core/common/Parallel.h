@@ -11,4 +11,10 @@ namespace weft {
 void parallelFor(int count, const std::function<void(int)>& work,
                  const std::function<void(int done)>& between = {});
 
+//! Calls work(first, last) for bands of the rows [0, rows) that together cover each row once, on
+//! OpenCV's worker threads: for per-pixel work on an image, whose rows are independent. The bands
+//! are a few per thread, so that a garment in a few rows still spreads over them. Exceptions as
+//! parallelFor's.
+void parallelRows(int rows, const std::function<void(int first, int last)>& work);
+
 }  // namespace weft

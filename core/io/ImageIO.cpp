@@ -1,6 +1,7 @@
 #include "io/ImageIO.h"
 
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/typedesc.h>
 
 #include <algorithm>
 #include <cctype>
@@ -108,6 +109,13 @@ ImageInfo readImageInfo(const fs::path& path) {
   const ImageSpec& spec = input->spec();
   checkDeclaredSize(path, spec);
   return {spec.width, spec.height, spec.nchannels, fromOiio(spec.format)};
+}
+
+float eightBitLevel(int k) {
+  const uint8_t code = uint8_t(std::clamp(k, 0, 255));
+  float value = 0;
+  OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, &code, OIIO::TypeDesc::FLOAT, &value, 1);
+  return value;
 }
 
 Image readImage(const fs::path& path) {

@@ -35,6 +35,9 @@ struct ColorLabel {
 //! Throws weft::Error naming the file and OIIO's reason when it is missing, unreadable or
 //! truncated.
 Image readImage(const std::filesystem::path& path);
+//! The value readImage gives code `k` (0-255) of an 8-bit file (OIIO's conversion, which is not
+//! always k / 255.0f to the last bit).
+float eightBitLevel(int k);
 
 //! The most pixels an image may declare to be read (16384 x 16384, or $WEFT_MAX_IMAGE_PIXELS):
 //! readImage and readImageInfo refuse larger ones, naming the file, before allocating anything.

@@ -208,13 +208,13 @@ Project saveProjectAs(const fs::path& file, const Project& project) {
   try {
     fs::remove_all(partial);
     if (!project.assets.empty()) {
-      fs::copy(project.assets, partial, fs::copy_options::recursive);
+      copySharingFiles(project.assets, partial);
     } else {
       fs::create_directories(partial);
       copyClipLayers(Clip::open(project.clip), partial);
       const fs::path fit = resultFolder(project);
-      if (project.result.empty() && fs::is_directory(fit))
-        fs::copy(fit, partial / "fit", fs::copy_options::recursive);
+      // The fit result is big (its flow cache and checkpoint): its files are shared, not copied.
+      if (project.result.empty() && fs::is_directory(fit)) copySharingFiles(fit, partial / "fit");
     }
     ::sync();  // the copies on disk before the folder and then the JSON name them
     fs::rename(partial, target);

@@ -44,9 +44,10 @@ void writeProject(const std::filesystem::path& file, const Project& project);
 //! Saves the project as `file` with an asset folder of its own beside it (NAME.assets): unless it
 //! has one there already, the current layers (the asset folder's or the clip's, normals converted
 //! to Weft's convention) and the fit result are copied into a new folder first, which is renamed
-//! into place complete; the JSON is written last, so a crash at any moment leaves the old project
-//! whole. An asset folder that only the overwritten project used is removed afterwards. Returns
-//! the project as saved.
+//! into place complete (an asset folder's and a fit result's files are shared with the original,
+//! hard links on the same disk: copySharingFiles); the JSON is written last, so a crash at any
+//! moment leaves the old project whole. An asset folder that only the overwritten project used is
+//! removed afterwards. Returns the project as saved.
 Project saveProjectAs(const std::filesystem::path& file, const Project& project);
 
 //! The fit result folder: `result`, else ASSETS/fit, else CLIP/results/fit.

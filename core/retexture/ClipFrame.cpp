@@ -1,7 +1,11 @@
 #include "retexture/ClipFrame.h"
 
+#include <functional>
+#include <vector>
+
 #include "clip/Clip.h"
 #include "color/ColorConfig.h"
+#include "common/Parallel.h"
 #include "retexture/Retexture.h"
 
 namespace fs = std::filesystem;
@@ -10,18 +14,30 @@ namespace weft {
 
 ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t,
                      bool withUv, bool withNormals, bool withMotion)
-    : index(t), stored(clip.frame(t)), linear(stored), mask(clip.mask(t)) {
+    : index(t) {
   colors.requireColorSpace(clip.settings().colorSpace, clipColorSpaceOrigin(clip));
-  colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
-  if (clip.has(ClipLayer::Holdout, t)) holdout = clip.holdout(t);
-  if (withUv) uv = readUvMap(uvFolder, clip, t);
-  if (withNormals) normals = clip.normals(t);
-  if (withMotion) {
-    const UvMap previous = t > 0 ? readUvMap(uvFolder, clip, t - 1) : UvMap();
-    const UvMap next = t + 1 < clip.frameCount() ? readUvMap(uvFolder, clip, t + 1) : UvMap();
+  // The files read side by side: each decoder runs on one core.
+  UvMap previous, next;
+  std::vector<std::function<void()>> reads{
+      [&] {
+        stored = clip.frame(t);
+        linear = stored;
+        if (stored.storedType == PixelType::UInt8)
+          colors.convertEightBit(linear, clip.settings().colorSpace, colors.linearSpace());
+        else
+          colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+      },
+      [&] { mask = clip.mask(t); }};
+  if (clip.has(ClipLayer::Holdout, t)) reads.push_back([&] { holdout = clip.holdout(t); });
+  if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
+  if (withNormals) reads.push_back([&] { normals = clip.normals(t); });
+  if (withMotion && t > 0) reads.push_back([&] { previous = readUvMap(uvFolder, clip, t - 1); });
+  if (withMotion && t + 1 < clip.frameCount())
+    reads.push_back([&] { next = readUvMap(uvFolder, clip, t + 1); });
+  parallelFor(static_cast<int>(reads.size()), [&](int i) { reads[i](); });
+  if (withMotion)
     motion =
         clothMotion(previous.empty() ? nullptr : &previous, uv, next.empty() ? nullptr : &next);
-  }
 }
 
 ShadingFrame ClipFrame::shadingFrame() const {

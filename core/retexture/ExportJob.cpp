@@ -11,6 +11,7 @@
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "common/JsonFields.h"
+#include "common/Parallel.h"
 #include "io/FrameWriter.h"
 #include "prepare/Shading.h"
 #include "retexture/RenderJob.h"
@@ -127,13 +128,16 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     }
     if (wants(settings, "uv")) writers["uv"]->write(map);
     if (wants(settings, "albedo")) {
-      const Image weight = compositeWeight(mask, nullptr, map, 0);
+      const Image weight = compositeWeight(insideDistance(mask, map), nullptr, 0);
       Image albedo = Image::make(map.width, map.height, 4);
       const float maxStep = seamStep(map);
-      for (int y = 0; y < map.height; ++y)
-        for (int x = 0; x < map.width; ++x)
-          if (weight.at(x, y) > 0)
-            placedTexture(map, x, y, maxStep, *texture, cmPerPixel, &albedo.at(x, y, 0));
+      parallelRows(map.height, [&](int first, int last) {
+        const FabricTexture::Sampler sampler(*texture);
+        for (int y = first; y < last; ++y)
+          for (int x = 0; x < map.width; ++x)
+            if (weight.at(x, y) > 0)
+              placedTexture(map, x, y, maxStep, sampler, cmPerPixel, &albedo.at(x, y, 0));
+      });
       writers["albedo"]->write(albedo);
     }
     const Image frameShading = shading ? shading->shading(in.shadingFrame()) : Image();

@@ -5,9 +5,13 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
@@ -72,17 +76,72 @@ TexturePlacement draggedBy(TexturePlacement p, double du, double dv) {
 
 struct FabricTexture::Impl {
   TexturePlacement placement;
+  // The MIP-mapped copy's name holds its image's date, size and conversion, so no cache ever
+  // mixes two versions of an image.
   OIIO::ustring name;
-  // The process's shared texture system, never torn down: every thread that looked a texture up
-  // keeps per-thread state in it until the thread ends, and a private system destroyed before
-  // such a thread (the GUI's texture loader draws a frame on its worker) crashed at its exit.
-  // Each MIP-mapped copy's name holds its image's date, size and conversion, so the shared cache
-  // never mixes two versions of an image.
-  OIIO::TextureSystem* system = nullptr;
   OIIO::TextureOpt options;
   std::array<double, 6> map{};  // textureCoordinateMap(placement)
   int width = 0, height = 0;
 };
+
+namespace {
+// A texture system of one thread at a time. OIIO's shared system does not scale: two threads
+// looking up the same texture took longer than one (0.27 s against 0.18 s for 880k lookups on
+// this 2-core machine), its tiles' reference counts and cache locks bouncing between the cores;
+// private systems took 0.09 s. Its per-thread state is ours and passed with every call, so the
+// system keeps none in thread-local storage (a system torn down before a thread that used it
+// exited crashed at that exit), and the pool keeps each for the process's life, for reuse.
+struct PrivateSystem {
+  OIIO::TextureSystem* system = nullptr;
+  OIIO::TextureSystem::Perthread* thread = nullptr;
+  std::map<OIIO::ustring, OIIO::TextureSystem::TextureHandle*> handles;
+  std::thread::id lastThread;
+
+  OIIO::TextureSystem::TextureHandle* handle(OIIO::ustring name) {
+    auto found = handles.find(name);
+    if (found != handles.end()) return found->second;
+    return handles[name] = system->get_texture_handle(name, thread);
+  }
+};
+
+class SystemPool {
+ public:
+  PrivateSystem* acquire() {
+    std::lock_guard lock(mutex_);
+    if (free_.empty()) {
+      auto* made = new PrivateSystem;
+      made->system = OIIO::TextureSystem::create(false);
+      // One cache per system: each holds what its lookups touch, not the whole texture.
+      made->system->attribute("max_memory_MB", 256.0f);
+      made->thread = made->system->create_thread_info();
+      made->lastThread = std::this_thread::get_id();
+      return made;
+    }
+    // The one this thread used last, whose tiles are in this core's cache, when it is free.
+    auto taken = std::find_if(free_.begin(), free_.end(), [](const PrivateSystem* s) {
+      return s->lastThread == std::this_thread::get_id();
+    });
+    if (taken == free_.end()) taken = free_.end() - 1;
+    PrivateSystem* system = *taken;
+    free_.erase(taken);
+    system->lastThread = std::this_thread::get_id();
+    return system;
+  }
+  void release(PrivateSystem* system) {
+    std::lock_guard lock(mutex_);
+    free_.push_back(system);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<PrivateSystem*> free_;
+};
+
+SystemPool& systemPool() {
+  static auto* pool = new SystemPool;  // never torn down, as the systems in it
+  return *pool;
+}
+}  // namespace
 
 bool sameImage(const TexturePlacement& a, const TexturePlacement& b) {
   return a.file == b.file && a.colorSpace == b.colorSpace;
@@ -212,7 +271,6 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
     });
   }
   m.name = OIIO::ustring(tx.string());
-  m.system = OIIO::TextureSystem::create(true);
   m.options.fill = 0;
   m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
 }
@@ -292,6 +350,12 @@ namespace {
 // R(b).
 void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limit) {
   const double e = (sx + ty) / 2, f = (sx - ty) / 2, g = (tx + sy) / 2, h = (tx - sy) / 2;
+  {
+    // Nearly every footprint is far within the limit, which the squares show without hypot's
+    // cost; the exact test below decides the rest.
+    const double q = std::sqrt(e * e + h * h), r = std::sqrt(f * f + g * g);
+    if (std::abs(q - r) * limit >= (q + r) * (1 + 1e-9)) return;
+  }
   const double q = std::hypot(e, h), r = std::hypot(f, g);
   const double s1 = q + r, s2 = std::abs(q - r);
   if (s1 <= 0 || s2 * limit >= s1) return;
@@ -307,25 +371,48 @@ void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limi
 }
 }  // namespace
 
-void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
-                           float rgba[4]) const {
-  const Impl& m = *impl_;
-  double s, t, sx, tx, sy, ty, s0, t0;
-  textureCoordinates(u, v, s, t);
-  // The footprint: the same linear map without the offset.
-  textureCoordinates(0, 0, s0, t0);
-  textureCoordinates(dudx, dvdx, sx, tx);
-  textureCoordinates(dudy, dvdy, sy, ty);
-  sx -= s0, tx -= t0, sy -= s0, ty -= t0;
+struct FabricTexture::Sampler::State {
+  const FabricTexture::Impl& texture;
+  PrivateSystem* system;
+  OIIO::TextureSystem::TextureHandle* handle;
+};
+
+FabricTexture::Sampler::Sampler(const FabricTexture& texture) {
+  PrivateSystem* system = systemPool().acquire();
+  state_.reset(new State{*texture.impl_, system, system->handle(texture.impl_->name)});
+}
+
+FabricTexture::Sampler::~Sampler() {
+  systemPool().release(state_->system);
+}
+
+void FabricTexture::Sampler::lookup(float u, float v, float dudx, float dvdx, float dudy,
+                                    float dvdy, float rgba[4]) const {
+  const Impl& m = state_->texture;
+  const auto& map = m.map;
+  const auto at = [&](double a, double b, double& s, double& t) {
+    s = map[0] * a + map[1] * b + map[2];
+    t = map[3] * a + map[4] * b + map[5];
+  };
+  double s, t, sx, tx, sy, ty;
+  at(u, v, s, t);
+  // The footprint: the same map less its offset (the map of 0, 0).
+  at(dudx, dvdx, sx, tx);
+  at(dudy, dvdy, sy, ty);
+  sx -= map[2], tx -= map[5], sy -= map[2], ty -= map[5];
   limitAnisotropy(sx, tx, sy, ty, kMaxAnisotropy);
   OIIO::TextureOpt options = m.options;
   float result[4] = {0, 0, 0, 1};
-  const int channels = 4;
-  options.firstchannel = 0;
-  if (!m.system->texture(m.name, options, float(s), float(t), float(sx), float(tx), float(sy),
-                         float(ty), channels, result))
-    throw Error("texture " + m.placement.file + ": lookup failed (" + m.system->geterror() + ")");
+  OIIO::TextureSystem& system = *state_->system->system;
+  if (!system.texture(state_->handle, state_->system->thread, options, float(s), float(t),
+                      float(sx), float(tx), float(sy), float(ty), 4, result))
+    throw Error("texture " + m.placement.file + ": lookup failed (" + system.geterror() + ")");
   for (int c = 0; c < 4; ++c) rgba[c] = result[c];
+}
+
+void FabricTexture::lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
+                           float rgba[4]) const {
+  Sampler(*this).lookup(u, v, dudx, dvdx, dudy, dvdy, rgba);
 }
 
 }  // namespace weft

@@ -65,9 +65,28 @@ class FabricTexture {
   ~FabricTexture();
 
   //! Linear RGBA, alpha premultiplied, at cloth position (u, v) (cm) whose pixel spans
-  //! (dudx, dvdx) and (dudy, dvdy) (cm per pixel). Decal: alpha 0 outside the image.
+  //! (dudx, dvdx) and (dudy, dvdy) (cm per pixel). Decal: alpha 0 outside the image. For many
+  //! lookups, a Sampler's are faster.
   void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
               float rgba[4]) const;
+
+  //! Lookups on one thread, as many as it likes: a sampler holds a texture cache of its own for
+  //! as long as it lives (OIIO's shared one slows down when threads share it), taken from a
+  //! pool and given back. One per thread at a time; it must not outlive its texture.
+  class Sampler {
+   public:
+    explicit Sampler(const FabricTexture& texture);
+    ~Sampler();
+    Sampler(const Sampler&) = delete;
+    Sampler& operator=(const Sampler&) = delete;
+    //! FabricTexture::lookup.
+    void lookup(float u, float v, float dudx, float dvdx, float dudy, float dvdy,
+                float rgba[4]) const;
+
+   private:
+    struct State;
+    std::unique_ptr<State> state_;
+  };
 
   //! The texture coordinates (s, t) (0-1 across the image, t down, before wrapping) of cloth
   //! position (u, v) in cm: what the STMap pass stores.

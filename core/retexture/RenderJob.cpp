@@ -1,7 +1,9 @@
 #include "retexture/RenderJob.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <nlohmann/json.hpp>
 
 #include "clip/Clip.h"
@@ -9,6 +11,7 @@
 #include "color/ColorConfig.h"
 #include "common/Error.h"
 #include "common/JsonFields.h"
+#include "common/Parallel.h"
 #include "io/FrameWriter.h"
 #include "prepare/Grain.h"
 #include "prepare/Shading.h"
@@ -146,7 +149,7 @@ Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator&
                   const FabricTexture& texture, const RenderSettings& settings, Image& edge) {
   const Image inside = insideDistance(in.mask, in.uv);
   edge = settings.edge == "background" ? garmentEdge(in.linear, in.stored, inside) : Image();
-  const Image weight = compositeWeight(in.mask, in.holdout.empty() ? nullptr : &in.holdout, in.uv,
+  const Image weight = compositeWeight(inside, in.holdout.empty() ? nullptr : &in.holdout,
                                        settings.featherPixels, edge.empty() ? nullptr : &edge);
   Image cloth = newCloth(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
                          clothCmPerPixel(clip));
@@ -154,16 +157,26 @@ Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator&
   return motionBlurred(cloth, blurMotion(in, inside), settings.shutterAngle / 360);
 }
 
+namespace {
+// The grain added to channel c (0-2) of pixel (x, y) of frame `in`, whose new cloth covers `a`
+// of it: grain times grainNoise times the cloth's alpha.
+float grainAt(const ClipFrame& in, float a, const std::array<double, 3>& grain, int x, int y,
+              int c) {
+  return a * float(grain[c]) * grainNoise(uint32_t(in.index), x, y, c);
+}
+}  // namespace
+
 Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<double, 3>& grain) {
   Image out = Image::make(cloth.width, cloth.height, 3);
   if (grain == std::array<double, 3>{0, 0, 0}) return out;
-  for (int y = 0; y < cloth.height; ++y)
-    for (int x = 0; x < cloth.width; ++x) {
-      const float a = cloth.at(x, y, 3);
-      if (a <= 0) continue;
-      for (int c = 0; c < 3; ++c)
-        out.at(x, y, c) = a * float(grain[c]) * grainNoise(uint32_t(in.index), x, y, c);
-    }
+  parallelRows(cloth.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < cloth.width; ++x) {
+        const float a = cloth.at(x, y, 3);
+        if (a <= 0) continue;
+        for (int c = 0; c < 3; ++c) out.at(x, y, c) = grainAt(in, a, grain, x, y, c);
+      }
+  });
   return out;
 }
 
@@ -172,15 +185,30 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
                   const RenderSettings& settings, const std::array<double, 3>& grain) {
   Image edge;
   const Image cloth = renderCloth(clip, in, shading, texture, settings, edge);
-  Image out = clothOver(cloth, in.linear, edge.empty() ? nullptr : &edge);
-  colors.convert(out, colors.linearSpace(), clip.settings().colorSpace);
-  const Image added = grainLayer(in, cloth, grain);
-  // Outside the new cloth the input's own values, not a colour round trip of them.
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x)
-      for (int c = 0; c < out.channels; ++c)
-        out.at(x, y, c) = cloth.at(x, y, 3) <= 0 ? in.stored.at(x, y, c)
-                                                 : out.at(x, y, c) + added.at(x, y, std::min(c, 2));
+  const Image over = clothOver(cloth, in.linear, edge.empty() ? nullptr : &edge);
+  // Only the new cloth's pixels go back into the clip's colour space, gathered into one row:
+  // outside it the input's own values are written, not a colour round trip of them.
+  std::vector<size_t> covered;
+  for (size_t p = 0; p < size_t(cloth.width) * cloth.height; ++p)
+    if (cloth.pixels[4 * p + 3] > 0) covered.push_back(p);
+  const int n = over.channels;
+  Image clothPixels = Image::make(int(covered.size()), covered.empty() ? 0 : 1, n);
+  for (size_t i = 0; i < covered.size(); ++i)
+    std::copy_n(&over.pixels[n * covered[i]], n, &clothPixels.pixels[n * i]);
+  colors.convert(clothPixels, colors.linearSpace(), clip.settings().colorSpace);
+  Image out = in.stored;
+  const bool grained = grain != std::array<double, 3>{0, 0, 0};
+  parallelFor(int(std::min<size_t>(covered.size(), 64)), [&](int part) {
+    const size_t first = covered.size() * part / 64, last = covered.size() * (part + 1) / 64;
+    for (size_t i = first; i < last; ++i) {
+      const size_t p = covered[i];
+      const int x = int(p % cloth.width), y = int(p / cloth.width);
+      const float a = cloth.pixels[4 * p + 3];
+      for (int c = 0; c < n; ++c)
+        out.pixels[p * n + c] = clothPixels.pixels[n * i + c] +
+                                (grained ? grainAt(in, a, grain, x, y, std::min(c, 2)) : 0.0f);
+    }
+  });
   return out;
 }
 
@@ -260,12 +288,19 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
                      settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));
   writer.setColorLabel(colors.label(clip.settings().colorSpace));
   const int total = last - settings.firstFrame + 1;
+  // Frame t + 1 is read while frame t is re-textured and written: the decoders fill the cores
+  // the render's serial parts leave idle. Two frames are in memory at a time.
+  const auto read = [&](int t) {
+    return ClipFrame(clip, colors, uvFolder, t, true, shading->needsNormals(),
+                     settings.shutterAngle > 0);
+  };
+  std::future<ClipFrame> next = std::async(std::launch::async, read, settings.firstFrame);
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const ClipFrame in(clip, colors, uvFolder, t, true, shading->needsNormals(),
-                       settings.shutterAngle > 0);
+    const ClipFrame in = next.get();
+    if (t < last) next = std::async(std::launch::async, read, t + 1);
     const Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain);
     writer.write(out);
   }

@@ -5,22 +5,61 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "retexture/FabricTexture.h"
 
 namespace weft {
 
+namespace {
+// The part of a frame that holds every garment pixel (mask >= 0.5 and a valid UV map), grown by
+// `margin` pixels and clipped to the frame; empty when there is no garment. The distance
+// transforms run on it alone: the garment is often a small part of a 1080p frame.
+cv::Rect garmentBox(const Image& mask, const UvMap& uv, int margin) {
+  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f)
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0) return {};
+  const cv::Rect frame(0, 0, mask.width, mask.height);
+  return cv::Rect(x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin) &
+         frame;
+}
+
+// `box` of `image`, every channel.
+Image cropped(const Image& image, const cv::Rect& box) {
+  Image out = Image::make(box.width, box.height, image.channels);
+  const size_t row = size_t(box.width) * image.channels;
+  for (int y = 0; y < box.height; ++y)
+    std::copy_n(&image.pixels[image.index(box.x, box.y + y)], row, &out.pixels[y * row]);
+  return out;
+}
+
+// `part` written over `box` of `image`.
+void paste(Image& image, const Image& part, const cv::Rect& box) {
+  const size_t row = size_t(box.width) * image.channels;
+  for (int y = 0; y < box.height; ++y)
+    std::copy_n(&part.pixels[y * row], row, &image.pixels[image.index(box.x, box.y + y)]);
+}
+}  // namespace
+
 Image insideDistance(const Image& mask, const UvMap& uv) {
   const int w = mask.width, h = mask.height;
   if (!uv.sameSize(mask)) throw Error("the UV map and mask of a frame differ in size");
-  cv::Mat inside(h, w, CV_8U), distance;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      inside.at<uint8_t>(y, x) = mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f ? 255 : 0;
-  cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   Image out = Image::make(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      out.at(x, y) = inside.at<uint8_t>(y, x) ? distance.at<float>(y, x) : 0.0f;
+  // One pixel around the garment is outside it: the nearest outside pixel of each garment pixel
+  // is as near within the box as in the frame.
+  const cv::Rect box = garmentBox(mask, uv, 1);
+  if (box.empty()) return out;
+  cv::Mat inside(box.height, box.width, CV_8U), distance;
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x)
+      inside.at<uint8_t>(y, x) =
+          mask.at(box.x + x, box.y + y) >= 0.5f && uv.at(box.x + x, box.y + y, 3) > 0.5f ? 255 : 0;
+  cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x)
+      out.at(box.x + x, box.y + y) = inside.at<uint8_t>(y, x) ? distance.at<float>(y, x) : 0.0f;
   return out;
 }
 
@@ -47,10 +86,10 @@ std::vector<int> nearestOf(const cv::Mat& set) {
 }
 }  // namespace
 
-Image garmentEdge(const Image& linear, const Image& stored, const Image& inside) {
+namespace {
+// garmentEdge over the whole of the images given.
+Image edgeOf(const Image& linear, const Image& stored, const Image& inside) {
   const int w = inside.width, h = inside.height;
-  if (!linear.sameSize(inside) || !stored.sameSize(inside) || stored.channels < 3)
-    throw Error("the frame and mask of a frame differ in size");
   cv::Mat outside(h, w, CV_8U), outsideDistance;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = inside.at(x, y) > 0 ? 0 : 255;
@@ -61,7 +100,10 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
       background.at<uint8_t>(y, x) = outsideDistance.at<float>(y, x) >= 2 ? 255 : 0;
       cloth.at<uint8_t>(y, x) = inside.at(x, y) >= kEdgePixels ? 255 : 0;
     }
-  const std::vector<int> nearestBackground = nearestOf(background), nearestCloth = nearestOf(cloth);
+  std::vector<int> nearestBackground, nearestCloth;
+  parallelFor(2, [&](int which) {
+    (which == 0 ? nearestBackground : nearestCloth) = nearestOf(which == 0 ? background : cloth);
+  });
   Image edge = Image::make(w, h, 4);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -84,29 +126,55 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
   return edge;
 }
 
-Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv,
-                      double featherPixels, const Image* edge) {
-  const int w = mask.width, h = mask.height;
-  if (!uv.sameSize(mask) || (holdout && !holdout->sameSize(mask)) ||
-      (edge && !edge->sameSize(mask)))
-    throw Error("the UV map, mask, holdout and edge of a frame differ in size");
-  const Image distance = insideDistance(mask, uv);
+}  // namespace
+
+Image garmentEdge(const Image& linear, const Image& stored, const Image& inside) {
+  if (!linear.sameSize(inside) || !stored.sameSize(inside) || stored.channels < 3)
+    throw Error("the frame and mask of a frame differ in size");
+  Image edge = Image::make(inside.width, inside.height, 4);
+  parallelRows(inside.height, [&](int first, int last) {
+    for (size_t p = size_t(first) * inside.width; p < size_t(last) * inside.width; ++p)
+      std::copy_n(&linear.pixels[3 * p], 3, &edge.pixels[4 * p]);
+  });
+  // The edge's pixels find their background within a few pixels of the garment and their cloth
+  // inside it: a box this much larger than the garment holds both.
+  int x0 = inside.width, y0 = inside.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < inside.height; ++y)
+    for (int x = 0; x < inside.width; ++x)
+      if (inside.at(x, y) > 0)
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0) return edge;
+  constexpr int kMargin = 4 * kEdgePixels;
+  const cv::Rect box =
+      cv::Rect(x0 - kMargin, y0 - kMargin, x1 - x0 + 1 + 2 * kMargin, y1 - y0 + 1 + 2 * kMargin) &
+      cv::Rect(0, 0, inside.width, inside.height);
+  paste(edge, edgeOf(cropped(linear, box), cropped(stored, box), cropped(inside, box)), box);
+  return edge;
+}
+
+Image compositeWeight(const Image& inside, const Image* holdout, double featherPixels,
+                      const Image* edge) {
+  const int w = inside.width, h = inside.height;
+  if ((holdout && !holdout->sameSize(inside)) || (edge && !edge->sameSize(inside)))
+    throw Error("the mask, holdout and edge of a frame differ in size");
   Image weight = Image::make(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (distance.at(x, y) <= 0) continue;
-      // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
-      float a =
-          featherPixels > 0 ? std::min(1.0f, distance.at(x, y) / float(featherPixels + 1)) : 1.0f;
-      if (edge) a = std::max(a, edge->at(x, y, 3));
-      if (holdout) a *= 1.0f - std::clamp(holdout->at(x, y), 0.0f, 1.0f);
-      weight.at(x, y) = a;
-    }
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (inside.at(x, y) <= 0) continue;
+        // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
+        float a =
+            featherPixels > 0 ? std::min(1.0f, inside.at(x, y) / float(featherPixels + 1)) : 1.0f;
+        if (edge) a = std::max(a, edge->at(x, y, 3));
+        if (holdout) a *= 1.0f - std::clamp(holdout->at(x, y), 0.0f, 1.0f);
+        weight.at(x, y) = a;
+      }
+  });
   return weight;
 }
 
-void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture,
-                   double cmPerPixel, float rgba[4]) {
+void placedTexture(const UvMap& uv, int x, int y, float maxStep,
+                   const FabricTexture::Sampler& texture, double cmPerPixel, float rgba[4]) {
   const float k = static_cast<float>(cmPerPixel);
   float J[4] = {0, 0, 0, 0};
   uvJacobian(uv, x, y, maxStep, J);  // no footprint where it has no neighbours: point sample
@@ -134,19 +202,22 @@ Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const
     throw Error("the shading to re-texture with must have 1 or 3 channels");
   Image out = Image::make(uv.width, uv.height, 4);
   const float maxStep = seamStep(uv);
-  for (int y = 0; y < uv.height; ++y)
-    for (int x = 0; x < uv.width; ++x) {
-      const float a = weight.at(x, y);
-      if (a <= 0) continue;
-      float rgba[4];
-      placedTexture(uv, x, y, maxStep, texture, cmPerPixel, rgba);
-      for (int c = 0; c < 3; ++c) {
-        const float s = shading.at(x, y, shading.channels == 3 ? c : 0);
-        // The texture is premultiplied: a decal's alpha lets the old cloth through.
-        out.at(x, y, c) = a * (s * rgba[c] + (1 - rgba[3]) * linear.at(x, y, c));
+  parallelRows(uv.height, [&](int first, int last) {
+    const FabricTexture::Sampler sampler(texture);
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < uv.width; ++x) {
+        const float a = weight.at(x, y);
+        if (a <= 0) continue;
+        float rgba[4];
+        placedTexture(uv, x, y, maxStep, sampler, cmPerPixel, rgba);
+        for (int c = 0; c < 3; ++c) {
+          const float s = shading.at(x, y, shading.channels == 3 ? c : 0);
+          // The texture is premultiplied: a decal's alpha lets the old cloth through.
+          out.at(x, y, c) = a * (s * rgba[c] + (1 - rgba[3]) * linear.at(x, y, c));
+        }
+        out.at(x, y, 3) = a;
       }
-      out.at(x, y, 3) = a;
-    }
+  });
   return out;
 }
 
@@ -154,15 +225,17 @@ Image clothOver(const Image& cloth, const Image& linear, const Image* edge) {
   if (!cloth.sameSize(linear) || (edge && !edge->sameSize(linear)))
     throw Error("the cloth, frame and edge to composite differ in size");
   Image out = linear;
-  for (int y = 0; y < linear.height; ++y)
-    for (int x = 0; x < linear.width; ++x) {
-      const float a = cloth.at(x, y, 3);
-      if (a <= 0) continue;
-      for (int c = 0; c < 3; ++c) {
-        const float behind = edge ? edge->at(x, y, c) : linear.at(x, y, c);
-        out.at(x, y, c) = cloth.at(x, y, c) + (1 - a) * behind;
+  parallelRows(linear.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < linear.width; ++x) {
+        const float a = cloth.at(x, y, 3);
+        if (a <= 0) continue;
+        for (int c = 0; c < 3; ++c) {
+          const float behind = edge ? edge->at(x, y, c) : linear.at(x, y, c);
+          out.at(x, y, c) = cloth.at(x, y, c) + (1 - a) * behind;
+        }
       }
-    }
+  });
   return out;
 }
 

@@ -2,10 +2,9 @@
 
 #include "clip/UvMap.h"
 #include "io/Image.h"
+#include "retexture/FabricTexture.h"
 
 namespace weft {
-
-class FabricTexture;
 
 //! Each garment pixel's distance to the nearest pixel outside it (mask >= 0.5 and a valid UV map;
 //! 0 outside), what the composite's feather is measured in. 1 channel.
@@ -25,17 +24,17 @@ constexpr int kEdgePixels = 3;
 Image garmentEdge(const Image& linear, const Image& stored, const Image& inside);
 
 //! The garment's weight in the composite: the mask feathered inside the garment over
-//! `featherPixels` (distance to the nearest non-garment pixel), raised to the cloth's coverage
-//! where `edge` (garmentEdge) is given, times 1 - holdout where an occluder mask is given, and 0
-//! wherever the UV map is not valid. 1 channel.
-Image compositeWeight(const Image& mask, const Image* holdout, const UvMap& uv,
-                      double featherPixels, const Image* edge = nullptr);
+//! `featherPixels` (`inside`, insideDistance: distance to the nearest non-garment pixel, 0 where
+//! the mask or the UV map leave no garment), raised to the cloth's coverage where `edge`
+//! (garmentEdge) is given, times 1 - holdout where an occluder mask is given. 1 channel.
+Image compositeWeight(const Image& inside, const Image* holdout, double featherPixels,
+                      const Image* edge = nullptr);
 
 //! The placed texture (linear RGBA, premultiplied) at pixel (x, y) of `uv`, filtered over the
 //! pixel's footprint on the cloth (the map's Jacobian by central differences, `maxStep` as
 //! eval/UvMap's seamStep; a point sample where the map has no neighbours).
-void placedTexture(const UvMap& uv, int x, int y, float maxStep, const FabricTexture& texture,
-                   double cmPerPixel, float rgba[4]);
+void placedTexture(const UvMap& uv, int x, int y, float maxStep,
+                   const FabricTexture::Sampler& texture, double cmPerPixel, float rgba[4]);
 
 //! Each pixel's footprint on the cloth, the map's Jacobian as placedTexture takes it (du/dx, du/dy,
 //! dv/dx, dv/dy, in the map's pixels of arc length; 0 where it has no neighbours). 4 channels.

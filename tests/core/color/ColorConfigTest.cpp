@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <tuple>
 
 #include "ExpectError.h"
 #include "TempDir.h"
@@ -56,6 +57,40 @@ TEST(ColorConfig, SrgbLinearRoundTripIsExactInEightBits) {
   colors->convert(image, "Linear Rec.709", "sRGB");
   for (int x = 0; x < 256; ++x)
     for (int c = 0; c < 3; ++c) EXPECT_EQ(std::lround(image.at(x, 0, c) * 255.0f), x);
+}
+
+// An 8-bit frame converts through the table of its 256 levels to exactly what the per-pixel
+// conversion gives, with or without channel mixing (the ACES config's sRGB to ACEScg mixes them)
+// and for values that are not 8-bit levels (which take the per-pixel path).
+TEST(ColorConfig, EightBitFramesConvertThroughTheTableToTheSameValues) {
+  test::TempDir dir;
+  // Every level in each channel, the other two channels at other levels; read back from an
+  // 8-bit PNG as a frame is.
+  Image levels = Image::make(256, 3, 3);
+  for (int x = 0; x < 256; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int c = 0; c < 3; ++c)
+        levels.at(x, y, c) = float((x * (c == y ? 1 : 37 + c)) % 256) / 255;
+  writeImage(dir / "levels.png", levels, PixelType::UInt8);
+  const Image read = readImage(dir / "levels.png");
+  for (float v : read.pixels)
+    ASSERT_EQ(v, eightBitLevel(int(std::lround(v * 255))));  // the table's
+  Image offLevel = read;
+  offLevel.pixels[5] = 0.5f;  // not k / 255
+  const auto aces = ColorConfig::load(std::string(WEFT_SHARED_DATA) +
+                                      "/ocio/studio-config-v1.0.0_aces-v1.3_ocio-v2.1.ocio");
+  for (const auto& [colors, from, to] :
+       {std::tuple{ColorConfig::builtIn(), "sRGB", "Linear Rec.709"},
+        std::tuple{aces, "sRGB - Texture", "ACEScg"},
+        std::tuple{aces, "sRGB - Texture", "Linear Rec.709 (sRGB)"}})
+    for (const Image& image : {read, offLevel}) {
+      Image table = image, perPixel = image;
+      colors->convertEightBit(table, from, to);
+      colors->convert(perPixel, from, to);
+      ASSERT_EQ(table.pixels.size(), perPixel.pixels.size());
+      for (size_t i = 0; i < table.pixels.size(); ++i)
+        ASSERT_EQ(table.pixels[i], perPixel.pixels[i]) << from << " -> " << to << " sample " << i;
+    }
 }
 
 TEST(ColorConfig, AlphaIsLeftAlone) {

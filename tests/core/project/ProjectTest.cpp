@@ -261,6 +261,46 @@ TEST(Project, SavingGivesTheProjectItsOwnAssetFolder) {
   EXPECT_NE(warnings[0].find("asset folder"), std::string::npos);
 }
 
+// The fit result (its flow cache, checkpoint and maps: the big part) is shared with the project's
+// asset folder, not copied; a new version written on either side leaves the other's alone.
+TEST(Project, SavingSharesTheFitResultsFilesRatherThanCopyingThem) {
+  test::TempDir dir;
+  const Project p = sample(dir);
+  const fs::path fit = fs::path(p.clip) / "results/fit";
+  writeTextAtomically(fit / "cache/fwd-0.flo", "flow\n");
+  writeTextAtomically(fit / "settings.json", "{}\n");
+  const FolderLock lock(fit, "a test");  // a fit running on the clip's result
+  const Project saved = saveProjectAs(dir / "shot/shot.weft", p);
+  const fs::path shared = resultFolder(saved) / "cache/fwd-0.flo";
+  EXPECT_TRUE(fs::equivalent(shared, fit / "cache/fwd-0.flo"));  // one file, two names
+  EXPECT_EQ(fs::hard_link_count(shared), 2u);
+  EXPECT_FALSE(fs::exists(resultFolder(saved) / ".weft-lock"));  // the job's, not the copy's
+  // The project's refit replaces the file: the clip's result keeps its own.
+  writeTextAtomically(shared, "refitted\n");
+  EXPECT_EQ(readTextFile(fit / "cache/fwd-0.flo"), "flow\n");
+  EXPECT_EQ(readTextFile(shared), "refitted\n");
+  // Saved as another file, the asset folder's files are shared the same way.
+  const Project copy = saveProjectAs(dir / "shot/take2.weft", saved);
+  EXPECT_TRUE(fs::equivalent(fs::path(copy.assets) / "fit/settings.json", fit / "settings.json"));
+  EXPECT_TRUE(fs::equivalent(fs::path(copy.assets) / "masks/000000.png",
+                             fs::path(saved.assets) / "masks/000000.png"));
+}
+
+// Where a hard link cannot be made (another disk), the files are copied.
+TEST(Project, FilesOnAnotherDiskAreCopied) {
+  const fs::path other = "/dev/shm";
+  std::error_code ec;
+  if (!fs::is_directory(other, ec) || ::access(other.c_str(), W_OK) != 0)
+    GTEST_SKIP() << other << " is not a writable folder on another file system here";
+  test::TempDir dir;
+  const fs::path from = other / ("weft-share-" + std::to_string(::getpid()));
+  writeTextAtomically(from / "a/b.txt", "b\n");
+  copySharingFiles(from, dir / "to");
+  EXPECT_EQ(readTextFile(dir / "to/a/b.txt"), "b\n");
+  EXPECT_EQ(fs::hard_link_count(dir / "to/a/b.txt"), 1u);
+  fs::remove_all(from);
+}
+
 // A farm renders a project with weft-cli exactly as the clip with the same settings.
 TEST(Project, TheCommandLineRendersAProjectLikeItsClip) {
   test::TempDir dir;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <opencv2/core/utility.hpp>
+#include <utility>
 
 #include "ExpectError.h"
 #include "SynthClip.h"
@@ -10,6 +13,7 @@
 #include "color/ColorConfig.h"
 #include "io/ImageIO.h"
 #include "prepare/Shading.h"
+#include "retexture/ClipFrame.h"
 #include "retexture/ExportJob.h"
 #include "retexture/FabricTexture.h"
 #include "retexture/RenderJob.h"
@@ -51,6 +55,13 @@ class RetextureTest : public ::testing::Test {
   static void resultWithTrueUv(const test::TempDir& dir) {
     fs::create_directories(dir / "result");
     fs::copy(dir_->path() / "clip/gt/uv", dir / "result/uv", fs::copy_options::recursive);
+  }
+  // Render settings with 8-texel stripes, 10 cm a repeat, through the true maps (resultWithTrueUv).
+  static RenderSettings stripedRender(const test::TempDir& dir) {
+    resultWithTrueUv(dir);
+    RenderSettings s;
+    s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
+    return s;
   }
   static inline test::TempDir* dir_ = nullptr;
 };
@@ -233,7 +244,7 @@ TEST_F(RetextureTest, TheOwnTextureTruthUvAndShadingReproduceTheFrame) {
   Image linear = c.frame(0);
   colors->convert(linear, c.settings().colorSpace, colors->linearSpace());
   const Image mask = c.mask(0);
-  const Image w = compositeWeight(mask, nullptr, uv, 0);
+  const Image w = compositeWeight(insideDistance(mask, uv), nullptr, 0);
   const Image out = retexturedGarment(linear, shading, uv, w, fabric, cmPerPixel);
   double sum = 0;
   int n = 0;
@@ -286,9 +297,7 @@ TEST_F(RetextureTest, ShadingEstimatesAreScoredAgainstTheTruth) {
 TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
   test::TempDir dir;
   const Clip c = clip();
-  resultWithTrueUv(dir);
-  RenderSettings s;
-  s.texture = linearPlacement(stripes(dir.path(), 64, 8), 10.0);
+  RenderSettings s = stripedRender(dir);
   s.output = (dir / "out/frame.####.png").string();
   s.firstFrame = 1;
   s.lastFrame = 2;
@@ -309,6 +318,31 @@ TEST_F(RetextureTest, RenderLeavesPixelsOutsideTheGarmentUntouched) {
   }
   EXPECT_FALSE(
       fs::exists(dir / "out/frame.1000.png"));  // --frames 1-2 starts at the sequence's start
+}
+
+// The render spreads its rows, lookups and colour conversion over the cores: a frame must come
+// out the same to the last bit on one thread as on all.
+TEST_F(RetextureTest, AFrameIsTheSameOnOneThreadAsOnAll) {
+  test::TempDir dir;
+  const Clip c = clip();
+  RenderSettings s = stripedRender(dir);
+  s.shutterAngle = 180;
+  const auto colors = ColorConfig::builtIn();
+  const FabricTexture texture(s.texture, *colors, dir / "cache");
+  const auto shading = clipShading(c, *colors, dir / "result/uv", s, nullptr);
+  const std::array<double, 3> grain{0.01, 0.02, 0.03};  // grain added, as on a grainy plate
+  auto render = [&](int t) {
+    const ClipFrame in(c, *colors, dir / "result/uv", t, true, shading->needsNormals(), true);
+    return renderFrame(c, *colors, in, *shading, texture, s, grain);
+  };
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const Image one = render(1);
+  cv::setNumThreads(threads);
+  const Image all = render(1);
+  ASSERT_EQ(one.pixels.size(), all.pixels.size());
+  for (size_t i = 0; i < one.pixels.size(); ++i) ASSERT_EQ(one.pixels[i], all.pixels[i]) << i;
+  EXPECT_NE(render(2).pixels, all.pixels);
 }
 
 TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
@@ -384,8 +418,8 @@ TEST(Composite, TheEdgeTellsClothFromWhatLiesBehindIt) {
   EXPECT_NEAR(edge.at(7, 4, 3), 1.0f, 0.02);  // a hard one, inside
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(edge.at(6, 4, c), wall[c], 1e-6);
   EXPECT_EQ(edge.at(12, 4, 3), 0.0f);  // beyond the band: no say
-  const Image feathered = compositeWeight(mask, nullptr, uv, 1.5);
-  const Image weight = compositeWeight(mask, nullptr, uv, 1.5, &edge);
+  const Image feathered = compositeWeight(insideDistance(mask, uv), nullptr, 1.5);
+  const Image weight = compositeWeight(insideDistance(mask, uv), nullptr, 1.5, &edge);
   EXPECT_LT(feathered.at(7, 4), 0.9f);  // the plain feather keeps old cloth there
   EXPECT_NEAR(weight.at(7, 4), 1.0f, 0.02);
   // Where cloth and background look alike, the colour says nothing and the feather stays.
@@ -394,6 +428,44 @@ TEST(Composite, TheEdgeTellsClothFromWhatLiesBehindIt) {
     for (int x = 0; x < 6; ++x)
       for (int c = 0; c < 3; ++c) alike.at(x, y, c) = cloth[c];
   EXPECT_EQ(garmentEdge(alike, alike, insideDistance(mask, uv)).at(7, 4, 3), 0.0f);
+}
+
+// The distance and edge are worked out on a box around the garment: they must be what the
+// whole frame gives. Four one-pixel specks of garment in the corners make the box the whole
+// frame; they are too far from the blob to change anything of it.
+TEST(Composite, TheEdgeAndDistanceAreTheWholeFramesOnTheBoxAroundTheGarment) {
+  const int w = 120, h = 90;
+  Image linear = Image::make(w, h, 3), mask = Image::make(w, h, 1);
+  UvMap uv = Image::make(w, h, 4);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // A blob with a wavy edge, a thin strap off it, over a wall whose colour changes every
+      // pixel, so that which background pixel is nearest shows in the edge's colour.
+      const double ex = (x - 60) / 22.0, ey = (y - 45) / 17.0;
+      const double r = std::hypot(ex, ey) * (1 + 0.15 * std::sin(5 * std::atan2(ey, ex)));
+      const bool in = r < 1 || (y >= 44 && y <= 45 && x > 60 && x < 95);
+      mask.at(x, y) = in, uv.at(x, y, 3) = in;
+      const uint32_t noise = (uint32_t(x) * 73856093u) ^ (uint32_t(y) * 19349663u);
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = in ? 0.6f + 0.1f * c : float((noise >> (4 * c)) % 97) / 97.0f;
+    }
+  Image specked = mask;
+  UvMap speckedUv = uv;
+  for (const auto& [x, y] :
+       {std::pair{0, 0}, std::pair{w - 1, 0}, std::pair{0, h - 1}, std::pair{w - 1, h - 1}})
+    specked.at(x, y) = 1, speckedUv.at(x, y, 3) = 1;
+  const Image inside = insideDistance(mask, uv), whole = insideDistance(specked, speckedUv);
+  const Image edge = garmentEdge(linear, linear, inside),
+              wholeEdge = garmentEdge(linear, linear, whole);
+  int band = 0;
+  for (int y = 10; y < h - 10; ++y)
+    for (int x = 10; x < w - 10; ++x) {
+      ASSERT_EQ(inside.at(x, y), whole.at(x, y)) << x << "," << y;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(edge.at(x, y, c), wholeEdge.at(x, y, c)) << x << "," << y;
+      band += edge.at(x, y, 3) > 0;
+    }
+  EXPECT_GT(band, 100);  // the band was there to compare
 }
 
 TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
@@ -405,7 +477,7 @@ TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
       uv.at(x, y, 3) = 1;
       if (x >= 14) holdout.at(x, y) = 1;  // a hand over the right side
     }
-  const Image weight = compositeWeight(mask, &holdout, uv, 2.0);
+  const Image weight = compositeWeight(insideDistance(mask, uv), &holdout, 2.0);
   EXPECT_EQ(weight.at(1, 5), 0.0f);              // outside
   EXPECT_NEAR(weight.at(2, 5), 1.0f / 3, 1e-5);  // the edge pixel: 1 px from outside, feather 2
   EXPECT_EQ(weight.at(8, 5), 1.0f);              // deep inside
