@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
       writeImage(clipFolder / "frames" / frameFileName(t, ".png"), display, PixelType::UInt8);
       writeImage(clipFolder / "masks" / frameFileName(t, ".png"), mask, PixelType::UInt8);
       writeImage(clipFolder / "normals" / frameFileName(t, ".exr"), normals, PixelType::Half);
-      writeImage(uvFolder / frameFileName(t, ".exr"), uv, PixelType::Float);
+      writeImageCropped(uvFolder / frameFileName(t, ".exr"), uv,
+                        PixelType::Float);  // as the fit does
     }
     const Clip clip = Clip::open(clipFolder);
     RenderSettings render;
@@ -185,8 +186,9 @@ int main(int argc, char** argv) {
             << row
             << "\nThe render job over the whole clip to an H.264 video through ffmpeg "
                "(`weft-cli render`'s job: the shading's pass over a few frames, then each frame "
-               "read once, re-textured and encoded): one frame in memory at a time, so memory "
-               "does not grow with the clip. Peak memory is the process's resident peak before "
+               "read once, the next one while it is re-textured and encoded): two frames in memory "
+               "at a time, so memory does not grow with the clip. Peak memory is the process's "
+               "resident peak before "
                "the render (the benchmark's own frames) and after it.\n\n"
             << "| frames | wall s | s per frame | fps | peak GiB before | peak GiB after "
                "|\n|---|---|---|---|---|---|\n"

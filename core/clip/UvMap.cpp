@@ -54,8 +54,9 @@ std::vector<UvMap> readUvMaps(const fs::path& folder, const Clip& clip) {
 
 void writeUvMaps(const fs::path& folder, const Clip& clip, const std::vector<UvMap>& maps) {
   parallelFor(clip.frameCount(), [&](int i) {
-    writeImage(folder / frameFileName(clip.frameNumber(i), ".exr"), maps.at(i), PixelType::Float,
-               ColorLabel::data());
+    // Zero outside the garment: the file holds the box around it.
+    writeImageCropped(folder / frameFileName(clip.frameNumber(i), ".exr"), maps.at(i),
+                      PixelType::Float, ColorLabel::data());
   });
 }
 

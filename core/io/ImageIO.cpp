@@ -94,13 +94,18 @@ namespace {
 // A header's size is checked before anything is allocated for it: a damaged or hostile file must
 // not take the machine's memory (or abort the program) on the way to an error.
 void checkDeclaredSize(const fs::path& path, const ImageSpec& spec) {
-  if (spec.width <= 0 || spec.height <= 0)
-    throw Error(path.string() + ": the image declares no pixels (" + std::to_string(spec.width) +
-                "x" + std::to_string(spec.height) + ")");
-  if (uint64_t(spec.width) * uint64_t(spec.height) > maxImagePixels())
-    throw Error(path.string() + ": the image declares " + std::to_string(spec.width) + "x" +
-                std::to_string(spec.height) + " pixels, more than Weft reads (" +
-                std::to_string(maxImagePixels()) + "; set WEFT_MAX_IMAGE_PIXELS for more)");
+  // An OpenEXR file's pixels (its data window) may be a part of its picture (its display
+  // window), or more: both are allocated.
+  for (const auto& [w, h] :
+       {std::pair{spec.full_width, spec.full_height}, std::pair{spec.width, spec.height}}) {
+    if (w <= 0 || h <= 0)
+      throw Error(path.string() + ": the image declares no pixels (" + std::to_string(w) + "x" +
+                  std::to_string(h) + ")");
+    if (uint64_t(w) * uint64_t(h) > maxImagePixels())
+      throw Error(path.string() + ": the image declares " + std::to_string(w) + "x" +
+                  std::to_string(h) + " pixels, more than Weft reads (" +
+                  std::to_string(maxImagePixels()) + "; set WEFT_MAX_IMAGE_PIXELS for more)");
+  }
 }
 }  // namespace
 
@@ -108,7 +113,7 @@ ImageInfo readImageInfo(const fs::path& path) {
   auto input = openInput(path);
   const ImageSpec& spec = input->spec();
   checkDeclaredSize(path, spec);
-  return {spec.width, spec.height, spec.nchannels, fromOiio(spec.format)};
+  return {spec.full_width, spec.full_height, spec.nchannels, fromOiio(spec.format)};
 }
 
 float eightBitLevel(int k) {
@@ -126,9 +131,30 @@ Image readImage(const fs::path& path) {
     throw Error(path.string() + ": has " + std::to_string(spec.nchannels) +
                 " channels; Weft reads images of 1 to 4 channels");
   }
-  Image image = Image::make(spec.width, spec.height, spec.nchannels);
+  // The picture is the display window; the stored pixels (the data window) go where they lie
+  // in it, zero elsewhere (an OpenEXR file written with a box around its content, as Nuke and
+  // writeImageCropped write them).
+  Image image = Image::make(spec.full_width, spec.full_height, spec.nchannels);
   image.storedType = fromOiio(spec.format);
-  const bool ok = input->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, image.pixels.data());
+  const int n = spec.nchannels;
+  const int64_t dx = int64_t(spec.x) - spec.full_x, dy = int64_t(spec.y) - spec.full_y;
+  const bool inside =
+      dx >= 0 && dy >= 0 && dx + spec.width <= image.width && dy + spec.height <= image.height;
+  bool ok = true;
+  if (inside) {
+    ok =
+        input->read_image(0, 0, 0, n, TypeDesc::FLOAT, &image.pixels[image.index(int(dx), int(dy))],
+                          n * sizeof(float), image.width * n * sizeof(float));
+  } else {
+    std::vector<float> stored(size_t(spec.width) * spec.height * n);
+    ok = input->read_image(0, 0, 0, n, TypeDesc::FLOAT, stored.data());
+    for (int64_t y = std::max<int64_t>(0, dy);
+         ok && y < std::min<int64_t>(image.height, dy + spec.height); ++y)
+      for (int64_t x = std::max<int64_t>(0, dx);
+           x < std::min<int64_t>(image.width, dx + spec.width); ++x)
+        std::copy_n(&stored[(size_t(y - dy) * spec.width + size_t(x - dx)) * n], n,
+                    &image.pixels[image.index(int(x), int(y))]);
+  }
   // Decoders report damaged data (a truncated PNG or JPEG) as errors or warnings in geterror().
   const std::string message = input->geterror();
   if (!ok || !message.empty()) {
@@ -138,16 +164,19 @@ Image readImage(const fs::path& path) {
   return image;
 }
 
-void writeImage(const fs::path& path, const Image& image, std::optional<PixelType> type,
-                const ColorLabel& label) {
-  if (image.empty() || image.channels < 1 || image.channels > 4)
-    throw Error(path.string() + ": nothing to write (empty image or unsupported channel count)");
+namespace {
+// writeImage of the box (x, y, w, h) of `image` alone, as the data window of a picture the
+// image's size (formats without one store the whole image).
+void writeWindow(const fs::path& path, const Image& image, std::optional<PixelType> type,
+                 const ColorLabel& label, int x, int y, int w, int h) {
   auto output = ImageOutput::create(path.string());
   if (!output) {
     throw Error(path.string() + ": no image writer for this file type (" + OIIO::geterror() + ")");
   }
   const PixelType stored = supportedType(path, type.value_or(image.storedType));
-  ImageSpec spec(image.width, image.height, image.channels, toOiio(stored));
+  ImageSpec spec(w, h, image.channels, toOiio(stored));
+  spec.x = x, spec.y = y;
+  spec.full_width = image.width, spec.full_height = image.height;
   if (image.channels == 1) spec.channelnames = {"Y"};
   if (image.channels == 4 || image.channels == 2) {
     spec.alpha_channel = image.channels - 1;
@@ -163,7 +192,10 @@ void writeImage(const fs::path& path, const Image& image, std::optional<PixelTyp
   }
   writeAtomically(path, [&](const fs::path& temporary) {
     if (!output->open(temporary.string(), spec) ||
-        !output->write_image(TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
+        !output->write_image(TypeDesc::FLOAT, &image.pixels[image.index(x, y)],
+                             image.channels * sizeof(float),
+                             image.width * image.channels * sizeof(float)) ||
+        !output->close()) {
       throw Error(path.string() + ": cannot write the image (" + output->geterror() + ")");
     }
     // OIIO's PNG writer reports success when the disk fills under it, leaving a truncated file:
@@ -176,6 +208,31 @@ void writeImage(const fs::path& path, const Image& image, std::optional<PixelTyp
       }
     }
   });
+}
+}  // namespace
+
+void writeImage(const fs::path& path, const Image& image, std::optional<PixelType> type,
+                const ColorLabel& label) {
+  if (image.empty() || image.channels < 1 || image.channels > 4)
+    throw Error(path.string() + ": nothing to write (empty image or unsupported channel count)");
+  writeWindow(path, image, type, label, 0, 0, image.width, image.height);
+}
+
+void writeImageCropped(const fs::path& path, const Image& image, std::optional<PixelType> type,
+                       const ColorLabel& label) {
+  if (image.empty() || image.channels < 1 || image.channels > 4)
+    throw Error(path.string() + ": nothing to write (empty image or unsupported channel count)");
+  if (lowerExtension(path) != ".exr") return writeImage(path, image, type, label);
+  int x0 = image.width, y0 = image.height, x1 = 0, y1 = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const float* p = &image.pixels[image.index(x, y)];
+      if (std::all_of(p, p + image.channels, [](float v) { return v == 0.0f; })) continue;
+      x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1),
+      y1 = std::max(y1, y + 1);
+    }
+  if (x1 <= x0) x0 = y0 = 0, x1 = y1 = 1;  // nothing but zeros: one pixel of them
+  writeWindow(path, image, type, label, x0, y0, x1 - x0, y1 - y0);
 }
 
 ColorLabel readColorLabel(const fs::path& path) {

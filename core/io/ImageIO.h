@@ -52,6 +52,13 @@ ImageInfo readImageInfo(const std::filesystem::path& path);
 void writeImage(const std::filesystem::path& path, const Image& image,
                 std::optional<PixelType> type = std::nullopt, const ColorLabel& label = {});
 
+//! writeImage for an image that is zero outside a part of it (a UV map, a matte): an OpenEXR file
+//! stores only the box around the pixels that are not all zero (its data window, within a
+//! display window of the image's size; readImage gives the zeros back), so that reading it takes
+//! time in proportion to that box. Other formats store the whole image.
+void writeImageCropped(const std::filesystem::path& path, const Image& image,
+                       std::optional<PixelType> type = std::nullopt, const ColorLabel& label = {});
+
 //! The colour label of an image file's header (empty where it has none); throws like readImage.
 ColorLabel readColorLabel(const std::filesystem::path& path);
 

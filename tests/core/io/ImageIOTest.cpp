@@ -1,7 +1,9 @@
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 #include "ExpectError.h"
 #include "TempDir.h"
@@ -73,6 +75,51 @@ INSTANTIATE_TEST_SUITE_P(
         FormatCase{".exr", 1, PixelType::Float}, FormatCase{".exr", 2, PixelType::Float},
         FormatCase{".exr", 3, PixelType::Half}, FormatCase{".exr", 4, PixelType::Float}),
     caseName);
+
+// A map that is zero outside a part of it is stored as the box around that part; it reads back
+// whole, and an OpenEXR file whose pixels lie partly outside its picture (another tool's) reads
+// as the picture, the pixels outside it dropped.
+TEST(ImageIO, ACroppedExrReadsBackWholeAndAForeignDataWindowIsPlaced) {
+  test::TempDir dir;
+  Image map = Image::make(64, 48, 4);
+  for (int y = 10; y < 30; ++y)
+    for (int x = 20; x < 41; ++x)
+      for (int c = 0; c < 4; ++c) map.at(x, y, c) = float(x * 100 + y) + 0.25f * c;
+  writeImageCropped(dir / "cropped.exr", map, PixelType::Float);
+  writeImage(dir / "whole.exr", map, PixelType::Float);
+  EXPECT_EQ(readImage(dir / "cropped.exr").pixels, map.pixels);
+  EXPECT_EQ(readImageInfo(dir / "cropped.exr").width, 64);
+  {
+    auto input = OIIO::ImageInput::open((dir / "cropped.exr").string());
+    ASSERT_TRUE(input);
+    const OIIO::ImageSpec& spec = input->spec();
+    EXPECT_EQ(std::vector<int>({spec.x, spec.y, spec.width, spec.height}),
+              std::vector<int>({20, 10, 21, 20}));
+  }
+  Image zeros = Image::make(16, 8, 2);
+  writeImageCropped(dir / "zeros.exr", zeros, PixelType::Float);
+  EXPECT_EQ(readImage(dir / "zeros.exr").pixels, zeros.pixels);
+  // 8x6 pixels at (-2, 3) of a 6x6 picture whose origin is (1, 1).
+  OIIO::ImageSpec spec(8, 6, 1, OIIO::TypeDesc::FLOAT);
+  spec.x = -2, spec.y = 3, spec.full_x = 1, spec.full_y = 1, spec.full_width = 6,
+  spec.full_height = 6;
+  std::vector<float> stored(48);
+  for (int i = 0; i < 48; ++i) stored[i] = float(i + 1);
+  auto out = OIIO::ImageOutput::create((dir / "foreign.exr").string());
+  ASSERT_TRUE(out->open((dir / "foreign.exr").string(), spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, stored.data()));
+  ASSERT_TRUE(out->close());
+  const Image read = readImage(dir / "foreign.exr");
+  ASSERT_EQ(read.width, 6);
+  ASSERT_EQ(read.height, 6);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 6; ++x) {
+      // Picture pixel (x, y) is file pixel (x + 1, y + 1), stored pixel (x + 3, y - 2).
+      const int sx = x + 3, sy = y - 2;
+      const float expected = sx >= 0 && sx < 8 && sy >= 0 && sy < 6 ? stored[sy * 8 + sx] : 0.0f;
+      EXPECT_EQ(read.at(x, y), expected) << x << "," << y;
+    }
+}
 
 TEST(ImageIO, JpegIsCloseAndEightBit) {
   test::TempDir dir;
