@@ -118,7 +118,7 @@ Image edgeOf(const Image& linear, const Image& stored, const Image& inside) {
         const double b = stored.pixels[bi * n + c], o = stored.pixels[oi * n + c];
         along += (stored.at(x, y, c) - b) * (o - b);
         length += (o - b) * (o - b);
-        edge.at(x, y, c) = linear.pixels[bi * 3 + c];
+        edge.at(x, y, c) = linear.pixels[bi * linear.channels + c];
       }
       // Cloth and background closer than 5% of white: no colour tells them apart.
       if (length > 0.05 * 0.05) edge.at(x, y, 3) = float(std::clamp(along / length, 0.0, 1.0));
@@ -134,7 +134,7 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
   Image edge = Image::make(inside.width, inside.height, 4);
   parallelRows(inside.height, [&](int first, int last) {
     for (size_t p = size_t(first) * inside.width; p < size_t(last) * inside.width; ++p)
-      std::copy_n(&linear.pixels[3 * p], 3, &edge.pixels[4 * p]);
+      std::copy_n(&linear.pixels[linear.channels * p], 3, &edge.pixels[4 * p]);
   });
   // The edge's pixels find their background within a few pixels of the garment and their cloth
   // inside it: a box this much larger than the garment holds both.

@@ -466,6 +466,11 @@ TEST(Composite, TheEdgeAndDistanceAreTheWholeFramesOnTheBoxAroundTheGarment) {
       band += edge.at(x, y, 3) > 0;
     }
   EXPECT_GT(band, 100);  // the band was there to compare
+  // A frame with alpha (an RGBA PNG) gives the same edge.
+  Image rgba = Image::make(w, h, 4, 1.0f);
+  for (size_t p = 0; p < size_t(w) * h; ++p)
+    std::copy_n(&linear.pixels[3 * p], 3, &rgba.pixels[4 * p]);
+  EXPECT_EQ(garmentEdge(rgba, rgba, inside).pixels, edge.pixels);
 }
 
 TEST(Composite, TheWeightFeathersInsideTheGarmentAndHoldoutsCutIt) {
