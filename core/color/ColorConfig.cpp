@@ -358,6 +358,15 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
   convert(image, from, to, 0, image.height);
 }
 
+namespace {
+// What a failed conversion from `from` to `to` under the config read from `configSource` says.
+Error conversionError(const std::string& from, const std::string& to,
+                      const std::string& configSource, const OCIO::Exception& e) {
+  return Error("cannot convert '" + from + "' to '" + to + "' with the OCIO config (" +
+               configSource + "): " + e.what());
+}
+}  // namespace
+
 void ColorConfig::convert(Image& image, const std::string& from, const std::string& to,
                           int firstRow, int lastRow) const {
   const std::string source = spaceOf(from), target = spaceOf(to);
@@ -368,8 +377,7 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
     apply(impl_->config->getProcessor(source.c_str(), target.c_str()), image, from + " -> " + to,
           firstRow, lastRow);
   } catch (const OCIO::Exception& e) {
-    throw Error("cannot convert '" + from + "' to '" + to + "' with the OCIO config (" + source_ +
-                "): " + e.what());
+    throw conversionError(from, to, source_, e);
   }
 }
 
@@ -381,8 +389,7 @@ void ColorConfig::convertEightBit(Image& image, const std::string& from,
   try {
     processor = impl_->config->getProcessor(source.c_str(), target.c_str());
   } catch (const OCIO::Exception& e) {
-    throw Error("cannot convert '" + from + "' to '" + to + "' with the OCIO config (" + source_ +
-                "): " + e.what());
+    throw conversionError(from, to, source_, e);
   }
   if (processor->hasChannelCrosstalk() || (image.channels != 3 && image.channels != 4))
     return convert(image, from, to);
@@ -406,7 +413,11 @@ void ColorConfig::convertEightBit(Image& image, const std::string& from,
       }
   });
   if (!levels) return convert(image, from, to);
-  apply(processor, table, from + " -> " + to);
+  try {
+    apply(processor, table, from + " -> " + to);
+  } catch (const OCIO::Exception& e) {
+    throw conversionError(from, to, source_, e);
+  }
   parallelRows(image.height, [&](int first, int last) {
     for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
       for (int c = 0; c < 3; ++c) image.pixels[p * n + c] = table.at(codes[3 * p + c], 0, c);

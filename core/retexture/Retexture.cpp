@@ -11,19 +11,19 @@
 namespace weft {
 
 namespace {
-// The part of a frame that holds every garment pixel (mask >= 0.5 and a valid UV map), grown by
-// `margin` pixels and clipped to the frame; empty when there is no garment. The distance
-// transforms run on it alone: the garment is often a small part of a 1080p frame.
-cv::Rect garmentBox(const Image& mask, const UvMap& uv, int margin) {
-  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
-  for (int y = 0; y < mask.height; ++y)
-    for (int x = 0; x < mask.width; ++x)
-      if (mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f)
+// The box around the pixels (x, y) of a w x h frame where `in(x, y)`, grown by `margin` pixels
+// and clipped to the frame; empty when there are none. The distance transforms run on such a box
+// around the garment alone: it is often a small part of a 1080p frame.
+template <typename In>
+cv::Rect boxAround(int w, int h, int margin, In in) {
+  int x0 = w, y0 = h, x1 = -1, y1 = -1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (in(x, y))
         x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   if (x1 < 0) return {};
-  const cv::Rect frame(0, 0, mask.width, mask.height);
   return cv::Rect(x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin) &
-         frame;
+         cv::Rect(0, 0, w, h);
 }
 
 // `box` of `image`, every channel.
@@ -47,15 +47,15 @@ Image insideDistance(const Image& mask, const UvMap& uv) {
   const int w = mask.width, h = mask.height;
   if (!uv.sameSize(mask)) throw Error("the UV map and mask of a frame differ in size");
   Image out = Image::make(w, h, 1);
+  const auto garment = [&](int x, int y) { return mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f; };
   // One pixel around the garment is outside it: the nearest outside pixel of each garment pixel
   // is as near within the box as in the frame.
-  const cv::Rect box = garmentBox(mask, uv, 1);
+  const cv::Rect box = boxAround(w, h, 1, garment);
   if (box.empty()) return out;
   cv::Mat inside(box.height, box.width, CV_8U), distance;
   for (int y = 0; y < box.height; ++y)
     for (int x = 0; x < box.width; ++x)
-      inside.at<uint8_t>(y, x) =
-          mask.at(box.x + x, box.y + y) >= 0.5f && uv.at(box.x + x, box.y + y, 3) > 0.5f ? 255 : 0;
+      inside.at<uint8_t>(y, x) = garment(box.x + x, box.y + y) ? 255 : 0;
   cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   for (int y = 0; y < box.height; ++y)
     for (int x = 0; x < box.width; ++x)
@@ -138,16 +138,9 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
   });
   // The edge's pixels find their background within a few pixels of the garment and their cloth
   // inside it: a box this much larger than the garment holds both.
-  int x0 = inside.width, y0 = inside.height, x1 = -1, y1 = -1;
-  for (int y = 0; y < inside.height; ++y)
-    for (int x = 0; x < inside.width; ++x)
-      if (inside.at(x, y) > 0)
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-  if (x1 < 0) return edge;
-  constexpr int kMargin = 4 * kEdgePixels;
-  const cv::Rect box =
-      cv::Rect(x0 - kMargin, y0 - kMargin, x1 - x0 + 1 + 2 * kMargin, y1 - y0 + 1 + 2 * kMargin) &
-      cv::Rect(0, 0, inside.width, inside.height);
+  const cv::Rect box = boxAround(inside.width, inside.height, 4 * kEdgePixels,
+                                 [&](int x, int y) { return inside.at(x, y) > 0; });
+  if (box.empty()) return edge;
   paste(edge, edgeOf(cropped(linear, box), cropped(stored, box), cropped(inside, box)), box);
   return edge;
 }
