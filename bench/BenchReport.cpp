@@ -63,19 +63,6 @@ std::vector<double> lossTrace(const std::filesystem::path& result) {
   return losses;
 }
 
-double lateFall(const std::vector<double>& losses) {
-  const int n = static_cast<int>(losses.size());
-  if (n < 2) return NAN;
-  const int window = std::max(1, n / 50), mark = std::max(window, static_cast<int>(0.9 * n));
-  auto mean = [&](int end) {
-    double sum = 0;
-    for (int k = end - window; k < end; ++k) sum += losses[k];
-    return sum / window;
-  };
-  const double last = mean(n);
-  return (mean(mark) - last) / last;
-}
-
 ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
                       const std::filesystem::path& result) {
   std::filesystem::remove_all(result);

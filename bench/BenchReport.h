@@ -27,10 +27,6 @@ double secondsSince(std::chrono::steady_clock::time_point start);
 
 //! The training loss of every step of a fit, from RESULT/losses.csv.
 std::vector<double> lossTrace(const std::filesystem::path& result);
-//! How far a fit was from converged when it stopped: the fall of its loss over the last 10% of
-//! its steps (the mean of the last 2% against the mean of the 2% that end at 90%), relative to
-//! the end. NaN for fewer than two steps.
-double lateFall(const std::vector<double>& losses);
 
 //! A fit as `weft-cli fit` runs it, into a fresh `result`, scored against the clip's truth.
 struct ScoredFit {

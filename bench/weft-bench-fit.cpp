@@ -33,6 +33,7 @@
 #include "eval/Evaluator.h"
 #include "prepare/DensePoseProxy.h"
 #include "uvfit/FitJob.h"
+#include "uvfit/Trainer.h"
 
 namespace fs = std::filesystem;
 using namespace weft;
@@ -129,7 +130,7 @@ void runOne(const Run& run, const fs::path& work, const std::string& commit) {
                               {"geo", report.geometric},
                               {"seconds", seconds},
                               {"steps", steps},
-                              {"late_fall", bench::lateFall(losses)},
+                              {"late_fall", lossFall(losses, 0.1, 0.02)},
                               {"commit", commit}};
   fs::create_directories(work / "rows");
   writeAtomically(work / "rows" / (run.id + ".json"),

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs the benchmark programs and refreshes docs/benchmarks.md (and the pictures in docs/images).
 # The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
-# single-threaded halves side by side. Pass "baselines", "fit", "solver", "occluders", "masks", "speed", "render", "retexture", "shading", "real", "normals" or
-# "gui" to run only that one; "paper-speed" reruns the paper preset's 82-frame fit (hours) that "speed" reads.
+# single-threaded halves side by side. Pass "baselines", "fit", "paper", "solver", "occluders", "masks", "speed", "render", "retexture", "shading", "real", "normals" or
+# "gui" to run only that one; "paper-speed" reruns the paper preset's 82-frame fit (hours) that "speed" reads;
+# "paper-runs" runs every fit of weft-bench-paper (hours, two at a time) that "paper" tabulates.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --no-run
@@ -40,6 +41,15 @@ if [ "$which" = all ] || [ "$which" = speed ]; then
 fi
 if [ "$which" = paper-speed ]; then
   build/bin/weft-bench-speed --run-paper --commit "$commit"
+fi
+if [ "$which" = paper-runs ]; then
+  list=$(build/bin/weft-bench-paper --list)
+  for clip in $(sed -n 's/^clip \([^:]*\):.*/\1/p' <<< "$list"); do
+    for reading in $(sed -n 's/^reading \([^:]*\):.*/\1/p' <<< "$list"); do echo "$clip/$reading"; done
+  done | xargs -P 2 -I{} build/bin/weft-bench-paper --run {} --commit "$commit"
+fi
+if [ "$which" = all ] || [ "$which" = paper ]; then
+  build/bin/weft-bench-paper --docs docs
 fi
 if [ "$which" = all ] || [ "$which" = gui ]; then
   build/bin/weft-bench-gui --docs docs --commit "$commit"

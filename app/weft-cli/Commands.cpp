@@ -210,10 +210,8 @@ int runFitCommand(const cli::Arguments& args) {
   FitSettings settings = project && !args.value("preset")
                              ? project->fit
                              : FitSettings::named(args.value("preset", "default"));
-  if (const auto file = args.value("settings")) {
-    settings = FitSettings{};  // a settings file holds every field, as a result's settings.json
-    readSettingsFile(*file, "fit settings", settings);
-  }
+  // Over the preset: a partial file changes only its keys (a result's settings.json has them all).
+  if (const auto file = args.value("settings")) readSettingsFile(*file, "fit settings", settings);
   settings.iterations = args.integer("iters", settings.iterations, 0, 100000000);
   settings.seed = static_cast<unsigned>(args.number("seed", settings.seed));
   settings.device = args.value("device", settings.device);
@@ -483,8 +481,9 @@ const std::vector<cli::Command>& commands() {
         {"seed", "K", "the random seed"},
         {"device", "DEVICE", "where to train: cpu, cuda or auto (default cpu)"},
         {"settings", "FILE",
-         "settings as JSON (a result's settings.json) instead of a preset; a key it does not know "
-         "is refused by name"},
+         "settings as JSON read over the preset (or the project's settings): its keys replace "
+         "theirs, so a result's settings.json, which has every key, replaces them all; a key it "
+         "does not know is refused by name"},
         {"resume", "",
          "continue from RESULT/checkpoint.pt (the number of steps and the device may change)"}},
        runFitCommand},

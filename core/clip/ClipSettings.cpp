@@ -17,11 +17,15 @@ constexpr int kFormatVersion = 1;
 template <typename T>
 T field(const json& j, const char* key, const T& fallback) {
   if (!j.contains(key)) return fallback;
+  T value{};
   try {
-    return j.at(key).get<T>();
+    readJsonValue(j.at(key), value);
   } catch (const json::exception&) {
     throw Error(std::string(key) + " has the wrong type (" + j.at(key).dump() + ")");
+  } catch (const Error& e) {
+    throw Error(std::string(key) + ": " + e.what());
   }
+  return value;
 }
 
 bool axisValue(const json& j, const char* key, const char* positive, const char* negative,

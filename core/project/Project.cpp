@@ -79,7 +79,12 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
   }
   if (!j.is_object() || !j.contains("weft_project") || !j.at("weft_project").is_number_integer())
     throw Error(file.string() + ": not a Weft project (no \"weft_project\" version)");
-  const int version = j.at("weft_project").get<int>();
+  int version = 0;
+  try {
+    version = numberAs<int>(j.at("weft_project"));
+  } catch (const Error& e) {
+    throw Error(file.string() + ": \"weft_project\" (the version) " + e.what());
+  }
   if (version > Project::kVersion)
     throw Error(file.string() + ": made by a newer Weft (project version " +
                 std::to_string(version) + "; this one reads up to " +

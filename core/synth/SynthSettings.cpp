@@ -54,7 +54,7 @@ void from_json(const nlohmann::json& j, SynthReport& r) {
   r.occludedFraction = j.at("occluded_fraction").get<double>();
   r.garmentFraction = j.at("garment_fraction").get<double>();
   r.cmPerPixel = j.at("cm_per_pixel").get<double>();
-  r.occluderFrames = j.value("occluder_frames", 0);
+  r.occluderFrames = j.contains("occluder_frames") ? numberAs<int>(j.at("occluder_frames")) : 0;
   r.occluderCover = j.value("occluder_cover", 0.0);
 }
 

@@ -24,6 +24,7 @@ struct Fields {
     f("field_levels", s.fieldLevels);
     f("field_frames", s.fieldFrames);
     f("converge_below", s.convergeBelow);
+    f("plateau_below", s.plateauBelow);
     f("tmp_robust_px", s.tmpRobustPx);
     f("fourier_features", s.fourierFeatures);
     f("fourier_sigma", s.fourierSigma);
@@ -92,6 +93,8 @@ void FitSettings::validate() const {
   positive("tmp_robust_px", tmpRobustPx);
   if (!(convergeBelow >= 0 && convergeBelow < 1))
     throw Error("fit setting converge_below must be from 0 to below 1");
+  if (!(plateauBelow >= 0 && plateauBelow < 1))
+    throw Error("fit setting plateau_below must be from 0 to below 1");
   if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0 || threads < 0)
     throw Error(
         "fit settings iterations, feature_channels, frame_code, prox_warmup and threads must not "

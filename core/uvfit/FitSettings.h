@@ -70,6 +70,9 @@ struct FitSettings {
   int fieldFrames = 8;          //!< field: consecutive frames each step sees (all their pixels)
   double convergeBelow = 1e-4;  //!< local-global: stop when an iteration changes the
                                 //!< losses by less than this share
+  double plateauBelow = 0;      //!< network, field: stop when the training loss changed by less
+                                //!< than this share over the last 20% of the steps (lossFall);
+                                //!< 0: run all the steps
   double tmpRobustPx = 2.0;     //!< local-global: a flow link that misses the map by more than
                                 //!< this (working px) lets go (a truncated quadratic): a hand's
                                 //!< flow cannot drag the cloth

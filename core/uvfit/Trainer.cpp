@@ -54,11 +54,31 @@ double lastChange(const std::vector<FitStep>& trace) {
   return std::abs(trace[trace.size() - 2].total - now) / std::max(1e-300, now);
 }
 
+std::vector<double> totals(const std::vector<FitStep>& trace) {
+  std::vector<double> t(trace.size());
+  for (size_t i = 0; i < trace.size(); ++i) t[i] = trace[i].total;
+  return t;
+}
+
 double secondsNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
+
+double lossFall(const std::vector<double>& losses, double span, double window) {
+  const int n = static_cast<int>(losses.size());
+  if (n < 2) return NAN;
+  const int steps = std::max(1, static_cast<int>(window * n)),
+            mark = std::max(steps, static_cast<int>((1 - span) * n));
+  const auto mean = [&](int end) {
+    double sum = 0;
+    for (int k = end - steps; k < end; ++k) sum += losses[k];
+    return sum / steps;
+  };
+  const double last = mean(n);
+  return (mean(mark) - last) / last;
+}
 
 struct Trainer::State {
   FitSettings settings;
@@ -108,9 +128,11 @@ bool Trainer::done() const {
 }
 
 bool Trainer::converged() const {
-  // Only a direct solver's losses settle: a gradient solver's come from random batches.
-  return state_->solver->updatesItself() &&
-         lastChange(state_->trace) <= state_->settings.convergeBelow;
+  const State& s = *state_;
+  if (s.solver->updatesItself()) return lastChange(s.trace) <= s.settings.convergeBelow;
+  // The trace is read whole only every 25 steps: on a long run it holds tens of thousands.
+  return s.settings.plateauBelow > 0 && s.iteration >= kPlateauFirstStep && s.iteration % 25 == 0 &&
+         std::abs(lossFall(totals(s.trace), 0.2, 0.1)) < s.settings.plateauBelow;
 }
 const FitSettings& Trainer::settings() const {
   return state_->settings;
@@ -226,9 +248,9 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
       else
         std::snprintf(
             line, sizeof line,
-            "step %d/%d  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
-            s.iteration, s.settings.iterations, r.total, r.geo, r.prox, r.z, r.tmp, rate,
-            r.pixelsPerSecond);
+            "step %d/%d%s  loss %.4g (geo %.3g prox %.3g z %.2g tmp %.3g)  %.1f steps/s, %.0f px/s",
+            s.iteration, s.settings.iterations, converged() ? ", on its plateau" : "", r.total,
+            r.geo, r.prox, r.z, r.tmp, rate, r.pixelsPerSecond);
       try {
         reportProgress(progress, fraction, line);
       } catch (const Cancelled&) {

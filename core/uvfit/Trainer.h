@@ -21,6 +21,12 @@ struct FitStep {
   double pixelsPerSecond = 0;
 };
 
+//! How far a training loss still fell over the last `span` (a share) of its steps: the mean of its
+//! last `window` (a share) of the steps against the mean of the `window` ending at 1 - span,
+//! relative to the last (negative: it rose). Means over windows, since a gradient solver's losses
+//! come from random batches. NaN for fewer than two losses.
+double lossFall(const std::vector<double>& losses, double span, double window);
+
 //! Sees every tenth step's losses as training runs (the GUI's loss chart).
 using FitObserver = std::function<void(const FitStep&)>;
 
@@ -48,11 +54,14 @@ class Trainer {
   //! One optimisation step.
   FitStep step();
   int iteration() const;
-  //! Whether the steps are spent or, for a direct solver, the losses have settled.
+  //! Whether the steps are spent or the losses have settled (converged).
   bool done() const;
   //! A direct solver's last iteration changed the total loss by at most converge_below
-  //! (relative); never for a gradient solver.
+  //! (relative); a gradient solver's loss, after kPlateauFirstStep steps, changed by less than
+  //! plateau_below over the last 20% of its steps (lossFall: the means of the last 10% and
+  //! of the 10% ending at 80%). Never where plateau_below is 0.
   bool converged() const;
+  static constexpr int kPlateauFirstStep = 1000;
   const FitSettings& settings() const;
   const PreparedClip& prepared() const;
   //! Every step so far (kept in checkpoints, so a resumed run continues the same trace).

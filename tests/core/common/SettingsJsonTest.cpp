@@ -109,3 +109,36 @@ TEST(SettingsJson, ASettingsFileNamesTheFileAndTheKey) {
   EXPECT_EQ(s.solver, SolverKind::Network);
   EXPECT_EQ(s.iterations, 12);
 }
+
+// nlohmann casts a number to the field's type as it is: an integer too large wraps and a float
+// out of range is undefined behaviour. Each must be refused, naming the key and the bounds.
+TEST(SettingsJson, ANumberTheFieldCannotHoldIsRefused) {
+  const auto refused = [](const char* text, const std::string& expected) {
+    try {
+      (void)nlohmann::json::parse(text).get<FitSettings>();
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  const std::string intRange = "must be a whole number from -2147483648 to 2147483647, not ";
+  refused(R"({"batch": 211111111111111111111})", "batch: " + intRange + "2.111111111111111e+20");
+  refused(R"({"batch": 4294967297})", "batch: " + intRange + "4294967297");
+  refused(R"({"batch": -3000000000})", "batch: " + intRange + "-3000000000");
+  refused(R"({"batch": 2.5})", "batch: " + intRange + "2.5");
+  refused(R"({"seed": -1})", "seed: must be a whole number from 0 to 4294967295, not -1");
+  refused(R"({"batch": "many"})", "batch: must be a number, not string \"many\"");
+  try {
+    (void)nlohmann::json::parse(R"({"opacity": 1e39})").get<OverlaySettings>();
+    ADD_FAILURE() << "a float beyond FLT_MAX was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("opacity: is out of range: 1e+39"), std::string::npos)
+        << e.what();
+  }
+
+  // What the field can hold still reads, a whole number written as a float included.
+  const auto s =
+      nlohmann::json::parse(R"({"batch": 4096.0, "seed": 4294967295})").get<FitSettings>();
+  EXPECT_EQ(s.batch, 4096);
+  EXPECT_EQ(s.seed, 4294967295u);
+}

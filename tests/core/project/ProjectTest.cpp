@@ -72,7 +72,10 @@ TEST(Project, CorruptOrForeignFilesSayWhatIsWrongAndChangeNothing) {
       {"{\"weft_project\": 99, \"clip\": \"clip\"}", "newer Weft"},
       {"{\"weft_project\": 1, \"clip\": \"elsewhere\"}", "clip folder"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"iterations\": \"many\"}}",
-       "fit: iterations: type must be number, but is string"},
+       "fit: iterations: must be a number, not string \"many\""},
+      {"{\"weft_project\": 1e30, \"clip\": \"clip\"}", "not a Weft project"},
+      {"{\"weft_project\": 4294967297, \"clip\": \"clip\"}",
+       "\"weft_project\" (the version) must be a whole number from"},
       // The strict reader: a misspelt key is refused rather than left at its default.
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"weightTmp\": 7}}",
        "fit: unknown key 'weightTmp'"},

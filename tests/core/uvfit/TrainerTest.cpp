@@ -18,6 +18,7 @@
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/JsonFields.h"
 #include "eval/Evaluator.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
@@ -95,6 +96,42 @@ TEST_F(TrainerTest, LossesFallAndTheSeedMakesItRepeatable) {
   };
   const size_t first = static_cast<size_t>(s.proxWarmup);
   EXPECT_LT(meanGeo(a.trace().size() - 5, a.trace().size()), 0.8 * meanGeo(first, first + 5));
+}
+
+TEST(LossFall, IsTheFallOfTheWindowedMeanOverTheSpan) {
+  std::vector<double> falling(100);
+  for (int i = 0; i < 100; ++i) falling[i] = 100 - i;
+  // Windows of 2 steps: the mean of steps 78-79 (21.5) against that of 98-99 (1.5).
+  EXPECT_DOUBLE_EQ(lossFall(falling, 0.2, 0.02), (21.5 - 1.5) / 1.5);
+  // Of 10: steps 70-79 (25.5) against 90-99 (5.5).
+  EXPECT_DOUBLE_EQ(lossFall(falling, 0.2, 0.1), (25.5 - 5.5) / 5.5);
+  std::vector<double> rising(falling.rbegin(), falling.rend());
+  EXPECT_LT(lossFall(rising, 0.2, 0.1), 0);
+  EXPECT_DOUBLE_EQ(lossFall(std::vector<double>(300, 4.0), 0.2, 0.1), 0);
+  EXPECT_TRUE(std::isnan(lossFall({1.0}, 0.2, 0.1)));
+}
+
+TEST_F(TrainerTest, AGradientFitStopsOnItsPlateau) {
+  FitSettings s = quick();
+  s.iterations = 8000;
+  s.schedule = Schedule::Constant;
+  s.plateauBelow = 0.05;
+  Trainer t(prepared(s), s);
+  t.run({}, nullptr);
+  EXPECT_TRUE(t.converged());
+  EXPECT_GE(t.iteration(), Trainer::kPlateauFirstStep);
+  EXPECT_LT(t.iteration(), s.iterations) << "the loss never settled to 5% over 20% of the steps";
+  std::vector<double> totals;
+  for (const FitStep& step : t.trace()) totals.push_back(step.total);
+  EXPECT_LT(std::abs(lossFall(totals, 0.2, 0.1)), 0.05);
+
+  // Without plateau_below every step runs.
+  s.plateauBelow = 0;
+  s.iterations = Trainer::kPlateauFirstStep + 50;
+  Trainer all(prepared(s), s);
+  all.run({}, nullptr);
+  EXPECT_FALSE(all.converged());
+  EXPECT_EQ(all.iteration(), s.iterations);
 }
 
 TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
@@ -501,20 +538,45 @@ TEST(PreparedClipTest, AFitCanStartFromGivenMaps) {
                     "1 maps for a clip of 2 frames");
 }
 
+namespace {
+int runCli(const std::string& arguments, std::string& output) {
+  FILE* pipe = popen((std::string(WEFT_CLI_PATH) + " " + arguments + " 2>&1").c_str(), "r");
+  if (!pipe) return -1;
+  char buffer[256];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  return pclose(pipe);
+}
+}  // namespace
+
+// A settings file changes only the keys it has: over --preset paper, the paper's network stays.
+TEST_F(TrainerTest, ASettingsFileIsReadOverThePreset) {
+  test::TempDir out;
+  writeTextAtomically(out / "settings.json", R"({"iterations": 3, "working_size": 64})");
+  std::string output;
+  ASSERT_EQ(runCli("fit '" + (dir_->path() / "clip").string() + "' --preset paper --out '" +
+                       (out / "result").string() + "' --settings '" +
+                       (out / "settings.json").string() + "'",
+                   output),
+            0)
+      << output;
+  FitSettings ran;
+  readSettingsFile(out / "result" / "settings.json", "fit settings", ran);
+  FitSettings expected = FitSettings::named("paper");
+  expected.iterations = 3;
+  expected.workingSize = 64;
+  EXPECT_TRUE(ran == expected) << nlohmann::json(ran).dump();
+}
+
 // A misspelt key in a settings file is refused, naming the file and the key, before any work.
 TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   test::TempDir out;
   writeTextAtomically(out / "settings.json", R"({"weight_prox": 0.5, "weightTmp": 7})");
-  const std::string command =
-      std::string(WEFT_CLI_PATH) + " fit '" + (dir_->path() / "clip").string() + "' --out '" +
-      (out / "result").string() + "' --settings '" + (out / "settings.json").string() + "' 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
   std::string output;
-  char buffer[256];
-  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pclose(pipe);
-  EXPECT_NE(status, 0);
+  EXPECT_NE(
+      runCli("fit '" + (dir_->path() / "clip").string() + "' --out '" + (out / "result").string() +
+                 "' --settings '" + (out / "settings.json").string() + "'",
+             output),
+      0);
   EXPECT_NE(output.find("settings.json: fit settings: unknown key 'weightTmp'"), std::string::npos)
       << output;
   EXPECT_FALSE(fs::exists(out / "result" / "uv"));
