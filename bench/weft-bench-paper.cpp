@@ -63,6 +63,10 @@ const std::vector<Reading>& readings() {
        [](FitSettings& s) { s.fourierSigma = 4; }},
       {"warm-start", "300 steps on L_prox alone first: a warm start at the proxy",
        [](FitSettings& s) { s.proxWarmup = 300; }},
+      {"resnet18",
+       "the paper's 256 feature channels: ResNet-18's stem and first three stages, "
+       "trained with the map (`\"encoder\": \"resnet18\"`)",
+       [](FitSettings& s) { s.encoder = Encoder::ResNet18; }},
   };
   return list;
 }

@@ -33,6 +33,7 @@ struct Fields {
     f("activation", s.activation);
     f("proxy_residual", s.proxyResidual);
     f("feature_channels", s.featureChannels);
+    f("encoder", s.encoder);
     f("backbone", s.backbone);
     f("frame_code", s.frameCode);
     f("weight_geo", s.weightGeo);

@@ -17,6 +17,9 @@ enum class Schedule { Cosine, Constant };
 //! How the network's Jacobian is taken: finite differences of one working pixel, or autograd.
 enum class JacobianMethod { FiniteDifference, Autograd };
 enum class Activation { Silu, Relu };
+//! The network's built-in video encoder: three 3x3 convolutions at half resolution, or the
+//! shape of the paper's (a ResNet's 256 channels): ResNet-18's stem and first three stages.
+enum class Encoder { Small, ResNet18 };
 //! Which residuals of J^T J = [[E,F],[F,G]] L_geo sums (the paper's ablation): all three, the
 //! distance terms (E and G) only, or the angle term (F) only.
 enum class GeoTerms { All, Distance, Angle };
@@ -43,6 +46,11 @@ inline const EnumNames<JacobianMethod>& enumNames(JacobianMethod) {
 inline const EnumNames<Activation>& enumNames(Activation) {
   static const EnumNames<Activation> names{
       "activation", {{Activation::Silu, "silu"}, {Activation::Relu, "relu"}}};
+  return names;
+}
+inline const EnumNames<Encoder>& enumNames(Encoder) {
+  static const EnumNames<Encoder> names{
+      "encoder", {{Encoder::Small, "small"}, {Encoder::ResNet18, "resnet18"}}};
   return names;
 }
 inline const EnumNames<GeoTerms>& enumNames(GeoTerms) {
@@ -82,12 +90,14 @@ struct FitSettings {
   int layers = 6;
   int width = 128;
   Activation activation = Activation::Silu;
-  bool proxyResidual = true;  //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
-                              //!< paper's MLP(Fourier(x), f): see UvNetwork.h
-  int featureChannels = 8;    //!< per-pixel video features from the conv encoder (0: none)
-  std::string backbone;       //!< a TorchScript file: (1, 6, H, W) -> (1, C, h, w) features
-                              //!< used instead of the built-in encoder (empty: built-in)
-  int frameCode = 0;          //!< size of a learned per-frame code (0: none; docs/method.md)
+  bool proxyResidual = true;         //!< g = proxy + MLP(Fourier(proxy(x)), f) instead of the
+                                     //!< paper's MLP(Fourier(x), f): see UvNetwork.h
+  int featureChannels = 8;           //!< per-pixel video features from the small encoder (0: none)
+  Encoder encoder = Encoder::Small;  //!< resnet18: 256 feature channels at 1/16 of the working
+                                     //!< grid, trained with the map (docs/method.md)
+  std::string backbone;              //!< a TorchScript file: (1, 6, H, W) -> (1, C, h, w) features
+                                     //!< used instead of the built-in encoder (empty: built-in)
+  int frameCode = 0;                 //!< size of a learned per-frame code (0: none; docs/method.md)
   // Losses (means over pixels; L_prox and L_tmp in units of half the working grid)
   double weightGeo = 1.0;
   GeoTerms geoTerms = GeoTerms::All;

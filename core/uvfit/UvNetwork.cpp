@@ -8,6 +8,47 @@
 
 namespace weft::uvfit {
 
+namespace {
+namespace nn = torch::nn;
+
+// ResNet's basic block, with GroupNorm where ResNet has BatchNorm: a step sees one frame, and the
+// maps must be written with the statistics they were trained with.
+struct ResidualBlockImpl : nn::Module {
+  ResidualBlockImpl(int in, int out, int stride) {
+    conv1 = register_module(
+        "conv1", nn::Conv2d(nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
+    norm1 = register_module("norm1", nn::GroupNorm(32, out));
+    conv2 =
+        register_module("conv2", nn::Conv2d(nn::Conv2dOptions(out, out, 3).padding(1).bias(false)));
+    norm2 = register_module("norm2", nn::GroupNorm(32, out));
+    if (stride != 1 || in != out)
+      shortcut = register_module(
+          "shortcut",
+          nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, 1).stride(stride).bias(false)),
+                         nn::GroupNorm(32, out)));
+  }
+  torch::Tensor forward(const torch::Tensor& x) {
+    const auto y = norm2(conv2(torch::relu(norm1(conv1(x)))));
+    return torch::relu(y + (shortcut ? shortcut->forward(x) : x));
+  }
+  nn::Conv2d conv1{nullptr}, conv2{nullptr};
+  nn::GroupNorm norm1{nullptr}, norm2{nullptr};
+  nn::Sequential shortcut{nullptr};
+};
+TORCH_MODULE(ResidualBlock);
+
+// ResNet-18's stem and its first three stages: 256 channels at 1/16 of the input's size.
+nn::Sequential resNet18Encoder() {
+  return nn::Sequential(
+      nn::Conv2d(nn::Conv2dOptions(kEncoderInputs, 64, 7).stride(2).padding(3).bias(false)),
+      nn::GroupNorm(32, 64), nn::ReLU(),
+      nn::MaxPool2d(nn::MaxPool2dOptions(3).stride(2).padding(1)), ResidualBlock(64, 64, 1),
+      ResidualBlock(64, 64, 1), ResidualBlock(64, 128, 2), ResidualBlock(128, 128, 1),
+      ResidualBlock(128, 256, 2), ResidualBlock(256, 256, 1));
+}
+constexpr int kResNetChannels = 256;
+}  // namespace
+
 UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Generator& generator) {
   frequencies = register_buffer(
       "frequencies",
@@ -24,6 +65,10 @@ UvNetworkImpl::UvNetworkImpl(const FitSettings& s, int frameCount, torch::Genera
       throw Error(s.backbone + ": not a usable TorchScript backbone (" +
                   e.what_without_backtrace() + ")");
     }
+  } else if (channels > 0 && s.encoder == Encoder::ResNet18) {
+    channels = kResNetChannels;
+    encoder = register_module("encoder", resNet18Encoder());
+    halfResolutionInput = false;
   } else if (channels > 0) {
     encoder = register_module(
         "encoder",
@@ -75,6 +120,7 @@ torch::Tensor UvNetworkImpl::runBackbone(const torch::Tensor& input) {
 torch::Tensor UvNetworkImpl::featureMaps(const torch::Tensor& colour) {
   if (backbone) return runBackbone(colour);
   if (channels == 0) return {};
+  if (!halfResolutionInput) return encoder->forward(colour);
   // Features vary slowly over the garment: a half-resolution map keeps the encoder cheap.
   const auto small =
       torch::nn::functional::avg_pool2d(colour, torch::nn::functional::AvgPool2dFuncOptions(2));

@@ -15,7 +15,7 @@ namespace weft::uvfit {
 //! Channels of an encoder input: normalised RGB, proxy u and v (normalised), garment mask.
 constexpr int kEncoderInputs = 6;
 
-//! What the network reads of one frame: the encoder's feature map (1, C, H/2, W/2), undefined
+//! What the network reads of one frame: the encoder's feature map (1, C, h, w), undefined
 //! without features, and the frame's proxy UV (1, 2, H, W), normalised, extended past the mask
 //! (needed by the proxy-residual form only).
 struct FrameMaps {
@@ -41,8 +41,8 @@ struct FrameMaps {
 struct UvNetworkImpl : torch::nn::Module {
   UvNetworkImpl(const FitSettings& settings, int frameCount, torch::Generator& generator);
 
-  //! Per-pixel features of frames (N, kEncoderInputs, H, W) -> (N, C, H/2, W/2); undefined
-  //! without features.
+  //! Per-pixel features of frames (N, kEncoderInputs, H, W) -> (N, C, h, w): H/2 x W/2 from
+  //! the small encoder, H/16 x W/16 from resnet18; undefined without features.
   torch::Tensor featureMaps(const torch::Tensor& colour);
   //! The maps of frame `frame` from its encoder input (1, kEncoderInputs, H, W) and extended proxy.
   FrameMaps frameMaps(const torch::Tensor& encoderInput, const torch::Tensor& proxy, int frame);
@@ -57,6 +57,7 @@ struct UvNetworkImpl : torch::nn::Module {
   torch::Device backboneDevice{torch::kCPU};
   torch::Tensor runBackbone(const torch::Tensor& input);
   int channels = 0;
+  bool halfResolutionInput = true;  // the small encoder reads the frame at half resolution
   bool proxyResidual = false;
 };
 TORCH_MODULE(UvNetwork);

@@ -22,10 +22,11 @@ torch::Tensor numericJacobian(uvfit::UvNetwork& net, const torch::Tensor& x,
 
 // Trains a small video network for a few steps (so that its features carry structure) and checks
 // its Jacobian against central differences of the whole map x -> g(x, f(x)).
-void expectTotalDerivative(bool proxyResidual) {
+void expectTotalDerivative(bool proxyResidual, Encoder encoder = Encoder::Small) {
   torch::manual_seed(3);
   FitSettings settings = FitSettings::named("preview");
   settings.featureChannels = 4;
+  settings.encoder = encoder;
   settings.proxyResidual = proxyResidual;
   settings.frameCode =
       proxyResidual ? 4 : 0;  // a frame's code is constant over x: J must not change
@@ -47,6 +48,10 @@ void expectTotalDerivative(bool proxyResidual) {
   }
   uvfit::FrameMaps frame = net->frameMaps(colour, proxy, 0);
   frame.features = frame.features.detach();
+  if (encoder == Encoder::ResNet18)  // the paper's 256 channels, at 1/16 of the grid
+    EXPECT_EQ(frame.features.sizes(), (std::vector<int64_t>{1, 256, 4, 4}));
+  else
+    EXPECT_EQ(frame.features.sizes(), (std::vector<int64_t>{1, 4, 32, 32}));
   // Positions away from feature-cell edges, where the bilinear features are smooth.
   const auto x = ((torch::randint(4, 12, {64, 2}) + 0.37) / 16.0 * 2 - 1)
                      .to(torch::kFloat32)
@@ -75,6 +80,10 @@ TEST(UvNetwork, AutogradJacobianIsTheTotalDerivativeThroughTheFeatures) {
 
 TEST(UvNetwork, TheProxyResidualFormKeepsTheTotalDerivative) {
   expectTotalDerivative(true);
+}
+
+TEST(UvNetwork, TheResNetEncoderKeepsTheTotalDerivative) {
+  expectTotalDerivative(false, Encoder::ResNet18);
 }
 
 TEST(UvNetwork, TheProxyResidualFormStartsAtTheProxy) {
