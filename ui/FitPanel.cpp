@@ -105,6 +105,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
       tr("Turn and shift each frame's proxy so that it moves with the cloth along the "
          "optical flow, not with the body under it"));
   proxyAlongFlow_->setObjectName("proxyAlongFlow");
+  stopOnPlateau_ = new QCheckBox(tr("Stop when settled"), advanced_);
+  stopOnPlateau_->setToolTip(
+      tr("Stop before the last step once the loss has changed by less than 1% over the last "
+         "fifth of the steps (from step 1000 on); the steps are then the most it runs"));
+  stopOnPlateau_->setObjectName("stopOnPlateau");
   layers_ = spin(1, 16, 1, tr("Hidden layers of the network"));
   width_ = spin(16, 1024, 16, tr("Neurons per hidden layer"));
   seed_ = spin(0, 1000000, 1, tr("Random seed (the same seed and settings give the same fit)"));
@@ -120,6 +125,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Proxy weight:"), weightProx_);
   advancedForm->addRow(tr("Temporal weight:"), weightTmp_);
   advancedForm->addRow(tr("Proxy:"), proxyAlongFlow_);
+  advancedForm->addRow(tr("Steps:"), stopOnPlateau_);
   advancedForm->addRow(tr("Hidden layers:"), layers_);
   advancedForm->addRow(tr("Layer width:"), width_);
   advancedForm->addRow(tr("Seed:"), seed_);
@@ -130,6 +136,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
     for (QWidget* w : std::initializer_list<QWidget*>{batch_, layers_, width_, learningRate_})
       w->setEnabled(solver == "network" || (w == learningRate_ && solver == "field"));
     fieldFrames_->setEnabled(solver == "field");
+    stopOnPlateau_->setEnabled(solver != "local-global");  // it stops when converged anyway
   };
   connect(solver_, &QComboBox::currentIndexChanged, this, enableSolverSettings);
   enableSolverSettings();
@@ -277,6 +284,8 @@ FitSettings FitPanel::settings() const {
   s.weightProx = weightProx_->value();
   s.weightTmp = weightTmp_->value();
   s.proxyAlongFlow = proxyAlongFlow_->isChecked();
+  // A project's own share is kept; the box's is 1%.
+  s.plateauBelow = !stopOnPlateau_->isChecked() ? 0 : s.plateauBelow > 0 ? s.plateauBelow : 0.01;
   s.layers = layers_->value();
   s.width = width_->value();
   s.seed = unsigned(seed_->value());
@@ -303,6 +312,7 @@ void FitPanel::showAdvanced(const FitSettings& s) {
   weightProx_->setValue(s.weightProx);
   weightTmp_->setValue(s.weightTmp);
   proxyAlongFlow_->setChecked(s.proxyAlongFlow);
+  stopOnPlateau_->setChecked(s.plateauBelow > 0);
   layers_->setValue(s.layers);
   width_->setValue(s.width);
   seed_->setValue(int(s.seed));

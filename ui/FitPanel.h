@@ -81,6 +81,7 @@ class FitPanel : public QWidget {
   QDoubleSpinBox* weightProx_;
   QDoubleSpinBox* weightTmp_;
   QCheckBox* proxyAlongFlow_;
+  QCheckBox* stopOnPlateau_;
   QSpinBox* layers_;
   QSpinBox* width_;
   QSpinBox* seed_;

@@ -408,6 +408,17 @@ colorspaces:
     QVERIFY(!panel->settings().proxyAlongFlow);
     panel->setSettings(paper);
     QVERIFY(!alongFlow->isChecked());
+    // Stop when settled: off by default, 1% when ticked, a project's own share kept.
+    auto* settled = panel->findChild<QCheckBox*>("stopOnPlateau");
+    QVERIFY(settled && !settled->isChecked());
+    QCOMPARE(panel->settings().plateauBelow, 0.0);
+    settled->setChecked(true);
+    QCOMPARE(panel->settings().plateauBelow, 0.01);
+    FitSettings own = paper;
+    own.plateauBelow = 0.003;
+    panel->setSettings(own);
+    QVERIFY(settled->isChecked());
+    QCOMPARE(panel->settings().plateauBelow, 0.003);
   }
 
   // With a fitted map, dropping an image file on the viewer applies it as the texture and shows
