@@ -217,7 +217,9 @@ int main(int argc, char** argv) {
                "ran every step. The map written is the best by the smoothed training loss "
                "(docs/method.md). Wall time: preparation, DIS flow, training and writing the "
                "maps, the training on one thread. Ratios: the fit's score over the DensePose "
-               "proxy's on the same clip (below 1: better).\n\nReadings:\n\n";
+               "proxy's on the same clip (below 1: better). A run stopped before its end leaves no "
+               "record; docs/method.md (\"The paper's settings run to the end\") gives those "
+               "that were scored from their checkpoints.\n\nReadings:\n\n";
     for (const Reading& r : readings())
       section << "- `" << r.name << "`: " << r.description << "\n";
     section << "\n" << table(records);

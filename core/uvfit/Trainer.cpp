@@ -66,6 +66,18 @@ double secondsNow() {
 
 }  // namespace
 
+bool resumableWith(const std::string& stamp, const FitSettings& settings) {
+  // Read back as settings, not compared as text: a checkpoint from before a setting was added
+  // lacks its key, and its run had that setting's default.
+  FitSettings stamped;
+  try {
+    stamped = nlohmann::json::parse(stamp).get<FitSettings>();
+  } catch (const std::exception&) {
+    return false;  // unreadable, or from a newer Weft with settings this one does not know
+  }
+  return fingerprint(stamped) == fingerprint(settings);
+}
+
 double lossFall(const std::vector<double>& losses, double span, double window) {
   const int n = static_cast<int>(losses.size());
   if (n < 2) return NAN;
@@ -306,7 +318,7 @@ void Trainer::loadCheckpoint(const fs::path& path) {
     archive.load_from(path.string(), s.device);
     torch::Tensor stamp;
     archive.read("settings", stamp);
-    if (tensorText(stamp) != fingerprint(s.settings))
+    if (!resumableWith(tensorText(stamp), s.settings))
       throw Error(path.string() +
                   ": the checkpoint was made with other fit settings (only the number "
                   "of steps, the device and the threads may change on resuming)");

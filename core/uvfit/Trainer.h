@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "clip/UvMap.h"
@@ -26,6 +27,11 @@ struct FitStep {
 //! relative to the last (negative: it rose). Means over windows, since a gradient solver's losses
 //! come from random batches. NaN for fewer than two losses.
 double lossFall(const std::vector<double>& losses, double span, double window);
+
+//! Whether a checkpoint stamped with these settings (as JSON; keys it lacks have their defaults)
+//! can resume a fit with `settings`: all must agree but iterations, checkpoint_every, device,
+//! threads and preset.
+bool resumableWith(const std::string& stamp, const FitSettings& settings);
 
 //! Sees every tenth step's losses as training runs (the GUI's loss chart).
 using FitObserver = std::function<void(const FitStep&)>;

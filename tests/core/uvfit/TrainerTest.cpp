@@ -134,6 +134,30 @@ TEST_F(TrainerTest, AGradientFitStopsOnItsPlateau) {
   EXPECT_EQ(all.iteration(), s.iterations);
 }
 
+// A checkpoint written before a setting existed lacks its key: it still resumes a fit that has
+// that setting at its default, and only then.
+TEST(Checkpoint, AStampWithoutALaterSettingResumesAtItsDefault) {
+  const FitSettings paper = FitSettings::named("paper");
+  nlohmann::json older = paper;
+  older.erase("encoder");
+  older.erase("plateau_below");
+  EXPECT_TRUE(resumableWith(older.dump(), paper));
+  FitSettings longer = paper;
+  longer.iterations *= 2;
+  longer.device = "cuda";
+  EXPECT_TRUE(resumableWith(older.dump(), longer));
+  FitSettings resnet = paper;
+  resnet.encoder = Encoder::ResNet18;
+  EXPECT_FALSE(resumableWith(older.dump(), resnet));
+  FitSettings wider = paper;
+  wider.width = 512;
+  EXPECT_FALSE(resumableWith(older.dump(), wider));
+  EXPECT_FALSE(resumableWith("not json", paper));
+  nlohmann::json newer = paper;
+  newer["a_setting_from_a_newer_weft"] = 1;
+  EXPECT_FALSE(resumableWith(newer.dump(), paper));
+}
+
 TEST_F(TrainerTest, TheDeviceComesFromTheSettings) {
   FitSettings s = quick();
   s.device = "cuda:7";
