@@ -142,8 +142,7 @@ bool Trainer::done() const {
 bool Trainer::converged() const {
   const State& s = *state_;
   if (s.solver->updatesItself()) return lastChange(s.trace) <= s.settings.convergeBelow;
-  // The trace is read whole only every 25 steps: on a long run it holds tens of thousands.
-  return s.settings.plateauBelow > 0 && s.iteration >= kPlateauFirstStep && s.iteration % 25 == 0 &&
+  return s.settings.plateauBelow > 0 && s.iteration >= kPlateauFirstStep &&
          std::abs(lossFall(totals(s.trace), 0.2, 0.1)) < s.settings.plateauBelow;
 }
 const FitSettings& Trainer::settings() const {
