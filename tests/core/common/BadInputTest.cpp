@@ -1,7 +1,6 @@
 // Damaged and hostile input found by probing Weft as a user would: each is refused with a message
 // naming the file or the setting, never an abort, a runaway allocation or a silently wrong result.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include "clip/UvMap.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
+#include "common/Process.h"
 #include "ingest/Import.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
@@ -134,14 +134,11 @@ TEST(BadInput, MasksStoredAsLabelsZeroAndOneAreImportedAndEmptyOnesRefused) {
 TEST(BadInput, AnOutputThatCannotBeMadeIsNamedWithTheReason) {
   test::TempDir dir;
   writeTextAtomically(dir / "taken", "a file, not a folder");
-  const std::string command = "'" WEFT_CLI_PATH "' fit '" WEFT_DEFAULT_CLIP "' --iters 1 --out '" +
-                              (dir / "taken/result").string() + "' > '" +
-                              (dir / "log.txt").string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  const std::string log = readTextFile(dir / "log.txt");
-  EXPECT_NE(log.find("taken"), std::string::npos) << log;
+  const ProgramRun run = runProgram({WEFT_CLI_PATH, "fit", WEFT_DEFAULT_CLIP, "--iters", "1",
+                                     "--out", (dir / "taken/result").string()},
+                                    true);
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.output.find("taken"), std::string::npos) << run.output;
   EXPECT_EQ(readTextFile(dir / "taken"), "a file, not a folder");
 }
 

@@ -16,6 +16,7 @@
 #include "clip/ClipReport.h"
 #include "color/ColorConfig.h"
 #include "common/AtomicFile.h"
+#include "common/Process.h"
 #include "ingest/Estimate.h"
 #include "ingest/Import.h"
 #include "ingest/LearnedModel.h"
@@ -35,10 +36,12 @@ class ModelTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    const std::string command = "/usr/bin/python3 '" WEFT_TEST_SUPPORT "/make_onnx_models.py' '" +
-                                (dir_->path() / "onnx").string() + "'";
-    ASSERT_EQ(std::system(command.c_str()), 0)
-        << "the ONNX stand-ins need Debian's python3-onnx (scripts/install-deps.sh)";
+    const ProgramRun run = runProgram({"/usr/bin/python3", WEFT_TEST_SUPPORT "/make_onnx_models.py",
+                                       (dir_->path() / "onnx").string()},
+                                      true);
+    ASSERT_EQ(run.status, 0)
+        << "the ONNX stand-ins need Debian's python3-onnx (scripts/install-deps.sh)\n"
+        << run.output;
   }
   static void TearDownTestSuite() { delete dir_; }
   static fs::path onnx(const std::string& name) { return dir_->path() / "onnx" / name; }

@@ -15,6 +15,7 @@
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "common/AtomicFile.h"
+#include "common/Process.h"
 #include "ingest/Import.h"
 #include "io/ImageIO.h"
 #include "project/Project.h"
@@ -308,23 +309,19 @@ TEST(Project, FilesOnAnotherDiskAreCopied) {
 TEST(Project, TheCommandLineRendersAProjectLikeItsClip) {
   test::TempDir dir;
   Project p = sample(dir);
-  const std::string cli = WEFT_CLI_PATH;
   const fs::path result = resultFolder(p);
-  ASSERT_EQ(std::system((cli + " baseline '" + p.clip + "' --method identity --out '" +
-                         result.string() + "' > /dev/null")
-                            .c_str()),
-            0);
+  const auto cli = [](std::vector<std::string> args) {
+    args.insert(args.begin(), WEFT_CLI_PATH);
+    const ProgramRun run = runProgram(args, true);
+    EXPECT_EQ(run.status, 0) << run.output;
+    return run.status == 0;
+  };
+  ASSERT_TRUE(cli({"baseline", p.clip, "--method", "identity", "--out", result.string()}));
   writeProject(dir / "shot/shot.weft", p);
-  ASSERT_EQ(std::system((cli + " render '" + (dir / "shot/shot.weft").string() + "' --out '" +
-                         (dir / "a.####.png").string() + "' > /dev/null 2>&1")
-                            .c_str()),
-            0);
-  ASSERT_EQ(
-      std::system((cli + " render '" + p.clip + "' --uv '" + result.string() + "' --texture '" +
-                   p.render.texture.file + "' --scale 33 --rotate 15 --out '" +
-                   (dir / "b.####.png").string() + "' > /dev/null 2>&1")
-                      .c_str()),
-      0);
+  ASSERT_TRUE(
+      cli({"render", (dir / "shot/shot.weft").string(), "--out", (dir / "a.####.png").string()}));
+  ASSERT_TRUE(cli({"render", p.clip, "--uv", result.string(), "--texture", p.render.texture.file,
+                   "--scale", "33", "--rotate", "15", "--out", (dir / "b.####.png").string()}));
   for (int k = 1001; k <= 1003; ++k) {
     const std::string name = "." + std::to_string(k) + ".png";
     ASSERT_TRUE(fs::exists(dir / ("a" + name)));

@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "ExpectError.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
 #include "clip/ClipSettings.h"
 #include "color/ColorConfig.h"
+#include "common/Process.h"
 #include "ingest/Import.h"
 #include "io/ImageIO.h"
 #include "retexture/ExportJob.h"
@@ -177,13 +177,12 @@ TEST(StudioConfigs, AClipImportedUnderAnAcesConfigRendersWithoutColourOptions) {
   EXPECT_EQ(readClipSettings(dir / "clip/clip.json").colorSpace, "color_picking");
   const fs::path result = trueUvResult(dir);
   // As a user would: $OCIO names the config, and no colour option is given.
-  const std::string command =
-      "OCIO='" + std::string(WEFT_SHARED_DATA) +
-      "/ocio/cg-config-v1.0.0_aces-v1.3_ocio-v2.1.ocio' '" WEFT_CLI_PATH "' render '" +
-      (dir / "clip").string() + "' --uv '" + result.string() + "' --texture '" + kChecks.string() +
-      "' --frames 0-1 --out '" + (dir / "out/f.####.png").string() + "' > '" +
-      (dir / "log.txt").string() + "' 2>&1";
-  EXPECT_EQ(std::system(command.c_str()), 0);
+  const ProgramRun run = runProgram(
+      {"env", "OCIO=" WEFT_SHARED_DATA "/ocio/cg-config-v1.0.0_aces-v1.3_ocio-v2.1.ocio",
+       WEFT_CLI_PATH, "render", (dir / "clip").string(), "--uv", result.string(), "--texture",
+       kChecks.string(), "--frames", "0-1", "--out", (dir / "out/f.####.png").string()},
+      true);
+  EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_TRUE(fs::exists(dir / "out/f.1002.png"));
 }
 
