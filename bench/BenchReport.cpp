@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -63,11 +64,20 @@ std::vector<double> lossTrace(const std::filesystem::path& result) {
   return losses;
 }
 
+ProgressSink progressLine(const std::string& label) {
+  return [label](double fraction, const std::string& line) {
+    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", label.c_str(), 100 * fraction, line.c_str());
+    return true;
+  };
+}
+
 ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
-                      const std::filesystem::path& result) {
-  std::filesystem::remove_all(result);
+                      const std::filesystem::path& result, const ProgressSink& progress,
+                      bool resume) {
+  if (!resume) std::filesystem::remove_all(result);
   const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, nullptr);
+  runFit(clip, settings, result, resume, progress);
+  if (progress) std::fprintf(stderr, "\n");
   ScoredFit s;
   s.seconds = secondsSince(start);
   s.steps = static_cast<int>(lossTrace(result).size());

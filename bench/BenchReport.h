@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/Progress.h"
 #include "eval/Evaluator.h"
 
 namespace weft {
@@ -28,14 +29,19 @@ double secondsSince(std::chrono::steady_clock::time_point start);
 //! The training loss of every step of a fit, from RESULT/losses.csv.
 std::vector<double> lossTrace(const std::filesystem::path& result);
 
-//! A fit as `weft-cli fit` runs it, into a fresh `result`, scored against the clip's truth.
+//! A sink that keeps one line on stderr: "LABEL  42.0%  step 420/1000 ... eta 3m".
+ProgressSink progressLine(const std::string& label);
+
+//! A fit as `weft-cli fit` runs it, into a fresh `result` (or, with `resume`, continuing the
+//! checkpoint there), scored against the clip's truth.
 struct ScoredFit {
   EvalReport report;
-  int steps = 0;       //!< steps or iterations it ran
-  double seconds = 0;  //!< wall time of the fit (preparation, solve, writing the result)
+  int steps = 0;       //!< steps or iterations it ran, with those before a resume
+  double seconds = 0;  //!< wall time of this run (preparation, solve, writing the result)
 };
 ScoredFit fitAndScore(const Clip& clip, const FitSettings& settings,
-                      const std::filesystem::path& result);
+                      const std::filesystem::path& result, const ProgressSink& progress = {},
+                      bool resume = false);
 
 //! A clip's holdout/ (one a program found) against the generator's gt/holdout/, within the
 //! garment's mask: the mean intersection over union over the frames the truth holds something

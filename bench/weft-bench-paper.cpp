@@ -4,10 +4,12 @@
 // each scored against the ground truth and the DensePose proxy. A run takes from minutes to
 // hours, so each is recorded alone in RECORDS/CLIP-READING.json (with the commit and the machine)
 // by --run, and the table is written from the records; several --run processes can share the
-// cores, and a run on another machine (a GPU: --device cuda) adds its record.
+// cores, and a run on another machine (a GPU: --device cuda) adds its record. A run stopped on
+// the way continues from its last checkpoint with --resume; its wall time counts every part.
 //
-// usage: weft-bench-paper [--run CLIP/READING] [--device DEVICE] [--records DIR] [--work DIR]
-//                         [--docs DIR] [--commit HASH] [--list]
+// usage: weft-bench-paper [--run CLIP/READING [--resume]] [--device DEVICE] [--records DIR]
+//                         [--work DIR] [--docs DIR] [--commit HASH] [--list]
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -61,7 +63,8 @@ const std::vector<Reading>& readings() {
        }},
       {"sigma4", "Fourier frequencies of std 4 cycles per half crop (the preset: 1)",
        [](FitSettings& s) { s.fourierSigma = 4; }},
-      {"warm-start", "300 steps on L_prox alone first: a warm start at the proxy",
+      {"warm-start",
+       "300 steps on L_prox alone first: a warm start at the proxy (the `paper-warm` preset)",
        [](FitSettings& s) { s.proxWarmup = 300; }},
       {"resnet18",
        "the paper's 256 feature channels: ResNet-18's stem and first three stages, "
@@ -85,7 +88,26 @@ nlohmann::json scoresJson(const EvalReport& r) {
           {"temporal_px", r.temporalPx}};
 }
 
-void runOne(const std::string& id, const std::string& device, const fs::path& work,
+// The wall seconds a run spent before its latest part, kept beside its checkpoint and brought up
+// to date every minute, so a part that is killed still counts (to its last minute; the steps it
+// made after its last checkpoint are made again and count twice).
+class RunClock {
+ public:
+  explicit RunClock(fs::path result, bool resume) : file_(std::move(result) / "bench-seconds") {
+    if (resume && fs::exists(file_))
+      before_ = nlohmann::json::parse(readTextFile(file_)).at("seconds").get<double>();
+  }
+  double before() const { return before_; }
+  void note(double partSeconds) const {
+    writeTextAtomically(file_, nlohmann::json{{"seconds", before_ + partSeconds}}.dump() + "\n");
+  }
+
+ private:
+  fs::path file_;
+  double before_ = 0;
+};
+
+void runOne(const std::string& id, bool resume, const std::string& device, const fs::path& work,
             const fs::path& records, const std::string& commit) {
   const size_t slash = id.find('/');
   const std::string clipName = id.substr(0, slash), readingName = id.substr(slash + 1);
@@ -97,6 +119,9 @@ void runOne(const std::string& id, const std::string& device, const fs::path& wo
     if (r.name == readingName) reading = &r;
   if (slash == std::string::npos || !clip || !reading)
     throw Error("--run " + id + ": not a CLIP/READING of --list");
+  const fs::path result = work / "results" / (clipName + "-" + readingName);
+  if (resume && !fs::exists(result / "checkpoint.pt"))
+    throw Error("--resume: " + (result / "checkpoint.pt").string() + " is not there");
   const Clip opened = Clip::open(clipFolder(work, *clip));
   FitSettings s = FitSettings::named("paper");
   s.iterations = kMostSteps;
@@ -104,8 +129,18 @@ void runOne(const std::string& id, const std::string& device, const fs::path& wo
   s.checkpointEvery = 1000;
   s.device = device;
   reading->change(s);
-  const bench::ScoredFit fit =
-      bench::fitAndScore(opened, s, work / "results" / (clipName + "-" + readingName));
+  const RunClock clock(result, resume);
+  const auto start = std::chrono::steady_clock::now();
+  auto lastNote = start;
+  const ProgressSink line = bench::progressLine(id);
+  const ProgressSink progress = [&](double fraction, const std::string& message) {
+    if (const auto now = std::chrono::steady_clock::now(); now - lastNote > std::chrono::minutes(1))
+      clock.note(bench::secondsSince(start)), lastNote = now;
+    return line(fraction, message);
+  };
+  bench::ScoredFit fit = bench::fitAndScore(opened, s, result, progress, resume);
+  fit.seconds += clock.before();
+  clock.note(fit.seconds - clock.before());
   const EvalReport proxy = evaluate(densePoseProxy(opened), opened, "proxy", nullptr);
   const nlohmann::json record{{"clip", clipName},
                               {"reading", readingName},
@@ -181,6 +216,7 @@ int main(int argc, char** argv) {
        {"weft-bench-paper [OPTIONS]"},
        "The paper preset run to its plateau, and readings of what the paper leaves unstated.",
        {{"run", "CLIP/READING", "run one fit and record it (--list names them)"},
+        {"resume", "", "with --run: continue the run's last checkpoint"},
         {"device", "DEVICE", "where --run trains: cpu or cuda (default cpu)"},
         {"records", "DIR", "one JSON file per run (default bench/paper-runs)"},
         {"work", "DIR", "clips and results (default /tmp/weft-bench-paper)"},
@@ -200,7 +236,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (const auto id = args.value("run")) {
-      runOne(*id, args.value("device", "cpu"), work, records, args.value("commit", "unknown"));
+      runOne(*id, args.flag("resume"), args.value("device", "cpu"), work, records,
+             args.value("commit", "unknown"));
       return 0;
     }
     std::ostringstream section;
@@ -216,10 +253,11 @@ int main(int argc, char** argv) {
             << " steps), changed as its reading says; `(plateau)`: it stopped there, `(all)`: it "
                "ran every step. The map written is the best by the smoothed training loss "
                "(docs/method.md). Wall time: preparation, DIS flow, training and writing the "
-               "maps, the training on one thread. Ratios: the fit's score over the DensePose "
-               "proxy's on the same clip (below 1: better). A run stopped before its end leaves no "
-               "record; docs/method.md (\"The paper's settings run to the end\") gives those "
-               "that were scored from their checkpoints.\n\nReadings:\n\n";
+               "maps, the training on one thread; a run stopped on the way and continued from its "
+               "checkpoint (`--resume`) counts the time of every part. Ratios: the fit's score "
+               "over the DensePose proxy's on the same clip (below 1: better). docs/method.md "
+               "(\"The paper's settings run to the end\") gives the runs stopped by hand and "
+               "scored from their checkpoints.\n\nReadings:\n\n";
     for (const Reading& r : readings())
       section << "- `" << r.name << "`: " << r.description << "\n";
     section << "\n" << table(records);

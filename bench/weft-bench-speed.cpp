@@ -104,20 +104,12 @@ Run fromJson(const nlohmann::json& j) {
   return r;
 }
 
-// A fit's progress on one line of stderr, labelled.
-ProgressSink progressLine(const std::string& label) {
-  return [label](double fraction, const std::string& line) {
-    std::fprintf(stderr, "\r%s %5.1f%%  %s   ", label.c_str(), 100 * fraction, line.c_str());
-    return true;
-  };
-}
-
 Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
         const fs::path& result) {
   fs::remove_all(result);  // a cold start: no checkpoint, no flow cache
   resetPeakMemory();
   const auto start = std::chrono::steady_clock::now();
-  runFit(clip, settings, result, false, progressLine(name));
+  runFit(clip, settings, result, false, bench::progressLine(name));
   // The steps it ran (a direct solver stops when it has converged).
   const int steps = static_cast<int>(bench::lossTrace(result).size());
   Run r{name, steps, bench::secondsSince(start), peakMemoryGiB(), {}};
@@ -287,7 +279,7 @@ Run fitFrom(const Clip& clip, const std::vector<UvMap>& start, double weightTmp,
   startFromMaps(prepared, start);
   Trainer trainer(std::move(prepared), settings);
   fs::remove(checkpoint);
-  trainer.run(checkpoint, progressLine(name));
+  trainer.run(checkpoint, bench::progressLine(name));
   std::fprintf(stderr, "\n");
   Run r{name, settings.stepsFor(clip.frameCount()), 0, 0, {}};
   r.scores = evaluate(trainer.uvMaps(clip), clip, r.name, nullptr);

@@ -34,6 +34,9 @@ const Quality kQualities[] = {
      "The local/global solver: solves the map to the minimum of its losses and stops there"},
     {"Network", "network", "Weft's network solver, the comparison the benchmarks keep"},
     {"Paper", "paper", "The paper's exact settings (slow on a CPU)"},
+    {"Paper, warm start", "paper-warm",
+     "The paper's settings started at the body model's map and run until the loss settles "
+     "(tens of minutes to hours on a CPU)"},
 };
 // Where a fit from scratch keeps the checkpoint it would replace, until it finishes or pauses.
 const char* kPreviousCheckpoint = "checkpoint.previous.pt";

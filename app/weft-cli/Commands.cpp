@@ -475,8 +475,9 @@ const std::vector<cli::Command>& commands() {
        {{"out", "RESULT", "the result folder to write"},
         {"preset", "NAME",
          "starting settings: default (Weft's field solver), preview, local-global (the "
-         "local/global solver, which stops when converged), network (Weft's network) or paper "
-         "(the paper's settings)"},
+         "local/global solver, which stops when converged), network (Weft's network), paper "
+         "(the paper's settings) or paper-warm (the paper's, started at the proxy and run until "
+         "settled)"},
         {"iters", "N", "training steps (default or 0: automatic, as settings.json then records)"},
         {"seed", "K", "the random seed"},
         {"device", "DEVICE", "where to train: cpu, cuda or auto (default cpu)"},

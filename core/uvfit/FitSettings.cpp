@@ -121,7 +121,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   FitSettings s;
   if (preset == "default") return s;
   s.preset = preset;
-  if (preset == "paper") {
+  if (preset == "paper" || preset == "paper-warm") {
     // The paper: 12-layer ReLU MLP (width not given: 256), Fourier features R^2 -> R^128,
     // L = L_geo + 0.2 L_prox + 0.01 L_z + 0.3 L_tmp, Adam, batch 2048, lr 1e-4.
     s.solver = SolverKind::Network;
@@ -140,6 +140,13 @@ FitSettings FitSettings::named(const std::string& preset) {
     s.weightTmp = 0.3;
     s.proxWarmup = 0;
     s.iterations = 3000;
+    if (preset == "paper-warm") {
+      // The one reading of what the paper leaves unstated that ends below the proxy's error
+      // (docs/method.md): first a few hundred steps on L_prox alone, then until the loss settles.
+      s.proxWarmup = 300;
+      s.iterations = 20000;
+      s.plateauBelow = 0.01;
+    }
     return s;
   }
   if (preset == "network") {
@@ -161,7 +168,7 @@ FitSettings FitSettings::named(const std::string& preset) {
     return s;
   }
   throw Error("fit preset '" + preset +
-              "' is unknown (use default, preview, local-global, network or paper)");
+              "' is unknown (use default, preview, local-global, network, paper or paper-warm)");
 }
 
 }  // namespace weft

@@ -19,6 +19,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/JsonFields.h"
+#include "common/Process.h"
 #include "eval/Evaluator.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
@@ -351,6 +352,21 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   EXPECT_NO_THROW(FitSettings::named("default").validate());
 }
 
+// paper-warm is the paper's settings and differs only in how it starts and when it stops.
+TEST_F(TrainerTest, ThePaperWarmPresetIsThePaperStartedAtTheProxy) {
+  const FitSettings warm = FitSettings::named("paper-warm");
+  EXPECT_EQ(warm.proxWarmup, 300);
+  EXPECT_GT(warm.plateauBelow, 0);
+  EXPECT_GT(warm.iterations, FitSettings::named("paper").iterations);
+  FitSettings paper = FitSettings::named("paper");
+  paper.preset = warm.preset;
+  paper.proxWarmup = warm.proxWarmup;
+  paper.iterations = warm.iterations;
+  paper.plateauBelow = warm.plateauBelow;
+  EXPECT_EQ(nlohmann::json(warm), nlohmann::json(paper));
+  EXPECT_NO_THROW(warm.validate());
+}
+
 TEST_F(TrainerTest, AUsersTorchScriptBackboneGivesTheFeatures) {
   // A tiny backbone made here: a fixed 1x1 convolution to 4 channels at half resolution.
   test::TempDir dir;
@@ -562,27 +578,15 @@ TEST(PreparedClipTest, AFitCanStartFromGivenMaps) {
                     "1 maps for a clip of 2 frames");
 }
 
-namespace {
-int runCli(const std::string& arguments, std::string& output) {
-  FILE* pipe = popen((std::string(WEFT_CLI_PATH) + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return -1;
-  char buffer[256];
-  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  return pclose(pipe);
-}
-}  // namespace
-
 // A settings file changes only the keys it has: over --preset paper, the paper's network stays.
 TEST_F(TrainerTest, ASettingsFileIsReadOverThePreset) {
   test::TempDir out;
   writeTextAtomically(out / "settings.json", R"({"iterations": 3, "working_size": 64})");
-  std::string output;
-  ASSERT_EQ(runCli("fit '" + (dir_->path() / "clip").string() + "' --preset paper --out '" +
-                       (out / "result").string() + "' --settings '" +
-                       (out / "settings.json").string() + "'",
-                   output),
-            0)
-      << output;
+  const ProgramRun run = runProgram(
+      {WEFT_CLI_PATH, "fit", (dir_->path() / "clip").string(), "--preset", "paper", "--out",
+       (out / "result").string(), "--settings", (out / "settings.json").string()},
+      true);
+  ASSERT_EQ(run.status, 0) << run.output;
   FitSettings ran;
   readSettingsFile(out / "result" / "settings.json", "fit settings", ran);
   FitSettings expected = FitSettings::named("paper");
@@ -595,13 +599,13 @@ TEST_F(TrainerTest, ASettingsFileIsReadOverThePreset) {
 TEST_F(TrainerTest, AnUnknownSettingIsRefusedByName) {
   test::TempDir out;
   writeTextAtomically(out / "settings.json", R"({"weight_prox": 0.5, "weightTmp": 7})");
-  std::string output;
-  EXPECT_NE(
-      runCli("fit '" + (dir_->path() / "clip").string() + "' --out '" + (out / "result").string() +
-                 "' --settings '" + (out / "settings.json").string() + "'",
-             output),
-      0);
-  EXPECT_NE(output.find("settings.json: fit settings: unknown key 'weightTmp'"), std::string::npos)
-      << output;
+  const ProgramRun run =
+      runProgram({WEFT_CLI_PATH, "fit", (dir_->path() / "clip").string(), "--out",
+                  (out / "result").string(), "--settings", (out / "settings.json").string()},
+                 true);
+  EXPECT_NE(run.status, 0);
+  EXPECT_NE(run.output.find("settings.json: fit settings: unknown key 'weightTmp'"),
+            std::string::npos)
+      << run.output;
   EXPECT_FALSE(fs::exists(out / "result" / "uv"));
 }
