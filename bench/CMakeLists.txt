@@ -2,7 +2,7 @@
 add_library(weft_bench_support STATIC BenchReport.cpp BenchClips.cpp)
 target_link_libraries(weft_bench_support PUBLIC weft_core)
 target_compile_options(weft_bench_support PRIVATE ${WEFT_WARNINGS})
-foreach(name baselines fit render shading real normals speed solver occluders masks retexture paper)
+foreach(name baselines fit render shading real normals speed solver occluders masks retexture paper long)
   add_executable(weft-bench-${name} weft-bench-${name}.cpp)
   target_link_libraries(weft-bench-${name} PRIVATE weft_bench_support weft_cli)
   target_compile_options(weft-bench-${name} PRIVATE ${WEFT_WARNINGS})

@@ -3,7 +3,8 @@
 # The trainer's benchmark (weft-bench-fit) takes about half an hour on two cores: it runs as two
 # single-threaded halves side by side. Pass "baselines", "fit", "paper", "solver", "occluders", "masks", "speed", "render", "retexture", "shading", "real", "normals" or
 # "gui" to run only that one; "paper-speed" reruns the paper preset's 82-frame fit (hours) that "speed" reads;
-# "paper-runs" runs every fit of weft-bench-paper (hours, two at a time) that "paper" tabulates.
+# "paper-runs" runs every fit of weft-bench-paper (hours, two at a time) that "paper" tabulates;
+# "long" takes 150-, 300- and 600-frame 1080p clips through every job (over an hour, all cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --no-run
@@ -41,6 +42,9 @@ if [ "$which" = all ] || [ "$which" = speed ]; then
 fi
 if [ "$which" = paper-speed ]; then
   build/bin/weft-bench-speed --run-paper --commit "$commit"
+fi
+if [ "$which" = long ]; then
+  build/bin/weft-bench-long --docs docs --commit "$commit"
 fi
 if [ "$which" = paper-runs ]; then
   list=$(build/bin/weft-bench-paper --list)

@@ -16,6 +16,7 @@ add_executable(weft_core_tests
   core/common/AtomicFileTest.cpp
   core/common/DeviceTest.cpp
   core/common/ProgressTest.cpp
+  core/common/ProcessTest.cpp
   core/common/InpaintTest.cpp
   core/common/ParallelTest.cpp
   core/common/SettingsJsonTest.cpp

@@ -1,13 +1,29 @@
 #include "common/Process.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+
 extern char** environ;
 
 namespace weft {
+
+namespace {
+// A process's VmHWM (kB) from its /proc status file; 0 once it has ended.
+long residentPeakKiB(const std::string& statusFile) {
+  std::ifstream in(statusFile);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
+  return 0;
+}
+}  // namespace
 
 ProgramRun runProgram(const std::vector<std::string>& args, bool withErrors) {
   ProgramRun run;
@@ -29,12 +45,27 @@ ProgramRun runProgram(const std::vector<std::string>& args, bool withErrors) {
   posix_spawn_file_actions_destroy(&actions);
   ::close(out[1]);
   if (run.started) {
+    // The kernel's own account (wait4's ru_maxrss) would count the caller's peak too: a spawned
+    // child shares the caller's memory until it runs the program. VmHWM is the program's alone.
+    const std::string status = "/proc/" + std::to_string(child) + "/status";
     char buffer[4096];
-    for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;)
-      run.output.append(buffer, size_t(n));
-    int status = 0;
-    ::waitpid(child, &status, 0);
-    run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    auto sampled = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    for (;;) {
+      pollfd ready{out[0], POLLIN, 0};
+      if (::poll(&ready, 1, 20) > 0) {
+        const ssize_t n = ::read(out[0], buffer, sizeof buffer);
+        if (n <= 0) break;
+        run.output.append(buffer, size_t(n));
+      }
+      if (const auto now = std::chrono::steady_clock::now();
+          now - sampled >= std::chrono::milliseconds(20)) {
+        run.peakMemoryKiB = std::max(run.peakMemoryKiB, residentPeakKiB(status));
+        sampled = now;
+      }
+    }
+    int exit = 0;
+    ::waitpid(child, &exit, 0);
+    run.status = WIFEXITED(exit) ? WEXITSTATUS(exit) : -1;
   }
   ::close(out[0]);
   return run;

@@ -150,7 +150,7 @@ void extendChart(cv::Mat& u, cv::Mat& v, const cv::Mat& unknown, const Image& ma
 
 }  // namespace
 
-std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
+DensePoseChart::DensePoseChart(const Clip& clip) : clip_(clip), placement_(kParts) {
   const int n = clip.frameCount(), w = clip.width(), h = clip.height();
   if (clip.layerCount(ClipLayer::DensePose) < n)
     throw Error(clip.folder().string() + ": the DensePose proxy needs densepose/ for every frame");
@@ -168,51 +168,65 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
       if (iuv0.part[i] > 0)
         samples[iuv0.part[i]].push_back({iuv0.u[i], iuv0.v[i], x + 0.5, y + 0.5});
     }
-  std::array<Affine, kParts> placement;
-  ProxyReport found;
   for (int p = 1; p < kParts; ++p) {
     if (samples[p].size() < kMinPartShare * garment0) continue;
-    placement[p] = fitAffine(samples[p]);
-    if (placement[p].ok) found.parts.push_back(p);
+    const Affine fit = fitAffine(samples[p]);
+    placement_[p] = {fit.a, fit.ok};
+    if (fit.ok) parts_.push_back(p);
   }
-  if (found.parts.empty())
+  if (parts_.empty())
     throw Error(clip.folder().string() + ": no DensePose part covers the garment in frame " +
                 std::to_string(clip.frameNumber(0)));
+}
+
+DensePoseChart::Frame DensePoseChart::frame(int f) const {
+  const int w = clip_.width(), h = clip_.height();
+  const Image mask = clip_.mask(f);
+  const DensePoseIuv iuv = clip_.densePose(f);
+  cv::Mat u(h, w, CV_32F, cv::Scalar(0)), v(h, w, CV_32F, cv::Scalar(0));
+  cv::Mat unknown(h, w, CV_8U, cv::Scalar(255));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = iuv.index(x, y);
+      const Placement& A = placement_[iuv.part[i]];
+      if (mask.at(x, y) < 0.5f || !A.ok) continue;
+      u.at<float>(y, x) = static_cast<float>(A.a[0] * iuv.u[i] + A.a[1] * iuv.v[i] + A.a[2]);
+      v.at<float>(y, x) = static_cast<float>(A.a[3] * iuv.u[i] + A.a[4] * iuv.v[i] + A.a[5]);
+      unknown.at<uint8_t>(y, x) = 0;
+    }
+  // Everything but the chart is unknown, so that only chart pixels feed the extrapolation.
+  if (cv::countNonZero(unknown) == w * h)
+    throw Error(clip_.folder().string() + ": no DensePose part covers the garment in frame " +
+                std::to_string(clip_.frameNumber(f)));
+  extendChart(u, v, unknown, mask);
+  Frame out{Image::make(w, h, 4)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      out.map.at(x, y, 0) = u.at<float>(y, x);
+      out.map.at(x, y, 1) = v.at<float>(y, x);
+      out.map.at(x, y, 3) = 1;
+      ++out.garment;
+      out.covered += unknown.at<uint8_t>(y, x) == 0;
+    }
+  return out;
+}
+
+std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
+  const int n = clip.frameCount(), w = clip.width(), h = clip.height();
+  const DensePoseChart chart(clip);
+  ProxyReport found;
+  found.parts = chart.parts();
 
   // Each frame on its own, in parallel; the sums per frame, added in order after.
   std::vector<UvMap> maps(n);
   std::vector<size_t> covered(n), garment(n);
   std::vector<double> metricSum(n), jacobianSum(n);
   parallelFor(n, [&](int f) {
-    const Image mask = clip.mask(f);
-    const DensePoseIuv iuv = clip.densePose(f);
-    cv::Mat u(h, w, CV_32F, cv::Scalar(0)), v(h, w, CV_32F, cv::Scalar(0));
-    cv::Mat unknown(h, w, CV_8U, cv::Scalar(255));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const size_t i = iuv.index(x, y);
-        const Affine& A = placement[iuv.part[i]];
-        if (mask.at(x, y) < 0.5f || !A.ok) continue;
-        u.at<float>(y, x) = static_cast<float>(A.a[0] * iuv.u[i] + A.a[1] * iuv.v[i] + A.a[2]);
-        v.at<float>(y, x) = static_cast<float>(A.a[3] * iuv.u[i] + A.a[4] * iuv.v[i] + A.a[5]);
-        unknown.at<uint8_t>(y, x) = 0;
-      }
-    // Everything but the chart is unknown, so that only chart pixels feed the extrapolation.
-    if (cv::countNonZero(unknown) == w * h)
-      throw Error(clip.folder().string() + ": no DensePose part covers the garment in frame " +
-                  std::to_string(clip.frameNumber(f)));
-    extendChart(u, v, unknown, mask);
-    UvMap map = Image::make(w, h, 4);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        if (mask.at(x, y) < 0.5f) continue;
-        map.at(x, y, 0) = u.at<float>(y, x);
-        map.at(x, y, 1) = v.at<float>(y, x);
-        map.at(x, y, 3) = 1;
-        ++garment[f];
-        covered[f] += unknown.at<uint8_t>(y, x) == 0;
-      }
-    const Image metric = surfaceMetric(clip.normals(f), clip.settings().normals, mask);
+    DensePoseChart::Frame frame = chart.frame(f);
+    covered[f] = frame.covered, garment[f] = frame.garment;
+    const UvMap& map = frame.map;
+    const Image metric = surfaceMetric(clip.normals(f), clip.settings().normals, clip.mask(f));
     const float maxStep = seamStep(map);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
@@ -221,7 +235,7 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
         metricSum[f] += metric.at(x, y, 0) + metric.at(x, y, 2);
         jacobianSum[f] += J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
       }
-    maps[f] = std::move(map);
+    maps[f] = std::move(frame.map);
   });
   double metricTotal = 0, jacobianTotal = 0;
   size_t coveredTotal = 0, garmentTotal = 0;

@@ -96,16 +96,27 @@ Image toWorking(const Image& full, const CropTransform& crop, int interpolation)
   return toImage(out);
 }
 
-CropTransform cropFor(const Clip& clip, const PrepareSettings& s, std::vector<Image>& masks) {
-  int x0 = clip.width(), y0 = clip.height(), x1 = -1, y1 = -1;
-  for (int i = 0; i < clip.frameCount(); ++i) {
-    masks.push_back(clip.mask(i));
-    const Image& m = masks.back();
+// The square around the garment in every frame. The masks are read again as each frame is
+// prepared rather than kept: at full resolution they would grow with the clip (8 MB a 1080p frame).
+CropTransform cropFor(const Clip& clip, const PrepareSettings& s) {
+  struct Box {
+    int x0, y0, x1 = -1, y1 = -1;
+  };
+  std::vector<Box> boxes(clip.frameCount(), Box{clip.width(), clip.height()});
+  parallelFor(clip.frameCount(), [&](int i) {
+    const Image m = clip.mask(i);
+    Box& b = boxes[i];
     for (int y = 0; y < m.height; ++y)
       for (int x = 0; x < m.width; ++x)
         if (m.at(x, y) >= 0.5f)
-          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-  }
+          b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y0 = std::min(b.y0, y),
+          b.y1 = std::max(b.y1, y);
+  });
+  int x0 = clip.width(), y0 = clip.height(), x1 = -1, y1 = -1;
+  for (const Box& b : boxes)
+    if (b.x1 >= 0)
+      x0 = std::min(x0, b.x0), y0 = std::min(y0, b.y0), x1 = std::max(x1, b.x1),
+      y1 = std::max(y1, b.y1);
   if (x1 < 0) throw Error(clip.folder().string() + ": the masks have no garment pixels");
   const double side = std::max(x1 - x0 + 1, y1 - y0 + 1) * (1 + 2 * s.cropMargin);
   CropTransform crop;
@@ -513,8 +524,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
   if (const FitReadiness ready = fitReadiness(clip); !ready.ready())
     throw Error(clip.folder().string() + ": " + ready.problem());
   PreparedClip p;
-  std::vector<Image> masks;
-  p.crop = cropFor(clip, s, masks);
+  p.crop = cropFor(clip, s);
   std::error_code ec;
   fs::create_directories(cache, ec);
   p.frames.resize(n);
@@ -523,7 +533,7 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
   std::vector<size_t> heldOut(n, 0);
   auto prepareFrame = [&](int t) {
     PreparedFrame& f = p.frames[t];
-    f.mask = toWorking(masks[t], p.crop, cv::INTER_LINEAR);
+    f.mask = toWorking(clip.mask(t), p.crop, cv::INTER_LINEAR);
     for (float& v : f.mask.pixels) v = v >= 0.5f ? 1.0f : 0.0f;
     if (clip.has(ClipLayer::Holdout, t)) {
       f.holdout = toWorking(clip.holdout(t), p.crop, cv::INTER_LINEAR);
@@ -568,8 +578,9 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
 
   if (clip.layerCount(ClipLayer::DensePose) == n) {
     p.report.proxySource = "densepose";
-    const std::vector<UvMap> proxy = densePoseProxy(clip);
-    for (int t = 0; t < n; ++t) p.frames[t].proxy = workingUv(proxy[t], p.crop);
+    // A frame at a time, unscaled: the isometry's scale below is taken on the working grid.
+    const DensePoseChart chart(clip);
+    parallelFor(n, [&](int t) { p.frames[t].proxy = workingUv(chart.frame(t).map, p.crop); });
   } else {
     p.report.proxySource = "identity + flow";
     identityProxy(p);

@@ -1,5 +1,6 @@
 #include "uvfit/FitJob.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -22,11 +23,12 @@ namespace weft {
 
 namespace {
 
+constexpr int kMapWindow = 8;
+
 // Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
 // the clip's normals (|n_z| clamped as in training), and |g_t(x) - g_t+1(x + flow)| in pixels.
-Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const PreparedClip& p,
+Image qualityMap(const Clip& clip, int t, const UvMap& uv, const UvMap* next, const PreparedClip& p,
                  double minNormalZ) {
-  const UvMap& uv = maps[t];
   Image quality = Image::make(uv.width, uv.height, 2);
   const Image metric =
       clampedSurfaceMetric(clip.normals(t), clip.settings().normals, clip.mask(t), minNormalZ);
@@ -43,14 +45,14 @@ Image qualityMap(const Clip& clip, int t, const std::vector<UvMap>& maps, const 
                    r3 = J[0] * J[1] + J[2] * J[3] - F;
       quality.at(x, y, 0) = static_cast<float>(std::sqrt(r1 * r1 + r2 * r2 + r3 * r3));
       // The working grid's flow, read at this pixel and brought to full resolution.
-      if (t + 1 < static_cast<int>(maps.size())) {
+      if (next) {
         int wx, wy;
         const PreparedFrame& f = p.frames[t];
         if (!crop.workingPixel(x, y, wx, wy) || f.flowValid.at(wx, wy) < 0.5f) continue;
-        float next[2];
-        if (sampleUv(maps[t + 1], static_cast<float>(x + 0.5 + f.flow.at(wx, wy, 0) / crop.scale),
-                     static_cast<float>(y + 0.5 + f.flow.at(wx, wy, 1) / crop.scale), 0, next))
-          quality.at(x, y, 1) = std::hypot(next[0] - uv.at(x, y, 0), next[1] - uv.at(x, y, 1));
+        float there[2];
+        if (sampleUv(*next, static_cast<float>(x + 0.5 + f.flow.at(wx, wy, 0) / crop.scale),
+                     static_cast<float>(y + 0.5 + f.flow.at(wx, wy, 1) / crop.scale), 0, there))
+          quality.at(x, y, 1) = std::hypot(there[0] - uv.at(x, y, 0), there[1] - uv.at(x, y, 1));
       }
     }
   return quality;
@@ -80,16 +82,32 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   if (resume) trainer.loadCheckpoint(checkpoint);
   trainer.run(checkpoint, progressPart(progress, 0.05, 0.95), observer, peek);
 
-  reportProgress(progress, 0.95, "writing the UV maps");
-  const std::vector<UvMap> maps = trainer.uvMaps(clip);
   // Each folder whole, the old or the new: a render never reads maps of two fits.
   StagedFolder uv(result / "uv"), quality(result / "quality");
-  writeUvMaps(uv.path(), clip, maps);
-  parallelFor(clip.frameCount(), [&](int t) {
-    writeImage(quality.path() / frameFileName(clip.frameNumber(t), ".exr"),
-               qualityMap(clip, t, maps, trainer.prepared(), settings.minNormalZ), PixelType::Half,
-               ColorLabel::data());
-  });
+  // The full-resolution maps a window of frames at a time (a 1080p map is 33 MB), so memory does
+  // not grow with the clip; a frame's quality map reads the next frame's map too.
+  const int n = clip.frameCount();
+  std::vector<UvMap> maps;  // frames first, first + 1, ...
+  for (int first = 0; first < n;) {
+    reportProgress(
+        progress, 0.95 + 0.05 * first / n,
+        "writing the UV maps: frame " + std::to_string(first + 1) + " of " + std::to_string(n));
+    const int end = std::min(n, first + kMapWindow);
+    while (first + static_cast<int>(maps.size()) < std::min(n, end + 1))
+      maps.push_back(trainer.uvMap(clip, first + static_cast<int>(maps.size())));
+    parallelFor(end - first, [&](int i) {
+      const int t = first + i;
+      const std::string name = frameFileName(clip.frameNumber(t), ".exr");
+      // Zero outside the garment: the file holds the box around it.
+      writeImageCropped(uv.path() / name, maps[i], PixelType::Float, ColorLabel::data());
+      writeImage(quality.path() / name,
+                 qualityMap(clip, t, maps[i], t + 1 < n ? &maps[i + 1] : nullptr,
+                            trainer.prepared(), settings.minNormalZ),
+                 PixelType::Half, ColorLabel::data());
+    });
+    maps.erase(maps.begin(), maps.begin() + (end - first));
+    first = end;
+  }
   uv.commit();
   quality.commit();
   std::ostringstream csv;

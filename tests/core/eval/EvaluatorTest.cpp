@@ -187,6 +187,28 @@ TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
   EXPECT_LT(scored.uvErrorCm, 20.0);
 }
 
+// The chart a frame at a time (as the fit reads it) is the whole proxy before its one scale.
+TEST_F(EvaluatorTest, TheChartFrameByFrameIsTheProxyUnscaled) {
+  ProxyReport report;
+  const auto proxy = densePoseProxy(*clip_, &report);
+  const DensePoseChart chart(*clip_);
+  EXPECT_EQ(chart.parts(), report.parts);
+  for (int f = 0; f < clip_->frameCount(); ++f) {
+    const DensePoseChart::Frame frame = chart.frame(f);
+    ASSERT_EQ(frame.map.pixels.size(), proxy[f].pixels.size());
+    EXPECT_GT(frame.covered, 0u);
+    EXPECT_LE(frame.covered, frame.garment);
+    double worst = 0;
+    for (size_t i = 0; i < frame.map.pixels.size(); i += 4) {
+      EXPECT_EQ(frame.map.pixels[i + 3], proxy[f].pixels[i + 3]);
+      for (int c = 0; c < 2; ++c)
+        worst = std::max(worst,
+                         std::abs(frame.map.pixels[i + c] * report.scale - proxy[f].pixels[i + c]));
+    }
+    EXPECT_LT(worst, 1e-3) << "frame " << f;
+  }
+}
+
 TEST_F(EvaluatorTest, AMismatchedResultIsRefused) {
   std::vector<UvMap> fewer(truth_->begin(), truth_->begin() + 2);
   EXPECT_THROW(score(fewer), Error);
