@@ -7,8 +7,8 @@
 // cores, and a run on another machine (a GPU: --device cuda) adds its record. A run stopped on
 // the way continues from its last checkpoint with --resume; its wall time counts every part.
 //
-// usage: weft-bench-paper [--run CLIP/READING [--resume]] [--device DEVICE] [--records DIR]
-//                         [--work DIR] [--docs DIR] [--commit HASH] [--list]
+// usage: weft-bench-paper [--run CLIP/READING [--resume] [--most-steps N]] [--device DEVICE]
+//                         [--records DIR] [--work DIR] [--docs DIR] [--commit HASH] [--list]
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +38,7 @@ using namespace weft;
 namespace {
 
 constexpr double kPlateau = 0.01;
-constexpr int kMostSteps = 20000;
+constexpr int kMostSteps = 20000;  // unless --most-steps says otherwise
 
 struct TestClip {
   std::string name, description;
@@ -107,8 +107,8 @@ class RunClock {
   double before_ = 0;
 };
 
-void runOne(const std::string& id, bool resume, const std::string& device, const fs::path& work,
-            const fs::path& records, const std::string& commit) {
+void runOne(const std::string& id, bool resume, int mostSteps, const std::string& device,
+            const fs::path& work, const fs::path& records, const std::string& commit) {
   const size_t slash = id.find('/');
   const std::string clipName = id.substr(0, slash), readingName = id.substr(slash + 1);
   const TestClip* clip = nullptr;
@@ -124,7 +124,7 @@ void runOne(const std::string& id, bool resume, const std::string& device, const
     throw Error("--resume: " + (result / "checkpoint.pt").string() + " is not there");
   const Clip opened = Clip::open(clipFolder(work, *clip));
   FitSettings s = FitSettings::named("paper");
-  s.iterations = kMostSteps;
+  s.iterations = mostSteps;
   s.plateauBelow = kPlateau;
   s.checkpointEvery = 1000;
   s.device = device;
@@ -217,6 +217,7 @@ int main(int argc, char** argv) {
        "The paper preset run to its plateau, and readings of what the paper leaves unstated.",
        {{"run", "CLIP/READING", "run one fit and record it (--list names them)"},
         {"resume", "", "with --run: continue the run's last checkpoint"},
+        {"most-steps", "N", "with --run: stop there if it has not settled (default 20000)"},
         {"device", "DEVICE", "where --run trains: cpu or cuda (default cpu)"},
         {"records", "DIR", "one JSON file per run (default bench/paper-runs)"},
         {"work", "DIR", "clips and results (default /tmp/weft-bench-paper)"},
@@ -236,8 +237,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (const auto id = args.value("run")) {
-      runOne(*id, args.flag("resume"), args.value("device", "cpu"), work, records,
-             args.value("commit", "unknown"));
+      const double mostSteps = args.number("most-steps", kMostSteps);
+      if (!(mostSteps >= Trainer::kPlateauFirstStep && mostSteps <= 1e7))
+        throw Error("--most-steps must be from " + std::to_string(Trainer::kPlateauFirstStep) +
+                    " to 10000000");
+      runOne(*id, args.flag("resume"), static_cast<int>(mostSteps), args.value("device", "cpu"),
+             work, records, args.value("commit", "unknown"));
       return 0;
     }
     std::ostringstream section;
@@ -250,8 +255,9 @@ int main(int argc, char** argv) {
             << kPlateau << " (it stops when its training loss changed by less than 1% over "
             << "the last 20% of its steps, from step " << Trainer::kPlateauFirstStep
             << " on; at most " << kMostSteps
-            << " steps), changed as its reading says; `(plateau)`: it stopped there, `(all)`: it "
-               "ran every step. The map written is the best by the smoothed training loss "
+            << " steps unless its run was given more), changed as its reading says; `(plateau)`: "
+               "it stopped there, `(all)`: it ran every step it was given. The map written is the "
+               "best by the smoothed training loss "
                "(docs/method.md). Wall time: preparation, DIS flow, training and writing the "
                "maps, the training on one thread; a run stopped on the way and continued from its "
                "checkpoint (`--resume`) counts the time of every part. Ratios: the fit's score "
