@@ -105,8 +105,16 @@ struct Job {
   double peakGiB = 0;
 };
 
+// weft-cli beside this program, found once at the start (a rebuild while the benchmark runs
+// unlinks /proc/self/exe's target).
+const std::string& weftCli() {
+  static const std::string path =
+      (fs::canonical("/proc/self/exe").parent_path() / "weft-cli").string();
+  return path;
+}
+
 Job runJob(const std::string& name, std::vector<std::string> args) {
-  args.insert(args.begin(), (fs::canonical("/proc/self/exe").parent_path() / "weft-cli").string());
+  args.insert(args.begin(), weftCli());
   std::fprintf(stderr, "  %s ...", name.c_str());
   const auto start = std::chrono::steady_clock::now();
   const ProgramRun run = runProgram(args, true);
@@ -183,6 +191,7 @@ int main(int argc, char** argv) {
        nullptr});
   try {
     const std::vector<int> counts = frameCounts(args.value("frames", "150,300,600"));
+    weftCli();
     const fs::path work = args.value("work", "/tmp/weft-bench-long");
     const fs::path docs = args.value("docs", "docs");
     fs::create_directories(work);

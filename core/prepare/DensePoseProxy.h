@@ -29,7 +29,8 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report = nullpt
 //! densePoseProxy's chart a frame at a time, for a clip whose proxy is too big to hold whole at
 //! full resolution (a 1080p map is 33 MB): the parts' placement is fitted on frame 0 when it is
 //! made, and frame(f) lays frame f's DensePose into the chart and extends it over the mask, before
-//! the scale (which needs every frame). Throws weft::Error as densePoseProxy does.
+//! the scale (which needs every frame). It reads the clip it is given, which must outlive it.
+//! Throws weft::Error as densePoseProxy does.
 class DensePoseChart {
  public:
   explicit DensePoseChart(const Clip& clip);
