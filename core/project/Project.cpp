@@ -49,6 +49,9 @@ namespace {
 void migrate(nlohmann::json& j, int version) {
   if (version == 0) {
     if (j.contains("texture")) {
+      if (j.contains("render") && !j.at("render").is_object())
+        throw Error("\"render\" must be an object of render settings, not " +
+                    std::string(j.at("render").type_name()));
       j["render"]["texture"] = j.at("texture");
       j.erase("texture");
     }
@@ -72,7 +75,7 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number past double's range
     throw Error(file.string() + ": not a readable Weft project (" +
                 (text.empty() ? std::string("the file is empty") : e.what()) +
                 "); nothing was changed");
@@ -89,9 +92,9 @@ Project readProject(const fs::path& file, std::vector<std::string>* warnings) {
     throw Error(file.string() + ": made by a newer Weft (project version " +
                 std::to_string(version) + "; this one reads up to " +
                 std::to_string(Project::kVersion) + ")");
-  migrate(j, version);
   Project p;
   try {
+    migrate(j, version);
     p = j.get<Project>();
   } catch (const Error& e) {
     throw Error(file.string() + ": " + e.what() + "; nothing was changed");

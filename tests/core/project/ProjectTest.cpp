@@ -83,6 +83,11 @@ TEST(Project, CorruptOrForeignFilesSayWhatIsWrongAndChangeNothing) {
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"render\": {\"shadding\": \"auto\"}}",
        "render: unknown key 'shadding'"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"exports\": {}}", "unknown key 'exports'"},
+      {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"iterations\": 1e6122}}",
+       "not a readable Weft project"},
+      // A version-0 file whose texture would move into a "render" that is not an object.
+      {"{\"weft_project\": 0, \"clip\": \"clip\", \"texture\": {}, \"render\": \"x\"}",
+       "\"render\" must be an object of render settings, not string"},
       {"{\"weft_project\": 1, \"clip\": \"clip\", \"fit\": {\"solver\": \"fields\"}}",
        "fit: solver: solver 'fields' is unknown (use field, network or local-global)"},
   };
