@@ -181,7 +181,8 @@ DensePoseChart::DensePoseChart(const Clip& clip) : clip_(clip), placement_(kPart
 
 DensePoseChart::Frame DensePoseChart::frame(int f) const {
   const int w = clip_.width(), h = clip_.height();
-  const Image mask = clip_.mask(f);
+  Frame out{clip_.mask(f), Image::make(w, h, 4)};
+  const Image& mask = out.mask;
   const DensePoseIuv iuv = clip_.densePose(f);
   cv::Mat u(h, w, CV_32F, cv::Scalar(0)), v(h, w, CV_32F, cv::Scalar(0));
   cv::Mat unknown(h, w, CV_8U, cv::Scalar(255));
@@ -199,7 +200,6 @@ DensePoseChart::Frame DensePoseChart::frame(int f) const {
     throw Error(clip_.folder().string() + ": no DensePose part covers the garment in frame " +
                 std::to_string(clip_.frameNumber(f)));
   extendChart(u, v, unknown, mask);
-  Frame out{Image::make(w, h, 4)};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (mask.at(x, y) < 0.5f) continue;
@@ -226,7 +226,7 @@ std::vector<UvMap> densePoseProxy(const Clip& clip, ProxyReport* report) {
     DensePoseChart::Frame frame = chart.frame(f);
     covered[f] = frame.covered, garment[f] = frame.garment;
     const UvMap& map = frame.map;
-    const Image metric = surfaceMetric(clip.normals(f), clip.settings().normals, clip.mask(f));
+    const Image metric = surfaceMetric(clip.normals(f), clip.settings().normals, frame.mask);
     const float maxStep = seamStep(map);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {

@@ -36,6 +36,7 @@ class DensePoseChart {
   explicit DensePoseChart(const Clip& clip);
 
   struct Frame {
+    Image mask;  //!< the frame's garment mask, as the chart read it
     UvMap map;
     size_t garment = 0;  //!< garment pixels
     size_t covered = 0;  //!< of those, the ones a DensePose part covered (the rest extended)
