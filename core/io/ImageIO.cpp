@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <set>
 
 #include "common/AtomicFile.h"
@@ -66,9 +67,54 @@ PixelType supportedType(const fs::path& path, PixelType wanted) {
   return wanted;
 }
 
+// OpenEXR gives each header attribute the memory its size field declares before it reads the
+// value, so a damaged size took gigabytes and seconds on the way to "unexpected end of file".
+// Each declared size is checked against the bytes the file holds first.
+void checkOpenExrHeaders(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char start[8];
+  if (!in.read(reinterpret_cast<char*>(start), 8)) return;
+  if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return;
+  const bool multipart = start[5] & 0x10;  // bit 12 of the version field
+  const auto fail = [&](const std::string& why) {
+    throw Error(path.string() + ": not a readable OpenEXR file (its header " + why + ")");
+  };
+  std::error_code ec;
+  const uint64_t fileSize = fs::file_size(path, ec);
+  const auto readName = [&](std::string& name) {
+    name.clear();
+    for (char c; in.get(c);) {
+      if (c == 0) return;
+      if (name.size() == 255) fail("holds a name longer than 255 characters");
+      name += c;
+    }
+    fail("ends early");
+  };
+  // A file holds one header, or with the multipart flag a list of them ended by an empty one.
+  for (bool more = true; more;) {
+    int attributes = 0;
+    for (std::string name, type;; ++attributes) {
+      readName(name);
+      if (name.empty()) break;
+      readName(type);
+      unsigned char size[4];
+      if (!in.read(reinterpret_cast<char*>(size), 4)) fail("ends early");
+      const uint64_t declared = uint64_t(size[0]) | uint64_t(size[1]) << 8 |
+                                uint64_t(size[2]) << 16 | uint64_t(size[3]) << 24;
+      const uint64_t left = fileSize - uint64_t(in.tellg());
+      if (declared > left)
+        fail("says attribute '" + name + "' holds " + std::to_string(declared) +
+             " bytes, more than the " + std::to_string(left) + " left in the file");
+      in.seekg(std::streamoff(declared), std::ios::cur);
+    }
+    more = multipart && attributes > 0;
+  }
+}
+
 std::unique_ptr<ImageInput> openInput(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
+  checkOpenExrHeaders(path);
   // Alpha stays as the file stores it (PNG: unassociated), so reading and writing round-trip.
   ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);

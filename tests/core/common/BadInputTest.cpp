@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -61,6 +62,28 @@ TEST(BadInput, ImagesDeclaringMorePixelsThanTheLimitAreRefusedBeforeReading) {
   ::unsetenv("WEFT_MAX_IMAGE_PIXELS");
   EXPECT_EQ(readImage(dir / "frame.png").width, 40);
   EXPECT_EQ(maxImagePixels(), size_t(16384) * 16384);
+}
+
+TEST(BadInput, OpenExrHeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
+  test::TempDir dir;
+  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
+  std::string bytes;
+  {
+    std::ifstream in(dir / "normals.exr", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // The first attribute's size field, after the magic and version, its name and its type: set
+  // to 1.7 GB, which OpenEXR allocated before it found the file too short.
+  const size_t name = 8, type = bytes.find('\0', name) + 1, size = bytes.find('\0', type) + 1;
+  ASSERT_LT(size + 4, bytes.size());
+  const uint32_t declared = 0x65676164;
+  std::memcpy(&bytes[size], &declared, 4);
+  {
+    std::ofstream out(dir / "normals.exr", std::ios::binary);
+    out << bytes;
+  }
+  test::expectError([&] { readImage(dir / "normals.exr"); }, "normals.exr");
+  test::expectError([&] { readImageInfo(dir / "normals.exr"); }, "more than the");
 }
 
 TEST(BadInput, ClipSettingsOutOfRangeAreRefused) {
