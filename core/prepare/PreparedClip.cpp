@@ -518,6 +518,10 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
   p.report.proxyFlowShift = moved / count;
 }
 
+void PreparedFrame::releaseSolverLayers() {
+  for (Image* layer : {&holdout, &metric, &proxy, &colour, &backFlow}) *layer = Image();
+}
+
 PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
                                    const fs::path& cache, const ProgressSink& progress) {
   const int n = clip.frameCount();

@@ -61,6 +61,11 @@ struct PreparedFrame {
   Image flow;       //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
   Image flowValid;  //!< 1 channel: 1 where the forward flow passed the consistency check
   Image backFlow;   //!< 2 channels: backward flow t -> t-1 in working pixels (empty for the first)
+
+  //! Frees the layers only a solver's set-up reads (holdout, metric, proxy, colour, backward
+  //! flow), once the solver holds its own copy of them, so that a long clip is not held twice:
+  //! the mask and the forward flow stay, which writing the maps reads.
+  void releaseSolverLayers();
 };
 
 //! What preparation found: reported before fitting and saved with the result.

@@ -12,12 +12,15 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
   const PreparedClip& prepared = in_.prepared;
   const torch::Device device = in_.device;
   const int w = prepared.crop.size, frameCount = static_cast<int>(prepared.frames.size());
-  std::vector<torch::Tensor> proxies;
-  for (int t = 0; t < frameCount; ++t) proxies.push_back(proxyMap(in_, t));
-  field_ = UvField(torch::cat(proxies), in_.settings.fieldLevels);
-  field_->to(device);
-  auto longs = [&](std::vector<int64_t>& v) {
-    return torch::from_blob(v.data(), {int64_t(v.size())}, torch::kLong).clone().to(device);
+  {
+    torch::Tensor proxies = torch::empty({frameCount, 2, w, w});
+    for (int t = 0; t < frameCount; ++t) proxies[t].copy_(proxyMap(in_, t)[0]);
+    field_ = UvField(proxies.to(device), in_.settings.fieldLevels);
+  }
+  // 32-bit indices: a window's pixels number far fewer than 2^31, and a long clip keeps these
+  // for every frame.
+  auto indices = [&](std::vector<int32_t>& v) {
+    return torch::from_blob(v.data(), {int64_t(v.size())}, torch::kInt).clone().to(device);
   };
   auto floats = [&](std::vector<float>& v, int64_t columns) {
     return torch::from_blob(v.data(), {int64_t(v.size()) / columns, columns}, torch::kFloat32)
@@ -25,16 +28,16 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
         .to(device);
   };
   for (int t = 0; t < frameCount; ++t) {
-    const PreparedFrame& f = prepared.frames[t];
+    PreparedFrame& f = in_.prepared.frames[t];
     auto inside = [&](int x, int y) {
       return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f;
     };
-    std::vector<int64_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners[4];
+    std::vector<int32_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners[4];
     std::vector<float> metric, proxyU, proxyV, weights[4], valid;
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
         if (!inside(x, y)) continue;
-        const int64_t i = int64_t(y) * w + x;
+        const int32_t i = y * w + x;
         garment.push_back(i);
         proxyU.push_back(
             static_cast<float>((f.proxy.at(x, y, 0) - prepared.proxyCentreX) / halfSize_));
@@ -54,9 +57,9 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
           const float py = std::clamp(y + f.flow.at(x, y, 1), 0.0f, w - 1.0f);
           const int x0 = std::min(int(px), w - 2), y0 = std::min(int(py), w - 2);
           const float ax = px - x0, ay = py - y0;
-          const int64_t next = int64_t(y0) * w + x0;
+          const int32_t next = y0 * w + x0;
           tmpFrom.push_back(i);
-          const int64_t corner[4] = {next, next + 1, next + w, next + w + 1};
+          const int32_t corner[4] = {next, next + 1, next + w, next + w + 1};
           const float weight[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
           for (int k = 0; k < 4; ++k) {
             corners[k].push_back(corner[k]);
@@ -66,17 +69,18 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
         }
       }
     FramePixels p;
-    p.xFrom = longs(xFrom), p.xTo = longs(xTo), p.yFrom = longs(yFrom), p.yTo = longs(yTo);
+    p.xFrom = indices(xFrom), p.xTo = indices(xTo), p.yFrom = indices(yFrom), p.yTo = indices(yTo);
     p.metric = floats(metric, 4);
-    p.garment = longs(garment);
+    p.garment = indices(garment);
     p.proxyU = floats(proxyU, 1).view({-1}), p.proxyV = floats(proxyV, 1).view({-1});
-    p.tmpFrom = longs(tmpFrom);
+    p.tmpFrom = indices(tmpFrom);
     for (int k = 0; k < 4; ++k) {
-      p.tmpCorner[k] = longs(corners[k]);
+      p.tmpCorner[k] = indices(corners[k]);
       p.tmpWeight[k] = floats(weights[k], 1).view({-1});
     }
     p.tmpValid = floats(valid, 1).view({-1});
     frames_.push_back(std::move(p));
+    f.releaseSolverLayers();  // the frame's pixels above are this solver's copy
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "clip/Clip.h"
 #include "clip/ClipReport.h"
@@ -23,7 +24,11 @@ namespace weft {
 
 namespace {
 
-constexpr int kMapWindow = 8;
+// Frames whose full-resolution maps are made and written side by side: one per core (a 1080p
+// map is 33 MB, and its quality map reads the frame's normals and mask beside it).
+int mapWindow() {
+  return static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+}
 
 // Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
 // the clip's normals (|n_z| clamped as in training), and |g_t(x) - g_t+1(x + flow)| in pixels.
@@ -92,7 +97,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
     reportProgress(
         progress, 0.95 + 0.05 * first / n,
         "writing the UV maps: frame " + std::to_string(first + 1) + " of " + std::to_string(n));
-    const int end = std::min(n, first + kMapWindow);
+    const int end = std::min(n, first + mapWindow());
     while (first + static_cast<int>(maps.size()) < std::min(n, end + 1))
       maps.push_back(trainer.uvMap(clip, first + static_cast<int>(maps.size())));
     parallelFor(end - first, [&](int i) {

@@ -16,10 +16,13 @@
 namespace weft::uvfit {
 
 //! What a solver is built on. The trainer owns all of it for the whole fit; one random stream
-//! draws every batch, so that a resumed fit draws the same ones as an uninterrupted fit.
+//! draws every batch, so that a resumed fit draws the same ones as an uninterrupted fit. A
+//! solver copies what its steps read out of `prepared` and may release each frame's solver
+//! layers (PreparedFrame::releaseSolverLayers) as soon as it has; the trainer releases them all
+//! once the solver is built.
 struct SolverInputs {
   const FitSettings& settings;
-  const PreparedClip& prepared;
+  PreparedClip& prepared;
   torch::Device device;
   torch::Generator& generator;
 };

@@ -125,6 +125,7 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   torch::manual_seed(s.settings.seed);
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});
+  for (PreparedFrame& f : s.prepared.frames) f.releaseSolverLayers();
   if (!s.solver->updatesItself())
     s.optimizer = std::make_unique<torch::optim::Adam>(
         s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));

@@ -79,7 +79,7 @@ TEST(LocalGlobalTest, TheClipIsFactoredOnceAndTheAccelerationNeverGoesUphill) {
   writeDevelopableClip("diagonal-folds", 4, 64, dir.path() / "clip");
   const Clip clip = Clip::open(dir.path() / "clip");
   const FitSettings settings = localGlobal(64);
-  const PreparedClip prepared =
+  PreparedClip prepared =
       PreparedClip::prepare(clip, settings.preparation(), dir.path() / "cache", nullptr);
   // Built directly, to count its factorisations: one per frame and the coarse system's, none
   // per iteration.
