@@ -17,8 +17,8 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
     for (int t = 0; t < frameCount; ++t) proxies[t].copy_(proxyMap(in_, t)[0]);
     field_ = UvField(proxies.to(device), in_.settings.fieldLevels);
   }
-  // 32-bit indices: a window's pixels number far fewer than 2^31, and a long clip keeps these
-  // for every frame.
+  // 32-bit indices, as a long clip keeps these for every frame (FitSettings::validate keeps a
+  // window's map values below 2^31).
   auto indices = [&](std::vector<int32_t>& v) {
     return torch::from_blob(v.data(), {int64_t(v.size())}, torch::kInt).clone().to(device);
   };

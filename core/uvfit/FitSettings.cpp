@@ -102,6 +102,11 @@ void FitSettings::validate() const {
         "be negative");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
+  // The field solver indexes a window's maps (u and v of field_frames frames) with 32 bits.
+  if (solver == SolverKind::Field && 2.0 * fieldFrames * workingSize * workingSize >= 2147483648.0)
+    throw Error(
+        "fit settings field_frames and working_size are too large together for the field "
+        "solver (2 x field_frames x working_size^2 must stay below 2^31)");
 }
 
 int FitSettings::stepsFor(int frames) const {

@@ -348,6 +348,12 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   s = quick();
   s.batch = 0;
   test::expectError([&] { s.validate(); }, "batch");
+  // A field window past 32-bit indices: 2 x 4096 x 512^2 = 2^31 map values.
+  s = FitSettings::named("default");
+  s.fieldFrames = 4096, s.workingSize = 512;
+  test::expectError([&] { s.validate(); }, "field_frames and working_size");
+  s.fieldFrames = 4095;
+  EXPECT_NO_THROW(s.validate());
   EXPECT_NO_THROW(FitSettings::named("paper").validate());
   EXPECT_NO_THROW(FitSettings::named("default").validate());
 }
