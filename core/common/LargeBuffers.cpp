@@ -9,4 +9,8 @@ void reuseLargeBuffers() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and freed memory is kept until this much is idle
 }
 
+void returnFreedMemory() {
+  malloc_trim(0);
+}
+
 }  // namespace weft

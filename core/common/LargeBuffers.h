@@ -8,4 +8,9 @@ namespace weft {
 //! instead of 0.82 (docs/benchmarks.md). Call once at the start of a program.
 void reuseLargeBuffers();
 
+//! Hands the pages of freed buffers back to the system, after a job has let go of much memory
+//! at once (a fit's preparation, once its solver holds its own copy): reuseLargeBuffers keeps
+//! them otherwise, and the buffers other threads freed are not reused by this one's.
+void returnFreedMemory();
+
 }  // namespace weft

@@ -32,7 +32,7 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
     auto inside = [&](int x, int y) {
       return x >= 0 && y >= 0 && x < w && y < w && f.mask.at(x, y) >= 0.5f;
     };
-    std::vector<int32_t> xFrom, xTo, yFrom, yTo, garment, tmpFrom, corners[4];
+    std::vector<int32_t> xFrom, yFrom, garment, tmpFrom, corner;
     std::vector<float> metric, proxyU, proxyV, weights[4], valid;
     for (int y = 0; y < w; ++y)
       for (int x = 0; x < w; ++x) {
@@ -46,8 +46,7 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
         // Every garment pixel with a neighbour each way has a Jacobian, so none is left free.
         const bool right = inside(x + 1, y), below = inside(x, y + 1);
         if ((right || inside(x - 1, y)) && (below || inside(x, y - 1))) {
-          xFrom.push_back(right ? i : i - 1), xTo.push_back(right ? i + 1 : i);
-          yFrom.push_back(below ? i : i - w), yTo.push_back(below ? i + w : i);
+          xFrom.push_back(right ? i : i - 1), yFrom.push_back(below ? i : i - w);
           for (int c = 0; c < 3; ++c) metric.push_back(f.metric.at(x, y, c));
           metric.push_back(geoWeight(f, x, y, in_.settings.geoRelative));
         }
@@ -57,27 +56,20 @@ FieldSolver::FieldSolver(const SolverInputs& inputs)
           const float py = std::clamp(y + f.flow.at(x, y, 1), 0.0f, w - 1.0f);
           const int x0 = std::min(int(px), w - 2), y0 = std::min(int(py), w - 2);
           const float ax = px - x0, ay = py - y0;
-          const int32_t next = y0 * w + x0;
           tmpFrom.push_back(i);
-          const int32_t corner[4] = {next, next + 1, next + w, next + w + 1};
+          corner.push_back(y0 * w + x0);
           const float weight[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-          for (int k = 0; k < 4; ++k) {
-            corners[k].push_back(corner[k]);
-            weights[k].push_back(weight[k]);
-          }
+          for (int k = 0; k < 4; ++k) weights[k].push_back(weight[k]);
           valid.push_back(f.flowValid.at(x, y));
         }
       }
     FramePixels p;
-    p.xFrom = indices(xFrom), p.xTo = indices(xTo), p.yFrom = indices(yFrom), p.yTo = indices(yTo);
+    p.xFrom = indices(xFrom), p.yFrom = indices(yFrom);
     p.metric = floats(metric, 4);
     p.garment = indices(garment);
     p.proxyU = floats(proxyU, 1).view({-1}), p.proxyV = floats(proxyV, 1).view({-1});
-    p.tmpFrom = indices(tmpFrom);
-    for (int k = 0; k < 4; ++k) {
-      p.tmpCorner[k] = indices(corners[k]);
-      p.tmpWeight[k] = floats(weights[k], 1).view({-1});
-    }
+    p.tmpFrom = indices(tmpFrom), p.tmpCorner = indices(corner);
+    for (int k = 0; k < 4; ++k) p.tmpWeight[k] = floats(weights[k], 1).view({-1});
     p.tmpValid = floats(valid, 1).view({-1});
     frames_.push_back(std::move(p));
     f.releaseSolverLayers();  // the frame's pixels above are this solver's copy
@@ -93,7 +85,7 @@ StepLosses FieldSolver::losses(bool warmup) {
                 count = std::min<int64_t>(frameCount, c.fieldFrames);
   const int64_t first =
       torch::randint(0, frameCount - count + 1, {1}, in_.generator).item<int64_t>();
-  const int64_t plane = int64_t(prepared.crop.size) * prepared.crop.size;
+  const int64_t w = prepared.crop.size, plane = w * w;
   // Every pixel the losses read, in one gather per coordinate: each gather's backward fills the
   // window's whole maps, so one of each is much cheaper than one per use. The parts, in order:
   enum Part { Garment, XTo, XFrom, YTo, YFrom, TmpFrom, Corner0, Parts = Corner0 + 4 };
@@ -103,17 +95,19 @@ StepLosses FieldSolver::losses(bool warmup) {
     const FramePixels& p = frames_[first + k];
     const int64_t u = 2 * k * plane;  // frame k's u plane in the window's maps; v follows it
     pieces[Garment].push_back(p.garment + u);
-    pieces[XTo].push_back(p.xTo + u);
+    pieces[XTo].push_back(p.xFrom + (u + 1));
     pieces[XFrom].push_back(p.xFrom + u);
-    pieces[YTo].push_back(p.yTo + u);
+    pieces[YTo].push_back(p.yFrom + (u + w));
     pieces[YFrom].push_back(p.yFrom + u);
     proxyU.push_back(p.proxyU);
     proxyV.push_back(p.proxyV);
     metric.push_back(p.metric);
     if (temporal && k + 1 < count) {
       pieces[TmpFrom].push_back(p.tmpFrom + u);
+      const int64_t next = u + 2 * plane;  // frame k + 1's u plane
+      const int64_t offsets[4] = {0, 1, w, w + 1};
       for (int j = 0; j < 4; ++j) {
-        pieces[Corner0 + j].push_back(p.tmpCorner[j] + u + 2 * plane);  // in frame k + 1
+        pieces[Corner0 + j].push_back(p.tmpCorner + (next + offsets[j]));
         tmpWeight[j].push_back(p.tmpWeight[j]);
       }
       tmpValid.push_back(p.tmpValid);

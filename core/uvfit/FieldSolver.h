@@ -21,15 +21,15 @@ class FieldSolver : public Solver {
   // The field solver's view of one frame: indices of its working pixels (y * W + x) and what the
   // losses compare there.
   struct FramePixels {
-    torch::Tensor xFrom, xTo, yFrom,
-        yTo;                       // (N) each pixel's horizontal and vertical neighbour pair:
-                                   // forward differences, backward ones at the garment's edge
+    torch::Tensor xFrom, yFrom;    // (N) the first of each pixel's horizontal and vertical
+                                   // neighbour pairs (the second is 1 right, 1 down): forward
+                                   // differences, backward ones at the garment's edge
     torch::Tensor metric;          // (N, 4) E, F, G, weight
     torch::Tensor garment;         // (M) every garment pixel
     torch::Tensor proxyU, proxyV;  // (M) normalised proxy there
     torch::Tensor tmpFrom;         // (K) garment pixels with usable flow to the next frame
-    torch::Tensor tmpCorner[4];    // (K) the next frame's pixels around x + flow
-    torch::Tensor tmpWeight[4];    // (K) their bilinear weights
+    torch::Tensor tmpCorner;       // (K) the top left of the next frame's 2x2 around x + flow
+    torch::Tensor tmpWeight[4];    // (K) the bilinear weights of those four, row by row
     torch::Tensor tmpValid;        // (K)
   };
 

@@ -86,6 +86,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
   trainer.run(checkpoint, progressPart(progress, 0.05, 0.95), observer, peek);
+  trainer.releaseTraining();
 
   // Each folder whole, the old or the new: a render never reads maps of two fits.
   StagedFolder uv(result / "uv"), quality(result / "quality");

@@ -14,6 +14,7 @@
 #include "common/AtomicFile.h"
 #include "common/ComputeDevice.h"
 #include "common/Error.h"
+#include "common/LargeBuffers.h"
 #include "uvfit/Solver.h"
 
 namespace fs = std::filesystem;
@@ -104,6 +105,11 @@ struct Trainer::State {
   // The best state by the training loss (an average over steps, never the ground truth).
   double bestLoss = 1e30, smoothedLoss = -1;
   std::vector<torch::Tensor> best;
+  bool released = false;  // releaseTraining
+
+  void requireTraining() const {
+    if (released) throw Error("the trainer has let its training state go (releaseTraining)");
+  }
 
   torch::nn::Module& model() { return solver->model(); }
   const torch::nn::Module& model() const { return solver->model(); }
@@ -126,6 +132,7 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});
   for (PreparedFrame& f : s.prepared.frames) f.releaseSolverLayers();
+  returnFreedMemory();
   if (!s.solver->updatesItself())
     s.optimizer = std::make_unique<torch::optim::Adam>(
         s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));
@@ -158,6 +165,7 @@ const std::vector<FitStep>& Trainer::trace() const {
 
 FitStep Trainer::step() {
   State& s = *state_;
+  s.requireTraining();
   const FitSettings& c = s.settings;
   const double start = secondsNow();
   if (s.solver->updatesItself()) {
@@ -279,8 +287,17 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
   if (!checkpoint.empty()) saveCheckpoint(checkpoint);
 }
 
+void Trainer::releaseTraining() {
+  State& s = *state_;
+  s.optimizer.reset();
+  std::vector<torch::Tensor>().swap(s.best);
+  s.released = true;
+  returnFreedMemory();
+}
+
 void Trainer::saveCheckpoint(const fs::path& path) const {
   const State& s = *state_;
+  s.requireTraining();
   torch::serialize::OutputArchive archive;
   s.model().save(archive);
   if (s.optimizer) {

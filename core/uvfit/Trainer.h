@@ -79,6 +79,11 @@ class Trainer {
   void run(const std::filesystem::path& checkpoint, const ProgressSink& progress,
            const FitObserver& observer = {}, const FitPeek& peek = {});
 
+  //! Lets go of what only training reads (the optimiser's moments, the best state kept aside),
+  //! once the last checkpoint is written: a long clip's maps are then written in the memory the
+  //! training held. The trainer still gives maps but no longer steps or checkpoints (both throw).
+  void releaseTraining();
+
   //! Writes model, optimiser, step count, random-number state and trace, atomically.
   void saveCheckpoint(const std::filesystem::path& path) const;
   //! Restores all of it; throws weft::Error naming the file if it was made with other settings

@@ -99,6 +99,19 @@ TEST_F(TrainerTest, LossesFallAndTheSeedMakesItRepeatable) {
   EXPECT_LT(meanGeo(a.trace().size() - 5, a.trace().size()), 0.8 * meanGeo(first, first + 5));
 }
 
+// runFit lets the training state go before it writes a long clip's maps.
+TEST_F(TrainerTest, AReleasedTrainerGivesTheSameMapsAndTrainsNoFurther) {
+  FitSettings s = quick();
+  Trainer a(prepared(s), s), b(prepared(s), s);
+  for (int k = 0; k < 20; ++k) a.step(), b.step();
+  a.releaseTraining();
+  const Clip clip = Clip::open(dir_->path() / "clip");
+  EXPECT_EQ(a.uvMap(clip, 1).pixels, b.uvMap(clip, 1).pixels);
+  test::expectError([&] { a.step(); }, "let its training state go");
+  test::expectError([&] { a.saveCheckpoint(dir_->path() / "late.pt"); }, "training state");
+  EXPECT_FALSE(fs::exists(dir_->path() / "late.pt"));
+}
+
 TEST(LossFall, IsTheFallOfTheWindowedMeanOverTheSpan) {
   std::vector<double> falling(100);
   for (int i = 0; i < 100; ++i) falling[i] = 100 - i;
