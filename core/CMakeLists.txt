@@ -52,7 +52,7 @@ weft_layer(synth
 
 weft_layer(prepare
   SOURCES prepare/SurfaceMetric.cpp prepare/OpticalFlow.cpp prepare/DensePoseProxy.cpp
-          prepare/Shading.cpp prepare/Lighting.cpp prepare/Grain.cpp prepare/PreparedClip.cpp
+          prepare/Shading.cpp prepare/Lighting.cpp prepare/Grain.cpp prepare/PreparedClip.cpp prepare/FlowProxy.cpp
   LINKS weft_clip
   PRIVATE ${OpenCV_LIBS})
 
