@@ -117,7 +117,7 @@ struct FitSettings {
   int batch = 2048;            //!< pixels per step
   double learningRate = 3e-3;  //!< the network's presets: 1e-3 (Weft's), 1e-4 (the paper's)
   Schedule schedule = Schedule::Cosine;
-  int checkpointEvery = 250;  //!< steps between checkpoints
+  int checkpointEvery = 250;  //!< steps between checkpoints (a long clip's: more, see Trainer::run)
   unsigned seed = 1;
   std::string device = "cpu";  //!< cpu, cuda, cuda:N or auto
   int threads = 1;  //!< threads of math; 0: one per core. LibTorch and OpenBLAS ran fastest

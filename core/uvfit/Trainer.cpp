@@ -105,6 +105,10 @@ struct Trainer::State {
   // The best state by the training loss (an average over steps, never the ground truth).
   double bestLoss = 1e30, smoothedLoss = -1;
   std::vector<torch::Tensor> best;
+  // Which parameters have changed since `best` was taken: a new best copies those alone (the
+  // field solver's steps reach a window of its frames, and a long clip's whole state is
+  // gigabytes). Empty: all of them.
+  std::vector<char> changedSinceBest;
   bool released = false;  // releaseTraining
 
   void requireTraining() const {
@@ -197,8 +201,13 @@ FitStep Trainer::step() {
                 " (its loss is not a number); the settings or the clip's normals are unusable");
   // Gradients set to none, not zero: Adam then leaves the parameters a step did not reach (the
   // field's frames outside its window) and their moments as they are.
-  for (auto& p : s.model().parameters()) p.mutable_grad().reset();
+  std::vector<torch::Tensor> parameters = s.model().parameters();
+  for (auto& p : parameters) p.mutable_grad().reset();
   losses.total.backward();
+  if (s.changedSinceBest.size() != parameters.size())
+    s.changedSinceBest.assign(parameters.size(), 1);
+  for (size_t i = 0; i < parameters.size(); ++i)
+    if (parameters[i].grad().defined()) s.changedSinceBest[i] = 1;
   s.optimizer->step();
   result.total = losses.total.item<double>();
   result.pixelsPerSecond = losses.pixels / std::max(1e-9, secondsNow() - start);
@@ -210,8 +219,10 @@ FitStep Trainer::step() {
         s.smoothedLoss < 0 ? result.total : 0.95 * s.smoothedLoss + 0.05 * result.total;
     if (s.iteration % 25 == 0 && s.smoothedLoss < s.bestLoss) {
       s.bestLoss = s.smoothedLoss;
-      s.best.clear();
-      for (const auto& p : s.model().parameters()) s.best.push_back(p.detach().clone());
+      s.best.resize(parameters.size());
+      for (size_t i = 0; i < parameters.size(); ++i)
+        if (s.changedSinceBest[i]) s.best[i] = parameters[i].detach().clone();
+      std::fill(s.changedSinceBest.begin(), s.changedSinceBest.end(), 0);
     }
   }
   return result;
@@ -227,6 +238,12 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
   // Cancel is heard) comes at least twice a second whichever the solver.
   const bool direct = s.solver->updatesItself();
   double lastPeek = start, lastReport = start, lastCheckpoint = start;
+  // A long clip's checkpoint takes seconds (all its frames' state): one that falls due waits
+  // until the fit has run kCheckpointWait times as long as the last took to write, so that
+  // checkpoints never take more than a tenth of the fit, whatever the clip's length.
+  constexpr double kCheckpointWait = 9;
+  double checkpointSeconds = 0;
+  bool checkpointPending = false;
   double shown = 0;  // the fraction last reported: progress never runs back
   while (!done()) {
     const FitStep r = step();
@@ -235,11 +252,15 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
       peek.readMap(*this);
       lastPeek = secondsNow();
     }
-    const bool checkpointDue =
+    checkpointPending |=
         direct ? now - lastCheckpoint >= 5 : s.iteration % s.settings.checkpointEvery == 0;
-    if (checkpointDue && !checkpoint.empty()) {
+    if (checkpointPending && now - lastCheckpoint >= kCheckpointWait * checkpointSeconds &&
+        !checkpoint.empty()) {
+      const double writing = secondsNow();
       saveCheckpoint(checkpoint);
       lastCheckpoint = secondsNow();
+      checkpointSeconds = lastCheckpoint - writing;
+      checkpointPending = false;
     }
     if (s.iteration % 10 == 0 || done() || now - lastReport >= 0.5) {
       lastReport = now;
@@ -291,6 +312,7 @@ void Trainer::releaseTraining() {
   State& s = *state_;
   s.optimizer.reset();
   std::vector<torch::Tensor>().swap(s.best);
+  s.changedSinceBest.clear();
   s.released = true;
   returnFreedMemory();
 }
@@ -362,6 +384,7 @@ void Trainer::loadCheckpoint(const fs::path& path) {
       s.trace.push_back(
           {static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
     s.best.clear();
+    s.changedSinceBest.clear();
     for (size_t i = 0; i < s.model().parameters().size(); ++i) {
       torch::Tensor p;
       if (!archive.try_read("best_" + std::to_string(i), p)) break;

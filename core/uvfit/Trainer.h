@@ -74,8 +74,9 @@ class Trainer {
   const std::vector<FitStep>& trace() const;
 
   //! Runs to the end, reporting to the sink (fraction, losses, pixels/s, ETA) and writing a
-  //! checkpoint every settings().checkpointEvery steps and when asked to stop (then rethrows
-  //! Cancelled). The best state by the training loss is restored at the end.
+  //! checkpoint every settings().checkpointEvery steps (later where the last checkpoint took
+  //! more than a ninth of the time since it: a long clip's) and when asked to stop (then
+  //! rethrows Cancelled). The best state by the training loss is restored at the end.
   void run(const std::filesystem::path& checkpoint, const ProgressSink& progress,
            const FitObserver& observer = {}, const FitPeek& peek = {});
 

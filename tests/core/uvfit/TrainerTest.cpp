@@ -112,6 +112,46 @@ TEST_F(TrainerTest, AReleasedTrainerGivesTheSameMapsAndTrainsNoFurther) {
   EXPECT_FALSE(fs::exists(dir_->path() / "late.pt"));
 }
 
+// The best state is kept by copying only what changed since the last best (a field step reaches
+// a window of the frames): what run restores must still be the whole state of one step, every
+// frame as it was at that step.
+TEST_F(TrainerTest, TheRestoredBestIsTheWholeStateOfOneStep) {
+  test::TempDir dir;
+  test::makeSynthClip(dir / "clip", "skirt", 4, 96, 11);
+  const Clip c = Clip::open(dir / "clip");
+  FitSettings s = quick();
+  s.fieldFrames = 2;   // each step moves two of the four frames
+  s.iterations = 160;  // not a multiple of 25: the last state is never the best one kept
+  Trainer trainer(PreparedClip::prepare(c, s.preparation(), dir / "cache", nullptr), s);
+  std::vector<std::vector<std::vector<float>>> seen;  // per step, each frame's map
+  FitPeek everyStep;
+  everyStep.seconds = 0;
+  everyStep.readMap = [&](const Trainer& t) {
+    seen.emplace_back();
+    for (int f = 0; f < c.frameCount(); ++f) seen.back().push_back(t.uvMap(c, f).pixels);
+  };
+  trainer.run({}, nullptr, {}, everyStep);
+  ASSERT_EQ(seen.size(), 160u);
+  std::vector<std::vector<float>> restored;
+  for (int f = 0; f < c.frameCount(); ++f) restored.push_back(trainer.uvMap(c, f).pixels);
+  EXPECT_NE(restored, seen.back()) << "the best state was not restored";
+  int match = -1;
+  for (size_t k = 0; k < seen.size(); ++k)
+    if (seen[k] == restored) match = static_cast<int>(k) + 1;  // seen[k] is after step k + 1
+  ASSERT_GT(match, 0) << "the restored maps are no one step's";
+  // And that step is the best one kept: the lowest running mean of the loss (0.95 of the last,
+  // 0.05 of the step's) after the warm-up, looked at every 25 steps.
+  double smoothed = -1, lowest = 1e30;
+  int best = 0;
+  for (const FitStep& r : trainer.trace()) {
+    if (r.iteration < s.proxWarmup) continue;
+    smoothed = smoothed < 0 ? r.total : 0.95 * smoothed + 0.05 * r.total;
+    if ((r.iteration + 1) % 25 == 0 && smoothed < lowest) lowest = smoothed, best = r.iteration + 1;
+  }
+  EXPECT_GT(best, 25) << "the test needs a best found after the first";
+  EXPECT_EQ(match, best);
+}
+
 TEST(LossFall, IsTheFallOfTheWindowedMeanOverTheSpan) {
   std::vector<double> falling(100);
   for (int i = 0; i < 100; ++i) falling[i] = 100 - i;
