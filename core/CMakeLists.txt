@@ -80,7 +80,7 @@ weft_layer(uvfit
 target_include_directories(weft_uvfit SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 weft_layer(retexture
-  SOURCES retexture/ClipFrame.cpp retexture/FabricTexture.cpp retexture/Retexture.cpp retexture/RenderJob.cpp
+  SOURCES retexture/ClipFrame.cpp retexture/FabricTexture.cpp retexture/MipFilter.cpp retexture/Retexture.cpp retexture/RenderJob.cpp
           retexture/ExportJob.cpp retexture/Answer.cpp
   LINKS weft_prepare
   PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO PkgConfig::OCIO)

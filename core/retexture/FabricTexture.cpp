@@ -18,6 +18,7 @@
 #include "common/Error.h"
 #include "common/JsonFields.h"
 #include "io/ImageIO.h"
+#include "retexture/MipFilter.h"
 
 namespace fs = std::filesystem;
 
@@ -80,6 +81,8 @@ struct FabricTexture::Impl {
   // mixes two versions of an image.
   OIIO::ustring name;
   OIIO::TextureOpt options;
+  std::unique_ptr<MipFilter> inMemory;  // the levels, where they fit in memory
+  TextureWrap wrap = TextureWrap::Periodic;
   std::array<double, 6> map{};  // textureCoordinateMap(placement)
   int width = 0, height = 0;
 };
@@ -238,7 +241,8 @@ void writeMipmapped(const Image& image, const fs::path& file, const std::string&
 }  // namespace
 
 FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
-                             const fs::path& cacheFolder, const ProgressSink& progress)
+                             const fs::path& cacheFolder, const ProgressSink& progress,
+                             size_t inMemoryBytes)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.placement = placement;
@@ -273,6 +277,9 @@ FabricTexture::FabricTexture(const TexturePlacement& placement, const ColorConfi
   m.name = OIIO::ustring(tx.string());
   m.options.fill = 0;
   m.options.interpmode = OIIO::TextureOpt::InterpBilinear;  // what the GPU preview does too
+  // RGBA floats, the levels a third more than the image.
+  if (double(m.width) * m.height * 16 * 4 / 3 <= double(inMemoryBytes))
+    m.inMemory = std::make_unique<MipFilter>(mipLevels());
 }
 
 void FabricTexture::place(const TexturePlacement& placement) {
@@ -295,6 +302,9 @@ void FabricTexture::place(const TexturePlacement& placement) {
   m.options.swrap = m.options.twrap = placement.wrap == "periodic" ? OIIO::TextureOpt::WrapPeriodic
                                       : placement.wrap == "clamp"  ? OIIO::TextureOpt::WrapClamp
                                                                    : OIIO::TextureOpt::WrapBlack;
+  m.wrap = placement.wrap == "periodic" ? TextureWrap::Periodic
+           : placement.wrap == "clamp"  ? TextureWrap::Clamp
+                                        : TextureWrap::Black;
   m.map = textureCoordinateMap(placement);
 }
 
@@ -373,17 +383,21 @@ void limitAnisotropy(double& sx, double& tx, double& sy, double& ty, double limi
 
 struct FabricTexture::Sampler::State {
   const FabricTexture::Impl& texture;
-  PrivateSystem* system;
+  PrivateSystem* system;  // null where the levels are in memory
   OIIO::TextureSystem::TextureHandle* handle;
 };
 
 FabricTexture::Sampler::Sampler(const FabricTexture& texture) {
+  if (texture.impl_->inMemory) {
+    state_.reset(new State{*texture.impl_, nullptr, nullptr});
+    return;
+  }
   PrivateSystem* system = systemPool().acquire();
   state_.reset(new State{*texture.impl_, system, system->handle(texture.impl_->name)});
 }
 
 FabricTexture::Sampler::~Sampler() {
-  systemPool().release(state_->system);
+  if (state_->system) systemPool().release(state_->system);
 }
 
 void FabricTexture::Sampler::lookup(float u, float v, float dudx, float dvdx, float dudy,
@@ -401,6 +415,11 @@ void FabricTexture::Sampler::lookup(float u, float v, float dudx, float dvdx, fl
   at(dudy, dvdy, sy, ty);
   sx -= map[2], tx -= map[5], sy -= map[2], ty -= map[5];
   limitAnisotropy(sx, tx, sy, ty, kMaxAnisotropy);
+  if (m.inMemory) {
+    m.inMemory->lookup(m.wrap, float(s), float(t), float(sx), float(tx), float(sy), float(ty),
+                       rgba);
+    return;
+  }
   OIIO::TextureOpt options = m.options;
   float result[4] = {0, 0, 0, 1};
   OIIO::TextureSystem& system = *state_->system->system;

@@ -47,21 +47,26 @@ TexturePlacement draggedBy(TexturePlacement p, double du, double dv);
 
 //! A texture ready for filtered lookups on the cloth: linearised with OpenColorIO from its own
 //! colour space (OIIO 2.4 has no colour transform at lookup), turned into a float MIP-mapped
-//! texture with OIIO's make_texture (cached by file, date, size and the colour conversion), and
-//! sampled through OIIO's TextureSystem with the footprint of the pixel (its elliptical,
-//! anisotropic filter with bilinear probes), so fine stripes do not alias. shaders/retexture.frag
-//! samples the same MIP levels the same way for the GPU preview.
+//! texture (cached by file, date, size and the colour conversion), and sampled with the footprint
+//! of the pixel by OIIO's elliptical, anisotropic filter with bilinear probes, so fine stripes do
+//! not alias: through OIIO's TextureSystem, or where the levels fit in `inMemoryBytes`, by the
+//! same filter over the levels held in memory (MipFilter, a fraction of the cost per lookup).
+//! shaders/retexture.frag samples the same MIP levels the same way for the GPU preview.
 class FabricTexture {
  public:
   //! Footprints are made at most this anisotropic (widening their narrow side) before the lookup,
   //! so OIIO's own limit never acts and the GPU preview can follow the filter exactly.
   static constexpr float kMaxAnisotropy = 15.75f;
+  //! The MIP levels are held in memory up to this size (a 4096 px texture's take 341 MB); a
+  //! larger texture is read tile by tile through OIIO's cache.
+  static constexpr size_t kInMemoryBytes = size_t(512) << 20;
 
   //! Throws weft::Error naming the file when it cannot be read or converted, or when the
   //! placement is unusable (cm per repeat not positive, unknown wrap or colour space). Reading
   //! and MIP-mapping a large image takes seconds: `progress` hears each stage (and may cancel).
   FabricTexture(const TexturePlacement& placement, const ColorConfig& colors,
-                const std::filesystem::path& cacheFolder, const ProgressSink& progress = {});
+                const std::filesystem::path& cacheFolder, const ProgressSink& progress = {},
+                size_t inMemoryBytes = kInMemoryBytes);
   ~FabricTexture();
 
   //! Linear RGBA, alpha premultiplied, at cloth position (u, v) (cm) whose pixel spans

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core/utility.hpp>
+#include <random>
 #include <utility>
 
 #include "ExpectError.h"
@@ -124,6 +125,64 @@ TEST(FabricTexture, FineStripesDoNotAlias) {
   EXPECT_LT(
       worst,
       0.1);  // the stated bound: within 0.1 of the box filter's 0.5 (point samples are 0.3 off)
+}
+
+// The in-memory filter (MipFilter) against OIIO's TextureSystem reading the same MIP file: a
+// non-square, non-power-of-two texture with alpha and hard edges, every wrap, footprints from
+// point samples through magnified, minified, sheared and 15x anisotropic ones.
+TEST(FabricTexture, TheInMemoryFilterIsOiiosTextureSystem) {
+  test::TempDir dir;
+  Image image = Image::make(150, 97, 4);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      image.at(x, y, 0) = (x / 5 + y / 7) % 2 ? 0.9f : 0.1f;
+      image.at(x, y, 1) = float(x) / image.width;
+      image.at(x, y, 2) = (x * x + 3 * y) % 11 / 10.0f;
+      image.at(x, y, 3) = (x > 20 && y > 10) ? 1.0f : 0.3f;
+    }
+  const fs::path file = dir / "texture.exr";
+  writeImage(file, image, PixelType::Float);
+  const auto colors = ColorConfig::builtIn();
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> unit(0, 1), angle(0, 6.2831853f);
+  double worst = 0;
+  size_t lookups = 0;
+  for (const char* wrap : {"periodic", "clamp", "decal"}) {
+    TexturePlacement p = linearPlacement(file, 10.0);
+    p.wrap = wrap;
+    const FabricTexture inMemory(p, *colors, dir / "cache"), oiio(p, *colors, dir / "cache", {}, 0);
+    const FabricTexture::Sampler fast(inMemory), reference(oiio);
+    for (int k = 0; k < 4000; ++k) {
+      // Cloth positions over three repeats and around the image's edges (cm; 10 cm a repeat).
+      const float u = -10 + 30 * unit(random), v = -10 + 30 * unit(random);
+      // A footprint from 1e-4 to 30 texels wide, up to 20 times longer than wide, at any angle.
+      const float size = 10.0f / 150 * std::pow(10.0f, -4 + 5.5f * unit(random)),
+                  stretch = std::pow(20.0f, unit(random)), a = angle(random), b = angle(random);
+      const float kind = unit(random);
+      float dudx = size * stretch * std::cos(a), dvdx = size * stretch * std::sin(a),
+            dudy = -size * std::sin(b), dvdy = size * std::cos(b);
+      if (kind < 0.05f)
+        dudx = dvdx = dudy = dvdy = 0;  // a point sample
+      else if (kind < 0.1f)
+        dudy = dvdy = 0;  // no extent along y
+      float x[4], y[4];
+      fast.lookup(u, v, dudx, dvdx, dudy, dvdy, x);
+      reference.lookup(u, v, dudx, dvdx, dudy, dvdy, y);
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(x[c] - y[c])));
+      ++lookups;
+    }
+  }
+  EXPECT_EQ(lookups, 12000u);
+  EXPECT_LT(worst, 1e-4) << "the largest difference of a channel, in linear values 0-1";
+  // No position (a map's NaN) shows nothing; a footprint that is not a number, a point sample.
+  TexturePlacement p = linearPlacement(file, 10.0);
+  const FabricTexture texture(p, *colors, dir / "cache");
+  float none[4], point[4], plain[4];
+  texture.lookup(NAN, 1, 0, 0, 0, 0, none);
+  EXPECT_EQ(std::vector<float>(none, none + 4), std::vector<float>(4, 0.0f));
+  texture.lookup(3, 1, NAN, 0, 0, INFINITY, point);
+  texture.lookup(3, 1, 0, 0, 0, 0, plain);
+  EXPECT_EQ(std::vector<float>(point, point + 4), std::vector<float>(plain, plain + 4));
 }
 
 TEST(FabricTexture, BadTexturesAreRefusedByName) {
