@@ -74,19 +74,30 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
                 ": the flow would tie frames that are not neighbours (renumber the frames, or fit "
                 "each unbroken run as a clip of its own)");
   const auto start = std::chrono::steady_clock::now();
+  // Where the wall time went, for the report: each phase's seconds.
+  auto since = start;
+  const auto phase = [&since] {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - since).count();
+    since = now;
+    return seconds;
+  };
   const FolderLock lock(result, "a fit");
   for (const char* folder : {"", "uv", "cache", "quality"}) removeStaleTemporaries(result / folder);
   const fs::path checkpoint = result / "checkpoint.pt";
   PreparedClip prepared = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
                                                 progressPart(progress, 0.0, 0.05));
   const PrepareReport prep = prepared.report;
+  const double prepareSeconds = phase();
   // Building the solver can take seconds (the local/global solver factors every frame's system).
   reportProgress(progress, 0.05,
                  "setting up the " + std::string(nameOf(settings.solver)) + " solver");
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
+  const double setupSeconds = phase();
   trainer.run(checkpoint, progressPart(progress, 0.05, 0.95), observer, peek);
   trainer.releaseTraining();
+  const double trainSeconds = phase();
 
   // Each folder whole, the old or the new: a render never reads maps of two fits.
   StagedFolder uv(result / "uv"), quality(result / "quality");
@@ -116,6 +127,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   }
   uv.commit();
   quality.commit();
+  const double mapSeconds = phase();
   std::ostringstream csv;
   csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
   for (const auto& r : trainer.trace())
@@ -140,6 +152,11 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
                               {"proxy_flow_shift_px", prep.proxyFlowShift},
                               {"iterations", trainer.iteration()},
                               {"seconds", seconds},
+                              {"phase_seconds",
+                               {{"prepare", prepareSeconds},
+                                {"solver_setup", setupSeconds},
+                                {"train", trainSeconds},
+                                {"maps", mapSeconds}}},
                               {"crop",
                                {{"x0", trainer.prepared().crop.x0},
                                 {"y0", trainer.prepared().crop.y0},

@@ -337,6 +337,14 @@ TEST_F(TrainerTest, TheFitWritesFullResolutionMapsAndReports) {
   EXPECT_NE(readTextFile(out / "losses.csv").find("iteration,total,geo"), std::string::npos);
   const auto report = nlohmann::json::parse(readTextFile(out / "report.json"));
   EXPECT_EQ(report.at("iterations").get<int>(), 60);
+  // The phases account for the wall time (the report's own writing aside).
+  double phases = 0;
+  for (const char* phase : {"prepare", "solver_setup", "train", "maps"}) {
+    const double seconds = report.at("phase_seconds").at(phase).get<double>();
+    EXPECT_GE(seconds, 0) << phase;
+    phases += seconds;
+  }
+  EXPECT_NEAR(phases, report.at("seconds").get<double>(), 0.05);
   EXPECT_TRUE(std::isfinite(evaluate(maps, c, "fit", nullptr).uvErrorCm));
   // A second fit into the same folder, stopped on the way, leaves the first one's settings.
   FitSettings other = s;
