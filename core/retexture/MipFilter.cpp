@@ -63,12 +63,6 @@ MipFilter::MipFilter(std::vector<Image> levels) : levels_(std::move(levels)) {
       throw Error("a MIP level must be RGBA and not empty");
 }
 
-size_t MipFilter::bytes() const {
-  size_t total = 0;
-  for (const Image& level : levels_) total += level.pixels.size() * sizeof(float);
-  return total;
-}
-
 void MipFilter::lookup(TextureWrap wrap, float s, float t, float dsdx, float dtdx, float dsdy,
                        float dtdy, float rgba[4]) const {
   std::fill(rgba, rgba + 4, 0.0f);

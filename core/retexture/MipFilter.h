@@ -13,10 +13,10 @@ enum class TextureWrap { Periodic, Clamp, Black };
 //! OpenImageIO's texture filter for a pixel's footprint (TextureSystem::texture with its default
 //! MIP mode and bilinear probes: the footprint's ellipse, the one or two MIP levels its minor axis
 //! picks, Gaussian-weighted probes along its major axis), done over MIP levels held in memory.
-//! It gives TextureSystem's values to within rounding (FabricTextureTest compares the two) at a
-//! fraction of its cost per lookup, which has no tile cache and no options to go through: a 1080p
-//! garment is close to a million lookups a frame. Read-only once made: any number of threads may
-//! look up at once.
+//! It gives TextureSystem's values to within rounding (test
+//! FabricTexture.TheInMemoryFilterIsOiiosTextureSystem compares the two) at a fraction of its cost
+//! per lookup, which has no tile cache and no options to go through: a 1080p garment is close to a
+//! million lookups a frame. Read-only once made: any number of threads may look up at once.
 class MipFilter {
  public:
   //! `levels`: RGBA, finest first, each half the size of the one before (rounded down, at least
@@ -28,9 +28,6 @@ class MipFilter {
   //! (FabricTexture limits it to kMaxAnisotropy).
   void lookup(TextureWrap wrap, float s, float t, float dsdx, float dtdx, float dsdy, float dtdy,
               float rgba[4]) const;
-
-  //! The memory the levels take, in bytes.
-  size_t bytes() const;
 
  private:
   std::vector<Image> levels_;
