@@ -230,16 +230,20 @@ Image Clip::normals(int i) const {
                 std::to_string(image.channels));
   const bool encoded =
       image.storedType == PixelType::UInt8 || image.storedType == PixelType::UInt16;
-  Image n = Image::make(image.width, image.height, 3);
+  // Three channels are decoded in place; a fourth is dropped into a new image.
+  const bool inPlace = image.channels == 3;
+  Image n = inPlace ? std::move(image) : Image::make(image.width, image.height, 3);
+  const Image& stored = inPlace ? n : image;
   size_t bad = 0;
-  for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
+  for (size_t p = 0; p < static_cast<size_t>(n.width) * n.height; ++p) {
     for (int c = 0; c < 3; ++c) {
-      float v = image.pixels[p * image.channels + c];
+      float v = stored.pixels[p * stored.channels + c];
       if (encoded) v = 2.0f * v - 1.0f;
       if (!std::isfinite(v)) ++bad;
       n.pixels[3 * p + c] = v;
     }
   }
+  n.storedType = PixelType::Float;
   if (bad > 0)
     throw Error(path.string() + ": " + std::to_string(bad) +
                 " normal components are NaN or infinite");

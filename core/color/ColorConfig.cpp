@@ -403,9 +403,10 @@ void ColorConfig::convertEightBit(Image& image, const std::string& from,
   parallelRows(image.height, [&](int first, int last) {
     for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
       for (int c = 0; c < 3; ++c) {
-        const float v = image.pixels[p * n + c];
-        const long k = std::lround(v * 255.0f);
-        if (k < 0 || k > 255 || table.at(int(k), 0, c) != v) {
+        const float v = image.pixels[p * n + c], x = v * 255.0f;
+        // Rounded to the nearest level (any rounding does: v must be that level's value).
+        const int k = x >= 0.0f && x < 255.5f ? int(x + 0.5f) : -1;
+        if (k < 0 || table.at(k, 0, c) != v) {
           levels = false;
           return;
         }

@@ -7,7 +7,9 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <mutex>
 #include <set>
 
 #include "common/AtomicFile.h"
@@ -67,15 +69,40 @@ PixelType supportedType(const fs::path& path, PixelType wanted) {
   return wanted;
 }
 
+// Whether an OpenEXR channel list of `size` bytes at `in` names only R, G, B and A, each half or
+// float and sampled at every pixel.
+bool plainChannels(std::ifstream& in, uint64_t size) {
+  std::string list(size, '\0');
+  if (!in.read(list.data(), std::streamsize(size))) return false;
+  size_t at = 0, channels = 0;
+  while (at < list.size() && list[at] != 0) {
+    const size_t end = list.find('\0', at);
+    if (end == std::string::npos || end + 17 > list.size()) return false;
+    const std::string name = list.substr(at, end - at);
+    int32_t type = 0, xSampling = 0, ySampling = 0;
+    std::memcpy(&type, &list[end + 1], 4);  // OpenEXR is little-endian, as this machine
+    std::memcpy(&xSampling, &list[end + 9], 4);
+    std::memcpy(&ySampling, &list[end + 13], 4);
+    if (name.size() != 1 || std::string("RGBA").find(name[0]) == std::string::npos ||
+        (type != 1 && type != 2) || xSampling != 1 || ySampling != 1)
+      return false;
+    at = end + 17, ++channels;
+  }
+  return channels >= 1 && channels <= 4;
+}
+
 // OpenEXR gives each header attribute the memory its size field declares before it reads the
 // value, so a damaged size took gigabytes and seconds on the way to "unexpected end of file".
-// Each declared size is checked against the bytes the file holds first.
-void checkOpenExrHeaders(const fs::path& path) {
+// Each declared size is checked against the bytes the file holds first. Returns whether the file
+// is one that OpenEXR's core library decodes as its classic one does (plainExr).
+bool checkOpenExrHeaders(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   unsigned char start[8];
-  if (!in.read(reinterpret_cast<char*>(start), 8)) return;
-  if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return;
+  if (!in.read(reinterpret_cast<char*>(start), 8)) return false;
+  if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return false;
   const bool multipart = start[5] & 0x10;  // bit 12 of the version field
+  // Bits 9 (tiles), 10 (long names), 11 (deep) and 12 (parts) of the version field.
+  bool plain = (start[5] & 0x1e) == 0, rgba = false, knownCompression = false;
   const auto fail = [&](const std::string& why) {
     throw Error(path.string() + ": not a readable OpenEXR file (its header " + why + ")");
   };
@@ -105,20 +132,47 @@ void checkOpenExrHeaders(const fs::path& path) {
       if (declared > left)
         fail("says attribute '" + name + "' holds " + std::to_string(declared) +
              " bytes, more than the " + std::to_string(left) + " left in the file");
-      in.seekg(std::streamoff(declared), std::ios::cur);
+      const std::streampos value = in.tellg();
+      if (name == "compression" && type == "compression" && declared == 1) {
+        char code = 0;
+        in.get(code);
+        knownCompression = code >= 0 && code <= 3;  // none, RLE, ZIPS, ZIP
+      } else if (name == "channels" && type == "chlist") {
+        rgba = plainChannels(in, declared);
+      }
+      in.seekg(value + std::streamoff(declared));
     }
     more = multipart && attributes > 0;
   }
+  return plain && rgba && knownCompression;
 }
 
 std::unique_ptr<ImageInput> openInput(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
-  checkOpenExrHeaders(path);
+  const bool plainExr = checkOpenExrHeaders(path);
   // Alpha stays as the file stores it (PNG: unassociated), so reading and writing round-trip.
   ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto input = ImageInput::open(path.string(), &config);
+  // Plain scanline OpenEXR files (as Weft writes its UV maps, normals and passes) go to OpenEXR's
+  // core library, which decodes them faster than the classic one (a 1080p float UV map in about
+  // 0.6 of the time); the rest (tiles, PIZ, DWA, B44, layers) to the classic one, as the core
+  // library of OpenEXR 3.1 misreads some of those. OIIO picks its reader by a global setting when
+  // it makes one: every opening here takes the lock under which that setting changes.
+  static std::mutex choosing;
+  const std::lock_guard<std::mutex> lock(choosing);
+  std::unique_ptr<ImageInput> input;
+  if (plainExr) {
+    const int before = OIIO::get_int_attribute("openexr:core");
+    OIIO::attribute("openexr:core", 1);
+    input = ImageInput::create(path.string(), false, &config);
+    OIIO::attribute("openexr:core", before);
+    ImageSpec spec;
+    if (input && !input->open(path.string(), spec, config))
+      throw Error(path.string() + ": cannot read the image (" + input->geterror() + ")");
+  } else {
+    input = ImageInput::open(path.string(), &config);
+  }
   if (!input) {
     throw Error(path.string() + ": cannot read the image (" + OIIO::geterror() + ")");
   }

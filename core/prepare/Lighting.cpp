@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 
 namespace weft::lighting {
 
@@ -30,10 +31,13 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   const size_t stride = std::max<size_t>(1, garmentPixels(f.mask) / kFitSamples);
   std::vector<std::array<double, 9>> basis;
   std::vector<double> target;
-  size_t k = 0;
+  size_t phase = 0;  // every stride-th garment pixel, the first one first
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      if (!inGarment(f.mask, x, y) || k++ % stride) continue;
+      if (!inGarment(f.mask, x, y)) continue;
+      const bool taken = phase == 0;
+      phase = phase + 1 == stride ? 0 : phase + 1;
+      if (!taken) continue;
       std::array<double, 9> b;
       if (!harmonics(*f.normals, x, y, b)) continue;
       basis.push_back(b);
@@ -44,13 +48,17 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   std::vector<double> weights(basis.size(), 1.0);
   cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
   for (int iteration = 0; iteration < 5; ++iteration) {
-    cv::Mat normal = cv::Mat::zeros(9, 9, CV_64F), rhs = cv::Mat::zeros(9, 1, CV_64F);
-    for (size_t i = 0; i < basis.size(); ++i)
+    // Summed in local arrays, which nothing else can alias: the same sums, kept in registers.
+    double n[81] = {}, r[9] = {};
+    for (size_t i = 0; i < basis.size(); ++i) {
+      const std::array<double, 9>& b = basis[i];
       for (int a = 0; a < 9; ++a) {
-        rhs.at<double>(a) += weights[i] * basis[i][a] * target[i];
-        for (int c = 0; c < 9; ++c)
-          normal.at<double>(a, c) += weights[i] * basis[i][a] * basis[i][c];
+        const double wa = weights[i] * b[a];
+        r[a] += wa * target[i];
+        for (int c = 0; c < 9; ++c) n[9 * a + c] += wa * b[c];
       }
+    }
+    const cv::Mat normal(9, 9, CV_64F, n), rhs(9, 1, CV_64F, r);
     cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
     std::vector<float> residuals(basis.size());
     for (size_t i = 0; i < basis.size(); ++i) {
@@ -63,25 +71,31 @@ Image fitLighting(const ShadingFrame& f, int channel) {
     for (size_t i = 0; i < basis.size(); ++i)
       weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
   }
+  // Pixels without a usable normal are marked -1 (the fit's own values are at least 0).
+  const double* c = coefficients.ptr<double>();
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!inGarment(f.mask, x, y)) continue;
+        std::array<double, 9> b;
+        if (!harmonics(*f.normals, x, y, b)) {
+          s.at(x, y) = -1;
+          continue;
+        }
+        double v = 0;
+        for (int a = 0; a < 9; ++a) v += c[a] * b[a];
+        s.at(x, y) = static_cast<float>(std::max(0.0, v));
+      }
+  });
+  // Garment pixels without a usable normal get the frame's mean shading rather than black (summed
+  // in scan order, so that the mean does not depend on how the rows were shared out).
   double sum = 0;
   size_t count = 0;
-  std::vector<size_t> withoutNormal;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!inGarment(f.mask, x, y)) continue;
-      std::array<double, 9> b;
-      if (!harmonics(*f.normals, x, y, b)) {
-        withoutNormal.push_back(static_cast<size_t>(y) * w + x);
-        continue;
-      }
-      double v = 0;
-      for (int a = 0; a < 9; ++a) v += coefficients.at<double>(a) * b[a];
-      s.at(x, y) = static_cast<float>(std::max(0.0, v));
-      sum += s.at(x, y), ++count;
-    }
-  // Garment pixels without a usable normal get the frame's mean shading rather than black.
+  for (size_t p = 0; p < s.pixels.size(); ++p)
+    if (s.pixels[p] >= 0) sum += s.pixels[p], count += f.mask.pixels[p] >= 0.5f;
   const float mean = count ? static_cast<float>(sum / count) : 0;
-  for (size_t p : withoutNormal) s.pixels[p] = mean;
+  for (float& v : s.pixels)
+    if (v < 0) v = mean;
   return s;
 }
 

@@ -11,7 +11,8 @@ namespace {
 constexpr float kHalfPi = 1.57079632679489661923f;
 
 // Texel x of a row (or column) n texels long, wrapped; false where it is outside a black border.
-bool wrapTexel(TextureWrap wrap, int& x, int n) {
+inline bool wrapTexel(TextureWrap wrap, int& x, int n) {
+  if (x >= 0 && x < n) return true;  // most texels: no wrap to pay for
   switch (wrap) {
     case TextureWrap::Periodic:
       x %= n;
@@ -27,8 +28,8 @@ bool wrapTexel(TextureWrap wrap, int& x, int n) {
 }
 
 // Adds weight times the bilinear interpolation of `level` at (s, t) (0-1 across it) to sum.
-void addBilinear(const Image& level, TextureWrap wrap, float s, float t, float weight,
-                 float sum[4]) {
+inline void addBilinear(const Image& level, TextureWrap wrap, float s, float t, float weight,
+                        float sum[4]) {
   float x = s * float(level.width) - 0.5f, y = t * float(level.height) - 0.5f;
   // Beyond 2^30 texels a float no longer tells texels apart (and an int would overflow): far
   // positions are brought back within the image's repeats or to its edge first.
@@ -87,7 +88,6 @@ void MipFilter::lookup(TextureWrap wrap, float s, float t, float dsdx, float dtd
   const double root = std::sqrt((A - C) * (A - C) + B * B);
   float major = std::min(std::sqrt(std::max(0.0f, float((A + C + root) * 0.5))), 1000.0f),
         minor = std::min(std::sqrt(std::max(0.0f, float((A + C - root) * 0.5))), 1000.0f);
-  const float theta = std::atan2(float(B), float(A - C)) * 0.5f + kHalfPi;
   float aspect = minor > 0 ? std::max(1.0f, major / minor) : 1e6f;
 
   // The finest level on which the minor axis is at most a texel, blended with the one before.
@@ -116,13 +116,16 @@ void MipFilter::lookup(TextureWrap wrap, float s, float t, float dsdx, float dtd
   constexpr int kMaxProbes = 64;
   const int probes = std::clamp(int(2.0f * aspect - 1.0f), 1, kMaxProbes);
   const float span = 2.0f * (major - minor);
-  const float ds = std::cos(theta) * span * 0.5f, dt = std::sin(theta) * span * 0.5f;
-  float position[kMaxProbes], weight[kMaxProbes];
-  if (probes == 1) {
+  float position[kMaxProbes], weight[kMaxProbes], ds = 0, dt = 0;
+  if (probes == 1) {  // the centre alone (most lookups): the axis's direction is not needed
     position[0] = 0, weight[0] = 1;
-  } else if (probes == 2) {
-    position[0] = -0.5f, position[1] = 0.5f, weight[0] = weight[1] = 0.5f;
   } else {
+    const float theta = std::atan2(float(B), float(A - C)) * 0.5f + kHalfPi;
+    ds = std::cos(theta) * span * 0.5f, dt = std::sin(theta) * span * 0.5f;
+  }
+  if (probes == 2) {
+    position[0] = -0.5f, position[1] = 0.5f, weight[0] = weight[1] = 0.5f;
+  } else if (probes > 2) {
     const float scale = major / span, step = 1.0f / float(probes);
     float total = 0;
     for (int i = 0; i < probes; ++i) {

@@ -186,15 +186,21 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
   Image edge;
   const Image cloth = renderCloth(clip, in, shading, texture, settings, edge);
   const Image over = clothOver(cloth, in.linear, edge.empty() ? nullptr : &edge);
-  // Only the new cloth's pixels go back into the clip's colour space, gathered into one row:
-  // outside it the input's own values are written, not a colour round trip of them.
+  // Only the new cloth's pixels go back into the clip's colour space, gathered into rows (which
+  // convert on every core; the last is padded with black): outside it the input's own values are
+  // written, not a colour round trip of them.
   std::vector<size_t> covered;
   for (size_t p = 0; p < size_t(cloth.width) * cloth.height; ++p)
     if (cloth.pixels[4 * p + 3] > 0) covered.push_back(p);
   const int n = over.channels;
-  Image clothPixels = Image::make(int(covered.size()), covered.empty() ? 0 : 1, n);
-  for (size_t i = 0; i < covered.size(); ++i)
-    std::copy_n(&over.pixels[n * covered[i]], n, &clothPixels.pixels[n * i]);
+  constexpr int kRowPixels = 4096;
+  const int rows = int((covered.size() + kRowPixels - 1) / kRowPixels);
+  Image clothPixels = Image::make(rows ? kRowPixels : 0, rows, n);
+  parallelRows(rows, [&](int first, int last) {
+    const size_t end = std::min(covered.size(), size_t(last) * kRowPixels);
+    for (size_t i = size_t(first) * kRowPixels; i < end; ++i)
+      std::copy_n(&over.pixels[n * covered[i]], n, &clothPixels.pixels[n * i]);
+  });
   colors.convert(clothPixels, colors.linearSpace(), clip.settings().colorSpace);
   Image out = in.stored;
   const bool grained = grain != std::array<double, 3>{0, 0, 0};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 
 #include "common/Error.h"
@@ -17,30 +18,22 @@ namespace {
 template <typename In>
 cv::Rect boxAround(int w, int h, int margin, In in) {
   int x0 = w, y0 = h, x1 = -1, y1 = -1;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (in(x, y))
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  std::mutex merge;
+  parallelRows(h, [&](int first, int last) {
+    int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x)
+        if (in(x, y))
+          bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y),
+          by1 = std::max(by1, y);
+    const std::lock_guard<std::mutex> lock(merge);
+    x0 = std::min(x0, bx0), x1 = std::max(x1, bx1), y0 = std::min(y0, by0), y1 = std::max(y1, by1);
+  });
   if (x1 < 0) return {};
   return cv::Rect(x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin) &
          cv::Rect(0, 0, w, h);
 }
 
-// `box` of `image`, every channel.
-Image cropped(const Image& image, const cv::Rect& box) {
-  Image out = Image::make(box.width, box.height, image.channels);
-  const size_t row = size_t(box.width) * image.channels;
-  for (int y = 0; y < box.height; ++y)
-    std::copy_n(&image.pixels[image.index(box.x, box.y + y)], row, &out.pixels[y * row]);
-  return out;
-}
-
-// `part` written over `box` of `image`.
-void paste(Image& image, const Image& part, const cv::Rect& box) {
-  const size_t row = size_t(box.width) * image.channels;
-  for (int y = 0; y < box.height; ++y)
-    std::copy_n(&part.pixels[y * row], row, &image.pixels[image.index(box.x, box.y + y)]);
-}
 }  // namespace
 
 Image insideDistance(const Image& mask, const UvMap& uv) {
@@ -53,13 +46,17 @@ Image insideDistance(const Image& mask, const UvMap& uv) {
   const cv::Rect box = boxAround(w, h, 1, garment);
   if (box.empty()) return out;
   cv::Mat inside(box.height, box.width, CV_8U), distance;
-  for (int y = 0; y < box.height; ++y)
-    for (int x = 0; x < box.width; ++x)
-      inside.at<uint8_t>(y, x) = garment(box.x + x, box.y + y) ? 255 : 0;
+  parallelRows(box.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < box.width; ++x)
+        inside.at<uint8_t>(y, x) = garment(box.x + x, box.y + y) ? 255 : 0;
+  });
   cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  for (int y = 0; y < box.height; ++y)
-    for (int x = 0; x < box.width; ++x)
-      out.at(box.x + x, box.y + y) = inside.at<uint8_t>(y, x) ? distance.at<float>(y, x) : 0.0f;
+  parallelRows(box.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < box.width; ++x)
+        out.at(box.x + x, box.y + y) = inside.at<uint8_t>(y, x) ? distance.at<float>(y, x) : 0.0f;
+  });
   return out;
 }
 
@@ -87,43 +84,55 @@ std::vector<int> nearestOf(const cv::Mat& set) {
 }  // namespace
 
 namespace {
-// garmentEdge over the whole of the images given.
-Image edgeOf(const Image& linear, const Image& stored, const Image& inside) {
-  const int w = inside.width, h = inside.height;
+// The edge pixels of `edge` (garmentEdge) within `box` of the frame: all the edge's pixels when
+// the box holds the garment and a margin around it.
+void edgeWithin(const cv::Rect& box, const Image& linear, const Image& stored, const Image& inside,
+                Image& edge) {
+  const int w = box.width, h = box.height;
+  const auto d = [&](int x, int y) { return inside.at(box.x + x, box.y + y); };
   cv::Mat outside(h, w, CV_8U), outsideDistance;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = inside.at(x, y) > 0 ? 0 : 255;
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = d(x, y) > 0 ? 0 : 255;
+  });
   cv::distanceTransform(outside, outsideDistance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   cv::Mat background(h, w, CV_8U), cloth(h, w, CV_8U);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      background.at<uint8_t>(y, x) = outsideDistance.at<float>(y, x) >= 2 ? 255 : 0;
-      cloth.at<uint8_t>(y, x) = inside.at(x, y) >= kEdgePixels ? 255 : 0;
-    }
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) {
+        background.at<uint8_t>(y, x) = outsideDistance.at<float>(y, x) >= 2 ? 255 : 0;
+        cloth.at<uint8_t>(y, x) = d(x, y) >= kEdgePixels ? 255 : 0;
+      }
+  });
   std::vector<int> nearestBackground, nearestCloth;
   parallelFor(2, [&](int which) {
     (which == 0 ? nearestBackground : nearestCloth) = nearestOf(which == 0 ? background : cloth);
   });
-  Image edge = Image::make(w, h, 4);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const size_t i = size_t(y) * w + x;
-      for (int c = 0; c < 3; ++c) edge.at(x, y, c) = linear.at(x, y, c);
-      const float d = inside.at(x, y);
-      if (d <= 0 || d >= kEdgePixels || nearestBackground[i] < 0 || nearestCloth[i] < 0) continue;
-      const size_t bi = size_t(nearestBackground[i]), oi = size_t(nearestCloth[i]);
-      const int n = stored.channels;
-      double along = 0, length = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double b = stored.pixels[bi * n + c], o = stored.pixels[oi * n + c];
-        along += (stored.at(x, y, c) - b) * (o - b);
-        length += (o - b) * (o - b);
-        edge.at(x, y, c) = linear.pixels[bi * linear.channels + c];
+  // A pixel of the box (its index there) in the frame.
+  const auto inFrame = [&](int i) {
+    return stored.index(box.x + i % w, box.y + i / w) / stored.channels;
+  };
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * w + x;
+        const float distance = d(x, y);
+        if (distance <= 0 || distance >= kEdgePixels || nearestBackground[i] < 0 ||
+            nearestCloth[i] < 0)
+          continue;
+        const size_t bi = inFrame(nearestBackground[i]), oi = inFrame(nearestCloth[i]);
+        const int n = stored.channels, fx = box.x + x, fy = box.y + y;
+        double along = 0, length = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double b = stored.pixels[bi * n + c], o = stored.pixels[oi * n + c];
+          along += (stored.at(fx, fy, c) - b) * (o - b);
+          length += (o - b) * (o - b);
+          edge.at(fx, fy, c) = linear.pixels[bi * linear.channels + c];
+        }
+        // Cloth and background closer than 5% of white: no colour tells them apart.
+        if (length > 0.05 * 0.05) edge.at(fx, fy, 3) = float(std::clamp(along / length, 0.0, 1.0));
       }
-      // Cloth and background closer than 5% of white: no colour tells them apart.
-      if (length > 0.05 * 0.05) edge.at(x, y, 3) = float(std::clamp(along / length, 0.0, 1.0));
-    }
-  return edge;
+  });
 }
 
 }  // namespace
@@ -141,7 +150,7 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
   const cv::Rect box = boxAround(inside.width, inside.height, 4 * kEdgePixels,
                                  [&](int x, int y) { return inside.at(x, y) > 0; });
   if (box.empty()) return edge;
-  paste(edge, edgeOf(cropped(linear, box), cropped(stored, box), cropped(inside, box)), box);
+  edgeWithin(box, linear, stored, inside, edge);
   return edge;
 }
 

@@ -121,6 +121,48 @@ TEST(ImageIO, ACroppedExrReadsBackWholeAndAForeignDataWindowIsPlaced) {
     }
 }
 
+// Plain scanline EXRs go to OpenEXR's core reader (openInput), the rest to the classic one: both
+// must give back exactly the pixels written, placed by the data window, whatever the compression.
+TEST(ImageIO, ExrFilesOfEveryCompressionReadBackExactly) {
+  test::TempDir dir;
+  for (const char* compression : {"none", "rle", "zips", "zip", "piz", "pxr24"})
+    for (const OIIO::TypeDesc type : {OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT})
+      for (int channels : {1, 3, 4}) {
+        // 37x29 pixels at (5, 7) of a 50x40 picture; half-exact values (k / 64), negative too.
+        OIIO::ImageSpec spec(37, 29, channels, type);
+        spec.x = 5, spec.y = 7, spec.full_width = 50, spec.full_height = 40;
+        spec.attribute("compression", compression);
+        std::vector<float> stored(size_t(37) * 29 * channels);
+        for (size_t i = 0; i < stored.size(); ++i)
+          stored[i] = float(int(i * 7919 % 4001) - 2000) / 64;
+        const auto path =
+            dir / (std::string(compression) + type.c_str() + std::to_string(channels) + ".exr");
+        auto out = OIIO::ImageOutput::create(path.string());
+        ASSERT_TRUE(out->open(path.string(), spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, stored.data()));
+        out->close();
+        // pxr24 rounds floats to 24 bits: its values are what the classic reader gives.
+        if (std::string(compression) == "pxr24" && type == OIIO::TypeDesc::FLOAT) {
+          auto in = OIIO::ImageInput::open(path.string());
+          ASSERT_TRUE(in &&
+                      in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, stored.data()));
+        }
+        const Image image = readImage(path);
+        ASSERT_EQ(image.width, 50);
+        ASSERT_EQ(image.channels, channels);
+        size_t wrong = 0;
+        for (int y = 0; y < 40; ++y)
+          for (int x = 0; x < 50; ++x)
+            for (int c = 0; c < channels; ++c) {
+              const bool inside = x >= 5 && x < 42 && y >= 7 && y < 36;
+              const float expected =
+                  inside ? stored[(size_t(y - 7) * 37 + (x - 5)) * channels + c] : 0.0f;
+              wrong += image.at(x, y, c) != expected;
+            }
+        EXPECT_EQ(wrong, 0u) << path;
+      }
+}
+
 TEST(ImageIO, JpegIsCloseAndEightBit) {
   test::TempDir dir;
   Image image = Image::make(32, 32, 3, 0.5f);
