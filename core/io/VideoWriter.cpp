@@ -18,6 +18,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "io/VideoReader.h"
 
 extern char** environ;
@@ -182,11 +183,16 @@ void VideoWriter::write(const Image& frame) {
   }
   if (encoder_ < 0) throw Error(path_.string() + ": the video is already closed");
   std::vector<uint16_t> rgb(static_cast<size_t>(width_) * height_ * 3);
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x)
-      for (int c = 0; c < 3; ++c)
-        rgb[(static_cast<size_t>(y) * width_ + x) * 3 + c] = static_cast<uint16_t>(
-            std::lround(std::clamp(frame.at(x, y, c), 0.0f, 1.0f) * 65535.0f));
+  parallelRows(height_, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < width_; ++x)
+        for (int c = 0; c < 3; ++c) {
+          // Rounded half up, in double where the half is exact: lround's value, without its call.
+          const float v = std::clamp(frame.at(x, y, c), 0.0f, 1.0f) * 65535.0f;
+          rgb[(static_cast<size_t>(y) * width_ + x) * 3 + c] =
+              v >= 0.0f ? static_cast<uint16_t>(double(v) + 0.5) : 0;  // NaN: 0
+        }
+  });
   const char* data = reinterpret_cast<const char*>(rgb.data());
   size_t left = rgb.size() * sizeof(uint16_t);
   while (left > 0) {
