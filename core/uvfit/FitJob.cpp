@@ -30,6 +30,23 @@ int mapWindow() {
   return static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
 }
 
+// Where the preparation's and the training's shares of the progress bar end, by each phase's
+// expected time, so that the bar (and the ETA read off it) moves at one pace through the fit.
+// Measured on 2 cores (docs/benchmarks.md): the preparation about 0.08 s a frame (its flow and
+// proxies on the working grid) and 0.03 us a full-resolution pixel, the maps 0.01 s a frame and
+// 0.12 us a pixel; a step of the field solver about 26 ms, of the network 0.12 s, an iteration
+// of the local/global solver 4 ms a frame.
+std::pair<double, double> phaseEnds(const Clip& clip, const FitSettings& settings) {
+  const double frames = clip.frameCount(), pixels = double(clip.width()) * clip.height();
+  const double prepare = frames * (0.08 + 3e-8 * pixels), maps = frames * (0.01 + 1.2e-7 * pixels);
+  const double step = settings.solver == SolverKind::Field     ? 0.026
+                      : settings.solver == SolverKind::Network ? 0.12
+                                                               : 0.004 * frames;
+  const double train = step * settings.stepsFor(clip.frameCount());
+  const double total = prepare + train + maps;
+  return {prepare / total, (prepare + train) / total};
+}
+
 // Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
 // the clip's normals (|n_z| clamped as in training), and |g_t(x) - g_t+1(x + flow)| in pixels.
 Image qualityMap(const Clip& clip, int t, const UvMap& uv, const UvMap* next, const PreparedClip& p,
@@ -85,17 +102,18 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   const FolderLock lock(result, "a fit");
   for (const char* folder : {"", "uv", "cache", "quality"}) removeStaleTemporaries(result / folder);
   const fs::path checkpoint = result / "checkpoint.pt";
+  const auto [preparedEnd, trainedEnd] = phaseEnds(clip, settings);
   PreparedClip prepared = PreparedClip::prepare(clip, settings.preparation(), result / "cache",
-                                                progressPart(progress, 0.0, 0.05));
+                                                progressPart(progress, 0.0, preparedEnd));
   const PrepareReport prep = prepared.report;
   const double prepareSeconds = phase();
   // Building the solver can take seconds (the local/global solver factors every frame's system).
-  reportProgress(progress, 0.05,
+  reportProgress(progress, preparedEnd,
                  "setting up the " + std::string(nameOf(settings.solver)) + " solver");
   Trainer trainer(std::move(prepared), settings);
   if (resume) trainer.loadCheckpoint(checkpoint);
   const double setupSeconds = phase();
-  trainer.run(checkpoint, progressPart(progress, 0.05, 0.95), observer, peek);
+  trainer.run(checkpoint, progressPart(progress, preparedEnd, trainedEnd), observer, peek);
   trainer.releaseTraining();
   const double trainSeconds = phase();
 
@@ -107,7 +125,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   std::vector<UvMap> maps;  // frames first, first + 1, ...
   for (int first = 0; first < n;) {
     reportProgress(
-        progress, 0.95 + 0.05 * first / n,
+        progress, trainedEnd + (1 - trainedEnd) * first / n,
         "writing the UV maps: frame " + std::to_string(first + 1) + " of " + std::to_string(n));
     const int end = std::min(n, first + mapWindow());
     while (first + static_cast<int>(maps.size()) < std::min(n, end + 1))

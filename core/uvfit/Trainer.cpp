@@ -109,6 +109,9 @@ struct Trainer::State {
   // field solver's steps reach a window of its frames, and a long clip's whole state is
   // gigabytes). Empty: all of them.
   std::vector<char> changedSinceBest;
+  // The model's parameters, listed once: Module::parameters() names each one afresh (the field
+  // solver has one per frame and level, 4800 at 600 frames: 7 ms of a 32 ms step).
+  std::vector<torch::Tensor> parameters;
   bool released = false;  // releaseTraining
 
   void requireTraining() const {
@@ -135,11 +138,12 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   torch::manual_seed(s.settings.seed);
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});
+  s.parameters = s.model().parameters();
   for (PreparedFrame& f : s.prepared.frames) f.releaseSolverLayers();
   returnFreedMemory();
   if (!s.solver->updatesItself())
     s.optimizer = std::make_unique<torch::optim::Adam>(
-        s.model().parameters(), torch::optim::AdamOptions(s.settings.learningRate));
+        s.parameters, torch::optim::AdamOptions(s.settings.learningRate));
 }
 
 Trainer::~Trainer() = default;
@@ -201,7 +205,7 @@ FitStep Trainer::step() {
                 " (its loss is not a number); the settings or the clip's normals are unusable");
   // Gradients set to none, not zero: Adam then leaves the parameters a step did not reach (the
   // field's frames outside its window) and their moments as they are.
-  std::vector<torch::Tensor> parameters = s.model().parameters();
+  std::vector<torch::Tensor>& parameters = s.parameters;
   for (auto& p : parameters) p.mutable_grad().reset();
   losses.total.backward();
   if (s.changedSinceBest.size() != parameters.size())
@@ -302,8 +306,7 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
   }
   if (!s.best.empty()) {
     torch::NoGradGuard guard;
-    auto params = s.model().parameters();
-    for (size_t i = 0; i < params.size(); ++i) params[i].copy_(s.best[i]);
+    for (size_t i = 0; i < s.parameters.size(); ++i) s.parameters[i].copy_(s.best[i]);
   }
   if (!checkpoint.empty()) saveCheckpoint(checkpoint);
 }
@@ -385,7 +388,7 @@ void Trainer::loadCheckpoint(const fs::path& path) {
           {static_cast<int>(v[k]), v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]});
     s.best.clear();
     s.changedSinceBest.clear();
-    for (size_t i = 0; i < s.model().parameters().size(); ++i) {
+    for (size_t i = 0; i < s.parameters.size(); ++i) {
       torch::Tensor p;
       if (!archive.try_read("best_" + std::to_string(i), p)) break;
       s.best.push_back(p);
