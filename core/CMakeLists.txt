@@ -54,7 +54,7 @@ weft_layer(prepare
   SOURCES prepare/SurfaceMetric.cpp prepare/OpticalFlow.cpp prepare/DensePoseProxy.cpp
           prepare/Shading.cpp prepare/Lighting.cpp prepare/Grain.cpp prepare/PreparedClip.cpp prepare/FlowProxy.cpp
   LINKS weft_clip
-  PRIVATE ${OpenCV_LIBS})
+  PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
 
 # Layers made from the frames before a fit: import, masks, normals (learned models among them).
 weft_layer(ingest

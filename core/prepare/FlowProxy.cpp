@@ -1,5 +1,7 @@
 #include "prepare/FlowProxy.h"
 
+#include <Eigen/Sparse>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <opencv2/core.hpp>
@@ -102,22 +104,25 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
   for (const auto& f : p.frames) before.push_back(f.proxy);
   for (int round = 0; round < 3; ++round) {
     // Normal equations of the weighted least squares in q = (angle, shift x, shift y) per frame.
-    // A frame's motion moves its proxy value u (relative to the centre) by angle * perp(u) + shift.
-    cv::Mat A(3 * n, 3 * n, CV_64F, cv::Scalar(0)), rhs(3 * n, 1, CV_64F, cv::Scalar(0));
+    // A frame's terms tie it to the next alone: the system is block-tridiagonal, summed a 6x6
+    // block (frames t and t + 1) at a time and solved sparse, in time linear in the frames.
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 * n);
     struct Term {
-      int frame;
+      int frame;          // 0: frame t, 1: frame t + 1
       double u, v, sign;  // the proxy value it moves, and whether it adds or subtracts
     };
+    double block[6][6], blockRhs[6];
     // Adds weight * |r0 + sum of the terms' motions|^2.
     auto add = [&](double weight, double r0x, double r0y, std::initializer_list<Term> terms) {
       for (const Term& a : terms) {
         const double ga[2][3] = {{-a.v * a.sign, a.sign, 0}, {a.u * a.sign, 0, a.sign}};
         for (int i = 0; i < 3; ++i) {
-          rhs.at<double>(3 * a.frame + i) -= weight * (ga[0][i] * r0x + ga[1][i] * r0y);
+          blockRhs[3 * a.frame + i] -= weight * (ga[0][i] * r0x + ga[1][i] * r0y);
           for (const Term& b : terms) {
             const double gb[2][3] = {{-b.v * b.sign, b.sign, 0}, {b.u * b.sign, 0, b.sign}};
             for (int j = 0; j < 3; ++j)
-              A.at<double>(3 * a.frame + i, 3 * b.frame + j) +=
+              block[3 * a.frame + i][3 * b.frame + j] +=
                   weight * (ga[0][i] * gb[0][j] + ga[1][i] * gb[1][j]);
           }
         }
@@ -125,6 +130,8 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
     };
     for (int t = 0; t < n; ++t) {
       const PreparedFrame& f = p.frames[t];
+      std::fill(&block[0][0], &block[0][0] + 36, 0.0);
+      std::fill(blockRhs, blockRhs + 6, 0.0);
       // Pairs of this frame's proxy value and the next frame's along the flow, both centred.
       std::vector<std::array<double, 4>> links;
       size_t pixels = 0;
@@ -144,16 +151,25 @@ void trackProxyAlongFlow(PreparedClip& p, double weightTmp, double weightProx) {
         for (int x = 0; x < w; ++x)
           if (f.mask.at(x, y) >= 0.5f)
             add(weightProx / pixels, 0, 0,
-                {{t, f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, 1}});
+                {{0, f.proxy.at(x, y, 0) - cx, f.proxy.at(x, y, 1) - cy, 1}});
       for (const auto& l : links)
         add(weightTmp / links.size(), l[0] - l[2], l[1] - l[3],
-            {{t, l[0], l[1], 1}, {t + 1, l[2], l[3], -1}});
+            {{0, l[0], l[1], 1}, {1, l[2], l[3], -1}});
+      const int frames = t + 1 < n ? 2 : 1;
+      for (int i = 0; i < 3 * frames; ++i) {
+        rhs[3 * t + i] += blockRhs[i];
+        for (int j = 0; j < 3 * frames; ++j)
+          if (block[i][j] != 0) entries.emplace_back(3 * t + i, 3 * t + j, block[i][j]);
+      }
     }
-    cv::Mat q;
-    if (!cv::solve(A, rhs, q, cv::DECOMP_CHOLESKY)) return;
+    Eigen::SparseMatrix<double> A(3 * n, 3 * n);
+    A.setFromTriplets(entries.begin(), entries.end());  // the blocks' overlaps summed
+    const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> cholesky(A);
+    if (cholesky.info() != Eigen::Success) return;
+    const Eigen::VectorXd q = cholesky.solve(rhs);
     for (int t = 0; t < n; ++t) {
-      const double angle = q.at<double>(3 * t), c = std::cos(angle), s = std::sin(angle);
-      const double tx = q.at<double>(3 * t + 1), ty = q.at<double>(3 * t + 2);
+      const double angle = q[3 * t], c = std::cos(angle), s = std::sin(angle);
+      const double tx = q[3 * t + 1], ty = q[3 * t + 2];
       Image& proxy = p.frames[t].proxy;
       for (int i = 0; i < w * w; ++i) {
         const double u = proxy.pixels[2 * i] - cx, v = proxy.pixels[2 * i + 1] - cy;
