@@ -92,7 +92,7 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   double sum = 0;
   size_t count = 0;
   for (size_t p = 0; p < s.pixels.size(); ++p)
-    if (s.pixels[p] >= 0) sum += s.pixels[p], count += f.mask.pixels[p] >= 0.5f;
+    if (f.mask.pixels[p] >= 0.5f && s.pixels[p] >= 0) sum += s.pixels[p], ++count;
   const float mean = count ? static_cast<float>(sum / count) : 0;
   for (float& v : s.pixels)
     if (v < 0) v = mean;
