@@ -18,8 +18,6 @@ cv::Mat grey8(const Image& colour) {
     }
   return m;
 }
-
-// Following the forward flow and then the backward flow must come back near the start.
 }  // namespace
 
 Image disFlow(const Image& from, const Image& to) {
@@ -32,6 +30,7 @@ Image disFlow(const Image& from, const Image& to) {
   return out;
 }
 
+// Following the forward flow and then the backward flow must come back near the start.
 Image flowConsistency(const Image& forward, const Image& backward, const Image& mask) {
   Image valid = Image::make(forward.width, forward.height, 1);
   for (int y = 0; y < forward.height; ++y)

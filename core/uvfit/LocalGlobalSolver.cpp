@@ -42,6 +42,7 @@ struct LocalGlobalSolver::Iterations {
   Eigen::MatrixXd products;                          // of stepChanges with each other
   UvValues lastStep, lastResult;                     // f and G(y) of the last iteration
   std::vector<Matrix2> stateRotations;               // the local step at the state, if known
+  std::vector<Matrix2> spareRotations;               // the next state's, in a reused buffer
   double stateEnergy = 0;
   int accelerated = 0;
 
@@ -119,7 +120,7 @@ FitStep LocalGlobalSolver::iterate() {
   const LocalGlobalSystem& system = s.system;
   const UvValues start = s.current();
   if (s.stateRotations.empty()) {  // the first iteration, or the first after a resume
-    s.stateRotations = system.rotations(start);
+    system.rotations(start, s.stateRotations);
     s.stateEnergy = system.losses(start, s.stateRotations).total;
   }
   // Global step from the state with its local step's rotations and the links' offsets.
@@ -128,10 +129,10 @@ FitStep LocalGlobalSolver::iterate() {
   // The next state: the accelerated point where its energy (after its local step) is below the
   // state's, else the global step's result, whose energy cannot be above the state's.
   UvValues next = s.accelerate(start, x);
-  std::vector<Matrix2> rotation;
+  std::vector<Matrix2>& rotation = s.spareRotations;
   FitStep reached;
   if (next.size()) {
-    rotation = system.rotations(next);
+    system.rotations(next, rotation);
     reached = system.losses(next, rotation);
     if (reached.total < s.stateEnergy)
       ++s.accelerated;
@@ -140,11 +141,11 @@ FitStep LocalGlobalSolver::iterate() {
   }
   if (!next.size()) {
     next = std::move(x);
-    rotation = system.rotations(next);
+    system.rotations(next, rotation);
     reached = system.losses(next, rotation);
   }
   s.store(next);
-  s.stateRotations = std::move(rotation);
+  std::swap(s.stateRotations, rotation);
   s.stateEnergy = reached.total;
   return reached;
 }

@@ -53,6 +53,51 @@ Eigen::RowVector2d targetStep(const Quad& quad, const Matrix2& R, int direction)
   return {R[0] * a[0] + R[1] * a[1], R[2] * a[0] + R[3] * a[1]};
 }
 
+// factor.solve(x) for both of x's columns in one pass over the factor: Eigen substitutes one
+// right-hand side after the other, reading a frame's factor (megabytes, larger than the cache)
+// twice per triangle. The same operations in the same order, so the same result to the bit.
+void solveInPlace(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor, UvValues& x) {
+  const Eigen::SparseMatrix<double>& L = factor.matrixL().nestedExpression();
+  const Eigen::VectorXd& D = factor.vectorD();
+  const auto& P = factor.permutationP().indices();
+  const auto& Pinv = factor.permutationPinv().indices();
+  const int n = static_cast<int>(x.rows());
+  const double* value = L.valuePtr();
+  const int* row = L.innerIndexPtr();
+  const int* start = L.outerIndexPtr();
+  UvValues y(n, 2);
+  if (P.size())
+    for (int i = 0; i < n; ++i) y.row(P[i]) = x.row(i);
+  else
+    y = x;
+  if (L.nonZeros()) {
+    for (int j = 0; j < n; ++j) {  // L y = b, the unit diagonal skipped
+      const double a = y(j, 0), b = y(j, 1);
+      int k = start[j];
+      while (k < start[j + 1] && row[k] <= j) ++k;
+      for (int e = k; a != 0 && e < start[j + 1]; ++e) y(row[e], 0) -= a * value[e];
+      for (int e = k; b != 0 && e < start[j + 1]; ++e) y(row[e], 1) -= b * value[e];
+    }
+  }
+  for (int j = 0; j < D.size(); ++j) {
+    const double inverse = 1 / D[j];
+    y(j, 0) = inverse * y(j, 0), y(j, 1) = inverse * y(j, 1);
+  }
+  if (L.nonZeros()) {
+    for (int j = n - 1; j >= 0; --j) {  // L^T x = y
+      double a = y(j, 0), b = y(j, 1);
+      int k = start[j];
+      while (k < start[j + 1] && row[k] <= j) ++k;
+      for (; k < start[j + 1]; ++k) a -= value[k] * y(row[k], 0), b -= value[k] * y(row[k], 1);
+      y(j, 0) = a, y(j, 1) = b;
+    }
+  }
+  if (Pinv.size())
+    for (int i = 0; i < n; ++i) x.row(Pinv[i]) = y.row(i);
+  else
+    x = y;
+}
+
 // Weight of a residual r in the iteratively reweighted least squares of the Huber loss.
 double huberWeight(double r, double sigma) {
   return r <= sigma ? 1 : sigma / r;
@@ -380,8 +425,8 @@ void LocalGlobalSystem::coarseCorrection(const std::vector<Matrix2>& rotation,
         prolongation_[t] * step.middleRows(t * kCoarseNodes, kCoarseNodes);
 }
 
-std::vector<Matrix2> LocalGlobalSystem::rotations(const UvValues& x) const {
-  std::vector<Matrix2> rotation(quads_.size());
+void LocalGlobalSystem::rotations(const UvValues& x, std::vector<Matrix2>& rotation) const {
+  rotation.resize(quads_.size());
   const int64_t count = static_cast<int64_t>(quads_.size());
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int64_t q = 0; q < count; ++q) {
@@ -394,7 +439,6 @@ std::vector<Matrix2> LocalGlobalSystem::rotations(const UvValues& x) const {
     });
     rotation[q] = closestRotation(S);
   }
-  return rotation;
 }
 
 // A link's loss is the truncated quadratic min(|d|^2, tau^2) of its miss d: the least of
@@ -449,7 +493,8 @@ void LocalGlobalSystem::solveFrame(int t, const std::vector<Matrix2>& rotation,
           b.row(link.to[j] - first) +=
               tmpWeight_ * link.prior * link.mix[j] * (d + x.row(link.to[j]));
     }
-  x.middleRows(first, n) = factors_[t]->solve(b);
+  solveInPlace(*factors_[t], b);
+  x.middleRows(first, n) = b;
 }
 
 void LocalGlobalSystem::globalStep(const std::vector<Matrix2>& rotation, const UvValues& offsets,

@@ -52,8 +52,9 @@ class LocalGlobalSystem {
   const UvValues& proxy() const { return proxy_; }
   int factorizations() const { return factorizations_; }
 
-  //! The local step: per quad, the closest rotation to the map's Jacobian against A.
-  std::vector<Matrix2> rotations(const UvValues& x) const;
+  //! The local step: per quad, the closest rotation to the map's Jacobian against A, into
+  //! `rotation` (resized to the quads; a buffer of the right size is reused as it is).
+  void rotations(const UvValues& x, std::vector<Matrix2>& rotation) const;
   //! The local step of the flow links: each link's offset (its miss where it lets go, else 0).
   UvValues linkOffsets(const UvValues& x) const;
   //! The global step from x: each frame's block minimised with its neighbours as they are (the
