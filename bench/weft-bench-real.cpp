@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "BenchReport.h"
@@ -241,11 +242,13 @@ Image retexturedStill(const Clip& clip, const fs::path& result, const std::strin
   return still(work / (stem + ".0.png"));
 }
 
-// The local/global fit of a clip, with its robust L_tmp or with plain least squares on the flow
-// links (a Huber threshold no link reaches), scored against the clip's own inputs.
-EvalReport localGlobalFit(const Clip& clip, const fs::path& result, bool robust) {
-  FitSettings settings = FitSettings::named("local-global");
+// A fit of a clip with the preset's robust L_tmp or with plain least squares on the flow links (a
+// threshold no link reaches), scored against the clip's own inputs.
+EvalReport fitWithLinks(const Clip& clip, const std::string& preset, int iters,
+                        const fs::path& result, bool robust) {
+  FitSettings settings = FitSettings::named(preset);
   settings.threads = 1;
+  if (preset == "default") settings.iterations = iters;
   if (!robust) settings.tmpRobustPx = 1e6;
   fs::remove_all(result);
   runFit(clip, settings, result, false, nullptr);
@@ -382,14 +385,22 @@ int main(int argc, char** argv) {
       const fs::path image = docs / "images" / ("real-" + sample.clip.filename().string() + ".png");
       writeImage(image, sideBySide(panels), PixelType::UInt8);
       std::printf("wrote %s\n", image.c_str());
-      const EvalReport robust =
-          localGlobalFit(clip, work / (sample.clip.filename().string() + "-lg"), true);
+      // The default's robust fit is the one above.
+      const fs::path stem = work / sample.clip.filename();
       const EvalReport plain =
-          localGlobalFit(clip, work / (sample.clip.filename().string() + "-lg-plain"), false);
-      std::snprintf(row, sizeof row, "| %s | %.4f | %.4f | %.3f | %.3f |\n", sample.name.c_str(),
-                    robust.geometric, plain.geometric, robust.temporalPx, plain.temporalPx);
-      robustTable << row;
-      std::fputs(row, stdout);
+          fitWithLinks(clip, "default", iters, stem.string() + "-plain", false);
+      const EvalReport lgRobust =
+          fitWithLinks(clip, "local-global", iters, stem.string() + "-lg", true);
+      const EvalReport lgPlain =
+          fitWithLinks(clip, "local-global", iters, stem.string() + "-lg-plain", false);
+      for (const auto& [solver, robust, plainFit] :
+           {std::tuple{"default", &fit, &plain}, std::tuple{"local-global", &lgRobust, &lgPlain}}) {
+        std::snprintf(row, sizeof row, "| %s | %s | %.4f | %.4f | %.3f | %.3f |\n",
+                      sample.name.c_str(), solver, robust->geometric, plainFit->geometric,
+                      robust->temporalPx, plainFit->temporalPx);
+        robustTable << row;
+        std::fputs(row, stdout);
+      }
     }
 
     // An arm painted over the real video: the fit without a holdout, the holdout from motion
@@ -399,12 +410,12 @@ int main(int argc, char** argv) {
     fs::copy(samples[1].clip, arm, fs::copy_options::recursive);
     paintArm(arm);
     const int armStill = Clip::open(arm).frameCount() / 2;
-    localGlobalFit(Clip::open(arm), work / "david-arm-fit", true);
+    fitWithLinks(Clip::open(arm), "local-global", iters, work / "david-arm-fit", true);
     const Image withoutHoldout = retexturedStill(Clip::open(arm), work / "david-arm-fit", "checks",
                                                  samples[1].cmPerRepeat, armStill, work);
     runHoldoutFromMotion(Clip::open(arm), work / "david-arm-fit", MotionHoldoutSettings{}, nullptr);
     const Clip armClip = Clip::open(arm);
-    localGlobalFit(armClip, work / "david-arm-motion-fit", true);
+    fitWithLinks(armClip, "local-global", iters, work / "david-arm-motion-fit", true);
     const double armIou = bench::scoreHoldout(armClip).iou;
     {
       const std::vector<Image> panels{
@@ -438,14 +449,17 @@ int main(int argc, char** argv) {
                "| temporal px baseline |\n"
             << "|---|---|---|---|---|---|---|---|\n"
             << table.str()
-            << "\nThe local/global solver (`--preset local-global`, one thread) with its robust "
-               "`L_tmp` (Huber, `tmp_robust_px` "
-            << FitSettings{}.tmpRobustPx
-            << ") and with plain least squares on the flow links (`tmp_robust_px` 1e6), scored "
-               "the same way; only the video has flow links, so the photos' rows are the same "
-               "fit twice.\n\n"
-            << "| sample | L_geo robust | L_geo plain | temporal px robust | temporal px plain "
-               "|\n|---|---|---|---|---|\n"
+            << "\nEach solver with its robust `L_tmp` (a truncated quadratic: a link that misses "
+               "its map by more than `tmp_robust_px` lets go; the default's "
+            << FitSettings{}.tmpRobustPx << " px, local-global's "
+            << FitSettings::named("local-global").tmpRobustPx
+            << " px) and with plain least squares on the flow links (`tmp_robust_px` 1e6), one "
+               "thread, scored the same way; the default at "
+            << iters
+            << " steps, local-global until it converges. Only the video has flow links, so the "
+               "photos' rows are the same fit twice.\n\n"
+            << "| sample | solver | L_geo robust | L_geo plain | temporal px robust | temporal px "
+               "plain |\n|---|---|---|---|---|---|\n"
             << robustTable.str()
             << "\nAn arm painted over the DAViD video (a forearm and hand with a cylinder's "
                "normals, in "

@@ -46,6 +46,9 @@ void from_json(const nlohmann::json& j, Project& p) {
 
 namespace {
 // Version 0 (before render settings were grouped) kept the texture placement at the top level.
+// Version 1 wrote every fit's tmp_robust_px (2 unless changed), which only the local/global
+// solver read; since version 2 the field solver reads it too, with 4 as its default, so a field
+// fit's 2 from then becomes 4 and the fit stays as it was meant.
 void migrate(nlohmann::json& j, int version) {
   if (version == 0) {
     if (j.contains("texture")) {
@@ -55,6 +58,12 @@ void migrate(nlohmann::json& j, int version) {
       j["render"]["texture"] = j.at("texture");
       j.erase("texture");
     }
+  }
+  if (version <= 1 && j.contains("fit") && j.at("fit").is_object()) {
+    nlohmann::json& fit = j["fit"];
+    const bool field = !fit.contains("solver") || fit.at("solver") == "field";
+    if (field && fit.contains("tmp_robust_px") && fit.at("tmp_robust_px") == 2.0)
+      fit["tmp_robust_px"] = FitSettings{}.tmpRobustPx;
   }
 }
 }  // namespace

@@ -18,7 +18,7 @@ namespace weft {
 //! they are relative to the project file's folder, so a project folder can be moved or archived
 //! whole.
 struct Project {
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
 
   std::string clip;    //!< the clip folder
   std::string assets;  //!< the asset folder ("": the clip folder holds the layers)

@@ -148,7 +148,8 @@ StepLosses FieldSolver::losses(bool warmup) {
       next.u = j ? next.u + corner.u * w : corner.u * w;
       next.v = j ? next.v + corner.v * w : corner.v * w;
     }
-    const auto tmp = temporalLoss(at(TmpFrom), next, torch::cat(tmpValid));
+    const auto tmp =
+        temporalLoss(at(TmpFrom), next, torch::cat(tmpValid), c.tmpRobustPx / halfSize_);
     out.total = out.total + c.weightTmp * tmp;
     out.values.tmp = tmp.item<double>();
   }

@@ -165,6 +165,7 @@ FitSettings FitSettings::named(const std::string& preset) {
   if (preset == "local-global") {
     s.solver = SolverKind::LocalGlobal;
     s.weightProx = 1e-3;  // a gauge more than a pull: see docs/method.md
+    s.tmpRobustPx = 2.0;  // each solver's own, as measured (docs/method.md)
     s.threads = 0;        // its frames in parallel, on every core
     return s;
   }

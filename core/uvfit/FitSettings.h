@@ -81,9 +81,10 @@ struct FitSettings {
   double plateauBelow = 0;      //!< network, field: stop when the training loss changed by less
                                 //!< than this share over the last 20% of the steps (lossFall);
                                 //!< 0: run all the steps
-  double tmpRobustPx = 2.0;     //!< local-global: a flow link that misses the map by more than
-                                //!< this (working px) lets go (a truncated quadratic): a hand's
-                                //!< flow cannot drag the cloth
+  double tmpRobustPx = 6.0;     //!< field, local-global: a flow link that misses the map by
+                                //!< more than this (working px) lets go (a truncated quadratic):
+                                //!< a hand's flow cannot drag the cloth. The local-global preset:
+                                //!< 2; the network (and paper) keep plain least squares
   // Network g(x, f)
   int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop

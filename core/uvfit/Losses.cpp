@@ -29,9 +29,12 @@ torch::Tensor orientationLoss(const Jacobian& J, double orientation) {
   return torch::relu(-orientation * (J.ux * J.vy - J.uy * J.vx)).mean();
 }
 
-torch::Tensor temporalLoss(const UvBatch& now, const UvBatch& next, const torch::Tensor& valid) {
+torch::Tensor temporalLoss(const UvBatch& now, const UvBatch& next, const torch::Tensor& valid,
+                           double letGo) {
   const auto count = valid.sum().clamp_min(1.0);
-  return (squaredDistance(now, next) * valid).sum() / count;
+  torch::Tensor miss = squaredDistance(now, next);
+  if (letGo > 0) miss = miss.clamp_max(letGo * letGo);
+  return (miss * valid).sum() / count;
 }
 
 }  // namespace weft::uvfit

@@ -39,7 +39,10 @@ torch::Tensor proximityLoss(const UvBatch& uv, const UvBatch& proxy);
 //! L_z: mean of max(0, -s det J): zero while the map keeps the orientation s (+1 or -1).
 torch::Tensor orientationLoss(const Jacobian& J, double orientation);
 
-//! L_tmp: mean over valid pixels of |g_t(x) - g_t+1(x + flow)|^2; `valid` is (B) of 0/1.
-torch::Tensor temporalLoss(const UvBatch& now, const UvBatch& next, const torch::Tensor& valid);
+//! L_tmp: mean over valid pixels of |g_t(x) - g_t+1(x + flow)|^2; `valid` is (B) of 0/1. With
+//! `letGo` > 0, each pixel's term is min(|d|^2, letGo^2) (a truncated quadratic, in the maps'
+//! units): a link that misses by more pulls with no force, so a hand's flow cannot drag the cloth.
+torch::Tensor temporalLoss(const UvBatch& now, const UvBatch& next, const torch::Tensor& valid,
+                           double letGo = 0);
 
 }  // namespace weft::uvfit

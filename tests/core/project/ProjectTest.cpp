@@ -141,6 +141,23 @@ TEST(Project, VersionZeroIsMigrated) {
   EXPECT_EQ(p.render.texture.file, (dir / "shot/fabric.png").string());
 }
 
+// Version 1 wrote tmp_robust_px 2 for every fit, read by the local/global solver alone: a field
+// fit's becomes the field's own default, a local/global fit's and a value someone chose stay.
+TEST(Project, VersionOneFieldFitsGetTheFieldsLinkThreshold) {
+  test::TempDir dir;
+  sample(dir);
+  auto read = [&](const std::string& fit) {
+    writeTextAtomically(dir / "shot/old.weft",
+                        R"({"weft_project": 1, "clip": "clip", "fit": )" + fit + "}");
+    return readProject(dir / "shot/old.weft").fit.tmpRobustPx;
+  };
+  EXPECT_EQ(read(R"({"solver": "field", "tmp_robust_px": 2})"), FitSettings{}.tmpRobustPx);
+  EXPECT_EQ(read(R"({"tmp_robust_px": 2})"), FitSettings{}.tmpRobustPx);
+  EXPECT_EQ(read(R"({"solver": "local-global", "tmp_robust_px": 2})"), 2);
+  EXPECT_EQ(read(R"({"solver": "field", "tmp_robust_px": 3})"), 3);
+  EXPECT_NE(FitSettings{}.tmpRobustPx, 2);  // else this test checks nothing
+}
+
 // A writer killed with SIGKILL at 50 random moments, while it saves a project with its asset
 // folder, always leaves a project that opens as exactly the old or the new version, with that
 // version's assets.

@@ -85,3 +85,20 @@ TEST(Losses, ProximityAndTemporalAreMeanSquaredDistances) {
   EXPECT_NEAR(uvfit::proximityLoss(ua, ub).item<double>(), 12.5, 1e-6);
   EXPECT_NEAR(uvfit::temporalLoss(ua, ub, torch::tensor({1.0f, 0.0f})).item<double>(), 25.0, 1e-6);
 }
+
+// A link that misses by more than the threshold counts as the threshold and pulls with no force;
+// one within it counts and pulls in full.
+TEST(Losses, TemporalLinksBeyondTheThresholdLetGo) {
+  const auto leaf = torch::zeros({4}, torch::requires_grad());
+  const auto now = leaf.view({2, 2});
+  const auto next = torch::tensor({3.0f, 4.0f, 0.3f, 0.4f}).view({2, 2});
+  const auto loss = uvfit::temporalLoss(uvfit::UvBatch::of(now), uvfit::UvBatch::of(next),
+                                        torch::tensor({1.0f, 1.0f}), 1.0);
+  EXPECT_NEAR(loss.item<double>(), (1.0 + 0.25) / 2, 1e-6);  // min(25, 1) and 0.25, averaged
+  loss.backward();
+  const auto grad = leaf.grad();
+  EXPECT_EQ(grad[0].item<double>(), 0.0);  // the far link
+  EXPECT_EQ(grad[1].item<double>(), 0.0);
+  EXPECT_NEAR(grad[2].item<double>(), -0.3, 1e-6);  // d/dnow of |now - next|^2 / 2
+  EXPECT_NEAR(grad[3].item<double>(), -0.4, 1e-6);
+}
