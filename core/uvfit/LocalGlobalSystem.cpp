@@ -58,6 +58,10 @@ Eigen::RowVector2d targetStep(const Quad& quad, const Matrix2& R, int direction)
 // twice per triangle. The same operations in the same order, so the same result to the bit.
 void solveInPlace(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor, UvValues& x) {
   const Eigen::SparseMatrix<double>& L = factor.matrixL().nestedExpression();
+  if (!L.isCompressed()) {  // the loops below read a compressed matrix's arrays
+    x = factor.solve(x).eval();
+    return;
+  }
   const Eigen::VectorXd& D = factor.vectorD();
   const auto& P = factor.permutationP().indices();
   const auto& Pinv = factor.permutationPinv().indices();
