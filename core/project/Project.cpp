@@ -47,8 +47,9 @@ void from_json(const nlohmann::json& j, Project& p) {
 namespace {
 // Version 0 (before render settings were grouped) kept the texture placement at the top level.
 // Version 1 wrote every fit's tmp_robust_px (2 unless changed), which only the local/global
-// solver read; since version 2 the field solver reads it too, with 4 as its default, so a field
-// fit's 2 from then becomes 4 and the fit stays as it was meant.
+// solver read; since version 2 the field solver reads it too, with its own default
+// (FitSettings), so a field fit's 2 from then becomes that default: the threshold the field was
+// measured at, not the local/global solver's.
 void migrate(nlohmann::json& j, int version) {
   if (version == 0) {
     if (j.contains("texture")) {
