@@ -9,6 +9,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
+# With debug information, at -O3 rather than CMake's -O2: without -ffast-math the results are the
+# same to the bit (the fits' maps and the renders compared), and the per-pixel loops run faster
+# (a 1080p re-texture 7%, the local/global fit 6%: docs/retexture.md).
+string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
 
 option(WEFT_BUILD_TESTS "Build the GoogleTest and QtTest suites" ON)
 option(WEFT_BUILD_GUI "Build the Qt user interface (weft_ui and weft)" ON)

@@ -1,11 +1,13 @@
 #include "clip/Clip.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "io/FlowIO.h"
 #include "io/ImageIO.h"
 #include "io/VideoReader.h"
@@ -234,18 +236,22 @@ Image Clip::normals(int i) const {
   const bool inPlace = image.channels == 3;
   Image n = inPlace ? std::move(image) : Image::make(image.width, image.height, 3);
   const Image& stored = inPlace ? n : image;
-  size_t bad = 0;
-  for (size_t p = 0; p < static_cast<size_t>(n.width) * n.height; ++p) {
-    for (int c = 0; c < 3; ++c) {
-      float v = stored.pixels[p * stored.channels + c];
-      if (encoded) v = 2.0f * v - 1.0f;
-      if (!std::isfinite(v)) ++bad;
-      n.pixels[3 * p + c] = v;
+  std::atomic<size_t> bad{0};
+  parallelRows(n.height, [&](int first, int last) {
+    size_t badHere = 0;
+    for (size_t p = size_t(first) * n.width; p < size_t(last) * n.width; ++p) {
+      for (int c = 0; c < 3; ++c) {
+        float v = stored.pixels[p * stored.channels + c];
+        if (encoded) v = 2.0f * v - 1.0f;
+        if (!std::isfinite(v)) ++badHere;
+        n.pixels[3 * p + c] = v;
+      }
     }
-  }
+    bad += badHere;
+  });
   n.storedType = PixelType::Float;
-  if (bad > 0)
-    throw Error(path.string() + ": " + std::to_string(bad) +
+  if (bad.load() > 0)
+    throw Error(path.string() + ": " + std::to_string(bad.load()) +
                 " normal components are NaN or infinite");
   return n;
 }

@@ -1,8 +1,10 @@
 #include "clip/UvMap.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "clip/Clip.h"
 #include "common/Error.h"
@@ -38,11 +40,16 @@ UvMap readUvMap(const fs::path& folder, const Clip& clip, int i) {
   }
   if (map.channels != 4) throw Error(path.string() + ": a UV map needs R = u, G = v and A = valid");
   // A NaN coordinate or chart would reach the texture lookup's float-to-integer conversions.
-  for (size_t p = 0; p < static_cast<size_t>(map.width) * map.height; ++p) {
-    const float* uvc = &map.pixels[4 * p];
-    if (uvc[3] > 0.5f && !(std::isfinite(uvc[0]) && std::isfinite(uvc[1]) && std::isfinite(uvc[2])))
-      throw Error(path.string() + ": holds NaN or infinite UV coordinates or charts");
-  }
+  std::atomic<bool> finite{true};
+  parallelRows(map.height, [&](int first, int last) {
+    for (size_t p = size_t(first) * map.width; p < size_t(last) * map.width; ++p) {
+      const float* uvc = &map.pixels[4 * p];
+      if (uvc[3] > 0.5f &&
+          !(std::isfinite(uvc[0]) && std::isfinite(uvc[1]) && std::isfinite(uvc[2])))
+        finite = false;
+    }
+  });
+  if (!finite) throw Error(path.string() + ": holds NaN or infinite UV coordinates or charts");
   return map;
 }
 
@@ -78,13 +85,20 @@ std::vector<UvMap> identityUvMaps(const Clip& clip) {
 }
 
 float typicalUvStep(const UvMap& uv) {
+  // Gathered by bands of rows in any order: the median is the same whatever order they come in.
   std::vector<float> steps;
-  for (int y = 0; y < uv.height; ++y)
-    for (int x = 0; x + 1 < uv.width; ++x)
-      if (uv.at(x, y, 3) > 0.5f && uv.at(x + 1, y, 3) > 0.5f &&
-          uv.at(x, y, 2) == uv.at(x + 1, y, 2))
-        steps.push_back(
-            std::hypot(uv.at(x + 1, y, 0) - uv.at(x, y, 0), uv.at(x + 1, y, 1) - uv.at(x, y, 1)));
+  std::mutex gather;
+  parallelRows(uv.height, [&](int first, int last) {
+    std::vector<float> band;
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x + 1 < uv.width; ++x)
+        if (uv.at(x, y, 3) > 0.5f && uv.at(x + 1, y, 3) > 0.5f &&
+            uv.at(x, y, 2) == uv.at(x + 1, y, 2))
+          band.push_back(
+              std::hypot(uv.at(x + 1, y, 0) - uv.at(x, y, 0), uv.at(x + 1, y, 1) - uv.at(x, y, 1)));
+    const std::lock_guard<std::mutex> lock(gather);
+    steps.insert(steps.end(), band.begin(), band.end());
+  });
   if (steps.empty()) return 1.0f;
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   return std::max(steps[steps.size() / 2], 1e-6f);

@@ -14,6 +14,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 
 namespace fs = std::filesystem;
 using namespace OIIO;
@@ -241,7 +242,22 @@ Image readImage(const fs::path& path) {
   const bool inside =
       dx >= 0 && dy >= 0 && dx + spec.width <= image.width && dy + spec.height <= image.height;
   bool ok = true;
-  if (inside) {
+  if (inside && spec.format == TypeDesc::UINT8) {
+    // 8-bit files (most frames and masks) are read as bytes and take their float values from a
+    // table of OIIO's own 256: the same values as its conversion, at a fraction of its time.
+    std::vector<uint8_t> codes(size_t(spec.width) * spec.height * n);
+    ok = input->read_image(0, 0, 0, n, TypeDesc::UINT8, codes.data());
+    float level[256];
+    for (int k = 0; k < 256; ++k) level[k] = eightBitLevel(k);
+    const size_t rowValues = size_t(spec.width) * n;
+    parallelRows(spec.height, [&](int first, int last) {
+      for (int y = first; y < last; ++y) {
+        const uint8_t* from = &codes[size_t(y) * rowValues];
+        float* to = &image.pixels[image.index(int(dx), int(dy) + y)];
+        for (size_t i = 0; i < rowValues; ++i) to[i] = level[from[i]];
+      }
+    });
+  } else if (inside) {
     ok =
         input->read_image(0, 0, 0, n, TypeDesc::FLOAT, &image.pixels[image.index(int(dx), int(dy))],
                           n * sizeof(float), image.width * n * sizeof(float));

@@ -28,35 +28,57 @@ bool harmonics(const Image& normals, int x, int y, std::array<double, 9>& b) {
 
 Image fitLighting(const ShadingFrame& f, int channel) {
   const int w = f.linear.width, h = f.linear.height;
-  const size_t stride = std::max<size_t>(1, garmentPixels(f.mask) / kFitSamples);
+  // Every stride-th garment pixel in scan order, the first one first: each row's garment pixels
+  // are counted first, so that the rows are sampled side by side and gathered in order.
+  std::vector<size_t> before(size_t(h) + 1, 0);
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) before[size_t(y) + 1] += inGarment(f.mask, x, y);
+  });
+  for (int y = 0; y < h; ++y) before[size_t(y) + 1] += before[size_t(y)];
+  const size_t stride = std::max<size_t>(1, before[size_t(h)] / kFitSamples);
+  std::vector<std::vector<std::array<double, 9>>> rowBasis(static_cast<size_t>(h));
+  std::vector<std::vector<double>> rowTarget(static_cast<size_t>(h));
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y) {
+      size_t phase = before[size_t(y)] % stride;
+      for (int x = 0; x < w; ++x) {
+        if (!inGarment(f.mask, x, y)) continue;
+        const bool taken = phase == 0;
+        phase = phase + 1 == stride ? 0 : phase + 1;
+        if (!taken) continue;
+        std::array<double, 9> b;
+        if (!harmonics(*f.normals, x, y, b)) continue;
+        rowBasis[size_t(y)].push_back(b);
+        rowTarget[size_t(y)].push_back(channel < 0 ? luminance(f.linear, x, y)
+                                                   : f.linear.at(x, y, channel));
+      }
+    }
+  });
   std::vector<std::array<double, 9>> basis;
   std::vector<double> target;
-  size_t phase = 0;  // every stride-th garment pixel, the first one first
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!inGarment(f.mask, x, y)) continue;
-      const bool taken = phase == 0;
-      phase = phase + 1 == stride ? 0 : phase + 1;
-      if (!taken) continue;
-      std::array<double, 9> b;
-      if (!harmonics(*f.normals, x, y, b)) continue;
-      basis.push_back(b);
-      target.push_back(channel < 0 ? luminance(f.linear, x, y) : f.linear.at(x, y, channel));
-    }
+  for (int y = 0; y < h; ++y) {
+    basis.insert(basis.end(), rowBasis[size_t(y)].begin(), rowBasis[size_t(y)].end());
+    target.insert(target.end(), rowTarget[size_t(y)].begin(), rowTarget[size_t(y)].end());
+  }
   Image s = Image::make(w, h, 1);
   if (basis.size() < 9) return s;
   std::vector<double> weights(basis.size(), 1.0);
   cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
   for (int iteration = 0; iteration < 5; ++iteration) {
-    // Summed in local arrays, which nothing else can alias: the same sums, kept in registers.
-    double n[81] = {}, r[9] = {};
-    for (size_t i = 0; i < basis.size(); ++i) {
-      const std::array<double, 9>& b = basis[i];
-      for (int a = 0; a < 9; ++a) {
+    // Row a of the normal equations in one pass over the samples, its ten sums in registers:
+    // each sum adds the same products in the same order as a pass over all 90 at once would.
+    double n[81], r[9];
+    for (int a = 0; a < 9; ++a) {
+      double row[9] = {}, rhs = 0;
+      for (size_t i = 0; i < basis.size(); ++i) {
+        const std::array<double, 9>& b = basis[i];
         const double wa = weights[i] * b[a];
-        r[a] += wa * target[i];
-        for (int c = 0; c < 9; ++c) n[9 * a + c] += wa * b[c];
+        rhs += wa * target[i];
+        for (int c = 0; c < 9; ++c) row[c] += wa * b[c];
       }
+      std::copy_n(row, 9, &n[9 * a]);
+      r[a] = rhs;
     }
     const cv::Mat normal(9, 9, CV_64F, n), rhs(9, 1, CV_64F, r);
     cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
@@ -149,7 +171,7 @@ void LightColor::finish() {
   for (int c = 0; c < 3; ++c) mean_[c] = std::max(0.0, colour[c] / y);
 }
 
-Image LightColor::apply(const Image& grey, const ShadingFrame& f) const {
+Image LightColor::apply(Image grey, const ShadingFrame& f) const {
   if (mode_ == ShadingColor::Grey) return grey;
   const int w = grey.width, h = grey.height;
   Image out = Image::make(w, h, 3);

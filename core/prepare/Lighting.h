@@ -38,7 +38,7 @@ class LightColor {
   //! The light's mean colour, of luminance 1 ((1, 1, 1) for Grey).
   const std::array<double, 3>& mean() const { return mean_; }
   //! `grey` (1 channel) as it is for Grey, else 3 channels of luminance near grey's.
-  Image apply(const Image& grey, const ShadingFrame& f) const;
+  Image apply(Image grey, const ShadingFrame& f) const;
 
  private:
   ShadingColor mode_;

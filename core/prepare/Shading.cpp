@@ -379,8 +379,11 @@ void ShadingEstimator::finish(const ProgressSink& progress) {
 Image ShadingEstimator::shading(const ShadingFrame& frame) const {
   if (!state_->finished) throw Error("shading: finish() must come before shading()");
   Image s = state_->unscaled(frame);
-  for (float& v : s.pixels) v *= state_->scale;
-  return state_->light->apply(s, frame);
+  const size_t rowValues = size_t(s.width) * s.channels;
+  parallelRows(s.height, [&](int first, int last) {
+    for (size_t i = first * rowValues; i < last * rowValues; ++i) s.pixels[i] *= state_->scale;
+  });
+  return state_->light->apply(std::move(s), frame);
 }
 
 const std::array<double, 3>& ShadingEstimator::lightColor() const {

@@ -16,21 +16,22 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
                      bool withUv, bool withNormals, bool withMotion)
     : index(t) {
   colors.requireColorSpace(clip.settings().colorSpace, clipColorSpaceOrigin(clip));
-  // The files read side by side: each decoder runs on one core.
+  // The files read side by side, each decoder on one core; the longest first, so that the short
+  // ones fill in after them.
   UvMap previous, next;
-  std::vector<std::function<void()>> reads{
-      [&] {
-        stored = clip.frame(t);
-        linear = stored;
-        if (stored.storedType == PixelType::UInt8)
-          colors.convertEightBit(linear, clip.settings().colorSpace, colors.linearSpace());
-        else
-          colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
-      },
-      [&] { mask = clip.mask(t); }};
-  if (clip.has(ClipLayer::Holdout, t)) reads.push_back([&] { holdout = clip.holdout(t); });
-  if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
+  std::vector<std::function<void()>> reads;
   if (withNormals) reads.push_back([&] { normals = clip.normals(t); });
+  reads.push_back([&] {
+    stored = clip.frame(t);
+    linear = stored;
+    if (stored.storedType == PixelType::UInt8)
+      colors.convertEightBit(linear, clip.settings().colorSpace, colors.linearSpace());
+    else
+      colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+  });
+  if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
+  reads.push_back([&] { mask = clip.mask(t); });
+  if (clip.has(ClipLayer::Holdout, t)) reads.push_back([&] { holdout = clip.holdout(t); });
   if (withMotion && t > 0) reads.push_back([&] { previous = readUvMap(uvFolder, clip, t - 1); });
   if (withMotion && t + 1 < clip.frameCount())
     reads.push_back([&] { next = readUvMap(uvFolder, clip, t + 1); });

@@ -27,6 +27,20 @@ inline bool wrapTexel(TextureWrap wrap, int& x, int n) {
   return false;
 }
 
+// Texels a and a + 1 of a row n texels long, wrapped (wrapTexel). A fabric spans many repeats of
+// its texture, so most periodic pairs wrap: the second follows from the first, with one division.
+inline void wrapPair(TextureWrap wrap, int& a, int& b, int n, bool& inA, bool& inB) {
+  if (wrap == TextureWrap::Periodic && !(a >= 0 && b < n)) {
+    a %= n;
+    if (a < 0) a += n;
+    b = a + 1 == n ? 0 : a + 1;
+    inA = inB = true;
+    return;
+  }
+  inA = wrapTexel(wrap, a, n);
+  inB = wrapTexel(wrap, b, n);
+}
+
 // Adds weight times the bilinear interpolation of `level` at (s, t) (0-1 across it) to sum.
 inline void addBilinear(const Image& level, TextureWrap wrap, float s, float t, float weight,
                         float sum[4]) {
@@ -42,8 +56,9 @@ inline void addBilinear(const Image& level, TextureWrap wrap, float s, float t, 
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
   int x0 = int(fx), x1 = x0 + 1, y0 = int(fy), y1 = y0 + 1;
-  const bool in[4] = {wrapTexel(wrap, x0, level.width), wrapTexel(wrap, x1, level.width),
-                      wrapTexel(wrap, y0, level.height), wrapTexel(wrap, y1, level.height)};
+  bool in[4];
+  wrapPair(wrap, x0, x1, level.width, in[0], in[1]);
+  wrapPair(wrap, y0, y1, level.height, in[2], in[3]);
   static constexpr float kZero[4] = {0, 0, 0, 0};
   const auto texel = [&](bool valid, int tx, int ty) {
     return valid ? &level.pixels[(size_t(ty) * level.width + tx) * 4] : kZero;

@@ -147,12 +147,15 @@ Image blurMotion(const ClipFrame& in, const Image& inside) {
 
 Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
                   const FabricTexture& texture, const RenderSettings& settings, Image& edge) {
+  // The shading's fit is partly serial: it runs beside the edge's distance transforms.
+  std::future<Image> frameShading =
+      std::async(std::launch::async, [&] { return shading.shading(in.shadingFrame()); });
   const Image inside = insideDistance(in.mask, in.uv);
   edge = settings.edge == "background" ? garmentEdge(in.linear, in.stored, inside) : Image();
   const Image weight = compositeWeight(inside, in.holdout.empty() ? nullptr : &in.holdout,
                                        settings.featherPixels, edge.empty() ? nullptr : &edge);
-  Image cloth = newCloth(in.linear, shading.shading(in.shadingFrame()), in.uv, weight, texture,
-                         clothCmPerPixel(clip));
+  Image cloth =
+      newCloth(in.linear, frameShading.get(), in.uv, weight, texture, clothCmPerPixel(clip));
   if (settings.shutterAngle <= 0) return cloth;
   return motionBlurred(cloth, blurMotion(in, inside), settings.shutterAngle / 360);
 }
@@ -189,9 +192,24 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
   // Only the new cloth's pixels go back into the clip's colour space, gathered into rows (which
   // convert on every core; the last is padded with black): outside it the input's own values are
   // written, not a colour round trip of them.
-  std::vector<size_t> covered;
-  for (size_t p = 0; p < size_t(cloth.width) * cloth.height; ++p)
-    if (cloth.pixels[4 * p + 3] > 0) covered.push_back(p);
+  const int w = cloth.width;
+  const auto coveredAt = [&](int x, int y) {
+    return cloth.pixels[4 * (size_t(y) * w + x) + 3] > 0;
+  };
+  std::vector<size_t> before(size_t(cloth.height) + 1, 0);  // covered pixels before each row
+  parallelRows(cloth.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y)
+      for (int x = 0; x < w; ++x) before[size_t(y) + 1] += coveredAt(x, y);
+  });
+  for (int y = 0; y < cloth.height; ++y) before[size_t(y) + 1] += before[size_t(y)];
+  std::vector<size_t> covered(before.back());
+  parallelRows(cloth.height, [&](int first, int last) {
+    for (int y = first; y < last; ++y) {
+      size_t i = before[size_t(y)];
+      for (int x = 0; x < w; ++x)
+        if (coveredAt(x, y)) covered[i++] = size_t(y) * w + x;
+    }
+  });
   const int n = over.channels;
   constexpr int kRowPixels = 4096;
   const int rows = int((covered.size() + kRowPixels - 1) / kRowPixels);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <vector>
 
 #include "ExpectError.h"
@@ -75,6 +76,36 @@ INSTANTIATE_TEST_SUITE_P(
         FormatCase{".exr", 1, PixelType::Float}, FormatCase{".exr", 2, PixelType::Float},
         FormatCase{".exr", 3, PixelType::Half}, FormatCase{".exr", 4, PixelType::Float}),
     caseName);
+
+// 8-bit files are read as bytes and given their float values from a table: the values are OIIO's
+// own conversion's, to the bit, for every level and channel.
+TEST(ImageIO, EightBitFilesReadAsOiiosOwnConversion) {
+  test::TempDir dir;
+  for (const int channels : {1, 3, 4}) {
+    const auto path = dir / ("levels" + std::to_string(channels) + ".png");
+    {
+      const std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path.string());
+      ASSERT_TRUE(out);
+      const OIIO::ImageSpec spec(256, 3, channels, OIIO::TypeDesc::UINT8);
+      std::vector<uint8_t> codes(size_t(256) * 3 * channels);
+      for (size_t i = 0; i < codes.size(); ++i) codes[i] = uint8_t((i * 37 + i / 256) % 256);
+      ASSERT_TRUE(out->open(path.string(), spec));
+      ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, codes.data()));
+      ASSERT_TRUE(out->close());
+    }
+    OIIO::ImageSpec config;  // alpha as the file stores it, as readImage reads it
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path.string(), &config);
+    ASSERT_TRUE(in);
+    std::vector<float> oiio(size_t(256) * 3 * channels);
+    ASSERT_TRUE(in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, oiio.data()));
+    const Image read = readImage(path);
+    EXPECT_EQ(read.storedType, PixelType::UInt8);
+    ASSERT_EQ(read.pixels.size(), oiio.size());
+    for (size_t i = 0; i < oiio.size(); ++i)
+      ASSERT_EQ(read.pixels[i], oiio[i]) << channels << " " << i;
+  }
+}
 
 // A map that is zero outside a part of it is stored as the box around that part; it reads back
 // whole, and an OpenEXR file whose pixels lie partly outside its picture (another tool's) reads
