@@ -35,14 +35,17 @@ int mapWindow() {
 // Measured on 2 cores (docs/benchmarks.md): the preparation about 0.08 s a frame (its flow and
 // proxies on the working grid) and 0.03 us a full-resolution pixel, the maps 0.01 s a frame and
 // 0.12 us a pixel; a step of the field solver about 26 ms, of the network 0.12 s, an iteration
-// of the local/global solver 4 ms a frame.
+// of the local/global solver 2.2 ms a frame. The local/global solver converges long before its
+// 200 iterations at most: the 82-frame benchmark dress in 63, the 8-frame garments in 33-77.
 std::pair<double, double> phaseEnds(const Clip& clip, const FitSettings& settings) {
   const double frames = clip.frameCount(), pixels = double(clip.width()) * clip.height();
   const double prepare = frames * (0.08 + 3e-8 * pixels), maps = frames * (0.01 + 1.2e-7 * pixels);
+  const bool converging = settings.solver == SolverKind::LocalGlobal;
   const double step = settings.solver == SolverKind::Field     ? 0.026
                       : settings.solver == SolverKind::Network ? 0.12
-                                                               : 0.004 * frames;
-  const double train = step * settings.stepsFor(clip.frameCount());
+                                                               : 0.0022 * frames;
+  const int steps = settings.stepsFor(clip.frameCount());
+  const double train = step * (converging ? std::min(steps, 60) : steps);
   const double total = prepare + train + maps;
   return {prepare / total, (prepare + train) / total};
 }
