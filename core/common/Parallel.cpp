@@ -54,4 +54,13 @@ void parallelRows(int rows, const std::function<void(int first, int last)>& work
     if (e) std::rethrow_exception(e);
 }
 
+std::vector<size_t> countsBeforeRows(int rows, const std::function<size_t(int y)>& count) {
+  std::vector<size_t> before(size_t(std::max(rows, 0)) + 1, 0);
+  parallelRows(rows, [&](int first, int last) {
+    for (int y = first; y < last; ++y) before[size_t(y) + 1] = count(y);
+  });
+  for (int y = 0; y < rows; ++y) before[size_t(y) + 1] += before[size_t(y)];
+  return before;
+}
+
 }  // namespace weft

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <functional>
+#include <vector>
 
 namespace weft {
 
@@ -16,5 +18,10 @@ void parallelFor(int count, const std::function<void(int)>& work,
 //! are a few per thread, so that a garment in a few rows still spreads over them. Exceptions as
 //! parallelFor's.
 void parallelRows(int rows, const std::function<void(int first, int last)>& work);
+
+//! How many items lie in the rows before each row y of [0, rows), counting row y's items by
+//! count(y) on every core: rows + 1 values, the last the total. A gather by rows in parallel
+//! writes row y's items from there on, in the order a serial scan would.
+std::vector<size_t> countsBeforeRows(int rows, const std::function<size_t(int y)>& count);
 
 }  // namespace weft

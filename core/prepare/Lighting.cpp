@@ -30,12 +30,11 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   const int w = f.linear.width, h = f.linear.height;
   // Every stride-th garment pixel in scan order, the first one first: each row's garment pixels
   // are counted first, so that the rows are sampled side by side and gathered in order.
-  std::vector<size_t> before(size_t(h) + 1, 0);
-  parallelRows(h, [&](int first, int last) {
-    for (int y = first; y < last; ++y)
-      for (int x = 0; x < w; ++x) before[size_t(y) + 1] += inGarment(f.mask, x, y);
+  const std::vector<size_t> before = countsBeforeRows(h, [&](int y) {
+    size_t garment = 0;
+    for (int x = 0; x < w; ++x) garment += inGarment(f.mask, x, y);
+    return garment;
   });
-  for (int y = 0; y < h; ++y) before[size_t(y) + 1] += before[size_t(y)];
   const size_t stride = std::max<size_t>(1, before[size_t(h)] / kFitSamples);
   std::vector<std::vector<std::array<double, 9>>> rowBasis(static_cast<size_t>(h));
   std::vector<std::vector<double>> rowTarget(static_cast<size_t>(h));

@@ -196,12 +196,11 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
   const auto coveredAt = [&](int x, int y) {
     return cloth.pixels[4 * (size_t(y) * w + x) + 3] > 0;
   };
-  std::vector<size_t> before(size_t(cloth.height) + 1, 0);  // covered pixels before each row
-  parallelRows(cloth.height, [&](int first, int last) {
-    for (int y = first; y < last; ++y)
-      for (int x = 0; x < w; ++x) before[size_t(y) + 1] += coveredAt(x, y);
+  const std::vector<size_t> before = countsBeforeRows(cloth.height, [&](int y) {
+    size_t row = 0;
+    for (int x = 0; x < w; ++x) row += coveredAt(x, y);
+    return row;
   });
-  for (int y = 0; y < cloth.height; ++y) before[size_t(y) + 1] += before[size_t(y)];
   std::vector<size_t> covered(before.back());
   parallelRows(cloth.height, [&](int first, int last) {
     for (int y = first; y < last; ++y) {

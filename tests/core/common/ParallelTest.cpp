@@ -42,3 +42,15 @@ TEST(ParallelTest, ACancelBetweenItemsStopsTheRest) {
                Stop);
   EXPECT_LT(ran.load(), 1000);
 }
+
+TEST(ParallelTest, CountsBeforeRowsAreTheRunningTotals) {
+  const std::vector<size_t> before = countsBeforeRows(1000, [](int y) { return size_t(y % 7); });
+  ASSERT_EQ(before.size(), 1001u);
+  size_t total = 0;
+  for (int y = 0; y < 1000; ++y) {
+    EXPECT_EQ(before[y], total) << y;
+    total += y % 7;
+  }
+  EXPECT_EQ(before[1000], total);
+  EXPECT_EQ(countsBeforeRows(0, [](int) { return size_t(1); }), std::vector<size_t>{0});
+}
