@@ -93,6 +93,12 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   s.weightTmp = 3000;
   for (const bench::Preset& p : bench::presets())
     fit(p.name, "local-global, weight_tmp 3000", s, 0);
+  // Folds that hide cloth: the map may jump across fold lines by 40 px per radian of the
+  // normal's turn (docs/method.md, "Folds that hide cloth"; tuned on seed 7).
+  s = FitSettings::named("local-global");
+  s.foldHiddenPx = 40;
+  for (const bench::Preset& p : bench::presets())
+    fit(p.name, "local-global, fold_hidden_px 40", s, 0);
   runs.push_back({"dress-noisy-proxy", "dress-noisy", "proxy", {}});
   fit("dress-noisy", "local-global", FitSettings::named("local-global"), 0);
   fit("dress-noisy", "default", FitSettings::named("default"), iters);

@@ -334,6 +334,10 @@ int main(int argc, char** argv) {
     const Run direct = fit(clip, "local-global, 1 thread", oneThread, work / "local-global-1");
     const Run directAll = fit(clip, "local-global (every core)", FitSettings::named("local-global"),
                               work / "local-global");
+    FitSettings foldJumps = FitSettings::named("local-global");
+    foldJumps.foldHiddenPx = 40;
+    const Run directFolds = fit(clip, "local-global, fold_hidden_px 40 (every core)", foldJumps,
+                                work / "local-global-folds");
     const Run directFresh = freshProcess(clip, "local-global (every core), a fresh weft-cli fit",
                                          "local-global", work / "local-global-cli");
     const Run directHuge =
@@ -366,6 +370,8 @@ int main(int argc, char** argv) {
     table << row(direct, time);
     std::snprintf(time, sizeof time, "%.1f", directAll.seconds);
     table << row(directAll, time);
+    std::snprintf(time, sizeof time, "%.1f", directFolds.seconds);
+    table << row(directFolds, time);
     std::snprintf(time, sizeof time, "%.1f", directFresh.seconds);
     table << row(directFresh, time);
     std::snprintf(time, sizeof time, "%.1f", directHuge.seconds);

@@ -39,6 +39,7 @@ add_executable(weft_core_tests
   core/uvfit/TrainerTest.cpp
   core/uvfit/LocalGlobalTest.cpp
   core/uvfit/HoldoutTest.cpp
+  core/uvfit/FoldTest.cpp
   core/retexture/RetextureTest.cpp
   core/retexture/ColouredLightTest.cpp
   core/retexture/PlateMatchTest.cpp

@@ -58,6 +58,18 @@ Image inpainted(const Image& image, const cv::Mat& holes, double radius) {
   return out;
 }
 
+// A fold line that touches the holdout is the occluder's edge, not the cloth's: what is in front
+// hides the garment's normals there.
+void clearUnderHoldout(Image& folds, const Image& holdout) {
+  const int w = folds.width, h = folds.height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool here = holdout.at(x, y) > 0;
+      if (here || (x + 1 < w && holdout.at(x + 1, y) > 0)) folds.at(x, y, 0) = 0;
+      if (here || (y + 1 < h && holdout.at(x, y + 1) > 0)) folds.at(x, y, 1) = 0;
+    }
+}
+
 // The garment under a holdout shows something else (its normals, its DensePose are the hand's):
 // there `image` takes the values of the visible cloth around it (Telea), so that the map stays
 // one connected piece carried by its neighbours.
@@ -360,7 +372,7 @@ void startFromMaps(PreparedClip& p, const std::vector<UvMap>& maps) {
 }
 
 void PreparedFrame::releaseSolverLayers() {
-  for (Image* layer : {&holdout, &metric, &proxy, &colour, &backFlow}) *layer = Image();
+  for (Image* layer : {&holdout, &metric, &proxy, &colour, &backFlow, &folds}) *layer = Image();
 }
 
 PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
@@ -392,6 +404,10 @@ PreparedClip PreparedClip::prepare(const Clip& clip, const PrepareSettings& s,
     f.metric =
         clampedSurfaceMetric(normals[t], clip.settings().normals, f.mask, s.minNormalZ, &counts[t]);
     carryUnderHoldout(f.metric, f);
+    if (s.foldLines) {
+      f.folds = foldLines(normals[t], clip.settings().normals, f.mask);
+      if (!f.holdout.empty()) clearUnderHoldout(f.folds, f.holdout);
+    }
   };
   auto report = [&](int done) {
     reportProgress(progress, 0.5 * done / n,

@@ -32,6 +32,7 @@ struct PrepareSettings {
   bool proxyAlongFlow = true;  //!< track the proxy along the flow (trackProxyAlongFlow)
   double weightTmp = 1000;     //!< the fit's L_tmp and L_prox weights: the tracking's balance
   double weightProx = 0.2;
+  bool foldLines = false;  //!< also find the fold lines (PreparedFrame::folds)
 };
 
 //! Where the working grid sits in the full frame: work = (full - origin) * scale, one scale for
@@ -61,10 +62,13 @@ struct PreparedFrame {
   Image flow;       //!< 2 channels: forward flow t -> t+1 in working pixels (empty for the last)
   Image flowValid;  //!< 1 channel: 1 where the forward flow passed the consistency check
   Image backFlow;   //!< 2 channels: backward flow t -> t-1 in working pixels (empty for the first)
+  Image folds;      //!< 2 channels, when PrepareSettings::foldLines: the normal's turn to the right
+                    //!< and lower neighbour on a fold line (prepare/SurfaceMetric.h foldLines),
+                    //!< 0 elsewhere and under the holdout; else empty
 
   //! Frees the layers only a solver's set-up reads (holdout, metric, proxy, colour, backward
-  //! flow), once the solver holds its own copy of them, so that a long clip is not held twice:
-  //! the mask and the forward flow stay, which writing the maps reads.
+  //! flow, folds), once the solver holds its own copy of them, so that a long clip is not held
+  //! twice: the mask and the forward flow stay, which writing the maps reads.
   void releaseSolverLayers();
 };
 

@@ -5,20 +5,29 @@
 
 namespace weft {
 
-Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask) {
+namespace {
+
+// Unit normals in the image frame on the garment; zero where there is none.
+Image unitNormals(const Image& normals, const NormalConvention& convention, const Image& mask) {
   const auto sign = convention.toImageFrame();
-  const int w = normals.width, h = normals.height;
-  // Unit normals in the image frame; zero where there is none.
-  Image unit = Image::make(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
+  Image unit = Image::make(normals.width, normals.height, 3);
+  for (int y = 0; y < normals.height; ++y)
+    for (int x = 0; x < normals.width; ++x) {
       if (mask.at(x, y) < 0.5f) continue;
       float n[3];
       for (int c = 0; c < 3; ++c) n[c] = sign[c] * normals.at(x, y, c);
       const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (len < 1e-6f) continue;
+      if (!(len >= 1e-6f)) continue;
       for (int c = 0; c < 3; ++c) unit.at(x, y, c) = n[c] / len;
     }
+  return unit;
+}
+
+}  // namespace
+
+Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask) {
+  const int w = normals.width, h = normals.height;
+  const Image unit = unitNormals(normals, convention, mask);
   auto crease = [&](int x, int y) {
     const int neighbours[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (const auto& d : neighbours) {
@@ -42,6 +51,28 @@ Image surfaceMetric(const Image& normals, const NormalConvention& convention, co
       metric.at(x, y, 3) = 1;
     }
   return metric;
+}
+
+Image foldLines(const Image& normals, const NormalConvention& convention, const Image& mask) {
+  const int w = normals.width, h = normals.height;
+  const Image unit = unitNormals(normals, convention, mask);
+  auto has = [&](int x, int y) {
+    return unit.at(x, y, 0) != 0 || unit.at(x, y, 1) != 0 || unit.at(x, y, 2) != 0;
+  };
+  Image folds = Image::make(w, h, 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!has(x, y)) continue;
+      const int next[2][2] = {{x + 1, y}, {x, y + 1}};
+      for (int c = 0; c < 2; ++c) {
+        const int nx = next[c][0], ny = next[c][1];
+        if (nx >= w || ny >= h || !has(nx, ny)) continue;
+        float dot = 0;
+        for (int k = 0; k < 3; ++k) dot += unit.at(x, y, k) * unit.at(nx, ny, k);
+        if (dot < kCreaseCos) folds.at(x, y, c) = std::acos(std::clamp(dot, -1.0f, 1.0f));
+      }
+    }
+  return folds;
 }
 
 Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convention,

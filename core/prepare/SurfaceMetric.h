@@ -23,6 +23,12 @@ constexpr float kCreaseCos = 0.94f;
 //! or on a crease).
 Image surfaceMetric(const Image& normals, const NormalConvention& convention, const Image& mask);
 
+//! Where the normal turns by more than the crease angle (kCreaseCos) between neighbouring garment
+//! pixels: the lines where a fold may hide cloth behind itself (docs/method.md, "Folds that hide
+//! cloth"). Channels: the turn in radians from each pixel to its right (0) and lower (1)
+//! neighbour, 0 where it is under the crease angle or either pixel has no normal.
+Image foldLines(const Image& normals, const NormalConvention& convention, const Image& mask);
+
 //! What clampedSurfaceMetric saw among the garment's normals.
 struct NormalCounts {
   size_t pixels = 0;      //!< garment pixels with a usable normal

@@ -26,6 +26,7 @@ struct Fields {
     f("converge_below", s.convergeBelow);
     f("plateau_below", s.plateauBelow);
     f("tmp_robust_px", s.tmpRobustPx);
+    f("fold_hidden_px", s.foldHiddenPx);
     f("fourier_features", s.fourierFeatures);
     f("fourier_sigma", s.fourierSigma);
     f("layers", s.layers);
@@ -69,7 +70,10 @@ void from_json(const nlohmann::json& j, FitSettings& s) {
 }
 
 PrepareSettings FitSettings::preparation() const {
-  return {workingSize, cropMargin, minNormalZ, flowInput, proxyAlongFlow, weightTmp, weightProx};
+  return {workingSize,    cropMargin,
+          minNormalZ,     flowInput,
+          proxyAlongFlow, weightTmp,
+          weightProx,     solver == SolverKind::LocalGlobal && foldHiddenPx > 0};
 }
 
 int FitSettings::threadCount() const {
@@ -100,6 +104,7 @@ void FitSettings::validate() const {
     throw Error(
         "fit settings iterations, feature_channels, frame_code, prox_warmup and threads must not "
         "be negative");
+  if (!(foldHiddenPx >= 0)) throw Error("fit setting fold_hidden_px must not be negative");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
   // The field solver indexes a window's maps (u and v of field_frames frames) with 32 bits.

@@ -85,6 +85,10 @@ struct FitSettings {
                                 //!< more than this (working px) lets go (a truncated quadratic):
                                 //!< a hand's flow cannot drag the cloth. The local-global preset:
                                 //!< 2; the network (and paper) keep plain least squares
+  double foldHiddenPx = 0;      //!< local-global: working px of cloth that a fold line hides
+                                //!< per radian the normal turns across it, where the map may
+                                //!< jump (docs/method.md, "Folds that hide cloth"); 0: the map
+                                //!< stays continuous there
   // Network g(x, f)
   int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop

@@ -11,11 +11,15 @@
 namespace weft::uvfit {
 
 // A 2x2 block of working pixels: corners (x, y), (x+1, y), (x, y+1), (x+1, y+1) as unknowns of
-// the clip (-1 where the corner is not garment).
+// the clip (-1 where the corner is not garment). An edge on a fold line is cut out of its quad
+// and becomes a quad of its own, of corners 0 and 1 only, whose root takes a unit step to
+// (length, 0): its local step turns that onto the edge's step, so the edge keeps its length
+// (what is seen plus what the fold hides) in whatever direction the map takes across the fold.
 struct LocalGlobalSystem::Quad {
   int corner[4];
   Matrix2 root;  // A at the quad's centre
   double weight;
+  unsigned char cut = 0;  // bit k: edge kEdges[k] is left out (a fold line's own quad has it)
 };
 
 // A flow link: unknown `from` of frame t should equal the bilinear mix of frame t+1's unknowns.
@@ -31,15 +35,23 @@ namespace {
 using Quad = LocalGlobalSystem::Quad;
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
+// A fold line's edge counts this much of a seen edge: its length is a guess from the normal's
+// turn, and held less firmly the map follows the flow better. On the tuning clips (seed 7) 0.3
+// against 1 left the UV error about the same and lowered the temporal error (dress 2.43 px
+// against 2.64, T-shirt 1.74 against 1.82; docs/method.md).
+constexpr double kFoldWeight = 0.3;
+
 // The quad's edges: two corners and the direction of the step between them (0: x, 1: y).
 constexpr int kEdges[4][3] = {{0, 1, 0}, {2, 3, 0}, {0, 2, 1}, {1, 3, 1}};
 
 // Calls f(i, j, direction) for each edge of the quad whose two corners are garment.
 template <typename F>
 void forEachEdge(const Quad& quad, F&& f) {
-  for (const auto& e : kEdges)
-    if (quad.corner[e[0]] >= 0 && quad.corner[e[1]] >= 0)
+  for (int k = 0; k < 4; ++k) {
+    const auto& e = kEdges[k];
+    if (quad.corner[e[0]] >= 0 && quad.corner[e[1]] >= 0 && !(quad.cut >> k & 1))
       f(quad.corner[e[0]], quad.corner[e[1]], e[2]);
+  }
 }
 
 // Column `direction` of A: where the quad's metric takes a unit step along x (0) or y (1).
@@ -188,7 +200,7 @@ void LocalGlobalSystem::buildTerms() {
     };
     for (int y = 0; y + 1 < w; ++y)
       for (int x = 0; x + 1 < w; ++x) {
-        Quad q{{at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)}, {}, 0};
+        Quad q{{at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)}, {}, 0, 0};
         bool across = false, down = false;
         forEachEdge(q, [&](int, int, int direction) { (direction ? down : across) = true; });
         if (!across || !down) continue;  // no Jacobian here
@@ -205,6 +217,20 @@ void LocalGlobalSystem::buildTerms() {
         // A floor, so that pixels without a usable normal are carried by their neighbours as a
         // membrane rather than left to the weak proxy alone.
         q.weight = c.weightGeo * std::max(weight / corners, 1e-3);
+        if (c.foldHiddenPx > 0 && !f.folds.empty()) {
+          // Each edge's turn of the normal, in kEdges order (0 where it is not a fold line).
+          const float turn[4] = {f.folds.at(x, y, 0), f.folds.at(x, y + 1, 0), f.folds.at(x, y, 1),
+                                 f.folds.at(x + 1, y, 1)};
+          for (int k = 0; k < 4; ++k) {
+            const auto& e = kEdges[k];
+            if (!(turn[k] > 0) || q.corner[e[0]] < 0 || q.corner[e[1]] < 0) continue;
+            q.cut |= 1 << k;
+            const double seen = std::hypot(q.root[e[2]], q.root[2 + e[2]]);
+            frameQuads[t].push_back({{q.corner[e[0]], q.corner[e[1]], -1, -1},
+                                     {seen + c.foldHiddenPx * turn[k], 0, 0, 0},
+                                     kFoldWeight * q.weight});
+          }
+        }
         frameQuads[t].push_back(q);
       }
 

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "prepare/SurfaceMetric.h"
+#include "uvfit/LocalGlobalSystem.h"
+
+using namespace weft;
+
+namespace {
+
+constexpr int kSide = 32, kCrease = 15;  // the crease lies between columns 15 and 16
+constexpr float kTilt = 0.7f;            // radians the right facet turns away, over 20 degrees
+
+// Two flat facets meeting along a vertical crease: the left faces the camera, the right is
+// turned by kTilt about the vertical.
+Image creasedNormals() {
+  Image n = Image::make(kSide, kSide, 3);
+  for (int y = 0; y < kSide; ++y)
+    for (int x = 0; x < kSide; ++x) {
+      const float a = x > kCrease ? kTilt : 0;
+      n.at(x, y, 0) = std::sin(a), n.at(x, y, 2) = std::cos(a);
+    }
+  return n;
+}
+
+// The same clip as the preparation would leave it: identity proxy, the facets' metric, their
+// fold lines, one frame, no flow.
+PreparedClip creasedClip() {
+  PreparedClip p;
+  p.crop.size = kSide;
+  PreparedFrame f;
+  f.mask = Image::make(kSide, kSide, 1, 1);
+  const Image normals = creasedNormals();
+  f.metric = clampedSurfaceMetric(normals, NormalConvention{}, f.mask, 0.25);
+  f.folds = foldLines(normals, NormalConvention{}, f.mask);
+  f.proxy = Image::make(kSide, kSide, 2);
+  for (int y = 0; y < kSide; ++y)
+    for (int x = 0; x < kSide; ++x) f.proxy.at(x, y, 0) = x, f.proxy.at(x, y, 1) = y;
+  p.frames.push_back(f);
+  return p;
+}
+
+// The map's step from (kCrease, y) to (kCrease + 1, y) and from (x, y) to (x + 1, y), after the
+// local/global iterations have settled.
+struct Steps {
+  double acrossCrease, left, right;
+};
+Steps solvedSteps(double foldHiddenPx) {
+  const PreparedClip p = creasedClip();
+  FitSettings s = FitSettings::named("local-global");
+  s.foldHiddenPx = foldHiddenPx;
+  uvfit::LocalGlobalSystem system(s, p, kSide / 2.0, 1);
+  uvfit::UvValues x = system.proxy();
+  std::vector<uvfit::Matrix2> rotation;
+  for (int k = 0; k < 60; ++k) {
+    system.rotations(x, rotation);
+    system.globalStep(rotation, system.linkOffsets(x), x);
+  }
+  auto step = [&](int from, int y) {  // every pixel is garment: unknown y * side + x
+    return (x.row(y * kSide + from + 1) - x.row(y * kSide + from)).norm();
+  };
+  const int y = kSide / 2;
+  return {step(kCrease, y), step(4, y), step(kSide - 5, y)};
+}
+
+}  // namespace
+
+TEST(FoldTest, FoldLinesMarkWhereTheNormalTurnsBeyondTheCreaseAngle) {
+  const Image folds =
+      foldLines(creasedNormals(), NormalConvention{}, Image::make(kSide, kSide, 1, 1));
+  ASSERT_EQ(folds.channels, 2);
+  for (int y = 0; y < kSide; ++y)
+    for (int x = 0; x < kSide; ++x) {
+      EXPECT_NEAR(folds.at(x, y, 0), x == kCrease ? kTilt : 0.0f, 1e-5) << x << ", " << y;
+      EXPECT_EQ(folds.at(x, y, 1), 0.0f) << x << ", " << y;  // nothing turns downwards
+    }
+  // A turn under the crease angle is a wrinkle the isometry follows, not a fold line.
+  Image gentle = creasedNormals();
+  for (int y = 0; y < kSide; ++y)
+    for (int x = kCrease + 1; x < kSide; ++x)
+      gentle.at(x, y, 0) = std::sin(0.2f), gentle.at(x, y, 2) = std::cos(0.2f);
+  const Image none = foldLines(gentle, NormalConvention{}, Image::make(kSide, kSide, 1, 1));
+  for (float v : none.pixels) EXPECT_EQ(v, 0.0f);
+}
+
+// Off, the map stays continuous across the crease; on, it jumps there by the cloth the fold is
+// taken to hide (fold_hidden_px per radian of turn), and each facet keeps its own isometry.
+TEST(FoldTest, TheMapJumpsAcrossAFoldLineByWhatItHides) {
+  const double right = 1 / std::cos(kTilt);  // the turned facet's arc length per pixel
+  const Steps closed = solvedSteps(0), open = solvedSteps(10);
+  EXPECT_NEAR(closed.left, 1, 0.02);
+  EXPECT_NEAR(closed.right, right, 0.02);
+  EXPECT_LT(closed.acrossCrease, right);
+  EXPECT_NEAR(open.left, 1, 0.02);
+  EXPECT_NEAR(open.right, right, 0.02);
+  // What the crease's quads see (between the facets' steps), plus 10 px per radian of its turn.
+  EXPECT_GT(closed.acrossCrease, 1.05);
+  EXPECT_NEAR(open.acrossCrease, closed.acrossCrease + 10 * kTilt, 0.05);
+}
