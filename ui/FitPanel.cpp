@@ -100,6 +100,12 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   weightProx_ = real(0, 100, 4, tr("Weight of L_prox: how closely the map keeps to the proxy"));
   weightTmp_ =
       real(0, 10000, 1, tr("Weight of L_tmp: how firmly the map follows the optical flow"));
+  foldHidden_ = real(0, 500, 1,
+                     tr("Local/global: let the map jump across fold lines (where the normal "
+                        "turns sharply), by this many working pixels per radian of turn, for the "
+                        "cloth a fold hides (0: the map stays continuous; 40 measured best; see "
+                        "the Fold lines layer)"));
+  foldHidden_->setObjectName("foldHiddenPx");
   batch_->setObjectName("batch");
   weightTmp_->setObjectName("weightTmp");
   learningRate_->setObjectName("learningRate");
@@ -127,6 +133,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   advancedForm->addRow(tr("Learning rate:"), learningRate_);
   advancedForm->addRow(tr("Proxy weight:"), weightProx_);
   advancedForm->addRow(tr("Temporal weight:"), weightTmp_);
+  advancedForm->addRow(tr("Fold jumps:"), foldHidden_);
   advancedForm->addRow(tr("Proxy:"), proxyAlongFlow_);
   advancedForm->addRow(tr("Steps:"), stopOnPlateau_);
   advancedForm->addRow(tr("Hidden layers:"), layers_);
@@ -140,6 +147,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
       w->setEnabled(solver == "network" || (w == learningRate_ && solver == "field"));
     fieldFrames_->setEnabled(solver == "field");
     stopOnPlateau_->setEnabled(solver != "local-global");  // it stops when converged anyway
+    foldHidden_->setEnabled(solver == "local-global");
   };
   connect(solver_, &QComboBox::currentIndexChanged, this, enableSolverSettings);
   enableSolverSettings();
@@ -286,6 +294,7 @@ FitSettings FitPanel::settings() const {
   s.learningRate = learningRate_->value();
   s.weightProx = weightProx_->value();
   s.weightTmp = weightTmp_->value();
+  s.foldHiddenPx = foldHidden_->value();
   s.proxyAlongFlow = proxyAlongFlow_->isChecked();
   // A project's own share is kept; the box's is 1%.
   s.plateauBelow = !stopOnPlateau_->isChecked() ? 0 : s.plateauBelow > 0 ? s.plateauBelow : 0.01;
@@ -314,6 +323,7 @@ void FitPanel::showAdvanced(const FitSettings& s) {
   learningRate_->setValue(s.learningRate);
   weightProx_->setValue(s.weightProx);
   weightTmp_->setValue(s.weightTmp);
+  foldHidden_->setValue(s.foldHiddenPx);
   proxyAlongFlow_->setChecked(s.proxyAlongFlow);
   stopOnPlateau_->setChecked(s.plateauBelow > 0);
   layers_->setValue(s.layers);

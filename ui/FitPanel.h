@@ -80,6 +80,7 @@ class FitPanel : public QWidget {
   QDoubleSpinBox* learningRate_;
   QDoubleSpinBox* weightProx_;
   QDoubleSpinBox* weightTmp_;
+  QDoubleSpinBox* foldHidden_;
   QCheckBox* proxyAlongFlow_;
   QCheckBox* stopOnPlateau_;
   QSpinBox* layers_;

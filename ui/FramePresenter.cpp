@@ -50,6 +50,7 @@ FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(w
   layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
   layer_->addItem(tr("UV as colours (fitted map)"), "uv-colours");
   layer_->addItem(tr("Fit quality (distortion: green none, red large)"), "fit-quality");
+  layer_->addItem(tr("Fold lines (where a fold may hide cloth)"), "fold-lines");
   layer_->addItem(tr("Re-textured"), "retextured");
   layer_->addItem(tr("Before / after split"), "split");
   layer_->setToolTip(tr("What to blend over the frame"));
@@ -323,7 +324,7 @@ void FramePresenter::show(int index) {
                     window_.fitPanel()->controller()->running();
   const bool fitted = live || fs::exists(uvFolder / frameFile);
   if ((layer == "uv-grid" || layer == "uv-colours" || layer == "fit-quality" ||
-       layer == "retextured" || layer == "split") &&
+       layer == "fold-lines" || layer == "retextured" || layer == "split") &&
       !fitted) {
     window_.statusMessage(tr("No fitted UV map yet: run a fit in the Fit panel"));
     layer = "none";
@@ -358,8 +359,9 @@ void FramePresenter::show(int index) {
                           ? readUvMap(uvFolder, *clip, index)
                       : layer == "proxy-grid" ? readUvMap(proxyUv, *clip, index)
                                               : UvMap();
-    const Image quality =
-        layer == "fit-quality" ? readImage(result / "quality" / frameFile) : Image();
+    const Image quality = layer == "fit-quality" || layer == "fold-lines"
+                              ? readImage(result / "quality" / frameFile)
+                              : Image();
     const OverlayMaps maps{map.pixels.empty() ? nullptr : &map,
                            quality.pixels.empty() ? nullptr : &quality,
                            float(gridSpacing_->value())};

@@ -415,7 +415,8 @@ const std::vector<cli::Command>& commands() {
         {"layer", "L",
          "mask, holdout, normals, uv-grid (lines of constant u, v), uv-colours (u, v as red, "
          "green), "
-         "fit-quality (the fit's distortion, green to red) or none (default mask)"},
+         "fit-quality (the fit's distortion, green to red), fold-lines (where a fold may hide "
+         "cloth, magenta) or none (default mask)"},
         {"uv", "RESULT", "for the UV layers: a fit or baseline result (its uv/ and quality/)"},
         {"opacity", "A", "of the layer, 0-1 (default 0.5)"},
         {"grid", "N", "uv-grid: a line every N pixels of the map (default 10)"},

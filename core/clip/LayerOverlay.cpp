@@ -111,6 +111,19 @@ void drawQuality(const Image& quality, float a, Image& linear) {
     }
 }
 
+// Magenta where the quality map marks a fold line (channel 2: the normal's turn there).
+void drawFoldLines(const Image& quality, float a, Image& linear) {
+  checkMap(quality, 3, linear,
+           "quality map (fits before Weft marked fold lines have 2 channels: "
+           "fit again)");
+  constexpr float kFoldTint[3] = {0.9f, 0.02f, 0.8f};  // linear
+  for (int y = 0; y < quality.height; ++y)
+    for (int x = 0; x < quality.width; ++x)
+      if (quality.at(x, y, 2) > 0)
+        for (int c = 0; c < 3; ++c)
+          linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kFoldTint[c];
+}
+
 void blendLayer(const Clip& clip, int i, OverlayLayer layer, float opacity, const OverlayMaps& maps,
                 Image& linear) {
   const float a = std::clamp(opacity, 0.0f, 1.0f);
@@ -144,10 +157,14 @@ void blendLayer(const Clip& clip, int i, OverlayLayer layer, float opacity, cons
       drawGrid(*maps.uv, opacity, maps.gridSpacing, linear);
     else
       drawUvColours(*maps.uv, a, linear);
-  } else if (layer == OverlayLayer::FitQuality) {
+  } else if (layer == OverlayLayer::FitQuality || layer == OverlayLayer::FoldLines) {
     if (!maps.quality)
-      throw Error("the fit-quality layer needs a fit result (its quality/ folder)");
-    drawQuality(*maps.quality, a, linear);
+      throw Error(std::string("the ") + nameOf(layer) +
+                  " layer needs a fit result (its quality/ folder)");
+    if (layer == OverlayLayer::FitQuality)
+      drawQuality(*maps.quality, a, linear);
+    else
+      drawFoldLines(*maps.quality, a, linear);
   }
 }
 
@@ -168,9 +185,10 @@ Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, OverlayLa
 void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettings& settings,
                 const ProgressSink& progress) {
   const int last = lastFrameOf(clip, settings.firstFrame, settings.lastFrame);
+  const bool readsQuality =
+      settings.layer == OverlayLayer::FitQuality || settings.layer == OverlayLayer::FoldLines;
   const bool needsUv = settings.layer == OverlayLayer::UvGrid ||
-                       settings.layer == OverlayLayer::UvColours ||
-                       settings.layer == OverlayLayer::FitQuality;
+                       settings.layer == OverlayLayer::UvColours || readsQuality;
   if (needsUv && settings.uvFolder.empty())
     throw Error(std::string("the ") + nameOf(settings.layer) +
                 " layer needs a fit result (--uv RESULT)");
@@ -184,13 +202,10 @@ void runOverlay(const Clip& clip, const ColorConfig& colors, const OverlaySettin
     reportProgress(progress, static_cast<double>(done) / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     // One frame's maps at a time, so memory does not grow with the clip.
-    const UvMap uv = needsUv && settings.layer != OverlayLayer::FitQuality
-                         ? readUvMap(settings.uvFolder, clip, i)
-                         : UvMap();
+    const UvMap uv = needsUv && !readsQuality ? readUvMap(settings.uvFolder, clip, i) : UvMap();
     const Image quality =
-        settings.layer == OverlayLayer::FitQuality
-            ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
-            : Image();
+        readsQuality ? readImage(qualityFolder / frameFileName(clip.frameNumber(i), ".exr"))
+                     : Image();
     OverlayMaps maps{uv.pixels.empty() ? nullptr : &uv, quality.pixels.empty() ? nullptr : &quality,
                      settings.gridSpacing};
     writer.write(overlayFrame(clip, colors, i, settings.layer, settings.opacity, maps));

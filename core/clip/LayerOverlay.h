@@ -14,7 +14,7 @@ class Clip;
 class ColorConfig;
 
 //! The layers an overlay blends over the frames.
-enum class OverlayLayer { None, Mask, Holdout, Normals, UvGrid, UvColours, FitQuality };
+enum class OverlayLayer { None, Mask, Holdout, Normals, UvGrid, UvColours, FitQuality, FoldLines };
 inline const EnumNames<OverlayLayer>& enumNames(OverlayLayer) {
   static const EnumNames<OverlayLayer> names{"preview layer",
                                              {{OverlayLayer::None, "none"},
@@ -23,7 +23,8 @@ inline const EnumNames<OverlayLayer>& enumNames(OverlayLayer) {
                                               {OverlayLayer::Normals, "normals"},
                                               {OverlayLayer::UvGrid, "uv-grid"},
                                               {OverlayLayer::UvColours, "uv-colours"},
-                                              {OverlayLayer::FitQuality, "fit-quality"}}};
+                                              {OverlayLayer::FitQuality, "fit-quality"},
+                                              {OverlayLayer::FoldLines, "fold-lines"}}};
   return names;
 }
 
@@ -46,8 +47,8 @@ void to_json(nlohmann::json& j, const OverlaySettings& s);
 void from_json(const nlohmann::json& j, OverlaySettings& s);
 
 //! What the UV layers draw from: frame i's UV map (4 channels as in clip/UvMap.h; a fit's, a
-//! baseline's or the proxy's) and the fit's quality map (RESULT/quality, channel 0 the isometry
-//! residual).
+//! baseline's or the proxy's) and the fit's quality map (RESULT/quality: channel 0 the isometry
+//! residual, 2 the fold lines).
 struct OverlayMaps {
   const Image* uv = nullptr;
   const Image* quality = nullptr;
@@ -58,7 +59,8 @@ struct OverlayMaps {
 //! The GUI's viewer shows exactly this. "uv-grid" draws lines of constant u and v, the way to see
 //! whether a map follows the cloth's wrinkles and motion; "uv-colours" shows u and v as red and
 //! green over the frame's range; "fit-quality" colours the residual of the isometry from green
-//! (none) through yellow to red (1 and more).
+//! (none) through yellow to red (1 and more); "fold-lines" marks in magenta where the normal
+//! turns sharply between neighbours, where a fold may hide cloth and the map may jump.
 Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, OverlayLayer layer,
                    float opacity, const OverlayMaps& maps = {});
 

@@ -51,12 +51,22 @@ std::pair<double, double> phaseEnds(const Clip& clip, const FitSettings& setting
 }
 
 // Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
-// the clip's normals (|n_z| clamped as in training), and |g_t(x) - g_t+1(x + flow)| in pixels.
+// the clip's normals (|n_z| clamped as in training), |g_t(x) - g_t+1(x + flow)| in pixels, and the
+// fold lines (the normal's turn in radians, on both pixels of each edge where it is sharp).
 Image qualityMap(const Clip& clip, int t, const UvMap& uv, const UvMap* next, const PreparedClip& p,
                  double minNormalZ) {
-  Image quality = Image::make(uv.width, uv.height, 2);
-  const Image metric =
-      clampedSurfaceMetric(clip.normals(t), clip.settings().normals, clip.mask(t), minNormalZ);
+  Image quality = Image::make(uv.width, uv.height, 3);
+  const Image normals = clip.normals(t), mask = clip.mask(t);
+  const Image metric = clampedSurfaceMetric(normals, clip.settings().normals, mask, minNormalZ);
+  const Image folds = foldLines(normals, clip.settings().normals, mask);
+  for (int y = 0; y < folds.height; ++y)
+    for (int x = 0; x < folds.width; ++x) {
+      const float right = folds.at(x, y, 0), down = folds.at(x, y, 1);
+      float& here = quality.at(x, y, 2);
+      here = std::max({here, right, down});
+      if (right > 0) quality.at(x + 1, y, 2) = std::max(quality.at(x + 1, y, 2), right);
+      if (down > 0) quality.at(x, y + 1, 2) = std::max(quality.at(x, y + 1, 2), down);
+    }
   const float maxStep = seamStep(uv);
   const CropTransform& crop = p.crop;
   for (int y = 0; y < uv.height; ++y)

@@ -137,6 +137,19 @@ class MainWindowTest : public QObject {
       window.setLayer(layer);
       QVERIFY2(garmentPixelsChanged() > 100, layer);
     }
+    // This clip's folds are gentle: the fold-lines layer shows the frame as it is, until the
+    // quality map marks a line.
+    window.setLayer("fold-lines");
+    QCOMPARE(garmentPixelsChanged(), 0);
+    const std::filesystem::path qualityFile =
+        std::filesystem::path(window.fitResultFolder().toStdString()) / "quality/000000.exr";
+    Image quality = readImage(qualityFile);
+    for (int y = 10; y < 30; ++y)
+      for (int x = 20; x < 30; ++x) quality.at(x, y, 2) = 0.5f;
+    writeImage(qualityFile, quality, PixelType::Half);
+    window.setLayer("none");
+    window.setLayer("fold-lines");
+    QVERIFY(garmentPixelsChanged() >= 200);
     window.setLayer("proxy-grid");
     const std::filesystem::path proxy = window.proxyFolder().toStdString();
     QTRY_VERIFY_WITH_TIMEOUT(std::filesystem::exists(proxy / "uv/000000.exr"), 20000);
@@ -399,6 +412,14 @@ colorspaces:
     QVERIFY(!panel->findChild<QDoubleSpinBox*>("learningRate")->isEnabled());
     QCOMPARE(panel->settings().solver, SolverKind::LocalGlobal);
     QCOMPARE(panel->settings().weightProx, FitSettings::named("local-global").weightProx);
+    // Fold jumps are the local/global solver's alone.
+    auto* folds = panel->findChild<QDoubleSpinBox*>("foldHiddenPx");
+    QVERIFY(folds && folds->isEnabled());
+    folds->setValue(40);
+    QCOMPARE(panel->settings().foldHiddenPx, 40.0);
+    solver->setCurrentIndex(solver->findData("field"));
+    QVERIFY(!folds->isEnabled());
+    solver->setCurrentIndex(solver->findData("local-global"));
     preset->setCurrentIndex(preset->findData("preview"));
     // The proxy follows the cloth in the preview, not in the paper's preset, and the box says so.
     auto* alongFlow = panel->findChild<QCheckBox*>("proxyAlongFlow");

@@ -87,7 +87,7 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
 
   test::expectError([] { parseEnum<OverlayLayer>("sparkles"); },
                     "preview layer 'sparkles' is unknown (use none, mask, holdout, normals, "
-                    "uv-grid, uv-colours or fit-quality)");
+                    "uv-grid, uv-colours, fit-quality or fold-lines)");
   settings.output = (dir / "bad.mp4").string();
   settings.layer = OverlayLayer::Mask;
   settings.lastFrame = 7;
@@ -129,6 +129,19 @@ TEST(PreviewJob, UvColoursAndFitQualityColourTheGarmentByTheirMaps) {
   EXPECT_GT(shown.at(right, y0, 1), 0.9f);
   for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(shown.at(0, 0, c), plain.at(0, 0, c));
   EXPECT_THROW(overlayFrame(clip, *colors, 0, OverlayLayer::FitQuality, 1.0f), Error);
+  // Fold lines (the quality map's third channel) in magenta; a quality map of an older fit,
+  // without that channel, is refused by name.
+  EXPECT_THROW(
+      overlayFrame(clip, *colors, 0, OverlayLayer::FoldLines, 1.0f, OverlayMaps{nullptr, &quality}),
+      Error);
+  Image folds = Image::make(uv.width, uv.height, 3);
+  folds.at(left, y0, 2) = 0.6f;
+  const Image lines =
+      overlayFrame(clip, *colors, 0, OverlayLayer::FoldLines, 1.0f, OverlayMaps{nullptr, &folds});
+  EXPECT_GT(lines.at(left, y0, 0), 0.9f);
+  EXPECT_LT(lines.at(left, y0, 1), 0.2f);
+  EXPECT_GT(lines.at(left, y0, 2), 0.8f);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(lines.at(right, y0, c), plain.at(right, y0, c));
   // A wider grid draws fewer line pixels.
   int fine = 0, coarse = 0;
   const Image a =

@@ -2,10 +2,16 @@
 
 #include <cmath>
 
+#include "FoldClip.h"
+#include "TempDir.h"
+#include "clip/Clip.h"
+#include "io/ImageIO.h"
 #include "prepare/SurfaceMetric.h"
+#include "uvfit/FitJob.h"
 #include "uvfit/LocalGlobalSystem.h"
 
 using namespace weft;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -97,4 +103,42 @@ TEST(FoldTest, TheMapJumpsAcrossAFoldLineByWhatItHides) {
   // What the crease's quads see (between the facets' steps), plus 10 px per radian of its turn.
   EXPECT_GT(closed.acrossCrease, 1.05);
   EXPECT_NEAR(open.acrossCrease, closed.acrossCrease + 10 * kTilt, 0.05);
+}
+
+// The result's quality map marks the fold lines (channel 2) on both pixels of each sharp edge.
+TEST(FoldTest, TheQualityMapMarksTheFoldLines) {
+  test::TempDir dir;
+  test::FoldClipOptions options;
+  options.frames = 1;
+  test::writeFoldClip(dir.path() / "clip", options);
+  const fs::path normalsFile = dir.path() / "clip/normals/000000.exr";
+  const Image mask = Clip::open(dir.path() / "clip").mask(0);
+  Image normals = readImage(normalsFile);
+  const int crease = options.width / 2;
+  for (int y = 0; y < normals.height; ++y)
+    for (int x = 0; x < normals.width; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      const float a = x > crease ? kTilt : 0;
+      normals.at(x, y, 0) = std::sin(a), normals.at(x, y, 1) = 0, normals.at(x, y, 2) = std::cos(a);
+    }
+  writeImage(normalsFile, normals, PixelType::Half);
+  const Clip clip = Clip::open(dir.path() / "clip");
+  FitSettings settings = FitSettings::named("local-global");
+  settings.foldHiddenPx = 10;
+  runFit(clip, settings, dir.path() / "fit", false, nullptr);
+  const Image quality = readImage(dir.path() / "fit/quality/000000.exr");
+  ASSERT_EQ(quality.channels, 3);
+  int marked = 0;
+  for (int y = 0; y < quality.height; ++y)
+    for (int x = 0; x + 1 < quality.width; ++x) {
+      const bool onCrease = (x == crease || x == crease + 1) && mask.at(crease, y) >= 0.5f &&
+                            mask.at(crease + 1, y) >= 0.5f;
+      if (onCrease) {
+        EXPECT_NEAR(quality.at(x, y, 2), kTilt, 2e-3) << x << ", " << y;  // stored as half
+        ++marked;
+      } else {
+        EXPECT_EQ(quality.at(x, y, 2), 0.0f) << x << ", " << y;
+      }
+    }
+  EXPECT_GT(marked, 20);
 }
