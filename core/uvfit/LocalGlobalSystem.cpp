@@ -44,7 +44,8 @@ constexpr double kFoldWeight = 0.3;
 // The quad's edges: two corners and the direction of the step between them (0: x, 1: y).
 constexpr int kEdges[4][3] = {{0, 1, 0}, {2, 3, 0}, {0, 2, 1}, {1, 3, 1}};
 
-// Calls f(i, j, direction) for each edge of the quad whose two corners are garment.
+// Calls f(i, j, direction) for each edge of the quad whose two corners are garment and that is
+// not cut out of it (a fold line's edge, which has a quad of its own).
 template <typename F>
 void forEachEdge(const Quad& quad, F&& f) {
   for (int k = 0; k < 4; ++k) {
