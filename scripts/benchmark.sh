@@ -65,8 +65,9 @@ if [ "$which" = all ] || [ "$which" = fit ]; then
   work=${WEFT_BENCH_WORK:-/tmp/weft-bench-fit}
   rm -rf "$work/rows"
   build/bin/weft-bench-fit --work "$work" --make-clips
-  build/bin/weft-bench-fit --work "$work" --part 1/2 &
-  build/bin/weft-bench-fit --work "$work" --part 2/2
+  # Each row keeps the commit it was measured at, so the halves need it too.
+  build/bin/weft-bench-fit --work "$work" --part 1/2 --commit "$commit" &
+  build/bin/weft-bench-fit --work "$work" --part 2/2 --commit "$commit"
   wait
   build/bin/weft-bench-fit --work "$work" --collect --docs docs --commit "$commit"
 fi
