@@ -104,7 +104,12 @@ void FitSettings::validate() const {
     throw Error(
         "fit settings iterations, feature_channels, frame_code, prox_warmup and threads must not "
         "be negative");
-  if (!(foldHiddenPx >= 0)) throw Error("fit setting fold_hidden_px must not be negative");
+  // Past a few working grids across, a fold line's edge would stand for more cloth than the
+  // garment has, and the solve's sums lose their precision long before the numbers overflow.
+  if (!(foldHiddenPx >= 0 && foldHiddenPx <= 4.0 * workingSize))
+    throw Error("fit setting fold_hidden_px must be from 0 to 4 x working_size (" +
+                std::to_string(4 * workingSize) +
+                "): working pixels of cloth per radian of the normal's turn");
   for (double w : {weightGeo, weightProx, weightZ, weightTmp})
     if (w < 0) throw Error("fit settings: loss weights must not be negative");
   // The field solver indexes a window's maps (u and v of field_frames frames) with 32 bits.

@@ -415,6 +415,12 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   test::expectError([&] { s.validate(); }, "field_frames and working_size");
   s.fieldFrames = 4095;
   EXPECT_NO_THROW(s.validate());
+  s.foldHiddenPx = 1e300;  // not a length of cloth: refused by name, not blamed on the normals
+  test::expectError([&] { s.validate(); }, "fold_hidden_px must be from 0 to 4 x working_size");
+  s.foldHiddenPx = -1;
+  test::expectError([&] { s.validate(); }, "fold_hidden_px");
+  s.foldHiddenPx = 40;
+  EXPECT_NO_THROW(s.validate());
   EXPECT_NO_THROW(FitSettings::named("paper").validate());
   EXPECT_NO_THROW(FitSettings::named("default").validate());
 }
