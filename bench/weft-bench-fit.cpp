@@ -6,9 +6,10 @@
 //
 // usage: weft-bench-fit [--docs DIR] [--work DIR] [--frames N] [--iters N] [--paper-iters N]
 //                       [--commit HASH] [--only TEXT] [--make-clips | --part K/N | --collect]
+//                       [--rescore]
 // --make-clips only generates the clips; --part K/N then runs every N-th fit (from the K-th) and
 // leaves its row in WORK/rows, so that N processes can share the cores; --collect only writes the
-// table from WORK/rows.
+// table from WORK/rows; --rescore scores the saved maps again instead of fitting them.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -105,21 +106,13 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   return runs;
 }
 
-void runOne(const Run& run, const fs::path& work, const std::string& commit) {
-  const fs::path clipPath = work / "clips" / run.clip;
-  const Clip clip = Clip::open(clipPath);
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<UvMap> maps;
-  if (run.method == "proxy") {
-    maps = densePoseProxy(clip);
-  } else {
-    const fs::path result = work / "results" / run.id;
-    fs::remove_all(result);
-    runFit(clip, run.settings, result, false, nullptr);
-    maps = readUvMaps(result / "uv", clip);
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Scores the run's maps (the proxy's, or its result's uv/) and writes its row, with the wall
+// time, steps, commit and loss trace it was measured with.
+void writeRow(const Run& run, const fs::path& work, double seconds, const std::string& commit) {
+  const Clip clip = Clip::open(work / "clips" / run.clip);
+  const std::vector<UvMap> maps = run.method == "proxy"
+                                      ? densePoseProxy(clip)
+                                      : readUvMaps(work / "results" / run.id / "uv", clip);
   const std::vector<double> losses =
       run.method == "proxy" ? std::vector<double>{} : bench::lossTrace(work / "results" / run.id);
   const int steps = static_cast<int>(losses.size());
@@ -137,6 +130,9 @@ void runOne(const Run& run, const fs::path& work, const std::string& commit) {
                               {"seconds", seconds},
                               {"steps", steps},
                               {"late_fall", lossFall(losses, 0.1, 0.02)},
+                              {"facing_away_share", report.facingAwayShare},
+                              {"uv_facing_cm", report.uvErrorFacingCm},
+                              {"uv_facing_away_cm", report.uvErrorFacingAwayCm},
                               {"commit", commit}};
   fs::create_directories(work / "rows");
   writeAtomically(work / "rows" / (run.id + ".json"),
@@ -145,9 +141,31 @@ void runOne(const Run& run, const fs::path& work, const std::string& commit) {
   std::fflush(stdout);
 }
 
+void runOne(const Run& run, const fs::path& work, const std::string& commit) {
+  const auto start = std::chrono::steady_clock::now();
+  if (run.method == "proxy") {
+    densePoseProxy(Clip::open(work / "clips" / run.clip));
+  } else {
+    const fs::path result = work / "results" / run.id;
+    fs::remove_all(result);
+    runFit(Clip::open(work / "clips" / run.clip), run.settings, result, false, nullptr);
+  }
+  writeRow(run, work, bench::secondsSince(start), commit);
+}
+
+// Scores a run's saved maps again, as the evaluator scores them now, keeping the wall time and
+// the commit its row was measured with: for a score added after the fits were run.
+void rescoreOne(const Run& run, const fs::path& work) {
+  const fs::path file = work / "rows" / (run.id + ".json");
+  std::ifstream in(file);
+  if (!in) throw Error(file.string() + ": missing; run the fit first");
+  const nlohmann::json old = nlohmann::json::parse(in);
+  writeRow(run, work, old["seconds"].get<double>(), old.value("commit", "unknown"));
+}
+
 void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs,
              const std::string& commit, int frames) {
-  std::ostringstream table, ratios, convergence;
+  std::ostringstream table, ratios, convergence, back;
   table << markdownHeader();
   ratios << "| clip | method | UV error / proxy's | L_geo / proxy's |\n|---|---|---|---|\n";
   convergence << "| clip | method | steps or iterations | loss fall over the last 10% |\n"
@@ -177,6 +195,28 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
     others += "measured at `" + at + "`";
   }
   if (!others.empty()) others += ")";
+  back << "| clip | method | pixels facing away | UV error cm, facing | UV error cm, facing away "
+          "|\n|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    const std::string method = row["method"];
+    // Rows measured before the split was scored lack it; the solvers' main rows have it.
+    if (!row.contains("facing_away_share") || row["facing_away_share"].is_null() ||
+        !(method == "proxy" || method == "default" || method == "local-global" ||
+          method == "local-global, fold_hidden_px 40"))
+      continue;
+    char line[256];
+    const auto cm = [&](const char* key) {
+      if (row[key].is_null()) return std::string("-");
+      char number[32];
+      std::snprintf(number, sizeof number, "%.2f", row[key].get<double>());
+      return std::string(number);
+    };
+    std::snprintf(line, sizeof line, "| %s | %s | %.1f%% | %s | %s |\n",
+                  row["clip"].get<std::string>().c_str(), method.c_str(),
+                  100 * row["facing_away_share"].get<double>(), cm("uv_facing_cm").c_str(),
+                  cm("uv_facing_away_cm").c_str());
+    back << line;
+  }
   for (const auto& row : rows) {
     table << row["row"].get<std::string>();
     if (row["method"] == "proxy") continue;
@@ -218,7 +258,14 @@ void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path&
          "the field solver's cosine schedule shrinks its steps towards the end, so a small fall "
          "there does not mean converged: on the analytic surfaces ten times its steps still cut "
          "its UV error by a factor of up to 26 (\"solver\", below).\n\n"
-      << convergence.str();
+      << convergence.str() << "\n"
+      << "Cloth that shows its back: the scored pixels whose normal points away from the camera "
+         "(cloth folded over, `weft-cli preview --layer facing-away`), and the UV error "
+         "(clip-aligned) over them and over the rest. Every fit is one continuous map of the "
+         "visible surface with one orientation, which the mirrored cloth there does not have "
+         "(docs/method.md, \"The sheet shows its back\"). Rows measured before this split "
+         "was scored have it from their saved maps (`--rescore`).\n\n"
+      << back.str();
   bench::writeSection(docs / "benchmarks.md", "fit", section.str());
   std::printf("wrote %s\n", (docs / "benchmarks.md").c_str());
 }
@@ -242,6 +289,9 @@ int main(int argc, char** argv) {
         {"collect", "", "only collect the parts' rows into the table"},
         {"only", "TEXT", "run only the fits whose method contains TEXT (the others' rows stay)"},
         {"make-clips", "", "only make the clips"},
+        {"rescore", "",
+         "score the saved results again (a score added since), keeping their rows' times and "
+         "commits"},
         {"commit", "ID", "the commit the table is for"}},
        nullptr});
   fs::path docs = args.value("docs", "docs"),
@@ -256,7 +306,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "weft-bench-fit: --part needs K/N, not '%s'\n", p->c_str());
     return 2;
   }
-  const bool collectOnly = args.flag("collect"), clipsOnly = args.flag("make-clips");
+  const bool collectOnly = args.flag("collect"), clipsOnly = args.flag("make-clips"),
+             rescore = args.flag("rescore");
   const std::string commit = args.value("commit", "unknown");
   try {
     const std::vector<Run> runs = plannedRuns(iters, paperIters);
@@ -267,7 +318,7 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < runs.size(); ++i)
         if (static_cast<int>(i % parts) == part - 1 &&
             runs[i].method.find(only) != std::string::npos)
-          runOne(runs[i], work, commit);
+          rescore ? rescoreOne(runs[i], work) : runOne(runs[i], work, commit);
     }
     if (collectOnly || parts == 1) collect(runs, work, docs, commit, frames);
   } catch (const Error& e) {

@@ -46,6 +46,7 @@ FramePresenter::FramePresenter(MainWindow& window) : QObject(&window), window_(w
   layer_->addItem(tr("Garment mask"), "mask");
   layer_->addItem(tr("Holdout (in front of the garment)"), "holdout");
   layer_->addItem(tr("Normals"), "normals");
+  layer_->addItem(tr("Facing away (cloth showing its back: not fitted)"), "facing-away");
   layer_->addItem(tr("Proxy UV grid (DensePose)"), "proxy-grid");
   layer_->addItem(tr("UV grid (fitted map)"), "uv-grid");
   layer_->addItem(tr("UV as colours (fitted map)"), "uv-colours");
@@ -312,7 +313,7 @@ void FramePresenter::show(int index) {
   // A layer this frame lacks falls back to the bare frame, and the status bar says so.
   if ((layer == "mask" && !clip->has(ClipLayer::Mask, index)) ||
       (layer == "holdout" && !clip->has(ClipLayer::Holdout, index)) ||
-      (layer == "normals" && !clip->has(ClipLayer::Normals, index))) {
+      ((layer == "normals" || layer == "facing-away") && !clip->has(ClipLayer::Normals, index))) {
     window_.statusMessage(tr("Frame %1 has no %2").arg(index).arg(layer_->currentText()));
     layer = "none";
   }

@@ -43,8 +43,8 @@ class FramePresenter : public QObject {
 
   //! Draws frame `index` with the chosen layer (a layer the frame lacks falls back to the frame).
   void show(int index);
-  //! "none", "mask", "normals", "proxy-grid", "uv-grid", "uv-colours", "fit-quality",
-  //! "retextured" or "split".
+  //! "none", "mask", "holdout", "normals", "facing-away", "proxy-grid", "uv-grid", "uv-colours",
+  //! "fit-quality", "fold-lines", "retextured" or "split".
   void setLayer(const QString& layer);
   QString layer() const;
   void setOpacity(int percent);

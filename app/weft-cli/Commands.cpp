@@ -413,8 +413,8 @@ const std::vector<cli::Command>& commands() {
          "a video name or a sequence pattern such as out/frame.####.exr (any OIIO format; %04d "
          "works too)"},
         {"layer", "L",
-         "mask, holdout, normals, uv-grid (lines of constant u, v), uv-colours (u, v as red, "
-         "green), "
+         "mask, holdout, normals, facing-away (cloth showing its back, orange), uv-grid (lines "
+         "of constant u, v), uv-colours (u, v as red, green), "
          "fit-quality (the fit's distortion, green to red), fold-lines (where a fold may hide "
          "cloth, magenta) or none (default mask)"},
         {"uv", "RESULT", "for the UV layers: a fit or baseline result (its uv/ and quality/)"},

@@ -21,6 +21,10 @@ struct NormalConvention {
   std::array<float, 3> toImageFrame() const {
     return {xRight ? 1.0f : -1.0f, yUp ? -1.0f : 1.0f, zTowardsCamera ? 1.0f : -1.0f};
   }
+  //! Whether a stored normal whose z component is `z` points away from the camera: the garment
+  //! shows its back there (cloth folded over), which one continuous map of the visible surface
+  //! cannot represent (docs/method.md, "Folds that hide cloth").
+  bool facesAway(float z) const { return toImageFrame()[2] * z < 0; }
   bool operator==(const NormalConvention& o) const {
     return xRight == o.xRight && yUp == o.yUp && zTowardsCamera == o.zTowardsCamera;
   }

@@ -47,7 +47,8 @@ namespace {
 
 // A magenta that stands out against skin, cloth and backgrounds alike.
 constexpr float kMaskTint[3] = {0.85f, 0.05f, 0.55f};
-constexpr float kHoldoutTint[3] = {0.05f, 0.75f, 0.85f};  // what is in front: not the mask's hue
+constexpr float kHoldoutTint[3] = {0.05f, 0.75f, 0.85f};     // what is in front: not the mask's hue
+constexpr float kFacingAwayTint[3] = {0.95f, 0.45f, 0.02f};  // orange: apart from the fold lines
 constexpr float kGridColour[3] = {0.9f, 0.85f, 0.05f};
 void checkMap(const Image& map, int channels, const Image& linear, const char* what) {
   if (map.width != linear.width || map.height != linear.height || map.channels < channels)
@@ -149,6 +150,14 @@ void blendLayer(const Clip& clip, int i, OverlayLayer layer, float opacity, cons
           linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * colour * colour;
         }
       }
+  } else if (layer == OverlayLayer::FacingAway) {
+    const Image normals = clip.normals(i), mask = clip.mask(i);
+    const NormalConvention& convention = clip.settings().normals;
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x)
+        if (mask.at(x, y) >= 0.5f && convention.facesAway(normals.at(x, y, 2)))
+          for (int c = 0; c < 3; ++c)
+            linear.at(x, y, c) = (1 - a) * linear.at(x, y, c) + a * kFacingAwayTint[c];
   } else if (layer == OverlayLayer::UvGrid || layer == OverlayLayer::UvColours) {
     if (!maps.uv)
       throw Error(std::string("the ") + nameOf(layer) +

@@ -14,13 +14,24 @@ class Clip;
 class ColorConfig;
 
 //! The layers an overlay blends over the frames.
-enum class OverlayLayer { None, Mask, Holdout, Normals, UvGrid, UvColours, FitQuality, FoldLines };
+enum class OverlayLayer {
+  None,
+  Mask,
+  Holdout,
+  Normals,
+  UvGrid,
+  UvColours,
+  FitQuality,
+  FoldLines,
+  FacingAway
+};
 inline const EnumNames<OverlayLayer>& enumNames(OverlayLayer) {
   static const EnumNames<OverlayLayer> names{"preview layer",
                                              {{OverlayLayer::None, "none"},
                                               {OverlayLayer::Mask, "mask"},
                                               {OverlayLayer::Holdout, "holdout"},
                                               {OverlayLayer::Normals, "normals"},
+                                              {OverlayLayer::FacingAway, "facing-away"},
                                               {OverlayLayer::UvGrid, "uv-grid"},
                                               {OverlayLayer::UvColours, "uv-colours"},
                                               {OverlayLayer::FitQuality, "fit-quality"},
@@ -60,7 +71,9 @@ struct OverlayMaps {
 //! whether a map follows the cloth's wrinkles and motion; "uv-colours" shows u and v as red and
 //! green over the frame's range; "fit-quality" colours the residual of the isometry from green
 //! (none) through yellow to red (1 and more); "fold-lines" marks in magenta where the normal
-//! turns sharply between neighbours, where a fold may hide cloth and the map may jump.
+//! turns sharply between neighbours, where a fold may hide cloth and the map may jump;
+//! "facing-away" washes in orange the garment's pixels whose normal points away from the camera,
+//! cloth folded over that shows its back, where no fit follows it (it needs no fit result).
 Image overlayFrame(const Clip& clip, const ColorConfig& colors, int i, OverlayLayer layer,
                    float opacity, const OverlayMaps& maps = {});
 

@@ -235,6 +235,9 @@ void to_json(nlohmann::json& j, const EvalReport& r) {
        {"uv_error_cm", number(r.uvErrorCm)},
        {"uv_error_std_cm", number(r.uvErrorStdCm)},
        {"uv_error_frame_aligned_cm", number(r.uvErrorFrameCm)},
+       {"facing_away_share", number(r.facingAwayShare)},
+       {"uv_error_facing_away_cm", number(r.uvErrorFacingAwayCm)},
+       {"uv_error_facing_cm", number(r.uvErrorFacingCm)},
        {"ap_thresholds_cm", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}},
        {"ap", r.ap},
        {"photometric", number(r.photometric)},
@@ -294,8 +297,9 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
   int frameAlignedCount = 0;
   const Image frame0 = clip.frame(0);
   const auto textures = textureOf(frame0, prediction[0]);
-  double photoSum = 0, geoSum = 0, tmpSum = 0;
+  double photoSum = 0, geoSum = 0, tmpSum = 0, awaySum = 0, facingSum = 0;
   int photoCount = 0, geoCount = 0, tmpCount = 0;
+  size_t awayCount = 0, facingCount = 0;
   for (int i = 0; i < n; ++i) {
     reportProgress(progress, static_cast<double>(i) / n, "scoring frame " + std::to_string(i + 1));
     FrameScores& f = report.perFrame[i];
@@ -303,6 +307,16 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
     uvErrors(truth[i], prediction[i], clipAlign, report.cmPerPixel, errors);
     f.uvErrorCm = mean(errors);
     all.insert(all.end(), errors.begin(), errors.end());
+    // The same pixels in the same order: split by the side of the cloth the camera sees.
+    const Image normals = clip.normals(i);
+    size_t k = 0;
+    for (int y = 0; y < truth[i].height; ++y)
+      for (int x = 0; x < truth[i].width; ++x)
+        if (scored(truth[i], prediction[i], x, y)) {
+          const bool away = clip.settings().normals.facesAway(normals.at(x, y, 2));
+          (away ? awaySum : facingSum) += errors[k++];
+          ++(away ? awayCount : facingCount);
+        }
     std::map<int, ProcrustesFit> frameFits;
     addPairs(truth[i], prediction[i], frameFits);
     errors.clear();
@@ -319,7 +333,7 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
                         : photometricError(textures, clip.frame(i), prediction[i],
                                            seenInFirstFrame(truth[0], truth[i], report.cmPerPixel));
     if (std::isfinite(f.photometric)) photoSum += f.photometric, ++photoCount;
-    const Image metric = surfaceMetric(clip.normals(i), clip.settings().normals, mask);
+    const Image metric = surfaceMetric(normals, clip.settings().normals, mask);
     f.geometric = geometricError(prediction[i], metric, mask);
     if (std::isfinite(f.geometric)) geoSum += f.geometric, ++geoCount;
     f.temporalPx = kNaN;
@@ -337,6 +351,9 @@ EvalReport evaluate(const std::vector<UvMap>& prediction, const Clip& clip,
   for (double e : all) var += (e - report.uvErrorCm) * (e - report.uvErrorCm);
   report.uvErrorStdCm = all.empty() ? kNaN : std::sqrt(var / all.size());
   report.uvErrorFrameCm = frameAlignedCount ? frameAlignedSum / frameAlignedCount : kNaN;
+  report.facingAwayShare = all.empty() ? kNaN : double(awayCount) / all.size();
+  report.uvErrorFacingAwayCm = awayCount ? awaySum / awayCount : kNaN;
+  report.uvErrorFacingCm = facingCount ? facingSum / facingCount : kNaN;
   for (int t = 1; t <= kApThresholds; ++t) {
     size_t below = 0;
     for (double e : all) below += e < t;
@@ -359,6 +376,7 @@ EvalReport evaluateAgainstInputs(const std::vector<UvMap>& prediction, const Cli
   report.method = method;
   report.frames = n;
   report.uvErrorCm = report.uvErrorStdCm = report.uvErrorFrameCm = report.photometric = kNaN;
+  report.facingAwayShare = report.uvErrorFacingAwayCm = report.uvErrorFacingCm = kNaN;
   report.perFrame.resize(n);
   const bool clipFlow = clip.layerCount(ClipLayer::FlowForward) >= n - 1 &&
                         clip.layerCount(ClipLayer::FlowBackward) >= n - 1;

@@ -32,10 +32,16 @@ struct EvalReport {
   double uvErrorCm = 0;  //!< mean UV error, one similarity alignment per panel for the clip
   double uvErrorStdCm = 0;
   double uvErrorFrameCm = 0;  //!< mean over frames of the error with per-frame alignments
-  std::vector<double> ap;     //!< share of pixels with UV error below 1, 2, ... 15 cm
-  double photometric = 0;     //!< mean over frames 1..n-1
-  double geometric = 0;       //!< mean over frames
-  double temporalPx = 0;      //!< mean over frames 0..n-2 (NaN for one frame)
+  //! The scored pixels whose normal (the clip's) points away from the camera, where the garment
+  //! shows its back and one continuous map cannot follow it: their share, and the UV error
+  //! (clip-aligned) over them and over the rest (NaN where there are none).
+  double facingAwayShare = 0;
+  double uvErrorFacingAwayCm = 0;
+  double uvErrorFacingCm = 0;
+  std::vector<double> ap;  //!< share of pixels with UV error below 1, 2, ... 15 cm
+  double photometric = 0;  //!< mean over frames 1..n-1
+  double geometric = 0;    //!< mean over frames
+  double temporalPx = 0;   //!< mean over frames 0..n-2 (NaN for one frame)
   std::vector<FrameScores> perFrame;
 };
 

@@ -137,6 +137,10 @@ class MainWindowTest : public QObject {
       window.setLayer(layer);
       QVERIFY2(garmentPixelsChanged() > 100, layer);
     }
+    // The garment faces the camera everywhere: the facing-away layer leaves it as it is.
+    window.setLayer("facing-away");
+    QCOMPARE(window.layer(), QString("facing-away"));
+    QCOMPARE(garmentPixelsChanged(), 0);
     // This clip's folds are gentle: the fold-lines layer shows the frame as it is, until the
     // quality map marks a line.
     window.setLayer("fold-lines");

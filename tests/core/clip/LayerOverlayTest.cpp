@@ -42,6 +42,46 @@ TEST(PreviewJob, TintsTheGarmentAndLeavesTheRestBitIdentical) {
   EXPECT_GT(changed, garment / 2);
 }
 
+// The facing-away layer needs no fit: it washes in orange the garment's pixels whose normal
+// points away from the camera, in the clip's convention, and leaves every other pixel as it is.
+TEST(PreviewJob, TheFacingAwayLayerMarksTheGarmentsBack) {
+  test::TempDir dir;
+  test::writeFoldClip(dir / "clip", {});
+  {
+    const Clip clip = Clip::open(dir / "clip");
+    Image normals = clip.normals(0);
+    for (int y = 0; y < normals.height; ++y)
+      for (int x = normals.width / 2; x < normals.width; ++x) normals.at(x, y, 2) *= -1;
+    writeImage(dir / "clip/normals/000000.exr", normals, PixelType::Half);
+  }
+  const Clip clip = Clip::open(dir / "clip");
+  const auto colors = ColorConfig::builtIn();
+  const Image plain = overlayFrame(clip, *colors, 0, OverlayLayer::None, 1.0f);
+  const Image shown = overlayFrame(clip, *colors, 0, OverlayLayer::FacingAway, 1.0f);
+  const Image mask = clip.mask(0);
+  int back = 0, front = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      const bool away = mask.at(x, y) >= 0.5f && x >= mask.width / 2;
+      if (away) {
+        ++back;
+        EXPECT_GT(shown.at(x, y, 0), 0.9f) << x << "," << y;
+        EXPECT_LT(shown.at(x, y, 2), 0.2f) << x << "," << y;
+      } else {
+        front += mask.at(x, y) >= 0.5f;
+        for (int c = 0; c < 3; ++c) ASSERT_FLOAT_EQ(shown.at(x, y, c), plain.at(x, y, c));
+      }
+    }
+  EXPECT_GT(back, 50);
+  EXPECT_GT(front, 50);
+  // A clip whose normals are stored with z away from the camera sees the other half as its back.
+  ClipSettings flipped = clip.settings();
+  flipped.normals.zTowardsCamera = false;
+  EXPECT_TRUE(flipped.normals.facesAway(0.5f));
+  EXPECT_FALSE(clip.settings().normals.facesAway(0.5f));
+  EXPECT_FALSE(clip.settings().normals.facesAway(0.0f));  // no normal: not its back
+}
+
 // The holdout layer tints what the holdout covers (in its own hue), nothing else.
 TEST(PreviewJob, TheHoldoutLayerTintsOnlyTheHoldout) {
   test::TempDir dir;
@@ -87,7 +127,7 @@ TEST(PreviewJob, WritesAVideoAndCanBeCancelled) {
 
   test::expectError([] { parseEnum<OverlayLayer>("sparkles"); },
                     "preview layer 'sparkles' is unknown (use none, mask, holdout, normals, "
-                    "uv-grid, uv-colours, fit-quality or fold-lines)");
+                    "facing-away, uv-grid, uv-colours, fit-quality or fold-lines)");
   settings.output = (dir / "bad.mp4").string();
   settings.layer = OverlayLayer::Mask;
   settings.lastFrame = 7;

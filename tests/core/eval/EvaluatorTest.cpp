@@ -162,6 +162,39 @@ TEST_F(EvaluatorTest, KnownPerturbationsGiveKnownScores) {
               1e-3 * expected / count);
 }
 
+// The error on the cloth the camera sees from behind (normals pointing away) is scored apart:
+// noise on those pixels alone shows there and not on the rest.
+TEST_F(EvaluatorTest, TheClothFacingAwayIsScoredApart) {
+  const double cm = *clip_->settings().cmPerPixel;
+  std::vector<UvMap> noisy = *truth_;
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  size_t away = 0, scored = 0;
+  for (int f = 0; f < clip_->frameCount(); ++f) {
+    const Image normals = clip_->normals(f);
+    UvMap& m = noisy[f];
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        if (m.at(x, y, 3) <= 0.5f) continue;
+        ++scored;
+        if (!clip_->settings().normals.facesAway(normals.at(x, y, 2))) continue;
+        ++away;
+        const double a = angle(random);
+        m.at(x, y, 0) += static_cast<float>(2.0 / cm * std::cos(a));
+        m.at(x, y, 1) += static_cast<float>(2.0 / cm * std::sin(a));
+      }
+  }
+  ASSERT_GT(away, 50u) << "this clip shows none of its back";
+  ASSERT_LT(away, scored / 2);
+  const EvalReport r = score(noisy);
+  EXPECT_NEAR(r.facingAwayShare, double(away) / scored, 1e-9);
+  EXPECT_NEAR(r.uvErrorFacingAwayCm, 2.0, 0.1);
+  EXPECT_LT(r.uvErrorFacingCm, 0.1);
+  const EvalReport exact = score(*truth_);
+  EXPECT_LT(exact.uvErrorFacingAwayCm, 1e-3);
+  EXPECT_LT(exact.uvErrorFacingCm, 1e-3);
+}
+
 TEST_F(EvaluatorTest, TheDensePoseProxyIsAUsableChart) {
   ProxyReport report;
   const auto proxy = densePoseProxy(*clip_, &report);
