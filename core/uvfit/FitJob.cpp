@@ -51,12 +51,17 @@ std::pair<double, double> phaseEnds(const Clip& clip, const FitSettings& setting
 }
 
 // Per-pixel residuals that show where not to trust the result: sqrt of the L_geo terms against
-// the clip's normals (|n_z| clamped as in training), |g_t(x) - g_t+1(x + flow)| in pixels, and the
-// fold lines (the normal's turn in radians, on both pixels of each edge where it is sharp).
+// the clip's normals (|n_z| clamped as in training), |g_t(x) - g_t+1(x + flow)| in pixels, the
+// fold lines (the normal's turn in radians, on both pixels of each edge where it is sharp), and 1
+// where the garment faces away (its back, mirrored, which the one map does not follow).
 Image qualityMap(const Clip& clip, int t, const UvMap& uv, const UvMap* next, const PreparedClip& p,
                  double minNormalZ) {
-  Image quality = Image::make(uv.width, uv.height, 3);
+  Image quality = Image::make(uv.width, uv.height, 4);
   const Image normals = clip.normals(t), mask = clip.mask(t);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask.at(x, y) >= 0.5f && clip.settings().normals.facesAway(normals.at(x, y, 2)))
+        quality.at(x, y, 3) = 1;
   const Image metric = clampedSurfaceMetric(normals, clip.settings().normals, mask, minNormalZ);
   const Image folds = foldLines(normals, clip.settings().normals, mask);
   for (int y = 0; y < folds.height; ++y)

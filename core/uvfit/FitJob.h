@@ -13,7 +13,8 @@ class Clip;
 //! What `weft-cli fit` does, for the CLI and the GUI alike: prepare the clip, train (resuming from
 //! RESULT/checkpoint.pt when asked), and write the result folder: uv/N.exr (full resolution,
 //! R = u, G = v, A = valid), quality/N.exr (R: the L_geo residual, G: the L_tmp residual in
-//! pixels, B: the fold lines, the normal's turn there in radians), settings.json, losses.csv,
+//! pixels, B: the fold lines, the normal's turn there in radians, A: 1 where the garment faces
+//! away), settings.json, losses.csv,
 //! report.json and the checkpoint. On Cancelled the checkpoint is written before the exception
 //! leaves. `observer` sees the losses every ten steps, `peek` the network every few seconds.
 void runFit(const Clip& clip, const FitSettings& settings, const std::filesystem::path& result,

@@ -30,6 +30,21 @@ Image creasedNormals() {
   return n;
 }
 
+// A one-frame fold clip whose garment's normals `change` rewrites, pixel by pixel.
+template <typename Change>
+Clip oneFrameWithNormals(const fs::path& folder, test::FoldClipOptions options, Change change) {
+  options.frames = 1;
+  test::writeFoldClip(folder, options);
+  const fs::path file = folder / "normals/000000.exr";
+  const Image mask = Clip::open(folder).mask(0);
+  Image normals = readImage(file);
+  for (int y = 0; y < normals.height; ++y)
+    for (int x = 0; x < normals.width; ++x)
+      if (mask.at(x, y) >= 0.5f) change(x, y, &normals.at(x, y, 0));
+  writeImage(file, normals, PixelType::Half);
+  return Clip::open(folder);
+}
+
 // The same clip as the preparation would leave it: identity proxy, the facets' metric, their
 // fold lines, one frame, no flow.
 PreparedClip creasedClip() {
@@ -109,25 +124,17 @@ TEST(FoldTest, TheMapJumpsAcrossAFoldLineByWhatItHides) {
 TEST(FoldTest, TheQualityMapMarksTheFoldLines) {
   test::TempDir dir;
   test::FoldClipOptions options;
-  options.frames = 1;
-  test::writeFoldClip(dir.path() / "clip", options);
-  const fs::path normalsFile = dir.path() / "clip/normals/000000.exr";
-  const Image mask = Clip::open(dir.path() / "clip").mask(0);
-  Image normals = readImage(normalsFile);
   const int crease = options.width / 2;
-  for (int y = 0; y < normals.height; ++y)
-    for (int x = 0; x < normals.width; ++x) {
-      if (mask.at(x, y) < 0.5f) continue;
-      const float a = x > crease ? kTilt : 0;
-      normals.at(x, y, 0) = std::sin(a), normals.at(x, y, 1) = 0, normals.at(x, y, 2) = std::cos(a);
-    }
-  writeImage(normalsFile, normals, PixelType::Half);
-  const Clip clip = Clip::open(dir.path() / "clip");
+  const Clip clip = oneFrameWithNormals(dir.path() / "clip", options, [&](int x, int, float* n) {
+    const float a = x > crease ? kTilt : 0;
+    n[0] = std::sin(a), n[1] = 0, n[2] = std::cos(a);
+  });
+  const Image mask = clip.mask(0);
   FitSettings settings = FitSettings::named("local-global");
   settings.foldHiddenPx = 10;
   runFit(clip, settings, dir.path() / "fit", false, nullptr);
   const Image quality = readImage(dir.path() / "fit/quality/000000.exr");
-  ASSERT_EQ(quality.channels, 3);
+  ASSERT_EQ(quality.channels, 4);
   int marked = 0;
   for (int y = 0; y < quality.height; ++y)
     for (int x = 0; x + 1 < quality.width; ++x) {
@@ -141,4 +148,28 @@ TEST(FoldTest, TheQualityMapMarksTheFoldLines) {
       }
     }
   EXPECT_GT(marked, 20);
+}
+
+// The quality map's fourth channel marks the garment's back: 1 exactly where its normal points
+// away from the camera, which the fit does not follow as such.
+TEST(FoldTest, TheQualityMapMarksTheClothFacingAway) {
+  test::TempDir dir;
+  test::FoldClipOptions options;
+  const int half = options.width / 2;
+  const Clip clip = oneFrameWithNormals(dir.path() / "clip", options, [&](int x, int, float* n) {
+    if (x >= half) n[2] *= -1;
+  });
+  runFit(clip, FitSettings::named("local-global"), dir.path() / "fit", false, nullptr);
+  const Image quality = readImage(dir.path() / "fit/quality/000000.exr");
+  const Image mask = clip.mask(0);
+  ASSERT_EQ(quality.channels, 4);
+  int away = 0, facing = 0;
+  for (int y = 0; y < quality.height; ++y)
+    for (int x = 0; x < quality.width; ++x) {
+      const bool back = mask.at(x, y) >= 0.5f && x >= half;
+      EXPECT_EQ(quality.at(x, y, 3), back ? 1.0f : 0.0f) << x << ", " << y;
+      (back ? away : facing) += mask.at(x, y) >= 0.5f;
+    }
+  EXPECT_GT(away, 100);
+  EXPECT_GT(facing, 100);
 }

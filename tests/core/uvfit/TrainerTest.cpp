@@ -331,7 +331,8 @@ TEST_F(TrainerTest, TheFitWritesFullResolutionMapsAndReports) {
   const Clip c = clip();
   const auto maps = readUvMaps(out / "uv", c);
   EXPECT_EQ(maps[0].width, 96);
-  EXPECT_EQ(readImage(out / "quality/000000.exr").channels, 3);  // L_geo, L_tmp, fold lines
+  // L_geo, L_tmp, fold lines, facing away
+  EXPECT_EQ(readImage(out / "quality/000000.exr").channels, 4);
   EXPECT_TRUE(fs::exists(out / "checkpoint.pt"));
   EXPECT_EQ(nlohmann::json::parse(readTextFile(out / "settings.json")).get<FitSettings>(), s);
   EXPECT_NE(readTextFile(out / "losses.csv").find("iteration,total,geo"), std::string::npos);
