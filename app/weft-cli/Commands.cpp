@@ -547,7 +547,9 @@ const std::vector<cli::Command>& commands() {
        "inputs: geometric (the normals) and temporal (optical flow) errors.",
        {{"gt", "CLIP", "a synthetic clip with gt/"},
         {"clip", "CLIP", "any clip: geometric and temporal scores only"},
-        {"json", "F", "also write the scores as JSON"},
+        {"json", "F",
+         "also write the scores as JSON (with --gt also the share of the garment facing away "
+         "from the camera, and the UV error over it and over the rest)"},
         {"markdown", "F", "also write them as a markdown table row"},
         {"plot", "PNG", "the AP curve (with --gt)"},
         {"retextured", "DIR",
