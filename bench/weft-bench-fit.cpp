@@ -106,13 +106,15 @@ std::vector<Run> plannedRuns(int iters, int paperIters) {
   return runs;
 }
 
-// Scores the run's maps (the proxy's, or its result's uv/) and writes its row, with the wall
-// time, steps, commit and loss trace it was measured with.
-void writeRow(const Run& run, const fs::path& work, double seconds, const std::string& commit) {
-  const Clip clip = Clip::open(work / "clips" / run.clip);
-  const std::vector<UvMap> maps = run.method == "proxy"
-                                      ? densePoseProxy(clip)
-                                      : readUvMaps(work / "results" / run.id / "uv", clip);
+// The run's maps: the proxy's, or its result's uv/.
+std::vector<UvMap> mapsOf(const Run& run, const fs::path& work, const Clip& clip) {
+  return run.method == "proxy" ? densePoseProxy(clip)
+                               : readUvMaps(work / "results" / run.id / "uv", clip);
+}
+
+// Scores the run's maps and writes its row, with the wall time and commit it was measured with.
+void writeRow(const Run& run, const fs::path& work, const Clip& clip,
+              const std::vector<UvMap>& maps, double seconds, const std::string& commit) {
   const std::vector<double> losses =
       run.method == "proxy" ? std::vector<double>{} : bench::lossTrace(work / "results" / run.id);
   const int steps = static_cast<int>(losses.size());
@@ -142,15 +144,15 @@ void writeRow(const Run& run, const fs::path& work, double seconds, const std::s
 }
 
 void runOne(const Run& run, const fs::path& work, const std::string& commit) {
+  const Clip clip = Clip::open(work / "clips" / run.clip);
   const auto start = std::chrono::steady_clock::now();
-  if (run.method == "proxy") {
-    densePoseProxy(Clip::open(work / "clips" / run.clip));
-  } else {
+  if (run.method != "proxy") {
     const fs::path result = work / "results" / run.id;
     fs::remove_all(result);
-    runFit(Clip::open(work / "clips" / run.clip), run.settings, result, false, nullptr);
+    runFit(clip, run.settings, result, false, nullptr);
   }
-  writeRow(run, work, bench::secondsSince(start), commit);
+  const std::vector<UvMap> maps = mapsOf(run, work, clip);
+  writeRow(run, work, clip, maps, bench::secondsSince(start), commit);
 }
 
 // Scores a run's saved maps again, as the evaluator scores them now, keeping the wall time and
@@ -160,7 +162,9 @@ void rescoreOne(const Run& run, const fs::path& work) {
   std::ifstream in(file);
   if (!in) throw Error(file.string() + ": missing; run the fit first");
   const nlohmann::json old = nlohmann::json::parse(in);
-  writeRow(run, work, old["seconds"].get<double>(), old.value("commit", "unknown"));
+  const Clip clip = Clip::open(work / "clips" / run.clip);
+  writeRow(run, work, clip, mapsOf(run, work, clip), old["seconds"].get<double>(),
+           old.value("commit", "unknown"));
 }
 
 void collect(const std::vector<Run>& runs, const fs::path& work, const fs::path& docs,

@@ -95,7 +95,7 @@ Image clampedSurfaceMetric(const Image& normals, const NormalConvention& convent
       }
       for (double& c : n) c /= len;
       ++found.pixels;
-      if (n[2] < 0) ++found.facingAway;
+      if (convention.facesAway(normals.at(x, y, 2))) ++found.facingAway;
       double nz = std::abs(n[2]);
       if (nz < minNormalZ) {
         ++found.clamped;
