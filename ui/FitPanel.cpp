@@ -57,7 +57,8 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent), controller_(new FitContro
   steps_->setValue(FitSettings::named("default").iterations);
   steps_->setToolTip(
       tr("Training steps (auto: the field solver takes 25 per frame, at least 300; the "
-         "local/global solver runs until it has converged, at most 200 iterations)"));
+         "local/global solver runs until it has converged, at most 200 iterations, or 200 per "
+         "window of frames on a clip too long to solve at once)"));
   connect(preset_, &QComboBox::currentIndexChanged, this, [this] {
     const FitSettings s = FitSettings::named(preset_->currentData().toString().toStdString());
     steps_->setValue(s.iterations);

@@ -27,6 +27,7 @@ struct Fields {
     f("plateau_below", s.plateauBelow);
     f("tmp_robust_px", s.tmpRobustPx);
     f("fold_hidden_px", s.foldHiddenPx);
+    f("window_frames", s.windowFrames);
     f("fourier_features", s.fourierFeatures);
     f("fourier_sigma", s.fourierSigma);
     f("layers", s.layers);
@@ -100,6 +101,10 @@ void FitSettings::validate() const {
     throw Error("fit setting converge_below must be from 0 to below 1");
   if (!(plateauBelow >= 0 && plateauBelow < 1))
     throw Error("fit setting plateau_below must be from 0 to below 1");
+  if (windowFrames < 0 || windowFrames == 1)
+    throw Error(
+        "fit setting window_frames must be 0 (automatic) or at least 2: each window after the "
+        "first begins with the last frame of the one before");
   if (iterations < 0 || featureChannels < 0 || frameCode < 0 || proxWarmup < 0 || threads < 0)
     throw Error(
         "fit settings iterations, feature_channels, frame_code, prox_warmup and threads must not "

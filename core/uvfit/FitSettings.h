@@ -89,6 +89,11 @@ struct FitSettings {
                                 //!< per radian the normal turns across it, where the map may
                                 //!< jump (docs/method.md, "Folds that hide cloth"); 0: the map
                                 //!< stays continuous there
+  int windowFrames = 0;         //!< local-global: frames solved together, window after window,
+                                //!< each beginning at a frame of the one before, held (its
+                                //!< memory grows with a window, not the clip); 0: the whole clip
+                                //!< where its system fits in 4 GiB (or half of the memory, if
+                                //!< less), else as many frames at a time as do
   // Network g(x, f)
   int fourierFeatures = 64;   //!< frequencies; the encoding has 2x as many values
   double fourierSigma = 1.0;  //!< std of the frequencies, cycles per half crop

@@ -1,18 +1,33 @@
 #include "uvfit/LocalGlobalSolver.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/Error.h"
 #include "uvfit/LocalGlobalSystem.h"
 
 namespace weft::uvfit {
 
 namespace {
 
-// What checkpoints save: the unknowns (the trainer's trace holds the losses).
+// What checkpoints save: the whole clip's unknowns (the trainer's trace holds the losses), and
+// for a clip solved in windows, the window being solved and the iterations it has had.
 struct State : torch::nn::Module {
-  explicit State(int64_t unknowns) {
+  State(int64_t unknowns, bool windowed) {
     uv = register_buffer("uv", torch::zeros({unknowns, 2}, torch::kFloat64));
+    if (windowed) window = register_buffer("window", torch::zeros({2}, torch::kInt64));
   }
-  torch::Tensor uv;
+  torch::Tensor uv, window;
 };
+
+// What a window's system may take: 4 GiB, or half of this machine's memory where that is less
+// (the 82-frame dress's whole clip counts 2.2 GB).
+double windowBudget() {
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  return std::min(4.0 * (1 << 30), memory > 0 ? 0.5 * memory : 1e300);
+}
 
 // Iterations remembered by the acceleration: five took the 82-frame dress to its floor in 30
 // iterations where the plain iterations took 54; ten did no better.
@@ -27,16 +42,41 @@ constexpr int kHistory = 5;
 // least, a point ahead of G(y) along the way the iterations have been going. It is taken only
 // where its energy is below the state's, so the losses still fall at every iteration. It is not
 // checkpointed: a resumed fit rebuilds it from its map and reaches the same floor.
+//
+// A clip too long for its system to fit in memory at once is solved in windows of frames, one
+// after the other (planWindows). Each later window begins at a frame of the one before, held as
+// that window left it, and solves the frames after it again: the map carries on from the held
+// frame through the flow links, its proxy placed where the held frame has the cloth, and the
+// frames where the windows meet see the frames after them. Only the window being solved has a
+// system.
 struct LocalGlobalSolver::Iterations {
   explicit Iterations(const SolverInputs& in)
-      : inputs(in),
-        system(in.settings, in.prepared, halfSizeOf(in.prepared), in.settings.threadCount()) {
-    state = std::make_shared<State>(system.unknowns());
-    store(system.proxy());
+      : inputs(in), half(halfSizeOf(in.prepared)), flip(in.prepared.orientation < 0 ? -1 : 1) {
+    const std::vector<PreparedFrame>& frames = in.prepared.frames;
+    std::vector<size_t> pixels;
+    clipOffset.assign(1, 0);
+    for (const PreparedFrame& f : frames) {
+      pixels.push_back(garmentPixels(f).size());
+      clipOffset.push_back(clipOffset.back() + static_cast<int>(pixels.back()));
+    }
+    windows = planWindows(pixels, in.settings.windowFrames, windowBudget());
+    state = std::make_shared<State>(clipOffset.back(), windows.size() > 1);
+    if (windowed())  // the layers of the frames waiting for their window, but what no step reads
+      for (PreparedFrame& f : in.prepared.frames) f.colour = Image(), f.backFlow = Image();
+    // Every frame starts at its proxy.
+    const torch::Tensor uv = state->uv;
+    for (size_t t = 0; t < frames.size(); ++t)
+      Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t], pixels[t], 2) =
+          proxyValues(frames[t], flip);
+    build(0, true);
   }
 
   SolverInputs inputs;
-  LocalGlobalSystem system;
+  double half, flip;
+  std::vector<int> clipOffset;  // frame t's unknowns in the state: clipOffset[t] onwards
+  std::vector<FrameWindow> windows;
+  std::unique_ptr<LocalGlobalSystem> system;  // of windows[built]
+  int built = -1, windowIterations = 0, factorizations = 0;
   std::shared_ptr<State> state;
   std::vector<UvValues> stepChanges, resultChanges;  // oldest first, at most kHistory
   Eigen::MatrixXd products;                          // of stepChanges with each other
@@ -46,15 +86,79 @@ struct LocalGlobalSolver::Iterations {
   double stateEnergy = 0;
   int accelerated = 0;
 
-  // The buffer and UvValues share a layout: (u, v) pairs, row by row.
+  bool windowed() const { return windows.size() > 1; }
+
+  // Window k's system in place of the last one's, whose factors go first; the solver layers of
+  // the frames no later window solves are let go once it is built.
+  void build(int k, bool fresh) {
+    system.reset();
+    FrameWindow& w = windows[k];
+    if (w.held) {
+      // Where the held frame puts the proxy: a fresh window starts from the proxy placed so.
+      const int t = w.first;
+      w.proxyPlacement =
+          placeOnHeld(inputs.prepared.frames[t], frameRows(t), inputs.prepared.frames[t + 1], flip);
+      // The frames the window before solved start where it left them.
+      const int solved = k > 0 ? windows[k - 1].first + windows[k - 1].count : 0;
+      if (fresh)
+        for (int f = std::max(t + 1, solved); f < t + w.count; ++f) {
+          UvValues start = proxyValues(inputs.prepared.frames[f], flip);
+          w.proxyPlacement.apply(start);
+          storeFrame(f, start);
+        }
+    }
+    system = std::make_unique<LocalGlobalSystem>(inputs.settings, inputs.prepared, half,
+                                                 inputs.settings.threadCount(), w);
+    built = k;
+    factorizations += system->factorizations();
+    forget();
+    stateRotations.clear();
+    // The next window holds the frame it begins with (which keeps the layers a held frame
+    // reads) and solves the ones after it again.
+    const int last =
+        k + 1 < static_cast<int>(windows.size()) ? windows[k + 1].first + 1 : w.first + w.count;
+    if (windowed())
+      for (int t = w.first; t < last; ++t) inputs.prepared.frames[t].releaseSolverLayers();
+  }
+  // After a checkpoint is loaded: the window it names, with the iterations it had.
+  void followState() {
+    if (!windowed()) return;
+    const torch::Tensor w = state->window.to(torch::kCPU);
+    const int k = static_cast<int>(w[0].item<int64_t>());
+    if (k < 0 || k >= static_cast<int>(windows.size()))
+      throw Error("the checkpoint names window " + std::to_string(k) + " of " +
+                  std::to_string(windows.size()));
+    if (k != built) build(k, false);
+    windowIterations = static_cast<int>(w[1].item<int64_t>());
+  }
+  void saveWindow() {
+    if (windowed())
+      state->window.set_data(torch::tensor({int64_t(built), int64_t(windowIterations)}));
+  }
+
+  // Frame t's rows of the state, and new values for them.
+  UvValues frameRows(int t) const {
+    const torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
+    return Eigen::Map<const UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t],
+                                      clipOffset[t + 1] - clipOffset[t], 2);
+  }
+  void storeFrame(int t, const UvValues& x) {
+    torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
+    Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t], x.rows(), 2) = x;
+    if (!uv.is_same(state->uv)) state->uv.set_data(uv.to(state->uv.device()));
+  }
+  // The window's rows of the state; the buffer and UvValues share a layout: (u, v) pairs, row by
+  // row.
+  int firstRow() const { return clipOffset[windows[built].first]; }
   UvValues current() const {
     const torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
-    return Eigen::Map<const UvValues>(uv.data_ptr<double>(), system.unknowns(), 2);
+    return Eigen::Map<const UvValues>(uv.data_ptr<double>() + 2 * firstRow(), system->unknowns(),
+                                      2);
   }
   void store(const UvValues& x) {
-    torch::Tensor uv = torch::empty({system.unknowns(), 2}, torch::kFloat64);
-    Eigen::Map<UvValues>(uv.data_ptr<double>(), system.unknowns(), 2) = x;
-    state->uv.set_data(uv);
+    torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();  // the buffer itself, on the CPU
+    Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * firstRow(), system->unknowns(), 2) = x;
+    if (!uv.is_same(state->uv)) state->uv.set_data(uv.to(state->uv.device()));
   }
   void forget() {
     stepChanges.clear(), resultChanges.clear();
@@ -108,7 +212,16 @@ torch::nn::Module& LocalGlobalSolver::model() {
 }
 
 int LocalGlobalSolver::factorizations() const {
-  return iterations_->system.factorizations();
+  return iterations_->factorizations;
+}
+
+SolverWindows LocalGlobalSolver::windows() const {
+  const Iterations& s = *iterations_;
+  return {static_cast<int>(s.windows.size()), s.built, s.windowIterations};
+}
+
+bool LocalGlobalSolver::keepsSolverLayers() const {
+  return iterations_->windowed();
 }
 
 int LocalGlobalSolver::accelerated() const {
@@ -117,7 +230,8 @@ int LocalGlobalSolver::accelerated() const {
 
 FitStep LocalGlobalSolver::iterate() {
   Iterations& s = *iterations_;
-  const LocalGlobalSystem& system = s.system;
+  s.followState();
+  const LocalGlobalSystem& system = *s.system;
   const UvValues start = s.current();
   if (s.stateRotations.empty()) {  // the first iteration, or the first after a resume
     system.rotations(start, s.stateRotations);
@@ -144,26 +258,43 @@ FitStep LocalGlobalSolver::iterate() {
     system.rotations(next, rotation);
     reached = system.losses(next, rotation);
   }
+  const double before = s.stateEnergy;
   s.store(next);
   std::swap(s.stateRotations, rotation);
   s.stateEnergy = reached.total;
+  ++s.windowIterations;
+  // A window that has settled (by the trainer's rule) or reached its limit hands over to the
+  // next, whose start is what this iteration reports.
+  const bool settled = s.windowIterations >= 2 &&
+                       std::abs(before - reached.total) <=
+                           s.inputs.settings.convergeBelow * std::max(1e-300, reached.total);
+  const int limit = s.inputs.settings.stepsFor(static_cast<int>(s.clipOffset.size()) - 1);
+  if (s.built + 1 < static_cast<int>(s.windows.size()) &&
+      (settled || s.windowIterations >= limit)) {
+    s.build(s.built + 1, true);
+    s.windowIterations = 0;
+    const UvValues begin = s.current();
+    s.system->rotations(begin, s.stateRotations);
+    reached = s.system->losses(begin, s.stateRotations);
+    s.stateEnergy = reached.total;
+  }
+  s.saveWindow();
   return reached;
 }
 
 torch::Tensor LocalGlobalSolver::query(int t, const torch::Tensor& positions) {
   const Iterations& s = *iterations_;
-  const LocalGlobalSystem& system = s.system;
   const PreparedClip& p = s.inputs.prepared;
   const int w = p.crop.size;
   const torch::Tensor uv = s.state->uv.to(torch::kCPU).contiguous();
   const double* values = uv.data_ptr<double>();
   Image map = Image::make(w, w, 2);
-  const std::vector<int>& pixels = system.pixels(t);
+  const std::vector<int> pixels = garmentPixels(p.frames[t]);
   for (size_t k = 0; k < pixels.size(); ++k) {
-    const size_t i = system.offset(t) + k, at = static_cast<size_t>(pixels[k]);
-    map.pixels[2 * at] = static_cast<float>((values[2 * i] - p.proxyCentreX) / system.half());
+    const size_t i = s.clipOffset[t] + k, at = static_cast<size_t>(pixels[k]);
+    map.pixels[2 * at] = static_cast<float>((values[2 * i] - p.proxyCentreX) / s.half);
     map.pixels[2 * at + 1] =
-        static_cast<float>((system.flip() * values[2 * i + 1] - p.proxyCentreY) / system.half());
+        static_cast<float>((s.flip * values[2 * i + 1] - p.proxyCentreY) / s.half);
   }
   return sampleWorkingMap(map, p.frames[t].mask, positions, s.inputs.device);
 }

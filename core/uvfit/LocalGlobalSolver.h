@@ -21,8 +21,10 @@ class LocalGlobalSolver : public Solver {
   torch::Tensor query(int t, const torch::Tensor& positions) override;
   bool updatesItself() const override { return true; }
   FitStep iterate() override;
+  SolverWindows windows() const override;
+  bool keepsSolverLayers() const override;
   //! Sparse Cholesky factorisations made: one per frame and one of the coarse system (for more
-  //! than one frame), all when the solver is built.
+  //! than one frame), all when the solver is built, or in windows, when each window begins.
   int factorizations() const;
   //! Iterations that started from the accelerated point (the others from the last result).
   int accelerated() const;

@@ -115,6 +115,29 @@ void solveInPlace(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& fact
     x = y;
 }
 
+// Where a flow vector lands on the next frame, at (px, py): the bilinear corners there that are
+// its garment pixels (their index in `index`, a W x W grid of -1 off the garment; -1 for the
+// others) and their weights, normalised over them. False where less than half of the weight
+// lands on the garment.
+bool landOnGarment(const std::vector<int>& index, int w, double px, double py, int to[4],
+                   double mix[4]) {
+  const int x0 = static_cast<int>(std::floor(px)), y0 = static_cast<int>(std::floor(py));
+  const double ax = px - x0, ay = py - y0;
+  const double corner[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+  double total = 0;
+  for (int j = 0; j < 4; ++j) {
+    to[j] = -1, mix[j] = 0;
+    const int cx = x0 + (j & 1), cy = y0 + (j >> 1);
+    if (cx < 0 || cy < 0 || cx >= w || cy >= w) continue;
+    const int i = index[size_t(cy) * w + cx];
+    if (i < 0) continue;
+    to[j] = i, mix[j] = corner[j], total += corner[j];
+  }
+  if (total < 0.5) return false;
+  for (int j = 0; j < 4; ++j) mix[j] /= total;
+  return true;
+}
+
 // Weight of a residual r in the iteratively reweighted least squares of the Huber loss.
 double huberWeight(double r, double sigma) {
   return r <= sigma ? 1 : sigma / r;
@@ -135,9 +158,113 @@ Matrix2 metricRoot(double E, double F, double G) {
   return {(E + root) / scale, F / scale, F / scale, (G + root) / scale};
 }
 
+double localGlobalBytes(double pixels) {
+  return 1300.0 * pixels;
+}
+
+std::vector<FrameWindow> planWindows(const std::vector<size_t>& pixels, int windowFrames,
+                                     double budgetBytes) {
+  const int n = static_cast<int>(pixels.size());
+  double all = 0;
+  for (size_t p : pixels) all += double(p);
+  if (windowFrames == 0 && localGlobalBytes(all) <= budgetBytes) windowFrames = n;
+  std::vector<FrameWindow> windows;
+  for (int first = 0; first < n;) {
+    FrameWindow w{first, 0, first > 0};
+    double inside = 0;
+    while (first + w.count < n) {
+      const double more = inside + double(pixels[first + w.count]);
+      const bool room = windowFrames > 0 ? w.count < windowFrames
+                                         : w.count < 2 || localGlobalBytes(more) <= budgetBytes;
+      if (!room) break;
+      inside = more, ++w.count;
+    }
+    windows.push_back(w);
+    if (first + w.count >= n) break;
+    // The next window solves this one's last quarter again, from a frame held before it, so
+    // that the frames where they meet see the frames after them too.
+    first += w.count - 1 - (w.count - 2) / 4;
+  }
+  return windows;
+}
+
+std::vector<int> garmentPixels(const PreparedFrame& frame) {
+  std::vector<int> pixels;
+  const int w = frame.mask.width;
+  for (int y = 0; y < frame.mask.height; ++y)
+    for (int x = 0; x < w; ++x)
+      if (frame.mask.at(x, y) >= 0.5f) pixels.push_back(y * w + x);
+  return pixels;
+}
+
+void Placement::apply(UvValues& values) const {
+  const double c = std::cos(turn), s = std::sin(turn);
+  for (Eigen::Index k = 0; k < values.rows(); ++k) {
+    const double u = values(k, 0), v = values(k, 1);
+    values(k, 0) = c * u - s * v + shiftU;
+    values(k, 1) = s * u + c * v + shiftV;
+  }
+}
+
+Placement placeOnHeld(const PreparedFrame& held, const UvValues& heldValues,
+                      const PreparedFrame& next, double flip) {
+  const std::vector<int> pixels = garmentPixels(held);
+  const int w = held.mask.width;
+  const UvValues proxy = proxyValues(next, flip);
+  std::vector<int> index(size_t(w) * w, -1);
+  const std::vector<int> nextPixels = garmentPixels(next);
+  for (size_t k = 0; k < nextPixels.size(); ++k) index[size_t(nextPixels[k])] = int(k);
+  // Pairs (the next frame's proxy where the flow lands, the held value), weighted.
+  std::vector<std::array<double, 5>> pairs;
+  for (size_t k = 0; k < pixels.size() && !held.flow.empty(); ++k) {
+    const int x = pixels[k] % w, y = pixels[k] / w;
+    if (!(held.flowValid.at(x, y) > 0)) continue;
+    int to[4];
+    double mix[4], u = 0, v = 0;
+    if (!landOnGarment(index, w, x + held.flow.at(x, y, 0), y + held.flow.at(x, y, 1), to, mix))
+      continue;
+    for (int j = 0; j < 4; ++j)
+      if (to[j] >= 0) u += mix[j] * proxy(to[j], 0), v += mix[j] * proxy(to[j], 1);
+    pairs.push_back({u, v, heldValues(k, 0), heldValues(k, 1), double(held.flowValid.at(x, y))});
+  }
+  Placement placement;
+  double weight = 0, pu = 0, pv = 0, qu = 0, qv = 0;
+  for (const auto& a : pairs)
+    weight += a[4], pu += a[4] * a[0], pv += a[4] * a[1], qu += a[4] * a[2], qv += a[4] * a[3];
+  if (!(weight > 0)) return placement;
+  pu /= weight, pv /= weight, qu /= weight, qv /= weight;
+  double dot = 0, cross = 0;  // of the centred pairs: the turn that best aligns them
+  for (const auto& a : pairs) {
+    const double au = a[0] - pu, av = a[1] - pv, bu = a[2] - qu, bv = a[3] - qv;
+    dot += a[4] * (au * bu + av * bv), cross += a[4] * (au * bv - av * bu);
+  }
+  placement.turn = std::atan2(cross, dot);
+  const double c = std::cos(placement.turn), s = std::sin(placement.turn);
+  placement.shiftU = qu - (c * pu - s * pv);
+  placement.shiftV = qv - (s * pu + c * pv);
+  return placement;
+}
+
+UvValues proxyValues(const PreparedFrame& frame, double flip) {
+  const std::vector<int> pixels = garmentPixels(frame);
+  const int w = frame.mask.width;
+  UvValues values(pixels.size(), 2);
+  for (size_t k = 0; k < pixels.size(); ++k) {
+    const int x = pixels[k] % w, y = pixels[k] / w;
+    values(k, 0) = frame.proxy.at(x, y, 0);
+    values(k, 1) = flip * frame.proxy.at(x, y, 1);
+  }
+  return values;
+}
+
 LocalGlobalSystem::LocalGlobalSystem(const FitSettings& settings, const PreparedClip& prepared,
-                                     double half, int threads)
-    : settings_(settings), prepared_(prepared), threads_(std::max(1, threads)), half_(half) {
+                                     double half, int threads, const FrameWindow& window)
+    : settings_(settings),
+      prepared_(prepared),
+      window_(window),
+      threads_(std::max(1, threads)),
+      half_(half) {
+  if (window_.count == 0) window_.count = static_cast<int>(prepared.frames.size()) - window_.first;
   flip_ = prepared.orientation < 0 ? -1 : 1;
   proxWeight_ = settings.weightProx / (half_ * half_);
   tmpWeight_ = settings.weightTmp / (half_ * half_);
@@ -152,34 +279,28 @@ LocalGlobalSystem::~LocalGlobalSystem() = default;
 void LocalGlobalSystem::buildTerms() {
   const FitSettings& c = settings_;
   const PreparedClip& p = prepared_;
-  const int w = p.crop.size, count = static_cast<int>(p.frames.size());
+  const int w = p.crop.size, count = window_.count;
   // Unknowns: every garment pixel of every frame; index[t] holds them by working pixel.
   std::vector<std::vector<int>> index(count);
   pixel_.assign(count, {});
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < count; ++t) {
+    pixel_[t] = garmentPixels(frame(t));
     index[t].assign(size_t(w) * w, -1);
-    for (int y = 0; y < w; ++y)
-      for (int x = 0; x < w; ++x)
-        if (p.frames[t].mask.at(x, y) >= 0.5f) {
-          index[t][size_t(y) * w + x] = static_cast<int>(pixel_[t].size());
-          pixel_[t].push_back(y * w + x);
-        }
+    for (size_t k = 0; k < pixel_[t].size(); ++k) index[t][size_t(pixel_[t][k])] = int(k);
   }
   offset_.assign(1, 0);
   for (int t = 0; t < count; ++t)
     offset_.push_back(offset_.back() + static_cast<int>(pixel_[t].size()));
-  // The factors hold the whole clip at once, with the acceleration's history beside them: the
-  // 82-frame dress peaked at 2.0 GiB for 1.67 million garment pixels, about 1.3 kB each (the
-  // whole process). Refuse what would not fit.
-  const double needed = 1300.0 * unknowns(),
+  // The factors hold the window's frames at once: refuse what would not fit.
+  const double needed = localGlobalBytes(unknowns()),
                memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && needed > 0.7 * memory)
     throw Error("the local/global solver would need about " +
                 std::to_string(int(std::ceil(needed / (1 << 30)))) + " GiB for these " +
                 std::to_string(count) + " frames (this machine has " +
                 std::to_string(int(memory / (1 << 30))) +
-                " GiB): fit a shorter range of frames, or use the field solver (preset default)");
+                " GiB): set window_frames lower, or use the field solver (preset default)");
 
   proxy_.resize(unknowns(), 2);
   std::vector<std::vector<Quad>> frameQuads(count);
@@ -187,19 +308,22 @@ void LocalGlobalSystem::buildTerms() {
   prolongation_.resize(count);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < count; ++t) {
-    const PreparedFrame& f = p.frames[t];
+    const PreparedFrame& f = frame(t);
     const int first = offset_[t], n = static_cast<int>(pixel_[t].size());
-    for (int k = 0; k < n; ++k) {
-      const int x = pixel_[t][k] % w, y = pixel_[t][k] / w;
-      proxy_(first + k, 0) = f.proxy.at(x, y, 0);
-      proxy_(first + k, 1) = flip_ * f.proxy.at(x, y, 1);
+    // The held frame has no proxy term (and may have let its proxy layer go).
+    if (held(t))
+      proxy_.middleRows(first, n).setZero();
+    else {
+      UvValues placed = proxyValues(f, flip_);
+      window_.proxyPlacement.apply(placed);
+      proxy_.middleRows(first, n) = placed;
     }
     prolongation_[t] = prolongation(t);
     auto at = [&](int x, int y) {
       const int k = x < w && y < w ? index[t][size_t(y) * w + x] : -1;
       return k < 0 ? -1 : first + k;
     };
-    for (int y = 0; y + 1 < w; ++y)
+    for (int y = 0; y + 1 < w && !held(t); ++y)
       for (int x = 0; x + 1 < w; ++x) {
         Quad q{{at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)}, {}, 0, 0};
         bool across = false, down = false;
@@ -260,22 +384,10 @@ void LocalGlobalSystem::buildTerms() {
         agreement =
             huberWeight(std::hypot(fx - nx[nx.size() / 2], fy - ny[ny.size() / 2]), c.tmpRobustPx);
       }
-      const double px = x + fx, py = y + fy;
-      const int x0 = static_cast<int>(std::floor(px)), y0 = static_cast<int>(std::floor(py));
-      const double ax = px - x0, ay = py - y0;
       Link link{first + k, {-1, -1, -1, -1}, {}, valid * agreement};
-      const double mix[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-      double total = 0;
-      for (int j = 0; j < 4; ++j) {
-        const int cx = x0 + (j & 1), cy = y0 + (j >> 1);
-        if (cx < 0 || cy < 0 || cx >= w || cy >= w) continue;
-        const int to = index[t + 1][size_t(cy) * w + cx];
-        if (to < 0) continue;
-        link.to[j] = offset_[t + 1] + to;
-        link.mix[j] = mix[j], total += mix[j];
-      }
-      if (total < 0.5) continue;  // lands off the next frame's garment
-      for (double& m : link.mix) m /= total;
+      if (!landOnGarment(index[t + 1], w, x + fx, y + fy, link.to, link.mix)) continue;
+      for (int& to : link.to)
+        if (to >= 0) to += offset_[t + 1];
       frameLinks[t].push_back(link);
     }
   }
@@ -301,7 +413,7 @@ void LocalGlobalSystem::buildTerms() {
 LocalGlobalSystem::SparseMatrix LocalGlobalSystem::prolongation(int t) const {
   const int w = prepared_.crop.size;
   Triplets weights;
-  for (size_t k = 0; k < pixel_[t].size(); ++k) {
+  for (size_t k = 0; k < pixel_[t].size() && !held(t); ++k) {
     const double gx = (pixel_[t][k] % w) * (kCoarseSide - 1.0) / (w - 1),
                  gy = (pixel_[t][k] / w) * (kCoarseSide - 1.0) / (w - 1);
     const int x0 = std::min(static_cast<int>(gx), kCoarseSide - 2),
@@ -334,6 +446,11 @@ void LocalGlobalSystem::factorFrames() {
   std::vector<Eigen::MatrixXd> diagonal(count), next(count);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < count; ++t) {
+    if (held(t)) {  // no unknowns of its own to solve: it reaches the coarse system nowhere
+      diagonal[t] = Eigen::MatrixXd::Zero(kCoarseNodes, kCoarseNodes);
+      next[t] = Eigen::MatrixXd::Zero(kCoarseNodes, kCoarseNodes);
+      continue;
+    }
     const int first = offset_[t], n = offset_[t + 1] - first;
     Triplets own, cross;
     for (int q = quadStart_[t]; q < quadStart_[t + 1]; ++q) {
@@ -373,10 +490,10 @@ void LocalGlobalSystem::factorFrames() {
     }
   }
   for (int t = 0; t < count; ++t)
-    if (factors_[t]->info() != Eigen::Success)
-      throw Error("the local/global system of frame " + std::to_string(t) +
+    if (factors_[t] && factors_[t]->info() != Eigen::Success)
+      throw Error("the local/global system of frame " + std::to_string(window_.first + t) +
                   " could not be factored (its garment has no usable pixels)");
-  factorizations_ += count;
+  factorizations_ += count - (window_.held ? 1 : 0);
   if (count == 1) return;
 
   Triplets triplets;
@@ -535,7 +652,8 @@ void LocalGlobalSystem::globalStep(const std::vector<Matrix2>& rotation, const U
   for (int colour = 0; colour < 2; ++colour) {
     const int half = (frames() - colour + 1) / 2;
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-    for (int k = 0; k < half; ++k) solveFrame(2 * k + colour, rotation, offsets, x);
+    for (int k = 0; k < half; ++k)
+      if (!held(2 * k + colour)) solveFrame(2 * k + colour, rotation, offsets, x);
   }
   if (coarse_) coarseCorrection(rotation, offsets, x);
 }
@@ -557,12 +675,15 @@ FitStep LocalGlobalSystem::losses(const UvValues& x, const std::vector<Matrix2>&
     for (int l = linkStart_[t]; l < linkStart_[t + 1]; ++l)
       tmp += links_[l].prior * std::min(miss(links_[l], x).squaredNorm(), tau * tau);
     const int first = offset_[t], n = offset_[t + 1] - first;
-    sums[t] = {geo, (x.middleRows(first, n) - proxy_.middleRows(first, n)).squaredNorm(), tmp};
+    const double prox =
+        held(t) ? 0 : (x.middleRows(first, n) - proxy_.middleRows(first, n)).squaredNorm();
+    sums[t] = {geo, prox, tmp};
   }
   double geo = 0, prox = 0, tmp = 0;
   for (const auto& s : sums) geo += s[0], prox += s[1], tmp += s[2];
-  // Means over the clip's garment pixels; L_prox and L_tmp in normalised units, as elsewhere.
-  const double n = std::max(1, unknowns()), h2 = half_ * half_;
+  // Means over the window's garment pixels but the held frame's; L_prox and L_tmp in normalised
+  // units, as elsewhere.
+  const double n = std::max(1, unknowns() - (window_.held ? offset_[1] : 0)), h2 = half_ * half_;
   FitStep out;
   out.geo = geo / n;
   out.prox = prox / (n * h2);

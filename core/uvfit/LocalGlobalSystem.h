@@ -33,24 +33,62 @@ Matrix2 metricRoot(double E, double F, double G);
 //! about a sixth less time than with u and v in separate columns).
 using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
+//! A turn and a shift of the unknowns' plane: (u, v') to R (u, v') + (shiftU, shiftV).
+struct Placement {
+  double turn = 0, shiftU = 0, shiftV = 0;
+  void apply(UvValues& values) const;
+};
+
+//! The frames a system is built on: `count` consecutive frames of the clip from `first`. With
+//! `held`, the first of them stays where it is (the last frame of the window before, already
+//! solved): it has no terms of its own, and its flow links hold the next frame to it. The proxy
+//! of the other frames is placed by `proxyPlacement` (where the held frame puts it).
+struct FrameWindow {
+  int first = 0;
+  int count = 0;  //!< 0: to the clip's last frame
+  bool held = false;
+  Placement proxyPlacement;
+};
+
+//! The placement that takes frame `next`'s proxy (as unknowns) closest to `held`'s values along
+//! `held`'s forward flow, in least squares over its consistent vectors: a window's proxy then
+//! starts where the window before left the cloth, not where the proxy's own gauge has it.
+Placement placeOnHeld(const PreparedFrame& held, const UvValues& heldValues,
+                      const PreparedFrame& next, double flip);
+
+//! The memory a system of `pixels` garment pixels needs with the acceleration's history beside
+//! it, for the whole process: the 82-frame dress peaked at 2.0 GiB for 1.67 million pixels.
+double localGlobalBytes(double pixels);
+
+//! The windows a clip is solved in, from its frames' garment pixels: each window after the
+//! first begins with the last frame of the one before (held). `windowFrames` frames each (the
+//! last may be shorter), or with 0 the whole clip where it fits in `budgetBytes`
+//! (localGlobalBytes), else as many frames at a time as do (at least two).
+std::vector<FrameWindow> planWindows(const std::vector<size_t>& pixels, int windowFrames,
+                                     double budgetBytes);
+
+//! Frame t's garment pixels (y * W + x, in scan order): the order of its unknowns.
+std::vector<int> garmentPixels(const PreparedFrame& frame);
+//! Frame `frame`'s proxy as unknowns, at its garment pixels (garmentPixels) in that order.
+UvValues proxyValues(const PreparedFrame& frame, double flip);
+
 class LocalGlobalSystem {
  public:
-  //! Builds and factors the clip's system (frames in parallel on `threads`), with `half` working
-  //! pixels per normalised unit; refuses a clip whose factors would not fit in memory.
+  //! Builds and factors the system of `window`'s frames (in parallel on `threads`), with `half`
+  //! working pixels per normalised unit; refuses a window whose factors would not fit in memory.
   LocalGlobalSystem(const FitSettings& settings, const PreparedClip& prepared, double half,
-                    int threads);
+                    int threads, const FrameWindow& window = {});
   ~LocalGlobalSystem();
 
   int frames() const { return static_cast<int>(pixel_.size()); }
   int unknowns() const { return offset_.back(); }
-  //! Frame t's unknowns: offset(t) to offset(t + 1), at working pixels pixels(t) (y * W + x).
-  int offset(int t) const { return offset_[t]; }
-  const std::vector<int>& pixels(int t) const { return pixel_[t]; }
-  //! Working pixels per normalised unit, and the sign of v' (the proxy's orientation).
-  double half() const { return half_; }
-  double flip() const { return flip_; }
   const UvValues& proxy() const { return proxy_; }
   int factorizations() const { return factorizations_; }
+
+  //! The frame the window's frame t is, in the clip.
+  const PreparedFrame& frame(int t) const { return prepared_.frames[window_.first + t]; }
+  //! Whether frame t is the held frame, whose unknowns the steps leave as they are.
+  bool held(int t) const { return t == 0 && window_.held; }
 
   //! The local step: per quad, the closest rotation to the map's Jacobian against A, into
   //! `rotation` (resized to the quads; a buffer of the right size is reused as it is).
@@ -89,6 +127,7 @@ class LocalGlobalSystem {
 
   const FitSettings& settings_;
   const PreparedClip& prepared_;
+  FrameWindow window_;
   int threads_ = 1;
   double half_;
   double flip_ = 1;

@@ -34,6 +34,14 @@ struct StepLosses {
   int64_t pixels = 0;
 };
 
+//! Where a direct solver that solves the clip window after window stands: the trainer stops
+//! when the last window's losses settle, and allows its iteration limit per window.
+struct SolverWindows {
+  int count = 1;       //!< windows of frames
+  int current = 0;     //!< the one being solved
+  int iterations = 0;  //!< iterations it has had so far
+};
+
 //! One way of representing and training the map (settings.solver names it). The trainer keeps
 //! the loop, the schedule, the best state, checkpoints, progress and peeks; a solver keeps its
 //! per-frame data, its losses and its map query. A new solver is a new file pair, a value of
@@ -51,6 +59,11 @@ class Solver {
   virtual torch::Tensor query(int t, const torch::Tensor& positions) = 0;
 
   virtual bool updatesItself() const { return false; }
+  //! Direct solvers that solve the clip in windows of frames, one after another: where they are.
+  virtual SolverWindows windows() const { return {}; }
+  //! Whether the solver reads the frames' solver layers after it is built (it then releases
+  //! them itself as it goes); else the trainer releases them once it is built.
+  virtual bool keepsSolverLayers() const { return false; }
   //! Gradient solvers: the losses of one step; during the warm-up, L_prox alone.
   virtual StepLosses losses(bool warmup);
   //! Direct solvers: one iteration, and the losses it reached.

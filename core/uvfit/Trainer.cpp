@@ -139,7 +139,8 @@ Trainer::Trainer(PreparedClip prepared, FitSettings settings) : state_(std::make
   s.generator = at::make_generator<at::CPUGeneratorImpl>(s.settings.seed);
   s.solver = uvfit::makeSolver({s.settings, s.prepared, s.device, s.generator});
   s.parameters = s.model().parameters();
-  for (PreparedFrame& f : s.prepared.frames) f.releaseSolverLayers();
+  if (!s.solver->keepsSolverLayers())
+    for (PreparedFrame& f : s.prepared.frames) f.releaseSolverLayers();
   returnFreedMemory();
   if (!s.solver->updatesItself())
     s.optimizer = std::make_unique<torch::optim::Adam>(
@@ -152,12 +153,21 @@ int Trainer::iteration() const {
   return state_->iteration;
 }
 bool Trainer::done() const {
-  return state_->iteration >= state_->settings.iterations || converged();
+  return state_->iteration >= iterationLimit() || converged();
+}
+
+int Trainer::iterationLimit() const {
+  return state_->settings.iterations * state_->solver->windows().count;
 }
 
 bool Trainer::converged() const {
   const State& s = *state_;
-  if (s.solver->updatesItself()) return lastChange(s.trace) <= s.settings.convergeBelow;
+  if (s.solver->updatesItself()) {
+    // Not while windows are still to come, or one has just begun (its start is no change).
+    const uvfit::SolverWindows w = s.solver->windows();
+    if (w.current + 1 < w.count || (w.count > 1 && w.iterations < 1)) return false;
+    return lastChange(s.trace) <= s.settings.convergeBelow;
+  }
   return s.settings.plateauBelow > 0 && s.iteration >= kPlateauFirstStep &&
          std::abs(lossFall(totals(s.trace), 0.2, 0.1)) < s.settings.plateauBelow;
 }
@@ -269,27 +279,38 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
     if (s.iteration % 10 == 0 || done() || now - lastReport >= 0.5) {
       lastReport = now;
       if (observer) observer(r);
-      double fraction = double(s.iteration) / s.settings.iterations;
-      if (direct && s.trace.size() >= 2) {
-        // Converging geometrically: the share of the way, in decades, from the first change of
-        // the losses to converge_below.
-        const double change = lastChange(s.trace), first = lastChange({s.trace[0], s.trace[1]}),
+      double fraction = double(s.iteration) / iterationLimit();
+      const uvfit::SolverWindows w = s.solver->windows();
+      // The window's own losses: a later window's begin with its start, which the last
+      // iteration of the one before reported.
+      const size_t begun = std::min(s.trace.size(), size_t(w.iterations) + (w.current > 0));
+      if (direct && begun >= 2) {
+        // Converging geometrically: the share of the way, in decades, from the window's first
+        // change of the losses to converge_below; the windows before it done.
+        const size_t from = s.trace.size() - begun;
+        const double change = lastChange(s.trace),
+                     first = lastChange({s.trace[from], s.trace[from + 1]}),
                      target = s.settings.convergeBelow;
-        if (change > 0 && first > target && target > 0)
-          fraction =
-              std::max(fraction, std::clamp(std::log(first / change) / std::log(first / target),
-                                            0.0, done() ? 1.0 : 0.99));
+        if (change > 0 && first > target && target > 0) {
+          const double within = std::clamp(std::log(first / change) / std::log(first / target), 0.0,
+                                           done() ? 1.0 : 0.99);
+          fraction = std::max(fraction, (w.current + within) / w.count);
+        }
       }
       if (done()) fraction = 1;
       fraction = shown = std::max(shown, fraction);
       const double rate = (s.iteration - first) / std::max(1e-9, secondsNow() - start);  // steps/s
       char line[240];
+      const std::string window = w.count > 1 ? ", window " + std::to_string(w.current + 1) +
+                                                   " of " + std::to_string(w.count)
+                                             : "";
       if (direct)
         std::snprintf(line, sizeof line,
-                      "iteration %d (at most %d)%s  loss %.6g (geo %.3g prox %.3g tmp %.3g)  "
+                      "iteration %d (at most %d%s)%s  loss %.6g (geo %.3g prox %.3g tmp %.3g)  "
                       "%.2f s per iteration",
-                      s.iteration, s.settings.iterations, converged() ? ", converged" : "", r.total,
-                      r.geo, r.prox, r.tmp, 1 / std::max(1e-9, rate));
+                      s.iteration, iterationLimit(), window.c_str(),
+                      converged() ? ", converged" : "", r.total, r.geo, r.prox, r.tmp,
+                      1 / std::max(1e-9, rate));
       else
         std::snprintf(
             line, sizeof line,

@@ -62,10 +62,13 @@ class Trainer {
   int iteration() const;
   //! Whether the steps are spent or the losses have settled (converged).
   bool done() const;
+  //! The steps a fit may take: the settings' iterations, for each window of frames of a direct
+  //! solver that solves the clip in windows.
+  int iterationLimit() const;
   //! A direct solver's last iteration changed the total loss by at most converge_below
-  //! (relative); a gradient solver's loss, after kPlateauFirstStep steps, changed by less than
-  //! plateau_below over the last 20% of its steps (lossFall: the means of the last 10% and
-  //! of the 10% ending at 80%). Never where plateau_below is 0.
+  //! (relative), in its last window of frames; a gradient solver's loss, after kPlateauFirstStep
+  //! steps, changed by less than plateau_below over the last 20% of its steps (lossFall: the means
+  //! of the last 10% and of the 10% ending at 80%). Never where plateau_below is 0.
   bool converged() const;
   static constexpr int kPlateauFirstStep = 1000;
   const FitSettings& settings() const;

@@ -422,6 +422,10 @@ TEST_F(TrainerTest, SettingsTheTrainerCannotUseAreRefused) {
   test::expectError([&] { s.validate(); }, "fold_hidden_px");
   s.foldHiddenPx = 40;
   EXPECT_NO_THROW(s.validate());
+  s.windowFrames = 1;  // a window after the first would hold its only frame
+  test::expectError([&] { s.validate(); }, "window_frames must be 0 (automatic) or at least 2");
+  s.windowFrames = 2;
+  EXPECT_NO_THROW(s.validate());
   EXPECT_NO_THROW(FitSettings::named("paper").validate());
   EXPECT_NO_THROW(FitSettings::named("default").validate());
 }
