@@ -338,6 +338,10 @@ int main(int argc, char** argv) {
     foldJumps.foldHiddenPx = 40;
     const Run directFolds = fit(clip, "local-global, fold_hidden_px 40 (every core)", foldJumps,
                                 work / "local-global-folds");
+    FitSettings windows = FitSettings::named("local-global");
+    windows.windowFrames = 21;  // as a clip too long for one system is solved (docs/method.md)
+    const Run directWindows =
+        fit(clip, "local-global, window_frames 21 (every core)", windows, work / "local-global-21");
     const Run directFresh = freshProcess(clip, "local-global (every core), a fresh weft-cli fit",
                                          "local-global", work / "local-global-cli");
     const Run directHuge =
@@ -372,6 +376,8 @@ int main(int argc, char** argv) {
     table << row(directAll, time);
     std::snprintf(time, sizeof time, "%.1f", directFolds.seconds);
     table << row(directFolds, time);
+    std::snprintf(time, sizeof time, "%.1f", directWindows.seconds);
+    table << row(directWindows, time);
     std::snprintf(time, sizeof time, "%.1f", directFresh.seconds);
     table << row(directFresh, time);
     std::snprintf(time, sizeof time, "%.1f", directHuge.seconds);
