@@ -119,14 +119,16 @@ Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
 }
 
 // The preset as a user runs it: `weft-cli fit` in a fresh process, with `environment` added to
-// ours. The rows fitted here share this process, whose later fits reuse the memory that the
-// first one faulted in.
+// ours and `more` arguments. The rows fitted here share this process, whose later fits reuse the
+// memory that the first one faulted in.
 Run freshProcess(const Clip& clip, const std::string& name, const std::string& preset,
-                 const fs::path& result, const std::vector<std::string>& environment = {}) {
+                 const fs::path& result, const std::vector<std::string>& environment = {},
+                 const std::vector<std::string>& more = {}) {
   fs::remove_all(result);
   const std::string cli = (fs::canonical("/proc/self/exe").parent_path() / "weft-cli").string();
   std::vector<std::string> args{cli,    "fit",   clip.folder().string(), "--preset",
                                 preset, "--out", result.string()};
+  args.insert(args.end(), more.begin(), more.end());
   std::vector<std::string> env = environment;
   for (char** e = environ; *e; ++e) env.push_back(*e);
   auto pointers = [](std::vector<std::string>& strings) {
@@ -338,10 +340,12 @@ int main(int argc, char** argv) {
     foldJumps.foldHiddenPx = 40;
     const Run directFolds = fit(clip, "local-global, fold_hidden_px 40 (every core)", foldJumps,
                                 work / "local-global-folds");
-    FitSettings windows = FitSettings::named("local-global");
-    windows.windowFrames = 21;  // as a clip too long for one system is solved (docs/method.md)
-    const Run directWindows =
-        fit(clip, "local-global, window_frames 21 (every core)", windows, work / "local-global-21");
+    // As a clip too long for one system is solved (docs/method.md), in a process of its own, so
+    // that its peak is its own.
+    writeTextAtomically(work / "windows.json", "{\"window_frames\": 21}\n");
+    const Run directWindows = freshProcess(
+        clip, "local-global, window_frames 21 (every core), a fresh weft-cli fit", "local-global",
+        work / "local-global-21", {}, {"--settings", (work / "windows.json").string()});
     const Run directFresh = freshProcess(clip, "local-global (every core), a fresh weft-cli fit",
                                          "local-global", work / "local-global-cli");
     const Run directHuge =
