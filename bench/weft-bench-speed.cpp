@@ -7,10 +7,6 @@
 // bench/paper-dress-82.json, written by a run with --run-paper at the commit it names.
 //
 // usage: weft-bench-speed [--work DIR] [--docs DIR] [--record FILE] [--run-paper] [--commit HASH]
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cmath>
@@ -30,6 +26,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/LargeBuffers.h"
+#include "common/Process.h"
 #include "eval/Evaluator.h"
 #include "eval/Procrustes.h"
 #include "prepare/DensePoseProxy.h"
@@ -119,8 +116,8 @@ Run fit(const Clip& clip, const std::string& name, const FitSettings& settings,
 }
 
 // The preset as a user runs it: `weft-cli fit` in a fresh process, with `environment` added to
-// ours and `more` arguments. The rows fitted here share this process, whose later fits reuse the
-// memory that the first one faulted in.
+// ours and `more` arguments; its peak memory is its own (runProgram). The rows fitted here share
+// this process, whose later fits reuse the memory that the first one faulted in.
 Run freshProcess(const Clip& clip, const std::string& name, const std::string& preset,
                  const fs::path& result, const std::vector<std::string>& environment = {},
                  const std::vector<std::string>& more = {}) {
@@ -129,32 +126,13 @@ Run freshProcess(const Clip& clip, const std::string& name, const std::string& p
   std::vector<std::string> args{cli,    "fit",   clip.folder().string(), "--preset",
                                 preset, "--out", result.string()};
   args.insert(args.end(), more.begin(), more.end());
-  std::vector<std::string> env = environment;
-  for (char** e = environ; *e; ++e) env.push_back(*e);
-  auto pointers = [](std::vector<std::string>& strings) {
-    std::vector<char*> out;
-    for (std::string& s : strings) out.push_back(s.data());
-    out.push_back(nullptr);
-    return out;
-  };
-  std::vector<char*> argv = pointers(args), envp = pointers(env);
-  posix_spawn_file_actions_t quiet;
-  posix_spawn_file_actions_init(&quiet);
-  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
   const auto start = std::chrono::steady_clock::now();
-  pid_t child = 0;
-  const int spawned = posix_spawn(&child, cli.c_str(), &quiet, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&quiet);
-  int status = 0;
-  rusage usage{};  // this child's own, peak memory included
-  if (spawned != 0 || wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
-      WEXITSTATUS(status) != 0)
-    throw Error(cli + " fit " + clip.folder().string() + ": failed");
+  const ProgramRun run = runProgram(args, false, environment);
+  if (run.status != 0) throw Error(cli + " fit " + clip.folder().string() + ": failed");
   Run r{name,
         static_cast<int>(bench::lossTrace(result).size()),
         bench::secondsSince(start),
-        usage.ru_maxrss / double(1 << 20),
+        run.peakMemoryKiB / double(1 << 20),
         {}};
   r.scores = evaluate(readUvMaps(result / "uv", clip), clip, name, nullptr);
   return r;

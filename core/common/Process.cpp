@@ -25,14 +25,20 @@ long residentPeakKiB(const std::string& statusFile) {
 }
 }  // namespace
 
-ProgramRun runProgram(const std::vector<std::string>& args, bool withErrors) {
+ProgramRun runProgram(const std::vector<std::string>& args, bool withErrors,
+                      const std::vector<std::string>& environment) {
   ProgramRun run;
   int out[2];
   if (args.empty() || ::pipe2(out, O_CLOEXEC) != 0) return run;
-  std::vector<std::string> copies = args;
-  std::vector<char*> argv;
-  for (std::string& a : copies) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> copies = args, variables = environment;
+  for (char** e = environ; *e; ++e) variables.push_back(*e);  // the first of a name wins
+  const auto pointers = [](std::vector<std::string>& strings) {
+    std::vector<char*> out;
+    for (std::string& s : strings) out.push_back(s.data());
+    out.push_back(nullptr);
+    return out;
+  };
+  std::vector<char*> argv = pointers(copies), envp = pointers(variables);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
@@ -41,7 +47,7 @@ ProgramRun runProgram(const std::vector<std::string>& args, bool withErrors) {
   else
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t child = -1;
-  run.started = ::posix_spawnp(&child, argv[0], &actions, nullptr, argv.data(), environ) == 0;
+  run.started = ::posix_spawnp(&child, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
   posix_spawn_file_actions_destroy(&actions);
   ::close(out[1]);
   if (run.started) {

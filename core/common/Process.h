@@ -13,8 +13,10 @@ struct ProgramRun {
   long peakMemoryKiB = 0;  //!< its largest resident set, sampled every 20 ms (0: it ran shorter)
 };
 
-//! Runs `argv` (argv[0] looked up on PATH) to its end and collects what it prints. posix_spawn,
-//! not fork: the caller may have many threads (Qt, LibTorch).
-ProgramRun runProgram(const std::vector<std::string>& argv, bool withErrors = false);
+//! Runs `argv` (argv[0] looked up on PATH) to its end and collects what it prints, with
+//! `environment` ("NAME=value" entries) added to the caller's. posix_spawn, not fork: the caller
+//! may have many threads (Qt, LibTorch).
+ProgramRun runProgram(const std::vector<std::string>& argv, bool withErrors = false,
+                      const std::vector<std::string>& environment = {});
 
 }  // namespace weft
