@@ -40,9 +40,9 @@ struct Placement {
 };
 
 //! The frames a system is built on: `count` consecutive frames of the clip from `first`. With
-//! `held`, the first of them stays where it is (the last frame of the window before, already
-//! solved): it has no terms of its own, and its flow links hold the next frame to it. The proxy
-//! of the other frames is placed by `proxyPlacement` (where the held frame puts it).
+//! `held`, the first of them stays where it is (a frame the window before solved): it has no
+//! terms of its own, and its flow links hold the next frame to it. The proxy of the other frames
+//! is placed by `proxyPlacement` (where the held frame puts it).
 struct FrameWindow {
   int first = 0;
   int count = 0;  //!< 0: to the clip's last frame
@@ -61,9 +61,9 @@ Placement placeOnHeld(const PreparedFrame& held, const UvValues& heldValues,
 double localGlobalBytes(double pixels);
 
 //! The windows a clip is solved in, from its frames' garment pixels: each window after the
-//! first begins with the last frame of the one before (held). `windowFrames` frames each (the
-//! last may be shorter), or with 0 the whole clip where it fits in `budgetBytes`
-//! (localGlobalBytes), else as many frames at a time as do (at least two).
+//! first begins at a frame of the one before (held) and solves the last quarter of that one
+//! again. `windowFrames` frames each (the last may be shorter), or with 0 the whole clip where it
+//! fits in `budgetBytes` (localGlobalBytes), else as many frames at a time as do (at least two).
 std::vector<FrameWindow> planWindows(const std::vector<size_t>& pixels, int windowFrames,
                                      double budgetBytes);
 

@@ -281,9 +281,11 @@ void Trainer::run(const fs::path& checkpoint, const ProgressSink& progress,
       if (observer) observer(r);
       double fraction = double(s.iteration) / iterationLimit();
       const uvfit::SolverWindows w = s.solver->windows();
-      // The window's own losses: a later window's begin with its start, which the last
-      // iteration of the one before reported.
-      const size_t begun = std::min(s.trace.size(), size_t(w.iterations) + (w.current > 0));
+      // The window's own losses (all of them for a clip solved at once): a later window's begin
+      // with its start, which the last iteration of the one before reported.
+      const size_t begun = w.count > 1
+                               ? std::min(s.trace.size(), size_t(w.iterations) + (w.current > 0))
+                               : s.trace.size();
       if (direct && begun >= 2) {
         // Converging geometrically: the share of the way, in decades, from the window's first
         // change of the losses to converge_below; the windows before it done.
