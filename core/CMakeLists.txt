@@ -72,7 +72,7 @@ weft_layer(eval
 
 weft_layer(uvfit
   SOURCES uvfit/FitSettings.cpp uvfit/Losses.cpp uvfit/UvNetwork.cpp uvfit/UvField.cpp
-          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/LocalGlobalSystem.cpp
+          uvfit/Solver.cpp uvfit/FieldSolver.cpp uvfit/NetworkSolver.cpp uvfit/LocalGlobalSystem.cpp uvfit/LocalGlobalWindows.cpp
           uvfit/LocalGlobalSolver.cpp uvfit/MotionHoldout.cpp
           uvfit/Trainer.cpp uvfit/FitJob.cpp
   LINKS weft_prepare

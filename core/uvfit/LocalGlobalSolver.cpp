@@ -1,7 +1,5 @@
 #include "uvfit/LocalGlobalSolver.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -25,7 +23,7 @@ struct State : torch::nn::Module {
 // What a window's system may take: 4 GiB, or half of this machine's memory where that is less
 // (the 82-frame dress's whole clip counts 2.2 GB).
 double windowBudget() {
-  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  const double memory = machineMemoryBytes();
   return std::min(4.0 * (1 << 30), memory > 0 ? 0.5 * memory : 1e300);
 }
 
@@ -53,21 +51,21 @@ struct LocalGlobalSolver::Iterations {
   explicit Iterations(const SolverInputs& in)
       : inputs(in), half(halfSizeOf(in.prepared)), flip(in.prepared.orientation < 0 ? -1 : 1) {
     const std::vector<PreparedFrame>& frames = in.prepared.frames;
-    std::vector<size_t> pixels;
+    std::vector<std::vector<int>> pixels;
+    std::vector<size_t> counts;
     clipOffset.assign(1, 0);
     for (const PreparedFrame& f : frames) {
-      pixels.push_back(garmentPixels(f).size());
-      clipOffset.push_back(clipOffset.back() + static_cast<int>(pixels.back()));
+      pixels.push_back(garmentPixels(f));
+      counts.push_back(pixels.back().size());
+      clipOffset.push_back(clipOffset.back() + static_cast<int>(counts.back()));
     }
-    windows = planWindows(pixels, in.settings.windowFrames, windowBudget());
+    windows = planWindows(counts, in.settings.windowFrames, windowBudget());
     state = std::make_shared<State>(clipOffset.back(), windows.size() > 1);
+    // Every frame starts at its proxy.
+    for (size_t t = 0; t < frames.size(); ++t)
+      storeRows(clipOffset[t], proxyValues(frames[t], pixels[t], flip));
     if (windowed())  // the layers of the frames waiting for their window, but what no step reads
       for (PreparedFrame& f : in.prepared.frames) f.colour = Image(), f.backFlow = Image();
-    // Every frame starts at its proxy.
-    const torch::Tensor uv = state->uv;
-    for (size_t t = 0; t < frames.size(); ++t)
-      Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t], pixels[t], 2) =
-          proxyValues(frames[t], flip);
     build(0, true);
   }
 
@@ -102,9 +100,10 @@ struct LocalGlobalSolver::Iterations {
       const int solved = k > 0 ? windows[k - 1].first + windows[k - 1].count : 0;
       if (fresh)
         for (int f = std::max(t + 1, solved); f < t + w.count; ++f) {
-          UvValues start = proxyValues(inputs.prepared.frames[f], flip);
+          const PreparedFrame& frame = inputs.prepared.frames[f];
+          UvValues start = proxyValues(frame, garmentPixels(frame), flip);
           w.proxyPlacement.apply(start);
-          storeFrame(f, start);
+          storeRows(clipOffset[f], start);
         }
     }
     system = std::make_unique<LocalGlobalSystem>(inputs.settings, inputs.prepared, half,
@@ -136,30 +135,21 @@ struct LocalGlobalSolver::Iterations {
       state->window.set_data(torch::tensor({int64_t(built), int64_t(windowIterations)}));
   }
 
-  // Frame t's rows of the state, and new values for them.
-  UvValues frameRows(int t) const {
+  // The state's rows [first, first + count) and new values from row `first` on; the buffer and
+  // UvValues share a layout: (u, v) pairs, row by row.
+  UvValues rows(int first, int count) const {
     const torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
-    return Eigen::Map<const UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t],
-                                      clipOffset[t + 1] - clipOffset[t], 2);
+    return Eigen::Map<const UvValues>(uv.data_ptr<double>() + 2 * first, count, 2);
   }
-  void storeFrame(int t, const UvValues& x) {
-    torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
-    Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * clipOffset[t], x.rows(), 2) = x;
-    if (!uv.is_same(state->uv)) state->uv.set_data(uv.to(state->uv.device()));
-  }
-  // The window's rows of the state; the buffer and UvValues share a layout: (u, v) pairs, row by
-  // row.
-  int firstRow() const { return clipOffset[windows[built].first]; }
-  UvValues current() const {
-    const torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();
-    return Eigen::Map<const UvValues>(uv.data_ptr<double>() + 2 * firstRow(), system->unknowns(),
-                                      2);
-  }
-  void store(const UvValues& x) {
+  void storeRows(int first, const UvValues& x) {
     torch::Tensor uv = state->uv.to(torch::kCPU).contiguous();  // the buffer itself, on the CPU
-    Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * firstRow(), system->unknowns(), 2) = x;
+    Eigen::Map<UvValues>(uv.data_ptr<double>() + 2 * first, x.rows(), 2) = x;
     if (!uv.is_same(state->uv)) state->uv.set_data(uv.to(state->uv.device()));
   }
+  UvValues frameRows(int t) const { return rows(clipOffset[t], clipOffset[t + 1] - clipOffset[t]); }
+  // The window being solved.
+  UvValues current() const { return rows(clipOffset[windows[built].first], system->unknowns()); }
+  void store(const UvValues& x) { storeRows(clipOffset[windows[built].first], x); }
   void forget() {
     stepChanges.clear(), resultChanges.clear();
     products.resize(0, 0);

@@ -14,6 +14,7 @@
 
 #include "prepare/PreparedClip.h"
 #include "uvfit/FitSettings.h"
+#include "uvfit/LocalGlobalWindows.h"
 #include "uvfit/Trainer.h"
 
 namespace weft::uvfit {
@@ -27,50 +28,6 @@ Matrix2 closestRotation(const Matrix2& S);
 //! The symmetric positive square root A of the metric [[E, F], [F, G]]: A^2 = the metric, so a
 //! Jacobian J is an isometry exactly when J = R A for a rotation R.
 Matrix2 metricRoot(double E, double F, double G);
-
-//! The unknowns' values: (u, v') per garment pixel of the clip, v' = flip * v. Row-major, so a
-//! pixel's u and v lie side by side as every term reads them (the 82-frame dress's fresh fit took
-//! about a sixth less time than with u and v in separate columns).
-using UvValues = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-
-//! A turn and a shift of the unknowns' plane: (u, v') to R (u, v') + (shiftU, shiftV).
-struct Placement {
-  double turn = 0, shiftU = 0, shiftV = 0;
-  void apply(UvValues& values) const;
-};
-
-//! The frames a system is built on: `count` consecutive frames of the clip from `first`. With
-//! `held`, the first of them stays where it is (a frame the window before solved): it has no
-//! terms of its own, and its flow links hold the next frame to it. The proxy of the other frames
-//! is placed by `proxyPlacement` (where the held frame puts it).
-struct FrameWindow {
-  int first = 0;
-  int count = 0;  //!< 0: to the clip's last frame
-  bool held = false;
-  Placement proxyPlacement;
-};
-
-//! The placement that takes frame `next`'s proxy (as unknowns) closest to `held`'s values along
-//! `held`'s forward flow, in least squares over its consistent vectors: a window's proxy then
-//! starts where the window before left the cloth, not where the proxy's own gauge has it.
-Placement placeOnHeld(const PreparedFrame& held, const UvValues& heldValues,
-                      const PreparedFrame& next, double flip);
-
-//! The memory a system of `pixels` garment pixels needs with the acceleration's history beside
-//! it, for the whole process: the 82-frame dress peaked at 2.0 GiB for 1.67 million pixels.
-double localGlobalBytes(double pixels);
-
-//! The windows a clip is solved in, from its frames' garment pixels: each window after the
-//! first begins at a frame of the one before (held) and solves the last quarter of that one
-//! again. `windowFrames` frames each (the last may be shorter), or with 0 the whole clip where it
-//! fits in `budgetBytes` (localGlobalBytes), else as many frames at a time as do (at least two).
-std::vector<FrameWindow> planWindows(const std::vector<size_t>& pixels, int windowFrames,
-                                     double budgetBytes);
-
-//! Frame t's garment pixels (y * W + x, in scan order): the order of its unknowns.
-std::vector<int> garmentPixels(const PreparedFrame& frame);
-//! Frame `frame`'s proxy as unknowns, at its garment pixels (garmentPixels) in that order.
-UvValues proxyValues(const PreparedFrame& frame, double flip);
 
 class LocalGlobalSystem {
  public:

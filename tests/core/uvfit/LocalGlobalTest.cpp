@@ -275,7 +275,7 @@ TEST(LocalGlobalTest, ALaterWindowsProxyStartsWhereTheHeldFrameIs) {
   EXPECT_NEAR(p.turn, turn, 1e-9);
   EXPECT_NEAR(p.shiftU, 5, 1e-9);
   EXPECT_NEAR(p.shiftV, -2, 1e-9);
-  uvfit::UvValues proxy = uvfit::proxyValues(next, 1);
+  uvfit::UvValues proxy = uvfit::proxyValues(next, uvfit::garmentPixels(next), 1);
   p.apply(proxy);
   EXPECT_NEAR(proxy(0, 0), c * 0 - s * 0 + 5, 1e-9);
   EXPECT_NEAR(proxy(w + 2, 1), s * 2 + c * 1 - 2, 1e-9);
