@@ -140,6 +140,11 @@ bool checkOpenExrHeaders(const fs::path& path) {
         knownCompression = code >= 0 && code <= 3;  // none, RLE, ZIPS, ZIP
       } else if (name == "channels" && type == "chlist") {
         rgba = plainChannels(in, declared);
+      } else if (name == "tiles") {
+        // The core library sizes a part's chunks by its tile description where one is present
+        // but reads it by the version field's scanline flag: a scanline file that also carries
+        // one divided by zero in OIIO's reader (a fuzzed input). The classic library refuses it.
+        plain = false;
       }
       in.seekg(value + std::streamoff(declared));
     }

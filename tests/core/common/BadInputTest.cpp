@@ -67,23 +67,36 @@ TEST(BadInput, ImagesDeclaringMorePixelsThanTheLimitAreRefusedBeforeReading) {
 TEST(BadInput, OpenExrHeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
   test::TempDir dir;
   writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
-  std::string bytes;
-  {
-    std::ifstream in(dir / "normals.exr", std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes = readTextFile(dir / "normals.exr");
   // The first attribute's size field, after the magic and version, its name and its type: set
   // to 1.7 GB, which OpenEXR allocated before it found the file too short.
   const size_t name = 8, type = bytes.find('\0', name) + 1, size = bytes.find('\0', type) + 1;
   ASSERT_LT(size + 4, bytes.size());
   const uint32_t declared = 0x65676164;
   std::memcpy(&bytes[size], &declared, 4);
-  {
-    std::ofstream out(dir / "normals.exr", std::ios::binary);
-    out << bytes;
-  }
+  writeTextAtomically(dir / "normals.exr", bytes);
   test::expectError([&] { readImage(dir / "normals.exr"); }, "normals.exr");
   test::expectError([&] { readImageInfo(dir / "normals.exr"); }, "more than the");
+}
+
+TEST(BadInput, AScanlineOpenExrCarryingATileDescriptionIsRefusedNotACrash) {
+  test::TempDir dir;
+  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
+  std::string bytes = readTextFile(dir / "normals.exr");
+  // A "tiles" attribute (4x4 tiles, one level) added at the end of a scanline file's header:
+  // OpenEXR's core library then sized its chunks as tiles and OIIO divided by zero reading it
+  // (found by the fuzzer).
+  size_t at = 8;
+  while (bytes[at] != 0) {
+    const size_t type = bytes.find('\0', at) + 1, size = bytes.find('\0', type) + 1;
+    uint32_t declared = 0;
+    std::memcpy(&declared, &bytes[size], 4);
+    at = size + 4 + declared;
+  }
+  const char tiles[] = "tiles\0tiledesc\0\x09\0\0\0\x04\0\0\0\x04\0\0\0\0";
+  bytes.insert(at, tiles, sizeof(tiles) - 1);
+  writeTextAtomically(dir / "normals.exr", bytes);
+  test::expectError([&] { readImage(dir / "normals.exr"); }, "normals.exr");
 }
 
 TEST(BadInput, ClipSettingsOutOfRangeAreRefused) {
