@@ -153,10 +153,36 @@ bool checkOpenExrHeaders(const fs::path& path) {
   return plain && rgba && knownCompression;
 }
 
+// libpng, like OpenEXR, takes the memory a chunk's length field declares before it reads the
+// chunk: a damaged length took gigabytes on the way to "hit end of file" (a fuzzed input). Each
+// chunk's length is checked against the bytes the file holds first.
+void checkPngChunks(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  unsigned char start[8];
+  // Not a PNG by its first bytes: whichever reader takes it says what it is.
+  if (!in.read(reinterpret_cast<char*>(start), 8) || std::memcmp(start, kSignature, 8) != 0) return;
+  std::error_code ec;
+  const uint64_t fileSize = fs::file_size(path, ec);
+  for (unsigned char head[8]; in.read(reinterpret_cast<char*>(head), 8);) {
+    const uint64_t length = uint64_t(head[0]) << 24 | uint64_t(head[1]) << 16 |
+                            uint64_t(head[2]) << 8 | uint64_t(head[3]);
+    const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+    const uint64_t left = fileSize - uint64_t(in.tellg());
+    if (length + 4 > left)  // the data and its CRC
+      throw Error(path.string() + ": not a readable PNG file (its chunk '" + type + "' declares " +
+                  std::to_string(length) + " bytes, more than the " + std::to_string(left) +
+                  " left in the file: damaged or truncated)");
+    if (type == "IEND") return;
+    in.seekg(std::streamoff(length + 4), std::ios::cur);
+  }
+}
+
 std::unique_ptr<ImageInput> openInput(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
   const bool plainExr = checkOpenExrHeaders(path);
+  checkPngChunks(path);
   // Alpha stays as the file stores it (PNG: unassociated), so reading and writing round-trip.
   ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);

@@ -79,6 +79,19 @@ TEST(BadInput, OpenExrHeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeReadin
   test::expectError([&] { readImageInfo(dir / "normals.exr"); }, "more than the");
 }
 
+TEST(BadInput, PngChunksDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
+  test::TempDir dir;
+  writeImage(dir / "mask.png", Image::make(8, 8, 1, 1.0f), PixelType::UInt8);
+  std::string bytes = readTextFile(dir / "mask.png");
+  // A text chunk declaring 1.9 GB after the signature and the header chunk (8 + 25 bytes), as a
+  // fuzzed input had it: libpng allocated that much before it found the file too short.
+  const char text[] = "\x72\x00\x00\x7dtEXtoiio";
+  bytes.insert(33, text, sizeof(text) - 1);
+  writeTextAtomically(dir / "mask.png", bytes);
+  test::expectError([&] { readImage(dir / "mask.png"); }, "chunk 'tEXt' declares 1912602749");
+  test::expectError([&] { readImageInfo(dir / "mask.png"); }, "mask.png");
+}
+
 TEST(BadInput, AScanlineOpenExrCarryingATileDescriptionIsRefusedNotACrash) {
   test::TempDir dir;
   writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
