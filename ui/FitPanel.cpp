@@ -16,6 +16,8 @@
 
 #include "FitController.h"
 #include "LossChart.h"
+#include "common/Error.h"
+#include "uvfit/FitJob.h"
 
 namespace weft::ui {
 
@@ -247,8 +249,16 @@ void FitPanel::setClip(const QString& clipFolder, const QString& assets,
   clip_ = clipFolder;
   assets_ = assets;
   result_ = resultFolder;
-  // Nothing of the clip before: its losses, progress and messages.
+  // Nothing of the clip before: its losses, progress and messages; a finished fit's own losses.
   chart_->clear(steps_->value());
+  if (!result_.isEmpty()) {
+    try {
+      chart_->show(readLossTrace(result_.toStdString()));
+    } catch (const Error& e) {
+      // A damaged losses.csv loses the chart, not the clip: the maps beside it are what counts.
+      emit statusMessage(tr("The last fit's losses are not charted: %1").arg(e.what()));
+    }
+  }
   progress_->setValue(0);
   progress_->setFormat(tr("idle"));
   setRunning(false);

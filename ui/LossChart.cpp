@@ -4,6 +4,7 @@
 #include <QLineSeries>
 #include <QValueAxis>
 #include <algorithm>
+#include <cmath>
 
 namespace weft::ui {
 
@@ -59,6 +60,22 @@ void LossChart::add(int step, double total, double geo, double prox, double tmp)
     largest_ = std::max(largest_, values[k]);
   }
   setStepRange(step);
+  losses_->setRange(0, largest_ * 1.05 + 1e-9);
+}
+
+void LossChart::show(const std::vector<FitStep>& trace) {
+  QList<QPointF> points[4];
+  largest_ = 0;
+  for (const FitStep& s : trace) {
+    const double values[4] = {s.total, s.geo, s.prox, s.tmp};
+    for (int k = 0; k < 4; ++k) {
+      if (!std::isfinite(values[k])) continue;  // a step that diverged: nothing to draw
+      points[k].append(QPointF(s.iteration, values[k]));
+      largest_ = std::max(largest_, values[k]);
+    }
+  }
+  for (int k = 0; k < 4; ++k) series_[k]->replace(points[k]);  // one redraw, not one a point
+  setStepRange(trace.empty() ? 0 : trace.back().iteration);
   losses_->setRange(0, largest_ * 1.05 + 1e-9);
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <QChartView>
+#include <vector>
+
+#include "uvfit/Trainer.h"
 
 class QLineSeries;
 class QValueAxis;
@@ -18,6 +21,8 @@ class LossChart : public QChartView {
   //! While empty, the step axis follows the planned length.
   void setPlannedSteps(int steps);
   void add(int step, double total, double geo, double prox, double tmp);
+  //! A whole fit's losses at once (a finished fit's losses.csv), in place of the points.
+  void show(const std::vector<FitStep>& trace);
   //! Points charted so far (all series together).
   int points() const;
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -164,12 +165,7 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
   uv.commit();
   quality.commit();
   const double mapSeconds = phase();
-  std::ostringstream csv;
-  csv << "iteration,total,geo,prox,z,tmp,pixels_per_second\n";
-  for (const auto& r : trainer.trace())
-    csv << r.iteration << "," << r.total << "," << r.geo << "," << r.prox << "," << r.z << ","
-        << r.tmp << "," << r.pixelsPerSecond << "\n";
-  writeTextAtomically(result / "losses.csv", csv.str());
+  writeLossTrace(result, trainer.trace());
   // With the maps it describes, not before: a fit that fails or is stopped on the way leaves an
   // earlier result's settings as they were.
   writeTextAtomically(result / "settings.json", nlohmann::json(settings).dump(2) + "\n");
@@ -200,6 +196,53 @@ void runFit(const Clip& clip, const FitSettings& settings, const fs::path& resul
                                 {"size", trainer.prepared().crop.size}}}};
   writeTextAtomically(result / "report.json", report.dump(2) + "\n");
   reportProgress(progress, 1.0, "wrote " + result.string());
+}
+
+namespace {
+constexpr const char* kLossHeader = "iteration,total,geo,prox,z,tmp,pixels_per_second";
+}  // namespace
+
+void writeLossTrace(const fs::path& result, const std::vector<FitStep>& trace) {
+  std::ostringstream csv;
+  csv << kLossHeader << "\n";
+  for (const auto& r : trace)
+    csv << r.iteration << "," << r.total << "," << r.geo << "," << r.prox << "," << r.z << ","
+        << r.tmp << "," << r.pixelsPerSecond << "\n";
+  writeTextAtomically(result / "losses.csv", csv.str());
+}
+
+std::vector<FitStep> readLossTrace(const fs::path& result) {
+  const fs::path file = result / "losses.csv";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return {};
+  std::istringstream in(readTextFile(file));
+  std::string line;
+  if (!std::getline(in, line) || line != kLossHeader)
+    throw Error(file.string() + ": not a losses file (its first line is not '" + kLossHeader +
+                "')");
+  std::vector<FitStep> trace;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    // strtod, not a stream: a fit that diverged wrote "nan" or "inf", which streams refuse.
+    double value[7];
+    const char* at = line.c_str();
+    bool ok = true;
+    for (int k = 0; k < 7 && ok; ++k) {
+      char* end = nullptr;
+      value[k] = std::strtod(at, &end);
+      ok = end != at && *end == (k < 6 ? ',' : '\0');
+      at = end + 1;
+    }
+    if (!ok || !(value[0] >= 0 && value[0] <= 1e9))
+      throw Error(file.string() + ": line " + std::to_string(number) +
+                  " is not a step number and 6 numbers, separated by commas");
+    FitStep s;
+    s.iteration = static_cast<int>(value[0]);
+    s.total = value[1], s.geo = value[2], s.prox = value[3], s.z = value[4], s.tmp = value[5];
+    s.pixelsPerSecond = value[6];
+    trace.push_back(s);
+  }
+  return trace;
 }
 
 }  // namespace weft

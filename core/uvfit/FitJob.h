@@ -21,4 +21,10 @@ void runFit(const Clip& clip, const FitSettings& settings, const std::filesystem
             bool resume, const ProgressSink& progress, const FitObserver& observer = {},
             const FitPeek& peek = {});
 
+//! Writes a fit's losses, a row per step, as RESULT/losses.csv (atomically).
+void writeLossTrace(const std::filesystem::path& result, const std::vector<FitStep>& trace);
+//! The losses a finished fit left in RESULT/losses.csv (empty where there is none); throws
+//! weft::Error naming the file and its line where it is damaged.
+std::vector<FitStep> readLossTrace(const std::filesystem::path& result);
+
 }  // namespace weft

@@ -193,6 +193,12 @@ class SessionTest : public QObject {
     // Resume offers the other clip's own checkpoint (the fit stopped at the close before).
     QVERIFY(QFileInfo::exists(path("other") + "/results/fit/checkpoint.pt"));
     QVERIFY(panel->resumeButton()->isEnabled());
+    // Back on the fitted clip, the chart shows that fit's losses, each of its steps.
+    answerBoxes({"Discard"});  // whether the window asks about unsaved settings is not the point
+    window.openClipOrExplain(path("clip"));
+    const auto steps = readLossTrace((path("clip") + "/results/fit").toStdString());
+    QVERIFY(!steps.empty());
+    QCOMPARE(panel->chartedPoints(), 4 * int(steps.size()));
   }
 
   // A real clip arrives without normals: the checklist says so and offers what makes them, Start

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -335,7 +336,12 @@ TEST_F(TrainerTest, TheFitWritesFullResolutionMapsAndReports) {
   EXPECT_EQ(readImage(out / "quality/000000.exr").channels, 4);
   EXPECT_TRUE(fs::exists(out / "checkpoint.pt"));
   EXPECT_EQ(nlohmann::json::parse(readTextFile(out / "settings.json")).get<FitSettings>(), s);
-  EXPECT_NE(readTextFile(out / "losses.csv").find("iteration,total,geo"), std::string::npos);
+  // The losses as the GUI's chart reads them back: every step, in order.
+  const std::vector<FitStep> losses = readLossTrace(out.path());
+  ASSERT_EQ(losses.size(), 60u);
+  EXPECT_EQ(losses.front().iteration, 0);
+  EXPECT_EQ(losses.back().iteration, 59);
+  EXPECT_GT(losses.back().total, 0);
   const auto report = nlohmann::json::parse(readTextFile(out / "report.json"));
   EXPECT_EQ(report.at("iterations").get<int>(), 60);
   // The phases account for the wall time (the report's own writing aside).
@@ -354,6 +360,25 @@ TEST_F(TrainerTest, TheFitWritesFullResolutionMapsAndReports) {
       runFit(c, other, out.path(), false, [](double, const std::string&) { return false; }),
       Cancelled);
   EXPECT_EQ(nlohmann::json::parse(readTextFile(out / "settings.json")).get<FitSettings>(), s);
+}
+
+TEST(LossTrace, RoundTripsADivergedStepAndNamesADamagedLine) {
+  test::TempDir out;
+  EXPECT_TRUE(readLossTrace(out.path()).empty());  // no fit yet
+  FitStep diverged;
+  diverged.iteration = 7, diverged.total = std::nan(""), diverged.geo = 0.25;
+  diverged.tmp = std::numeric_limits<double>::infinity();
+  writeLossTrace(out.path(), {FitStep{}, diverged});
+  const std::vector<FitStep> read = readLossTrace(out.path());
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[1].iteration, 7);
+  EXPECT_TRUE(std::isnan(read[1].total));
+  EXPECT_TRUE(std::isinf(read[1].tmp));
+  EXPECT_EQ(read[1].geo, 0.25);
+  writeTextAtomically(out / "losses.csv", readTextFile(out / "losses.csv") + "8,0.1,0.2\n");
+  test::expectError([&] { readLossTrace(out.path()); }, "losses.csv: line 4 is not");
+  writeTextAtomically(out / "losses.csv", "step,loss\n1,2\n");
+  test::expectError([&] { readLossTrace(out.path()); }, "not a losses file");
 }
 
 TEST_F(TrainerTest, BadInputsFailBeforeTraining) {
