@@ -10,6 +10,8 @@
 #include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QVBoxLayout>
 
@@ -112,7 +114,17 @@ void MainWindow::buildDocks() {
   auto dock = [this](const QString& title, const char* name, QWidget* widget) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
-    d->setWidget(widget);
+    // Each panel scrolls within its dock: stacked at their full heights the panels took the
+    // window to 1292 px, past a laptop's screen and the viewer's bottom off it.
+    auto* scroll = new QScrollArea(d);
+    scroll->setWidget(widget);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    // Up and down only: the dock keeps the panel's width (and room for the scroll bar).
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setMinimumWidth(widget->minimumSizeHint().width() +
+                            scroll->verticalScrollBar()->sizeHint().width());
+    d->setWidget(scroll);
     addDockWidget(Qt::RightDockWidgetArea, d);
   };
   dock(tr("Clip"), "clipDock", clipPanel_);

@@ -817,6 +817,21 @@ colorspaces:
     QVERIFY(window.viewer()->zoom() != 4.0);
   }
 
+  // The panels scroll rather than push the window past a laptop's screen (1366x768 less a task
+  // bar): the window takes the size it is given and the whole picture fits in the viewer.
+  void theWindowFitsALaptopScreen() {
+    ui::MainWindow window;
+    window.openClip(clipPath());
+    QVERIFY2(window.minimumSizeHint().height() <= 700,
+             qPrintable(QString::number(window.minimumSizeHint().height())));
+    window.resize(1280, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.height(), 700);
+    const ui::ClipViewer* viewer = window.viewer();
+    QVERIFY(viewer->zoom() * viewer->image().height() <= viewer->height() + 0.5);
+  }
+
  private:
   // Where a point of the picture lies in the viewer widget (ClipViewer::toImage the other way).
   static QPoint widgetPoint(const ui::ClipViewer* viewer, QPointF p) {
