@@ -139,6 +139,18 @@ bool checkOpenExrHeaders(const fs::path& path) {
         in.get(code);
         knownCompression = code >= 0 && code <= 3;  // none, RLE, ZIPS, ZIP
       } else if (name == "channels" && type == "chlist") {
+        // The list ends with its own null inside the declared size. Without it the classic
+        // library reads on for the null and then takes the next bytes as attributes (a fuzzed
+        // file made it allocate a 1.2 GB string), where this walk takes them as the header's end.
+        std::string list(declared, '\0');
+        in.read(list.data(), std::streamsize(declared));
+        size_t at = 0;  // each channel: its name, its null, 16 bytes
+        while (at < list.size() && list[at] != 0) {
+          const size_t end = list.find('\0', at);
+          at = end == std::string::npos ? list.size() : end + 17;
+        }
+        if (at >= list.size()) fail("has a channel list without its end");
+        in.seekg(value);
         rgba = plainChannels(in, declared);
       } else if (name == "tiles") {
         // The core library sizes a part's chunks by its tile description where one is present

@@ -92,6 +92,22 @@ TEST(BadInput, PngChunksDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
   test::expectError([&] { readImageInfo(dir / "mask.png"); }, "mask.png");
 }
 
+TEST(BadInput, AnOpenExrChannelListWithoutItsEndIsRefusedBeforeReading) {
+  test::TempDir dir;
+  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
+  std::string bytes = readTextFile(dir / "normals.exr");
+  // The channel list's size field made one byte short, so that its closing null falls outside
+  // it: the classic library then read the file's next bytes as more attributes.
+  const size_t name = bytes.find(std::string("channels\0chlist\0", 16));
+  ASSERT_NE(name, std::string::npos);
+  uint32_t declared = 0;
+  std::memcpy(&declared, &bytes[name + 16], 4);
+  --declared;
+  std::memcpy(&bytes[name + 16], &declared, 4);
+  writeTextAtomically(dir / "normals.exr", bytes);
+  test::expectError([&] { readImage(dir / "normals.exr"); }, "channel list without its end");
+}
+
 TEST(BadInput, AScanlineOpenExrCarryingATileDescriptionIsRefusedNotACrash) {
   test::TempDir dir;
   writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
