@@ -70,15 +70,19 @@ PixelType supportedType(const fs::path& path, PixelType wanted) {
   return wanted;
 }
 
-// Whether an OpenEXR channel list of `size` bytes at `in` names only R, G, B and A, each half or
-// float and sampled at every pixel.
-bool plainChannels(std::ifstream& in, uint64_t size) {
+// An OpenEXR channel list of `size` bytes at `in`: whether its closing null lies inside that
+// size, and whether it names only R, G, B and A, each half or float and sampled at every pixel.
+struct ChannelList {
+  bool ends = false, plain = false;
+};
+ChannelList readChannelList(std::ifstream& in, uint64_t size) {
   std::string list(size, '\0');
-  if (!in.read(list.data(), std::streamsize(size))) return false;
+  if (!in.read(list.data(), std::streamsize(size))) return {};
+  bool plain = true;
   size_t at = 0, channels = 0;
   while (at < list.size() && list[at] != 0) {
     const size_t end = list.find('\0', at);
-    if (end == std::string::npos || end + 17 > list.size()) return false;
+    if (end == std::string::npos || end + 17 > list.size()) return {};  // a channel cut short
     const std::string name = list.substr(at, end - at);
     int32_t type = 0, xSampling = 0, ySampling = 0;
     std::memcpy(&type, &list[end + 1], 4);  // OpenEXR is little-endian, as this machine
@@ -86,10 +90,11 @@ bool plainChannels(std::ifstream& in, uint64_t size) {
     std::memcpy(&ySampling, &list[end + 13], 4);
     if (name.size() != 1 || std::string("RGBA").find(name[0]) == std::string::npos ||
         (type != 1 && type != 2) || xSampling != 1 || ySampling != 1)
-      return false;
+      plain = false;
     at = end + 17, ++channels;
   }
-  return channels >= 1 && channels <= 4;
+  const bool ends = at < list.size();
+  return {ends, ends && plain && channels >= 1 && channels <= 4};
 }
 
 // OpenEXR gives each header attribute the memory its size field declares before it reads the
@@ -142,16 +147,9 @@ bool checkOpenExrHeaders(const fs::path& path) {
         // The list ends with its own null inside the declared size. Without it the classic
         // library reads on for the null and then takes the next bytes as attributes (a fuzzed
         // file made it allocate a 1.2 GB string), where this walk takes them as the header's end.
-        std::string list(declared, '\0');
-        in.read(list.data(), std::streamsize(declared));
-        size_t at = 0;  // each channel: its name, its null, 16 bytes
-        while (at < list.size() && list[at] != 0) {
-          const size_t end = list.find('\0', at);
-          at = end == std::string::npos ? list.size() : end + 17;
-        }
-        if (at >= list.size()) fail("has a channel list without its end");
-        in.seekg(value);
-        rgba = plainChannels(in, declared);
+        const ChannelList channels = readChannelList(in, declared);
+        if (!channels.ends) fail("has a channel list without its end");
+        rgba = channels.plain;
       } else if (name == "tiles") {
         // The core library sizes a part's chunks by its tile description where one is present
         // but reads it by the version field's scanline flag: a scanline file that also carries

@@ -41,6 +41,12 @@ void writeFloHeader(const fs::path& file, int32_t width, int32_t height, size_t 
   const std::vector<float> values(floats, std::numeric_limits<float>::quiet_NaN());
   out.write(reinterpret_cast<const char*>(values.data()), std::streamsize(floats * 4));
 }
+
+// The bytes of a small half-float EXR written at `file`, for a test to damage and write back.
+std::string writtenExr(const fs::path& file) {
+  writeImage(file, Image::make(8, 8, 3, 0.5f), PixelType::Half);
+  return readTextFile(file);
+}
 }  // namespace
 
 TEST(BadInput, FlowFilesDeclaringWhatTheyDoNotHoldAreRefused) {
@@ -66,8 +72,7 @@ TEST(BadInput, ImagesDeclaringMorePixelsThanTheLimitAreRefusedBeforeReading) {
 
 TEST(BadInput, OpenExrHeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
   test::TempDir dir;
-  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
-  std::string bytes = readTextFile(dir / "normals.exr");
+  std::string bytes = writtenExr(dir / "normals.exr");
   // The first attribute's size field, after the magic and version, its name and its type: set
   // to 1.7 GB, which OpenEXR allocated before it found the file too short.
   const size_t name = 8, type = bytes.find('\0', name) + 1, size = bytes.find('\0', type) + 1;
@@ -94,8 +99,7 @@ TEST(BadInput, PngChunksDeclaringMoreThanTheFileHoldsAreRefusedBeforeReading) {
 
 TEST(BadInput, AnOpenExrChannelListWithoutItsEndIsRefusedBeforeReading) {
   test::TempDir dir;
-  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
-  std::string bytes = readTextFile(dir / "normals.exr");
+  std::string bytes = writtenExr(dir / "normals.exr");
   // The channel list's size field made one byte short, so that its closing null falls outside
   // it: the classic library then read the file's next bytes as more attributes.
   const size_t name = bytes.find(std::string("channels\0chlist\0", 16));
@@ -110,8 +114,7 @@ TEST(BadInput, AnOpenExrChannelListWithoutItsEndIsRefusedBeforeReading) {
 
 TEST(BadInput, AScanlineOpenExrCarryingATileDescriptionIsRefusedNotACrash) {
   test::TempDir dir;
-  writeImage(dir / "normals.exr", Image::make(8, 8, 3, 0.5f), PixelType::Half);
-  std::string bytes = readTextFile(dir / "normals.exr");
+  std::string bytes = writtenExr(dir / "normals.exr");
   // A "tiles" attribute (4x4 tiles, one level) added at the end of a scanline file's header:
   // OpenEXR's core library then sized its chunks as tiles and OIIO divided by zero reading it
   // (found by the fuzzer).
