@@ -381,24 +381,37 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
   }
 }
 
-void ColorConfig::convertEightBit(Image& image, const std::string& from,
-                                  const std::string& to) const {
+Image ColorConfig::convertedEightBit(const Image& image, const std::string& from,
+                                     const std::string& to) const {
   const std::string source = spaceOf(from), target = spaceOf(to);
-  if (source == target) return;
+  if (source == target) return image;
   OCIO::ConstProcessorRcPtr processor;
   try {
     processor = impl_->config->getProcessor(source.c_str(), target.c_str());
   } catch (const OCIO::Exception& e) {
     throw conversionError(from, to, source_, e);
   }
+  const auto perPixel = [&] {
+    Image out = image;
+    convert(out, from, to);
+    return out;
+  };
   if (processor->hasChannelCrosstalk() || (image.channels != 3 && image.channels != 4))
-    return convert(image, from, to);
+    return perPixel();
   // The 256 levels as an image of grey pixels, converted as the frame's pixels would be.
   Image table = Image::make(256, 1, 3);
-  for (int k = 0; k < 256; ++k)
-    for (int c = 0; c < 3; ++c) table.at(k, 0, c) = eightBitLevel(k);
+  float level[256];
+  for (int k = 0; k < 256; ++k) {
+    level[k] = eightBitLevel(k);
+    for (int c = 0; c < 3; ++c) table.at(k, 0, c) = level[k];
+  }
+  try {
+    apply(processor, table, from + " -> " + to);
+  } catch (const OCIO::Exception& e) {
+    throw conversionError(from, to, source_, e);
+  }
   const int n = image.channels;
-  std::vector<uint8_t> codes(size_t(image.width) * image.height * 3);
+  Image out = image;
   std::atomic<bool> levels{true};
   parallelRows(image.height, [&](int first, int last) {
     for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
@@ -406,23 +419,14 @@ void ColorConfig::convertEightBit(Image& image, const std::string& from,
         const float v = image.pixels[p * n + c], x = v * 255.0f;
         // Rounded to the nearest level (any rounding does: v must be that level's value).
         const int k = x >= 0.0f && x < 255.5f ? int(x + 0.5f) : -1;
-        if (k < 0 || table.at(k, 0, c) != v) {
+        if (k < 0 || level[k] != v) {
           levels = false;
           return;
         }
-        codes[3 * p + c] = uint8_t(k);
+        out.pixels[p * n + c] = table.at(k, 0, c);
       }
   });
-  if (!levels) return convert(image, from, to);
-  try {
-    apply(processor, table, from + " -> " + to);
-  } catch (const OCIO::Exception& e) {
-    throw conversionError(from, to, source_, e);
-  }
-  parallelRows(image.height, [&](int first, int last) {
-    for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
-      for (int c = 0; c < 3; ++c) image.pixels[p * n + c] = table.at(codes[3 * p + c], 0, c);
-  });
+  return levels ? out : perPixel();
 }
 
 namespace {

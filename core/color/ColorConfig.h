@@ -91,11 +91,11 @@ class ColorConfig {
   //! Converts the RGB channels of `image` (3 or 4 channels; alpha untouched) in place.
   //! Throws weft::Error naming the colour space when it is unknown.
   void convert(Image& image, const std::string& from, const std::string& to) const;
-  //! convert for an image read from an 8-bit file (readImage's values, k / 255), to the same
-  //! values: where the conversion treats each channel on its own (a curve, no mixing of
-  //! channels), through a table of the 256 levels rather than per pixel; otherwise, or where a
-  //! value is not such a level, as convert.
-  void convertEightBit(Image& image, const std::string& from, const std::string& to) const;
+  //! A converted copy of an image read from an 8-bit file (readImage's values, k / 255), the
+  //! same values as convert's: where the conversion treats each channel on its own (a curve, no
+  //! mixing of channels), through a table of the 256 levels rather than per pixel; otherwise, or
+  //! where a value is not such a level, by convert.
+  Image convertedEightBit(const Image& image, const std::string& from, const std::string& to) const;
   //! convert on the rows [firstRow, lastRow) of `image` alone.
   void convert(Image& image, const std::string& from, const std::string& to, int firstRow,
                int lastRow) const;

@@ -1,5 +1,6 @@
 #include "io/ImageIO.h"
 
+#include <OpenImageIO/Imath.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/typedesc.h>
 
@@ -283,21 +284,29 @@ Image readImage(const fs::path& path) {
   const bool inside =
       dx >= 0 && dy >= 0 && dx + spec.width <= image.width && dy + spec.height <= image.height;
   bool ok = true;
-  if (inside && spec.format == TypeDesc::UINT8) {
-    // 8-bit files (most frames and masks) are read as bytes and take their float values from a
-    // table of OIIO's own 256: the same values as its conversion, at a fraction of its time.
-    std::vector<uint8_t> codes(size_t(spec.width) * spec.height * n);
-    ok = input->read_image(0, 0, 0, n, TypeDesc::UINT8, codes.data());
-    float level[256];
-    for (int k = 0; k < 256; ++k) level[k] = eightBitLevel(k);
+  // The file's own values, read as stored and turned into floats by `toFloat` on every core.
+  const auto readStored = [&](auto stored, TypeDesc type, auto toFloat) {
+    std::vector<decltype(stored)> values(size_t(spec.width) * spec.height * n);
+    ok = input->read_image(0, 0, 0, n, type, values.data());
     const size_t rowValues = size_t(spec.width) * n;
     parallelRows(spec.height, [&](int first, int last) {
       for (int y = first; y < last; ++y) {
-        const uint8_t* from = &codes[size_t(y) * rowValues];
+        const auto* from = &values[size_t(y) * rowValues];
         float* to = &image.pixels[image.index(int(dx), int(dy) + y)];
-        for (size_t i = 0; i < rowValues; ++i) to[i] = level[from[i]];
+        for (size_t i = 0; i < rowValues; ++i) to[i] = toFloat(from[i]);
       }
     });
+  };
+  if (inside && spec.format == TypeDesc::UINT8) {
+    // 8-bit files (most frames and masks) take their float values from a table of OIIO's own
+    // 256: the same values as its conversion, at a fraction of its time.
+    float level[256];
+    for (int k = 0; k < 256; ++k) level[k] = eightBitLevel(k);
+    readStored(uint8_t(0), TypeDesc::UINT8, [&](uint8_t code) { return level[code]; });
+  } else if (inside && spec.format == TypeDesc::HALF) {
+    // Half floats (normal maps) convert exactly; OIIO's own conversion took a 1080p normal map's
+    // read from 36 to 42 ms.
+    readStored(half(0), TypeDesc::HALF, [](half value) { return float(value); });
   } else if (inside) {
     ok =
         input->read_image(0, 0, 0, n, TypeDesc::FLOAT, &image.pixels[image.index(int(dx), int(dy))],

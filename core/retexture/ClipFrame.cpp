@@ -23,11 +23,12 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
   if (withNormals) reads.push_back([&] { normals = clip.normals(t); });
   reads.push_back([&] {
     stored = clip.frame(t);
-    linear = stored;
-    if (stored.storedType == PixelType::UInt8)
-      colors.convertEightBit(linear, clip.settings().colorSpace, colors.linearSpace());
-    else
+    if (stored.storedType == PixelType::UInt8) {
+      linear = colors.convertedEightBit(stored, clip.settings().colorSpace, colors.linearSpace());
+    } else {
+      linear = stored;
       colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+    }
   });
   if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
   reads.push_back([&] { mask = clip.mask(t); });

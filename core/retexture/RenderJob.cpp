@@ -188,10 +188,9 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
                   const RenderSettings& settings, const std::array<double, 3>& grain) {
   Image edge;
   const Image cloth = renderCloth(clip, in, shading, texture, settings, edge);
-  const Image over = clothOver(cloth, in.linear, edge.empty() ? nullptr : &edge);
-  // Only the new cloth's pixels go back into the clip's colour space, gathered into rows (which
-  // convert on every core; the last is padded with black): outside it the input's own values are
-  // written, not a colour round trip of them.
+  // Only the new cloth's pixels are composited (clothOver) and go back into the clip's colour
+  // space, gathered into rows (which convert on every core; the last is padded with black):
+  // outside it the input's own values are written, not a colour round trip of them.
   const int w = cloth.width;
   const auto coveredAt = [&](int x, int y) {
     return cloth.pixels[4 * (size_t(y) * w + x) + 3] > 0;
@@ -209,14 +208,15 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
         if (coveredAt(x, y)) covered[i++] = size_t(y) * w + x;
     }
   });
-  const int n = over.channels;
+  const int n = in.linear.channels;
   constexpr int kRowPixels = 4096;
   const int rows = int((covered.size() + kRowPixels - 1) / kRowPixels);
   Image clothPixels = Image::make(rows ? kRowPixels : 0, rows, n);
   parallelRows(rows, [&](int first, int last) {
     const size_t end = std::min(covered.size(), size_t(last) * kRowPixels);
     for (size_t i = size_t(first) * kRowPixels; i < end; ++i)
-      std::copy_n(&over.pixels[n * covered[i]], n, &clothPixels.pixels[n * i]);
+      clothOverAt(cloth, in.linear, edge.empty() ? nullptr : &edge, covered[i],
+                  &clothPixels.pixels[n * i]);
   });
   colors.convert(clothPixels, colors.linearSpace(), clip.settings().colorSpace);
   Image out = in.stored;
@@ -227,9 +227,9 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
       const size_t p = covered[i];
       const int x = int(p % cloth.width), y = int(p / cloth.width);
       const float a = cloth.pixels[4 * p + 3];
-      for (int c = 0; c < n; ++c)
+      for (int c = 0; c < n; ++c)  // grain in the colour, none in a plate's alpha
         out.pixels[p * n + c] = clothPixels.pixels[n * i + c] +
-                                (grained ? grainAt(in, a, grain, x, y, std::min(c, 2)) : 0.0f);
+                                (grained && c < 3 ? grainAt(in, a, grain, x, y, c) : 0.0f);
     }
   });
   return out;
@@ -311,22 +311,27 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
                      settings.sequenceStart, std::nullopt, videoOptionsFor(clip, settings));
   writer.setColorLabel(colors.label(clip.settings().colorSpace));
   const int total = last - settings.firstFrame + 1;
-  // Frame t + 1 is read while frame t is re-textured and written: the decoders fill the cores
-  // the render's serial parts leave idle. Two frames are in memory at a time.
+  // Frame t + 1 is read, and frame t - 1 encoded or written, while frame t is re-textured: the
+  // decoders and the encoder fill the cores the render's serial parts leave idle, and the render
+  // does not wait on the encoder's pipe. Three frames are in memory at a time.
   const auto read = [&](int t) {
     return ClipFrame(clip, colors, uvFolder, t, true, shading->needsNormals(),
                      settings.shutterAngle > 0);
   };
   std::future<ClipFrame> next = std::async(std::launch::async, read, settings.firstFrame);
+  std::future<void> written;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
     const ClipFrame in = next.get();
     if (t < last) next = std::async(std::launch::async, read, t + 1);
-    const Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain);
-    writer.write(out);
+    Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain);
+    if (written.valid()) written.get();  // in order, and its error first
+    written =
+        std::async(std::launch::async, [&writer, frame = std::move(out)] { writer.write(frame); });
   }
+  if (written.valid()) written.get();
   writer.close();
   reportProgress(progress, 1.0, "wrote " + settings.output);
 }

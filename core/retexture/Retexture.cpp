@@ -90,20 +90,18 @@ void edgeWithin(const cv::Rect& box, const Image& linear, const Image& stored, c
                 Image& edge) {
   const int w = box.width, h = box.height;
   const auto d = [&](int x, int y) { return inside.at(box.x + x, box.y + y); };
-  cv::Mat outside(h, w, CV_8U), outsideDistance;
-  parallelRows(h, [&](int first, int last) {
-    for (int y = first; y < last; ++y)
-      for (int x = 0; x < w; ++x) outside.at<uint8_t>(y, x) = d(x, y) > 0 ? 0 : 255;
-  });
-  cv::distanceTransform(outside, outsideDistance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  cv::Mat background(h, w, CV_8U), cloth(h, w, CV_8U);
+  cv::Mat garment(h, w, CV_8U), near, background, cloth(h, w, CV_8U);
   parallelRows(h, [&](int first, int last) {
     for (int y = first; y < last; ++y)
       for (int x = 0; x < w; ++x) {
-        background.at<uint8_t>(y, x) = outsideDistance.at<float>(y, x) >= 2 ? 255 : 0;
+        garment.at<uint8_t>(y, x) = d(x, y) > 0 ? 255 : 0;
         cloth.at<uint8_t>(y, x) = d(x, y) >= kEdgePixels ? 255 : 0;
       }
   });
+  // The background is at least 2 px from the garment: the pixels closer to it (1 and 1.41 px,
+  // the next distance on the grid being 2) are its 3x3 neighbourhood.
+  cv::dilate(garment, near, cv::Mat());
+  background = near == 0;
   std::vector<int> nearestBackground, nearestCloth;
   parallelFor(2, [&](int which) {
     (which == 0 ? nearestBackground : nearestCloth) = nearestOf(which == 0 ? background : cloth);
@@ -223,20 +221,22 @@ Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const
   return out;
 }
 
+void clothOverAt(const Image& cloth, const Image& linear, const Image* edge, size_t p, float* out) {
+  const float* over = &cloth.pixels[4 * p];
+  const float* frame = &linear.pixels[size_t(linear.channels) * p];
+  const float* behind = edge ? &edge->pixels[4 * p] : frame;
+  for (int c = 0; c < 3; ++c) out[c] = over[c] + (1 - over[3]) * behind[c];
+  std::copy(frame + 3, frame + linear.channels, out + 3);
+}
+
 Image clothOver(const Image& cloth, const Image& linear, const Image* edge) {
   if (!cloth.sameSize(linear) || (edge && !edge->sameSize(linear)))
     throw Error("the cloth, frame and edge to composite differ in size");
   Image out = linear;
   parallelRows(linear.height, [&](int first, int last) {
-    for (int y = first; y < last; ++y)
-      for (int x = 0; x < linear.width; ++x) {
-        const float a = cloth.at(x, y, 3);
-        if (a <= 0) continue;
-        for (int c = 0; c < 3; ++c) {
-          const float behind = edge ? edge->at(x, y, c) : linear.at(x, y, c);
-          out.at(x, y, c) = cloth.at(x, y, c) + (1 - a) * behind;
-        }
-      }
+    for (size_t p = size_t(first) * linear.width; p < size_t(last) * linear.width; ++p)
+      if (cloth.pixels[4 * p + 3] > 0)
+        clothOverAt(cloth, linear, edge, p, &out.pixels[size_t(out.channels) * p]);
   });
   return out;
 }

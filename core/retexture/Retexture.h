@@ -53,6 +53,10 @@ Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const
 //! edge. Pixels where A is 0 are the frame's, unchanged. RGB.
 Image clothOver(const Image& cloth, const Image& linear, const Image* edge = nullptr);
 
+//! clothOver at pixel p (row-major) alone, where the cloth covers it (A > 0): the frame's
+//! channels (linear.channels of them) into `out`.
+void clothOverAt(const Image& cloth, const Image& linear, const Image* edge, size_t p, float* out);
+
 //! newCloth over the frame (clothOver): one frame re-textured, in linear light.
 Image retexturedGarment(const Image& linear, const Image& shading, const UvMap& uv,
                         const Image& weight, const FabricTexture& texture, double cmPerPixel,

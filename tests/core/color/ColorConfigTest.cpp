@@ -84,8 +84,8 @@ TEST(ColorConfig, EightBitFramesConvertThroughTheTableToTheSameValues) {
         std::tuple{aces, "sRGB - Texture", "ACEScg"},
         std::tuple{aces, "sRGB - Texture", "Linear Rec.709 (sRGB)"}})
     for (const Image& image : {read, offLevel}) {
-      Image table = image, perPixel = image;
-      colors->convertEightBit(table, from, to);
+      const Image table = colors->convertedEightBit(image, from, to);
+      Image perPixel = image;
       colors->convert(perPixel, from, to);
       ASSERT_EQ(table.pixels.size(), perPixel.pixels.size());
       for (size_t i = 0; i < table.pixels.size(); ++i)

@@ -404,6 +404,36 @@ TEST_F(RetextureTest, AFrameIsTheSameOnOneThreadAsOnAll) {
   EXPECT_NE(render(2).pixels, all.pixels);
 }
 
+// A plate with alpha (an RGBA PNG or EXR) keeps its alpha through the render: the grain is the
+// colour's, and the new cloth is the same as on the plate's RGB alone.
+TEST_F(RetextureTest, APlatesAlphaIsKeptAndTakesNoGrain) {
+  test::TempDir dir;
+  const Clip c = clip();
+  const RenderSettings s = stripedRender(dir);
+  const auto colors = ColorConfig::builtIn();
+  const FabricTexture texture(s.texture, *colors, dir / "cache");
+  const auto shading = clipShading(c, *colors, dir / "result/uv", s, nullptr);
+  const std::array<double, 3> grain{0.01, 0.02, 0.03};
+  ClipFrame in(c, *colors, dir / "result/uv", 1, true, shading->needsNormals());
+  const Image rgb = renderFrame(c, *colors, in, *shading, texture, s, grain);
+  const auto withAlpha = [](const Image& image) {
+    Image rgba = Image::make(image.width, image.height, 4, 0.5f);
+    for (size_t p = 0; p < size_t(image.width) * image.height; ++p)
+      std::copy_n(&image.pixels[3 * p], 3, &rgba.pixels[4 * p]);
+    return rgba;
+  };
+  in.stored = withAlpha(in.stored), in.linear = withAlpha(in.linear);
+  const Image rgba = renderFrame(c, *colors, in, *shading, texture, s, grain);
+  ASSERT_EQ(rgba.channels, 4);
+  int changed = 0;
+  for (size_t p = 0; p < size_t(rgb.width) * rgb.height; ++p) {
+    ASSERT_EQ(rgba.pixels[4 * p + 3], 0.5f) << p;
+    for (int ch = 0; ch < 3; ++ch) ASSERT_EQ(rgba.pixels[4 * p + ch], rgb.pixels[3 * p + ch]) << p;
+    changed += rgb.pixels[3 * p] != in.stored.pixels[4 * p];
+  }
+  EXPECT_GT(changed, 100);  // the garment was re-textured
+}
+
 TEST_F(RetextureTest, TheStMapReproducesTheAlbedoPassWithAPlainWarp) {
   test::TempDir dir;
   const Clip c = clip();
