@@ -186,8 +186,9 @@ int main(int argc, char** argv) {
             << row
             << "\nThe render job over the whole clip to an H.264 video through ffmpeg "
                "(`weft-cli render`'s job: the shading's pass over a few frames, then each frame "
-               "read once, the next one while it is re-textured and encoded): two frames in memory "
-               "at a time, so memory does not grow with the clip. Peak memory is the process's "
+               "read once, the next one while it is re-textured and the one before encoded): "
+               "three frames in memory at a time, so memory does not grow with the clip. Peak "
+               "memory is the process's "
                "resident peak before "
                "the render (the benchmark's own frames) and after it.\n\n"
             << "| frames | wall s | s per frame | fps | peak GiB before | peak GiB after "
