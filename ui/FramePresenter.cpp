@@ -26,6 +26,7 @@
 #include "clip/LayerOverlay.h"
 #include "color/ColorConfig.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "io/ImageIO.h"
 #include "prepare/DensePoseProxy.h"
 #include "prepare/Grain.h"
@@ -439,9 +440,14 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     stored = in.stored;
   }
   warmStart_.reset();
-  // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it).
-  for (size_t p = 0; p < out.pixels.size(); ++p)
-    out.pixels[p] = opacity * out.pixels[p] + (1 - opacity) * stored.pixels[p];
+  // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it);
+  // at full opacity, the re-texture's default, the result is shown as it is.
+  if (opacity < 1)
+    parallelRows(out.height, [&](int first, int last) {
+      for (size_t p = size_t(first) * out.width * out.channels;
+           p < size_t(last) * out.width * out.channels; ++p)
+        out.pixels[p] = opacity * out.pixels[p] + (1 - opacity) * stored.pixels[p];
+    });
   const Preferences& prefs = window_.preferences();
   colors.toDisplay(out, clip.settings().colorSpace, prefs.display.toStdString(),
                    prefs.view.toStdString());

@@ -304,8 +304,8 @@ Image readImage(const fs::path& path) {
     for (int k = 0; k < 256; ++k) level[k] = eightBitLevel(k);
     readStored(uint8_t(0), TypeDesc::UINT8, [&](uint8_t code) { return level[code]; });
   } else if (inside && spec.format == TypeDesc::HALF) {
-    // Half floats (normal maps) convert exactly; OIIO's own conversion took a 1080p normal map's
-    // read from 36 to 42 ms.
+    // Half floats (normal maps) convert exactly; through OIIO's own conversion a 1080p normal
+    // map's read took 42 ms on one core instead of 36.
     readStored(half(0), TypeDesc::HALF, [](half value) { return float(value); });
   } else if (inside) {
     ok =

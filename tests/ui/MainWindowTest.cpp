@@ -510,6 +510,16 @@ colorspaces:
     colors->toDisplay(blurred, window.clip()->settings().colorSpace);
     QVERIFY(ui::toQImage(blurred) != ui::toQImage(plate));
     QTRY_COMPARE(window.viewer()->image(), ui::toQImage(blurred));
+    // Below full opacity the layer is the render blended over the frame, in the clip's encoding.
+    window.presenter()->setOpacity(40);
+    const float opacity = 40 / 100.0f;
+    Image blended = renderFrame(*window.clip(), *colors, moving, *tinted, texture, settings, {});
+    for (size_t p = 0; p < blended.pixels.size(); ++p)
+      blended.pixels[p] = opacity * blended.pixels[p] + (1 - opacity) * moving.stored.pixels[p];
+    colors->toDisplay(blended, window.clip()->settings().colorSpace);
+    QVERIFY(ui::toQImage(blended) != ui::toQImage(blurred));
+    QTRY_COMPARE(window.viewer()->image(), ui::toQImage(blended));
+    window.presenter()->setOpacity(100);
     // A new clip starts grey, grained and sharp again.
     QCOMPARE(window.openClip(clipPath()), QString());
     QCOMPARE(window.currentProject().render.shadingColor, ShadingColor::Grey);
