@@ -437,7 +437,7 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   } else {
     const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals(), motion);
     out = renderFrame(clip, colors, in, *shading_, *texture_, settings, grain);
-    stored = in.stored;
+    if (opacity < 1) stored = in.stored;  // only the blend below reads it
   }
   warmStart_.reset();
   // The opacity blends the result over the frame (in the clip's encoding, as the viewer shows it);
