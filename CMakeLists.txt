@@ -44,10 +44,13 @@ find_package(OpenSSL REQUIRED)  # SHA-256 of model files
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the local/global solver's sparse Cholesky
 find_package(OpenMP REQUIRED)  # at::parallel_for runs in parallel only in code built with it
 find_package(OpenImageIO CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)  # its core library decodes Weft's own EXR files
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OpenColorIO's own CMake config on Debian 12 points at /include; pkg-config is correct.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+# Inflates the ZIP data of those EXR files, several times faster than zlib.
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # Warnings for our own code only (third-party headers come in as SYSTEM).
 set(WEFT_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
@@ -83,7 +86,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libtorch1.13, libopenblas0-pthread, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, \
-libopencv-videoio406, libopencv-video406, libopencv-photo406, libopencv-dnn406, libssl3, libgomp1, libopenimageio2.4, libopencolorio2.1, ffmpeg, \
+libopencv-videoio406, libopencv-video406, libopencv-photo406, libopencv-dnn406, libssl3, libgomp1, libopenimageio2.4, libopenexr-3-1-30, libdeflate0, libopencolorio2.1, ffmpeg, \
 libqt6widgets6, libqt6openglwidgets6, libqt6charts6, libqt6concurrent6, libqt6gui6, libqt6core6")
 include(CPack)
 

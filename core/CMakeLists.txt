@@ -29,9 +29,9 @@ target_compile_definitions(weft_common PUBLIC WEFT_VERSION="${PROJECT_VERSION}")
 
 weft_layer(io
   SOURCES io/Image.cpp io/ImageIO.cpp io/FlowIO.cpp io/SequencePattern.cpp io/VideoReader.cpp
-          io/VideoWriter.cpp io/FrameWriter.cpp io/DensePose.cpp
+          io/VideoWriter.cpp io/FrameWriter.cpp io/DensePose.cpp io/OpenExrPixels.cpp
   LINKS weft_common
-  PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO)
+  PRIVATE ${OpenCV_LIBS} OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore PkgConfig::DEFLATE)
 
 weft_layer(color
   SOURCES color/ColorConfig.cpp

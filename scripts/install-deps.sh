@@ -10,6 +10,7 @@ packages=(
   libopencv-dev ffmpeg                       # OpenCV with its FFmpeg video backend
   libopenimageio-dev openimageio-tools       # OIIO's CMake config needs the tools package
   libopencolorio-dev
+  libopenexr-dev libdeflate-dev              # OpenEXR's core library; libdeflate inflates ZIP EXRs
   nlohmann-json3-dev
   libeigen3-dev                              # sparse Cholesky of the local/global solver
   libssl-dev                                 # SHA-256 of model files

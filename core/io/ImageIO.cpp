@@ -10,12 +10,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 #include <set>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/Parallel.h"
+#include "io/OpenExrPixels.h"
 
 namespace fs = std::filesystem;
 using namespace OIIO;
@@ -101,7 +101,7 @@ ChannelList readChannelList(std::ifstream& in, uint64_t size) {
 // OpenEXR gives each header attribute the memory its size field declares before it reads the
 // value, so a damaged size took gigabytes and seconds on the way to "unexpected end of file".
 // Each declared size is checked against the bytes the file holds first. Returns whether the file
-// is one that OpenEXR's core library decodes as its classic one does (plainExr).
+// is one that Weft decodes itself (readPlainOpenExrPixels takes its pixels).
 bool checkOpenExrHeaders(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   unsigned char start[8];
@@ -154,7 +154,8 @@ bool checkOpenExrHeaders(const fs::path& path) {
       } else if (name == "tiles") {
         // The core library sizes a part's chunks by its tile description where one is present
         // but reads it by the version field's scanline flag: a scanline file that also carries
-        // one divided by zero in OIIO's reader (a fuzzed input). The classic library refuses it.
+        // one divided by zero in OIIO's reader of it (a fuzzed input). It goes to OIIO's classic
+        // reader, which refuses it.
         plain = false;
       }
       in.seekg(value + std::streamoff(declared));
@@ -189,33 +190,18 @@ void checkPngChunks(const fs::path& path) {
   }
 }
 
-std::unique_ptr<ImageInput> openInput(const fs::path& path) {
+// Opens the image for OIIO to read; `plainExr`, where given, says whether it is a plain scanline
+// OpenEXR file (checkOpenExrHeaders), whose pixels Weft decodes itself (readPlainOpenExrPixels).
+std::unique_ptr<ImageInput> openInput(const fs::path& path, bool* plainExrFile = nullptr) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
   const bool plainExr = checkOpenExrHeaders(path);
+  if (plainExrFile) *plainExrFile = plainExr;
   checkPngChunks(path);
   // Alpha stays as the file stores it (PNG: unassociated), so reading and writing round-trip.
   ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  // Plain scanline OpenEXR files (as Weft writes its UV maps, normals and passes) go to OpenEXR's
-  // core library, which decodes them faster than the classic one (a 1080p float UV map in about
-  // 0.6 of the time); the rest (tiles, PIZ, DWA, B44, layers) to the classic one, as the core
-  // library of OpenEXR 3.1 misreads some of those. OIIO picks its reader by a global setting when
-  // it makes one: every opening here takes the lock under which that setting changes.
-  static std::mutex choosing;
-  const std::lock_guard<std::mutex> lock(choosing);
-  std::unique_ptr<ImageInput> input;
-  if (plainExr) {
-    const int before = OIIO::get_int_attribute("openexr:core");
-    OIIO::attribute("openexr:core", 1);
-    input = ImageInput::create(path.string(), false, &config);
-    OIIO::attribute("openexr:core", before);
-    ImageSpec spec;
-    if (input && !input->open(path.string(), spec, config))
-      throw Error(path.string() + ": cannot read the image (" + input->geterror() + ")");
-  } else {
-    input = ImageInput::open(path.string(), &config);
-  }
+  auto input = ImageInput::open(path.string(), &config);
   if (!input) {
     throw Error(path.string() + ": cannot read the image (" + OIIO::geterror() + ")");
   }
@@ -267,7 +253,8 @@ float eightBitLevel(int k) {
 }
 
 Image readImage(const fs::path& path) {
-  auto input = openInput(path);
+  bool plainExr = false;
+  auto input = openInput(path, &plainExr);
   const ImageSpec& spec = input->spec();
   checkDeclaredSize(path, spec);
   if (spec.nchannels < 1 || spec.nchannels > 4) {
@@ -297,7 +284,10 @@ Image readImage(const fs::path& path) {
       }
     });
   };
-  if (inside && spec.format == TypeDesc::UINT8) {
+  if (inside && plainExr && readPlainOpenExrPixels(path, image, int(dx), int(dy))) {
+    // Weft's own UV maps, normals and passes: decoded by OpenEXR's core library, ZIP data
+    // inflated by libdeflate (OpenExrPixels.h).
+  } else if (inside && spec.format == TypeDesc::UINT8) {
     // 8-bit files (most frames and masks) take their float values from a table of OIIO's own
     // 256: the same values as its conversion, at a fraction of its time.
     float level[256];

@@ -182,7 +182,8 @@ void VideoWriter::write(const Image& frame) {
                 std::to_string(height_) + " RGB");
   }
   if (encoder_ < 0) throw Error(path_.string() + ": the video is already closed");
-  std::vector<uint16_t> rgb(static_cast<size_t>(width_) * height_ * 3);
+  packed_.resize(static_cast<size_t>(width_) * height_ * 3);
+  uint16_t* rgb = packed_.data();
   parallelRows(height_, [&](int first, int last) {
     for (int y = first; y < last; ++y)
       for (int x = 0; x < width_; ++x)
@@ -193,8 +194,8 @@ void VideoWriter::write(const Image& frame) {
               v >= 0.0f ? static_cast<uint16_t>(double(v) + 0.5) : 0;  // NaN: 0
         }
   });
-  const char* data = reinterpret_cast<const char*>(rgb.data());
-  size_t left = rgb.size() * sizeof(uint16_t);
+  const char* data = reinterpret_cast<const char*>(rgb);
+  size_t left = packed_.size() * sizeof(uint16_t);
   while (left > 0) {
     // MSG_NOSIGNAL: an encoder that died gives an error here, not a SIGPIPE that ends the program.
     const ssize_t sent = ::send(input_, data, left, MSG_NOSIGNAL);

@@ -2,8 +2,10 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/Image.h"
 
@@ -50,7 +52,10 @@ class VideoWriter {
   std::filesystem::path log_;
   int width_;
   int height_;
-  int written_ = 0;     // frames sent
+  int written_ = 0;  // frames sent
+  // A frame's 16-bit RGB as sent, kept from frame to frame: a new one was 12 MB to allocate,
+  // clear and fault in for each 1080p frame.
+  std::vector<uint16_t> packed_;
   bool audio_ = false;  // -shortest may end the video with a shorter audio track
   int input_ = -1;      // our end of the socket that is ffmpeg's stdin
   pid_t encoder_ = -1;

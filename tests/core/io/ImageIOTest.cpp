@@ -152,8 +152,9 @@ TEST(ImageIO, ACroppedExrReadsBackWholeAndAForeignDataWindowIsPlaced) {
     }
 }
 
-// Plain scanline EXRs go to OpenEXR's core reader (openInput), the rest to the classic one: both
-// must give back exactly the pixels written, placed by the data window, whatever the compression.
+// Plain scanline EXRs are decoded by Weft through OpenEXR's core library (OpenExrPixels.h), the
+// rest by OIIO: both must give back exactly the pixels written, placed by the data window,
+// whatever the compression. ZIPS holds a line per chunk, ZIP 16: 29 lines make 29 and 2.
 TEST(ImageIO, ExrFilesOfEveryCompressionReadBackExactly) {
   test::TempDir dir;
   for (const char* compression : {"none", "rle", "zips", "zip", "piz", "pxr24"})
@@ -192,6 +193,54 @@ TEST(ImageIO, ExrFilesOfEveryCompressionReadBackExactly) {
             }
         EXPECT_EQ(wrong, 0u) << path;
       }
+}
+
+// The channels of a plain EXR come in the order OIIO gives them (R, G, B, A as present, whatever
+// order the file lists them in), for every set of them Weft's decoder takes.
+TEST(ImageIO, PlainExrChannelsComeInOiiosOrder) {
+  test::TempDir dir;
+  const std::vector<std::vector<std::string>> sets = {
+      {"R"}, {"A"}, {"G", "R"}, {"R", "A"}, {"B", "G", "R"}, {"R", "G", "B", "A"}, {"A", "B", "G"}};
+  for (const char* compression : {"none", "zip"})
+    for (const OIIO::TypeDesc type : {OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT})
+      for (const auto& names : sets) {
+        const int channels = int(names.size());
+        OIIO::ImageSpec spec(19, 40, channels, type);
+        spec.channelnames = names;
+        spec.alpha_channel = -1;
+        spec.attribute("compression", compression);
+        std::vector<float> stored(size_t(19) * 40 * channels);
+        for (size_t i = 0; i < stored.size(); ++i) stored[i] = float(int(i * 31 % 257) - 128) / 32;
+        std::string file = std::string(compression) + type.c_str();
+        for (const auto& name : names) file += name;
+        const auto path = dir / (file + ".exr");
+        auto out = OIIO::ImageOutput::create(path.string());
+        ASSERT_TRUE(out->open(path.string(), spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, stored.data()));
+        out->close();
+        auto in = OIIO::ImageInput::open(path.string());
+        ASSERT_TRUE(in);
+        std::vector<float> expected(stored.size());
+        ASSERT_TRUE(in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, expected.data()));
+        const Image image = readImage(path);
+        ASSERT_EQ(image.channels, channels);
+        EXPECT_EQ(image.pixels, expected) << path;
+      }
+}
+
+// Damaged ZIP data in a plain EXR are an error naming the file, not a crash or wrong pixels.
+TEST(ImageIO, DamagedZipDataInAnExrAreAnErrorNamingTheFile) {
+  test::TempDir dir;
+  Image image = Image::make(64, 48, 4);
+  for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = float(i % 97) / 7;
+  writeImage(dir / "uv.exr", image, PixelType::Float);
+  std::string bytes = readTextFile(dir / "uv.exr");
+  // The last quarter of the file is compressed pixels: scrambled, then cut short.
+  for (size_t i = bytes.size() * 3 / 4; i < bytes.size(); i += 7) bytes[i] = char(bytes[i] ^ 0x5a);
+  writeTextAtomically(dir / "uv.exr", bytes);
+  test::expectError([&] { readImage(dir / "uv.exr"); }, "uv.exr: the image is damaged");
+  writeTextAtomically(dir / "cut.exr", bytes.substr(0, bytes.size() - 100));
+  test::expectError([&] { readImage(dir / "cut.exr"); }, "cut.exr");
 }
 
 TEST(ImageIO, JpegIsCloseAndEightBit) {
