@@ -1,7 +1,9 @@
 #include "prepare/Lighting.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <opencv2/core.hpp>
 
 #include "common/Error.h"
@@ -64,11 +66,20 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   if (basis.size() < 9) return s;
   std::vector<double> weights(basis.size(), 1.0);
   cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
+  std::vector<float> residuals(basis.size()), sorted;
+  const int sampleBands = int((basis.size() + 1023) / 1024);  // for the per-sample passes
+  const auto eachSample = [&](const std::function<void(size_t)>& work) {
+    parallelRows(sampleBands, [&](int first, int last) {
+      for (size_t i = size_t(first) * 1024; i < std::min(basis.size(), size_t(last) * 1024); ++i)
+        work(i);
+    });
+  };
   for (int iteration = 0; iteration < 5; ++iteration) {
     // Row a of the normal equations in one pass over the samples, its ten sums in registers:
     // each sum adds the same products in the same order as a pass over all 90 at once would.
+    // The nine rows on every core, each summed by one of them.
     double n[81], r[9];
-    for (int a = 0; a < 9; ++a) {
+    parallelFor(9, [&](int a) {
       double row[9] = {}, rhs = 0;
       for (size_t i = 0; i < basis.size(); ++i) {
         const std::array<double, 9>& b = basis[i];
@@ -78,22 +89,22 @@ Image fitLighting(const ShadingFrame& f, int channel) {
       }
       std::copy_n(row, 9, &n[9 * a]);
       r[a] = rhs;
-    }
+    });
     const cv::Mat normal(9, 9, CV_64F, n), rhs(9, 1, CV_64F, r);
     cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
-    std::vector<float> residuals(basis.size());
-    for (size_t i = 0; i < basis.size(); ++i) {
+    const double* fitted = coefficients.ptr<double>();
+    eachSample([&](size_t i) {
       double fit = 0;
-      for (int a = 0; a < 9; ++a) fit += coefficients.at<double>(a) * basis[i][a];
+      for (int a = 0; a < 9; ++a) fit += fitted[a] * basis[i][a];
       residuals[i] = static_cast<float>(std::abs(target[i] - fit));
-    }
-    std::vector<float> sorted = residuals;
+    });
+    sorted = residuals;
     const double spread = std::max(1e-6, 1.4826 * median(sorted));
-    for (size_t i = 0; i < basis.size(); ++i)
-      weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2));
+    eachSample([&](size_t i) { weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2)); });
   }
   // Pixels without a usable normal are marked -1 (the fit's own values are at least 0).
   const double* c = coefficients.ptr<double>();
+  std::atomic<bool> unlit{false};
   parallelRows(h, [&](int first, int last) {
     for (int y = first; y < last; ++y)
       for (int x = 0; x < w; ++x) {
@@ -101,6 +112,7 @@ Image fitLighting(const ShadingFrame& f, int channel) {
         std::array<double, 9> b;
         if (!harmonics(*f.normals, x, y, b)) {
           s.at(x, y) = -1;
+          unlit = true;
           continue;
         }
         double v = 0;
@@ -108,6 +120,7 @@ Image fitLighting(const ShadingFrame& f, int channel) {
         s.at(x, y) = static_cast<float>(std::max(0.0, v));
       }
   });
+  if (!unlit) return s;
   // Garment pixels without a usable normal get the frame's mean shading rather than black (summed
   // in scan order, so that the mean does not depend on how the rows were shared out).
   double sum = 0;

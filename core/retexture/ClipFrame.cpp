@@ -21,15 +21,7 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
   UvMap previous, next;
   std::vector<std::function<void()>> reads;
   if (withNormals) reads.push_back([&] { normals = clip.normals(t); });
-  reads.push_back([&] {
-    stored = clip.frame(t);
-    if (stored.storedType == PixelType::UInt8) {
-      linear = colors.convertedEightBit(stored, clip.settings().colorSpace, colors.linearSpace());
-    } else {
-      linear = stored;
-      colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
-    }
-  });
+  reads.push_back([&] { stored = clip.frame(t); });
   if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
   reads.push_back([&] { mask = clip.mask(t); });
   if (clip.has(ClipLayer::Holdout, t)) reads.push_back([&] { holdout = clip.holdout(t); });
@@ -37,6 +29,13 @@ ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path
   if (withMotion && t + 1 < clip.frameCount())
     reads.push_back([&] { next = readUvMap(uvFolder, clip, t + 1); });
   parallelFor(static_cast<int>(reads.size()), [&](int i) { reads[i](); });
+  // Linearised once all are read, so that it runs on every core (inside the reads it had one).
+  if (stored.storedType == PixelType::UInt8) {
+    linear = colors.convertedEightBit(stored, clip.settings().colorSpace, colors.linearSpace());
+  } else {
+    linear = stored;
+    colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
+  }
   if (withMotion)
     motion =
         clothMotion(previous.empty() ? nullptr : &previous, uv, next.empty() ? nullptr : &next);

@@ -100,6 +100,41 @@ TEST(LightColor, WithNormalsTheColourFollowsTheLightsOverTheGarment) {
   EXPECT_LT(s.at(35, 20, 0) / s.at(35, 20, 2), 0.67);  // cool on the right
 }
 
+// Garment pixels without a usable normal take the mean of the fitted shading over the others,
+// summed in scan order; where every pixel has one, none is set to that mean.
+TEST(Lighting, PixelsWithoutANormalTakeTheMeanOfTheRest) {
+  Image linear = Image::make(40, 30, 3), mask = Image::make(40, 30, 1),
+        normals = Image::make(40, 30, 3);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const double a = (x - 19.5) / 20.0, b = (y - 14.5) / 15.0;
+      const double len = std::sqrt(a * a + b * b + 1);
+      const double n[3] = {a / len, b / len, 1 / len};
+      mask.at(x, y) = x >= 3 && x < 37 ? 1.0f : 0.0f;
+      for (int c = 0; c < 3; ++c) normals.at(x, y, c) = float(n[c]);
+      for (int c = 0; c < 3; ++c)
+        linear.at(x, y, c) = float(0.2 + 0.6 * std::max(0.0, n[2] - 0.3 * n[0]));
+    }
+  const Image whole = lighting::fitLighting(ShadingFrame{linear, mask, nullptr, &normals}, -1);
+  for (int y = 10; y < 13; ++y)
+    for (int x = 20; x < 24; ++x)
+      for (int c = 0; c < 3; ++c) normals.at(x, y, c) = 0;  // no normal here
+  const Image holed = lighting::fitLighting(ShadingFrame{linear, mask, nullptr, &normals}, -1);
+  double sum = 0;
+  size_t count = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x)
+      if (mask.at(x, y) >= 0.5f && !(y >= 10 && y < 13 && x >= 20 && x < 24))
+        sum += holed.at(x, y), ++count;
+  const float mean = float(sum / count);
+  for (int y = 10; y < 13; ++y)
+    for (int x = 20; x < 24; ++x) EXPECT_EQ(holed.at(x, y), mean) << x << "," << y;
+  // With every normal there, those pixels are fitted like the rest (and differ from that mean).
+  EXPECT_NE(whole.at(21, 11), mean);
+  EXPECT_GT(whole.at(21, 11), 0.0f);
+  EXPECT_EQ(holed.at(0, 0), 0.0f);  // outside the garment
+}
+
 class ColouredLightClip : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
