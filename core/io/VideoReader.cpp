@@ -42,6 +42,17 @@ cv::Matx33d yuvFromRgb(double kr, double kb) {
   // clang-format on
 }
 
+// Opens `capture` on the video and returns the frame count it declares; throws naming the file
+// when it will not open or declares no frames.
+int openCapture(const fs::path& path, cv::VideoCapture& capture) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
+  if (!capture.open(path.string(), cv::CAP_FFMPEG))
+    throw Error(path.string() + ": the video will not open (not a video, or a codec FFmpeg lacks)");
+  const int frames = static_cast<int>(std::lround(capture.get(cv::CAP_PROP_FRAME_COUNT)));
+  if (frames <= 0) throw Error(path.string() + ": the video has no decodable frames");
+  return frames;
+}
 }  // namespace
 
 // OpenCV's FFmpeg backend turns every Y'CbCr stream into RGB with BT.601's matrix (swscale's
@@ -68,17 +79,18 @@ std::optional<std::array<float, 9>> decoderMatrixCorrection(const std::string& p
   return correction;
 }
 
+int VideoReader::declaredFrameCount(const fs::path& path) {
+  cv::VideoCapture capture;
+  return openCapture(path, capture);
+}
+
 VideoReader::VideoReader(const fs::path& path, size_t cacheFrames)
     : path_(path), capture_(std::make_unique<Capture>()), cacheFrames_(cacheFrames) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": file not found");
-  if (!capture_->capture.open(path.string(), cv::CAP_FFMPEG))
-    throw Error(path.string() + ": the video will not open (not a video, or a codec FFmpeg lacks)");
-  frameCount_ = static_cast<int>(std::lround(capture_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
+  frameCount_ = openCapture(path, capture_->capture);
   width_ = static_cast<int>(capture_->capture.get(cv::CAP_PROP_FRAME_WIDTH));
   height_ = static_cast<int>(capture_->capture.get(cv::CAP_PROP_FRAME_HEIGHT));
   fps_ = capture_->capture.get(cv::CAP_PROP_FPS);
-  if (frameCount_ <= 0 || width_ <= 0 || height_ <= 0)
+  if (width_ <= 0 || height_ <= 0)
     throw Error(path.string() + ": the video has no decodable frames");
   if (const auto m = decoderMatrixCorrection(probeStream(path), height_))
     capture_->correction = cv::Matx33f(m->data());

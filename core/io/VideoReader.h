@@ -23,6 +23,10 @@ class VideoReader {
   VideoReader(const VideoReader&) = delete;
   VideoReader& operator=(const VideoReader&) = delete;
 
+  //! The frame count the video at `path` declares, without what reading it takes besides (the
+  //! look at its colour tags through ffprobe): throws as opening it does.
+  static int declaredFrameCount(const std::filesystem::path& path);
+
   int frameCount() const { return frameCount_; }
   int width() const { return width_; }
   int height() const { return height_; }

@@ -211,10 +211,10 @@ void VideoWriter::close() {
   if (finishEncoder() != 0) fail("encoding failed");
   // ffmpeg has been seen to end well with a truncated file on a full disk: the file must play.
   try {
-    const VideoReader check(temporary_, 1);
-    if (check.frameCount() < (audio_ ? 1 : written_))
-      fail("the video holds " + std::to_string(check.frameCount()) + " of the " +
-           std::to_string(written_) + " frames written");
+    const int frames = VideoReader::declaredFrameCount(temporary_);
+    if (frames < (audio_ ? 1 : written_))
+      fail("the video holds " + std::to_string(frames) + " of the " + std::to_string(written_) +
+           " frames written");
   } catch (const Error& e) {
     if (fs::exists(temporary_)) fail("the finished video does not play");
     throw;
