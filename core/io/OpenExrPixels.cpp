@@ -65,24 +65,22 @@ void interleave(const uint8_t* split, uint8_t* out, size_t n) {
   if (n % 2) out[n - 1] = first[pairs];
 }
 
-// Where one band of chunks puts its pixels, and its inflater with the buffer ZIP's bytes are
-// inflated into before they are put back in order.
-struct Band {
+// Where the decoded pixels go in the image.
+struct Layout {
   uint8_t* origin;  // the data window's first pixel in the image
   size_t rowBytes, pixelBytes;
   int firstY;                  // the data window's first line
   std::array<int, 4> place{};  // each stored channel's place among the image's
-  bool half;
+  bool half, uncompressed;
+};
+
+// One band of chunks: the layout, and its inflater with the buffer ZIP's bytes are inflated into
+// before they are put back in order.
+struct Band {
+  const Layout& layout;
   libdeflate_decompressor* decompressor = libdeflate_alloc_decompressor();
   std::vector<uint8_t> inflated;
-  Band(uint8_t* origin, size_t rowBytes, size_t pixelBytes, int firstY,
-       const std::array<int, 4>& place, bool half)
-      : origin(origin),
-        rowBytes(rowBytes),
-        pixelBytes(pixelBytes),
-        firstY(firstY),
-        place(place),
-        half(half) {}
+  explicit Band(const Layout& layout) : layout(layout) {}
   Band(const Band&) = delete;
   Band& operator=(const Band&) = delete;
   ~Band() { libdeflate_free_decompressor(decompressor); }
@@ -108,15 +106,19 @@ exr_result_t inflateZipChunk(exr_decode_pipeline_t* decode) {
 // values in turn; they go to the image as floats, channels side by side. (OpenEXR 3.1's own
 // routine for four half channels into floats puts them in reverse order.)
 exr_result_t placeChunk(exr_decode_pipeline_t* decode) {
-  const Band& band = *static_cast<const Band*>(decode->decoding_user_data);
+  const Layout& layout = static_cast<const Band*>(decode->decoding_user_data)->layout;
+  // Data stored as they are must be all there: no decompressing step filled the rest.
+  if (layout.uncompressed && decode->chunk.packed_size != decode->chunk.unpacked_size)
+    return EXR_ERR_CORRUPT_CHUNK;
   const int width = decode->chunk.width, lines = decode->chunk.height;
-  const size_t valueBytes = band.half ? 2 : 4, step = band.pixelBytes / sizeof(float);
+  const size_t valueBytes = layout.half ? 2 : 4, step = layout.pixelBytes / sizeof(float);
   const uint8_t* from = static_cast<const uint8_t*>(decode->unpacked_buffer);
   for (int line = 0; line < lines; ++line) {
-    uint8_t* row = band.origin + size_t(decode->chunk.start_y + line - band.firstY) * band.rowBytes;
+    uint8_t* row =
+        layout.origin + size_t(decode->chunk.start_y + line - layout.firstY) * layout.rowBytes;
     for (int c = 0; c < decode->channel_count; ++c, from += valueBytes * width) {
-      float* to = reinterpret_cast<float*>(row) + band.place[c];
-      if (band.half) {
+      float* to = reinterpret_cast<float*>(row) + layout.place[c];
+      if (layout.half) {
         for (int x = 0; x < width; ++x) {
           uint16_t bits;
           std::memcpy(&bits, from + 2 * x, 2);
@@ -185,20 +187,19 @@ bool readPlainOpenExrPixels(const fs::path& path, Image& image, int x, int y) {
   // Each channel's place among the image's: R, G, B, A as present (OIIO's order for them).
   const int n = channels->num_channels;
   if (n != image.channels) return false;
-  std::array<int, 4> place{};
   const exr_pixel_type_t type = channels->entries[0].pixel_type;
+  std::array<size_t, 4> order{};  // each channel's letter's place in "RGBA"
   for (int c = 0; c < n; ++c) {
     const exr_attr_chlist_entry_t& entry = channels->entries[c];
-    const std::string name(entry.name.str, size_t(entry.name.length));
-    if (name.size() != 1 || std::string("RGBA").find(name) == std::string::npos ||
-        entry.pixel_type != type || entry.x_sampling != 1 || entry.y_sampling != 1)
+    if (!entry.name.str || entry.name.length != 1 || entry.pixel_type != type ||
+        entry.x_sampling != 1 || entry.y_sampling != 1)
       return false;
-    place[c] = 0;
-    for (int other = 0; other < n; ++other) {
-      const exr_attr_chlist_entry_t& o = channels->entries[other];
-      if (std::string("RGBA").find(o.name.str[0]) < std::string("RGBA").find(name[0])) ++place[c];
-    }
+    order[c] = std::string("RGBA").find(entry.name.str[0]);
+    if (order[c] == std::string::npos) return false;
   }
+  std::array<int, 4> place{};
+  for (int c = 0; c < n; ++c)
+    for (int other = 0; other < n; ++other) place[c] += order[other] < order[c];
   if (type != EXR_PIXEL_HALF && type != EXR_PIXEL_FLOAT) return false;
   // One float channel without compression the core library reads straight into place, without
   // the placing step below: OIIO reads those.
@@ -212,8 +213,15 @@ bool readPlainOpenExrPixels(const fs::path& path, Image& image, int x, int y) {
   // The chunks on every core, a decode pipeline (and its buffers) per band of them.
   const size_t pixelBytes = size_t(n) * sizeof(float), rowBytes = pixelBytes * image.width;
   uint8_t* const origin = reinterpret_cast<uint8_t*>(&image.pixels[image.index(x, y)]);
+  const Layout layout{origin,
+                      rowBytes,
+                      pixelBytes,
+                      window.min.y,
+                      place,
+                      type == EXR_PIXEL_HALF,
+                      compression == EXR_COMPRESSION_NONE};
   parallelRows(chunks, [&](int first, int last) {
-    Band band(origin, rowBytes, pixelBytes, window.min.y, place, type == EXR_PIXEL_HALF);
+    Band band(layout);
     exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
     bool started = false;
     const auto fail = [&](const char* why) {

@@ -243,6 +243,41 @@ TEST(ImageIO, DamagedZipDataInAnExrAreAnErrorNamingTheFile) {
   test::expectError([&] { readImage(dir / "cut.exr"); }, "cut.exr");
 }
 
+// An uncompressed EXR whose first block of scanlines says it holds fewer bytes than its lines
+// need is an error naming the file, not pixels made of whatever memory held before.
+TEST(ImageIO, AnUncompressedExrBlockCutShortIsAnErrorNamingTheFile) {
+  test::TempDir dir;
+  OIIO::ImageSpec spec(16, 8, 4, OIIO::TypeDesc::FLOAT);
+  spec.attribute("compression", "none");
+  const std::vector<float> values(size_t(16) * 8 * 4, 0.25f);
+  const auto path = dir / "passes.exr";
+  auto out = OIIO::ImageOutput::create(path.string());
+  ASSERT_TRUE(out->open(path.string(), spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, values.data()));
+  out->close();
+  EXPECT_EQ(readImage(path).pixels, values);
+  std::string bytes = readTextFile(path);
+  // The header's attributes (name, type, size, value) end with a null; the table of the blocks'
+  // offsets follows, and each block starts with its line and the size of its data.
+  size_t at = 8;
+  while (bytes[at] != 0) {
+    const size_t type = bytes.find('\0', at) + 1, size = bytes.find('\0', type) + 1;
+    uint32_t declared = 0;
+    std::memcpy(&declared, &bytes[size], 4);
+    at = size + 4 + declared;
+  }
+  uint64_t first = 0;
+  std::memcpy(&first, &bytes[at + 1], 8);
+  ASSERT_LT(first + 8, bytes.size());
+  int32_t size = 0;
+  std::memcpy(&size, &bytes[first + 4], 4);
+  ASSERT_EQ(size, 16 * 4 * 4);  // one line of four float channels
+  size -= 8;
+  std::memcpy(&bytes[first + 4], &size, 4);
+  writeTextAtomically(path, bytes);
+  test::expectError([&] { readImage(path); }, "passes.exr");
+}
+
 TEST(ImageIO, JpegIsCloseAndEightBit) {
   test::TempDir dir;
   Image image = Image::make(32, 32, 3, 0.5f);
