@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "ExpectError.h"
+#include "ExrBytes.h"
 #include "SynthClip.h"
 #include "TempDir.h"
 #include "clip/Clip.h"
@@ -118,13 +119,7 @@ TEST(BadInput, AScanlineOpenExrCarryingATileDescriptionIsRefusedNotACrash) {
   // A "tiles" attribute (4x4 tiles, one level) added at the end of a scanline file's header:
   // OpenEXR's core library then sized its chunks as tiles and OIIO divided by zero reading it
   // (found by the fuzzer).
-  size_t at = 8;
-  while (bytes[at] != 0) {
-    const size_t type = bytes.find('\0', at) + 1, size = bytes.find('\0', type) + 1;
-    uint32_t declared = 0;
-    std::memcpy(&declared, &bytes[size], 4);
-    at = size + 4 + declared;
-  }
+  const size_t at = test::exrHeaderEnd(bytes);
   const char tiles[] = "tiles\0tiledesc\0\x09\0\0\0\x04\0\0\0\x04\0\0\0\0";
   bytes.insert(at, tiles, sizeof(tiles) - 1);
   writeTextAtomically(dir / "normals.exr", bytes);

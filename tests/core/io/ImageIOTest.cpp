@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ExpectError.h"
+#include "ExrBytes.h"
 #include "TempDir.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -257,17 +258,10 @@ TEST(ImageIO, AnUncompressedExrBlockCutShortIsAnErrorNamingTheFile) {
   out->close();
   EXPECT_EQ(readImage(path).pixels, values);
   std::string bytes = readTextFile(path);
-  // The header's attributes (name, type, size, value) end with a null; the table of the blocks'
-  // offsets follows, and each block starts with its line and the size of its data.
-  size_t at = 8;
-  while (bytes[at] != 0) {
-    const size_t type = bytes.find('\0', at) + 1, size = bytes.find('\0', type) + 1;
-    uint32_t declared = 0;
-    std::memcpy(&declared, &bytes[size], 4);
-    at = size + 4 + declared;
-  }
+  // The table of the blocks' offsets follows the header; each block starts with its line and
+  // the size of its data.
   uint64_t first = 0;
-  std::memcpy(&first, &bytes[at + 1], 8);
+  std::memcpy(&first, &bytes[test::exrHeaderEnd(bytes) + 1], 8);
   ASSERT_LT(first + 8, bytes.size());
   int32_t size = 0;
   std::memcpy(&size, &bytes[first + 4], 4);
