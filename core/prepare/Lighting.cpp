@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <functional>
 #include <opencv2/core.hpp>
 
 #include "common/Error.h"
@@ -30,50 +29,29 @@ bool harmonics(const Image& normals, int x, int y, std::array<double, 9>& b) {
 
 Image fitLighting(const ShadingFrame& f, int channel) {
   const int w = f.linear.width, h = f.linear.height;
-  // Every stride-th garment pixel in scan order, the first one first: each row's garment pixels
-  // are counted first, so that the rows are sampled side by side and gathered in order.
-  const std::vector<size_t> before = countsBeforeRows(h, [&](int y) {
-    size_t garment = 0;
-    for (int x = 0; x < w; ++x) garment += inGarment(f.mask, x, y);
-    return garment;
-  });
-  const size_t stride = std::max<size_t>(1, before[size_t(h)] / kFitSamples);
-  std::vector<std::vector<std::array<double, 9>>> rowBasis(static_cast<size_t>(h));
-  std::vector<std::vector<double>> rowTarget(static_cast<size_t>(h));
-  parallelRows(h, [&](int first, int last) {
-    for (int y = first; y < last; ++y) {
-      size_t phase = before[size_t(y)] % stride;
-      for (int x = 0; x < w; ++x) {
-        if (!inGarment(f.mask, x, y)) continue;
-        const bool taken = phase == 0;
-        phase = phase + 1 == stride ? 0 : phase + 1;
-        if (!taken) continue;
-        std::array<double, 9> b;
-        if (!harmonics(*f.normals, x, y, b)) continue;
-        rowBasis[size_t(y)].push_back(b);
-        rowTarget[size_t(y)].push_back(channel < 0 ? luminance(f.linear, x, y)
-                                                   : f.linear.at(x, y, channel));
-      }
-    }
+  // The samples' harmonics side by side, then those with a normal kept, in the samples' order.
+  const std::vector<size_t> taken = garmentSample(f.mask, kFitSamples);
+  std::vector<std::array<double, 9>> takenBasis(taken.size());
+  std::vector<char> lit(taken.size());
+  parallelRows(int(taken.size()), [&](int first, int last) {
+    for (int i = first; i < last; ++i)
+      lit[size_t(i)] = harmonics(*f.normals, int(taken[size_t(i)] % size_t(w)),
+                                 int(taken[size_t(i)] / size_t(w)), takenBasis[size_t(i)]);
   });
   std::vector<std::array<double, 9>> basis;
   std::vector<double> target;
-  for (int y = 0; y < h; ++y) {
-    basis.insert(basis.end(), rowBasis[size_t(y)].begin(), rowBasis[size_t(y)].end());
-    target.insert(target.end(), rowTarget[size_t(y)].begin(), rowTarget[size_t(y)].end());
+  for (size_t i = 0; i < taken.size(); ++i) {
+    if (!lit[i]) continue;
+    const int x = int(taken[i] % size_t(w)), y = int(taken[i] / size_t(w));
+    basis.push_back(takenBasis[i]);
+    target.push_back(channel < 0 ? luminance(f.linear, x, y) : f.linear.at(x, y, channel));
   }
   Image s = Image::make(w, h, 1);
   if (basis.size() < 9) return s;
   std::vector<double> weights(basis.size(), 1.0);
   cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
   std::vector<float> residuals(basis.size()), sorted;
-  const int sampleBands = int((basis.size() + 1023) / 1024);  // for the per-sample passes
-  const auto eachSample = [&](const std::function<void(size_t)>& work) {
-    parallelRows(sampleBands, [&](int first, int last) {
-      for (size_t i = size_t(first) * 1024; i < std::min(basis.size(), size_t(last) * 1024); ++i)
-        work(i);
-    });
-  };
+  const int samples = int(basis.size());
   for (int iteration = 0; iteration < 5; ++iteration) {
     // Row a of the normal equations in one pass over the samples, its ten sums in registers:
     // each sum adds the same products in the same order as a pass over all 90 at once would.
@@ -93,14 +71,19 @@ Image fitLighting(const ShadingFrame& f, int channel) {
     const cv::Mat normal(9, 9, CV_64F, n), rhs(9, 1, CV_64F, r);
     cv::solve(normal, rhs, coefficients, cv::DECOMP_SVD);
     const double* fitted = coefficients.ptr<double>();
-    eachSample([&](size_t i) {
-      double fit = 0;
-      for (int a = 0; a < 9; ++a) fit += fitted[a] * basis[i][a];
-      residuals[i] = static_cast<float>(std::abs(target[i] - fit));
+    parallelRows(samples, [&](int first, int last) {
+      for (int i = first; i < last; ++i) {
+        double fit = 0;
+        for (int a = 0; a < 9; ++a) fit += fitted[a] * basis[size_t(i)][a];
+        residuals[size_t(i)] = static_cast<float>(std::abs(target[size_t(i)] - fit));
+      }
     });
     sorted = residuals;
     const double spread = std::max(1e-6, 1.4826 * median(sorted));
-    eachSample([&](size_t i) { weights[i] = 1 / (1 + std::pow(residuals[i] / (2 * spread), 2)); });
+    parallelRows(samples, [&](int first, int last) {
+      for (int i = first; i < last; ++i)
+        weights[size_t(i)] = 1 / (1 + std::pow(residuals[size_t(i)] / (2 * spread), 2));
+    });
   }
   // Pixels without a usable normal are marked -1 (the fit's own values are at least 0).
   const double* c = coefficients.ptr<double>();
@@ -131,6 +114,30 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   for (float& v : s.pixels)
     if (v < 0) v = mean;
   return s;
+}
+
+std::vector<size_t> garmentSample(const Image& mask, size_t most) {
+  const int w = mask.width, h = mask.height;
+  const std::vector<size_t> before = countsBeforeRows(h, [&](int y) {
+    size_t garment = 0;
+    for (int x = 0; x < w; ++x) garment += inGarment(mask, x, y);
+    return garment;
+  });
+  const size_t stride = std::max<size_t>(1, before[size_t(h)] / most);
+  std::vector<std::vector<size_t>> rows(static_cast<size_t>(h));
+  parallelRows(h, [&](int first, int last) {
+    for (int y = first; y < last; ++y) {
+      size_t phase = before[size_t(y)] % stride;
+      for (int x = 0; x < w; ++x) {
+        if (!inGarment(mask, x, y)) continue;
+        if (phase == 0) rows[size_t(y)].push_back(size_t(y) * w + x);
+        phase = phase + 1 == stride ? 0 : phase + 1;
+      }
+    }
+  });
+  std::vector<size_t> sample;
+  for (const std::vector<size_t>& row : rows) sample.insert(sample.end(), row.begin(), row.end());
+  return sample;
 }
 
 size_t garmentPixels(const Image& mask) {

@@ -15,6 +15,11 @@ inline bool inGarment(const Image& mask, int x, int y) {
   return mask.at(x, y) >= 0.5f;
 }
 size_t garmentPixels(const Image& mask);
+//! Every stride-th garment pixel of the mask in scan order, the first one first, the stride
+//! (garment pixels / `most`, at least 1) keeping them to about `most`: their indices
+//! y * width + x. Each row's garment pixels are counted first, so that the rows are sampled on
+//! every core and gathered in order.
+std::vector<size_t> garmentSample(const Image& mask, size_t most);
 //! Reorders `values`.
 float median(std::vector<float>& values);
 

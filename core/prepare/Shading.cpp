@@ -353,29 +353,8 @@ void ShadingEstimator::observe(int pass, const ShadingFrame& frame) {
     return;
   }
   const Image s = state_->unscaled(frame);
-  // Every stride-th garment pixel in scan order, the first one first: each row's garment pixels
-  // are counted first, so that the rows are sampled side by side and gathered in order.
-  const int w = s.width, h = s.height;
-  const auto garment = [&](int x, int y) { return frame.mask.pixels[size_t(y) * w + x] >= 0.5f; };
-  const std::vector<size_t> before = countsBeforeRows(h, [&](int y) {
-    size_t n = 0;
-    for (int x = 0; x < w; ++x) n += garment(x, y);
-    return n;
-  });
-  const size_t stride = std::max<size_t>(1, before[size_t(h)] / kScaleSamples);
-  std::vector<std::vector<float>> rowSamples(static_cast<size_t>(h));
-  parallelRows(h, [&](int first, int last) {
-    for (int y = first; y < last; ++y) {
-      size_t phase = before[size_t(y)] % stride;
-      for (int x = 0; x < w; ++x) {
-        if (!garment(x, y)) continue;
-        if (phase == 0) rowSamples[size_t(y)].push_back(s.pixels[size_t(y) * w + x]);
-        phase = phase + 1 == stride ? 0 : phase + 1;
-      }
-    }
-  });
-  for (const std::vector<float>& row : rowSamples)
-    state_->samples.insert(state_->samples.end(), row.begin(), row.end());
+  for (size_t p : lighting::garmentSample(frame.mask, kScaleSamples))
+    state_->samples.push_back(s.pixels[p]);
 }
 
 void ShadingEstimator::finish(const ProgressSink& progress) {
