@@ -126,29 +126,39 @@ int main(int argc, char** argv) {
     const double prepare = secondsSince(start);
     const auto shading = clipShading(clip, *colors, uvFolder, render, nullptr);
     const auto grain = renderGrain(clip, render);
-    // One frame as the GUI's CPU preview makes it (read, then renderFrame), and, timed apart,
-    // the stages renderFrame is made of.
-    double readSeconds = 0, edgeSeconds = 0, shadingSeconds = 0, lookupSeconds = 0,
-           frameSeconds = 0;
-    for (int k = 0; k < frames; ++k) {
+    // Frames as the GUI's CPU preview makes them (read, then renderFrame in buffers kept from
+    // frame to frame), and, timed apart, the stages renderFrame is made of. The first two frames
+    // fault in the memory that the frames after them reuse: they are not in the mean, and the
+    // first is timed alone.
+    constexpr int kWarmUp = 2;
+    double firstSeconds = 0, readSeconds = 0, edgeSeconds = 0, shadingSeconds = 0,
+           lookupSeconds = 0, frameSeconds = 0;
+    RenderBuffers buffers, stages;
+    ClipFrame in;
+    for (int k = -kWarmUp; k < frames; ++k) {
+      const auto frameStart = start = std::chrono::steady_clock::now();
+      in = ClipFrame(clip, *colors, uvFolder, (k + kWarmUp) % clipFrames, true,
+                     shading->needsNormals(), false, std::move(in));
+      const double read = secondsSince(start);
       start = std::chrono::steady_clock::now();
-      const ClipFrame in(clip, *colors, uvFolder, k % clipFrames, true, shading->needsNormals());
-      readSeconds += secondsSince(start);
-      start = std::chrono::steady_clock::now();
-      const Image out = renderFrame(clip, *colors, in, *shading, fabric, render, grain);
+      buffers.output = renderFrame(clip, *colors, in, *shading, fabric, render, grain, buffers);
+      if (k == -kWarmUp) firstSeconds = secondsSince(frameStart);
+      if (k < 0) continue;
       frameSeconds += secondsSince(start);
+      readSeconds += read;
 
       start = std::chrono::steady_clock::now();
-      const Image inside = insideDistance(in.mask, in.uv);
-      const Image edge = garmentEdge(in.linear, in.stored, inside);
-      const Image weight = compositeWeight(inside, nullptr, render.featherPixels, &edge);
+      stages.inside = insideDistance(in.mask, in.uv, std::move(stages.inside));
+      stages.edge = garmentEdge(in.linear, in.stored, stages.inside, std::move(stages.edge));
+      stages.weight = compositeWeight(stages.inside, nullptr, render.featherPixels, &stages.edge,
+                                      std::move(stages.weight));
       edgeSeconds += secondsSince(start);
       start = std::chrono::steady_clock::now();
       const Image frameShading = shading->shading(in.shadingFrame());
       shadingSeconds += secondsSince(start);
       start = std::chrono::steady_clock::now();
-      const Image cloth =
-          newCloth(in.linear, frameShading, in.uv, weight, fabric, clothCmPerPixel(clip));
+      stages.cloth = newCloth(in.linear, frameShading, in.uv, stages.weight, fabric,
+                              clothCmPerPixel(clip), std::move(stages.cloth));
       lookupSeconds += secondsSince(start);
     }
     // The whole clip through the render job to H.264, streamed.
@@ -162,27 +172,32 @@ int main(int argc, char** argv) {
     std::ostringstream section;
     char row[400], clipRow[400];
     const double perFrame = (readSeconds + frameSeconds) / frames;
-    std::snprintf(row, sizeof row,
-                  "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", w,
-                  h, 100.0 * garment / (w * h), prepare, readSeconds / frames, edgeSeconds / frames,
-                  shadingSeconds / frames, lookupSeconds / frames, frameSeconds / frames, perFrame,
-                  1 / perFrame);
+    std::snprintf(
+        row, sizeof row,
+        "| %dx%d | %.1f%% | %.2f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", w, h,
+        100.0 * garment / (w * h), prepare, firstSeconds, readSeconds / frames,
+        edgeSeconds / frames, shadingSeconds / frames, lookupSeconds / frames,
+        frameSeconds / frames, perFrame, 1 / perFrame);
     std::snprintf(clipRow, sizeof clipRow, "| %d | %.1f | %.3f | %.1f | %.2f | %.2f |\n",
                   clipFrames, clipSeconds, clipSeconds / clipFrames, clipFrames / clipSeconds,
                   memoryBefore, memoryAfter);
     section << "## Re-texturing 1080p frames on the CPU\n\n"
             << "Written by `weft-bench-render` (`scripts/benchmark.sh render`) at commit `"
             << commit << "` on " << bench::machineDescription() << ", all cores, mean of " << frames
-            << " frames. A generated 1080p clip (PNG frames and masks, half-float normals, float "
+            << " frames after the first two. A generated 1080p clip (PNG frames and masks, "
+               "half-float normals, float "
                "UV EXRs) whose garment is an ellipse with a bent UV map and rippled normals, a "
                "1024 px texture (MIP-mapping it, once per texture, is the first column), shading "
-               "from the normals, the default render settings. *read*: the frame's files "
-               "(ClipFrame); *render*: renderFrame, all that the GUI's CPU preview does to a "
-               "frame read; the three columns before it are stages of it, timed apart; *frame*: "
-               "read + render.\n\n"
-            << "| frame | garment | make texture s | read s | edge + weight s | shading s | "
-               "lookup s | render s | frame s | fps |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|\n"
+               "from the normals, the default render settings. *first frame*: read and render of "
+               "the first frame, which faults in the memory that the next ones reuse (the "
+               "render's frame-sized buffers are kept from frame to frame, as the GUI's preview "
+               "and the render job keep them; the second frame still faults some in); *read*: the "
+               "frame's files (ClipFrame); *render*: "
+               "renderFrame, all that the GUI's CPU preview does to a frame read; the three "
+               "columns before it are stages of it, timed apart; *frame*: read + render.\n\n"
+            << "| frame | garment | make texture s | first frame s | read s | edge + weight s | "
+               "shading s | lookup s | render s | frame s | fps |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|\n"
             << row
             << "\nThe render job over the whole clip to an H.264 video through ffmpeg "
                "(`weft-cli render`'s job: the shading's pass over a few frames, then each frame "

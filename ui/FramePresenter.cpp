@@ -435,8 +435,10 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
     out = std::move(warmStart_->rendered);  // drawn by the texture's loader, once
     stored = std::move(warmStart_->stored);
   } else {
-    const ClipFrame in(clip, colors, result / "uv", index, true, shading_->needsNormals(), motion);
-    out = renderFrame(clip, colors, in, *shading_, *texture_, settings, grain);
+    previewFrame_ = ClipFrame(clip, colors, result / "uv", index, true, shading_->needsNormals(),
+                              motion, std::move(previewFrame_));
+    const ClipFrame& in = previewFrame_;
+    out = renderFrame(clip, colors, in, *shading_, *texture_, settings, grain, renderBuffers_);
     if (opacity < 1) stored = in.stored;  // only the blend below reads it
   }
   warmStart_.reset();
@@ -451,7 +453,9 @@ QImage FramePresenter::retexturedImage(int index, float opacity) {
   const Preferences& prefs = window_.preferences();
   colors.toDisplay(out, clip.settings().colorSpace, prefs.display.toStdString(),
                    prefs.view.toStdString());
-  return toQImage(out);
+  QImage shown = toQImage(out);
+  renderBuffers_.output = std::move(out);
+  return shown;
 }
 
 }  // namespace weft::ui

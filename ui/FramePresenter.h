@@ -101,6 +101,9 @@ class FramePresenter : public QObject {
   RenderSettings shadingSettings_;                   // what shading_ was estimated under
   std::optional<std::array<double, 3>> plateGrain_;  // clipGrain, measured once per clip
   int shadingGeneration_ = 0;  // counts resetShading(): an estimate made before is stale
+  // The CPU preview's frame and buffers, kept from one frame to the next.
+  ClipFrame previewFrame_;
+  RenderBuffers renderBuffers_;
   //! What the texture loader's worker drew with a new texture: the first frame and its shading.
   struct WarmStart {
     int generation = 0, frame = 0;

@@ -180,13 +180,13 @@ void Clip::checkSize(const fs::path& path, int width, int height) const {
   }
 }
 
-Image Clip::frame(int i) const {
+Image Clip::frame(int i, Image storage) const {
   if (i < 0 || i >= frameCount())
     throw Error(folder_.string() + ": frame " + std::to_string(i) +
                 " is out of range (the clip has " + std::to_string(frameCount()) + " frames)");
   if (video_) return video_->frame(i);
   const fs::path path = framePath(i);
-  Image image = readImage(path);
+  Image image = readImage(path, std::move(storage));
   checkSize(path, image.width, image.height);
   if (image.channels < 3) {  // grey frames become RGB so that every stage sees colour
     Image rgb = Image::make(image.width, image.height, 3);
@@ -199,7 +199,7 @@ Image Clip::frame(int i) const {
 }
 
 namespace {
-Image firstChannel(const Image& image) {
+Image firstChannel(Image image) {
   if (image.channels == 1) return image;
   Image out = Image::make(image.width, image.height, 1);
   out.storedType = image.storedType;
@@ -208,24 +208,24 @@ Image firstChannel(const Image& image) {
 }
 }  // namespace
 
-Image Clip::readMatte(ClipLayer layer, int i) const {
+Image Clip::readMatte(ClipLayer layer, int i, Image storage) const {
   const fs::path path = requireLayer(layer, i);
-  Image image = readImage(path);
+  Image image = readImage(path, std::move(storage));
   checkSize(path, image.width, image.height);
-  return firstChannel(image);
+  return firstChannel(std::move(image));
 }
 
-Image Clip::mask(int i) const {
-  return readMatte(ClipLayer::Mask, i);
+Image Clip::mask(int i, Image storage) const {
+  return readMatte(ClipLayer::Mask, i, std::move(storage));
 }
 
-Image Clip::holdout(int i) const {
-  return readMatte(ClipLayer::Holdout, i);
+Image Clip::holdout(int i, Image storage) const {
+  return readMatte(ClipLayer::Holdout, i, std::move(storage));
 }
 
-Image Clip::normals(int i) const {
+Image Clip::normals(int i, Image storage) const {
   const fs::path path = requireLayer(ClipLayer::Normals, i);
-  Image image = readImage(path);
+  Image image = readImage(path, std::move(storage));
   checkSize(path, image.width, image.height);
   if (image.channels < 3)
     throw Error(path.string() + ": normal maps need 3 channels, this has " +

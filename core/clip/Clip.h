@@ -63,27 +63,29 @@ class Clip {
   //! Ground-truth sub-folders present under gt/ (synthetic clips): "uv", "albedo", ...
   std::vector<std::string> groundTruthLayers() const;
 
+  // The layers of frame i read from files are made in `storage`'s memory (readImage).
+
   //! Frame i as stored (RGB, display-encoded in settings().colorSpace).
-  Image frame(int i) const;
+  Image frame(int i, Image storage = {}) const;
   //! Garment mask of frame i, one channel in [0, 1]; >= 0.5 is garment.
-  Image mask(int i) const;
+  Image mask(int i, Image storage = {}) const;
   //! Unit normals of frame i, 3 channels in the clip's convention; integer files decode as 2c - 1.
   //! Throws when any normal is NaN or infinite.
-  Image normals(int i) const;
+  Image normals(int i, Image storage = {}) const;
   DensePoseIuv densePose(int i) const;
   //! Flow from frame i to i + 1, 2 channels in pixels.
   Image forwardFlow(int i) const;
   //! Flow from frame i to i - 1, 2 channels in pixels.
   Image backwardFlow(int i) const;
   //! Occluder mask of frame i (1 = something in front of the garment), one channel.
-  Image holdout(int i) const;
+  Image holdout(int i, Image storage = {}) const;
 
  private:
   Clip() = default;
   std::filesystem::path requireLayer(ClipLayer layer, int i) const;
   void checkSize(const std::filesystem::path& path, int width, int height) const;
-  Image readMatte(ClipLayer layer, int i) const;      // one channel, the clip's size
-  Image readFlowLayer(ClipLayer layer, int i) const;  // .flo, the clip's size
+  Image readMatte(ClipLayer layer, int i, Image storage) const;  // one channel, the clip's size
+  Image readFlowLayer(ClipLayer layer, int i) const;             // .flo, the clip's size
 
   std::filesystem::path folder_;
   std::filesystem::path assets_;

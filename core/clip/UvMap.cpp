@@ -22,9 +22,9 @@ bool usable(const UvMap& uv, int x, int y, float chart) {
 }
 }  // namespace
 
-UvMap readUvMap(const fs::path& folder, const Clip& clip, int i) {
+UvMap readUvMap(const fs::path& folder, const Clip& clip, int i, UvMap storage) {
   const fs::path path = folder / frameFileName(clip.frameNumber(i), ".exr");
-  UvMap map = readImage(path);
+  UvMap map = readImage(path, std::move(storage));
   if (map.width != clip.width() || map.height != clip.height())
     throw Error(path.string() + ": is " + std::to_string(map.width) + "x" +
                 std::to_string(map.height) + ", but the clip's frames are " +

@@ -15,8 +15,8 @@ class Clip;
 using UvMap = Image;
 
 //! Reads FOLDER/NNNNNN.exr (a result's uv/) for frame i of the clip; throws weft::Error naming the
-//! missing or mis-sized file.
-UvMap readUvMap(const std::filesystem::path& folder, const Clip& clip, int i);
+//! missing or mis-sized file. Made in `storage`'s memory (readImage).
+UvMap readUvMap(const std::filesystem::path& folder, const Clip& clip, int i, UvMap storage = {});
 //! readUvMap for every frame of the clip.
 std::vector<UvMap> readUvMaps(const std::filesystem::path& folder, const Clip& clip);
 //! Writes the maps as FOLDER/NNNNNN.exr, one per frame of the clip.

@@ -382,9 +382,12 @@ void ColorConfig::convert(Image& image, const std::string& from, const std::stri
 }
 
 Image ColorConfig::convertedEightBit(const Image& image, const std::string& from,
-                                     const std::string& to) const {
+                                     const std::string& to, Image storage) const {
   const std::string source = spaceOf(from), target = spaceOf(to);
-  if (source == target) return image;
+  if (source == target) {
+    storage = image;  // into storage's memory
+    return storage;
+  }
   OCIO::ConstProcessorRcPtr processor;
   try {
     processor = impl_->config->getProcessor(source.c_str(), target.c_str());
@@ -411,10 +414,11 @@ Image ColorConfig::convertedEightBit(const Image& image, const std::string& from
     throw conversionError(from, to, source_, e);
   }
   const int n = image.channels;
-  Image out = image;
+  Image out = Image::reusing(std::move(storage), image.width, image.height, n);
+  out.storedType = image.storedType;
   std::atomic<bool> levels{true};
   parallelRows(image.height, [&](int first, int last) {
-    for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p)
+    for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p) {
       for (int c = 0; c < 3; ++c) {
         const float v = image.pixels[p * n + c], x = v * 255.0f;
         // Rounded to the nearest level (any rounding does: v must be that level's value).
@@ -425,8 +429,11 @@ Image ColorConfig::convertedEightBit(const Image& image, const std::string& from
         }
         out.pixels[p * n + c] = table.at(k, 0, c);
       }
+      if (n == 4) out.pixels[p * n + 3] = image.pixels[p * n + 3];
+    }
   });
-  return levels ? out : perPixel();
+  if (!levels) return perPixel();
+  return out;
 }
 
 namespace {

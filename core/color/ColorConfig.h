@@ -94,8 +94,9 @@ class ColorConfig {
   //! A converted copy of an image read from an 8-bit file (readImage's values, k / 255), the
   //! same values as convert's: where the conversion treats each channel on its own (a curve, no
   //! mixing of channels), through a table of the 256 levels rather than per pixel; otherwise, or
-  //! where a value is not such a level, by convert.
-  Image convertedEightBit(const Image& image, const std::string& from, const std::string& to) const;
+  //! where a value is not such a level, by convert. Made in `storage`'s memory (Image::reusing).
+  Image convertedEightBit(const Image& image, const std::string& from, const std::string& to,
+                          Image storage = {}) const;
   //! convert on the rows [firstRow, lastRow) of `image` alone.
   void convert(Image& image, const std::string& from, const std::string& to, int firstRow,
                int lastRow) const;

@@ -13,6 +13,15 @@ Image Image::make(int width, int height, int channels, float fill) {
   return image;
 }
 
+Image Image::reusing(Image storage, int width, int height, int channels) {
+  storage.width = width;
+  storage.height = height;
+  storage.channels = channels;
+  storage.storedType = PixelType::Float;
+  storage.pixels.resize(static_cast<size_t>(width) * height * channels);
+  return storage;
+}
+
 int colourBin(const Image& rgb, int x, int y) {
   int bin = 0;
   for (int c = 0; c < 3; ++c)

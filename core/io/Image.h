@@ -20,6 +20,10 @@ struct Image {
 
   //! A width x height image of `channels` channels, every sample set to `fill`.
   static Image make(int width, int height, int channels, float fill = 0.0f);
+  //! A width x height image of `channels` channels in the memory of `storage` (an image of an
+  //! earlier frame), so that a frame-sized buffer is neither allocated nor cleared again: its
+  //! samples are what `storage` held (0 beyond it), for a function that writes every one.
+  static Image reusing(Image storage, int width, int height, int channels);
 
   bool empty() const { return pixels.empty(); }
   size_t index(int x, int y, int c = 0) const {

@@ -252,7 +252,7 @@ float eightBitLevel(int k) {
   return value;
 }
 
-Image readImage(const fs::path& path) {
+Image readImage(const fs::path& path, Image storage) {
   bool plainExr = false;
   auto input = openInput(path, &plainExr);
   const ImageSpec& spec = input->spec();
@@ -264,12 +264,29 @@ Image readImage(const fs::path& path) {
   // The picture is the display window; the stored pixels (the data window) go where they lie
   // in it, zero elsewhere (an OpenEXR file written with a box around its content, as Nuke and
   // writeImageCropped write them).
-  Image image = Image::make(spec.full_width, spec.full_height, spec.nchannels);
+  Image image =
+      Image::reusing(std::move(storage), spec.full_width, spec.full_height, spec.nchannels);
   image.storedType = fromOiio(spec.format);
   const int n = spec.nchannels;
   const int64_t dx = int64_t(spec.x) - spec.full_x, dy = int64_t(spec.y) - spec.full_y;
   const bool inside =
       dx >= 0 && dy >= 0 && dx + spec.width <= image.width && dy + spec.height <= image.height;
+  if (inside) {  // 0 around the stored pixels, which the reads below write
+    const size_t row = size_t(image.width) * n;
+    parallelRows(image.height, [&](int first, int last) {
+      for (int y = first; y < last; ++y) {
+        float* to = &image.pixels[size_t(y) * row];
+        if (y < dy || y >= dy + spec.height) {
+          std::fill(to, to + row, 0.0f);
+        } else {
+          std::fill(to, to + dx * n, 0.0f);
+          std::fill(to + (dx + spec.width) * n, to + row, 0.0f);
+        }
+      }
+    });
+  } else {
+    std::fill(image.pixels.begin(), image.pixels.end(), 0.0f);
+  }
   bool ok = true;
   // The file's own values, read as stored and turned into floats by `toFloat` on every core.
   const auto readStored = [&](auto stored, TypeDesc type, auto toFloat) {

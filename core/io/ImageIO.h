@@ -33,8 +33,9 @@ struct ColorLabel {
 
 //! Reads any format OpenImageIO supports (PNG, JPEG, TIFF, EXR, ...), 1-4 channels, 8/16/32-bit.
 //! Throws weft::Error naming the file and OIIO's reason when it is missing, unreadable or
-//! truncated.
-Image readImage(const std::filesystem::path& path);
+//! truncated. The image is made in `storage`'s memory (Image::reusing): a job reading frame
+//! after frame hands each one the image of a frame it is done with.
+Image readImage(const std::filesystem::path& path, Image storage = {});
 //! The value readImage gives code `k` (0-255) of an 8-bit file (OIIO's conversion, which is not
 //! always k / 255.0f to the last bit).
 float eightBitLevel(int k);

@@ -27,7 +27,7 @@ bool harmonics(const Image& normals, int x, int y, std::array<double, 9>& b) {
 
 }  // namespace
 
-Image fitLighting(const ShadingFrame& f, int channel) {
+Image fitLighting(const ShadingFrame& f, int channel, Image storage) {
   const int w = f.linear.width, h = f.linear.height;
   // The samples' harmonics side by side, then those with a normal kept, in the samples' order.
   const std::vector<size_t> taken = garmentSample(f.mask, kFitSamples);
@@ -46,8 +46,11 @@ Image fitLighting(const ShadingFrame& f, int channel) {
     basis.push_back(takenBasis[i]);
     target.push_back(channel < 0 ? luminance(f.linear, x, y) : f.linear.at(x, y, channel));
   }
-  Image s = Image::make(w, h, 1);
-  if (basis.size() < 9) return s;
+  Image s = Image::reusing(std::move(storage), w, h, 1);
+  if (basis.size() < 9) {
+    std::fill(s.pixels.begin(), s.pixels.end(), 0.0f);
+    return s;
+  }
   std::vector<double> weights(basis.size(), 1.0);
   cv::Mat coefficients = cv::Mat::zeros(9, 1, CV_64F);
   std::vector<float> residuals(basis.size()), sorted;
@@ -91,7 +94,10 @@ Image fitLighting(const ShadingFrame& f, int channel) {
   parallelRows(h, [&](int first, int last) {
     for (int y = first; y < last; ++y)
       for (int x = 0; x < w; ++x) {
-        if (!inGarment(f.mask, x, y)) continue;
+        if (!inGarment(f.mask, x, y)) {
+          s.at(x, y) = 0;
+          continue;
+        }
         std::array<double, 9> b;
         if (!harmonics(*f.normals, x, y, b)) {
           s.at(x, y) = -1;

@@ -27,8 +27,9 @@ float median(std::vector<float>& values);
 //! side of the surface the camera sees, fitted to `channel` of the garment's pixels (0-2, or -1
 //! for the luminance). The print multiplies the lighting, so it acts as noise around the fit;
 //! Cauchy-weighted least squares keeps strong print contrasts (dark stripes) from pulling it.
-//! 0 outside the garment; garment pixels without a normal get the frame's mean. 1 channel.
-Image fitLighting(const ShadingFrame& f, int channel);
+//! 0 outside the garment; garment pixels without a normal get the frame's mean. 1 channel, made
+//! in `storage`'s memory (Image::reusing).
+Image fitLighting(const ShadingFrame& f, int channel, Image storage = {});
 
 //! The colour of the light in a grey shading estimate (ShadingColor): observes the frames the
 //! estimate observes, then turns its grey shading into RGB. The light's mean colour over the clip

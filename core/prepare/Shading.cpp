@@ -167,8 +167,8 @@ struct ShadingEstimator::State {
 
   bool textureSpace() const { return method == ShadingMethod::TextureMedian; }
 
-  Image unscaled(const ShadingFrame& f) const {
-    if (method == ShadingMethod::Normals) return lighting::fitLighting(f, -1);
+  Image unscaled(const ShadingFrame& f, Image storage = {}) const {
+    if (method == ShadingMethod::Normals) return lighting::fitLighting(f, -1, std::move(storage));
     if (method == ShadingMethod::BlurredLuminance || method == ShadingMethod::Bilateral)
       return smoothedLuminance(f, method == ShadingMethod::Bilateral);
     if (method == ShadingMethod::Constant) {
@@ -374,9 +374,9 @@ void ShadingEstimator::finish(const ProgressSink& progress) {
   reportProgress(progress, 1.0, "shading ready");
 }
 
-Image ShadingEstimator::shading(const ShadingFrame& frame) const {
+Image ShadingEstimator::shading(const ShadingFrame& frame, Image storage) const {
   if (!state_->finished) throw Error("shading: finish() must come before shading()");
-  Image s = state_->unscaled(frame);
+  Image s = state_->unscaled(frame, std::move(storage));
   const size_t rowValues = size_t(s.width) * s.channels;
   parallelRows(s.height, [&](int first, int last) {
     for (size_t i = first * rowValues; i < last * rowValues; ++i) s.pixels[i] *= state_->scale;

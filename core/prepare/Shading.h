@@ -90,8 +90,9 @@ class ShadingEstimator {
   //! Throws weft::Error naming what is missing when the frame lacks what the method needs.
   void observe(int pass, const ShadingFrame& frame);
   void finish(const ProgressSink& progress);
-  //! 1 channel for ShadingColor::Grey, else 3 (RGB).
-  Image shading(const ShadingFrame& frame) const;
+  //! 1 channel for ShadingColor::Grey, else 3 (RGB). The normals' grey shading is made in
+  //! `storage`'s memory (Image::reusing).
+  Image shading(const ShadingFrame& frame, Image storage = {}) const;
   //! The light's mean colour found by finish(), of luminance 1.
   const std::array<double, 3>& lightColor() const;
 

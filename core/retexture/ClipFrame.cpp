@@ -14,26 +14,34 @@ namespace weft {
 
 ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t,
                      bool withUv, bool withNormals, bool withMotion)
+    : ClipFrame(clip, colors, uvFolder, t, withUv, withNormals, withMotion, ClipFrame()) {}
+
+ClipFrame::ClipFrame(const Clip& clip, const ColorConfig& colors, const fs::path& uvFolder, int t,
+                     bool withUv, bool withNormals, bool withMotion, ClipFrame storage)
     : index(t) {
   colors.requireColorSpace(clip.settings().colorSpace, clipColorSpaceOrigin(clip));
   // The files read side by side, each decoder on one core; the longest first, so that the short
   // ones fill in after them.
   UvMap previous, next;
   std::vector<std::function<void()>> reads;
-  if (withNormals) reads.push_back([&] { normals = clip.normals(t); });
-  reads.push_back([&] { stored = clip.frame(t); });
-  if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t); });
-  reads.push_back([&] { mask = clip.mask(t); });
-  if (clip.has(ClipLayer::Holdout, t)) reads.push_back([&] { holdout = clip.holdout(t); });
+  ClipFrame& s = storage;
+  if (withNormals) reads.push_back([&] { normals = clip.normals(t, std::move(s.normals)); });
+  reads.push_back([&] { stored = clip.frame(t, std::move(s.stored)); });
+  if (withUv) reads.push_back([&] { uv = readUvMap(uvFolder, clip, t, std::move(s.uv)); });
+  reads.push_back([&] { mask = clip.mask(t, std::move(s.mask)); });
+  if (clip.has(ClipLayer::Holdout, t))
+    reads.push_back([&] { holdout = clip.holdout(t, std::move(s.holdout)); });
   if (withMotion && t > 0) reads.push_back([&] { previous = readUvMap(uvFolder, clip, t - 1); });
   if (withMotion && t + 1 < clip.frameCount())
     reads.push_back([&] { next = readUvMap(uvFolder, clip, t + 1); });
   parallelFor(static_cast<int>(reads.size()), [&](int i) { reads[i](); });
   // Linearised once all are read, so that it runs on every core (inside the reads it had one).
   if (stored.storedType == PixelType::UInt8) {
-    linear = colors.convertedEightBit(stored, clip.settings().colorSpace, colors.linearSpace());
+    linear = colors.convertedEightBit(stored, clip.settings().colorSpace, colors.linearSpace(),
+                                      std::move(s.linear));
   } else {
-    linear = stored;
+    linear = std::move(s.linear);
+    linear = stored;  // copied into the storage's memory
     colors.convert(linear, clip.settings().colorSpace, colors.linearSpace());
   }
   if (withMotion)

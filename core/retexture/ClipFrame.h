@@ -16,6 +16,11 @@ class ColorConfig;
 struct ClipFrame {
   ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
             int t, bool withUv, bool withNormals, bool withMotion = false);
+  //! The same, its images made in the memory of `storage` (a frame the caller is done with), so
+  //! that a job reading frame after frame allocates and clears no frame-sized image again.
+  ClipFrame(const Clip& clip, const ColorConfig& colors, const std::filesystem::path& uvFolder,
+            int t, bool withUv, bool withNormals, bool withMotion, ClipFrame storage);
+  ClipFrame() = default;  //!< no frame: storage for one read later
   ShadingFrame shadingFrame() const;
 
   int index = 0;  //!< the frame's index in the clip

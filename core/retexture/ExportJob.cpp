@@ -104,11 +104,13 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   const double cmPerPixel = clothCmPerPixel(clip);
   const bool periodic = settings.render.texture.wrap == "periodic";
   const int total = last - settings.render.firstFrame + 1;
+  ClipFrame in;
+  RenderBuffers buffers;  // the matte's
   for (int t = settings.render.firstFrame; t <= last; ++t) {
     const int done = t - settings.render.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const ClipFrame in(clip, colors, uvFolder, t, true, withNormals, withMotion);
+    in = ClipFrame(clip, colors, uvFolder, t, true, withNormals, withMotion, std::move(in));
     const UvMap& map = in.uv;
     const Image& mask = in.mask;
     if (wants(settings, "stmap")) {
@@ -144,8 +146,8 @@ void runExport(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
     if (wants(settings, "shading")) writers["shading"]->write(frameShading);
     if (cloth) {
       // Over the plate, the matte gives the render; the grain pass is what the render then adds.
-      Image edge;
-      const Image matte = renderCloth(clip, in, *shading, *texture, matteSettings, edge);
+      renderCloth(clip, in, *shading, *texture, matteSettings, buffers);
+      const Image& matte = buffers.cloth;
       if (wants(settings, "matte")) writers["matte"]->write(matte);
       if (wants(settings, "grain")) writers["grain"]->write(grainLayer(in, matte, grain));
     }

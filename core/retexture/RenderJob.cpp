@@ -145,19 +145,25 @@ Image blurMotion(const ClipFrame& in, const Image& inside) {
 }
 }  // namespace
 
-Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
-                  const FabricTexture& texture, const RenderSettings& settings, Image& edge) {
+void renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
+                 const FabricTexture& texture, const RenderSettings& settings,
+                 RenderBuffers& buffers) {
   // The shading's fit is partly serial: it runs beside the edge's distance transforms.
-  std::future<Image> frameShading =
-      std::async(std::launch::async, [&] { return shading.shading(in.shadingFrame()); });
-  const Image inside = insideDistance(in.mask, in.uv);
-  edge = settings.edge == "background" ? garmentEdge(in.linear, in.stored, inside) : Image();
-  const Image weight = compositeWeight(inside, in.holdout.empty() ? nullptr : &in.holdout,
-                                       settings.featherPixels, edge.empty() ? nullptr : &edge);
-  Image cloth =
-      newCloth(in.linear, frameShading.get(), in.uv, weight, texture, clothCmPerPixel(clip));
-  if (settings.shutterAngle <= 0) return cloth;
-  return motionBlurred(cloth, blurMotion(in, inside), settings.shutterAngle / 360);
+  RenderBuffers& b = buffers;
+  std::future<Image> frameShading = std::async(
+      std::launch::async, [&] { return shading.shading(in.shadingFrame(), std::move(b.shading)); });
+  b.inside = insideDistance(in.mask, in.uv, std::move(b.inside));
+  b.edge = settings.edge == "background"
+               ? garmentEdge(in.linear, in.stored, b.inside, std::move(b.edge))
+               : Image();
+  b.weight =
+      compositeWeight(b.inside, in.holdout.empty() ? nullptr : &in.holdout, settings.featherPixels,
+                      b.edge.empty() ? nullptr : &b.edge, std::move(b.weight));
+  b.shading = frameShading.get();
+  b.cloth = newCloth(in.linear, b.shading, in.uv, b.weight, texture, clothCmPerPixel(clip),
+                     std::move(b.cloth));
+  if (settings.shutterAngle > 0)
+    b.cloth = motionBlurred(b.cloth, blurMotion(in, b.inside), settings.shutterAngle / 360);
 }
 
 namespace {
@@ -186,8 +192,17 @@ Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<doubl
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
                   const RenderSettings& settings, const std::array<double, 3>& grain) {
-  Image edge;
-  const Image cloth = renderCloth(clip, in, shading, texture, settings, edge);
+  RenderBuffers buffers;
+  return renderFrame(clip, colors, in, shading, texture, settings, grain, buffers);
+}
+
+Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
+                  const ShadingEstimator& shading, const FabricTexture& texture,
+                  const RenderSettings& settings, const std::array<double, 3>& grain,
+                  RenderBuffers& buffers) {
+  renderCloth(clip, in, shading, texture, settings, buffers);
+  const Image& cloth = buffers.cloth;
+  const Image* edge = buffers.edge.empty() ? nullptr : &buffers.edge;
   // Only the new cloth's pixels are composited (clothOver) and go back into the clip's colour
   // space, gathered into rows (which convert on every core; the last is padded with black):
   // outside it the input's own values are written, not a colour round trip of them.
@@ -200,7 +215,8 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
     for (int x = 0; x < w; ++x) row += coveredAt(x, y);
     return row;
   });
-  std::vector<size_t> covered(before.back());
+  std::vector<size_t>& covered = buffers.covered;
+  covered.resize(before.back());
   parallelRows(cloth.height, [&](int first, int last) {
     for (int y = first; y < last; ++y) {
       size_t i = before[size_t(y)];
@@ -211,15 +227,24 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
   const int n = in.linear.channels;
   constexpr int kRowPixels = 4096;
   const int rows = int((covered.size() + kRowPixels - 1) / kRowPixels);
-  Image clothPixels = Image::make(rows ? kRowPixels : 0, rows, n);
+  Image& clothPixels = buffers.clothPixels;
+  clothPixels = Image::reusing(std::move(clothPixels), rows ? kRowPixels : 0, rows, n);
+  std::fill(clothPixels.pixels.begin() + n * covered.size(), clothPixels.pixels.end(), 0.0f);
   parallelRows(rows, [&](int first, int last) {
     const size_t end = std::min(covered.size(), size_t(last) * kRowPixels);
     for (size_t i = size_t(first) * kRowPixels; i < end; ++i)
-      clothOverAt(cloth, in.linear, edge.empty() ? nullptr : &edge, covered[i],
-                  &clothPixels.pixels[n * i]);
+      clothOverAt(cloth, in.linear, edge, covered[i], &clothPixels.pixels[n * i]);
   });
   colors.convert(clothPixels, colors.linearSpace(), clip.settings().colorSpace);
-  Image out = in.stored;
+  const Image& stored = in.stored;
+  Image out =
+      Image::reusing(std::move(buffers.output), stored.width, stored.height, stored.channels);
+  out.storedType = stored.storedType;
+  parallelRows(stored.height, [&](int first, int last) {
+    const size_t row = size_t(stored.width) * n;
+    std::copy(stored.pixels.begin() + first * row, stored.pixels.begin() + last * row,
+              out.pixels.begin() + first * row);
+  });
   const bool grained = grain != std::array<double, 3>{0, 0, 0};
   parallelFor(int(std::min<size_t>(covered.size(), 64)), [&](int part) {
     const size_t first = covered.size() * part / 64, last = covered.size() * (part + 1) / 64;
@@ -313,23 +338,31 @@ void runRender(const Clip& clip, const ColorConfig& colors, const fs::path& uvFo
   const int total = last - settings.firstFrame + 1;
   // Frame t + 1 is read, and frame t - 1 encoded or written, while frame t is re-textured: the
   // decoders and the encoder fill the cores the render's serial parts leave idle, and the render
-  // does not wait on the encoder's pipe. Three frames are in memory at a time.
-  const auto read = [&](int t) {
+  // does not wait on the encoder's pipe. Three frames are in memory at a time; each frame read
+  // takes the memory of the one rendered before.
+  const auto read = [&](int t, ClipFrame storage) {
     return ClipFrame(clip, colors, uvFolder, t, true, shading->needsNormals(),
-                     settings.shutterAngle > 0);
+                     settings.shutterAngle > 0, std::move(storage));
   };
-  std::future<ClipFrame> next = std::async(std::launch::async, read, settings.firstFrame);
-  std::future<void> written;
+  std::future<ClipFrame> next =
+      std::async(std::launch::async, read, settings.firstFrame, ClipFrame());
+  ClipFrame spent;
+  // The frame written last comes back from the writer to be the storage of the next one rendered.
+  std::future<Image> written;
+  RenderBuffers buffers;
   for (int t = settings.firstFrame; t <= last; ++t) {
     const int done = t - settings.firstFrame;
     reportProgress(progress, 0.3 + 0.7 * done / total,
                    "frame " + std::to_string(done + 1) + " of " + std::to_string(total));
-    const ClipFrame in = next.get();
-    if (t < last) next = std::async(std::launch::async, read, t + 1);
-    Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain);
-    if (written.valid()) written.get();  // in order, and its error first
-    written =
-        std::async(std::launch::async, [&writer, frame = std::move(out)] { writer.write(frame); });
+    ClipFrame in = next.get();
+    if (t < last) next = std::async(std::launch::async, read, t + 1, std::move(spent));
+    Image out = renderFrame(clip, colors, in, *shading, texture, settings, grain, buffers);
+    if (written.valid()) buffers.output = written.get();  // in order, and its error first
+    written = std::async(std::launch::async, [&writer, frame = std::move(out)]() mutable {
+      writer.write(frame);
+      return std::move(frame);
+    });
+    spent = std::move(in);
   }
   if (written.valid()) written.get();
   writer.close();

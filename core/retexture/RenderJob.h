@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <vector>
 
 #include "clip/UvMap.h"
 #include "common/Progress.h"
@@ -86,11 +87,26 @@ std::unique_ptr<ShadingEstimator> clipShading(const Clip& clip, const ColorConfi
 //! settings ask for grain, else none.
 std::array<double, 3> renderGrain(const Clip& clip, const RenderSettings& settings);
 
+//! The frame-sized images a frame's re-texture works in, kept from one frame to the next by a
+//! job that renders many (runRender, the export, the GUI's preview), so that it allocates and
+//! clears none of them again: about 200 MB for a 1080p frame.
+struct RenderBuffers {
+  Image inside;   //!< insideDistance
+  Image edge;     //!< garmentEdge, empty for edge "frame"
+  Image weight;   //!< compositeWeight
+  Image shading;  //!< ShadingEstimator::shading
+  Image cloth;    //!< renderCloth's result
+  Image clothPixels;
+  std::vector<size_t> covered;
+  Image output;  //!< storage for renderFrame's result, which the caller may hand back
+};
+
 //! The new cloth of frame `in` as the render composites it (newCloth through the feathered mask,
-//! its edge and holdout, motion-blurred when the settings ask), linear premultiplied RGBA; `edge`
-//! gets the garmentEdge it was composited with (empty for edge "frame").
-Image renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
-                  const FabricTexture& texture, const RenderSettings& settings, Image& edge);
+//! its edge and holdout, motion-blurred when the settings ask), linear premultiplied RGBA, into
+//! `buffers.cloth`; `buffers.edge` gets the garmentEdge it was composited with.
+void renderCloth(const Clip& clip, const ClipFrame& in, const ShadingEstimator& shading,
+                 const FabricTexture& texture, const RenderSettings& settings,
+                 RenderBuffers& buffers);
 
 //! The grain renderFrame adds to frame `in` where the new cloth covers it: `grain` (renderGrain)
 //! times grainNoise times the cloth's alpha, in the clip's stored values. RGB.
@@ -99,6 +115,12 @@ Image grainLayer(const ClipFrame& in, const Image& cloth, const std::array<doubl
 //! The frame `in` re-textured (in the clip's colour space, the garment composited over the frame
 //! through its feathered mask and holdout, with `grain` (renderGrain) added to the new cloth,
 //! everything else the input's own values): what runRender writes and the GUI's preview shows.
+//! Its result is made in `buffers.output`'s memory.
+Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
+                  const ShadingEstimator& shading, const FabricTexture& texture,
+                  const RenderSettings& settings, const std::array<double, 3>& grain,
+                  RenderBuffers& buffers);
+//! renderFrame in buffers of its own, for a single frame.
 Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& in,
                   const ShadingEstimator& shading, const FabricTexture& texture,
                   const RenderSettings& settings, const std::array<double, 3>& grain);

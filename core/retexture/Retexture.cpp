@@ -36,14 +36,25 @@ cv::Rect boxAround(int w, int h, int margin, In in) {
 
 }  // namespace
 
-Image insideDistance(const Image& mask, const UvMap& uv) {
+Image insideDistance(const Image& mask, const UvMap& uv, Image storage) {
   const int w = mask.width, h = mask.height;
   if (!uv.sameSize(mask)) throw Error("the UV map and mask of a frame differ in size");
-  Image out = Image::make(w, h, 1);
+  Image out = Image::reusing(std::move(storage), w, h, 1);
   const auto garment = [&](int x, int y) { return mask.at(x, y) >= 0.5f && uv.at(x, y, 3) > 0.5f; };
   // One pixel around the garment is outside it: the nearest outside pixel of each garment pixel
   // is as near within the box as in the frame.
   const cv::Rect box = boxAround(w, h, 1, garment);
+  parallelRows(h, [&](int first, int last) {  // 0 around the box; the box is written below
+    for (int y = first; y < last; ++y) {
+      float* row = &out.pixels[size_t(y) * w];
+      if (y < box.y || y >= box.y + box.height) {
+        std::fill(row, row + w, 0.0f);
+      } else {
+        std::fill(row, row + box.x, 0.0f);
+        std::fill(row + box.x + box.width, row + w, 0.0f);
+      }
+    }
+  });
   if (box.empty()) return out;
   cv::Mat inside(box.height, box.width, CV_8U), distance;
   parallelRows(box.height, [&](int first, int last) {
@@ -135,13 +146,15 @@ void edgeWithin(const cv::Rect& box, const Image& linear, const Image& stored, c
 
 }  // namespace
 
-Image garmentEdge(const Image& linear, const Image& stored, const Image& inside) {
+Image garmentEdge(const Image& linear, const Image& stored, const Image& inside, Image storage) {
   if (!linear.sameSize(inside) || !stored.sameSize(inside) || stored.channels < 3)
     throw Error("the frame and mask of a frame differ in size");
-  Image edge = Image::make(inside.width, inside.height, 4);
+  Image edge = Image::reusing(std::move(storage), inside.width, inside.height, 4);
   parallelRows(inside.height, [&](int first, int last) {
-    for (size_t p = size_t(first) * inside.width; p < size_t(last) * inside.width; ++p)
+    for (size_t p = size_t(first) * inside.width; p < size_t(last) * inside.width; ++p) {
       std::copy_n(&linear.pixels[linear.channels * p], 3, &edge.pixels[4 * p]);
+      edge.pixels[4 * p + 3] = 0;
+    }
   });
   // The edge's pixels find their background within a few pixels of the garment and their cloth
   // inside it: a box this much larger than the garment holds both.
@@ -153,15 +166,18 @@ Image garmentEdge(const Image& linear, const Image& stored, const Image& inside)
 }
 
 Image compositeWeight(const Image& inside, const Image* holdout, double featherPixels,
-                      const Image* edge) {
+                      const Image* edge, Image storage) {
   const int w = inside.width, h = inside.height;
   if ((holdout && !holdout->sameSize(inside)) || (edge && !edge->sameSize(inside)))
     throw Error("the mask, holdout and edge of a frame differ in size");
-  Image weight = Image::make(w, h, 1);
+  Image weight = Image::reusing(std::move(storage), w, h, 1);
   parallelRows(h, [&](int first, int last) {
     for (int y = first; y < last; ++y)
       for (int x = 0; x < w; ++x) {
-        if (inside.at(x, y) <= 0) continue;
+        if (inside.at(x, y) <= 0) {
+          weight.at(x, y) = 0;
+          continue;
+        }
         // A pixel next to the edge is 1 px from it: it gets 1 / (feather + 1) rather than 0.
         float a =
             featherPixels > 0 ? std::min(1.0f, inside.at(x, y) / float(featherPixels + 1)) : 1.0f;
@@ -195,19 +211,22 @@ Image uvFootprints(const UvMap& uv) {
 }
 
 Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
-               const FabricTexture& texture, double cmPerPixel) {
+               const FabricTexture& texture, double cmPerPixel, Image storage) {
   if (!linear.sameSize(uv) || !shading.sameSize(uv) || !weight.sameSize(uv))
     throw Error("the frame, shading, UV map and weight to re-texture differ in size");
   if (shading.channels != 1 && shading.channels != 3)
     throw Error("the shading to re-texture with must have 1 or 3 channels");
-  Image out = Image::make(uv.width, uv.height, 4);
+  Image out = Image::reusing(std::move(storage), uv.width, uv.height, 4);
   const float maxStep = seamStep(uv);
   parallelRows(uv.height, [&](int first, int last) {
     const FabricTexture::Sampler sampler(texture);
     for (int y = first; y < last; ++y)
       for (int x = 0; x < uv.width; ++x) {
         const float a = weight.at(x, y);
-        if (a <= 0) continue;
+        if (a <= 0) {
+          std::fill_n(&out.at(x, y), 4, 0.0f);
+          continue;
+        }
         float rgba[4];
         placedTexture(uv, x, y, maxStep, sampler, cmPerPixel, rgba);
         for (int c = 0; c < 3; ++c) {

@@ -6,9 +6,12 @@
 
 namespace weft {
 
+// The functions that make a frame-sized image take `storage`, an image they may reuse (one of an
+// earlier frame's: Image::reusing), so that a clip's render allocates none of them again.
+
 //! Each garment pixel's distance to the nearest pixel outside it (mask >= 0.5 and a valid UV map;
 //! 0 outside), what the composite's feather is measured in. 1 channel.
-Image insideDistance(const Image& mask, const UvMap& uv);
+Image insideDistance(const Image& mask, const UvMap& uv, Image storage = {});
 
 //! How wide the band inside the garment's edge is that garmentEdge describes.
 constexpr int kEdgePixels = 3;
@@ -21,14 +24,15 @@ constexpr int kEdgePixels = 3;
 //! tell). `inside` is the frame's insideDistance. The coverage is measured on the frame as stored
 //! (`stored`, the file's own values), so that it is the same under any OCIO config. RGBA: the
 //! background's linear RGB (from `linear`) and the coverage; elsewhere the frame and 0.
-Image garmentEdge(const Image& linear, const Image& stored, const Image& inside);
+Image garmentEdge(const Image& linear, const Image& stored, const Image& inside,
+                  Image storage = {});
 
 //! The garment's weight in the composite: the mask feathered inside the garment over
 //! `featherPixels` (`inside`, insideDistance: distance to the nearest non-garment pixel, 0 where
 //! the mask or the UV map leave no garment), raised to the cloth's coverage where `edge`
 //! (garmentEdge) is given, times 1 - holdout where an occluder mask is given. 1 channel.
 Image compositeWeight(const Image& inside, const Image* holdout, double featherPixels,
-                      const Image* edge = nullptr);
+                      const Image* edge = nullptr, Image storage = {});
 
 //! The placed texture (linear RGBA, premultiplied) at pixel (x, y) of `uv`, filtered over the
 //! pixel's footprint on the cloth (the map's Jacobian by central differences, `maxStep` as
@@ -46,7 +50,7 @@ Image uvFootprints(const UvMap& uv);
 //! with A = weight. `linear` is the frame (RGB, linear), `shading` its shading (1 channel, or 3
 //! for a coloured light), `uv` its map in pixels of arc length, `cmPerPixel` the cloth's scale.
 Image newCloth(const Image& linear, const Image& shading, const UvMap& uv, const Image& weight,
-               const FabricTexture& texture, double cmPerPixel);
+               const FabricTexture& texture, double cmPerPixel, Image storage = {});
 
 //! `cloth` (newCloth, premultiplied RGBA) over the frame: RGB + (1 - A) times what lies behind,
 //! the frame `linear` or, with `edge` (garmentEdge), the background behind the old cloth at its

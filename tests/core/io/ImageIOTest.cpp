@@ -17,6 +17,15 @@ using namespace weft;
 
 namespace {
 
+// A 64x48 map that is 0 but in a 21x20 box at (20, 10), as writeImageCropped crops it.
+Image garmentBox() {
+  Image map = Image::make(64, 48, 4);
+  for (int y = 10; y < 30; ++y)
+    for (int x = 20; x < 41; ++x)
+      for (int c = 0; c < 4; ++c) map.at(x, y, c) = float(x * 100 + y) + 0.25f * c;
+  return map;
+}
+
 // Samples that an 8-bit or 16-bit file holds exactly.
 Image pattern(int channels, PixelType type) {
   Image image = Image::make(13, 7, channels);
@@ -113,10 +122,7 @@ TEST(ImageIO, EightBitFilesReadAsOiiosOwnConversion) {
 // as the picture, the pixels outside it dropped.
 TEST(ImageIO, ACroppedExrReadsBackWholeAndAForeignDataWindowIsPlaced) {
   test::TempDir dir;
-  Image map = Image::make(64, 48, 4);
-  for (int y = 10; y < 30; ++y)
-    for (int x = 20; x < 41; ++x)
-      for (int c = 0; c < 4; ++c) map.at(x, y, c) = float(x * 100 + y) + 0.25f * c;
+  const Image map = garmentBox();
   writeImageCropped(dir / "cropped.exr", map, PixelType::Float);
   writeImage(dir / "whole.exr", map, PixelType::Float);
   EXPECT_EQ(readImage(dir / "cropped.exr").pixels, map.pixels);
@@ -153,6 +159,30 @@ TEST(ImageIO, ACroppedExrReadsBackWholeAndAForeignDataWindowIsPlaced) {
     }
 }
 
+// A frame read into the memory of another (readImage's storage, as the render reads frame after
+// frame) is the same as one read fresh, in that memory: the pixels around a data window are
+// cleared, not left as they were. (ExrFilesOfEveryCompressionReadBackExactly reads every EXR
+// decoder's files so too.)
+TEST(ImageIO, AnImageReadIntoAnothersMemoryIsTheSameAsOneReadFresh) {
+  test::TempDir dir;
+  const Image map = garmentBox();
+  writeImageCropped(dir / "cropped.exr", map, PixelType::Float);
+  Image colour = Image::make(64, 48, 3);
+  for (size_t i = 0; i < colour.pixels.size(); ++i) colour.pixels[i] = float(i % 256) / 255.0f;
+  writeImage(dir / "frame.png", colour, PixelType::UInt8);
+  for (const char* name : {"cropped.exr", "frame.png"}) {
+    const Image fresh = readImage(dir / name);
+    Image storage = Image::make(80, 60, 4, 7.0f);  // another frame's values, and more of them
+    const float* memory = storage.pixels.data();
+    const Image reused = readImage(dir / name, std::move(storage));
+    EXPECT_EQ(reused.pixels.data(), memory) << name;
+    EXPECT_EQ(reused.width, fresh.width) << name;
+    EXPECT_EQ(reused.channels, fresh.channels) << name;
+    EXPECT_EQ(reused.storedType, fresh.storedType) << name;
+    EXPECT_EQ(reused.pixels, fresh.pixels) << name;
+  }
+}
+
 // Plain scanline EXRs are decoded by Weft through OpenEXR's core library (OpenExrPixels.h), the
 // rest by OIIO: both must give back exactly the pixels written, placed by the data window,
 // whatever the compression. ZIPS holds a line per chunk, ZIP 16: 29 lines make 29 and 2.
@@ -181,6 +211,8 @@ TEST(ImageIO, ExrFilesOfEveryCompressionReadBackExactly) {
                       in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, stored.data()));
         }
         const Image image = readImage(path);
+        // Read into another image's memory, as the render reads frame after frame: the same.
+        EXPECT_EQ(readImage(path, Image::make(60, 50, 4, 7.0f)).pixels, image.pixels) << path;
         ASSERT_EQ(image.width, 50);
         ASSERT_EQ(image.channels, channels);
         size_t wrong = 0;

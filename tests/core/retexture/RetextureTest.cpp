@@ -404,6 +404,45 @@ TEST_F(RetextureTest, AFrameIsTheSameOnOneThreadAsOnAll) {
   EXPECT_NE(render(2).pixels, all.pixels);
 }
 
+// A job rendering frame after frame reads each into the memory of the frame before and renders
+// it in the same buffers (ClipFrame's storage, RenderBuffers): nothing of the frame before may
+// show. The memory left by frame 2 is filled with other values before frame 1 takes it.
+TEST_F(RetextureTest, AFrameRenderedInAnotherFramesMemoryIsTheSameAsOneRenderedFresh) {
+  test::TempDir dir;
+  const Clip c = clip();
+  RenderSettings s = stripedRender(dir);
+  for (const char* edge : {"background", "frame"}) {
+    s.edge = edge;
+    const auto colors = ColorConfig::builtIn();
+    const FabricTexture texture(s.texture, *colors, dir / "cache");
+    const auto shading = clipShading(c, *colors, dir / "result/uv", s, nullptr);
+    const std::array<double, 3> grain{0.01, 0.02, 0.03};
+    const fs::path uv = dir / "result/uv";
+    const bool normals = shading->needsNormals();
+    const Image fresh = renderFrame(c, *colors, ClipFrame(c, *colors, uv, 1, true, normals),
+                                    *shading, texture, s, grain);
+    ClipFrame before(c, *colors, uv, 2, true, normals);
+    RenderBuffers buffers;
+    buffers.output = renderFrame(c, *colors, before, *shading, texture, s, grain, buffers);
+    ASSERT_NE(buffers.output.pixels, fresh.pixels);  // another frame
+    for (Image* image : {&before.stored, &before.linear, &before.mask, &before.uv, &before.normals,
+                         &buffers.inside, &buffers.edge, &buffers.weight, &buffers.shading,
+                         &buffers.cloth, &buffers.clothPixels, &buffers.output})
+      std::fill(image->pixels.begin(), image->pixels.end(), 7.0f);
+    const float* frameMemory = before.stored.pixels.data();
+    const float* clothMemory = buffers.cloth.pixels.data();
+    const float* outputMemory = buffers.output.pixels.data();
+    const ClipFrame in(c, *colors, uv, 1, true, normals, false, std::move(before));
+    EXPECT_EQ(in.stored.pixels.data(), frameMemory);
+    const Image reused = renderFrame(c, *colors, in, *shading, texture, s, grain, buffers);
+    EXPECT_EQ(buffers.cloth.pixels.data(), clothMemory);
+    EXPECT_EQ(reused.pixels.data(), outputMemory);
+    ASSERT_EQ(reused.pixels.size(), fresh.pixels.size());
+    for (size_t i = 0; i < fresh.pixels.size(); ++i)
+      ASSERT_EQ(reused.pixels[i], fresh.pixels[i]) << edge << " " << i;
+  }
+}
+
 // A plate with alpha (an RGBA PNG or EXR) keeps its alpha through the render: the grain is the
 // colour's, and the new cloth is the same as on the plate's RGB alone.
 TEST_F(RetextureTest, APlatesAlphaIsKeptAndTakesNoGrain) {
