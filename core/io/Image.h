@@ -34,6 +34,11 @@ struct Image {
   bool sameSize(const Image& other) const { return width == other.width && height == other.height; }
 };
 
+//! Sets every sample of `image` outside the box of `width` x `height` pixels at (x, y), which lies
+//! within it, to 0 (all of them for an empty box): what a function writing the box alone into a
+//! reused image (Image::reusing) clears around it.
+void clearOutside(Image& image, int x, int y, int width, int height);
+
 //! Rec. 709's luminance of linear RGB (the same weights give the luma of encoded values).
 template <typename T>
 T rec709Luminance(T r, T g, T b) {

@@ -271,22 +271,11 @@ Image readImage(const fs::path& path, Image storage) {
   const int64_t dx = int64_t(spec.x) - spec.full_x, dy = int64_t(spec.y) - spec.full_y;
   const bool inside =
       dx >= 0 && dy >= 0 && dx + spec.width <= image.width && dy + spec.height <= image.height;
-  if (inside) {  // 0 around the stored pixels, which the reads below write
-    const size_t row = size_t(image.width) * n;
-    parallelRows(image.height, [&](int first, int last) {
-      for (int y = first; y < last; ++y) {
-        float* to = &image.pixels[size_t(y) * row];
-        if (y < dy || y >= dy + spec.height) {
-          std::fill(to, to + row, 0.0f);
-        } else {
-          std::fill(to, to + dx * n, 0.0f);
-          std::fill(to + (dx + spec.width) * n, to + row, 0.0f);
-        }
-      }
-    });
-  } else {
-    std::fill(image.pixels.begin(), image.pixels.end(), 0.0f);
-  }
+  // 0 around the stored pixels, which the reads below write.
+  if (inside)
+    clearOutside(image, int(dx), int(dy), spec.width, spec.height);
+  else
+    clearOutside(image, 0, 0, 0, 0);
   bool ok = true;
   // The file's own values, read as stored and turned into floats by `toFloat` on every core.
   const auto readStored = [&](auto stored, TypeDesc type, auto toFloat) {

@@ -241,7 +241,7 @@ Image renderFrame(const Clip& clip, const ColorConfig& colors, const ClipFrame& 
       Image::reusing(std::move(buffers.output), stored.width, stored.height, stored.channels);
   out.storedType = stored.storedType;
   parallelRows(stored.height, [&](int first, int last) {
-    const size_t row = size_t(stored.width) * n;
+    const size_t row = size_t(stored.width) * stored.channels;
     std::copy(stored.pixels.begin() + first * row, stored.pixels.begin() + last * row,
               out.pixels.begin() + first * row);
   });

@@ -44,17 +44,7 @@ Image insideDistance(const Image& mask, const UvMap& uv, Image storage) {
   // One pixel around the garment is outside it: the nearest outside pixel of each garment pixel
   // is as near within the box as in the frame.
   const cv::Rect box = boxAround(w, h, 1, garment);
-  parallelRows(h, [&](int first, int last) {  // 0 around the box; the box is written below
-    for (int y = first; y < last; ++y) {
-      float* row = &out.pixels[size_t(y) * w];
-      if (y < box.y || y >= box.y + box.height) {
-        std::fill(row, row + w, 0.0f);
-      } else {
-        std::fill(row, row + box.x, 0.0f);
-        std::fill(row + box.x + box.width, row + w, 0.0f);
-      }
-    }
-  });
+  clearOutside(out, box.x, box.y, box.width, box.height);  // the box is written below
   if (box.empty()) return out;
   cv::Mat inside(box.height, box.width, CV_8U), distance;
   parallelRows(box.height, [&](int first, int last) {
